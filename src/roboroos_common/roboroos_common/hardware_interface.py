@@ -1,0 +1,137 @@
+"""The robot hardware interface: encoder counts in, PWM per wheel out (no ROS in this module).
+
+What a robot's on-board computer sees (paper 2.5): cumulative encoder counts of its two wheels with
+the time they were sampled, and a PWM duty per wheel that it sets. The simulator serves it; the
+robot node's 1 kHz servo loop reads and writes it every millisecond.
+
+On one host the two sides share a small memory-mapped file in /dev/shm per robot (one page), so a
+read or write costs a few microseconds instead of a DDS message. Each direction has its own
+sequence lock: the writer makes the counter odd, writes, makes it even; a reader retries while
+the counter is odd or changed under it. The other backend (robot nodes on another host) carries
+the same data over ROS topics: see roboroos_common.hardware_topics.
+
+Layout (little-endian), offsets in bytes:
+    0  u64 encoder sequence         32 u64 pwm sequence
+    8  i64 left counts              40 f64 left pwm  (-1..1)
+   16  i64 right counts             48 f64 right pwm (-1..1)
+   24  i64 sample time (ns, wall)   56 i64 pwm write time (ns, wall)
+   64  u32 layout version
+"""
+import mmap
+import os
+import struct
+from dataclasses import dataclass
+
+LAYOUT_VERSION = 1
+_SIZE_BYTES = 4096
+_ENCODER = struct.Struct('<Qqqq')
+_PWM = struct.Struct('<Qddq')
+_VERSION = struct.Struct('<I')
+_ENCODER_OFFSET = 0
+_PWM_OFFSET = 32
+_VERSION_OFFSET = 64
+_MAX_RETRIES = 1000
+
+
+class HardwareInterfaceError(RuntimeError):
+    """The shared block is missing, of another layout, or unreadable."""
+
+
+@dataclass(frozen=True)
+class EncoderSample:
+    """Cumulative counts of both wheels and the wall-clock time they were sampled."""
+
+    left_counts: int
+    right_counts: int
+    sample_time_ns: int
+
+
+@dataclass(frozen=True)
+class PwmCommand:
+    """PWM duty per wheel in -1..1 and the wall-clock time it was written (0: never)."""
+
+    left_pwm: float
+    right_pwm: float
+    write_time_ns: int
+
+
+def block_name(run_id: str, team: str, robot_id: int) -> str:
+    """Name of one robot's block, unique per run (run_id: e.g. the ROS domain id)."""
+    return f'roboroos_hw_{run_id}_{team}_{robot_id}'
+
+
+def _clamp_pwm(value: float) -> float:
+    if value != value:  # NaN: a broken controller must not drive the motors
+        return 0.0
+    return max(-1.0, min(1.0, float(value)))
+
+
+class SharedHardwareBlock:
+    """One robot's block. The simulator creates it; the robot attaches to it.
+
+    Both sides use the same class: the simulator calls write_encoders()/read_pwm(), the robot
+    calls read_encoders()/write_pwm().
+    """
+
+    def __init__(self, name: str, create: bool, directory: str = '/dev/shm'):
+        self.path = os.path.join(directory, name)
+        self._owner = create
+        flags = os.O_RDWR | (os.O_CREAT | os.O_TRUNC if create else 0)
+        try:
+            fd = os.open(self.path, flags, 0o600)
+        except FileNotFoundError as error:
+            raise HardwareInterfaceError(
+                f'hardware block {self.path} does not exist: is the simulator running '
+                f'with the same run id?') from error
+        try:
+            if create:
+                os.ftruncate(fd, _SIZE_BYTES)
+            elif os.fstat(fd).st_size < _SIZE_BYTES:
+                raise HardwareInterfaceError(f'hardware block {self.path} is too small')
+            self._map = mmap.mmap(fd, _SIZE_BYTES)
+        finally:
+            os.close(fd)
+        if create:
+            _VERSION.pack_into(self._map, _VERSION_OFFSET, LAYOUT_VERSION)
+        else:
+            (version,) = _VERSION.unpack_from(self._map, _VERSION_OFFSET)
+            if version != LAYOUT_VERSION:
+                raise HardwareInterfaceError(
+                    f'hardware block {self.path} has layout {version}, expected {LAYOUT_VERSION}')
+
+    def _write(self, layout: struct.Struct, offset: int, *values) -> None:
+        (sequence,) = struct.unpack_from('<Q', self._map, offset)
+        struct.pack_into('<Q', self._map, offset, sequence + 1)
+        layout.pack_into(self._map, offset, sequence + 1, *values)
+        struct.pack_into('<Q', self._map, offset, sequence + 2)
+
+    def _read(self, layout: struct.Struct, offset: int) -> tuple:
+        for _ in range(_MAX_RETRIES):
+            before = struct.unpack_from('<Q', self._map, offset)[0]
+            values = layout.unpack_from(self._map, offset)
+            if before % 2 == 0 and values[0] == before:
+                return values[1:]
+        raise HardwareInterfaceError(f'hardware block {self.path}: writer never finished')
+
+    def write_encoders(self, sample: EncoderSample) -> None:
+        self._write(_ENCODER, _ENCODER_OFFSET, sample.left_counts, sample.right_counts,
+                    sample.sample_time_ns)
+
+    def read_encoders(self) -> EncoderSample:
+        return EncoderSample(*self._read(_ENCODER, _ENCODER_OFFSET))
+
+    def write_pwm(self, left_pwm: float, right_pwm: float, write_time_ns: int) -> None:
+        self._write(_PWM, _PWM_OFFSET, _clamp_pwm(left_pwm), _clamp_pwm(right_pwm),
+                    write_time_ns)
+
+    def read_pwm(self) -> PwmCommand:
+        return PwmCommand(*self._read(_PWM, _PWM_OFFSET))
+
+    def close(self) -> None:
+        """Unmap; the creating side also removes the file."""
+        self._map.close()
+        if self._owner:
+            try:
+                os.unlink(self.path)
+            except FileNotFoundError:
+                pass

@@ -1,0 +1,1 @@
+"""On-board robot software: 25 Hz cognitive loop (occupancy grid, flood fill, kicking, path integration) and 1 kHz schema/servo loop (paper section 3)."""

@@ -1,0 +1,22 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>roboroos_vision</name>
+  <version>0.1.0</version>
+  <description>Region-growing overhead-camera tracker of robots and ball (paper section 2.2).</description>
+  <maintainer email="dev@roboroos.invalid">roboroos developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>roboroos_common</exec_depend>
+  <exec_depend>roboroos_msgs</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,1 @@
+"""Region-growing overhead-camera tracker of robots and ball (paper section 2.2)."""

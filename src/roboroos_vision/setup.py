@@ -1,0 +1,27 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'roboroos_vision'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='roboroos developers',
+    maintainer_email='dev@roboroos.invalid',
+    description='Region-growing overhead-camera tracker of robots and ball (paper section 2.2).',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'vision_node = roboroos_vision.vision_node:main',
+        ],
+    },
+)
