@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='roboroos developers',
     maintainer_email='dev@roboroos.invalid',
-    description='pymunk simulator of the RoboRoos field: world, motors, encoders, overhead camera, referee and opponents.',
+    description=('pymunk simulator of the RoboRoos field: world, motors, encoders, '
+                 'overhead camera, referee and opponents.'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -1,1 +1,2 @@
-"""pymunk simulator of the RoboRoos field: world, motors, encoders, overhead camera, referee and opponents."""
+"""pymunk simulator of the RoboRoos field: world, motors, encoders, overhead camera, referee
+and opponents."""

@@ -1,0 +1,152 @@
+"""MAPS potential field: how good each point of the field is for one of our field robots to stand on.
+
+Paper section 2.3: "MAPS is based on the use of potential fields. Cooperation results in an
+emergent fashion without explicit communication being required. [...] The potential field
+incorporates sensory knowledge with the overall goals and strategies of the team."
+
+Lower is better (a robot descends the field). Field frame, metres; distances are normalised by the
+field length L = 2.74 m so every gain is unitless. For a point p, ball b, opponent goal centre
+G+ = (L/2, 0), our goal centre G- = (-L/2, 0):
+
+    U(p) = attack_gain  * |p - G+| / L                              advance toward their goal
+         + support_gain * | |p - b| - support_radius_m | / L          be near the ball, not on it
+         + defend_gain  * w(b) * dist(p, [b, G-]) / L                 cover the ball-goal line,
+                w(b) = clip(1/2 - b_x / L, 0, 1)                        more so in our half
+         + spacing_gain  * sum_teammates exp(-|p - q|^2 / 2 s_s^2)     keep apart from teammates
+         + opponent_gain * sum_opponents exp(-|p - o|^2 / 2 s_o^2)     keep away from opponents
+         + open_gain     * sum_opponents exp(-dist(o, [b, p])^2 / 2 s_p^2)
+                                                                       stay open for a pass: no
+                                                                       opponent on the ball-p line
+         + wall_gain * exp(-d_wall(p) / s_w)                          keep off the walls
+
+The planner (planner.py) adds each robot's own travel cost and the hard constraints (inside the
+field, outside our defence area, no occupied cell); this module only evaluates U.
+"""
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from roboroos_common import field
+
+OPPONENT_GOAL_XY = (field.FIELD_LENGTH_M / 2.0, 0.0)
+OUR_GOAL_XY = (-field.FIELD_LENGTH_M / 2.0, 0.0)
+
+
+@dataclass(frozen=True)
+class FieldConfig:
+    """Gains (unitless) and widths (m) of the potential field terms."""
+
+    attack_gain: float = 1.0
+    support_gain: float = 1.5
+    support_radius_m: float = 0.40
+    defend_gain: float = 1.5
+    spacing_gain: float = 0.8
+    spacing_sigma_m: float = 0.25
+    opponent_gain: float = 0.4
+    opponent_sigma_m: float = 0.15
+    open_gain: float = 0.4
+    open_sigma_m: float = 0.08
+    wall_gain: float = 0.3
+    wall_sigma_m: float = 0.06
+
+    def validate(self) -> list[str]:
+        errors = []
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not np.isfinite(value):
+                errors.append(f'{f.name}={value} is not finite')
+            elif f.name.endswith('_gain') and value < 0.0:
+                errors.append(f'{f.name}={value} must be >= 0')
+            elif f.name.endswith('_m') and value <= 0.0:
+                errors.append(f'{f.name}={value} m must be > 0')
+        return errors
+
+
+def grid_centres(cols: int = field.GRID_COLS, rows: int = field.GRID_ROWS) -> np.ndarray:
+    """Centres of a cols x rows grid over the field, shape (rows, cols, 2), [row, col] = (x, y) m."""
+    xs = -field.FIELD_LENGTH_M / 2.0 + (np.arange(cols) + 0.5) * field.FIELD_LENGTH_M / cols
+    ys = -field.FIELD_WIDTH_M / 2.0 + (np.arange(rows) + 0.5) * field.FIELD_WIDTH_M / rows
+    grid_x, grid_y = np.meshgrid(xs, ys)
+    return np.stack([grid_x, grid_y], axis=-1)
+
+
+def segment_distance(points: np.ndarray, start: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """Distance (m) from each point to the segment start->end, elementwise over broadcast shapes.
+
+    Args:
+        points: (..., 2) query points.
+        start: (..., 2) segment starts.
+        ends: (..., 2) segment ends.
+    """
+    direction = ends - start
+    length_sq = np.sum(direction * direction, axis=-1)
+    safe = np.where(length_sq > 1e-12, length_sq, 1.0)
+    t = np.clip(np.sum((points - start) * direction, axis=-1) / safe, 0.0, 1.0)
+    t = np.where(length_sq > 1e-12, t, 0.0)
+    closest = start + t[..., None] * direction
+    return np.linalg.norm(points - closest, axis=-1)
+
+
+def evaluate(points: np.ndarray, ball_xy, opponents_xy, teammates_xy,
+             config: FieldConfig) -> np.ndarray:
+    """The potential U at each point (lower is better), see the module docstring.
+
+    Args:
+        points: (..., 2) field points (m).
+        ball_xy: (x, y) of the ball (m).
+        opponents_xy: (M, 2) opponent positions (m), M may be 0.
+        teammates_xy: (K, 2) positions the robot should keep apart from (m), K may be 0.
+        config: gains and widths.
+
+    Returns:
+        U with the shape of points[..., 0].
+    """
+    points = np.asarray(points, dtype=float)
+    ball = np.asarray(ball_xy, dtype=float)
+    opponents = np.asarray(opponents_xy, dtype=float).reshape(-1, 2)
+    teammates = np.asarray(teammates_xy, dtype=float).reshape(-1, 2)
+    length = field.FIELD_LENGTH_M
+    goal_plus = np.asarray(OPPONENT_GOAL_XY)
+    goal_minus = np.asarray(OUR_GOAL_XY)
+
+    to_ball = np.linalg.norm(points - ball, axis=-1)
+    value = config.attack_gain * np.linalg.norm(points - goal_plus, axis=-1) / length
+    value += config.support_gain * np.abs(to_ball - config.support_radius_m) / length
+    defend_weight = float(np.clip(0.5 - ball[0] / length, 0.0, 1.0))
+    value += (config.defend_gain * defend_weight
+              * segment_distance(points, goal_minus, np.broadcast_to(ball, points.shape)) / length)
+    for mate in teammates:
+        value += config.spacing_gain * _gaussian(points - mate, config.spacing_sigma_m)
+    for opponent in opponents:
+        value += config.opponent_gain * _gaussian(points - opponent, config.opponent_sigma_m)
+        blocked = segment_distance(np.broadcast_to(opponent, points.shape),
+                                   np.broadcast_to(ball, points.shape), points)
+        value += config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)
+    wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
+                               field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
+    value += config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0) / config.wall_sigma_m)
+    return value
+
+
+def _gaussian(offsets: np.ndarray, sigma_m: float) -> np.ndarray:
+    return np.exp(-0.5 * np.sum(offsets * offsets, axis=-1) / (sigma_m * sigma_m))
+
+
+def scale_to_occupancy(values: np.ndarray, forbidden: np.ndarray | None = None) -> np.ndarray:
+    """Map potentials to OccupancyGrid values 0..100 (int8): min -> 0, max -> 100, forbidden 100.
+
+    Args:
+        values: potentials, any shape.
+        forbidden: boolean mask of the same shape, or None.
+    """
+    values = np.asarray(values, dtype=float)
+    allowed = np.isfinite(values)
+    if forbidden is not None:
+        allowed &= ~forbidden
+    scaled = np.full(values.shape, 100, dtype=np.int8)
+    if np.any(allowed):
+        low = float(np.min(values[allowed]))
+        high = float(np.max(values[allowed]))
+        span = high - low if high > low else 1.0
+        scaled[allowed] = np.round(100.0 * (values[allowed] - low) / span).astype(np.int8)
+    return scaled

@@ -1,0 +1,254 @@
+"""What MAPS and the RF link know of the field: the last good pose of every object, and its age.
+
+Field frame (REP 103, roboroos_common.field): metres, radians, origin at the field centre, +x toward
+the opponent goal. Times are seconds on the vision capture clock (the VisionFrame header stamps).
+
+A vision frame reports both teams and the ball; an object can be missing (valid=False), carry NaN
+or lie off the table, and a whole frame can arrive out of order. WorldTracker keeps the last good
+observation of each object and reports its age honestly (capture time of the newest accepted frame
+minus capture time of that object's last good observation), so a consumer can decide when data is
+too old. It never raises on input: it returns the problems it found, each naming the field, for
+the node shell to log. Paper section 2.2 (shared vision) and 2.4 (what the packet carries).
+"""
+import math
+from dataclasses import dataclass
+
+from roboroos_common import field
+
+OURS = 0     # RobotObservation.TEAM_OURS
+THEIRS = 1   # RobotObservation.TEAM_THEIRS
+
+
+@dataclass(frozen=True)
+class RobotObs:
+    """One robot as a vision frame reports it (not yet checked)."""
+
+    team: int
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+    valid: bool = True
+    confidence: float = 1.0
+
+
+@dataclass(frozen=True)
+class BallObs:
+    """The ball as a vision frame reports it (not yet checked)."""
+
+    x_m: float
+    y_m: float
+    vx_mps: float = 0.0
+    vy_mps: float = 0.0
+    valid: bool = True
+    confidence: float = 1.0
+
+
+@dataclass(frozen=True)
+class FrameObs:
+    """One vision frame: capture stamp (s), frame number, every robot it lists, the ball."""
+
+    stamp_s: float
+    frame_number: int
+    robots: tuple[RobotObs, ...]
+    ball: BallObs
+
+
+@dataclass(frozen=True)
+class TrackedRobot:
+    """Last good pose of one robot; age_s = newest frame stamp - stamp of this pose (s)."""
+
+    team: int
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+    age_s: float
+    confidence: float = 1.0
+
+
+@dataclass(frozen=True)
+class TrackedBall:
+    """Last good ball position and velocity; age_s as for TrackedRobot."""
+
+    x_m: float
+    y_m: float
+    vx_mps: float
+    vy_mps: float
+    age_s: float
+    confidence: float = 1.0
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """Snapshot after one accepted frame. ours/theirs are indexed by robot id; None = never seen."""
+
+    stamp_s: float
+    frame_number: int
+    ours: tuple[TrackedRobot | None, ...]
+    theirs: tuple[TrackedRobot | None, ...]
+    ball: TrackedBall | None
+
+
+@dataclass(frozen=True)
+class UpdateResult:
+    """What one frame did: the new world (None when the frame was rejected), problems, missing."""
+
+    world: WorldState | None
+    problems: tuple[str, ...]
+    missing: tuple[str, ...]
+
+
+def make_world(ours=(), theirs=(), ball=None, stamp_s: float = 0.0,
+               frame_number: int = 0) -> WorldState:
+    """A WorldState from (x, y, heading) tuples or None per id, fresh (age 0); for tests and tools.
+
+    Args:
+        ours: up to TEAM_SIZE entries of (x_m, y_m, heading_rad) or None, index = robot id.
+        theirs: same for the opponents.
+        ball: (x_m, y_m) or (x_m, y_m, vx_mps, vy_mps), or None.
+    """
+    def team(entries, team_id):
+        robots = [None] * field.TEAM_SIZE
+        for robot_id, pose in enumerate(entries):
+            if pose is not None:
+                robots[robot_id] = TrackedRobot(team_id, robot_id, float(pose[0]), float(pose[1]),
+                                                float(pose[2]), 0.0)
+        return tuple(robots)
+
+    tracked_ball = None
+    if ball is not None:
+        vx, vy = (ball[2], ball[3]) if len(ball) >= 4 else (0.0, 0.0)
+        tracked_ball = TrackedBall(float(ball[0]), float(ball[1]), float(vx), float(vy), 0.0)
+    return WorldState(stamp_s, frame_number, team(ours, OURS), team(theirs, THEIRS), tracked_ball)
+
+
+def robot_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
+    """A robot centre can be on the table (within tolerance_m of its edge) or in a goal mouth."""
+    if not (math.isfinite(x_m) and math.isfinite(y_m)):
+        return False
+    if field.in_field(x_m, y_m, margin_m=-tolerance_m):
+        return True
+    return _in_goal_box(x_m, y_m, tolerance_m)
+
+
+def ball_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
+    """The ball can be on the table or inside either goal (a goal is scored there)."""
+    return robot_position_ok(x_m, y_m, tolerance_m)
+
+
+def _in_goal_box(x_m: float, y_m: float, tolerance_m: float) -> bool:
+    half_length = field.FIELD_LENGTH_M / 2.0
+    return (half_length <= abs(x_m) <= half_length + field.GOAL_DEPTH_M + tolerance_m
+            and abs(y_m) <= field.GOAL_WIDTH_M / 2.0 + tolerance_m)
+
+
+class WorldTracker:
+    """Keeps the last good observation of the 10 robots and the ball across vision frames."""
+
+    def __init__(self, position_tolerance_m: float = 0.05):
+        self._tolerance_m = position_tolerance_m
+        self._last_stamp_s: float | None = None
+        # (team, id) -> (RobotObs, stamp_s of that observation)
+        self._robots: dict[tuple[int, int], tuple[RobotObs, float]] = {}
+        self._ball: tuple[BallObs, float] | None = None
+
+    @property
+    def last_stamp_s(self) -> float | None:
+        """Capture stamp of the newest accepted frame (s), None before the first."""
+        return self._last_stamp_s
+
+    def update(self, frame: FrameObs) -> UpdateResult:
+        """Take in one frame; returns the world after it, or world=None if it was rejected."""
+        if not math.isfinite(frame.stamp_s):
+            return UpdateResult(None, (f'header.stamp={frame.stamp_s} is not finite',), ())
+        if self._last_stamp_s is not None and frame.stamp_s < self._last_stamp_s:
+            return UpdateResult(None, (
+                f'header.stamp={frame.stamp_s:.3f} s is older than the last frame '
+                f'({self._last_stamp_s:.3f} s): out of order, frame {frame.frame_number} '
+                'ignored',), ())
+        problems: list[str] = []
+        missing: list[str] = []
+        seen: set[tuple[int, int]] = set()
+        for index, robot in enumerate(frame.robots):
+            label = f'robots[{index}]'
+            if robot.team not in (OURS, THEIRS):
+                problems.append(f'{label}.team={robot.team} is not 0 (ours) or 1 (theirs)')
+                continue
+            if not 0 <= robot.robot_id < field.TEAM_SIZE:
+                problems.append(f'{label}.id={robot.robot_id} is outside 0..{field.TEAM_SIZE - 1}')
+                continue
+            key = (robot.team, robot.robot_id)
+            name = f'{label} ({_team_name(robot.team)} {robot.robot_id})'
+            if key in seen:
+                problems.append(f'{name}: duplicate of an earlier entry, ignored')
+                continue
+            seen.add(key)
+            if not robot.valid:
+                missing.append(name)
+                continue
+            bad = _robot_problem(robot, self._tolerance_m)
+            if bad:
+                problems.append(f'{name}.{bad}')
+                continue
+            self._robots[key] = (robot, frame.stamp_s)
+        for team in (OURS, THEIRS):
+            for robot_id in range(field.TEAM_SIZE):
+                if (team, robot_id) not in seen:
+                    missing.append(f'{_team_name(team)} {robot_id} (not listed)')
+        ball = frame.ball
+        if not ball.valid:
+            missing.append('ball')
+        else:
+            bad = _ball_problem(ball, self._tolerance_m)
+            if bad:
+                problems.append(f'ball.{bad}')
+            else:
+                self._ball = (ball, frame.stamp_s)
+        self._last_stamp_s = frame.stamp_s
+        return UpdateResult(self._snapshot(frame), tuple(problems), tuple(missing))
+
+    def _snapshot(self, frame: FrameObs) -> WorldState:
+        teams = []
+        for team in (OURS, THEIRS):
+            robots = []
+            for robot_id in range(field.TEAM_SIZE):
+                entry = self._robots.get((team, robot_id))
+                if entry is None:
+                    robots.append(None)
+                    continue
+                obs, stamp_s = entry
+                robots.append(TrackedRobot(team, robot_id, obs.x_m, obs.y_m,
+                                           field.wrap_angle(obs.heading_rad),
+                                           frame.stamp_s - stamp_s, obs.confidence))
+            teams.append(tuple(robots))
+        tracked_ball = None
+        if self._ball is not None:
+            obs, stamp_s = self._ball
+            tracked_ball = TrackedBall(obs.x_m, obs.y_m, obs.vx_mps, obs.vy_mps,
+                                       frame.stamp_s - stamp_s, obs.confidence)
+        return WorldState(frame.stamp_s, frame.frame_number, teams[0], teams[1], tracked_ball)
+
+
+def _team_name(team: int) -> str:
+    return 'ours' if team == OURS else 'theirs'
+
+
+def _robot_problem(robot: RobotObs, tolerance_m: float) -> str:
+    for name, value in (('x', robot.x_m), ('y', robot.y_m), ('heading', robot.heading_rad)):
+        if not math.isfinite(value):
+            return f'{name}={value} is not finite'
+    if not robot_position_ok(robot.x_m, robot.y_m, tolerance_m):
+        return (f'(x, y)=({robot.x_m:.3f}, {robot.y_m:.3f}) m is outside the '
+                f'{field.FIELD_LENGTH_M} x {field.FIELD_WIDTH_M} m field')
+    return ''
+
+
+def _ball_problem(ball: BallObs, tolerance_m: float) -> str:
+    for name, value in (('x', ball.x_m), ('y', ball.y_m), ('vx', ball.vx_mps),
+                        ('vy', ball.vy_mps)):
+        if not math.isfinite(value):
+            return f'{name}={value} is not finite'
+    if not ball_position_ok(ball.x_m, ball.y_m, tolerance_m):
+        return (f'(x, y)=({ball.x_m:.3f}, {ball.y_m:.3f}) m is outside the field and the goals')
+    return ''

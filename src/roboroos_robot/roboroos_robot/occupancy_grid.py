@@ -1,0 +1,91 @@
+"""The robot's coarse occupancy grid of the field, built from the latest packet (no ROS).
+
+Section 3.2.1, general navigation: a 30x15 grid (roboroos_common.field) in which every object
+foreign to the robot (opponents, team-mates, the ball) is an obstacle, inflated so that a cell is
+blocked when the robot standing on its centre would touch the object; our defence box (field
+robots only: the goalkeeper lives there) and the cells next to the walls are obstacles too.
+
+Frame: field frame (REP 103, metres). Arrays are indexed [row, col]: row along +y, col along +x.
+Cells are 91.3 x 101.7 mm (docs/robot.md says why not the paper's 45 mm).
+"""
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import field
+
+ROWS = field.GRID_ROWS
+COLS = field.GRID_COLS
+
+# Cell-centre coordinates, [row, col] like the grid.
+_CENTRE_X_M = (-field.FIELD_LENGTH_M / 2.0
+               + (np.arange(COLS) + 0.5) * field.CELL_LENGTH_M)[np.newaxis, :].repeat(ROWS, 0)
+_CENTRE_Y_M = (-field.FIELD_WIDTH_M / 2.0
+               + (np.arange(ROWS) + 0.5) * field.CELL_WIDTH_M)[:, np.newaxis].repeat(COLS, 1)
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A foreign object: centre (m) and clearance (m), the centre distance below which a cell is
+    blocked (the robot's own radius plus the object's)."""
+
+    x_m: float
+    y_m: float
+    clearance_m: float
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    """How obstacles are drawn.
+
+    robot_clearance_m: centre distance robot-robot below which a cell is blocked (our half
+        diagonal 96 mm + theirs, less the part of a cell the robot may sit off its centre).
+    ball_clearance_m: the same for the ball (our half length 75 mm + ball radius 21 mm).
+    block_defence_area: mark our defence area (field robots; the goalkeeper lives there).
+    block_wall_cells: mark the ring of cells next to the walls.
+    """
+
+    robot_clearance_m: float = 0.15
+    ball_clearance_m: float = 0.09
+    block_defence_area: bool = True
+    block_wall_cells: bool = True
+
+
+def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray:
+    mask = np.zeros((ROWS, COLS), dtype=bool)
+    if block_wall_cells:
+        mask[0, :] = mask[-1, :] = True
+        mask[:, 0] = mask[:, -1] = True
+    if block_defence_area:
+        goal_line_x = -field.FIELD_LENGTH_M / 2.0
+        # every cell overlapping the area, so no part of the robot's cell reaches into it
+        mask |= ((np.abs(_CENTRE_X_M - goal_line_x) - field.CELL_LENGTH_M / 2.0
+                  < field.DEFENCE_AREA_DEPTH_M)
+                 & (np.abs(_CENTRE_Y_M) - field.CELL_WIDTH_M / 2.0
+                    < field.DEFENCE_AREA_WIDTH_M / 2.0))
+    return mask
+
+
+def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.ndarray:
+    """Boolean obstacle mask [row, col]: True where the robot must not go.
+
+    Args:
+        obstacles: every foreign object with its clearance (m); non-finite ones are skipped
+            (the node rejects such packets before they get here).
+        config: static obstacles to add.
+    Returns:
+        (GRID_ROWS, GRID_COLS) bool array.
+    """
+    mask = _static_mask(config.block_defence_area, config.block_wall_cells)
+    for obstacle in obstacles:
+        if not (np.isfinite(obstacle.x_m) and np.isfinite(obstacle.y_m)):
+            continue
+        distance_sq = (_CENTRE_X_M - obstacle.x_m) ** 2 + (_CENTRE_Y_M - obstacle.y_m) ** 2
+        mask |= distance_sq < obstacle.clearance_m ** 2
+    return mask
+
+
+def cell_centres() -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) of every cell centre, [row, col] arrays in metres (copies)."""
+    return _CENTRE_X_M.copy(), _CENTRE_Y_M.copy()

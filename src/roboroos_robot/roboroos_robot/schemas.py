@@ -1,0 +1,190 @@
+"""The motion schemas Halt, Traverse and Align and the runner that steps them at 1 kHz (no ROS).
+
+Section 3.1: Halt "reduces the robot's velocity until the robot has been stopped"; Traverse and
+Align give translation and rotation. "Each schema has a length parameter ... that allows the schema
+to terminate safely in the event of loss of communications ... The length of the turn is
+determined by encoder feedback ... the length parameter may be modified or the schema switched out
+in a smooth transition ... The schemas also have variable acceleration and velocity parameters."
+
+Profile (trapezoidal, shaped by the remaining length d measured from the encoders): the set-point
+speed moves toward
+
+    v_target = sign(d) * min(v_max, sqrt(2 a_max |d|))
+
+by at most a_max * dt per tick, dt the measured tick length. sqrt(2 a |d|) is the highest speed
+from which the robot can still stop in |d| at deceleration a, so a short schema is a triangle, a
+long one a trapezoid, and a schema whose length ran out with no new information decelerates to
+rest. Switching schemas keeps the set-points (v, w) where they are and only changes where they
+head, so a switch never makes them jump. The channel a schema does not own (w for Traverse, v for
+Align, both for Halt) decays to zero at that channel's deceleration limit.
+
+Units: forward velocity v (m/s), rotational velocity w (rad/s, counter-clockwise), lengths m/rad.
+"""
+import enum
+import math
+from dataclasses import dataclass
+
+
+class SchemaKind(enum.IntEnum):
+    """Numbers match roboroos_msgs/RobotStatus SCHEMA_*."""
+
+    HALT = 0
+    TRAVERSE = 1
+    ALIGN = 2
+
+
+@dataclass(frozen=True)
+class Schema:
+    """One schema instance.
+
+    length: m for Traverse (negative: backwards), rad for Align (counter-clockwise positive);
+        unused for Halt.
+    max_speed: m/s or rad/s (> 0). max_accel: m/s^2 or rad/s^2 (> 0); for Halt, the forward
+        deceleration (the rotational one comes from the runner's limits).
+    tag: free text for status and tests (e.g. 'kick').
+    """
+
+    kind: SchemaKind
+    length: float = 0.0
+    max_speed: float = 1.0
+    max_accel: float = 1.0
+    tag: str = ''
+
+
+def halt(decel_mps2: float, tag: str = '') -> Schema:
+    return Schema(SchemaKind.HALT, 0.0, 1.0, decel_mps2, tag)
+
+
+def traverse(length_m: float, speed_mps: float, accel_mps2: float, tag: str = '') -> Schema:
+    return Schema(SchemaKind.TRAVERSE, length_m, speed_mps, accel_mps2, tag)
+
+
+def align(angle_rad: float, speed_radps: float, accel_radps2: float, tag: str = '') -> Schema:
+    return Schema(SchemaKind.ALIGN, angle_rad, speed_radps, accel_radps2, tag)
+
+
+@dataclass(frozen=True)
+class RunnerLimits:
+    """Decelerations for the channel a schema does not own."""
+
+    forward_decel_mps2: float = 2.0
+    rotation_decel_radps2: float = 20.0
+
+
+@dataclass(frozen=True)
+class Odometry:
+    """Cumulative wheel travel turned into robot motion: forward (m) and rotation (rad)."""
+
+    forward_m: float
+    rotation_rad: float
+
+
+@dataclass(frozen=True)
+class SetPoint:
+    forward_mps: float
+    rotation_radps: float
+
+
+def approach(current: float, target: float, max_change: float) -> float:
+    """current moved toward target by at most max_change (>= 0)."""
+    if target > current:
+        return min(target, current + max_change)
+    return max(target, current - max_change)
+
+
+def profile_speed(current: float, remaining: float, max_speed: float, max_accel: float,
+                  dt_s: float) -> float:
+    """Next set-point speed of a length-limited trapezoidal profile.
+
+    Args:
+        current: the present set-point (signed, m/s or rad/s).
+        remaining: signed length still to go (m or rad); 0 or of the other sign: stop.
+        max_speed, max_accel: profile limits (> 0).
+        dt_s: measured tick length (s).
+    """
+    stop_speed = math.sqrt(2.0 * max_accel * abs(remaining))
+    target = math.copysign(min(max_speed, stop_speed), remaining)
+    return approach(current, target, max_accel * dt_s)
+
+
+class SchemaRunner:
+    """Steps the active schema; owned by the 1 kHz thread.
+
+    switch() may be called between steps (the node hands schemas over through a locked slot and
+    the 1 kHz thread calls switch() itself, so no lock is needed here).
+    """
+
+    def __init__(self, limits: RunnerLimits):
+        self._limits = limits
+        self._schema = halt(limits.forward_decel_mps2)
+        self._start = Odometry(0.0, 0.0)
+        self._forward_mps = 0.0
+        self._rotation_radps = 0.0
+        self._progress = 0.0
+
+    @property
+    def schema(self) -> Schema:
+        return self._schema
+
+    @property
+    def set_point(self) -> SetPoint:
+        return SetPoint(self._forward_mps, self._rotation_radps)
+
+    @property
+    def progress(self) -> float:
+        """Length travelled since the active schema started (m or rad, signed)."""
+        return self._progress
+
+    @property
+    def finished(self) -> bool:
+        """The schema's length is used up and both set-points are zero."""
+        if self._forward_mps != 0.0 or self._rotation_radps != 0.0:
+            return False
+        if self._schema.kind == SchemaKind.HALT:
+            return True
+        return abs(self._schema.length - self._progress) < 1e-3 or (
+            self._schema.length * (self._schema.length - self._progress) <= 0.0)
+
+    def switch(self, schema: Schema, odometry: Odometry) -> None:
+        """Make schema active from now; set-points carry over (no velocity jump)."""
+        if schema.max_speed <= 0.0 or schema.max_accel <= 0.0:
+            raise ValueError(f'schema {schema.kind.name}: max_speed {schema.max_speed} and '
+                             f'max_accel {schema.max_accel} must be > 0')
+        if not math.isfinite(schema.length):
+            raise ValueError(f'schema {schema.kind.name}: length {schema.length} is not finite')
+        self._schema = schema
+        self._start = odometry
+        self._progress = 0.0
+
+    def step(self, dt_s: float, odometry: Odometry) -> SetPoint:
+        """Advance by the measured tick dt_s (s) with the latest encoder odometry."""
+        schema = self._schema
+        limits = self._limits
+        if schema.kind == SchemaKind.TRAVERSE:
+            self._progress = odometry.forward_m - self._start.forward_m
+            remaining = _remaining(schema.length, self._progress)
+            self._forward_mps = profile_speed(self._forward_mps, remaining, schema.max_speed,
+                                              schema.max_accel, dt_s)
+            self._rotation_radps = approach(self._rotation_radps, 0.0,
+                                            limits.rotation_decel_radps2 * dt_s)
+        elif schema.kind == SchemaKind.ALIGN:
+            self._progress = odometry.rotation_rad - self._start.rotation_rad
+            remaining = _remaining(schema.length, self._progress)
+            self._rotation_radps = profile_speed(self._rotation_radps, remaining,
+                                                 schema.max_speed, schema.max_accel, dt_s)
+            self._forward_mps = approach(self._forward_mps, 0.0,
+                                         limits.forward_decel_mps2 * dt_s)
+        else:
+            self._progress = 0.0
+            self._forward_mps = approach(self._forward_mps, 0.0, schema.max_accel * dt_s)
+            self._rotation_radps = approach(self._rotation_radps, 0.0,
+                                            limits.rotation_decel_radps2 * dt_s)
+        return SetPoint(self._forward_mps, self._rotation_radps)
+
+
+def _remaining(length: float, progress: float) -> float:
+    """Signed length left; 0 once progress reached or passed the length (never reverse)."""
+    remaining = length - progress
+    if remaining * length <= 0.0:
+        return 0.0
+    return remaining

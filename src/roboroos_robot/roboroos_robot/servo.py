@@ -1,0 +1,150 @@
+"""Motion control: wheel speeds from encoder counts and a PI controller per wheel (no ROS).
+
+Section 3: "a servo control loop that is responsible for maintaining the forward and rotational
+velocity of the robot at the levels specified by the active schema ... implemented using linear
+PI control algorithms ... uses the encoder feedback to maintain the robot's velocity ... calibrated
+to obtain a stable but fast response time to step and ramp inputs."
+
+Differential drive (wheel track b = robot_hardware.WHEEL_TRACK_M):
+    v_left = v - w b / 2,   v_right = v + w b / 2,
+    v = (d_left + d_right) / 2 / dt,   w = (d_right - d_left) / b / dt.
+
+Per wheel, with target speed r (m/s) and measured speed y (m/s):
+    pwm = r / v_top  +  k_ff_a * dr/dt / a_max  +  k_p (r - y)  +  k_i * integral(r - y) dt
+clamped to -1..1; the first term is the datasheet's "PWM 1.0 settles at the top speed", the
+second (optional) supplies the extra duty a ramp needs. Anti-windup: the integral stops growing
+while the output is saturated in the direction the error pushes, and is bounded to -1..1.
+Wheel speed is measured over a short window of encoder samples (counts are 77 um each, so a
+single 1 ms difference at 1 m/s would be 13 +/- 1 counts, 8 % quantisation).
+"""
+import collections
+from dataclasses import dataclass
+
+from roboroos_common import robot_hardware
+
+from .schemas import Odometry
+
+
+@dataclass(frozen=True)
+class ServoConfig:
+    """PI gains (duty per m/s, duty per m), feed-forward limits and speed window."""
+
+    kp_gain: float = 3.0
+    ki_gain: float = 30.0
+    top_speed_mps: float = robot_hardware.FIELD_TOP_SPEED_MPS
+    max_accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2
+    accel_ff_gain: float = 1.0
+    speed_window_s: float = 0.004
+
+    def validate(self) -> list[str]:
+        errors = []
+        for name in ('kp_gain', 'ki_gain', 'accel_ff_gain'):
+            if not getattr(self, name) >= 0.0:
+                errors.append(f'{name} {getattr(self, name)} must be >= 0')
+        for name in ('top_speed_mps', 'max_accel_mps2', 'speed_window_s'):
+            if not getattr(self, name) > 0.0:
+                errors.append(f'{name} {getattr(self, name)} must be > 0')
+        return errors
+
+
+class WheelPi:
+    """PI speed controller of one wheel with feed-forward and anti-windup."""
+
+    def __init__(self, config: ServoConfig):
+        self._config = config
+        self._integral = 0.0
+        self._last_target = 0.0
+
+    def reset(self) -> None:
+        self._integral = 0.0
+        self._last_target = 0.0
+
+    def step(self, target_mps: float, measured_mps: float, dt_s: float) -> float:
+        """PWM duty (-1..1) for this tick (dt_s: measured tick length, s)."""
+        config = self._config
+        target_rate = (target_mps - self._last_target) / dt_s if dt_s > 0.0 else 0.0
+        self._last_target = target_mps
+        feed_forward = (target_mps / config.top_speed_mps
+                        + config.accel_ff_gain * target_rate / config.max_accel_mps2)
+        error = target_mps - measured_mps
+        output = feed_forward + config.kp_gain * error + self._integral
+        saturated_up = output >= 1.0 and error > 0.0
+        saturated_down = output <= -1.0 and error < 0.0
+        if not (saturated_up or saturated_down) and dt_s > 0.0:
+            self._integral = max(-1.0, min(1.0, self._integral + config.ki_gain * error * dt_s))
+        output = feed_forward + config.kp_gain * error + self._integral
+        return max(-1.0, min(1.0, output))
+
+
+class WheelOdometry:
+    """Turns cumulative encoder counts into wheel speeds and robot odometry.
+
+    Speeds come from the oldest sample in a window of about speed_window_s, using the encoder
+    sample times (ns), so a sample the simulator has not refreshed yet changes nothing.
+    """
+
+    def __init__(self, window_s: float = 0.004):
+        self._window_ns = int(window_s * 1e9)
+        self._samples: collections.deque[tuple[int, int, int]] = collections.deque()
+        self._origin: tuple[int, int] | None = None
+        self.left_mps = 0.0
+        self.right_mps = 0.0
+
+    def update(self, left_counts: int, right_counts: int, sample_time_ns: int) -> None:
+        if self._origin is None:
+            self._origin = (left_counts, right_counts)
+        if self._samples and sample_time_ns <= self._samples[-1][2]:
+            return
+        self._samples.append((left_counts, right_counts, sample_time_ns))
+        while len(self._samples) > 2 and sample_time_ns - self._samples[1][2] >= self._window_ns:
+            self._samples.popleft()
+        oldest = self._samples[0]
+        span_s = (sample_time_ns - oldest[2]) * 1e-9
+        if span_s > 0.0:
+            metres = robot_hardware.METRES_PER_COUNT
+            self.left_mps = (left_counts - oldest[0]) * metres / span_s
+            self.right_mps = (right_counts - oldest[1]) * metres / span_s
+
+    @property
+    def odometry(self) -> Odometry:
+        """Forward travel (m) and rotation (rad) since the first sample."""
+        if not self._samples or self._origin is None:
+            return Odometry(0.0, 0.0)
+        left, right, _ = self._samples[-1]
+        metres = robot_hardware.METRES_PER_COUNT
+        left_m = (left - self._origin[0]) * metres
+        right_m = (right - self._origin[1]) * metres
+        return Odometry((left_m + right_m) / 2.0,
+                        (right_m - left_m) / robot_hardware.WHEEL_TRACK_M)
+
+    @property
+    def forward_mps(self) -> float:
+        return (self.left_mps + self.right_mps) / 2.0
+
+    @property
+    def rotation_radps(self) -> float:
+        return (self.right_mps - self.left_mps) / robot_hardware.WHEEL_TRACK_M
+
+
+def wheel_targets(forward_mps: float, rotation_radps: float) -> tuple[float, float]:
+    """(left, right) wheel speeds (m/s) for a robot velocity (m/s, rad/s)."""
+    half = rotation_radps * robot_hardware.WHEEL_TRACK_M / 2.0
+    return forward_mps - half, forward_mps + half
+
+
+class Servo:
+    """Both wheels' PI controllers: robot set-point + encoder speeds -> PWM pair."""
+
+    def __init__(self, config: ServoConfig):
+        self.left = WheelPi(config)
+        self.right = WheelPi(config)
+
+    def reset(self) -> None:
+        self.left.reset()
+        self.right.reset()
+
+    def step(self, forward_mps: float, rotation_radps: float, left_measured_mps: float,
+             right_measured_mps: float, dt_s: float) -> tuple[float, float]:
+        left_target, right_target = wheel_targets(forward_mps, rotation_radps)
+        return (self.left.step(left_target, left_measured_mps, dt_s),
+                self.right.step(right_target, right_measured_mps, dt_s))

@@ -1,0 +1,246 @@
+"""Overhead colour CCD image of the field (paper 2.2: 376x217 RGB at 25 Hz), numpy/OpenCV only.
+
+render_frame() draws what a camera straight above the field centre sees: the green table, the
+white walls (a band WALL_THICKNESS_M wide around the table, seen from above), the corner panels,
+the goal boxes (GOAL_DEPTH_M deep, GOAL_WIDTH_M wide, walled) behind each goal line, the robots'
+covers with their markers (roboroos_common.appearance) and the orange ball. Geometry comes from
+roboroos_common.field; field metres map to pixels with roboroos_common.camera_model.
+
+Anti-aliasing: the scene is drawn SUPERSAMPLE times larger with sub-pixel vertex coordinates
+(OpenCV's `shift` fixed point, anti-aliased edges) and box-averaged down to the camera size, so each
+pixel holds (very nearly) the area-weighted colour of what it covers and a shift of a fraction of
+a pixel changes the image: the tracker's sub-pixel centroids depend on it.
+
+Lighting is applied after drawing, in this order (all factors multiply the RGB values):
+    gain(u) = level_ratio * (1 + flicker) * (1 + gradient_ratio * (u / (W - 1) - 1/2))
+    flicker ~ U(-flicker_ratio, +flicker_ratio), drawn once per frame
+    pixel   = clip(round(colour * gain(u) + N(0, noise_std^2)), 0, 255)
+The Gaussian noise is drawn by inverse-CDF lookup: 16 random bits per value index a table of the
+65536 standard-normal quantiles (tails cut at 4.3 sigma), four times cheaper than numpy's normal
+generator on a 376x217x3 frame.
+so gradient_ratio is the fractional brightness difference between the right and the left edge,
+centred so that the mean level stays level_ratio. All randomness comes from the caller's rng:
+the same seed gives identical frames.
+"""
+import statistics
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import cv2
+import numpy as np
+
+from roboroos_common import appearance, camera_model, field
+
+CameraModel = camera_model.CameraModel
+DEFAULT_CAMERA = CameraModel()
+
+SUPERSAMPLE = 4          # drawing resolution / camera resolution (per axis)
+_SHIFT_BITS = 4          # OpenCV fixed-point fraction bits for vertex coordinates
+FLOOR_RGB = (60, 60, 60)  # the hall floor outside the walls
+
+
+class RenderError(ValueError):
+    """A scene that cannot be drawn (unknown team, non-finite pose)."""
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Illumination and sensor noise of one camera setting (ratios are unitless)."""
+
+    level_ratio: float = 1.0      # overall brightness relative to nominal
+    gradient_ratio: float = 0.0   # brightness(right edge) - brightness(left edge), fraction
+    flicker_ratio: float = 0.0    # amplitude of the per-frame random level change, fraction
+    noise_std: float = 2.0        # Gaussian sensor noise, 0-255 units
+
+    def validate(self) -> list[str]:
+        """Errors in the values (empty when usable)."""
+        errors = []
+        if not (np.isfinite(self.level_ratio) and self.level_ratio >= 0.0):
+            errors.append(f'level_ratio {self.level_ratio} must be >= 0')
+        if not (np.isfinite(self.gradient_ratio) and abs(self.gradient_ratio) < 2.0):
+            errors.append(f'gradient_ratio {self.gradient_ratio} must be in (-2, 2)')
+        if not (np.isfinite(self.flicker_ratio) and 0.0 <= self.flicker_ratio < 1.0):
+            errors.append(f'flicker_ratio {self.flicker_ratio} must be in [0, 1)')
+        if not (np.isfinite(self.noise_std) and self.noise_std >= 0.0):
+            errors.append(f'noise_std {self.noise_std} must be >= 0')
+        return errors
+
+
+LIGHTING_PROFILES: dict[str, Lighting] = {
+    'nominal': Lighting(),
+    'low': Lighting(level_ratio=0.4),                 # the Singapore hall (paper 4.4)
+    'bright': Lighting(level_ratio=1.3),
+    'gradient': Lighting(gradient_ratio=0.5),
+    'flicker': Lighting(flicker_ratio=0.15),
+    'low_noisy': Lighting(level_ratio=0.4, noise_std=6.0),
+}
+
+
+@lru_cache(maxsize=1)
+def _normal_quantiles() -> np.ndarray:
+    unit = statistics.NormalDist()
+    return np.array([unit.inv_cdf((k + 0.5) / 65536.0) for k in range(65536)], dtype=np.float32)
+
+
+def _gaussian_noise(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
+    """Standard-normal float32 samples of the given shape (see the module docstring)."""
+    count = int(np.prod(shape))
+    indices = np.frombuffer(rng.bytes(2 * count), dtype='<u2')
+    return _normal_quantiles().take(indices).reshape(shape)
+
+
+@dataclass(frozen=True)
+class RobotPose:
+    """One robot as the camera sees it: team 'ours' or 'theirs', field frame (m, rad)."""
+
+    team: str
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+
+
+def _to_fixed(camera: CameraModel, points_m: np.ndarray) -> np.ndarray:
+    """Field points (N, 2) in metres -> OpenCV fixed-point supersampled pixel coordinates.
+
+    OpenCV puts integer coordinates at pixel centres; supersampled pixel k covers camera
+    coordinates [k/S, (k+1)/S), so camera coordinate u sits at supersampled u*S - 1/2.
+    """
+    u = camera.width_px / 2.0 + points_m[:, 0] / camera.metres_per_pixel
+    v = camera.height_px / 2.0 - points_m[:, 1] / camera.metres_per_pixel
+    scale = float(1 << _SHIFT_BITS)
+    fixed = np.empty((points_m.shape[0], 2), dtype=np.int32)
+    fixed[:, 0] = np.rint((u * SUPERSAMPLE - 0.5) * scale)
+    fixed[:, 1] = np.rint((v * SUPERSAMPLE - 0.5) * scale)
+    return fixed
+
+
+def _fill_polygon(canvas: np.ndarray, camera: CameraModel, points_m, rgb) -> None:
+    pts = _to_fixed(camera, np.asarray(points_m, dtype=np.float64))
+    cv2.fillPoly(canvas, [pts], rgb, lineType=cv2.LINE_AA, shift=_SHIFT_BITS)
+
+
+def _fill_rect(canvas, camera, x0_m, y0_m, x1_m, y1_m, rgb) -> None:
+    _fill_polygon(canvas, camera, [(x0_m, y0_m), (x1_m, y0_m), (x1_m, y1_m), (x0_m, y1_m)], rgb)
+
+
+def _fill_disc(canvas, camera: CameraModel, x_m: float, y_m: float, radius_m: float,
+               rgb) -> None:
+    centre = _to_fixed(camera, np.array([[x_m, y_m]]))[0]
+    radius = int(round(radius_m / camera.metres_per_pixel * SUPERSAMPLE * (1 << _SHIFT_BITS)))
+    cv2.circle(canvas, (int(centre[0]), int(centre[1])), radius, rgb, thickness=-1,
+               lineType=cv2.LINE_AA, shift=_SHIFT_BITS)
+
+
+@lru_cache(maxsize=4)
+def _background(camera: CameraModel) -> np.ndarray:
+    """The static scene (floor, walls, corner panels, goals, table), supersampled, read-only."""
+    canvas = np.empty((camera.height_px * SUPERSAMPLE, camera.width_px * SUPERSAMPLE, 3),
+                      dtype=np.uint8)
+    canvas[:] = FLOOR_RGB
+    half_l = field.FIELD_LENGTH_M / 2.0
+    half_w = field.FIELD_WIDTH_M / 2.0
+    wall = field.WALL_THICKNESS_M
+    goal_half_w = field.GOAL_WIDTH_M / 2.0
+    depth = field.GOAL_DEPTH_M
+    # Walls: the outer rectangle of the wall band, then the goal boxes with their own walls.
+    _fill_rect(canvas, camera, -half_l - wall, -half_w - wall, half_l + wall, half_w + wall,
+               appearance.WALL_RGB)
+    for sign in (-1.0, 1.0):
+        back = sign * (half_l + depth)
+        _fill_rect(canvas, camera, sign * half_l, -goal_half_w - wall, back + sign * wall,
+                   goal_half_w + wall, appearance.WALL_RGB)
+        _fill_rect(canvas, camera, sign * half_l, -goal_half_w, back, goal_half_w,
+                   appearance.GOAL_RGB)
+    _fill_rect(canvas, camera, -half_l, -half_w, half_l, half_w, appearance.FIELD_RGB)
+    # Corner panels: triangles across each corner, legs CORNER_PANEL_LEG_M along each wall.
+    leg = field.CORNER_PANEL_LEG_M
+    for sx in (-1.0, 1.0):
+        for sy in (-1.0, 1.0):
+            cx, cy = sx * half_l, sy * half_w
+            _fill_polygon(canvas, camera,
+                          [(cx, cy), (cx - sx * leg, cy), (cx, cy - sy * leg)],
+                          appearance.WALL_RGB)
+    canvas.setflags(write=False)
+    return canvas
+
+
+def _cover_corners(robot: RobotPose) -> np.ndarray:
+    c, s = np.cos(robot.heading_rad), np.sin(robot.heading_rad)
+    half_l, half_w = field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0
+    local = np.array([(half_l, half_w), (-half_l, half_w), (-half_l, -half_w), (half_l, -half_w)])
+    rotation = np.array([[c, -s], [s, c]])
+    return local @ rotation.T + np.array([robot.x_m, robot.y_m])
+
+
+def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> None:
+    values = (robot.x_m, robot.y_m, robot.heading_rad)
+    if not all(np.isfinite(v) for v in values):
+        raise RenderError(f'robot {robot.team} {robot.robot_id}: non-finite pose {values}')
+    c, s = np.cos(robot.heading_rad), np.sin(robot.heading_rad)
+    if robot.team == 'ours':
+        _fill_polygon(canvas, camera, _cover_corners(robot), appearance.OUR_COVER_RGB)
+        offset = appearance.MARKER_OFFSET_M
+        _fill_disc(canvas, camera, robot.x_m + offset * c, robot.y_m + offset * s,
+                   appearance.MARKER_RADIUS_M, appearance.OUR_FRONT_MARKER_RGB)
+        _fill_disc(canvas, camera, robot.x_m - offset * c, robot.y_m - offset * s,
+                   appearance.MARKER_RADIUS_M, appearance.OUR_BACK_MARKER_RGB)
+    elif robot.team == 'theirs':
+        _fill_polygon(canvas, camera, _cover_corners(robot), appearance.THEIR_COVER_RGB)
+        _fill_disc(canvas, camera, robot.x_m, robot.y_m, appearance.THEIR_MARKER_RADIUS_M,
+                   appearance.THEIR_MARKER_RGB)
+    else:
+        raise RenderError(f"robot team {robot.team!r} must be 'ours' or 'theirs'")
+
+
+def draw_scene(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | None,
+               camera: CameraModel = DEFAULT_CAMERA) -> np.ndarray:
+    """The noiseless, nominally lit image (H, W, 3) uint8 RGB of the scene.
+
+    Raises:
+        RenderError: a robot has an unknown team or a non-finite pose.
+    """
+    canvas = _background(camera).copy()
+    for robot in robots:
+        _draw_robot(canvas, camera, robot)
+    if ball_xy_m is not None and all(np.isfinite(v) for v in ball_xy_m):
+        _fill_disc(canvas, camera, float(ball_xy_m[0]), float(ball_xy_m[1]),
+                   field.BALL_RADIUS_M, appearance.BALL_RGB)
+    return cv2.resize(canvas, (camera.width_px, camera.height_px),
+                      interpolation=cv2.INTER_AREA)
+
+
+def apply_lighting(image: np.ndarray, lighting: Lighting, rng: np.random.Generator) -> np.ndarray:
+    """Lighting (level, gradient, flicker) and sensor noise applied to a nominal image, clipped."""
+    height, width = image.shape[:2]
+    flicker = 0.0
+    if lighting.flicker_ratio > 0.0:
+        flicker = rng.uniform(-lighting.flicker_ratio, lighting.flicker_ratio)
+    ramp = np.linspace(-0.5, 0.5, width, dtype=np.float32) if width > 1 else np.zeros(1, np.float32)
+    gain = np.float32(lighting.level_ratio * (1.0 + flicker)) * (
+        np.float32(1.0) + np.float32(lighting.gradient_ratio) * ramp)
+    out = image.astype(np.float32) * gain[None, :, None]
+    if lighting.noise_std > 0.0:
+        out += _gaussian_noise(rng, out.shape) * np.float32(lighting.noise_std)
+    np.rint(out, out=out)
+    np.clip(out, 0.0, 255.0, out=out)
+    return out.astype(np.uint8)
+
+
+def render_frame(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | None,
+                 lighting: Lighting, rng: np.random.Generator,
+                 camera: CameraModel = DEFAULT_CAMERA) -> np.ndarray:
+    """One camera frame (camera.height_px, camera.width_px, 3) uint8 RGB.
+
+    Args:
+        robots: the robots to draw (any number, any team order).
+        ball_xy_m: ball centre in the field frame (m), or None when there is no ball.
+        lighting: illumination and noise (LIGHTING_PROFILES or a custom Lighting).
+        rng: source of flicker and noise; the same seed gives the same frames.
+        camera: calibration (field metres <-> pixels).
+
+    Raises:
+        RenderError: a robot has an unknown team or a non-finite pose.
+    """
+    return apply_lighting(draw_scene(robots, ball_xy_m, camera), lighting, rng)

@@ -1,0 +1,441 @@
+"""The opponent team: strategies that pick a target per robot, and a wheel-PWM controller (no ROS).
+
+Field frame (REP 103): metres, radians, origin at the field centre. The opponents ("theirs")
+defend the goal at +x and attack ours at -x. They are the simulator's own players, so they see
+ground-truth poses (roboroos_sim.referee.WorldState) rather than vision.
+
+Strategies (chosen by name, every random source seeded):
+- static: each robot drives to its given pose and holds it (stationary obstacles).
+- wander: each robot drives at wander_speed_mps to random waypoints drawn from its own seeded
+  generator, inside a wall margin and outside both defence areas (moving obstacles); the keeper
+  wanders in front of its own goal.
+- chaser: a simple team. The field robot nearest the ball (with hysteresis) is the attacker: it
+  gets behind the ball on the line from our goal through the ball, turns to face our goal and
+  pushes through the ball. The keeper tracks the ball's y on its goal line. One field robot
+  defends on the line from their goal to the ball; the rest hold home positions that shift with
+  the ball.
+
+Low level (DiffDriveController): a go-to-pose law on the pose error. With bearing error alpha to
+the target point and distance d,
+    v = min(v_target, k_p d, sqrt(2 a d)) max(0, cos alpha),   omega = k_theta alpha,
+driving backwards when the target is behind (|alpha| > pi/2, with hysteresis), then turning in
+place to the target heading. Wheel speeds v -+ omega b/2 (track b) are scaled to the robot's
+speed limit, rate-limited to accel_mps2 with the measured time step, and converted to PWM by
+feed-forward: the motor model settles at top_speed_mps for PWM 1.0 and (back-EMF, linear)
+proportionally below it, so pwm = v_wheel / top_speed_mps.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import field, robot_hardware
+from roboroos_sim.referee import (
+    TEAM_THEIRS, RefereeState, RobotPose, Side, Stage, WorldState)
+
+STRATEGIES = ('static', 'wander', 'chaser')
+STOP_STAGES = (Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME, Stage.FULL_TIME)
+HALF_LENGTH_M = field.FIELD_LENGTH_M / 2.0
+HALF_WIDTH_M = field.FIELD_WIDTH_M / 2.0
+
+
+class UnknownStrategy(ValueError):
+    """A strategy name that is not one of STRATEGIES."""
+
+
+@dataclass(frozen=True)
+class Target:
+    """Where one robot should go: a point (m), an optional final heading (rad), a speed (m/s)."""
+
+    x_m: float
+    y_m: float
+    heading_rad: float | None
+    speed_mps: float
+
+
+@dataclass(frozen=True)
+class WheelPwm:
+    """PWM duty per wheel, -1..1."""
+
+    left: float
+    right: float
+
+
+STOPPED = WheelPwm(0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Gains and limits of the go-to-pose controller."""
+
+    position_gain: float = 3.0            # (1/s) speed per metre of distance
+    heading_gain: float = 6.0             # (1/s) turn rate per radian of error
+    max_turn_rate_radps: float = 8.0
+    position_tolerance_m: float = 0.02    # arrived: stop driving, align heading
+    resume_tolerance_m: float = 0.05      # holding: drive again when pushed this far
+    heading_tolerance_rad: float = 0.08
+    accel_mps2: float = 3.0               # wheel speed rate limit, below the traction limit
+    allow_reverse: bool = True
+    reverse_hysteresis_rad: float = 0.3
+
+    def validate(self) -> list[str]:
+        errors = []
+        for name in ('position_gain', 'heading_gain', 'max_turn_rate_radps',
+                     'position_tolerance_m', 'heading_tolerance_rad', 'accel_mps2'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                errors.append(f'{name} {value} must be > 0')
+        if not self.resume_tolerance_m >= self.position_tolerance_m:
+            errors.append(f'resume_tolerance_m {self.resume_tolerance_m} must be >= '
+                          f'position_tolerance_m {self.position_tolerance_m}')
+        return errors
+
+
+def top_speed_mps(robot_id: int) -> float:
+    """Speed (m/s) at which PWM 1.0 settles for this robot (the keeper is geared lower)."""
+    if robot_id == field.GOALKEEPER_ID:
+        return robot_hardware.GOALKEEPER_TOP_SPEED_MPS
+    return robot_hardware.FIELD_TOP_SPEED_MPS
+
+
+class DiffDriveController:
+    """Pose error -> wheel PWM for one robot; keeps its last wheel speeds for the rate limit."""
+
+    def __init__(self, config: ControllerConfig, top_speed: float,
+                 track_m: float = robot_hardware.WHEEL_TRACK_M):
+        self.config = config
+        self.top_speed_mps = top_speed
+        self.track_m = track_m
+        self._wheels_mps = (0.0, 0.0)
+        self._reverse = False
+        self._holding = False
+
+    def reset(self) -> None:
+        """Forget the last command (after a stop the robot starts from rest)."""
+        self._wheels_mps = (0.0, 0.0)
+        self._holding = False
+
+    def wheel_speeds(self, pose: RobotPose, target: Target) -> tuple[float, float]:
+        """Desired (left, right) wheel speeds (m/s) before the rate limit."""
+        cfg = self.config
+        dx, dy = target.x_m - pose.x_m, target.y_m - pose.y_m
+        distance = math.hypot(dx, dy)
+        tolerance = cfg.resume_tolerance_m if self._holding else cfg.position_tolerance_m
+        v = omega = 0.0
+        if distance > tolerance:
+            self._holding = False
+            alpha = field.wrap_angle(math.atan2(dy, dx) - pose.heading_rad)
+            if cfg.allow_reverse:
+                limit = math.pi / 2.0 + (-cfg.reverse_hysteresis_rad if self._reverse
+                                         else cfg.reverse_hysteresis_rad)
+                self._reverse = abs(alpha) > limit
+            direction = -1.0 if self._reverse else 1.0
+            if self._reverse:
+                alpha = field.wrap_angle(alpha - math.pi)
+            speed = min(target.speed_mps, cfg.position_gain * distance,
+                        math.sqrt(2.0 * cfg.accel_mps2 * distance))
+            v = direction * speed * max(0.0, math.cos(alpha)) ** 2
+            omega = cfg.heading_gain * alpha
+        else:
+            self._holding = True
+            if target.heading_rad is not None:
+                error = field.wrap_angle(target.heading_rad - pose.heading_rad)
+                if abs(error) > cfg.heading_tolerance_rad:
+                    omega = cfg.heading_gain * error
+        omega = max(-cfg.max_turn_rate_radps, min(cfg.max_turn_rate_radps, omega))
+        left = v - omega * self.track_m / 2.0
+        right = v + omega * self.track_m / 2.0
+        limit_mps = max(abs(target.speed_mps), cfg.max_turn_rate_radps * self.track_m / 2.0)
+        largest = max(abs(left), abs(right))
+        if largest > limit_mps:
+            left, right = left * limit_mps / largest, right * limit_mps / largest
+        return left, right
+
+    def step(self, pose: RobotPose, target: Target | None, dt_s: float) -> WheelPwm:
+        """PWM for this control period; target None stops the robot (ramped)."""
+        if target is None:
+            wanted = (0.0, 0.0)
+        else:
+            wanted = self.wheel_speeds(pose, target)
+        max_change = self.config.accel_mps2 * max(0.0, dt_s)
+        ramped = tuple(last + max(-max_change, min(max_change, want - last))
+                       for last, want in zip(self._wheels_mps, wanted, strict=True))
+        self._wheels_mps = ramped
+        return WheelPwm(*(max(-1.0, min(1.0, speed / self.top_speed_mps)) for speed in ramped))
+
+
+def clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
+    """The point moved inside the table by margin_m from every edge."""
+    return (max(-HALF_LENGTH_M + margin_m, min(HALF_LENGTH_M - margin_m, x_m)),
+            max(-HALF_WIDTH_M + margin_m, min(HALF_WIDTH_M - margin_m, y_m)))
+
+
+# --- strategies -------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class StrategyConfig:
+    """Parameters of all strategies (only the chosen one's are used)."""
+
+    seed: int = 0
+    static_poses: tuple[float, ...] = (1.15, 0.0, math.pi / 2.0,
+                                       0.6, 0.35, math.pi,
+                                       0.6, -0.35, math.pi,
+                                       0.2, 0.0, math.pi,
+                                       -0.4, 0.4, math.pi)   # x, y, heading per robot 0-4
+    static_speed_mps: float = 0.8
+    wander_speed_mps: float = 0.5
+    wall_margin_m: float = 0.15
+    waypoint_tolerance_m: float = 0.08
+    waypoint_timeout_s: float = 8.0
+    approach_speed_mps: float = 1.0
+    push_speed_mps: float = 1.2
+    keeper_speed_mps: float = 1.5
+    support_speed_mps: float = 0.8
+    behind_gap_m: float = 0.04             # gap between robot front and ball before a push
+    align_tolerance_rad: float = 0.35
+    lateral_tolerance_m: float = 0.04
+    switch_margin_m: float = 0.10          # a new attacker must be this much nearer the ball
+    ball_lookahead_s: float = 0.2
+    defender_distance_m: float = 0.45      # from their goal centre toward the ball
+    support_shift_ratio: float = 0.3       # home positions move this fraction of the ball's x
+    support_homes: tuple[float, ...] = (-0.25, 0.45, -0.25, -0.45, 0.35, 0.0)  # x, y pairs
+
+    def validate(self) -> list[str]:
+        errors = []
+        if len(self.static_poses) != 3 * field.TEAM_SIZE:
+            errors.append(f'static_poses has {len(self.static_poses)} values, '
+                          f'needs x, y, heading for {field.TEAM_SIZE} robots')
+        else:
+            for i in range(field.TEAM_SIZE):
+                x, y, heading = self.static_poses[3 * i:3 * i + 3]
+                if not (field.in_field(x, y, 0.05) and math.isfinite(heading)):
+                    errors.append(f'static pose of robot {i} ({x}, {y}, {heading}) is not on '
+                                  f'the field 5 cm inside the walls')
+        if len(self.support_homes) % 2 or not self.support_homes:
+            errors.append('support_homes needs x, y pairs')
+        for name in ('static_speed_mps', 'wander_speed_mps', 'approach_speed_mps',
+                     'push_speed_mps', 'keeper_speed_mps', 'support_speed_mps',
+                     'waypoint_tolerance_m', 'waypoint_timeout_s'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                errors.append(f'{name} {value} must be > 0')
+        if not 0.05 <= self.wall_margin_m < HALF_WIDTH_M / 2.0:
+            errors.append(f'wall_margin_m {self.wall_margin_m} must be in [0.05, '
+                          f'{HALF_WIDTH_M / 2.0:.2f}) m')
+        return errors
+
+
+class Strategy:
+    """Picks a target (or None: stop) for each of their robots from the ground truth."""
+
+    def decide(self, world: WorldState) -> dict[int, Target | None]:
+        raise NotImplementedError
+
+    def kickoff_takers(self, world: WorldState) -> set[int]:
+        """Robots allowed to move during our team's... their kickoff (default: none)."""
+        return set()
+
+
+class StaticStrategy(Strategy):
+    """Drive to fixed poses and hold them."""
+
+    def __init__(self, config: StrategyConfig):
+        poses = config.static_poses
+        self._targets = {i: Target(poses[3 * i], poses[3 * i + 1], poses[3 * i + 2],
+                                   config.static_speed_mps) for i in range(field.TEAM_SIZE)}
+
+    def decide(self, world: WorldState) -> dict[int, Target | None]:
+        return dict(self._targets)
+
+
+class WanderStrategy(Strategy):
+    """Seeded random waypoints at a constant speed; new waypoint when reached or timed out."""
+
+    def __init__(self, config: StrategyConfig):
+        self.config = config
+        self._rngs = {i: np.random.default_rng([config.seed, i]) for i in range(field.TEAM_SIZE)}
+        self._waypoints: dict[int, tuple[float, float, float]] = {}   # id -> (x, y, since_s)
+
+    def _draw(self, robot_id: int) -> tuple[float, float]:
+        rng, margin = self._rngs[robot_id], self.config.wall_margin_m
+        if robot_id == field.GOALKEEPER_ID:
+            depth = field.DEFENCE_AREA_DEPTH_M
+            x = rng.uniform(HALF_LENGTH_M - depth, HALF_LENGTH_M - margin)
+            y = rng.uniform(-field.DEFENCE_AREA_WIDTH_M / 2.0, field.DEFENCE_AREA_WIDTH_M / 2.0)
+            return float(x), float(y)
+        while True:
+            x = float(rng.uniform(-HALF_LENGTH_M + margin, HALF_LENGTH_M - margin))
+            y = float(rng.uniform(-HALF_WIDTH_M + margin, HALF_WIDTH_M - margin))
+            if not (field.in_defence_area(x, y, ours=True)
+                    or field.in_defence_area(x, y, ours=False)):
+                return x, y
+
+    def decide(self, world: WorldState) -> dict[int, Target | None]:
+        targets = {}
+        for robot_id in range(field.TEAM_SIZE):
+            pose = world.robot(TEAM_THEIRS, robot_id)
+            if pose is None:
+                targets[robot_id] = None
+                continue
+            waypoint = self._waypoints.get(robot_id)
+            if waypoint is not None:
+                reached = math.hypot(waypoint[0] - pose.x_m, waypoint[1] - pose.y_m) \
+                    < self.config.waypoint_tolerance_m
+                expired = world.time_s - waypoint[2] > self.config.waypoint_timeout_s
+            if waypoint is None or reached or expired:
+                waypoint = (*self._draw(robot_id), world.time_s)
+                self._waypoints[robot_id] = waypoint
+            targets[robot_id] = Target(waypoint[0], waypoint[1], None,
+                                       self.config.wander_speed_mps)
+        return targets
+
+
+class ChaserStrategy(Strategy):
+    """Attacker pushes the ball toward our goal (-x), keeper tracks it, the rest hold."""
+
+    def __init__(self, config: StrategyConfig):
+        self.config = config
+        self.attacker_id: int | None = None
+        self.behind_distance_m = (field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+                                  + config.behind_gap_m)
+
+    def _predicted_ball(self, world: WorldState) -> tuple[float, float]:
+        ball, lookahead = world.ball, self.config.ball_lookahead_s
+        return clamp_to_field(ball.x_m + ball.vx_mps * lookahead,
+                              ball.y_m + ball.vy_mps * lookahead, field.BALL_RADIUS_M)
+
+    def _choose_attacker(self, world: WorldState, ball_xy) -> int | None:
+        distances = {}
+        for robot_id in range(field.TEAM_SIZE):
+            pose = world.robot(TEAM_THEIRS, robot_id)
+            if robot_id != field.GOALKEEPER_ID and pose is not None:
+                distances[robot_id] = math.hypot(pose.x_m - ball_xy[0], pose.y_m - ball_xy[1])
+        if not distances:
+            return None
+        nearest = min(distances, key=lambda i: (distances[i], i))
+        current = self.attacker_id
+        if current in distances and \
+                distances[current] <= distances[nearest] + self.config.switch_margin_m:
+            return current
+        return nearest
+
+    def attack_target(self, pose: RobotPose, ball_xy) -> Target:
+        """Get behind the ball on the line from our goal through it, then push through it."""
+        cfg = self.config
+        aim_x, aim_y = -HALF_LENGTH_M, 0.0
+        bx, by = ball_xy
+        norm = math.hypot(aim_x - bx, aim_y - by) or 1.0
+        dx, dy = (aim_x - bx) / norm, (aim_y - by) / norm          # ball -> our goal
+        nx, ny = -dy, dx
+        rx, ry = pose.x_m - bx, pose.y_m - by
+        along, lateral = rx * dx + ry * dy, rx * nx + ry * ny       # along < 0: behind the ball
+        push_heading = math.atan2(dy, dx)
+        heading_error = abs(field.wrap_angle(push_heading - pose.heading_rad))
+        behind = self.behind_distance_m
+        if (along < -0.5 * behind and abs(lateral) < cfg.lateral_tolerance_m
+                and heading_error < cfg.align_tolerance_rad):
+            x, y = clamp_to_field(bx + 0.3 * dx, by + 0.3 * dy, field.ROBOT_WIDTH_M / 2.0)
+            return Target(x, y, None, cfg.push_speed_mps)
+        if along > -0.5 * behind:
+            # beside or in front of the ball: go round it on the side the robot is on
+            side = 1.0 if lateral >= 0.0 else -1.0
+            x, y = clamp_to_field(bx + side * nx * (behind + 0.05) - dx * 0.5 * behind,
+                                  by + side * ny * (behind + 0.05) - dy * 0.5 * behind,
+                                  field.ROBOT_WIDTH_M / 2.0)
+            return Target(x, y, None, cfg.approach_speed_mps)
+        x, y = clamp_to_field(bx - dx * behind, by - dy * behind, field.ROBOT_WIDTH_M / 2.0)
+        return Target(x, y, push_heading, cfg.approach_speed_mps)
+
+    def keeper_target(self, world: WorldState) -> Target:
+        """On their goal line, at the ball's y limited to the goal mouth, facing along the line."""
+        ball = world.ball
+        lookahead = self.config.ball_lookahead_s
+        y = ball.y_m + ball.vy_mps * lookahead
+        limit = field.GOAL_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 4.0
+        x = HALF_LENGTH_M - field.ROBOT_LENGTH_M / 2.0 - 0.02
+        return Target(x, max(-limit, min(limit, y)), math.pi / 2.0, self.config.keeper_speed_mps)
+
+    def decide(self, world: WorldState) -> dict[int, Target | None]:
+        cfg = self.config
+        ball_xy = self._predicted_ball(world)
+        self.attacker_id = self._choose_attacker(world, ball_xy)
+        targets: dict[int, Target | None] = {field.GOALKEEPER_ID: self.keeper_target(world)}
+        if self.attacker_id is not None:
+            pose = world.robot(TEAM_THEIRS, self.attacker_id)
+            targets[self.attacker_id] = self.attack_target(pose, ball_xy)
+        others = [i for i in range(field.TEAM_SIZE)
+                  if i not in targets and world.robot(TEAM_THEIRS, i) is not None]
+        # defender: on the line from their goal centre to the ball, outside the defence area
+        gx = HALF_LENGTH_M
+        norm = math.hypot(ball_xy[0] - gx, ball_xy[1]) or 1.0
+        reach = min(cfg.defender_distance_m, norm)
+        spot = clamp_to_field(gx + (ball_xy[0] - gx) / norm * reach,
+                              ball_xy[1] / norm * reach, cfg.wall_margin_m)
+        spot = (min(spot[0], HALF_LENGTH_M - field.DEFENCE_AREA_DEPTH_M - 0.1), spot[1])
+        if others:
+            defender = min(others, key=lambda i: (math.hypot(
+                world.robot(TEAM_THEIRS, i).x_m - spot[0],
+                world.robot(TEAM_THEIRS, i).y_m - spot[1]), i))
+            facing = math.atan2(ball_xy[1] - spot[1], ball_xy[0] - spot[0])
+            targets[defender] = Target(spot[0], spot[1], facing, cfg.support_speed_mps)
+            others.remove(defender)
+        homes = [cfg.support_homes[k:k + 2] for k in range(0, len(cfg.support_homes), 2)]
+        for index, robot_id in enumerate(sorted(others)):
+            hx, hy = homes[index % len(homes)]
+            x, y = clamp_to_field(hx + cfg.support_shift_ratio * ball_xy[0], hy,
+                                  cfg.wall_margin_m)
+            targets[robot_id] = Target(x, y, math.pi, cfg.support_speed_mps)
+        return targets
+
+    def kickoff_takers(self, world: WorldState) -> set[int]:
+        ball_xy = (world.ball.x_m, world.ball.y_m)
+        attacker = self._choose_attacker(world, ball_xy)
+        return set() if attacker is None else {attacker}
+
+
+def make_strategy(name: str, config: StrategyConfig) -> Strategy:
+    """The strategy called name.
+
+    Raises:
+        UnknownStrategy: name is not one of STRATEGIES.
+    """
+    kinds = {'static': StaticStrategy, 'wander': WanderStrategy, 'chaser': ChaserStrategy}
+    if name not in kinds:
+        raise UnknownStrategy(f'strategy {name!r} is not one of {", ".join(STRATEGIES)}')
+    return kinds[name](config)
+
+
+class OpponentTeam:
+    """Strategy + five controllers + the referee's rules: world in, PWM per robot out."""
+
+    def __init__(self, strategy: Strategy, controller_config: ControllerConfig):
+        self.strategy = strategy
+        self.controllers = {i: DiffDriveController(controller_config, top_speed_mps(i))
+                            for i in range(field.TEAM_SIZE)}
+        self.last_targets: dict[int, Target | None] = {}
+
+    def step(self, world: WorldState, referee: RefereeState | None,
+             dt_s: float) -> dict[int, WheelPwm]:
+        """PWM for each of their robots; referee None means play freely (no referee running)."""
+        stage = referee.stage if referee is not None else Stage.PLAY
+        if stage in STOP_STAGES:
+            for controller in self.controllers.values():
+                controller.reset()
+            self.last_targets = {}
+            return {i: STOPPED for i in self.controllers}
+        targets = self.strategy.decide(world)
+        if stage == Stage.KICKOFF:
+            movers = (self.strategy.kickoff_takers(world)
+                      if referee.kickoff_side == Side.THEIRS else set())
+            targets = {i: (target if i in movers else None) for i, target in targets.items()}
+        self.last_targets = targets
+        commands = {}
+        for robot_id, controller in self.controllers.items():
+            pose = world.robot(TEAM_THEIRS, robot_id)
+            target = targets.get(robot_id)
+            if pose is None:
+                controller.reset()
+                commands[robot_id] = STOPPED
+            else:
+                commands[robot_id] = controller.step(pose, target, dt_s)
+        return commands

@@ -1,0 +1,419 @@
+"""The referee of a simulated match: clock, stages, goals, score, restarts and drop balls (no ROS).
+
+Field frame (REP 103): metres, radians, origin at the field centre; our team attacks +x, theirs
+attacks -x, so a ball past x = +FIELD_LENGTH_M/2 is our goal and past -FIELD_LENGTH_M/2 theirs.
+Times are seconds on whatever monotonic clock the caller uses (the node uses the wall clock).
+
+Stages follow roboroos_msgs/RefereeState (paper 2.3: robots are halted and "moved by hand" before
+kick-offs; here the simulator's place-objects service is the hand):
+
+    PRE_GAME -start()-> PLACEMENT -> KICKOFF -> PLAY -goal-> HALT -> PLACEMENT -> KICKOFF -> PLAY
+    PLAY -ball stuck-> HALT -> PLACEMENT (drop ball at the nearest neutral spot) -> PLAY
+    PLAY -half over-> HALF_TIME -> PLACEMENT -> KICKOFF -> PLAY -> ... -> FULL_TIME
+
+- The match clock runs only in PLAY (time_left counts the playing time left in the half).
+- A goal: the whole ball past the goal line (|x| > L/2 + r) and its centre between the posts,
+  held for goal_debounce_s. It is counted once: after a goal the detector is disarmed until the
+  ball has been seen back on the field, so a ball resting in the goal (or a failed placement)
+  never counts twice.
+- Kickoff: the side that conceded (kickoff_first for the first half, the other side for the
+  second) kicks; PLAY starts when the ball has moved kickoff_move_m from where it was placed, or
+  after kickoff_timeout_s.
+- Drop ball: ball speed below stuck_speed_mps for stuck_timeout_s; the ball goes to the nearest
+  neutral spot and robots within drop_clearance_m of it are moved out to that distance.
+"""
+import enum
+import math
+from dataclasses import dataclass, replace
+
+from roboroos_common import field
+
+TEAM_OURS = 0     # RobotObservation.TEAM_OURS
+TEAM_THEIRS = 1   # RobotObservation.TEAM_THEIRS
+
+# Neutral spots for drop balls: the centre and the four quarter points of the field.
+NEUTRAL_SPOTS_M = ((0.0, 0.0),
+                   (field.FIELD_LENGTH_M / 4.0, field.FIELD_WIDTH_M / 4.0),
+                   (field.FIELD_LENGTH_M / 4.0, -field.FIELD_WIDTH_M / 4.0),
+                   (-field.FIELD_LENGTH_M / 4.0, field.FIELD_WIDTH_M / 4.0),
+                   (-field.FIELD_LENGTH_M / 4.0, -field.FIELD_WIDTH_M / 4.0))
+
+KICKOFF_CLEARANCE_M = 0.25   # the defending side keeps this far from the ball at a kickoff
+
+
+class Stage(enum.IntEnum):
+    """Match stages; values equal roboroos_msgs/RefereeState.STAGE_*."""
+
+    PRE_GAME = 0
+    HALT = 1
+    PLACEMENT = 2
+    KICKOFF = 3
+    PLAY = 4
+    HALF_TIME = 5
+    FULL_TIME = 6
+
+
+class Side(enum.IntEnum):
+    """A team as the referee names it; values equal roboroos_msgs/RefereeState.SIDE_*."""
+
+    NONE = 0
+    OURS = 1
+    THEIRS = 2
+
+
+def other_side(side: Side) -> Side:
+    """The opposing side (NONE stays NONE)."""
+    return {Side.OURS: Side.THEIRS, Side.THEIRS: Side.OURS}.get(side, Side.NONE)
+
+
+@dataclass(frozen=True)
+class RobotPose:
+    """One robot's pose in the field frame (team: TEAM_OURS or TEAM_THEIRS, robot_id 0-4)."""
+
+    team: int
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+
+
+@dataclass(frozen=True)
+class BallState:
+    """The ball's position (m) and velocity (m/s) in the field frame."""
+
+    x_m: float
+    y_m: float
+    vx_mps: float = 0.0
+    vy_mps: float = 0.0
+
+    @property
+    def speed_mps(self) -> float:
+        return math.hypot(self.vx_mps, self.vy_mps)
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """Ground truth at one instant: every robot and the ball; time_s is the state time."""
+
+    time_s: float
+    robots: tuple[RobotPose, ...]
+    ball: BallState
+
+    def robot(self, team: int, robot_id: int) -> RobotPose | None:
+        """The pose of one robot, or None when it is not in the state."""
+        for pose in self.robots:
+            if pose.team == team and pose.robot_id == robot_id:
+                return pose
+        return None
+
+
+@dataclass(frozen=True)
+class RefereeConfig:
+    """Rules and pauses of a match (seconds, metres, m/s)."""
+
+    half_length_s: float = 60.0
+    halves: int = 2
+    kickoff_first: Side = Side.OURS
+    goal_debounce_s: float = 0.05
+    goal_pause_s: float = 1.0
+    placement_s: float = 1.0
+    half_time_s: float = 3.0
+    kickoff_timeout_s: float = 10.0
+    kickoff_move_m: float = 0.05
+    stuck_timeout_s: float = 10.0
+    stuck_speed_mps: float = 0.02
+    drop_pause_s: float = 0.5
+    drop_clearance_m: float = 0.20
+    place_robots: bool = True
+
+    def validate(self) -> list[str]:
+        """Errors in the values (empty when usable)."""
+        errors = []
+        positive = ('half_length_s', 'placement_s', 'kickoff_timeout_s', 'kickoff_move_m',
+                    'stuck_timeout_s', 'stuck_speed_mps')
+        non_negative = ('goal_debounce_s', 'goal_pause_s', 'half_time_s', 'drop_pause_s',
+                        'drop_clearance_m')
+        for name in positive:
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                errors.append(f'{name} {value} must be > 0')
+        for name in non_negative:
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                errors.append(f'{name} {value} must be >= 0')
+        if self.halves < 1:
+            errors.append(f'halves {self.halves} must be >= 1')
+        if self.kickoff_first not in (Side.OURS, Side.THEIRS):
+            errors.append(f'kickoff_first {self.kickoff_first!r} must be OURS or THEIRS')
+        return errors
+
+
+@dataclass(frozen=True)
+class RefereeState:
+    """What the referee announces (mirrors roboroos_msgs/RefereeState)."""
+
+    stage: Stage = Stage.PRE_GAME
+    half: int = 1
+    score_ours: int = 0
+    score_theirs: int = 0
+    time_left_s: float = 0.0
+    kickoff_side: Side = Side.NONE
+    last_event: str = ''
+
+    def same_announcement(self, other: 'RefereeState') -> bool:
+        """True when everything but the running clock is equal."""
+        return replace(self, time_left_s=0.0) == replace(other, time_left_s=0.0)
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Objects to move by hand: robot poses and (optionally) the ball, velocities zeroed."""
+
+    robots: tuple[RobotPose, ...] = ()
+    ball_xy_m: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class RefereeOutput:
+    """Result of one update: the state, a placement to apply now (or None), the events."""
+
+    state: RefereeState
+    placement: Placement | None = None
+    events: tuple[str, ...] = ()
+
+
+def kickoff_formation(kickoff_side: Side) -> tuple[RobotPose, ...]:
+    """Both teams' poses for a kickoff with the ball at the centre.
+
+    Every robot is in its own half; each goalkeeper (id 0) stands in front of its goal facing
+    along the goal line (it moves sideways along it); the kicking side's robot 1 stands behind
+    the ball facing the opponent goal; the defending side keeps KICKOFF_CLEARANCE_M away.
+    """
+    half_length = field.FIELD_LENGTH_M / 2.0
+    keeper_x = half_length - field.ROBOT_LENGTH_M / 2.0 - 0.02
+    kicker_x = field.BALL_RADIUS_M + field.ROBOT_LENGTH_M / 2.0 + 0.02
+    clear_x = KICKOFF_CLEARANCE_M + field.ROBOT_LENGTH_M / 2.0
+    poses = []
+    for team, side in ((TEAM_OURS, Side.OURS), (TEAM_THEIRS, Side.THEIRS)):
+        # Formation written for a team in the -x half attacking +x, mirrored for theirs.
+        first = (clear_x if kickoff_side != side else kicker_x, 0.0)
+        layout = [(keeper_x, 0.0), first, (0.45, 0.40), (0.45, -0.40), (0.85, 0.0)]
+        sign = -1.0 if team == TEAM_OURS else 1.0
+        for robot_id, (depth_m, y_m) in enumerate(layout):
+            if robot_id == field.GOALKEEPER_ID:
+                heading = math.pi / 2.0
+            else:
+                heading = 0.0 if team == TEAM_OURS else math.pi
+            poses.append(RobotPose(team, robot_id, sign * depth_m, y_m, heading))
+    return tuple(poses)
+
+
+def nearest_neutral_spot(x_m: float, y_m: float) -> tuple[float, float]:
+    """The neutral spot nearest to (x, y)."""
+    return min(NEUTRAL_SPOTS_M, key=lambda spot: math.hypot(spot[0] - x_m, spot[1] - y_m))
+
+
+def drop_ball_placement(world: WorldState, clearance_m: float) -> Placement:
+    """Ball to the nearest neutral spot; robots closer than clearance_m pushed out radially."""
+    spot = nearest_neutral_spot(world.ball.x_m, world.ball.y_m)
+    moved = []
+    for pose in world.robots:
+        dx, dy = pose.x_m - spot[0], pose.y_m - spot[1]
+        distance = math.hypot(dx, dy)
+        if distance >= clearance_m:
+            continue
+        if distance < 1e-6:   # on the spot: step back toward its own goal
+            dx, dy, distance = (-1.0 if pose.team == TEAM_OURS else 1.0), 0.0, 1.0
+        moved.append(replace(pose, x_m=spot[0] + dx / distance * clearance_m,
+                             y_m=spot[1] + dy / distance * clearance_m))
+    return Placement(robots=tuple(moved), ball_xy_m=spot)
+
+
+def goal_side(ball: BallState) -> Side:
+    """Which side's goal the whole ball is in right now (OURS: we scored at +x), else NONE."""
+    if not field.in_goal_mouth_y(ball.y_m):
+        return Side.NONE
+    past_line_m = field.FIELD_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+    if ball.x_m > past_line_m:
+        return Side.OURS
+    if ball.x_m < -past_line_m:
+        return Side.THEIRS
+    return Side.NONE
+
+
+@dataclass
+class _Timers:
+    stage_entered_s: float = 0.0
+    clock_last_s: float | None = None
+    goal_candidate: Side = Side.NONE
+    goal_since_s: float = 0.0
+    goal_armed: bool = True
+    slow_since_s: float | None = None
+    kickoff_ball_xy_m: tuple[float, float] = (0.0, 0.0)
+    after_placement: Stage = Stage.KICKOFF
+    halt_s: float = 0.0
+    halt_reason: str = 'goal'   # 'goal' (kickoff follows) or 'drop' (drop ball follows)
+
+
+class Referee:
+    """The match state machine; feed it update(world) with a non-decreasing time."""
+
+    def __init__(self, config: RefereeConfig):
+        errors = config.validate()
+        if errors:
+            raise ValueError('invalid referee config: ' + '; '.join(errors))
+        self.config = config
+        self._state = RefereeState(time_left_s=config.half_length_s)
+        self._timers = _Timers()
+        self._start_requested = False
+        self._pending_placement: Placement | None = None
+        self._pending_events: list[str] = []
+
+    @property
+    def state(self) -> RefereeState:
+        return self._state
+
+    def start(self) -> None:
+        """Begin the match at the next update (PRE_GAME only; ignored later)."""
+        self._start_requested = True
+
+    def reconfigure(self, config: RefereeConfig) -> None:
+        """Take new rules; the running half keeps its clock unless it is longer than the new half.
+
+        Raises:
+            ValueError: config.validate() reports errors.
+        """
+        errors = config.validate()
+        if errors:
+            raise ValueError('invalid referee config: ' + '; '.join(errors))
+        self.config = config
+        if self._state.time_left_s > config.half_length_s:
+            self._state = replace(self._state, time_left_s=config.half_length_s)
+
+    def update(self, world: WorldState) -> RefereeOutput:
+        """Advance to world.time_s and judge the state; returns the state and any placement."""
+        now = world.time_s
+        self._tick_clock(now)
+        stage = self._state.stage
+        elapsed = now - self._timers.stage_entered_s
+        self._rearm_goal(world.ball)
+        if stage == Stage.PRE_GAME:
+            if self._start_requested:
+                self._begin_kickoff(now, self.config.kickoff_first, 'match start')
+        elif stage == Stage.HALT:
+            if elapsed >= self._timers.halt_s:
+                self._leave_halt(now, world)
+        elif stage == Stage.PLACEMENT:
+            if elapsed >= self.config.placement_s:
+                next_stage = self._timers.after_placement
+                if next_stage == Stage.KICKOFF:
+                    self._timers.kickoff_ball_xy_m = (world.ball.x_m, world.ball.y_m)
+                    self._enter(now, Stage.KICKOFF, kickoff_side=self._state.kickoff_side)
+                else:
+                    self._enter(now, Stage.PLAY, kickoff_side=Side.NONE)
+        elif stage == Stage.KICKOFF:
+            kx, ky = self._timers.kickoff_ball_xy_m
+            moved = math.hypot(world.ball.x_m - kx, world.ball.y_m - ky)
+            if moved >= self.config.kickoff_move_m:
+                self._enter(now, Stage.PLAY, kickoff_side=Side.NONE, event='kickoff taken')
+            elif elapsed >= self.config.kickoff_timeout_s:
+                self._enter(now, Stage.PLAY, kickoff_side=Side.NONE, event='kickoff timeout')
+        elif stage == Stage.PLAY:
+            self._judge_play(now, world)
+        elif stage == Stage.HALF_TIME:
+            if elapsed >= self.config.half_time_s:
+                self._state = replace(self._state, half=self._state.half + 1,
+                                      time_left_s=self.config.half_length_s)
+                self._begin_kickoff(now, other_side(self.config.kickoff_first),
+                                    f'half {self._state.half} start')
+        output = RefereeOutput(self._state, self._pending_placement, tuple(self._pending_events))
+        self._pending_placement = None
+        self._pending_events = []
+        return output
+
+    # --- stages -------------------------------------------------------------------------
+
+    def _tick_clock(self, now: float) -> None:
+        last = self._timers.clock_last_s
+        self._timers.clock_last_s = now
+        if last is None or self._state.stage != Stage.PLAY:
+            return
+        step = max(0.0, now - last)
+        self._state = replace(self._state, time_left_s=max(0.0, self._state.time_left_s - step))
+
+    def _enter(self, now: float, stage: Stage, kickoff_side: Side | None = None,
+               event: str | None = None) -> None:
+        changes = {'stage': stage}
+        if kickoff_side is not None:
+            changes['kickoff_side'] = kickoff_side
+        if event is not None:
+            changes['last_event'] = event
+            self._pending_events.append(event)
+        self._state = replace(self._state, **changes)
+        self._timers.stage_entered_s = now
+        self._timers.slow_since_s = None
+        self._timers.goal_candidate = Side.NONE
+
+    def _begin_kickoff(self, now: float, kicking: Side, event: str) -> None:
+        robots = kickoff_formation(kicking) if self.config.place_robots else ()
+        self._pending_placement = Placement(robots=robots, ball_xy_m=(0.0, 0.0))
+        self._timers.after_placement = Stage.KICKOFF
+        self._enter(now, Stage.PLACEMENT, kickoff_side=kicking, event=event)
+
+    def _leave_halt(self, now: float, world: WorldState) -> None:
+        if self._timers.halt_reason == 'drop':
+            placement = drop_ball_placement(world, self.config.drop_clearance_m)
+            if not self.config.place_robots:
+                placement = replace(placement, robots=())
+            self._pending_placement = placement
+            self._timers.after_placement = Stage.PLAY
+            self._enter(now, Stage.PLACEMENT, kickoff_side=Side.NONE,
+                        event='drop ball at ({:.2f}, {:.2f}) m'.format(*placement.ball_xy_m))
+        else:
+            self._begin_kickoff(now, self._state.kickoff_side, 'kickoff ' + (
+                'ours' if self._state.kickoff_side == Side.OURS else 'theirs'))
+
+    def _judge_play(self, now: float, world: WorldState) -> None:
+        scorer = self._detect_goal(now, world.ball)
+        if scorer != Side.NONE:
+            if scorer == Side.OURS:
+                self._state = replace(self._state, score_ours=self._state.score_ours + 1)
+            else:
+                self._state = replace(self._state, score_theirs=self._state.score_theirs + 1)
+            self._timers.goal_armed = False
+            self._timers.halt_s, self._timers.halt_reason = self.config.goal_pause_s, 'goal'
+            name = 'ours' if scorer == Side.OURS else 'theirs'
+            self._enter(now, Stage.HALT, kickoff_side=other_side(scorer),
+                        event=f'goal {name} ({self._state.score_ours}:{self._state.score_theirs})')
+            return
+        if self._state.time_left_s <= 0.0:
+            if self._state.half < self.config.halves:
+                self._enter(now, Stage.HALF_TIME, kickoff_side=Side.NONE,
+                            event=f'half {self._state.half} over')
+            else:
+                self._enter(now, Stage.FULL_TIME, kickoff_side=Side.NONE, event='full time')
+            return
+        if world.ball.speed_mps < self.config.stuck_speed_mps:
+            if self._timers.slow_since_s is None:
+                self._timers.slow_since_s = now
+            elif now - self._timers.slow_since_s >= self.config.stuck_timeout_s:
+                self._timers.halt_s, self._timers.halt_reason = self.config.drop_pause_s, 'drop'
+                self._enter(now, Stage.HALT, kickoff_side=Side.NONE, event='ball stuck')
+        else:
+            self._timers.slow_since_s = None
+
+    def _detect_goal(self, now: float, ball: BallState) -> Side:
+        if not self._timers.goal_armed:
+            return Side.NONE
+        side = goal_side(ball)
+        if side != self._timers.goal_candidate:
+            self._timers.goal_candidate = side
+            self._timers.goal_since_s = now
+        if side != Side.NONE and now - self._timers.goal_since_s >= self.config.goal_debounce_s:
+            return side
+        return Side.NONE
+
+    def _rearm_goal(self, ball: BallState) -> None:
+        # The detector is re-armed only once the ball is back on the table.
+        if not self._timers.goal_armed and field.in_field(ball.x_m, ball.y_m):
+            self._timers.goal_armed = True

@@ -1,0 +1,82 @@
+"""Illumination estimate of one camera frame from the table's green (beyond the paper, section 2.2).
+
+The paper's tracker used one user-set luminance threshold; in Singapore (section 4.4) the hall was
+darker than the threshold assumed and the tracker failed. Here the frame's own field pixels tell
+how bright the light is: a pixel is taken as table when it is clearly green (g > 1.5 r and
+g > 1.5 b, a ratio test that does not depend on the light level), and the median green value of
+those pixels in each vertical band of columns, divided by the nominal green
+(roboroos_common.appearance.FIELD_RGB), is the gain of that band. A straight line fitted through
+the band gains gives gain(u) per image column, which covers a uniform level change (0.4-1.3 of
+nominal), a left-right gradient and per-frame flicker. Thresholds and colour prototypes are applied
+to the pixel values divided by gain(u), i.e. to the image as it would look under nominal light.
+
+Units: gains are ratios (1.0 = nominal light); u is the image column (pixels).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import appearance
+
+_MIN_FIELD_PIXELS_PER_BAND = 20
+
+
+@dataclass(frozen=True)
+class LightEstimate:
+    """Gain of every image column relative to nominal light, and how it was found."""
+
+    gain_per_column: np.ndarray   # (W,) float32, ratio
+    level_ratio: float            # mean gain over the image
+    field_pixels: int             # sampled table pixels the estimate rests on
+
+    @property
+    def reliable(self) -> bool:
+        """False when too few table pixels were seen to trust the estimate."""
+        return self.field_pixels >= 2 * _MIN_FIELD_PIXELS_PER_BAND
+
+
+def nominal_light(width_px: int) -> LightEstimate:
+    """The estimate used when adaptive light is off: gain 1 everywhere."""
+    return LightEstimate(np.ones(width_px, dtype=np.float32), 1.0, 0)
+
+
+def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 3,
+                   min_gain_ratio: float = 0.1) -> LightEstimate:
+    """Gain per column of an RGB image from its table-green pixels.
+
+    Args:
+        image: (H, W, 3) uint8 RGB.
+        bands: number of vertical column bands whose median green is measured.
+        step_px: sampling step in both directions (every step-th row and column).
+        min_gain_ratio: lower bound of the returned gains (protects divisions).
+
+    Returns:
+        The estimate; with fewer than two usable bands the gain is uniform (the median of all
+        table pixels), and with no table pixels at all it is 1 (nominal light).
+    """
+    height, width = image.shape[:2]
+    sample = image[step_px // 2::step_px, step_px // 2::step_px].astype(np.int16)
+    r, g, b = sample[..., 0], sample[..., 1], sample[..., 2]
+    is_field = (2 * g > 3 * r) & (2 * g > 3 * b) & (g > 8)
+    cols = (np.arange(sample.shape[1]) * step_px + step_px // 2).astype(np.float64)
+    band_of_col = np.minimum((cols * bands / width).astype(int), bands - 1)
+    centres, gains = [], []
+    total = 0
+    nominal_green = float(appearance.FIELD_RGB[1])
+    for band in range(bands):
+        in_band = band_of_col == band
+        greens = g[:, in_band][is_field[:, in_band]]
+        total += greens.size
+        if greens.size >= _MIN_FIELD_PIXELS_PER_BAND:
+            centres.append(float(cols[in_band].mean()))
+            gains.append(float(np.median(greens)) / nominal_green)
+    u = np.arange(width, dtype=np.float64) + 0.5
+    if len(gains) >= 2:
+        slope, intercept = np.polyfit(np.array(centres) + 0.5, np.array(gains), 1)
+        gain = intercept + slope * u
+    elif total > 0:
+        gain = np.full(width, float(np.median(g[is_field])) / nominal_green)
+    else:
+        gain = np.ones(width)
+    gain = np.maximum(gain, min_gain_ratio).astype(np.float32)
+    return LightEstimate(gain, float(gain.mean()), int(total))

@@ -1,0 +1,180 @@
+"""Fixtures that run real node processes over DDS and always stop them.
+
+`graph` gives a test its own ROS_DOMAIN_ID (localhost-only discovery), starts node executables as
+real processes (`graph.start('roboroos_sim', 'sim_node', params={...})`), and owns a probe node in
+the test process to wait for topics, publish and collect messages. Every process it started is
+stopped when the test ends, passes, fails or is interrupted; a process that died early fails the
+test with the end of its log.
+"""
+import itertools
+import os
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, qos_profile_system_default
+
+from roboroos_common.launching import NodeProcess, start_node
+
+# Domain ids 101-230 for tests, offset by pid so concurrent suites on one machine do not meet.
+_DOMAIN_BASE = 101
+_DOMAIN_SPAN = 130
+_domains = itertools.count((os.getpid() * 17) % _DOMAIN_SPAN)
+
+
+def next_domain_id() -> int:
+    return _DOMAIN_BASE + next(_domains) % _DOMAIN_SPAN
+
+
+class WaitTimeout(AssertionError):
+    """A wait ran past its deadline; the message says what was awaited."""
+
+
+class Graph:
+    """Node processes plus an in-process probe node, on one isolated domain."""
+
+    def __init__(self, domain_id: int, log_dir: Path):
+        self.domain_id = domain_id
+        self.log_dir = log_dir
+        self.processes: list[NodeProcess] = []
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node('test_probe', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._lock = threading.Lock()
+        self._spinner = threading.Thread(target=self._spin, daemon=True)
+        self._spinner.start()
+
+    def _spin(self) -> None:
+        while self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.05)
+            except Exception:  # context shut down under us at teardown
+                if self.context.ok():
+                    raise
+
+    def start(self, package: str, executable: str, **kwargs) -> NodeProcess:
+        """Start `package executable` on this graph's domain (see launching.start_node)."""
+        process = start_node(package, executable, self.domain_id, self.log_dir, **kwargs)
+        self.processes.append(process)
+        return process
+
+    def check_alive(self) -> None:
+        """Fail with the log tail of any started process that has exited."""
+        for process in self.processes:
+            if not process.alive():
+                raise AssertionError(
+                    f'{process.label} exited with {process.popen.returncode}:\n'
+                    f'{process.log_tail()}')
+
+    def wait_for_topic(self, topic: str, timeout_s: float = 15.0, publishers: int = 1) -> str:
+        """Wait until `topic` has at least `publishers` publishers; returns its type name."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            self.check_alive()
+            infos = self.node.get_publishers_info_by_topic(topic)
+            if len(infos) >= publishers:
+                return infos[0].topic_type
+            time.sleep(0.1)
+        raise WaitTimeout(f'no publisher on {topic} after {timeout_s} s; known topics: '
+                          f'{sorted(n for n, _ in self.node.get_topic_names_and_types())}'
+                          + self._logs())
+
+    def wait_for_node(self, fully_qualified_name: str, timeout_s: float = 15.0) -> None:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            self.check_alive()
+            names = {ns.rstrip('/') + '/' + n
+                     for n, ns in self.node.get_node_names_and_namespaces()}
+            if fully_qualified_name in names:
+                return
+            time.sleep(0.1)
+        raise WaitTimeout(f'node {fully_qualified_name} did not appear in {timeout_s} s'
+                          + self._logs())
+
+    def collect(self, topic: str, msg_type, count: int = 1, timeout_s: float = 15.0,
+                qos: QoSProfile = qos_profile_system_default, until=None) -> list:
+        """Receive `count` messages on `topic` (or until until(msg) is true), or fail.
+
+        Returns the messages received, in order.
+        """
+        received = []
+        done = threading.Event()
+
+        def on_message(msg) -> None:
+            with self._lock:
+                if done.is_set():
+                    return
+                received.append(msg)
+                if (until is not None and until(msg)) or (until is None and len(received) >= count):
+                    done.set()
+
+        subscription = self.node.create_subscription(msg_type, topic, on_message, qos)
+        try:
+            deadline = time.monotonic() + timeout_s
+            while not done.wait(0.1):
+                self.check_alive()
+                if time.monotonic() > deadline:
+                    what = 'the awaited message' if until else f'{count} messages'
+                    raise WaitTimeout(f'{topic}: got {len(received)} messages in {timeout_s} s, '
+                                      f'wanted {what}' + self._logs())
+        finally:
+            self.node.destroy_subscription(subscription)
+        return list(received)
+
+    def publisher(self, topic: str, msg_type, qos: QoSProfile = qos_profile_system_default):
+        return self.node.create_publisher(msg_type, topic, qos)
+
+    def _logs(self) -> str:
+        return ''.join(f'\n--- {p.label} (pid {p.pid}) log tail ---\n{p.log_tail(15)}'
+                       for p in self.processes)
+
+    def close(self) -> None:
+        for process in reversed(self.processes):
+            process.stop()
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self._spinner.join(timeout=2.0)
+
+
+@pytest.fixture
+def graph(tmp_path):
+    """An isolated ROS graph for one test; every process it starts is stopped afterwards."""
+    instance = Graph(next_domain_id(), tmp_path / 'logs')
+    try:
+        yield instance
+    finally:
+        instance.close()
+
+
+def _leftover_node_processes() -> list[str]:
+    """Command lines of running roboroos node executables (<prefix>/lib/roboroos_*/...)."""
+    found = []
+    for proc in Path('/proc').iterdir():
+        if not proc.name.isdigit() or int(proc.name) == os.getpid():
+            continue
+        try:
+            cmdline = (proc / 'cmdline').read_bytes().replace(b'\0', b' ').decode(errors='replace')
+            state = (proc / 'stat').read_text().rsplit(')', 1)[1].split()[0]
+        except (FileNotFoundError, ProcessLookupError, PermissionError):
+            continue
+        if '/lib/roboroos_' in cmdline and state != 'Z':
+            found.append(f'{proc.name}: {cmdline.strip()}')
+    return found
+
+
+@pytest.fixture(scope='session', autouse=True)
+def no_node_left_behind():
+    """After the graph tests, no roboroos node process may still run."""
+    yield
+    deadline = time.monotonic() + 5.0
+    while _leftover_node_processes() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    leftovers = _leftover_node_processes()
+    assert not leftovers, 'node processes left running:\n' + '\n'.join(leftovers)

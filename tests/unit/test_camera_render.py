@@ -1,0 +1,138 @@
+"""The overhead camera renderer: determinism, geometry against the truth, lighting, sub-pixels."""
+import math
+
+import numpy as np
+import pytest
+
+from roboroos_common import appearance, field
+from roboroos_sim import camera_render
+
+LIGHTING_PROFILES = camera_render.LIGHTING_PROFILES
+Lighting = camera_render.Lighting
+RenderError = camera_render.RenderError
+RobotPose = camera_render.RobotPose
+draw_scene = camera_render.draw_scene
+render_frame = camera_render.render_frame
+
+CAMERA = camera_render.DEFAULT_CAMERA
+NOISELESS = Lighting(noise_std=0.0)
+
+
+def make_robot(team='ours', robot_id=1, x_m=0.3, y_m=-0.2, heading_rad=0.7):
+    return RobotPose(team, robot_id, x_m, y_m, heading_rad)
+
+
+def pixel_of(x_m, y_m):
+    u, v = CAMERA.field_to_pixel(x_m, y_m)
+    return int(math.floor(v)), int(math.floor(u))
+
+
+def colour_distance(image, row, col, rgb):
+    return float(np.abs(image[row, col].astype(float) - np.array(rgb, float)).max())
+
+
+def test_shape_and_dtype():
+    image = render_frame([make_robot()], (0.0, 0.0), LIGHTING_PROFILES['nominal'],
+                         np.random.default_rng(0))
+    assert image.shape == (217, 376, 3)
+    assert image.dtype == np.uint8
+
+
+def test_same_seed_gives_identical_frames_and_other_seeds_differ():
+    robots = [make_robot(), make_robot('theirs', 2, -0.5, 0.4, -1.0)]
+    lighting = LIGHTING_PROFILES['flicker']
+    a = [render_frame(robots, (0.1, 0.1), lighting, np.random.default_rng(7)) for _ in range(2)]
+    assert np.array_equal(a[0], a[1])
+    b = render_frame(robots, (0.1, 0.1), lighting, np.random.default_rng(8))
+    assert not np.array_equal(a[0], b)
+
+
+@pytest.mark.parametrize('heading_rad', [0.0, 0.7, 2.5, -1.9, math.pi])
+def test_markers_where_the_truth_says(heading_rad):
+    robot = make_robot(heading_rad=heading_rad)
+    image = draw_scene([robot], None)
+    offset = appearance.MARKER_OFFSET_M
+    front = pixel_of(robot.x_m + offset * math.cos(heading_rad),
+                     robot.y_m + offset * math.sin(heading_rad))
+    back = pixel_of(robot.x_m - offset * math.cos(heading_rad),
+                    robot.y_m - offset * math.sin(heading_rad))
+    assert colour_distance(image, *front, appearance.OUR_FRONT_MARKER_RGB) < 8
+    assert colour_distance(image, *back, appearance.OUR_BACK_MARKER_RGB) < 8
+    # between the markers' edges and the cover's end: black cover
+    side = pixel_of(robot.x_m - 0.05 * math.sin(heading_rad),
+                    robot.y_m + 0.05 * math.cos(heading_rad))
+    assert colour_distance(image, *side, appearance.OUR_COVER_RGB) < 8
+
+
+def test_opponent_cover_and_marker_and_ball():
+    robot = make_robot('theirs', 3, -0.8, 0.5, 0.4)
+    image = draw_scene([robot], (0.9, -0.3))
+    assert colour_distance(image, *pixel_of(-0.8, 0.5), appearance.THEIR_MARKER_RGB) < 8
+    corner_x = -0.8 + 0.06 * math.cos(0.4) - 0.0 * math.sin(0.4)
+    corner_y = 0.5 + 0.06 * math.sin(0.4)
+    assert colour_distance(image, *pixel_of(corner_x, corner_y), appearance.THEIR_COVER_RGB) < 8
+    assert colour_distance(image, *pixel_of(0.9, -0.3), appearance.BALL_RGB) < 40
+
+
+def test_static_scene_table_walls_goals():
+    image = draw_scene([], None)
+    assert colour_distance(image, *pixel_of(0.0, 0.0), appearance.FIELD_RGB) == 0
+    wall_y = field.FIELD_WIDTH_M / 2.0 + field.WALL_THICKNESS_M / 2.0
+    assert colour_distance(image, *pixel_of(0.5, wall_y), appearance.WALL_RGB) == 0
+    goal_x = field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M / 2.0
+    for sign in (-1, 1):
+        assert colour_distance(image, *pixel_of(sign * goal_x, 0.0), appearance.GOAL_RGB) == 0
+        # behind the table's end wall beside the goal: not goal floor
+        assert colour_distance(image, *pixel_of(sign * goal_x, 0.5), appearance.GOAL_RGB) > 20
+
+
+def test_sub_pixel_motion_moves_the_centroid():
+    background = draw_scene([], None).astype(float)
+    rows, cols = np.mgrid[0:CAMERA.height_px, 0:CAMERA.width_px]
+    errors = []
+    for step in range(6):
+        x_m = 0.1 + step * CAMERA.metres_per_pixel / 5.0
+        weight = np.abs(draw_scene([], (x_m, 0.2)).astype(float) - background).sum(axis=2)
+        u = float((weight * (cols + 0.5)).sum() / weight.sum())
+        errors.append(u - CAMERA.field_to_pixel(x_m, 0.2)[0])
+    assert max(abs(e) for e in errors) < 0.05   # pixels
+
+
+def test_lighting_level_gradient_and_noise():
+    nominal = draw_scene([], None).astype(float)
+    rng = np.random.default_rng(1)
+    low = render_frame([], None, Lighting(level_ratio=0.4, noise_std=0.0), rng).astype(float)
+    inside = nominal > 20
+    ratio = low[inside] / nominal[inside]
+    assert abs(float(np.median(ratio)) - 0.4) < 0.02
+    grad = render_frame([], None, Lighting(gradient_ratio=0.5, noise_std=0.0), rng).astype(float)
+    row = CAMERA.height_px // 2
+    left, right = grad[row, 40, 1] / nominal[row, 40, 1], grad[row, 335, 1] / nominal[row, 335, 1]
+    assert right > left + 0.3
+    noisy = render_frame([], None, Lighting(noise_std=5.0), rng).astype(float)
+    residual = (noisy - nominal)[inside & (nominal < 200)]
+    assert abs(float(residual.std()) - 5.0) < 0.3
+    assert abs(float(residual.mean())) < 0.2
+
+
+def test_flicker_changes_level_between_frames():
+    rng = np.random.default_rng(3)
+    lighting = Lighting(flicker_ratio=0.2, noise_std=0.0)
+    means = [float(render_frame([], None, lighting, rng).mean()) for _ in range(10)]
+    assert max(means) - min(means) > 5.0
+
+
+def test_profiles_validate_and_bad_lighting_reported():
+    for name in ('nominal', 'low', 'bright', 'gradient', 'flicker'):
+        assert LIGHTING_PROFILES[name].validate() == []
+    assert LIGHTING_PROFILES['low'].level_ratio == pytest.approx(0.4)
+    assert LIGHTING_PROFILES['bright'].level_ratio == pytest.approx(1.3)
+    assert Lighting(level_ratio=float('nan')).validate()
+    assert Lighting(noise_std=-1.0).validate()
+
+
+def test_bad_robot_rejected():
+    with pytest.raises(RenderError):
+        draw_scene([make_robot(team='blue')], None)
+    with pytest.raises(RenderError):
+        draw_scene([make_robot(x_m=float('nan'))], None)
