@@ -3,11 +3,23 @@ import math
 
 import numpy as np
 import pytest
+from roboroos_sim.referee import (
+    TEAM_OURS,
+    TEAM_THEIRS,
+    BallState,
+    Referee,
+    RefereeConfig,
+    RobotPose,
+    Side,
+    Stage,
+    WorldState,
+    drop_ball_placement,
+    goal_side,
+    kickoff_formation,
+    nearest_neutral_spot,
+)
 
 from roboroos_common import field
-from roboroos_sim.referee import (
-    TEAM_OURS, TEAM_THEIRS, BallState, Referee, RefereeConfig, RobotPose, Side, Stage,
-    WorldState, drop_ball_placement, goal_side, kickoff_formation, nearest_neutral_spot)
 
 DT_S = 0.01
 HALF_L = field.FIELD_LENGTH_M / 2.0

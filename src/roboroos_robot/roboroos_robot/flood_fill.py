@@ -195,3 +195,21 @@ def straight_run(values: np.ndarray, start: field.Cell, step: int, max_cells: in
         col, row = col + dcol, row + drow
         count += 1
     return count
+
+
+def nearest_free_cell(obstacles: np.ndarray, cell: field.Cell) -> field.Cell | None:
+    """The free cell nearest (in metres, centre to centre) to cell; cell itself if free.
+
+    The kicking routine uses it when its kick point falls on a blocked cell (e.g. next to a wall):
+    it then heads for the nearest cell it may enter, and says so by the goal cell it reports.
+    Returns None when every cell is blocked.
+    """
+    if not obstacles[cell.row, cell.col]:
+        return cell
+    rows, cols = np.nonzero(~obstacles)
+    if rows.size == 0:
+        return None
+    distance_sq = (((cols - cell.col) * field.CELL_LENGTH_M) ** 2
+                   + ((rows - cell.row) * field.CELL_WIDTH_M) ** 2)
+    best = int(np.argmin(distance_sq))
+    return field.Cell(int(cols[best]), int(rows[best]))

@@ -9,7 +9,7 @@ in a smooth transition ... The schemas also have variable acceleration and veloc
 Profile (trapezoidal, shaped by the remaining length d measured from the encoders): the set-point
 speed moves toward
 
-    v_target = sign(d) * min(v_max, sqrt(2 a_max |d|))
+    v_target = sign(d) * min(v_max, sqrt(2 a_max |d|))     (exactly: its discrete form below)
 
 by at most a_max * dt per tick, dt the measured tick length. sqrt(2 a |d|) is the highest speed
 from which the robot can still stop in |d| at deceleration a, so a short schema is a triangle, a
@@ -102,8 +102,13 @@ def profile_speed(current: float, remaining: float, max_speed: float, max_accel:
         max_speed, max_accel: profile limits (> 0).
         dt_s: measured tick length (s).
     """
-    stop_speed = math.sqrt(2.0 * max_accel * abs(remaining))
-    target = math.copysign(min(max_speed, stop_speed), remaining)
+    # sqrt(2 a d): still able to stop in d; the discrete version for a tick of dt, from
+    # v dt + v^2 / 2a = d, keeps a long tick from carrying the robot past the end
+    distance = abs(remaining)
+    half_step = max_accel * dt_s / 2.0
+    stop_speed = math.sqrt(2.0 * max_accel * distance + half_step * half_step) - half_step
+    target = math.copysign(min(max_speed, stop_speed, distance / dt_s if dt_s > 0 else 0.0),
+                           remaining)
     return approach(current, target, max_accel * dt_s)
 
 

@@ -29,8 +29,8 @@ from .schemas import Odometry
 class ServoConfig:
     """PI gains (duty per m/s, duty per m), feed-forward limits and speed window."""
 
-    kp_gain: float = 3.0
-    ki_gain: float = 30.0
+    kp_gain: float = 8.0
+    ki_gain: float = 20.0
     top_speed_mps: float = robot_hardware.FIELD_TOP_SPEED_MPS
     max_accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2
     accel_ff_gain: float = 1.0

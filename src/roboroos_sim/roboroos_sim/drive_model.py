@@ -44,7 +44,7 @@ SKID_SLIP_MPS = 0.01                # Coulomb friction regularised below this sp
 YAW_SLIP_RADPS = 0.1
 FIELD_ROBOT_MASS_KG = 0.80
 GOALKEEPER_MASS_KG = 1.10
-GOALKEEPER_SCRUB_RATIO = 0.5        # yaw scrub torque / (mu N d): the extra wheel pair resisting
+GOALKEEPER_SCRUB_RATIO = 0.75       # yaw scrub torque / (mu N d): the extra wheel pair resisting
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ GOALKEEPER = design_spec('goalkeeper', GOALKEEPER_MASS_KG,
 
 @dataclass(frozen=True)
 class DriveForces:
-    """Floor forces on the body (body frame, resultant at the centre of mass) and new wheel state."""
+    """Floor forces on the body (body frame, resultant at the centre of mass), new wheel state."""
 
     force_x_n: float
     force_y_n: float

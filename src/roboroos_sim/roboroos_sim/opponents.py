@@ -17,12 +17,13 @@ Strategies (chosen by name, every random source seeded):
 
 Low level (DiffDriveController): a go-to-pose law on the pose error. With bearing error alpha to
 the target point and distance d,
-    v = min(v_target, k_p d, sqrt(2 a d)) max(0, cos alpha),   omega = k_theta alpha,
+    v = min(v_target, max(v_min, min(k_p d, sqrt(2 a d)))) max(0, cos alpha)^2,
+    omega = k_theta alpha,
 driving backwards when the target is behind (|alpha| > pi/2, with hysteresis), then turning in
 place to the target heading. Wheel speeds v -+ omega b/2 (track b) are scaled to the robot's
 speed limit, rate-limited to accel_mps2 with the measured time step, and converted to PWM by
 feed-forward: the motor model settles at top_speed_mps for PWM 1.0 and (back-EMF, linear)
-proportionally below it, so pwm = v_wheel / top_speed_mps.
+above a deadband that balances the skid drag, so pwm = d + (1 - d) v_wheel / top_speed_mps.
 """
 import math
 from dataclasses import dataclass
@@ -30,8 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field, robot_hardware
-from roboroos_sim.referee import (
-    TEAM_THEIRS, RefereeState, RobotPose, Side, Stage, WorldState)
+from roboroos_sim.referee import TEAM_THEIRS, RefereeState, RobotPose, Side, Stage, WorldState
 
 STRATEGIES = ('static', 'wander', 'chaser')
 STOP_STAGES = (Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME, Stage.FULL_TIME)
@@ -39,7 +39,7 @@ HALF_LENGTH_M = field.FIELD_LENGTH_M / 2.0
 HALF_WIDTH_M = field.FIELD_WIDTH_M / 2.0
 
 
-class UnknownStrategy(ValueError):
+class UnknownStrategyError(ValueError):
     """A strategy name that is not one of STRATEGIES."""
 
 
@@ -71,10 +71,14 @@ class ControllerConfig:
     position_gain: float = 3.0            # (1/s) speed per metre of distance
     heading_gain: float = 6.0             # (1/s) turn rate per radian of error
     max_turn_rate_radps: float = 8.0
+    min_turn_rate_radps: float = 1.0      # turning in place never slower than this
     position_tolerance_m: float = 0.02    # arrived: stop driving, align heading
     resume_tolerance_m: float = 0.05      # holding: drive again when pushed this far
     heading_tolerance_rad: float = 0.08
     accel_mps2: float = 3.0               # wheel speed rate limit, below the traction limit
+    min_speed_mps: float = 0.1            # creep speed for the last centimetres
+    field_deadband_ratio: float = 0.08    # PWM that just balances a field robot's skid drag
+    keeper_deadband_ratio: float = 0.0    # the keeper has no skids
     allow_reverse: bool = True
     reverse_hysteresis_rad: float = 0.3
 
@@ -85,6 +89,10 @@ class ControllerConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 errors.append(f'{name} {value} must be > 0')
+        for name in ('field_deadband_ratio', 'keeper_deadband_ratio'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0.0 <= value < 0.5):
+                errors.append(f'{name} {value} must be in [0, 0.5)')
         if not self.resume_tolerance_m >= self.position_tolerance_m:
             errors.append(f'resume_tolerance_m {self.resume_tolerance_m} must be >= '
                           f'position_tolerance_m {self.position_tolerance_m}')
@@ -98,17 +106,26 @@ def top_speed_mps(robot_id: int) -> float:
     return robot_hardware.FIELD_TOP_SPEED_MPS
 
 
+def deadband_ratio(robot_id: int, config: ControllerConfig) -> float:
+    """PWM that balances this robot's constant drag (feed-forward offset)."""
+    if robot_id == field.GOALKEEPER_ID:
+        return config.keeper_deadband_ratio
+    return config.field_deadband_ratio
+
+
 class DiffDriveController:
     """Pose error -> wheel PWM for one robot; keeps its last wheel speeds for the rate limit."""
 
-    def __init__(self, config: ControllerConfig, top_speed: float,
+    def __init__(self, config: ControllerConfig, top_speed: float, deadband_ratio: float = 0.0,
                  track_m: float = robot_hardware.WHEEL_TRACK_M):
         self.config = config
         self.top_speed_mps = top_speed
+        self.deadband_ratio = deadband_ratio
         self.track_m = track_m
         self._wheels_mps = (0.0, 0.0)
         self._reverse = False
         self._holding = False
+        self._held_xy_m = (math.nan, math.nan)
 
     def reset(self) -> None:
         """Forget the last command (after a stop the robot starts from rest)."""
@@ -120,6 +137,9 @@ class DiffDriveController:
         cfg = self.config
         dx, dy = target.x_m - pose.x_m, target.y_m - pose.y_m
         distance = math.hypot(dx, dy)
+        if math.hypot(target.x_m - self._held_xy_m[0],
+                      target.y_m - self._held_xy_m[1]) > cfg.position_tolerance_m:
+            self._holding = False   # a new target: hold only once it is reached
         tolerance = cfg.resume_tolerance_m if self._holding else cfg.position_tolerance_m
         v = omega = 0.0
         if distance > tolerance:
@@ -132,16 +152,18 @@ class DiffDriveController:
             direction = -1.0 if self._reverse else 1.0
             if self._reverse:
                 alpha = field.wrap_angle(alpha - math.pi)
-            speed = min(target.speed_mps, cfg.position_gain * distance,
-                        math.sqrt(2.0 * cfg.accel_mps2 * distance))
+            speed = min(target.speed_mps, max(cfg.min_speed_mps, min(
+                cfg.position_gain * distance, math.sqrt(2.0 * cfg.accel_mps2 * distance))))
             v = direction * speed * max(0.0, math.cos(alpha)) ** 2
             omega = cfg.heading_gain * alpha
         else:
             self._holding = True
+            self._held_xy_m = (target.x_m, target.y_m)
             if target.heading_rad is not None:
                 error = field.wrap_angle(target.heading_rad - pose.heading_rad)
                 if abs(error) > cfg.heading_tolerance_rad:
-                    omega = cfg.heading_gain * error
+                    omega = math.copysign(max(cfg.min_turn_rate_radps,
+                                              cfg.heading_gain * abs(error)), error)
         omega = max(-cfg.max_turn_rate_radps, min(cfg.max_turn_rate_radps, omega))
         left = v - omega * self.track_m / 2.0
         right = v + omega * self.track_m / 2.0
@@ -161,7 +183,20 @@ class DiffDriveController:
         ramped = tuple(last + max(-max_change, min(max_change, want - last))
                        for last, want in zip(self._wheels_mps, wanted, strict=True))
         self._wheels_mps = ramped
-        return WheelPwm(*(max(-1.0, min(1.0, speed / self.top_speed_mps)) for speed in ramped))
+        return WheelPwm(*(self.feed_forward_pwm(speed) for speed in ramped))
+
+    def feed_forward_pwm(self, wheel_mps: float) -> float:
+        """PWM at which a wheel settles at wheel_mps: deadband + (1 - deadband) v / v_top.
+
+        A motor with back-EMF gives force F_stall (pwm - v / v_free); it balances the constant
+        skid drag F_d at pwm = F_d / F_stall + v / v_free, and PWM 1.0 settles at v_top, so
+        v_free = v_top / (1 - deadband). The deadband is faded in over 1 cm/s (where the
+        simulator's skid friction is regularised) so that a zero command is a zero PWM.
+        """
+        fade = max(-1.0, min(1.0, wheel_mps / 0.01))
+        pwm = (self.deadband_ratio * fade
+               + (1.0 - self.deadband_ratio) * wheel_mps / self.top_speed_mps)
+        return max(-1.0, min(1.0, pwm))
 
 
 def clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
@@ -232,7 +267,7 @@ class Strategy:
         raise NotImplementedError
 
     def kickoff_takers(self, world: WorldState) -> set[int]:
-        """Robots allowed to move during our team's... their kickoff (default: none)."""
+        """Robots allowed to move while their side takes a kickoff (default: none)."""
         return set()
 
 
@@ -339,8 +374,8 @@ class ChaserStrategy(Strategy):
         if along > -0.5 * behind:
             # beside or in front of the ball: go round it on the side the robot is on
             side = 1.0 if lateral >= 0.0 else -1.0
-            x, y = clamp_to_field(bx + side * nx * (behind + 0.05) - dx * 0.5 * behind,
-                                  by + side * ny * (behind + 0.05) - dy * 0.5 * behind,
+            x, y = clamp_to_field(bx + side * nx * (behind + 0.05) - dx * behind,
+                                  by + side * ny * (behind + 0.05) - dy * behind,
                                   field.ROBOT_WIDTH_M / 2.0)
             return Target(x, y, None, cfg.approach_speed_mps)
         x, y = clamp_to_field(bx - dx * behind, by - dy * behind, field.ROBOT_WIDTH_M / 2.0)
@@ -397,11 +432,11 @@ def make_strategy(name: str, config: StrategyConfig) -> Strategy:
     """The strategy called name.
 
     Raises:
-        UnknownStrategy: name is not one of STRATEGIES.
+        UnknownStrategyError: name is not one of STRATEGIES.
     """
     kinds = {'static': StaticStrategy, 'wander': WanderStrategy, 'chaser': ChaserStrategy}
     if name not in kinds:
-        raise UnknownStrategy(f'strategy {name!r} is not one of {", ".join(STRATEGIES)}')
+        raise UnknownStrategyError(f'strategy {name!r} is not one of {", ".join(STRATEGIES)}')
     return kinds[name](config)
 
 
@@ -410,8 +445,10 @@ class OpponentTeam:
 
     def __init__(self, strategy: Strategy, controller_config: ControllerConfig):
         self.strategy = strategy
-        self.controllers = {i: DiffDriveController(controller_config, top_speed_mps(i))
-                            for i in range(field.TEAM_SIZE)}
+        self.controllers = {
+            i: DiffDriveController(controller_config, top_speed_mps(i),
+                                   deadband_ratio(i, controller_config))
+            for i in range(field.TEAM_SIZE)}
         self.last_targets: dict[int, Target | None] = {}
 
     def step(self, world: WorldState, referee: RefereeState | None,

@@ -1,0 +1,291 @@
+#!/usr/bin/env python3
+"""Accuracy, identity keeping and speed of the vision tracker on rendered scenes (issue 4).
+
+Runs the real camera renderer (roboroos_sim.camera_render) and the real tracker
+(roboroos_vision.tracker) on seeded scenes of moving robots, under each lighting profile, and prints
+one row per profile:
+
+- detection: fraction of (frame, robot) pairs where a valid track lies within 30 mm of the truth
+  (our five robots and the five opponents counted separately);
+- position RMS (mm) and heading RMS (deg) of our robots (opponents' position RMS too);
+- identity swaps: how many times the track on one of our robots carries another id than the one
+  it was first given (frames to recover: the longest such stretch, '-' when none);
+- per-frame processing time of Tracker.process (median, p99, ms; one core, this machine).
+
+Scenes: our robots 0, 3, 4 and the five opponents random-walk (speed <= --max-speed m/s, smooth
+accelerations, kept >= 0.2 m from every robot and inside the table); our robots 1 and 2 repeat
+scripted encounters in random places and directions: a close pass (opposite lanes 0.125 m apart,
+i.e. 5 mm between the covers), an escort (side by side in the same direction, then diverging) and
+a head-on collision (they stop touching, wait and back off). The ball random-walks faster.
+
+Usage: .venv/bin/python scripts/eval_vision.py [--frames 1000] [--seed 1] [--profiles a,b]
+"""
+import argparse
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+from roboroos_common import field
+from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
+from roboroos_vision.tracker import SWAP_RECOVERED, SUSPECTED_SWAP, Tracker, TrackerConfig
+
+FRAME_INTERVAL_S = 0.04
+MIN_SEPARATION_M = 0.20
+LANE_OFFSET_M = 0.0625      # half of the 0.125 m between lane centres
+TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
+MATCH_RADIUS_M = 0.03
+HALF_L = field.FIELD_LENGTH_M / 2.0 - 0.12
+HALF_W = field.FIELD_WIDTH_M / 2.0 - 0.12
+
+
+class Scene:
+    """Ground-truth motion of 10 robots and the ball, 25 Hz."""
+
+    def __init__(self, rng: np.random.Generator, max_speed_mps: float):
+        self.rng = rng
+        self.max_speed = max_speed_mps
+        self.poses = {}   # (team, id) -> [x, y, heading]
+        self.vel = {}
+        xs = np.linspace(-1.0, 1.0, 5)
+        for i in range(5):
+            self.poses[('ours', i)] = [xs[i], -0.35, rng.uniform(-math.pi, math.pi)]
+            self.poses[('theirs', i)] = [xs[i] + 0.1, 0.35, rng.uniform(-math.pi, math.pi)]
+        for key in self.poses:
+            self.vel[key] = np.zeros(2)
+        self.ball = np.array([0.0, 0.0])
+        self.ball_vel = np.zeros(2)
+        self.script = []
+        self.scripted = {('ours', 1), ('ours', 2)}
+
+    # -- scripted encounters of our robots 1 and 2 --------------------------------------
+    def _plan_episode(self) -> None:
+        rng = self.rng
+        kind = rng.choice(['pass', 'escort', 'collision'])
+        centre = np.array([rng.uniform(-0.7, 0.7), rng.uniform(-0.25, 0.25)])
+        phi = rng.uniform(-math.pi, math.pi)
+        speed = rng.uniform(0.4, min(1.5, self.max_speed))
+        rot = np.array([[math.cos(phi), -math.sin(phi)], [math.sin(phi), math.cos(phi)]])
+        n = max(2, int(0.8 / speed / FRAME_INTERVAL_S))
+        if kind == 'pass':
+            a0, a1 = (-0.4, LANE_OFFSET_M), (0.4, LANE_OFFSET_M)
+            b0, b1 = (0.4, -LANE_OFFSET_M), (-0.4, -LANE_OFFSET_M)
+            ha, hb = 0.0, math.pi
+            legs = [(a0, a1, b0, b1, n)]
+        elif kind == 'escort':
+            a0, a1 = (-0.4, LANE_OFFSET_M), (0.4, LANE_OFFSET_M + 0.2)
+            b0, b1 = (-0.4, -LANE_OFFSET_M), (0.4, -LANE_OFFSET_M - 0.2)
+            ha = hb = 0.0
+            mid = max(2, n // 2)
+            legs = [(a0, (0.0, LANE_OFFSET_M), b0, (0.0, -LANE_OFFSET_M), mid),
+                    ((0.0, LANE_OFFSET_M), a1, (0.0, -LANE_OFFSET_M), b1, mid)]
+        else:
+            touch = TOUCH_SEPARATION_M / 2.0
+            a0, b0 = (-0.4, 0.0), (0.4, 0.0)
+            ha, hb = 0.0, math.pi
+            half = max(2, n // 2)
+            legs = [(a0, (-touch, 0.0), b0, (touch, 0.0), half),
+                    ((-touch, 0.0), (-touch, 0.0), (touch, 0.0), (touch, 0.0), 10),
+                    ((-touch, 0.0), (-0.3, 0.0), (touch, 0.0), (0.3, 0.0), half)]
+        steps = []
+        for pa0, pa1, pb0, pb1, count in legs:
+            for k in range(count):
+                s = (k + 1) / count
+                pa = centre + rot @ (np.array(pa0) + s * (np.subtract(pa1, pa0)))
+                pb = centre + rot @ (np.array(pb0) + s * (np.subtract(pb1, pb0)))
+                steps.append((pa, pb))
+        start_a = centre + rot @ np.array(legs[0][0])
+        start_b = centre + rot @ np.array(legs[0][2])
+        self.script = [('transit', start_a, start_b, ha + phi, hb + phi)] + [
+            ('move', pa, pb, ha + phi, hb + phi) for pa, pb in steps]
+
+    def _move_scripted(self) -> None:
+        if not self.script:
+            self._plan_episode()
+        kind, pa, pb, ha, hb = self.script[0]
+        a, b = self.poses[('ours', 1)], self.poses[('ours', 2)]
+        if kind == 'transit':
+            step = self.max_speed * 0.8 * FRAME_INTERVAL_S
+            done = True
+            for pose, target, heading in ((a, pa, ha), (b, pb, hb)):
+                delta = np.subtract(target, pose[:2])
+                dist = float(np.hypot(*delta))
+                if dist > step:
+                    pose[0] += delta[0] / dist * step
+                    pose[1] += delta[1] / dist * step
+                    done = False
+                else:
+                    pose[0], pose[1] = target
+                turn = math.remainder(heading - pose[2], 2 * math.pi)
+                limit = 6.0 * FRAME_INTERVAL_S
+                if abs(turn) > limit:
+                    done = False
+                pose[2] = math.remainder(pose[2] + max(-limit, min(limit, turn)), 2 * math.pi)
+            self._separate(('ours', 2), [('ours', 1)])
+            if done:
+                self.script.pop(0)
+        else:
+            a[0], a[1], a[2] = pa[0], pa[1], ha
+            b[0], b[1], b[2] = pb[0], pb[1], hb
+            self.script.pop(0)
+
+    def _separate(self, key, others) -> None:
+        pose = self.poses[key]
+        for other in others:
+            if other == key:
+                continue
+            o = self.poses[other]
+            delta = np.array([pose[0] - o[0], pose[1] - o[1]])
+            dist = float(np.hypot(*delta))
+            if dist < MIN_SEPARATION_M:
+                direction = delta / dist if dist > 1e-9 else np.array([1.0, 0.0])
+                pose[0] = o[0] + direction[0] * MIN_SEPARATION_M
+                pose[1] = o[1] + direction[1] * MIN_SEPARATION_M
+                self.vel[key] = self.vel[key] + direction * 0.3
+        pose[0] = float(np.clip(pose[0], -HALF_L, HALF_L))
+        pose[1] = float(np.clip(pose[1], -HALF_W, HALF_W))
+
+    def step(self) -> None:
+        self._move_scripted()
+        rng = self.rng
+        for key, pose in self.poses.items():
+            if key in self.scripted:
+                continue
+            vel = self.vel[key] + rng.normal(0.0, 3.0, 2) * FRAME_INTERVAL_S
+            speed = float(np.hypot(*vel))
+            if speed > self.max_speed:
+                vel *= self.max_speed / speed
+            for axis, limit in ((0, HALF_L), (1, HALF_W)):
+                if abs(pose[axis] + vel[axis] * FRAME_INTERVAL_S) > limit:
+                    vel[axis] = -vel[axis]
+            self.vel[key] = vel
+            pose[0] += vel[0] * FRAME_INTERVAL_S
+            pose[1] += vel[1] * FRAME_INTERVAL_S
+            if speed > 0.05:
+                target = math.atan2(vel[1], vel[0])
+                turn = math.remainder(target - pose[2], 2 * math.pi)
+                limit = 8.0 * FRAME_INTERVAL_S
+                pose[2] = math.remainder(pose[2] + max(-limit, min(limit, turn)), 2 * math.pi)
+            self._separate(key, list(self.poses))
+        self.ball_vel = self.ball_vel + rng.normal(0.0, 6.0, 2) * FRAME_INTERVAL_S
+        speed = float(np.hypot(*self.ball_vel))
+        if speed > 2.0:
+            self.ball_vel *= 2.0 / speed
+        self.ball += self.ball_vel * FRAME_INTERVAL_S
+        for pose in self.poses.values():
+            delta = self.ball - pose[:2]
+            dist = float(np.hypot(*delta))
+            if dist < 0.12:
+                self.ball = np.array(pose[:2]) + (delta / max(dist, 1e-9)) * 0.12
+                self.ball_vel = -self.ball_vel
+        for axis, limit in ((0, HALF_L + 0.08), (1, HALF_W + 0.08)):
+            if abs(self.ball[axis]) > limit:
+                self.ball[axis] = math.copysign(limit, self.ball[axis])
+                self.ball_vel[axis] = -self.ball_vel[axis]
+
+    def robots(self) -> list:
+        return [RobotPose(team, i, p[0], p[1], p[2]) for (team, i), p in self.poses.items()]
+
+
+def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float) -> dict:
+    rng = np.random.default_rng(seed)
+    scene = Scene(rng, max_speed_mps)
+    render_rng = np.random.default_rng(seed + 1000)
+    tracker = Tracker(TrackerConfig())
+    lighting = LIGHTING_PROFILES[profile]
+    times, pos_err, head_err, opp_err = [], [], [], []
+    detected = {'ours': 0, 'theirs': 0}
+    total = {'ours': 0, 'theirs': 0}
+    mapping: dict = {}
+    wrong_run = {}
+    swaps, recover = 0, []
+    suspected = recovered = 0
+    for k in range(frames):
+        scene.step()
+        image = render_frame(scene.robots(), tuple(scene.ball), lighting, render_rng)
+        start = time.perf_counter()
+        result = tracker.process(image, k * FRAME_INTERVAL_S)
+        times.append(time.perf_counter() - start)
+        suspected += sum(1 for e in result.events if e.kind == SUSPECTED_SWAP)
+        recovered += sum(1 for e in result.events if e.kind == SWAP_RECOVERED)
+        for (team, i), pose in scene.poses.items():
+            total[team] += 1
+            best, best_d = None, MATCH_RADIUS_M
+            for est in result.robots:
+                if est.team != team or not est.valid:
+                    continue
+                d = math.hypot(est.x_m - pose[0], est.y_m - pose[1])
+                if d < best_d:
+                    best, best_d = est, d
+            if best is None:
+                continue
+            detected[team] += 1
+            if team == 'theirs':
+                opp_err.append(best_d)
+                continue
+            pos_err.append(best_d)
+            head_err.append(math.remainder(best.heading_rad - pose[2], 2 * math.pi))
+            key = (team, i)
+            if key not in mapping:
+                mapping[key] = best.robot_id
+            if best.robot_id != mapping[key]:
+                if key not in wrong_run:
+                    wrong_run[key] = 0
+                    swaps += 1
+                wrong_run[key] += 1
+            elif key in wrong_run:
+                recover.append(wrong_run.pop(key))
+    recover.extend(wrong_run.values())
+    times_ms = np.array(times) * 1000.0
+    return {
+        'profile': profile,
+        'det_ours': detected['ours'] / max(1, total['ours']),
+        'det_theirs': detected['theirs'] / max(1, total['theirs']),
+        'pos_rms_mm': 1000.0 * math.sqrt(np.mean(np.square(pos_err))) if pos_err else math.nan,
+        'head_rms_deg': math.degrees(math.sqrt(np.mean(np.square(head_err))))
+        if head_err else math.nan,
+        'opp_rms_mm': 1000.0 * math.sqrt(np.mean(np.square(opp_err))) if opp_err else math.nan,
+        'swaps': swaps,
+        'recover': max(recover) if recover else None,
+        'suspected': suspected,
+        'recovered': recovered,
+        'median_ms': float(np.median(times_ms)),
+        'p99_ms': float(np.percentile(times_ms, 99)),
+    }
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--frames', type=int, default=1000, help='frames per profile')
+    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--max-speed', type=float, default=1.5, help='robot speed limit (m/s)')
+    parser.add_argument('--profiles', default=','.join(LIGHTING_PROFILES),
+                        help='comma-separated lighting profiles')
+    args = parser.parse_args()
+    os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
+    print(f'eval_vision: {args.frames} frames per profile, seed {args.seed}, '
+          f'max speed {args.max_speed} m/s', flush=True)
+    header = ('| profile | detect ours | detect theirs | pos RMS ours (mm) | heading RMS (deg) '
+              '| pos RMS theirs (mm) | id swaps | frames to recover | suspected / resolved '
+              '| median (ms) | p99 (ms) |')
+    print(header)
+    print('|' + '---|' * (header.count('|') - 1))
+    failed = False
+    for profile in args.profiles.split(','):
+        if profile not in LIGHTING_PROFILES:
+            print(f'unknown profile {profile!r}; known: {", ".join(LIGHTING_PROFILES)}')
+            return 2
+        r = evaluate(profile, args.frames, args.seed, args.max_speed)
+        recover = '-' if r['recover'] is None else str(r['recover'])
+        print(f"| {profile} | {100 * r['det_ours']:.2f} % | {100 * r['det_theirs']:.2f} % "
+              f"| {r['pos_rms_mm']:.2f} | {r['head_rms_deg']:.2f} | {r['opp_rms_mm']:.2f} "
+              f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} "
+              f"| {r['median_ms']:.2f} | {r['p99_ms']:.2f} |", flush=True)
+        failed |= r['swaps'] > 0 or r['det_ours'] < 0.995
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,26 @@
+# The default match of `make match` / scripts/match.py. Every `match:` key can be overridden on the
+# command line (scripts/match.py --help); node parameters not listed take the node's defaults.
+match:
+  half_length_s: 60.0          # playing time per half
+  halves: 2
+  seed: 1                      # given to every node that has a `seed` parameter
+  opponents: chaser            # static | wander | chaser
+  rf_delay_mean_s: 0.08        # RF delay; with vision and planning, ~120 ms capture-to-robot
+  rf_delay_jitter_s: 0.02
+  rf_broadcast_loss_ratio: 0.02
+  rf_receiver_loss_ratio: 0.02
+  lighting: nominal            # camera lighting profile: nominal | low | bright | gradient | flicker
+  path_integration: true
+  startup_timeout_s: 60.0      # the graph must be up by then, or the match exits non-zero
+  record_images: false         # camera images in the MCAP file (6 MB/s)
+  video_rate_hz: 5.0           # camera frames kept for the GIF
+
+nodes:
+  sim:       {package: roboroos_sim, executable: sim_node, params: {scenario: kickoff}}
+  camera:    {package: roboroos_sim, executable: camera_node}
+  referee:   {package: roboroos_sim, executable: referee_node}
+  opponents: {package: roboroos_sim, executable: opponents_node}
+  vision:    {package: roboroos_vision, executable: vision_node}
+  maps:      {package: roboroos_maps, executable: maps_node}
+  rf:        {package: roboroos_maps, executable: rf_node}
+  robot:     {package: roboroos_robot, executable: robot_node, count: 5}

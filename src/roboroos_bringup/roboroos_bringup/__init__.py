@@ -1,0 +1,1 @@
+"""Match orchestration: start, supervise, record and report a whole roboroos match."""

@@ -1,0 +1,138 @@
+"""Keeps the match's node processes running: start, restart the ones that die, stop them all.
+
+No ROS here: processes are started with roboroos_common.launching, which gives each its own
+process group so stopping a node stops everything it spawned. Every start, exit and restart is
+logged, and processes.json in the output folder always lists the live pids (tests use it to kill a
+node on purpose).
+"""
+import json
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import psutil
+
+from roboroos_bringup.match_config import NodeSpec
+from roboroos_common.launching import NodeProcess, start_node
+
+LOG = logging.getLogger('roboroos.supervisor')
+
+
+@dataclass
+class _Running:
+    spec: NodeSpec
+    process: NodeProcess
+    restarts: int = 0
+    cpu_s_before_restarts: float = 0.0   # CPU of the earlier incarnations of this node
+    last_cpu_s: float = 0.0              # latest reading of the current one (lost once it exits)
+    psutil_process: psutil.Process | None = None
+
+    def total_cpu_s(self) -> float:
+        return self.cpu_s_before_restarts + self.last_cpu_s
+
+
+class Supervisor:
+    """Starts NodeSpecs on one ROS domain and restarts the ones that exit while supervising."""
+
+    def __init__(self, specs: list[NodeSpec], domain_id: int, out_dir: Path,
+                 restart_delay_s: float = 1.0):
+        self.specs = specs
+        self.domain_id = domain_id
+        self.out_dir = out_dir
+        self.log_dir = out_dir / 'logs'
+        self.restart_delay_s = restart_delay_s
+        self.running: dict[str, _Running] = {}
+        self.events: list[str] = []
+        self._started_at = time.monotonic()
+
+    def _launch(self, spec: NodeSpec) -> NodeProcess:
+        process = start_node(spec.package, spec.executable, self.domain_id, self.log_dir,
+                             name=spec.name, namespace=spec.namespace, params=spec.params)
+        return process
+
+    def start_all(self) -> None:
+        for spec in self.specs:
+            process = self._launch(spec)
+            self.running[spec.key] = _Running(spec, process, psutil_process=_psutil(process.pid))
+            LOG.info('started %s (pid %d): %s %s', spec.key, process.pid, spec.package,
+                     spec.executable)
+        self._write_pids()
+
+    def poll(self) -> list[str]:
+        """Restart every node that has exited; returns the keys restarted."""
+        restarted = []
+        for key, entry in self.running.items():
+            if entry.process.alive():
+                entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
+                continue
+            code = entry.process.popen.returncode
+            entry.cpu_s_before_restarts += entry.last_cpu_s
+            entry.last_cpu_s = 0.0
+            entry.process.stop()
+            message = (f'{key} exited with code {code} after '
+                       f'{time.monotonic() - entry.process.started_at:.1f} s: restarting '
+                       f'(restart #{entry.restarts + 1})')
+            LOG.warning(message)
+            self.events.append(f'{time.monotonic() - self._started_at:.1f} s: {message}')
+            time.sleep(self.restart_delay_s)
+            entry.process = self._launch(entry.spec)
+            entry.psutil_process = _psutil(entry.process.pid)
+            entry.restarts += 1
+            restarted.append(key)
+        if restarted:
+            self._write_pids()
+        return restarted
+
+    def cpu_percent(self) -> dict[str, float]:
+        """Each node's CPU use since the match started, in % of one core."""
+        elapsed = max(time.monotonic() - self._started_at, 1e-6)
+        for entry in self.running.values():
+            if entry.process.alive():
+                entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
+        return {key: 100.0 * entry.total_cpu_s() / elapsed for key, entry in self.running.items()}
+
+    def restarts(self) -> dict[str, int]:
+        return {key: entry.restarts for key, entry in self.running.items()}
+
+    def stop_all(self) -> dict[str, float]:
+        """Stop every node (SIGINT, then harder); returns the final CPU % per node."""
+        cpu = self.cpu_percent()
+        for key, entry in reversed(list(self.running.items())):
+            code = entry.process.stop()
+            LOG.info('stopped %s (exit code %s)', key, code)
+        self._write_pids()
+        return cpu
+
+    def _write_pids(self) -> None:
+        table = {key: {'pid': entry.process.pid, 'alive': entry.process.alive(),
+                       'restarts': entry.restarts, 'log': str(entry.process.log_path)}
+                 for key, entry in self.running.items()}
+        path = self.out_dir / 'processes.json'
+        path.write_text(json.dumps(table, indent=2))
+
+
+def _psutil(pid: int) -> psutil.Process | None:
+    try:
+        return psutil.Process(pid)
+    except psutil.NoSuchProcess:
+        return None
+
+
+def _cpu_seconds(process: psutil.Process | None) -> float:
+    """User + system CPU seconds of a process and its children (0 once it is gone)."""
+    if process is None:
+        return 0.0
+    try:
+        with process.oneshot():
+            times = process.cpu_times()
+            total = times.user + times.system
+        for child in process.children(recursive=True):
+            try:
+                child_times = child.cpu_times()
+                total += child_times.user + child_times.system
+            except psutil.NoSuchProcess:
+                pass
+        return total
+    except psutil.NoSuchProcess:
+        return 0.0

@@ -1,0 +1,28 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'roboroos_bringup'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='roboroos developers',
+    maintainer_email='dev@roboroos.invalid',
+    description='Match orchestration without ROS launch: starts and supervises the whole graph, '
+                'records it to MCAP and reports what happened.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'match = roboroos_bringup.match:main',
+        ],
+    },
+)

@@ -1,0 +1,197 @@
+"""maps_node: the MAPS team planner as a ROS node (paper section 2.3).
+
+Subscribes /vision/frame (VisionFrame) and /referee/state (RefereeState); for every accepted vision
+frame publishes /maps/commands (CommandList, header.stamp = the frame's capture stamp, frame_number
+copied) and, at most field_rate_hz, /maps/potential_field (OccupancyGrid, frame 'field', the team
+potential scaled 0..100, forbidden cells 100). The planning itself is planner.Planner; bad input
+is filtered by world.WorldTracker (last good data, honest ages) and logged here, throttled.
+"""
+import dataclasses
+import math
+import sys
+import time
+
+import numpy as np
+from nav_msgs.msg import OccupancyGrid
+from rclpy.node import Node
+from roboroos_msgs.msg import CommandList, RefereeState, VisionFrame
+
+from roboroos_common import field, topics
+from roboroos_common.node_main import run_node
+from roboroos_common.params import declare_config, param, watch_config
+from roboroos_maps import conversions, potential_field
+from roboroos_maps.planner import Planner, PlannerConfig
+from roboroos_maps.potential_field import FieldConfig
+from roboroos_maps.world import WorldTracker
+
+_DESCRIPTIONS = {
+    'speed_mps': 'Robot playing speed for the kicker choice (m/s)',
+    'turn_rate_radps': 'Robot turning rate for the kicker choice (rad/s)',
+    'kick_approach_m': 'Kick zone: distance behind the ball on the kick line (m)',
+    'kick_zone_radius_m': 'A robot this close to the kick zone only needs to turn (m)',
+    'kicker_hysteresis_s': 'Another robot must be this much faster to take the kick (s)',
+    'ball_lookahead_s': 'Ball position predicted this far ahead at its velocity (s)',
+    'stale_timeout_s': 'Poses older than this count as unknown (s)',
+    'travel_gain': 'Cost of a target cell per field length from the robot (unitless)',
+    'target_hysteresis_gain': 'Bonus for keeping last frame\'s target cell (unitless)',
+    'defence_margin_m': 'Our defence area grown by this for field robot targets (m)',
+    'centre_circle_radius_m': 'Centre circle kept clear at kick-offs (m)',
+    'kickoff_angle_rad': 'KICKOFF kick direction, field frame (rad)',
+    'keeper_standoff_m': 'Keeper target: distance from our goal centre toward the ball (m)',
+    'shot_margin_m': 'Shots aim this far inside the goal posts (m)',
+    'shot_clearance_m': 'A shot needs opponents this far from the ball path (m)',
+    'pass_clearance_m': 'A pass needs opponents this far from the ball path (m)',
+    'shot_range_m': 'Beyond this distance to goal, pass if a teammate is open (m)',
+    'attack_gain': 'Field: pull toward the opponent goal (unitless)',
+    'support_gain': 'Field: pull toward the ring of support_radius_m around the ball (unitless)',
+    'support_radius_m': 'Field: preferred distance from the ball (m)',
+    'defend_gain': 'Field: pull onto the ball-to-our-goal line (unitless)',
+    'spacing_gain': 'Field: push away from teammates (unitless)',
+    'spacing_sigma_m': 'Field: width of the teammate push (m)',
+    'opponent_gain': 'Field: push away from opponents (unitless)',
+    'opponent_sigma_m': 'Field: width of the opponent push (m)',
+    'open_gain': 'Field: push off opponents\' lines to the ball (unitless)',
+    'open_sigma_m': 'Field: width of the open-for-pass push (m)',
+    'wall_gain': 'Field: push off the walls (unitless)',
+    'wall_sigma_m': 'Field: decay length of the wall push (m)',
+}
+
+
+def _core_fields(core_type) -> list:
+    return [(f.name, f.type, param(f.default, _DESCRIPTIONS[f.name]))
+            for f in dataclasses.fields(core_type)]
+
+
+def _validate(self) -> list[str]:
+    errors = self.planner_config().validate() + self.field_config().validate()
+    if not (math.isfinite(self.field_rate_hz) and self.field_rate_hz > 0.0):
+        errors.append(f'field_rate_hz={self.field_rate_hz} Hz must be > 0')
+    if not (0.01 <= self.field_resolution_m <= field.CELL_LENGTH_M):
+        errors.append(f'field_resolution_m={self.field_resolution_m} m must be in '
+                      f'[0.01, {field.CELL_LENGTH_M:.4f}]')
+    if not (math.isfinite(self.position_tolerance_m) and self.position_tolerance_m >= 0.0):
+        errors.append(f'position_tolerance_m={self.position_tolerance_m} m must be >= 0')
+    if not self.log_throttle_s > 0.0:
+        errors.append(f'log_throttle_s={self.log_throttle_s} s must be > 0')
+    return errors
+
+
+def _pick(self, core_type):
+    return core_type(**{f.name: getattr(self, f.name) for f in dataclasses.fields(core_type)})
+
+
+MapsNodeConfig = dataclasses.make_dataclass(
+    'MapsNodeConfig',
+    _core_fields(PlannerConfig) + _core_fields(FieldConfig) + [
+        ('field_rate_hz', float, param(5.0, 'Rate of /maps/potential_field (Hz)')),
+        ('field_resolution_m', float, param(field.CELL_LENGTH_M / 2.0,
+                                            'Cell size of /maps/potential_field (m)')),
+        ('position_tolerance_m', float, param(0.05, 'Poses this far off the table are '
+                                                    'accepted as on its edge (m)')),
+        ('log_throttle_s', float, param(2.0, 'Minimum interval of repeated warnings (s)')),
+    ],
+    frozen=True,
+    namespace={'validate': _validate,
+               'planner_config': lambda self: _pick(self, PlannerConfig),
+               'field_config': lambda self: _pick(self, FieldConfig)},
+)
+MapsNodeConfig.__doc__ = 'maps_node parameters: the planner, the field and the node itself.'
+
+
+class MapsNode(Node):
+    """Vision frame + referee state in, one CommandList per frame and a field grid out."""
+
+    def __init__(self):
+        super().__init__('maps_node')
+        self.config = declare_config(self, MapsNodeConfig)
+        self.planner = Planner(self.config.planner_config(), self.config.field_config())
+        self.tracker = WorldTracker(self.config.position_tolerance_m)
+        self.referee = None
+        self.last_world = None
+        self._last_reason = ''
+        self._last_field_s = -math.inf
+        self.frames_planned = 0
+        self.frames_rejected = 0
+        self._make_field_points()
+        watch_config(self, lambda: self.config, self._apply_config)
+        self.commands_pub = self.create_publisher(CommandList, topics.MAPS_COMMANDS, 10)
+        self.field_pub = self.create_publisher(OccupancyGrid, topics.MAPS_FIELD, 1)
+        self.create_subscription(VisionFrame, topics.VISION_FRAME, self.on_frame, 10)
+        self.create_subscription(RefereeState, topics.REFEREE_STATE, self.on_referee, 10)
+
+    def _apply_config(self, config) -> None:
+        self.config = config
+        self.planner.reconfigure(config.planner_config(), config.field_config())
+        self._make_field_points()
+
+    def _make_field_points(self) -> None:
+        resolution = self.config.field_resolution_m
+        cols = math.ceil(field.FIELD_LENGTH_M / resolution - 1e-9)
+        rows = math.ceil(field.FIELD_WIDTH_M / resolution - 1e-9)
+        xs = -field.FIELD_LENGTH_M / 2.0 + (np.arange(cols) + 0.5) * resolution
+        ys = -field.FIELD_WIDTH_M / 2.0 + (np.arange(rows) + 0.5) * resolution
+        grid_x, grid_y = np.meshgrid(xs, ys)
+        self._field_points = np.stack([grid_x, grid_y], axis=-1)
+        outside = ((np.abs(grid_x) > field.FIELD_LENGTH_M / 2.0)
+                   | (np.abs(grid_y) > field.FIELD_WIDTH_M / 2.0))
+        defence = ((grid_x + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M)
+                   & (np.abs(grid_y) <= field.DEFENCE_AREA_WIDTH_M / 2.0))
+        self._field_forbidden = outside | defence
+
+    def on_referee(self, msg: RefereeState) -> None:
+        view, problem = conversions.referee_from_msg(msg)
+        if view is None:
+            self.get_logger().warning(f'/referee/state rejected: {problem}; keeping the last '
+                                      'state', throttle_duration_sec=self.config.log_throttle_s)
+            return
+        self.referee = view
+
+    def on_frame(self, msg: VisionFrame) -> None:
+        try:
+            frame = conversions.frame_from_msg(msg)
+        except (TypeError, ValueError) as error:
+            self.frames_rejected += 1
+            self.get_logger().warning(f'/vision/frame {msg.frame_number} malformed: {error}',
+                                      throttle_duration_sec=self.config.log_throttle_s)
+            return
+        result = self.tracker.update(frame)
+        if result.problems:
+            self.get_logger().warning(
+                f'/vision/frame {msg.frame_number}: ' + '; '.join(result.problems),
+                throttle_duration_sec=self.config.log_throttle_s)
+        if result.missing:
+            self.get_logger().info(
+                f'/vision/frame {msg.frame_number}: not seen: ' + ', '.join(result.missing)
+                + ' (last good data used while fresh)',
+                throttle_duration_sec=self.config.log_throttle_s)
+        if result.world is None:
+            self.frames_rejected += 1
+            return
+        self.last_world = result.world
+        plan = self.planner.plan(result.world, self.referee)
+        self.commands_pub.publish(conversions.command_list_msg(plan, msg.header.stamp,
+                                                               msg.frame_number))
+        self.frames_planned += 1
+        if plan.reason != self._last_reason:
+            self.get_logger().info(f'planner: {plan.reason} (kicker {plan.kicker_id})')
+            self._last_reason = plan.reason
+        now_s = time.monotonic()
+        if now_s - self._last_field_s >= 1.0 / self.config.field_rate_hz:
+            self._last_field_s = now_s
+            self.publish_field(msg.header.stamp)
+
+    def publish_field(self, stamp) -> None:
+        values = self.planner.team_field(self.last_world, self._field_points)
+        if values is None:
+            values = np.full(self._field_points.shape[:2], np.inf)
+        scaled = potential_field.scale_to_occupancy(values, self._field_forbidden)
+        self.field_pub.publish(conversions.occupancy_grid_msg(
+            scaled, self.config.field_resolution_m, stamp))
+
+
+def main(args=None):
+    sys.exit(run_node(MapsNode, args))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,447 @@
+"""MAPS team planner: one command per robot of ours for each vision frame (paper section 2.3).
+
+"MAPS evaluates the potential field to determine where the players should move to, who should
+kick the ball, and where the ball should be kicked. The result is a parameterised command list for
+the team. There are four commands [...] HALT, KICK, GOTO and KICKOFF. [...] At any one time there
+is only one kicking player."
+
+Field frame (REP 103), metres and radians; GOTO targets are 30x15 grid cells (col, row) of
+roboroos_common.field; KICK targets are field points (m); KICKOFF carries the kick angle (rad).
+
+Decisions, in order, for one frame (all deterministic, no randomness):
+1. Referee: PRE_GAME, HALT, PLACEMENT, HALF_TIME, FULL_TIME -> HALT for everyone.
+2. Robots without a pose fresher than stale_timeout_s -> HALT. No fresh ball -> field robots HALT,
+   the keeper goes to the centre of our goal mouth.
+3. Kicker (exactly one, or none): at a restart of ours, or in play, the field robot with the
+   smallest estimated time to the ball's kick zone (the point kick_approach_m behind the ball on
+   the kick line): travel at speed_mps plus turning at turn_rate_radps, plus a detour when it is
+   not behind the ball. Ties go to the lowest id; the previous kicker keeps the role unless
+   another is faster by kicker_hysteresis_s. In play, with the ball in our defence area, the
+   keeper is the kicker (field robots may not enter it).
+4. Kick target: the point of the opponent goal mouth with the widest clearance from opponents to
+   the ball's path; if that clearance is under shot_clearance_m or the goal is further than
+   shot_range_m, a pass to the forward-most teammate whose ball line is clear by
+   pass_clearance_m, if any.
+5. Every other field robot, in id order, descends the potential field (potential_field.py) plus
+   its own travel cost, over cells inside the field, outside our defence area (grown by
+   defence_margin_m), not occupied by another robot and not claimed by a teammate earlier in the
+   order (a claimed target repels the next robot: cooperation emerges, no messages). At kick-offs
+   the cells are further restricted to our half, outside the centre circle.
+6. The keeper (our robot 0) gets GOTO to the cell holding the point keeper_standoff_m from our goal
+   centre toward the ball, y clamped to the goal mouth; the robot's goalkeeper role refines it.
+"""
+import math
+from dataclasses import dataclass, fields
+from enum import IntEnum
+
+import numpy as np
+
+from roboroos_common import field
+from roboroos_maps import potential_field
+from roboroos_maps.potential_field import FieldConfig
+from roboroos_maps.world import OURS, TrackedRobot, WorldState
+
+
+class CommandKind(IntEnum):
+    """PlannerCommand.command values."""
+
+    HALT = 0
+    KICK = 1
+    GOTO = 2
+    KICKOFF = 3
+
+
+class Stage(IntEnum):
+    """RefereeState.stage values."""
+
+    PRE_GAME = 0
+    HALT = 1
+    PLACEMENT = 2
+    KICKOFF = 3
+    PLAY = 4
+    HALF_TIME = 5
+    FULL_TIME = 6
+
+
+class Side(IntEnum):
+    """RefereeState.kickoff_side values."""
+
+    NONE = 0
+    OURS = 1
+    THEIRS = 2
+
+
+HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME,
+                            Stage.FULL_TIME})
+
+
+@dataclass(frozen=True)
+class RefereeView:
+    """What the planner needs of the referee."""
+
+    stage: int
+    kickoff_side: int = Side.NONE
+
+
+@dataclass(frozen=True)
+class Command:
+    """One command: GOTO (x, y) = (col, row); KICK (x, y) in m; KICKOFF x = angle (rad)."""
+
+    robot_id: int
+    kind: CommandKind
+    x: float = 0.0
+    y: float = 0.0
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The commands for robots 0..4, the kicker (None if nobody kicks) and the kick target (m)."""
+
+    commands: tuple[Command, ...]
+    kicker_id: int | None
+    kick_target_xy: tuple[float, float] | None
+    reason: str
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Planner settings; units in the names."""
+
+    speed_mps: float = 1.0
+    turn_rate_radps: float = 4.0
+    kick_approach_m: float = 0.10
+    kick_zone_radius_m: float = 0.05
+    kicker_hysteresis_s: float = 0.15
+    ball_lookahead_s: float = 0.2
+    stale_timeout_s: float = 0.5
+    travel_gain: float = 0.6
+    target_hysteresis_gain: float = 0.02
+    defence_margin_m: float = 0.03
+    centre_circle_radius_m: float = 0.25
+    kickoff_angle_rad: float = 0.0
+    keeper_standoff_m: float = 0.10
+    shot_margin_m: float = 0.04
+    shot_clearance_m: float = 0.08
+    pass_clearance_m: float = 0.15
+    shot_range_m: float = 1.2
+
+    def validate(self) -> list[str]:
+        errors = []
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not math.isfinite(value):
+                errors.append(f'{f.name}={value} is not finite')
+        if errors:
+            return errors
+        positive = ('speed_mps', 'turn_rate_radps', 'kick_approach_m', 'stale_timeout_s',
+                    'keeper_standoff_m')
+        errors += [f'{name}={getattr(self, name)} must be > 0' for name in positive
+                   if getattr(self, name) <= 0.0]
+        non_negative = ('kick_zone_radius_m', 'kicker_hysteresis_s', 'ball_lookahead_s',
+                        'travel_gain', 'target_hysteresis_gain', 'defence_margin_m',
+                        'centre_circle_radius_m', 'shot_clearance_m', 'pass_clearance_m',
+                        'shot_range_m')
+        errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
+                   if getattr(self, name) < 0.0]
+        if not 0.0 <= self.shot_margin_m < field.GOAL_WIDTH_M / 2.0:
+            errors.append(f'shot_margin_m={self.shot_margin_m} must be in '
+                          f'[0, {field.GOAL_WIDTH_M / 2.0}) m')
+        return errors
+
+
+def time_to_kick_zone(robot: TrackedRobot, ball_xy, kick_direction_rad: float,
+                      config: PlannerConfig) -> float:
+    """Estimated time (s) for a robot to be behind the ball, aligned with the kick direction.
+
+    The kick zone is the point kick_approach_m behind the ball on the kick line. Time = path
+    length / speed_mps + (turn to the path + turn from the path to the kick line) /
+    turn_rate_radps; a robot that is not behind the ball adds 2 * kick_approach_m of detour.
+    """
+    ux, uy = math.cos(kick_direction_rad), math.sin(kick_direction_rad)
+    zone_x = ball_xy[0] - config.kick_approach_m * ux
+    zone_y = ball_xy[1] - config.kick_approach_m * uy
+    dx, dy = zone_x - robot.x_m, zone_y - robot.y_m
+    distance = math.hypot(dx, dy)
+    if distance <= config.kick_zone_radius_m:
+        return abs(field.wrap_angle(kick_direction_rad - robot.heading_rad)) / config.turn_rate_radps
+    path_rad = math.atan2(dy, dx)
+    turning = (abs(field.wrap_angle(path_rad - robot.heading_rad))
+               + abs(field.wrap_angle(kick_direction_rad - path_rad)))
+    behind = (robot.x_m - ball_xy[0]) * ux + (robot.y_m - ball_xy[1]) * uy
+    detour = 2.0 * config.kick_approach_m if behind > -0.5 * config.kick_approach_m else 0.0
+    return (distance + detour) / config.speed_mps + turning / config.turn_rate_radps
+
+
+def keeper_point(ball_xy, config: PlannerConfig) -> tuple[float, float]:
+    """Point keeper_standoff_m from our goal centre toward the ball, y within the goal mouth (m)."""
+    goal_x, goal_y = potential_field.OUR_GOAL_XY
+    dx, dy = ball_xy[0] - goal_x, ball_xy[1] - goal_y
+    distance = math.hypot(dx, dy)
+    if distance < 1e-9:
+        dx, dy, distance = 1.0, 0.0, 1.0
+    standoff = min(config.keeper_standoff_m, distance)
+    x = goal_x + standoff * dx / distance
+    y = goal_y + standoff * dy / distance
+    half_mouth = field.GOAL_WIDTH_M / 2.0
+    x = max(x, -field.FIELD_LENGTH_M / 2.0 + 1e-6)
+    return x, min(max(y, -half_mouth), half_mouth)
+
+
+class Planner:
+    """Builds the field and the command list each frame; remembers the last kicker and targets."""
+
+    def __init__(self, config: PlannerConfig = PlannerConfig(),
+                 field_config: FieldConfig = FieldConfig()):
+        self.config = config
+        self.field_config = field_config
+        self._centres = potential_field.grid_centres()          # (rows, cols, 2)
+        self._defence = self._defence_mask(config.defence_margin_m)
+        self._previous_kicker: int | None = None
+        self._previous_targets: dict[int, tuple[int, int]] = {}
+
+    def reconfigure(self, config: PlannerConfig, field_config: FieldConfig) -> None:
+        """Take new settings (already validated)."""
+        self.config = config
+        self.field_config = field_config
+        self._defence = self._defence_mask(config.defence_margin_m)
+
+    def _defence_mask(self, margin_m: float) -> np.ndarray:
+        """Cells whose centre is in our defence area grown by margin_m, shape (rows, cols)."""
+        x = self._centres[..., 0]
+        y = self._centres[..., 1]
+        return ((x + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M + margin_m)
+                & (np.abs(y) <= field.DEFENCE_AREA_WIDTH_M / 2.0 + margin_m))
+
+    @property
+    def defence_mask(self) -> np.ndarray:
+        """Cells field robots may not be sent to, shape (rows, cols)."""
+        return self._defence.copy()
+
+    # ---------------------------------------------------------------- the frame
+
+    def plan(self, world: WorldState | None, referee: RefereeView | None) -> Plan:
+        """The command list for one frame; referee None means no referee (play)."""
+        stage = Stage(referee.stage) if referee is not None else Stage.PLAY
+        side = Side(referee.kickoff_side) if referee is not None else Side.NONE
+        if world is None:
+            return self._all_halt('no vision frame yet')
+        if stage in HALTING_STAGES:
+            return self._all_halt(f'referee stage {stage.name}')
+        ours = {r.robot_id: r for r in world.ours if self._fresh(r)}
+        opponents = np.array([(r.x_m, r.y_m) for r in world.theirs if self._fresh(r)],
+                             dtype=float).reshape(-1, 2)
+        ball = world.ball if world.ball is not None and \
+            world.ball.age_s <= self.config.stale_timeout_s else None
+        commands: dict[int, Command] = {}
+        occupied = self._occupied_cells(world)
+        if ball is None:
+            if field.GOALKEEPER_ID in ours:
+                cell = self._keeper_cell((0.0, 0.0), occupied)
+                commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO,
+                                                        *cell)
+            self._previous_kicker = None
+            return self._finish(commands, None, None, 'no fresh ball: field robots halt')
+        ball_xy = (ball.x_m, ball.y_m)
+        kickoff = stage == Stage.KICKOFF
+        field_ids = [i for i in sorted(ours) if i != field.GOALKEEPER_ID]
+
+        kicker_id = None
+        kick_target = None
+        if kickoff and side == Side.OURS:
+            kicker_id = self._choose_kicker(ours, field_ids, ball_xy, self.config.kickoff_angle_rad)
+            if kicker_id is not None:
+                commands[kicker_id] = Command(kicker_id, CommandKind.KICKOFF,
+                                              self.config.kickoff_angle_rad, 0.0)
+        elif not kickoff:
+            predicted = self._predicted_ball(ball)
+            shot = self._shot_target(predicted, opponents)
+            in_our_box = field.in_defence_area(*predicted, ours=True)
+            if in_our_box and field.GOALKEEPER_ID in ours:
+                kicker_id = field.GOALKEEPER_ID
+            else:
+                direction = math.atan2(shot[0][1] - predicted[1], shot[0][0] - predicted[0])
+                kicker_id = self._choose_kicker(ours, field_ids, predicted, direction)
+            if kicker_id is not None:
+                kick_target = self._kick_target(predicted, shot, ours, kicker_id, opponents)
+                commands[kicker_id] = Command(kicker_id, CommandKind.KICK, *kick_target)
+        self._previous_kicker = kicker_id
+
+        claimed: set[tuple[int, int]] = set()
+        if field.GOALKEEPER_ID in ours and kicker_id != field.GOALKEEPER_ID:
+            cell = self._keeper_cell(ball_xy, occupied)
+            claimed.add(cell)
+            commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO, *cell)
+        claimed_xy = [ball_xy] if kicker_id is not None else []
+        allowed_zone = self._zone_mask(kickoff)
+        for robot_id in field_ids:
+            if robot_id == kicker_id:
+                continue
+            others = [(r.x_m, r.y_m) for i, r in ours.items()
+                      if i not in (robot_id, field.GOALKEEPER_ID, kicker_id)
+                      and i not in commands]
+            cell = self._best_cell(ours[robot_id], ball_xy, opponents, claimed_xy + others,
+                                   occupied, claimed, allowed_zone)
+            if cell is None:
+                commands[robot_id] = Command(robot_id, CommandKind.HALT)
+                continue
+            claimed.add(cell)
+            claimed_xy.append(field.cell_centre(field.Cell(*cell)))
+            commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
+        reason = 'kickoff ' + side.name.lower() if kickoff else 'play'
+        return self._finish(commands, kicker_id, kick_target, reason)
+
+    # ---------------------------------------------------------------- the field for display
+
+    def team_field(self, world: WorldState, points: np.ndarray) -> np.ndarray | None:
+        """The team potential U at points (..., 2) with spacing from all our fresh field robots.
+
+        Returns None when there is no fresh ball (the field is then undefined).
+        """
+        ball = world.ball
+        if ball is None or ball.age_s > self.config.stale_timeout_s:
+            return None
+        opponents = [(r.x_m, r.y_m) for r in world.theirs if self._fresh(r)]
+        mates = [(r.x_m, r.y_m) for r in world.ours
+                 if self._fresh(r) and r.robot_id != field.GOALKEEPER_ID]
+        return potential_field.evaluate(points, (ball.x_m, ball.y_m), opponents, mates,
+                                        self.field_config)
+
+    # ---------------------------------------------------------------- pieces
+
+    def _fresh(self, robot: TrackedRobot | None) -> bool:
+        return robot is not None and robot.age_s <= self.config.stale_timeout_s
+
+    def _all_halt(self, reason: str) -> Plan:
+        self._previous_kicker = None
+        return self._finish({}, None, None, reason)
+
+    def _finish(self, commands: dict[int, Command], kicker_id, kick_target, reason) -> Plan:
+        ordered = tuple(commands.get(i, Command(i, CommandKind.HALT))
+                        for i in range(field.TEAM_SIZE))
+        self._previous_targets = {c.robot_id: (int(c.x), int(c.y)) for c in ordered
+                                  if c.kind == CommandKind.GOTO}
+        return Plan(ordered, kicker_id, kick_target, reason)
+
+    def _occupied_cells(self, world: WorldState) -> dict[tuple[int, int], set]:
+        """Cell -> the robots (team, id) whose centre is in it (fresh robots only)."""
+        occupied: dict[tuple[int, int], set] = {}
+        for robot in world.ours + world.theirs:
+            if not self._fresh(robot) or not field.in_field(robot.x_m, robot.y_m):
+                continue
+            cell = field.world_to_cell(robot.x_m, robot.y_m)
+            occupied.setdefault((cell.col, cell.row), set()).add((robot.team, robot.robot_id))
+        return occupied
+
+    def _predicted_ball(self, ball) -> tuple[float, float]:
+        """Ball position ball_lookahead_s ahead at its reported velocity, kept on the table (m)."""
+        half_length = field.FIELD_LENGTH_M / 2.0 - field.BALL_RADIUS_M
+        half_width = field.FIELD_WIDTH_M / 2.0 - field.BALL_RADIUS_M
+        x = ball.x_m + ball.vx_mps * self.config.ball_lookahead_s
+        y = ball.y_m + ball.vy_mps * self.config.ball_lookahead_s
+        return min(max(x, -half_length), half_length), min(max(y, -half_width), half_width)
+
+    def _choose_kicker(self, ours: dict[int, TrackedRobot], candidates: list[int], ball_xy,
+                       direction_rad: float) -> int | None:
+        """The candidate with the least time to the kick zone; ties -> lowest id; hysteresis."""
+        if not candidates:
+            return None
+        times = {i: time_to_kick_zone(ours[i], ball_xy, direction_rad, self.config)
+                 for i in candidates}
+        best = min(candidates, key=lambda i: (round(times[i], 6), i))
+        previous = self._previous_kicker
+        if (previous is not None and previous != best and previous in times
+                and times[previous] <= times[best] + self.config.kicker_hysteresis_s):
+            return previous
+        return best
+
+    def _shot_target(self, ball_xy, opponents: np.ndarray) -> tuple[tuple[float, float], float]:
+        """The goal-mouth point with the widest opponent clearance (m) and that clearance (m)."""
+        half = field.GOAL_WIDTH_M / 2.0 - self.config.shot_margin_m
+        ys = np.linspace(-half, half, 21)
+        targets = np.stack([np.full_like(ys, field.FIELD_LENGTH_M / 2.0), ys], axis=-1)
+        clearance = self._clearance(ball_xy, targets, opponents)
+        order = np.lexsort((np.abs(ys), -np.round(clearance, 6)))
+        best = int(order[0])
+        return (float(targets[best, 0]), float(targets[best, 1])), float(clearance[best])
+
+    @staticmethod
+    def _clearance(ball_xy, targets: np.ndarray, opponents: np.ndarray) -> np.ndarray:
+        """For each target, the least distance (m) of an opponent to the ball->target segment."""
+        if len(opponents) == 0:
+            return np.full(len(targets), np.inf)
+        start = np.broadcast_to(np.asarray(ball_xy, dtype=float), (len(opponents), len(targets), 2))
+        ends = np.broadcast_to(targets[None, :, :], start.shape)
+        points = np.broadcast_to(opponents[:, None, :], start.shape)
+        return np.min(potential_field.segment_distance(points, start, ends), axis=0)
+
+    def _kick_target(self, ball_xy, shot, ours: dict[int, TrackedRobot], kicker_id: int,
+                     opponents: np.ndarray) -> tuple[float, float]:
+        """Shoot at the open goal, or pass when the shot is blocked or too long (m)."""
+        (shot_xy, clearance) = shot
+        distance = math.hypot(shot_xy[0] - ball_xy[0], shot_xy[1] - ball_xy[1])
+        if clearance >= self.config.shot_clearance_m and distance <= self.config.shot_range_m:
+            return shot_xy
+        mates = [r for i, r in sorted(ours.items())
+                 if i not in (kicker_id, field.GOALKEEPER_ID) and r.x_m > ball_xy[0]]
+        if mates:
+            positions = np.array([(r.x_m, r.y_m) for r in mates])
+            open_by = self._clearance(ball_xy, positions, opponents)
+            receivers = [(r.x_m, -r.robot_id, r) for r, c in zip(mates, open_by)
+                         if c >= self.config.pass_clearance_m]
+            if receivers:
+                receiver = max(receivers, key=lambda entry: entry[:2])[2]
+                return receiver.x_m, receiver.y_m
+        return shot_xy
+
+    def _zone_mask(self, kickoff: bool) -> np.ndarray:
+        """Cells a field robot may be sent to (besides occupancy), shape (rows, cols)."""
+        allowed = ~self._defence
+        if kickoff:
+            x = self._centres[..., 0]
+            radius = np.linalg.norm(self._centres, axis=-1)
+            margin = field.ROBOT_LENGTH_M / 2.0
+            allowed &= (x < -margin) & (radius > self.config.centre_circle_radius_m + margin)
+        return allowed
+
+    def _best_cell(self, robot: TrackedRobot, ball_xy, opponents: np.ndarray, mates_xy,
+                   occupied: dict, claimed: set, allowed_zone: np.ndarray) -> tuple[int, int] | None:
+        """argmin over allowed cells of U + travel cost - hysteresis; None if no cell is allowed."""
+        value = potential_field.evaluate(self._centres, ball_xy, opponents, mates_xy,
+                                         self.field_config)
+        robot_xy = np.array([robot.x_m, robot.y_m])
+        value = value + (self.config.travel_gain
+                         * np.linalg.norm(self._centres - robot_xy, axis=-1)
+                         / field.FIELD_LENGTH_M)
+        previous = self._previous_targets.get(robot.robot_id)
+        if previous is not None:
+            value[previous[1], previous[0]] -= self.config.target_hysteresis_gain
+        allowed = allowed_zone.copy()
+        me = (robot.team, robot.robot_id)
+        for (col, row), occupants in occupied.items():
+            if occupants - {me}:
+                allowed[row, col] = False
+        for col, row in claimed:
+            allowed[row, col] = False
+        if not np.any(allowed):
+            return None
+        value = np.where(allowed, value, np.inf)
+        row, col = np.unravel_index(int(np.argmin(value)), value.shape)
+        return int(col), int(row)
+
+    def _keeper_cell(self, ball_xy, occupied: dict) -> tuple[int, int]:
+        """Cell of keeper_point(); if another robot is in it, the nearest free defence cell."""
+        x, y = keeper_point(ball_xy, self.config)
+        cell = field.world_to_cell(x, y)
+        me = (OURS, field.GOALKEEPER_ID)
+        if not (occupied.get((cell.col, cell.row), set()) - {me}):
+            return cell.col, cell.row
+        distance = np.linalg.norm(self._centres - np.array([x, y]), axis=-1)
+        candidates = self._defence_mask(0.0).copy()
+        for (col, row), occupants in occupied.items():
+            if occupants - {me}:
+                candidates[row, col] = False
+        if not np.any(candidates):
+            return cell.col, cell.row
+        row, col = np.unravel_index(int(np.argmin(np.where(candidates, distance, np.inf))),
+                                    distance.shape)
+        return int(col), int(row)

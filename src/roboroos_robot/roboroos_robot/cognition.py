@@ -1,0 +1,165 @@
+"""The cognitive thread's step: one accepted packet in, one schema decision out (no ROS).
+
+Section 3.2: "When a robot is given a KICK command, a special purpose kicking routine takes over.
+At any other time, when the robot is not halted, the spatial navigation system based on occupancy
+grids is used." Order per packet: path integration of our own pose (3.3), the occupancy grid
+(3.2.1), then navigation, kicking or the goalkeeper's rule.
+
+Commands: HALT -> Halt; GOTO (col, row) -> navigation to that cell; KICK (x, y) -> kicking toward
+(x, y) m; KICKOFF (x = direction, rad) -> kicking toward a point 1 m beyond the ball in that
+direction. A goalkeeper runs its own rule (goalkeeper.py) for GOTO and KICK, and obeys HALT and
+KICKOFF like a field robot. A packet without a command for us keeps the previous command.
+Modes are the numbers of roboroos_msgs/RobotStatus MODE_*.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import field
+
+from . import flood_fill, goalkeeper, kicking, navigation, occupancy_grid, schemas
+from .packet_checks import GOTO, HALT, KICK, KICKOFF, TEAM_OURS, Packet
+from .path_integration import PathIntegrator, Pose
+
+MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
+KICKOFF_TARGET_DISTANCE_M = 1.0
+
+
+@dataclass(frozen=True)
+class CognitionConfig:
+    robot_id: int = 1
+    role: str = 'field'
+    grid: occupancy_grid.GridConfig = occupancy_grid.GridConfig()
+    nav: navigation.NavConfig = navigation.NavConfig()
+    kick: kicking.KickConfig = kicking.KickConfig()
+    keeper: goalkeeper.KeeperConfig = goalkeeper.KeeperConfig()
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The cognitive step's output.
+
+    schema: to hand to the 1 kHz thread, or None to leave the running one alone (a kick in
+        progress). goal_cell/next_cell: navigation's goal and chosen cell (None if none).
+    values: flood-fill values (cells, inf = obstacle/unreachable) or None; obstacles: the mask.
+    problem: why navigation could not plan (goal blocked, unreachable), else ''.
+    """
+
+    mode: int
+    schema: schemas.Schema | None
+    pose: Pose
+    goal_cell: field.Cell | None = None
+    next_cell: field.Cell | None = None
+    kick_case: int = 0
+    values: np.ndarray | None = None
+    obstacles: np.ndarray | None = None
+    problem: str = ''
+
+
+class Cognition:
+    """State carried from packet to packet: last pose, command, ball velocity estimate."""
+
+    def __init__(self, config: CognitionConfig, integrator: PathIntegrator):
+        self.config = config
+        self._integrator = integrator
+        self._command = None
+        self._ball_velocity = kicking.BallVelocity()
+        self._last_pose: Pose | None = None
+        self._last_capture_ns = 0
+        self._grid_config = (config.grid if config.role == 'field' else occupancy_grid.GridConfig(
+            config.grid.robot_clearance_m, config.grid.ball_clearance_m, False,
+            config.grid.block_wall_cells))
+
+    def no_link(self) -> Decision:
+        """No packet for too long: stop (section 3.1, the schemas' reason for a length)."""
+        pose = self._last_pose or Pose(0.0, 0.0, 0.0)
+        return Decision(MODE_NO_LINK, schemas.halt(self.config.nav.halt_decel_mps2, 'no-link'),
+                        pose)
+
+    def step(self, packet: Packet, now_ns: int, kick_running: bool) -> Decision:
+        """Decide on an accepted packet (packet_checks passed). now_ns: wall clock."""
+        config = self.config
+        stamp_ns = packet.stamp_ns if packet.stamp_ns > 0 else now_ns
+        capture_ns = stamp_ns - int(packet.frame_age_s * 1e9)
+        pose = self._own_pose(packet, capture_ns)
+        ball = (packet.ball.x_m, packet.ball.y_m)
+        if packet.ball.valid:
+            velocity = self._ball_velocity.update(ball[0], ball[1], capture_ns)
+        else:
+            velocity = (self._ball_velocity.vx_mps, self._ball_velocity.vy_mps)
+        command = packet.command_for(config.robot_id)
+        if command is not None:
+            self._command = command
+        command = self._command
+        obstacles = self._obstacles(packet)
+        nav = config.nav
+        if command is None or command.command == HALT:
+            return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
+                            obstacles=obstacles)
+        if command.command == KICKOFF:
+            target = (ball[0] + KICKOFF_TARGET_DISTANCE_M * math.cos(command.x),
+                      ball[1] + KICKOFF_TARGET_DISTANCE_M * math.sin(command.x))
+            return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
+                              obstacles)
+        if config.role == 'goalkeeper':
+            decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav)
+            return Decision(MODE_GOALKEEPER, decision.schema, pose,
+                            kick_case=int(kicking.KickCase.KICK) if decision.clearing else 0,
+                            obstacles=obstacles)
+        if command.command == KICK:
+            return self._kick(MODE_KICK, pose, ball, velocity, (command.x, command.y),
+                              kick_running, obstacles)
+        if command.command == GOTO:
+            return self._navigate(MODE_NAVIGATE, pose, field.Cell(int(command.x), int(command.y)),
+                                  obstacles)
+        raise ValueError(f'command {command.command} is unknown')  # packet_checks stops these
+
+    def _own_pose(self, packet: Packet, capture_ns: int) -> Pose:
+        report = packet.robot(TEAM_OURS, self.config.robot_id)
+        if report is not None and math.isfinite(report.x_m) and math.isfinite(report.heading_rad):
+            vision = Pose(report.x_m, report.y_m, report.heading_rad)
+            self._last_capture_ns = capture_ns
+        elif self._last_pose is not None:
+            vision, capture_ns = self._last_pose, self._last_capture_ns
+        else:
+            vision = Pose(0.0, 0.0, 0.0)
+        pose = self._integrator.compensate(vision, capture_ns)
+        self._last_pose = vision
+        return pose
+
+    def _obstacles(self, packet: Packet) -> np.ndarray:
+        grid = self._grid_config
+        items = [occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m)
+                 for r in packet.robots
+                 if r.valid and not (r.team == TEAM_OURS and r.id == self.config.robot_id)]
+        if packet.ball.valid:
+            items.append(occupancy_grid.Obstacle(packet.ball.x_m, packet.ball.y_m,
+                                                 grid.ball_clearance_m))
+        return occupancy_grid.build_obstacles(items, grid)
+
+    def _navigate(self, mode: int, pose: Pose, goal: field.Cell, obstacles: np.ndarray,
+                  kick_case: int = 0) -> Decision:
+        nav = self.config.nav
+        try:
+            decision = navigation.navigate(pose.x_m, pose.y_m, pose.heading_rad, goal,
+                                           obstacles, nav)
+        except flood_fill.NavigationError as error:
+            return Decision(mode, schemas.halt(nav.halt_decel_mps2, 'no-path'), pose, goal, None,
+                            kick_case, None, obstacles, str(error))
+        return Decision(mode, decision.schema, pose, goal, decision.next_cell, kick_case,
+                        decision.values, obstacles)
+
+    def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
+              velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
+              obstacles: np.ndarray) -> Decision:
+        decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
+                                  self.config.nav)
+        case = int(decision.case)
+        if decision.schema is not None or decision.goal_xy_m is None:
+            return Decision(mode, decision.schema, pose, kick_case=case, obstacles=obstacles)
+        goal = flood_fill.nearest_free_cell(obstacles, field.world_to_cell(*decision.goal_xy_m))
+        if goal is None:
+            return Decision(mode, schemas.halt(self.config.nav.halt_decel_mps2, 'no-path'), pose,
+                            kick_case=case, obstacles=obstacles, problem='no free cell')
+        return self._navigate(mode, pose, goal, obstacles, case)

@@ -1,0 +1,97 @@
+"""The goalkeeper's cognitive rule: guard the goal mouth from inside our defence area (no ROS).
+
+Paper 2.5: the four-motor goalkeeper "offers greater linear acceleration (8.1 m/s^2) at the
+expense of turning capabilities"; 3.2.1: the defence box is the goalkeeper's. Our rule:
+
+- Guard: stand on the guard line x = -L/2 + guard_depth_m, facing along +-y (sideways, so that
+  guarding is pure Traverse, forward or backward, and needs no turning), at the y where the ball
+  would cross that line (from the last two ball reports when it comes toward the goal, else the
+  ball's y), clamped to the goal mouth plus a margin.
+- Off the line (e.g. after a clearance) or outside the defence area: go straight back to the
+  guard point (Align, then Traverse).
+- Clear: when the ball is within clear_distance_m of the keeper, in front of it (x larger) and
+  inside or near the defence area, turn to it and Traverse through it at the keeper's own
+  acceleration (GOALKEEPER_MAX_ACCEL_MPS2 by default), stopping at most clear_overrun_m beyond.
+Frame: field frame, metres, radians.
+"""
+import math
+from dataclasses import dataclass
+
+from roboroos_common import field, robot_hardware
+
+from . import navigation, schemas
+from .path_integration import Pose
+
+GOAL_LINE_X_M = -field.FIELD_LENGTH_M / 2.0
+
+
+@dataclass(frozen=True)
+class KeeperConfig:
+    guard_depth_m: float = 0.10
+    mouth_margin_m: float = 0.04
+    line_tolerance_m: float = 0.05
+    position_tolerance_m: float = 0.01
+    clear_distance_m: float = 0.25
+    clear_overrun_m: float = 0.10
+    clear_align_tolerance_rad: float = math.radians(20.0)
+    accel_mps2: float = robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2
+    speed_mps: float = 2.0
+    align_speed_radps: float = 4.0
+    align_accel_radps2: float = 15.0
+
+
+@dataclass(frozen=True)
+class KeeperDecision:
+    schema: schemas.Schema
+    clearing: bool
+    guard_xy_m: tuple[float, float]
+
+
+def guard_point(ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
+                config: KeeperConfig) -> tuple[float, float]:
+    """Where on the guard line the keeper should stand (m)."""
+    guard_x = GOAL_LINE_X_M + config.guard_depth_m
+    y = ball_xy[1]
+    vx, vy = ball_velocity
+    if vx < -0.05 and ball_xy[0] > guard_x:
+        y = ball_xy[1] + vy * (guard_x - ball_xy[0]) / vx
+    limit = field.GOAL_WIDTH_M / 2.0 + config.mouth_margin_m
+    return guard_x, max(-limit, min(limit, y))
+
+
+def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
+           config: KeeperConfig, nav: navigation.NavConfig) -> KeeperDecision:
+    """The goalkeeper's schema for this packet."""
+    guard = guard_point(ball_xy, ball_velocity, config)
+    dx, dy = ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m
+    ball_distance = math.hypot(dx, dy)
+    near_area = field.in_defence_area(ball_xy[0] - 0.1, ball_xy[1])
+    if ball_distance <= config.clear_distance_m and dx > 0.0 and near_area:
+        turn = field.wrap_angle(math.atan2(dy, dx) - robot.heading_rad)
+        if abs(turn) > config.clear_align_tolerance_rad:
+            schema = schemas.align(turn, config.align_speed_radps, config.align_accel_radps2,
+                                   'clear-align')
+        else:
+            schema = schemas.traverse(ball_distance + config.clear_overrun_m, config.speed_mps,
+                                      config.accel_mps2, 'clear')
+        return KeeperDecision(schema, True, guard)
+
+    keeper_nav = navigation.NavConfig(
+        align_threshold_rad=nav.align_threshold_rad, traverse_speed_mps=config.speed_mps,
+        traverse_accel_mps2=config.accel_mps2, halt_decel_mps2=config.accel_mps2,
+        align_speed_radps=config.align_speed_radps, align_accel_radps2=config.align_accel_radps2)
+    if abs(robot.x_m - guard[0]) > config.line_tolerance_m:
+        return KeeperDecision(navigation.go_direct(robot.x_m, robot.y_m, robot.heading_rad,
+                                                   guard[0], guard[1], keeper_nav, tag='return'),
+                              False, guard)
+    # on the line: face +y or -y, whichever is nearer, and slide along it
+    facing = math.pi / 2 if math.sin(robot.heading_rad) >= 0.0 else -math.pi / 2
+    turn = field.wrap_angle(facing - robot.heading_rad)
+    if abs(turn) > nav.align_threshold_rad:
+        schema = schemas.align(turn, config.align_speed_radps, config.align_accel_radps2, 'face')
+    elif abs(guard[1] - robot.y_m) <= config.position_tolerance_m:
+        schema = schemas.halt(config.accel_mps2, 'guard')
+    else:
+        schema = schemas.traverse((guard[1] - robot.y_m) * math.copysign(1.0, facing),
+                                  config.speed_mps, config.accel_mps2, 'guard')
+    return KeeperDecision(schema, False, guard)

@@ -1,0 +1,194 @@
+"""The kicking routine: get behind the ball and head-butt it toward the commanded point (no ROS).
+
+Section 3.2.2, four cases:
+  1. behind the ball in the kick zone and aligned: Traverse 36 cm at 3 m/s^2 and 3 m/s
+     (robot_hardware.KICK_*), the "thump";
+  2. in the kick zone but misaligned: Align by the heading error;
+  3. the ball is moving and the robot is already in the kick zone the ball is carrying toward
+     it: wait there, Aligning to aim ("ball velocity from the previous two reported values");
+  4. otherwise: navigate to the predicted kick zone (general navigation does the path).
+
+Kick zone geometry (ours; the paper gives none). With ball B, target T and kick direction
+u = (T - B) / |T - B|, the kick point is K = B - standoff_m * u, the robot's centre one
+robot-half-length plus a ball radius plus a gap behind the ball. A robot at R is in the zone when
+its distance behind the ball along u, b = (B - R) . u, lies in [contact_m, standoff_m +
+along_tolerance_m] and its offset across the line |(R - B) x u| <= lateral_tolerance_m (the
+ball then meets the middle third of its 120 mm front). Aligned: |heading - angle(u)| <=
+aligned_tolerance_rad (the paper observes kicks within +-10 deg).
+
+Prediction (cases 3 and 4): the ball rolls on at its estimated velocity (no friction, clamped to
+the field); K(t) follows it. Case 3 when the robot is in the zone of B(t) for some t in
+(0, horizon]; case 4 heads for K(t*) with t* the fixed point of t = |K(t) - R| / approach speed.
+Frame: field frame, metres, radians, seconds.
+"""
+import enum
+import math
+from dataclasses import dataclass
+
+from roboroos_common import field, robot_hardware
+
+from . import navigation, schemas
+from .path_integration import Pose
+
+
+class KickCase(enum.IntEnum):
+    """Numbers as in roboroos_msgs/RobotStatus kick_case."""
+
+    NONE = 0
+    KICK = 1
+    ALIGN = 2
+    WAIT = 3
+    NAVIGATE = 4
+
+
+@dataclass(frozen=True)
+class KickConfig:
+    standoff_m: float = 0.17
+    contact_m: float = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+    along_tolerance_m: float = 0.06
+    lateral_tolerance_m: float = 0.035
+    aligned_tolerance_rad: float = math.radians(8.0)
+    moving_ball_speed_mps: float = 0.15
+    horizon_s: float = 1.5
+    approach_speed_mps: float = 0.8
+    final_approach_m: float = 0.15
+    kick_length_m: float = robot_hardware.KICK_TRAVERSE_M
+    kick_accel_mps2: float = robot_hardware.KICK_ACCEL_MPS2
+    kick_speed_mps: float = robot_hardware.KICK_SPEED_MPS
+
+
+@dataclass(frozen=True)
+class KickDecision:
+    """case; schema to run (None: keep the running kick, or navigate to goal_xy_m)."""
+
+    case: KickCase
+    schema: schemas.Schema | None
+    goal_xy_m: tuple[float, float] | None = None
+
+
+class BallVelocity:
+    """Ball velocity from the previous two reported positions (paper 3.2.2)."""
+
+    def __init__(self, max_gap_s: float = 0.5):
+        self._last: tuple[float, float, int] | None = None
+        self._max_gap_ns = int(max_gap_s * 1e9)
+        self.vx_mps = 0.0
+        self.vy_mps = 0.0
+
+    def update(self, x_m: float, y_m: float, time_ns: int) -> tuple[float, float]:
+        if self._last is not None:
+            gap_ns = time_ns - self._last[2]
+            if 0 < gap_ns <= self._max_gap_ns:
+                self.vx_mps = (x_m - self._last[0]) / (gap_ns * 1e-9)
+                self.vy_mps = (y_m - self._last[1]) / (gap_ns * 1e-9)
+            elif gap_ns > self._max_gap_ns:
+                self.vx_mps = self.vy_mps = 0.0
+        self._last = (x_m, y_m, time_ns)
+        return self.vx_mps, self.vy_mps
+
+
+def kick_direction(ball_xy: tuple[float, float], target_xy: tuple[float, float]) -> float:
+    """Heading (rad) of the kick line from the ball toward the target."""
+    return math.atan2(target_xy[1] - ball_xy[1], target_xy[0] - ball_xy[0])
+
+
+def kick_point(ball_xy: tuple[float, float], direction_rad: float,
+               config: KickConfig) -> tuple[float, float]:
+    """K = B - standoff * u (m)."""
+    return (ball_xy[0] - config.standoff_m * math.cos(direction_rad),
+            ball_xy[1] - config.standoff_m * math.sin(direction_rad))
+
+
+def zone_offsets(robot: Pose, ball_xy: tuple[float, float],
+                 direction_rad: float) -> tuple[float, float]:
+    """(behind, lateral): distance behind the ball along the kick line and across it (m)."""
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+    dx, dy = robot.x_m - ball_xy[0], robot.y_m - ball_xy[1]
+    return -(dx * ux + dy * uy), dx * uy - dy * ux
+
+
+def in_kick_zone(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,
+                 config: KickConfig) -> bool:
+    behind, lateral = zone_offsets(robot, ball_xy, direction_rad)
+    return (config.contact_m <= behind <= config.standoff_m + config.along_tolerance_m
+            and abs(lateral) <= config.lateral_tolerance_m)
+
+
+def _clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
+    half_x = field.FIELD_LENGTH_M / 2.0 - margin_m
+    half_y = field.FIELD_WIDTH_M / 2.0 - margin_m
+    return max(-half_x, min(half_x, x_m)), max(-half_y, min(half_y, y_m))
+
+
+def predict_ball(ball_xy: tuple[float, float], velocity: tuple[float, float],
+                 t_s: float) -> tuple[float, float]:
+    return _clamp_to_field(ball_xy[0] + velocity[0] * t_s, ball_xy[1] + velocity[1] * t_s,
+                           field.BALL_RADIUS_M)
+
+
+def _segment_clear_of(point: tuple[float, float], a: tuple[float, float],
+                      b: tuple[float, float], clearance_m: float) -> bool:
+    ax, ay = a
+    bx, by = b
+    px, py = point
+    length_sq = (bx - ax) ** 2 + (by - ay) ** 2
+    t = 0.0 if length_sq == 0 else max(0.0, min(1.0, ((px - ax) * (bx - ax)
+                                                     + (py - ay) * (by - ay)) / length_sq))
+    return math.hypot(ax + t * (bx - ax) - px, ay + t * (by - ay) - py) >= clearance_m
+
+
+def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
+           target_xy: tuple[float, float], kick_running: bool, config: KickConfig,
+           nav: navigation.NavConfig) -> KickDecision:
+    """Which of the four cases applies and what to run.
+
+    Args:
+        robot: compensated pose (m, rad). ball_xy, ball_velocity: m, m/s (last two reports).
+        target_xy: where the ball should go (m). kick_running: the case-1 Traverse started
+            earlier is still running (it is left to finish its 36 cm).
+    """
+    if kick_running:
+        return KickDecision(KickCase.KICK, None)
+    direction = kick_direction(ball_xy, target_xy)
+    if in_kick_zone(robot, ball_xy, direction, config):
+        error = field.wrap_angle(direction - robot.heading_rad)
+        if abs(error) <= config.aligned_tolerance_rad:
+            return KickDecision(KickCase.KICK, schemas.traverse(
+                config.kick_length_m, config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
+        return KickDecision(KickCase.ALIGN, schemas.align(
+            error, nav.align_speed_radps, nav.align_accel_radps2, 'kick-align'))
+
+    speed = math.hypot(*ball_velocity)
+    if speed >= config.moving_ball_speed_mps:
+        steps = 30
+        for index in range(1, steps + 1):
+            t_s = config.horizon_s * index / steps
+            future = predict_ball(ball_xy, ball_velocity, t_s)
+            future_direction = kick_direction(future, target_xy)
+            if in_kick_zone(robot, future, future_direction, config):
+                error = field.wrap_angle(future_direction - robot.heading_rad)
+                if abs(error) <= config.aligned_tolerance_rad:
+                    return KickDecision(KickCase.WAIT, schemas.halt(nav.halt_decel_mps2, 'wait'))
+                return KickDecision(KickCase.WAIT, schemas.align(
+                    error, nav.align_speed_radps, nav.align_accel_radps2, 'wait-align'))
+
+    t_s = 0.0
+    goal = kick_point(ball_xy, direction, config)
+    if speed >= config.moving_ball_speed_mps:
+        for _ in range(6):
+            future = predict_ball(ball_xy, ball_velocity, t_s)
+            goal = kick_point(future, kick_direction(future, target_xy), config)
+            t_s = min(config.horizon_s,
+                      math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
+                      / config.approach_speed_mps)
+        ball_then = predict_ball(ball_xy, ball_velocity, t_s)
+    else:
+        ball_then = ball_xy
+    goal = _clamp_to_field(*goal, margin_m=field.ROBOT_WIDTH_M / 2.0)
+    distance = math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
+    if distance <= config.final_approach_m and _segment_clear_of(
+            ball_then, (robot.x_m, robot.y_m), goal, config.contact_m + 0.01):
+        schema = navigation.go_direct(robot.x_m, robot.y_m, robot.heading_rad, goal[0], goal[1],
+                                      nav, speed_mps=0.5, tag='kick-approach')
+        return KickDecision(KickCase.NAVIGATE, schema, goal)
+    return KickDecision(KickCase.NAVIGATE, None, goal)

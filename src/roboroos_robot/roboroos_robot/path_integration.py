@@ -1,0 +1,85 @@
+"""Path integration: bring an old vision pose up to now with the robot's own encoder motion.
+
+Section 3.3: "The information processed by the robots is out of date by approximately 120ms ...
+The rotational and translational velocities of the robot since the frame was captured are
+integrated by summation. The result is added to the position and orientation information from
+the vision sensor."
+
+The 1 kHz thread records cumulative odometry (forward m, rotation rad, from the encoders) with
+the encoders' sample time; compensate() sums the motion recorded after the capture time,
+
+    x += ds cos(theta + dtheta / 2),  y += ds sin(theta + dtheta / 2),  theta += dtheta,
+
+starting from the vision pose (field frame, m, rad). Times are wall-clock nanoseconds, the clock
+of the encoder samples and of the packet stamps. Thread safety: record() and compensate() may run
+in different threads; a lock guards the history.
+"""
+import bisect
+import math
+import threading
+from dataclasses import dataclass
+
+from roboroos_common import field
+
+
+@dataclass(frozen=True)
+class Pose:
+    x_m: float
+    y_m: float
+    heading_rad: float
+
+
+class PathIntegrator:
+    """Short history of the robot's own motion and the compensation of old poses."""
+
+    def __init__(self, history_s: float = 0.5, enabled: bool = True):
+        self._history_ns = int(history_s * 1e9)
+        self.enabled = enabled
+        self._times: list[int] = []
+        self._forward: list[float] = []
+        self._rotation: list[float] = []
+        self._lock = threading.Lock()
+
+    def record(self, time_ns: int, forward_m: float, rotation_rad: float) -> None:
+        """Add one cumulative odometry sample (times must increase; older ones are ignored)."""
+        with self._lock:
+            if self._times and time_ns <= self._times[-1]:
+                return
+            self._times.append(time_ns)
+            self._forward.append(forward_m)
+            self._rotation.append(rotation_rad)
+            cut = time_ns - self._history_ns
+            if self._times[0] < cut and len(self._times) > 64:
+                drop = bisect.bisect_left(self._times, cut)
+                if drop > len(self._times) // 4:   # trim in batches, not every tick
+                    del self._times[:drop], self._forward[:drop], self._rotation[:drop]
+
+    def compensate(self, pose: Pose, capture_time_ns: int) -> Pose:
+        """The vision pose captured at capture_time_ns moved by the motion since then.
+
+        Returns the pose unchanged when disabled or when there is no history after the capture.
+        Motion before the oldest kept sample (frames older than history_s) is lost: the result
+        then covers only the recorded part.
+        """
+        if not self.enabled:
+            return pose
+        with self._lock:
+            start = bisect.bisect_right(self._times, capture_time_ns)
+            if start >= len(self._times):
+                return pose
+            first = max(start - 1, 0)
+            forward = self._forward[first:]
+            rotation = self._rotation[first:]
+        x, y, heading = pose.x_m, pose.y_m, pose.heading_rad
+        for index in range(1, len(forward)):
+            ds = forward[index] - forward[index - 1]
+            dtheta = rotation[index] - rotation[index - 1]
+            mid = heading + dtheta / 2.0
+            x += ds * math.cos(mid)
+            y += ds * math.sin(mid)
+            heading += dtheta
+        return Pose(x, y, field.wrap_angle(heading))
+
+    def __len__(self) -> int:
+        with self._lock:
+            return len(self._times)

@@ -1,0 +1,123 @@
+"""Messages <-> core dataclasses for the referee and opponents nodes (the one module with both).
+
+Ground truth (roboroos_msgs/VisionFrame) -> referee.WorldState, after checks that name the bad
+field; referee.RefereeState <-> roboroos_msgs/RefereeState; referee.Placement ->
+PlaceObjects.Request. Field frame, metres, radians, seconds throughout.
+"""
+import math
+
+from builtin_interfaces.msg import Duration
+
+from roboroos_common import field
+from roboroos_msgs.msg import BallObservation, RobotObservation
+from roboroos_msgs.msg import RefereeState as RefereeStateMsg
+from roboroos_msgs.srv import PlaceObjects
+from roboroos_sim.referee import (
+    BallState,
+    Placement,
+    RefereeState,
+    RobotPose,
+    Side,
+    Stage,
+    WorldState,
+)
+
+# Ground truth may put the ball in a goal box and a robot partly in one: allow that much.
+_X_LIMIT_M = field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M + 0.05
+_Y_LIMIT_M = field.FIELD_WIDTH_M / 2.0 + 0.05
+
+
+class BadGroundTruthError(ValueError):
+    """A ground-truth frame with a non-finite or off-field value; the message names it."""
+
+
+def _check_xy(name: str, x_m: float, y_m: float) -> None:
+    if not (math.isfinite(x_m) and math.isfinite(y_m)):
+        raise BadGroundTruthError(f'{name} position ({x_m}, {y_m}) m is not finite')
+    if abs(x_m) > _X_LIMIT_M or abs(y_m) > _Y_LIMIT_M:
+        raise BadGroundTruthError(f'{name} position ({x_m:.3f}, {y_m:.3f}) m is off the field')
+
+
+def stamp_to_s(stamp) -> float:
+    """A builtin_interfaces/Time as seconds."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def world_from_frame(msg, time_s: float | None = None) -> WorldState:
+    """The ground truth as a WorldState (time_s defaults to header.stamp); invalid robots left out.
+
+    Raises:
+        BadGroundTruthError: the ball or a valid robot has a non-finite or off-field value, or
+            the ball is not valid.
+    """
+    robots = []
+    for robot in msg.robots:
+        if not robot.valid:
+            continue
+        name = f'robots[team={robot.team}, id={robot.id}]'
+        if robot.team not in (RobotObservation.TEAM_OURS, RobotObservation.TEAM_THEIRS):
+            raise BadGroundTruthError(f'{name}.team {robot.team} is not 0 or 1')
+        _check_xy(name, robot.x, robot.y)
+        if not math.isfinite(robot.heading):
+            raise BadGroundTruthError(f'{name}.heading {robot.heading} rad is not finite')
+        robots.append(RobotPose(int(robot.team), int(robot.id), robot.x, robot.y,
+                                field.wrap_angle(robot.heading)))
+    ball = msg.ball
+    if not ball.valid:
+        raise BadGroundTruthError('ball.valid is false in ground truth')
+    _check_xy('ball', ball.x, ball.y)
+    if not (math.isfinite(ball.vx) and math.isfinite(ball.vy)):
+        raise BadGroundTruthError(f'ball velocity ({ball.vx}, {ball.vy}) m/s is not finite')
+    return WorldState(stamp_to_s(msg.header.stamp) if time_s is None else time_s,
+                      tuple(robots), BallState(ball.x, ball.y, ball.vx, ball.vy))
+
+
+def referee_to_msg(state: RefereeState, stamp) -> RefereeStateMsg:
+    """The referee's state as a message stamped with stamp (builtin_interfaces/Time)."""
+    msg = RefereeStateMsg()
+    msg.header.stamp = stamp
+    msg.header.frame_id = 'field'
+    msg.stage = int(state.stage)
+    msg.half = state.half
+    msg.score_ours = state.score_ours
+    msg.score_theirs = state.score_theirs
+    nanoseconds = max(0, round(state.time_left_s * 1e9))
+    msg.time_left = Duration(sec=nanoseconds // 1_000_000_000,
+                             nanosec=nanoseconds % 1_000_000_000)
+    msg.kickoff_side = int(state.kickoff_side)
+    msg.last_event = state.last_event
+    return msg
+
+
+def referee_from_msg(msg) -> RefereeState:
+    """A RefereeState message as the core dataclass (unknown stage values become HALT)."""
+    try:
+        stage = Stage(msg.stage)
+    except ValueError:
+        stage = Stage.HALT
+    try:
+        side = Side(msg.kickoff_side)
+    except ValueError:
+        side = Side.NONE
+    return RefereeState(stage=stage, half=msg.half, score_ours=msg.score_ours,
+                        score_theirs=msg.score_theirs,
+                        time_left_s=msg.time_left.sec + msg.time_left.nanosec * 1e-9,
+                        kickoff_side=side, last_event=msg.last_event)
+
+
+def placement_to_request(placement: Placement) -> PlaceObjects.Request:
+    """A placement as a PlaceObjects request."""
+    request = PlaceObjects.Request()
+    for pose in placement.robots:
+        robot = RobotObservation()
+        robot.team = pose.team
+        robot.id = pose.robot_id
+        robot.x, robot.y, robot.heading = pose.x_m, pose.y_m, pose.heading_rad
+        robot.confidence = 1.0
+        robot.valid = True
+        request.robots.append(robot)
+    request.place_ball = placement.ball_xy_m is not None
+    if placement.ball_xy_m is not None:
+        request.ball = BallObservation(x=placement.ball_xy_m[0], y=placement.ball_xy_m[1],
+                                       confidence=1.0, valid=True)
+    return request

@@ -1,0 +1,229 @@
+"""Opponents node: drives the five 'theirs' robots through the simulator's motor model.
+
+Reads /sim/ground_truth (their own poses, ours and the ball) and /referee/state, runs
+roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute deadlines
+(time.monotonic, measured time step), and writes PWM into each robot's shared hardware block
+(roboroos_common.hardware_interface, block_name(hw_run_id, 'theirs', id), created by sim_node).
+Blocks are attached lazily, so the node may start before the simulator. The robots stop when
+ground truth is older than ground_truth_timeout_s, and in HALT/PLACEMENT/HALF_TIME/FULL_TIME.
+"""
+import dataclasses
+import math
+import os
+import sys
+import threading
+import time
+from dataclasses import dataclass
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from roboroos_common.hardware_interface import (
+    HardwareInterfaceError,
+    SharedHardwareBlock,
+    block_name,
+)
+from roboroos_common.node_main import run_node
+from roboroos_common.params import declare_config, param, watch_config
+
+from roboroos_common import field, topics
+from roboroos_msgs.msg import RefereeState as RefereeStateMsg
+from roboroos_msgs.msg import VisionFrame
+from roboroos_sim import opponent_conversions as conversions
+from roboroos_sim.opponents import (
+    STRATEGIES,
+    ControllerConfig,
+    OpponentTeam,
+    StrategyConfig,
+    make_strategy,
+)
+
+REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+_DEFAULT_STRATEGY = StrategyConfig()
+
+
+@dataclass(frozen=True)
+class OpponentsNodeConfig:
+    strategy: str = param('chaser', "Team behaviour: 'static', 'wander' or 'chaser'")
+    seed: int = param(0, 'Seed of every random choice (wander waypoints)')
+    control_rate_hz: float = param(100.0, 'Control loop rate (Hz), plain deadline thread')
+    hw_run_id: str = param('', "Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')")
+    follow_referee: bool = param(True, 'Obey /referee/state (stop in HALT, PLACEMENT, ...)')
+    ground_truth_timeout_s: float = param(0.3, 'Stop the robots when ground truth is older (s)')
+    static_poses: tuple = param(_DEFAULT_STRATEGY.static_poses,
+                                'static: x (m), y (m), heading (rad) of robots 0-4, flattened')
+    static_speed_mps: float = param(_DEFAULT_STRATEGY.static_speed_mps,
+                                    'static: speed driving to the poses (m/s)')
+    wander_speed_mps: float = param(_DEFAULT_STRATEGY.wander_speed_mps,
+                                    'wander: cruise speed (m/s)')
+    wall_margin_m: float = param(_DEFAULT_STRATEGY.wall_margin_m,
+                                 'wander/chaser: keep targets this far inside the walls (m)')
+    waypoint_timeout_s: float = param(_DEFAULT_STRATEGY.waypoint_timeout_s,
+                                      'wander: draw a new waypoint after this long (s)')
+    approach_speed_mps: float = param(_DEFAULT_STRATEGY.approach_speed_mps,
+                                      'chaser: attacker speed getting behind the ball (m/s)')
+    push_speed_mps: float = param(_DEFAULT_STRATEGY.push_speed_mps,
+                                  'chaser: attacker speed pushing the ball (m/s)')
+    keeper_speed_mps: float = param(_DEFAULT_STRATEGY.keeper_speed_mps,
+                                    'chaser: keeper speed along its goal line (m/s)')
+    support_speed_mps: float = param(_DEFAULT_STRATEGY.support_speed_mps,
+                                     'chaser: defender and supporters speed (m/s)')
+    position_gain: float = param(ControllerConfig.position_gain,
+                                 'Controller speed per metre of distance (1/s)')
+    heading_gain: float = param(ControllerConfig.heading_gain,
+                                'Controller turn rate per radian of error (1/s)')
+    accel_mps2: float = param(ControllerConfig.accel_mps2,
+                              'Controller wheel speed rate limit (m/s^2)')
+
+    def strategy_config(self) -> StrategyConfig:
+        names = {f.name for f in dataclasses.fields(StrategyConfig)} & {
+            f.name for f in dataclasses.fields(OpponentsNodeConfig)}
+        values = {name: getattr(self, name) for name in names}
+        values['static_poses'] = tuple(float(v) for v in self.static_poses)
+        return StrategyConfig(**values)
+
+    def controller_config(self) -> ControllerConfig:
+        return ControllerConfig(position_gain=self.position_gain, heading_gain=self.heading_gain,
+                                accel_mps2=self.accel_mps2)
+
+    def validate(self) -> list[str]:
+        errors = []
+        if self.strategy not in STRATEGIES:
+            errors.append(f'strategy {self.strategy!r} is not one of {", ".join(STRATEGIES)}')
+        if not 10.0 <= self.control_rate_hz <= 1000.0:
+            errors.append(f'control_rate_hz {self.control_rate_hz} must be in [10, 1000] Hz')
+        if not self.ground_truth_timeout_s > 0.0:
+            errors.append(f'ground_truth_timeout_s {self.ground_truth_timeout_s} must be > 0 s')
+        return errors + self.strategy_config().validate() + self.controller_config().validate()
+
+    def run_id(self) -> str:
+        return self.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
+
+
+class OpponentsNode(Node):
+    def __init__(self):
+        super().__init__('opponents_node')
+        self.config = declare_config(self, OpponentsNodeConfig)
+        self._lock = threading.Lock()
+        self._team = self._make_team(self.config)
+        self._world = None
+        self._world_received_s = -math.inf
+        self._referee = None
+        self._blocks: dict[int, SharedHardwareBlock] = {}
+        self._stop = threading.Event()
+        self.loop_stats = {'ticks': 0, 'late': 0}
+        self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
+                                 qos_profile_sensor_data)
+        self.create_subscription(RefereeStateMsg, topics.REFEREE_STATE, self._on_referee,
+                                 REFEREE_QOS)
+        watch_config(self, lambda: self.config, self._apply_config)
+        self._thread = threading.Thread(target=self._control_loop, name='opponents_control',
+                                        daemon=True)
+        self._thread.start()
+
+    @staticmethod
+    def _make_team(config: OpponentsNodeConfig) -> OpponentTeam:
+        return OpponentTeam(make_strategy(config.strategy, config.strategy_config()),
+                            config.controller_config())
+
+    def _apply_config(self, config: OpponentsNodeConfig) -> None:
+        team = self._make_team(config)
+        with self._lock:
+            self.config, self._team = config, team
+        self.get_logger().info(f'strategy {config.strategy}, seed {config.seed}')
+
+    def _on_ground_truth(self, msg: VisionFrame) -> None:
+        try:
+            world = conversions.world_from_frame(msg)
+        except conversions.BadGroundTruthError as error:
+            self.get_logger().warning(f'ignoring ground truth: {error}',
+                                      throttle_duration_sec=2.0)
+            return
+        with self._lock:
+            self._world, self._world_received_s = world, time.monotonic()
+
+    def _on_referee(self, msg: RefereeStateMsg) -> None:
+        state = conversions.referee_from_msg(msg)
+        with self._lock:
+            changed = self._referee is None or not state.same_announcement(self._referee)
+            self._referee = state
+        if changed:
+            self.get_logger().info(f'referee: {state.stage.name}, kickoff '
+                                   f'{state.kickoff_side.name}', throttle_duration_sec=0.5)
+
+    def _attach_blocks(self, run_id: str) -> None:
+        for robot_id in range(field.TEAM_SIZE):
+            if robot_id in self._blocks:
+                continue
+            try:
+                self._blocks[robot_id] = SharedHardwareBlock(
+                    block_name(run_id, 'theirs', robot_id), create=False)
+                self.get_logger().info(f'attached hardware block of opponent {robot_id}')
+            except HardwareInterfaceError as error:
+                self.get_logger().warning(f'{error}', throttle_duration_sec=5.0)
+
+    def _control_loop(self) -> None:
+        period_s = 1.0 / self.config.control_rate_hz
+        next_deadline = time.monotonic()
+        last_tick = next_deadline
+        next_attach = next_deadline
+        while not self._stop.is_set():
+            now = time.monotonic()
+            if len(self._blocks) < field.TEAM_SIZE and now >= next_attach:
+                self._attach_blocks(self.config.run_id())
+                next_attach = now + 1.0
+            dt_s, last_tick = now - last_tick, now
+            self._tick(now, dt_s)
+            period_s = 1.0 / self.config.control_rate_hz
+            next_deadline += period_s
+            if next_deadline < time.monotonic():   # a stall: skip the missed ticks
+                self.loop_stats['late'] += 1
+                next_deadline = time.monotonic() + period_s
+            self._stop.wait(max(0.0, next_deadline - time.monotonic()))
+            self.loop_stats['ticks'] += 1
+
+    def _tick(self, now: float, dt_s: float) -> None:
+        with self._lock:
+            world, received = self._world, self._world_received_s
+            referee = self._referee if self.config.follow_referee else None
+            team, timeout = self._team, self.config.ground_truth_timeout_s
+        if world is None or now - received > timeout:
+            self._write_all_zero()
+            for controller in team.controllers.values():
+                controller.reset()
+            if world is not None:
+                self.get_logger().warning(
+                    f'ground truth {now - received:.2f} s old (limit {timeout} s): '
+                    f'opponents stopped', throttle_duration_sec=5.0)
+            return
+        commands = team.step(world, referee, dt_s)
+        stamp_ns = time.time_ns()
+        for robot_id, pwm in commands.items():
+            block = self._blocks.get(robot_id)
+            if block is not None:
+                block.write_pwm(pwm.left, pwm.right, stamp_ns)
+
+    def _write_all_zero(self) -> None:
+        stamp_ns = time.time_ns()
+        for block in self._blocks.values():
+            block.write_pwm(0.0, 0.0, stamp_ns)
+
+    def close(self) -> None:
+        """Stop the loop, leave the motors at zero and detach (run_node calls this)."""
+        self._stop.set()
+        self._thread.join(timeout=2.0)
+        try:
+            self._write_all_zero()
+        except (ValueError, HardwareInterfaceError):
+            pass   # the simulator already removed a block
+        for block in self._blocks.values():
+            block.close()
+        self._blocks.clear()
+
+
+def main(args=None):
+    sys.exit(run_node(OpponentsNode, args))
+
+
+if __name__ == '__main__':
+    main()

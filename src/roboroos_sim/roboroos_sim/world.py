@@ -1,0 +1,320 @@
+"""The simulated field: one pymunk.Space with walls, goals, the ball and ten robots (no ROS).
+
+Field frame (REP 103, roboroos_common.field): origin at the centre, +x toward their goal, metres,
+radians. Only the thread that owns a World may call it: pymunk is not thread-safe.
+
+Walls are static segments whose inner faces lie on the table edges (thickness WALL_THICKNESS_M),
+with the corner panels across the corners and open goal mouths leading into walled goal boxes
+(GOAL_WIDTH_M x GOAL_DEPTH_M) so the ball can enter a goal. The ball (42.7 mm, 46 g) loses speed
+at BALL_ROLLING_DECEL_MPS2 (rolling resistance as a constant deceleration) and bounces with
+restitution e_ball * e_other (pymunk multiplies the shapes' elasticities). Each robot is a
+pymunk box driven by roboroos_sim.drive_model: the floor forces at its wheels and skids are
+summed into one force and torque about the centre of mass each step (the same physics as
+applying them at the contact points). Encoders integrate the wheels' own rotation, so a
+slipping wheel counts turns the body did not make.
+"""
+import math
+from dataclasses import dataclass
+
+import pymunk
+
+from roboroos_common import field, robot_hardware
+from roboroos_sim import drive_model, scenario
+
+BALL_ROLLING_DECEL_MPS2 = 0.20      # rolling resistance coefficient ~0.02 on a painted table
+BALL_SLIP_MPS = 0.005               # rolling friction regularised below this speed
+BALL_ELASTICITY = 0.85
+WALL_ELASTICITY = 0.80              # ball-wall restitution 0.68
+GOAL_WALL_ELASTICITY = 0.30         # the goal box is lined (net): ball-goal restitution 0.26
+ROBOT_ELASTICITY = 0.35             # ball-robot 0.30, robot-wall 0.28, robot-robot 0.12
+BALL_FRICTION = 0.2
+WALL_FRICTION = 0.3
+ROBOT_FRICTION = 0.4
+MAX_STEP_S = 0.005
+OPEN_FIELD_PARK_Y_M = 50.0          # where place_far() puts robots in a world without walls
+
+
+class WorldError(ValueError):
+    """A request the world cannot carry out (unknown robot, bad step, non-finite pose)."""
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """One robot: pose and velocity (field frame), wheels and their commands."""
+
+    team: str
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+    vx_mps: float
+    vy_mps: float
+    omega_radps: float
+    left_wheel_rad: float
+    right_wheel_rad: float
+    left_wheel_radps: float
+    right_wheel_radps: float
+    left_pwm: float
+    right_pwm: float
+    left_counts: int
+    right_counts: int
+
+
+@dataclass(frozen=True)
+class BallState:
+    """The ball's centre and velocity (field frame)."""
+
+    x_m: float
+    y_m: float
+    vx_mps: float
+    vy_mps: float
+
+
+@dataclass(frozen=True)
+class WorldSnapshot:
+    """Everything needed to publish or render one instant; time_s is simulated time."""
+
+    time_s: float
+    robots: tuple[RobotState, ...]
+    ball: BallState
+
+
+def counts_of(wheel_rad: float) -> int:
+    """Cumulative encoder counts of a wheel turned by wheel_rad (rounded toward -inf)."""
+    return math.floor(wheel_rad * robot_hardware.COUNTS_PER_WHEEL_REV / (2.0 * math.pi))
+
+
+def plan_substeps(elapsed_s: float, max_step_s: float, max_substeps: int) -> tuple[int, float]:
+    """Split a measured elapsed time into equal steps of at most max_step_s.
+
+    At most max_substeps are taken: after a long stall the excess is dropped (the world falls
+    behind the wall clock instead of spiralling). Returns (count, step_s); count 0 for no time.
+    """
+    if not elapsed_s > 0.0:
+        return 0, 0.0
+    count = max(1, math.ceil(elapsed_s / max_step_s - 1e-9))
+    if count > max_substeps:
+        return max_substeps, max_step_s
+    return count, elapsed_s / count
+
+
+class _Robot:
+    """Body, shape, drive spec and wheel state of one robot."""
+
+    def __init__(self, team: str, robot_id: int, spec: drive_model.RobotSpec):
+        self.team = team
+        self.robot_id = robot_id
+        self.spec = spec
+        self.body = pymunk.Body(spec.mass_kg, spec.moment_kgm2)
+        self.shape = pymunk.Poly.create_box(self.body, (field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M),
+                                            radius=0.002)
+        self.shape.elasticity = ROBOT_ELASTICITY
+        self.shape.friction = ROBOT_FRICTION
+        self.left_radps = 0.0
+        self.right_radps = 0.0
+        self.left_rad = 0.0
+        self.right_rad = 0.0
+        self.left_pwm = 0.0
+        self.right_pwm = 0.0
+        self.slipping = (False, False)
+
+
+class World:
+    """The field and everything on it; step(dt_s) advances it.
+
+    Args:
+        start: where robots and ball begin (default: the 'kickoff' scenario).
+        field_walls: False for an open plane (tests of top speed need more than 2.74 m).
+    """
+
+    def __init__(self, start: scenario.Scenario | None = None, field_walls: bool = True):
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.damping = 1.0
+        self._time_s = 0.0
+        self._robots: dict[tuple[str, int], _Robot] = {}
+        if field_walls:
+            self._add_walls()
+        self.ball = pymunk.Body(field.BALL_MASS_KG,
+                                pymunk.moment_for_circle(field.BALL_MASS_KG, 0.0,
+                                                         field.BALL_RADIUS_M))
+        ball_shape = pymunk.Circle(self.ball, field.BALL_RADIUS_M)
+        ball_shape.elasticity = BALL_ELASTICITY
+        ball_shape.friction = BALL_FRICTION
+        self.space.add(self.ball, ball_shape)
+        for team in scenario.TEAMS:
+            for robot_id in range(field.TEAM_SIZE):
+                spec = (drive_model.GOALKEEPER if robot_id == field.GOALKEEPER_ID
+                        else drive_model.FIELD_ROBOT)
+                robot = _Robot(team, robot_id, spec)
+                self._robots[(team, robot_id)] = robot
+                self.space.add(robot.body, robot.shape)
+        self.reset(start if start is not None else scenario.load_scenario('kickoff'))
+
+    # --- construction -------------------------------------------------------------------------
+    def _add_walls(self) -> None:
+        radius = field.WALL_THICKNESS_M / 2.0
+        hl, hw = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
+        gw, depth, leg = field.GOAL_WIDTH_M / 2.0, field.GOAL_DEPTH_M, field.CORNER_PANEL_LEG_M
+        r = radius
+        diag = r / math.sqrt(2.0)
+        segments = []   # (a, b, elasticity)
+        for sy in (-1.0, 1.0):   # long walls, between the corner panels
+            segments.append(((-hl + leg, sy * (hw + r)), (hl - leg, sy * (hw + r)),
+                             WALL_ELASTICITY))
+        for sx in (-1.0, 1.0):
+            for sy in (-1.0, 1.0):
+                # end wall from the goal post to the corner panel
+                segments.append(((sx * (hl + r), sy * (gw + r)),
+                                 (sx * (hl + r), sy * (hw - leg)), WALL_ELASTICITY))
+                # corner panel, inner face on the line from (hl, hw-leg) to (hl-leg, hw)
+                segments.append(((sx * (hl + diag), sy * (hw - leg + diag)),
+                                 (sx * (hl - leg + diag), sy * (hw + diag)), WALL_ELASTICITY))
+                # goal box side wall
+                segments.append(((sx * hl, sy * (gw + r)), (sx * (hl + depth + r), sy * (gw + r)),
+                                 GOAL_WALL_ELASTICITY))
+            segments.append(((sx * (hl + depth + r), -gw - r), (sx * (hl + depth + r), gw + r),
+                             GOAL_WALL_ELASTICITY))
+        for a, b, elasticity in segments:
+            shape = pymunk.Segment(self.space.static_body, a, b, radius)
+            shape.elasticity = elasticity
+            shape.friction = WALL_FRICTION
+            self.space.add(shape)
+
+    # --- placing ------------------------------------------------------------------------------
+    def reset(self, start: scenario.Scenario) -> None:
+        """Put every robot and the ball where the scenario says, at rest (wheels too)."""
+        for placed in start.robots:
+            self.place_robot(placed.team, placed.robot_id, placed.x_m, placed.y_m,
+                             placed.heading_rad)
+        self.place_ball(start.ball_x_m, start.ball_y_m, start.ball_vx_mps, start.ball_vy_mps)
+
+    def _robot(self, team: str, robot_id: int) -> _Robot:
+        try:
+            return self._robots[(team, int(robot_id))]
+        except (KeyError, ValueError, TypeError) as error:
+            raise WorldError(f'no robot {team!r} {robot_id!r}') from error
+
+    def place_robot(self, team: str, robot_id: int, x_m: float, y_m: float,
+                    heading_rad: float) -> None:
+        """Move a robot by hand: new pose, body and wheels at rest (encoder counts kept).
+
+        Raises:
+            WorldError: unknown robot or non-finite pose.
+        """
+        robot = self._robot(team, robot_id)
+        if not all(math.isfinite(v) for v in (x_m, y_m, heading_rad)):
+            raise WorldError(f'{team} {robot_id}: non-finite pose ({x_m}, {y_m}, {heading_rad})')
+        robot.body.position = (x_m, y_m)
+        robot.body.angle = heading_rad
+        robot.body.velocity = (0.0, 0.0)
+        robot.body.angular_velocity = 0.0
+        robot.left_radps = robot.right_radps = 0.0
+        self.space.reindex_shapes_for_body(robot.body)
+
+    def place_far(self, team: str, robot_id: int) -> None:
+        """Park a robot far from everything (for open-plane tests)."""
+        index = scenario.TEAMS.index(team) * field.TEAM_SIZE + int(robot_id)
+        self.place_robot(team, robot_id, 2.0 * index, OPEN_FIELD_PARK_Y_M, 0.0)
+
+    def place_ball(self, x_m: float, y_m: float, vx_mps: float = 0.0, vy_mps: float = 0.0) -> None:
+        """Move the ball by hand (velocity as given, default at rest).
+
+        Raises:
+            WorldError: a non-finite value.
+        """
+        if not all(math.isfinite(v) for v in (x_m, y_m, vx_mps, vy_mps)):
+            raise WorldError(f'ball: non-finite state ({x_m}, {y_m}, {vx_mps}, {vy_mps})')
+        self.ball.position = (x_m, y_m)
+        self.ball.velocity = (vx_mps, vy_mps)
+        self.ball.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.ball)
+
+    # --- the hardware -------------------------------------------------------------------------
+    def set_pwm(self, team: str, robot_id: int, left_pwm: float, right_pwm: float) -> None:
+        """PWM duties (-1..1, NaN counts as 0) held until the next call."""
+        robot = self._robot(team, robot_id)
+        robot.left_pwm = drive_model._clamp_pwm(float(left_pwm))
+        robot.right_pwm = drive_model._clamp_pwm(float(right_pwm))
+
+    def encoder_counts(self, team: str, robot_id: int) -> tuple[int, int]:
+        """Cumulative (left, right) encoder counts."""
+        robot = self._robot(team, robot_id)
+        return counts_of(robot.left_rad), counts_of(robot.right_rad)
+
+    def robot_keys(self) -> list[tuple[str, int]]:
+        """(team, id) of every robot, ours first."""
+        return list(self._robots)
+
+    # --- time ---------------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        """Simulated time since construction (s)."""
+        return self._time_s
+
+    def step(self, dt_s: float) -> None:
+        """Advance by dt_s (0 < dt_s <= MAX_STEP_S): drive forces, ball friction, pymunk step.
+
+        Raises:
+            WorldError: dt_s out of range.
+        """
+        if not 0.0 < dt_s <= MAX_STEP_S:
+            raise WorldError(f'step {dt_s} s outside (0, {MAX_STEP_S}] s')
+        for robot in self._robots.values():
+            self._drive(robot, dt_s)
+        ball = self.ball
+        vx, vy = ball.velocity
+        speed = math.hypot(vx, vy)
+        if speed > 0.0:
+            gain = field.BALL_MASS_KG * BALL_ROLLING_DECEL_MPS2 / max(speed, BALL_SLIP_MPS)
+            ball.force = (-gain * vx, -gain * vy)
+        ball.angular_velocity *= 0.99
+        self.space.step(dt_s)
+        self._time_s += dt_s
+
+    @staticmethod
+    def _drive(robot: _Robot, dt_s: float) -> None:
+        body = robot.body
+        c, s = body.rotation_vector
+        wx, wy = body.velocity
+        forces = drive_model.drive_forces(
+            robot.spec, c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
+            robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
+        fx, fy = forces.force_x_n, forces.force_y_n
+        body.force = (c * fx - s * fy, s * fx + c * fy)
+        body.torque = forces.torque_nm
+        # the wheel angle advances with the mean speed over the step (trapezoid)
+        robot.left_rad += 0.5 * (robot.left_radps + forces.left_wheel_radps) * dt_s
+        robot.right_rad += 0.5 * (robot.right_radps + forces.right_wheel_radps) * dt_s
+        robot.left_radps = forces.left_wheel_radps
+        robot.right_radps = forces.right_wheel_radps
+        robot.slipping = (forces.left_slipping, forces.right_slipping)
+
+    # --- reading ------------------------------------------------------------------------------
+    def robot_state(self, team: str, robot_id: int) -> RobotState:
+        """The current state of one robot."""
+        robot = self._robot(team, robot_id)
+        body = robot.body
+        x, y = body.position
+        vx, vy = body.velocity
+        return RobotState(
+            team=robot.team, robot_id=robot.robot_id, x_m=x, y_m=y,
+            heading_rad=field.wrap_angle(body.angle), vx_mps=vx, vy_mps=vy,
+            omega_radps=body.angular_velocity, left_wheel_rad=robot.left_rad,
+            right_wheel_rad=robot.right_rad, left_wheel_radps=robot.left_radps,
+            right_wheel_radps=robot.right_radps, left_pwm=robot.left_pwm,
+            right_pwm=robot.right_pwm, left_counts=counts_of(robot.left_rad),
+            right_counts=counts_of(robot.right_rad))
+
+    def ball_state(self) -> BallState:
+        """The ball's current state."""
+        x, y = self.ball.position
+        vx, vy = self.ball.velocity
+        return BallState(x, y, vx, vy)
+
+    def snapshot(self) -> WorldSnapshot:
+        """Plain-data copy of the whole world now (safe to hand to another thread)."""
+        return WorldSnapshot(
+            time_s=self._time_s,
+            robots=tuple(self.robot_state(team, robot_id) for team, robot_id in self._robots),
+            ball=self.ball_state())

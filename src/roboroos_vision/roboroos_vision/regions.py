@@ -1,0 +1,495 @@
+"""The two stages of the paper's robot finder, plus opponents and ball (paper section 2.2).
+
+Stage 1 (black covers): from a seed pixel (a robot's predicted position) grow the region of dark
+pixels, i.e. pixels whose average RGB, taken under nominal light (lighting.py), is below
+`dark_threshold`. A pixel with fewer than `min_neighbours` dark pixels among its 8 neighbours is
+rejected, so solid blobs grow and thin streaks do not. Region growing is done as "connected
+component of the neighbour-filtered dark mask that contains (or lies nearest to) the seed" inside a
+search window, which gives the same region as a breadth-first grow from the seed, at OpenCV speed.
+Regions of robot-like size and shape (area; width from the second moments) pass on.
+
+Stage 2 (markers): inside the convex hull of the region, pixels brighter than the same threshold
+form the marker regions (the table showing through the hull edge is removed by a nearest-prototype
+test against the table green). Each marker region's mean RGB is compared with the front and back
+prototype colours by Euclidean distance; the nearer prototype names it. Heading is the direction
+from the back marker's centroid to the front marker's centroid; the robot's centre is their
+midpoint (the markers sit symmetrically at +/-MARKER_OFFSET_M on the heading axis).
+
+Beyond the paper, centroids are sub-pixel: the renderer (and a real lens) gives each pixel the
+area-weighted colour of what it covers, so a pixel on a marker edge is a mixture
+p = c + a (m - c) + b (f - c) of cover c, marker m and table f. Solving this 3x2 linear system
+(least squares) gives a, the fraction of the pixel the marker covers, and the centroid weighted by
+a is the marker's area centroid to a small fraction of a pixel. Heading error then comes from
+~0.05 px over a 10.8 px baseline instead of the paper's +/-15 degrees.
+
+Opponents (dark-blue cover, one yellow centre marker) are found as blue-dominant solid blobs; their
+position is the yellow marker's sub-pixel centroid, their heading the cover's long axis (known only
+modulo pi: the caller resolves it by continuity). The ball is an orange blob.
+
+Pixel coordinates (u, v) are continuous: pixel (i, j) covers [i, i+1) x [j, j+1), its centre is
+(i + 0.5, j + 0.5) (roboroos_common.camera_model). Colours are RGB 0-255 under nominal light.
+"""
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+import cv2
+import numpy as np
+
+from roboroos_common import appearance
+from roboroos_common import field as field_geometry
+from roboroos_common.camera_model import CameraModel
+
+from roboroos_vision.lighting import LightEstimate
+
+_NEIGHBOUR_KERNEL = np.array([[1, 1, 1], [1, 0, 1], [1, 1, 1]], dtype=np.float32)
+_DILATE_KERNEL = np.ones((3, 3), dtype=np.uint8)
+
+
+@dataclass(frozen=True)
+class RegionConfig:
+    """Thresholds and sizes of both stages (pixels, RGB 0-255 under nominal light)."""
+
+    dark_threshold: float = 40.0          # average RGB below: cover; above: marker
+    min_neighbours: int = 5               # of 8; fewer: pixel rejected (kills streaks)
+    min_region_area_px: int = 80          # one robot's cover, after filtering (~170 px nominal)
+    max_region_area_px: int = 420         # larger regions are treated as touching robots
+    max_merged_robots: int = 3            # up to this many touching robots in one region
+    min_region_width_px: float = 7.0      # equivalent-rectangle width from second moments
+    marker_min_area_px: int = 6           # a marker is ~28 px (radius 3 px)
+    marker_max_area_px: int = 60
+    marker_max_distance_rgb: float = 110.0   # mean RGB farther than this from both: not a marker
+    front_prototype_rgb: tuple = appearance.OUR_FRONT_MARKER_RGB
+    back_prototype_rgb: tuple = appearance.OUR_BACK_MARKER_RGB
+    cover_rgb: tuple = appearance.OUR_COVER_RGB
+    field_rgb: tuple = appearance.FIELD_RGB
+    separation_tolerance_px: float = 0.8  # |marker distance - 2*MARKER_OFFSET| allowed
+    subpixel: bool = True                 # False: plain centroid of the marker pixels
+    blue_margin: float = 40.0             # opponents: b - max(r, g) above this (nominal light)
+    min_opponent_area_px: int = 100
+    max_opponent_area_px: int = 600
+    ball_min_area_px: int = 3
+    ball_max_area_px: int = 80
+
+    def validate(self) -> list[str]:
+        """Errors in the values (empty when usable)."""
+        errors = []
+        if not 5.0 <= self.dark_threshold <= 250.0:
+            errors.append(f'dark_threshold {self.dark_threshold} must be in [5, 250]')
+        if not 0 <= self.min_neighbours <= 8:
+            errors.append(f'min_neighbours {self.min_neighbours} must be in [0, 8]')
+        if not 0 < self.min_region_area_px < self.max_region_area_px:
+            errors.append('need 0 < min_region_area_px < max_region_area_px')
+        if not 0 < self.marker_min_area_px < self.marker_max_area_px:
+            errors.append('need 0 < marker_min_area_px < marker_max_area_px')
+        for name in ('front_prototype_rgb', 'back_prototype_rgb'):
+            value = getattr(self, name)
+            if len(value) != 3 or not all(0 <= c <= 255 for c in value):
+                errors.append(f'{name} {value} must be three values in [0, 255]')
+        if self.separation_tolerance_px <= 0.0:
+            errors.append('separation_tolerance_px must be > 0')
+        return errors
+
+
+@dataclass
+class PreparedFrame:
+    """One image with its light estimate and the full-frame masks both stages share."""
+
+    image: np.ndarray          # (H, W, 3) uint8 RGB
+    light: LightEstimate
+    inv_gain: np.ndarray       # (W,) float32, 1 / gain(u)
+    intensity: np.ndarray      # (H, W) float32 average RGB under nominal light
+    solid_dark: np.ndarray     # (H, W) uint8 0/1: dark with enough dark neighbours
+
+
+@dataclass(frozen=True)
+class Region:
+    """A stage-1 region inside a window of the image."""
+
+    u0: int                    # window origin (column, row) in the image
+    v0: int
+    mask: np.ndarray           # (h, w) uint8 0/1 in window coordinates
+    area_px: int
+    centroid_uv: tuple         # continuous pixel coordinates in the image
+    width_px: float            # equivalent-rectangle minor dimension
+    length_px: float           # equivalent-rectangle major dimension
+
+
+@dataclass(frozen=True)
+class Marker:
+    """One stage-2 marker region."""
+
+    kind: str                  # 'front' or 'back'
+    u: float                   # sub-pixel centroid (continuous image coordinates)
+    v: float
+    area_px: float             # mask pixels
+    mean_rgb: tuple            # under nominal light
+    distance_rgb: float        # Euclidean distance of mean_rgb to its prototype
+
+
+@dataclass(frozen=True)
+class RobotDetection:
+    """A robot found in one image: field pose and the evidence it rests on."""
+
+    team: str                  # 'ours' or 'theirs'
+    x_m: float
+    y_m: float
+    heading_rad: float         # theirs: known modulo pi only
+    u: float
+    v: float
+    separation_px: float = 0.0
+    confidence: float = 1.0
+    markers: tuple = field(default=(), compare=False)
+
+
+@dataclass(frozen=True)
+class BallDetection:
+    x_m: float
+    y_m: float
+    u: float
+    v: float
+    area_px: int
+
+
+def prepare_frame(image: np.ndarray, light: LightEstimate, config: RegionConfig) -> PreparedFrame:
+    """Light-normalised average RGB and the neighbour-filtered dark mask of a whole image."""
+    inv_gain = (1.0 / light.gain_per_column).astype(np.float32)
+    r, g, b = cv2.split(image)
+    total = cv2.add(cv2.add(r, g, dtype=cv2.CV_16U), b, dtype=cv2.CV_16U)
+    intensity = total.astype(np.float32) * (inv_gain / 3.0)[None, :]
+    dark = (intensity < config.dark_threshold).astype(np.uint8)
+    solid = solid_mask(dark, config.min_neighbours)
+    return PreparedFrame(image, light, inv_gain, intensity, solid)
+
+
+def solid_mask(mask: np.ndarray, min_neighbours: int) -> np.ndarray:
+    """Pixels of a 0/1 mask that have at least min_neighbours set pixels among their 8."""
+    if min_neighbours <= 0:
+        return mask.copy()
+    count = cv2.filter2D(mask, -1, _NEIGHBOUR_KERNEL, borderType=cv2.BORDER_CONSTANT)
+    return (mask & (count >= min_neighbours)).astype(np.uint8)
+
+
+def _window(frame: PreparedFrame, u: float, v: float, radius_px: float):
+    height, width = frame.solid_dark.shape
+    u0 = max(0, int(math.floor(u - radius_px)))
+    v0 = max(0, int(math.floor(v - radius_px)))
+    u1 = min(width, int(math.ceil(u + radius_px)) + 1)
+    v1 = min(height, int(math.ceil(v + radius_px)) + 1)
+    return u0, v0, u1, v1
+
+
+def _shape(mask: np.ndarray) -> tuple[float, float]:
+    """Equivalent-rectangle (width, length) in pixels from the mask's second moments."""
+    m = cv2.moments(mask, binaryImage=True)
+    if m['m00'] <= 0:
+        return 0.0, 0.0
+    mu20, mu02, mu11 = m['mu20'] / m['m00'], m['mu02'] / m['m00'], m['mu11'] / m['m00']
+    spread = math.sqrt(max(0.0, ((mu20 - mu02) / 2.0) ** 2 + mu11 ** 2))
+    mean = (mu20 + mu02) / 2.0
+    lam_max, lam_min = mean + spread, max(0.0, mean - spread)
+    # a rectangle of side s has variance s^2 / 12 along that side
+    return math.sqrt(12.0 * lam_min), math.sqrt(12.0 * lam_max)
+
+
+def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
+                config: RegionConfig) -> Optional[Region]:
+    """Stage 1: the solid dark region containing the seed, or nearest to it within radius_px.
+
+    Returns None when no robot-like region (size and shape) is there.
+    """
+    u0, v0, u1, v1 = _window(frame, seed_uv[0], seed_uv[1], radius_px)
+    if u1 - u0 < 3 or v1 - v0 < 3:
+        return None
+    window = frame.solid_dark[v0:v1, u0:u1]
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(window, connectivity=8)
+    if count <= 1:
+        return None
+    su, sv = int(seed_uv[0]) - u0, int(seed_uv[1]) - v0
+    best = 0
+    if 0 <= su < u1 - u0 and 0 <= sv < v1 - v0 and labels[sv, su] > 0:
+        best = int(labels[sv, su])
+        if stats[best, cv2.CC_STAT_AREA] < config.min_region_area_px:
+            best = 0
+    if best == 0:
+        best_distance = radius_px
+        for label in range(1, count):
+            if stats[label, cv2.CC_STAT_AREA] < config.min_region_area_px:
+                continue
+            cu, cv_ = centroids[label]
+            distance = math.hypot(cu + 0.5 - (seed_uv[0] - u0), cv_ + 0.5 - (seed_uv[1] - v0))
+            if distance < best_distance:
+                best, best_distance = label, distance
+    if best == 0:
+        return None
+    return _region_from_label(labels, stats, centroids, best, u0, v0, config)
+
+
+def _region_from_label(labels, stats, centroids, label, u0, v0, config) -> Optional[Region]:
+    area = int(stats[label, cv2.CC_STAT_AREA])
+    if not (config.min_region_area_px <= area
+            <= config.max_region_area_px * config.max_merged_robots):
+        return None
+    mask = (labels == label).astype(np.uint8)
+    width, length = _shape(mask)
+    if width < config.min_region_width_px:
+        return None
+    cu, cv_ = centroids[label]
+    return Region(u0, v0, mask, area, (u0 + cu + 0.5, v0 + cv_ + 0.5), width, length)
+
+
+def find_regions(frame: PreparedFrame, config: RegionConfig) -> list[Region]:
+    """Global search: every robot-like solid dark region of the whole image."""
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(
+        frame.solid_dark, connectivity=8)
+    regions = []
+    for label in range(1, count):
+        if stats[label, cv2.CC_STAT_AREA] < config.min_region_area_px:
+            continue
+        x, y, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
+                                                      cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
+        # re-label inside a padded bounding box so the region carries its own small window
+        u0, v0 = max(0, x - 3), max(0, y - 3)
+        u1 = min(labels.shape[1], x + w + 3)
+        v1 = min(labels.shape[0], y + h + 3)
+        sub = labels[v0:v1, u0:u1]
+        sub_stats = np.array([[0, 0, 0, 0, 0], stats[label]])
+        sub_labels = np.where(sub == label, 1, 0)
+        sub_centroids = np.array([[0.0, 0.0], centroids[label] - (u0, v0)])
+        region = _region_from_label(sub_labels, sub_stats, sub_centroids, 1, u0, v0, config)
+        if region is not None:
+            regions.append(region)
+    return regions
+
+
+def _normalised_rgb(frame: PreparedFrame, u0: int, v0: int, u1: int, v1: int) -> np.ndarray:
+    patch = frame.image[v0:v1, u0:u1].astype(np.float32)
+    return patch * frame.inv_gain[None, u0:u1, None]
+
+
+def _unmixing_matrix(target_rgb, base_rgb, other_rgb) -> np.ndarray:
+    """P (2x3) with [a, b] = P (p - base) for p = base + a (target - base) + b (other - base)."""
+    basis = np.array([np.subtract(target_rgb, base_rgb), np.subtract(other_rgb, base_rgb)],
+                     dtype=np.float64).T
+    return np.linalg.pinv(basis).astype(np.float32)
+
+
+def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray, u_rough: float, v_rough: float,
+                       radius_px: float, unmix: np.ndarray, base_rgb) -> Optional[tuple]:
+    """Coverage-weighted centroid (window coordinates) of a disc-like blob near (u, v)."""
+    h, w = allowed.shape
+    rows, cols = np.mgrid[0:h, 0:w]
+    centres_u, centres_v = cols + 0.5, rows + 0.5
+    near = ((centres_u - u_rough) ** 2 + (centres_v - v_rough) ** 2 <= radius_px ** 2) & allowed
+    if not near.any():
+        return None
+    pixels = rgb[near] - np.asarray(base_rgb, dtype=np.float32)
+    coverage = np.clip(pixels @ unmix[0], 0.0, 1.0)
+    weight = float(coverage.sum())
+    if weight <= 0.0:
+        return None
+    return (float((coverage * centres_u[near]).sum()) / weight,
+            float((coverage * centres_v[near]).sum()) / weight, weight)
+
+
+def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
+                 camera: CameraModel = CameraModel()) -> list[Marker]:
+    """Stage 2: the front and back marker regions inside a stage-1 region."""
+    points = cv2.findNonZero(region.mask)
+    hull = cv2.convexHull(points)
+    hull_mask = np.zeros_like(region.mask)
+    cv2.fillConvexPoly(hull_mask, hull, 1)
+    hull_mask = cv2.dilate(hull_mask, _DILATE_KERNEL)
+    h, w = region.mask.shape
+    u0, v0 = region.u0, region.v0
+    rgb = _normalised_rgb(frame, u0, v0, u0 + w, v0 + h)
+    bright = (frame.intensity[v0:v0 + h, u0:u0 + w] > config.dark_threshold) & (hull_mask > 0)
+    front = np.asarray(config.front_prototype_rgb, dtype=np.float32)
+    back = np.asarray(config.back_prototype_rgb, dtype=np.float32)
+    table = np.asarray(config.field_rgb, dtype=np.float32)
+    d_front = ((rgb - front) ** 2).sum(axis=2)
+    d_back = ((rgb - back) ** 2).sum(axis=2)
+    d_table = ((rgb - table) ** 2).sum(axis=2)
+    marker_mask = (bright & (np.minimum(d_front, d_back) < d_table)).astype(np.uint8)
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(marker_mask,
+                                                                       connectivity=8)
+    radius_px = appearance.MARKER_RADIUS_M / camera.metres_per_pixel
+    image_h, image_w = frame.solid_dark.shape
+
+    def clipped(label: int) -> bool:
+        # a blob on the window's edge (where that edge is not the image's) is not seen whole
+        x, y = stats[label, cv2.CC_STAT_LEFT], stats[label, cv2.CC_STAT_TOP]
+        x1, y1 = x + stats[label, cv2.CC_STAT_WIDTH], y + stats[label, cv2.CC_STAT_HEIGHT]
+        return ((x == 0 and u0 > 0) or (y == 0 and v0 > 0)
+                or (x1 == w and u0 + w < image_w) or (y1 == h and v0 + h < image_h))
+
+    blobs = [label for label in range(1, count)
+             if config.marker_min_area_px <= stats[label, cv2.CC_STAT_AREA]
+             <= config.marker_max_area_px and not clipped(label)]
+    rows, cols = np.mgrid[0:h, 0:w]
+    markers = []
+    for label in blobs:
+        area = int(stats[label, cv2.CC_STAT_AREA])
+        blob = labels == label
+        mean_rgb = rgb[blob].mean(axis=0)
+        to_front = float(np.linalg.norm(mean_rgb - front))
+        to_back = float(np.linalg.norm(mean_rgb - back))
+        kind, distance = ('front', to_front) if to_front <= to_back else ('back', to_back)
+        if distance > config.marker_max_distance_rgb:
+            continue
+        cu, cv_ = centroids[label][0] + 0.5, centroids[label][1] + 0.5
+        if config.subpixel:
+            prototype = front if kind == 'front' else back
+            unmix = _unmixing_matrix(prototype, config.cover_rgb, config.field_rgb)
+            # exclude the other markers' pixels, and every pixel nearer to another marker than
+            # to this one, so a touching neighbour cannot pull the centroid
+            allowed = (hull_mask > 0) & ((labels == 0) | blob)
+            own = (cols + 0.5 - cu) ** 2 + (rows + 0.5 - cv_) ** 2
+            for other in blobs:
+                ou, ov = centroids[other] + 0.5
+                if other != label and (ou - cu) ** 2 + (ov - cv_) ** 2 < (4 * radius_px) ** 2:
+                    allowed &= own <= (cols + 0.5 - ou) ** 2 + (rows + 0.5 - ov) ** 2
+            refined = _subpixel_centroid(rgb, allowed, cu, cv_, radius_px + 1.5, unmix,
+                                         config.cover_rgb)
+            if refined is not None:
+                refined = _subpixel_centroid(rgb, allowed, refined[0], refined[1],
+                                             radius_px + 1.5, unmix, config.cover_rgb)
+            if refined is not None:
+                cu, cv_ = refined[0], refined[1]
+        markers.append(Marker(kind, u0 + cu, v0 + cv_, area, tuple(float(c) for c in mean_rgb),
+                              distance))
+    return markers
+
+
+def pair_markers(markers: list[Marker], config: RegionConfig,
+                 camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+    """Robots from front/back marker pairs at the markers' spacing, each marker used once."""
+    expected = 2.0 * appearance.MARKER_OFFSET_M / camera.metres_per_pixel
+    candidates = []
+    for i, f in enumerate(markers):
+        if f.kind != 'front':
+            continue
+        for j, b in enumerate(markers):
+            if b.kind != 'back':
+                continue
+            separation = math.hypot(f.u - b.u, f.v - b.v)
+            error = abs(separation - expected)
+            if error <= config.separation_tolerance_px:
+                candidates.append((error, i, j, separation))
+    candidates.sort()
+    used: set[int] = set()
+    robots = []
+    for error, i, j, separation in candidates:
+        if i in used or j in used:
+            continue
+        used.update((i, j))
+        f, b = markers[i], markers[j]
+        u, v = (f.u + b.u) / 2.0, (f.v + b.v) / 2.0
+        x_m, y_m = camera.pixel_to_field(u, v)
+        heading = math.atan2(-(f.v - b.v), f.u - b.u)
+        confidence = max(0.1, 1.0 - error / config.separation_tolerance_px * 0.5)
+        robots.append(RobotDetection('ours', x_m, y_m, heading, u, v, separation, confidence,
+                                     (f, b)))
+    return robots
+
+
+def detect_ours_in_region(frame: PreparedFrame, region: Region, config: RegionConfig,
+                          camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+    """Both stages on one region: the robots (one, or several touching) it holds."""
+    return pair_markers(find_markers(frame, region, config, camera), config, camera)
+
+
+def find_opponents(frame: PreparedFrame, config: RegionConfig,
+                   camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+    """Opponents: solid blue-dominant blobs, positioned by their yellow centre marker."""
+    image = frame.image.astype(np.int16)
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    margin = (config.blue_margin / frame.inv_gain)[None, :]
+    blue = ((b - np.maximum(r, g)) > margin).astype(np.uint8)
+    solid = solid_mask(blue, config.min_neighbours)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(solid, connectivity=8)
+    marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel
+    unmix = _unmixing_matrix(appearance.THEIR_MARKER_RGB, appearance.THEIR_COVER_RGB,
+                             config.field_rgb)
+    found = []
+    for label in range(1, count):
+        area = int(stats[label, cv2.CC_STAT_AREA])
+        if not config.min_opponent_area_px <= area <= config.max_opponent_area_px:
+            continue
+        x, y, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
+                                                      cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
+        u0, v0 = max(0, x - 2), max(0, y - 2)
+        u1, v1 = min(labels.shape[1], x + w + 2), min(labels.shape[0], y + h + 2)
+        mask = (labels[v0:v1, u0:u1] == label).astype(np.uint8)
+        hull = cv2.convexHull(cv2.findNonZero(mask))
+        hull_mask = np.zeros_like(mask)
+        cv2.fillConvexPoly(hull_mask, hull, 1)
+        width_px, _ = _shape(hull_mask)
+        if width_px < config.min_region_width_px:
+            continue
+        m = cv2.moments(hull_mask, binaryImage=True)
+        cu, cv_ = m['m10'] / m['m00'] + 0.5, m['m01'] / m['m00'] + 0.5
+        rgb = _normalised_rgb(frame, u0, v0, u1, v1)
+        refined = _subpixel_centroid(rgb, hull_mask > 0, cu, cv_, marker_radius_px + 1.5,
+                                     unmix, appearance.THEIR_COVER_RGB)
+        confidence = 0.5
+        if refined is not None and refined[2] > 0.5 * math.pi * marker_radius_px ** 2:
+            refined = _subpixel_centroid(rgb, hull_mask > 0, refined[0], refined[1],
+                                         marker_radius_px + 1.5, unmix,
+                                         appearance.THEIR_COVER_RGB)
+            cu, cv_ = refined[0], refined[1]
+            confidence = 0.8
+        angle_image = 0.5 * math.atan2(2.0 * m['mu11'], m['mu20'] - m['mu02'])
+        heading = math.atan2(-math.sin(angle_image), math.cos(angle_image))
+        x_m, y_m = camera.pixel_to_field(u0 + cu, v0 + cv_)
+        found.append(RobotDetection('theirs', x_m, y_m, heading, u0 + cu, v0 + cv_,
+                                    confidence=confidence))
+    return found
+
+
+def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: Optional[tuple] = None,
+              radius_px: float = 0.0,
+              camera: CameraModel = CameraModel()) -> Optional[BallDetection]:
+    """The orange blob nearest the seed (within radius_px), or the largest one without a seed."""
+    height, width = frame.solid_dark.shape
+    if seed_uv is None:
+        u0, v0, u1, v1 = 0, 0, width, height
+    else:
+        u0, v0, u1, v1 = _window(frame, seed_uv[0], seed_uv[1], radius_px)
+    patch = frame.image[v0:v1, u0:u1].astype(np.int16)
+    r, g, b = patch[..., 0], patch[..., 1], patch[..., 2]
+    bright = r * frame.inv_gain[None, u0:u1] > 0.5 * appearance.BALL_RGB[0]
+    orange = ((2 * r > 3 * g) & (2 * b < g) & bright).astype(np.uint8)
+    count, labels, stats, centroids = cv2.connectedComponentsWithStats(orange, connectivity=8)
+    best, best_score = 0, None
+    for label in range(1, count):
+        area = int(stats[label, cv2.CC_STAT_AREA])
+        if not config.ball_min_area_px <= area <= config.ball_max_area_px:
+            continue
+        cu, cv_ = centroids[label] + 0.5
+        if seed_uv is None:
+            score = -area
+        else:
+            score = math.hypot(u0 + cu - seed_uv[0], v0 + cv_ - seed_uv[1])
+        if best_score is None or score < best_score:
+            best, best_score = label, score
+    if best == 0:
+        return None
+    cu, cv_ = centroids[best] + 0.5
+    if config.subpixel:
+        # coverage of the ball over the table: a = (p - f).(ball - f) / |ball - f|^2
+        bu0, bv0 = max(0, int(u0 + cu) - 5), max(0, int(v0 + cv_) - 5)
+        bu1, bv1 = min(width, int(u0 + cu) + 6), min(height, int(v0 + cv_) + 6)
+        rgb = _normalised_rgb(frame, bu0, bv0, bu1, bv1)
+        direction = np.subtract(appearance.BALL_RGB, config.field_rgb).astype(np.float32)
+        unmix = (direction / float(direction @ direction))[None, :]
+        radius_px = field_geometry.BALL_RADIUS_M / camera.metres_per_pixel
+        allowed = np.ones(rgb.shape[:2], dtype=bool)
+        refined = _subpixel_centroid(rgb, allowed, u0 + cu - bu0, v0 + cv_ - bv0,
+                                     radius_px + 1.5, unmix, config.field_rgb)
+        if refined is not None:
+            return BallDetection(*camera.pixel_to_field(bu0 + refined[0], bv0 + refined[1]),
+                                 bu0 + refined[0], bv0 + refined[1],
+                                 int(stats[best, cv2.CC_STAT_AREA]))
+    x_m, y_m = camera.pixel_to_field(u0 + cu, v0 + cv_)
+    return BallDetection(x_m, y_m, u0 + cu, v0 + cv_, int(stats[best, cv2.CC_STAT_AREA]))

@@ -1,0 +1,524 @@
+"""Frame-to-frame tracker of our five identical robots, the five opponents and the ball (paper 2.2).
+
+Each frame (image + capture stamp):
+1. the light is estimated from the table green (lighting.py) and the shared masks are built;
+2. every live track of ours predicts its position with constant velocity over the measured frame
+   interval; the prediction seeds stage 1 (regions.grow_region) and stage 2 finds the robots in the
+   region (one, or several touching);
+3. when any track is new or lost, a global search (connected components of the whole dark mask)
+   adds the robots found anywhere;
+4. detections are assigned to live tracks by the minimum total cost
+   cost = |position - prediction| + heading_cost_m_per_rad * |heading - predicted heading|
+   over all one-to-one assignments within each track's gate (missing is allowed at miss_cost_m),
+   so identity is carried by motion: position, velocity and heading continuity. Unclaimed
+   detections go to lost tracks (nearest last known position) or, at start-up, to new tracks in
+   order of x (id 0, the goalkeeper, is the one nearest our goal);
+5. identity-swap guard: when two of our tracks come within ambiguity_distance_m an encounter starts
+   (SUSPECTED_SWAP); while it lasts both carry lower confidence and, if robot odometry is supplied,
+   each track's observed forward speed and yaw rate are compared with both robots' own
+   measurements. When the two are release_distance_m apart again the encounter ends: identities
+   are exchanged if the odometry fits the exchanged labelling clearly better (SWAP_RECOVERED,
+   're-assigned'), otherwise kept (SWAP_RECOVERED, 'confirmed'); the detail carries the evidence.
+6. opponents are tracked the same way (heading modulo pi, resolved by continuity), the ball by
+   its colour in a window around its prediction (whole image when lost).
+
+Field frame (REP 103), metres, radians, seconds. No ROS in here.
+"""
+import math
+from dataclasses import dataclass, field, replace
+from typing import Optional
+
+import numpy as np
+
+from roboroos_common import appearance
+from roboroos_common import field as field_geometry
+from roboroos_common.camera_model import CameraModel
+from roboroos_common.field import wrap_angle
+
+from roboroos_vision import lighting
+from roboroos_vision.regions import (PreparedFrame, RegionConfig, RobotDetection,
+                                     detect_ours_in_region, find_ball, find_opponents,
+                                     find_regions, grow_region, prepare_frame)
+
+NEW_TRACK = 'new_track'
+LOST_TRACK = 'lost_track'
+SUSPECTED_SWAP = 'suspected_swap'
+SWAP_RECOVERED = 'swap_recovered'
+
+_TRACKED, _COASTING, _LOST, _NEW = 'tracked', 'coasting', 'lost', 'new'
+_DUPLICATE_PX = 4.0   # two detections closer than this are one robot (robots are >= 14 px apart)
+
+
+class BadImage(ValueError):
+    """An image the tracker cannot use (wrong shape, wrong dtype, empty)."""
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """Tracking parameters; region thresholds are in `regions`."""
+
+    regions: RegionConfig = RegionConfig()
+    adaptive_light: bool = True
+    team_size: int = field_geometry.TEAM_SIZE
+    track_opponents: bool = True
+    search_radius_px: float = 20.0       # stage-1 window half-size around a prediction
+    max_speed_mps: float = 2.5           # gate: how far a robot can get in one interval
+    gate_margin_m: float = 0.04
+    heading_cost_m_per_rad: float = 0.05
+    miss_cost_m: float = 10.0            # above any gated cost: a gated detection beats a miss
+    lost_after_frames: int = 5           # misses before a track is declared lost
+    ambiguity_distance_m: float = 0.16   # two of ours closer: identity may be exchanged
+    release_distance_m: float = 0.22     # ... farther again: encounter resolved
+    swap_evidence_ratio: float = 0.5     # swapped odometry error below ratio * kept: re-assign
+    min_evidence_frames: int = 3
+    nominal_frame_interval_s: float = 0.04
+    max_frame_interval_s: float = 0.5
+    ball_search_radius_px: float = 30.0
+    max_ball_misses: int = 3
+
+    def validate(self) -> list[str]:
+        """Errors in the values (empty when usable)."""
+        errors = list(self.regions.validate())
+        if not 1 <= self.team_size <= 8:
+            errors.append(f'team_size {self.team_size} must be in [1, 8]')
+        if self.search_radius_px <= 0.0:
+            errors.append('search_radius_px must be > 0')
+        if self.release_distance_m <= self.ambiguity_distance_m:
+            errors.append('release_distance_m must exceed ambiguity_distance_m')
+        if self.lost_after_frames < 1:
+            errors.append('lost_after_frames must be >= 1')
+        if not 0.0 < self.swap_evidence_ratio <= 1.0:
+            errors.append('swap_evidence_ratio must be in (0, 1]')
+        if self.nominal_frame_interval_s <= 0.0:
+            errors.append('nominal_frame_interval_s must be > 0')
+        return errors
+
+
+@dataclass(frozen=True)
+class RobotEstimate:
+    team: str            # 'ours' or 'theirs'
+    robot_id: int
+    x_m: float
+    y_m: float
+    heading_rad: float
+    confidence: float    # 0 with valid=False
+    valid: bool          # detected in this frame; otherwise the pose is the prediction
+
+
+@dataclass(frozen=True)
+class BallEstimate:
+    x_m: float
+    y_m: float
+    vx_mps: float
+    vy_mps: float
+    confidence: float
+    valid: bool
+
+
+@dataclass(frozen=True)
+class TrackEvent:
+    kind: str            # NEW_TRACK, LOST_TRACK, SUSPECTED_SWAP, SWAP_RECOVERED
+    team: str
+    ids: tuple
+    detail: str
+
+
+@dataclass(frozen=True)
+class Odometry:
+    """A robot's own measurement of its motion (wheel encoders), independent of vision."""
+
+    forward_speed_mps: float
+    yaw_rate_radps: float
+
+
+@dataclass(frozen=True)
+class FrameResult:
+    frame_number: int
+    stamp_s: float
+    robots: tuple            # RobotEstimate: ours 0..n-1, then theirs 0..n-1
+    ball: BallEstimate
+    events: tuple            # TrackEvent
+    light_level_ratio: float
+
+
+@dataclass
+class _Track:
+    team: str
+    robot_id: int
+    state: str = _NEW
+    x_m: float = 0.0
+    y_m: float = 0.0
+    vx_mps: float = 0.0
+    vy_mps: float = 0.0
+    heading_rad: float = 0.0
+    yaw_rate_radps: float = 0.0
+    misses: int = 0
+    confidence: float = 0.0
+
+    def predicted(self, dt_s: float) -> tuple[float, float, float]:
+        """Constant-velocity prediction, kept on the table (robots cannot leave it)."""
+        if self.state in (_LOST, _NEW):
+            return self.x_m, self.y_m, self.heading_rad
+        half_l = field_geometry.FIELD_LENGTH_M / 2.0
+        half_w = field_geometry.FIELD_WIDTH_M / 2.0
+        return (min(half_l, max(-half_l, self.x_m + self.vx_mps * dt_s)),
+                min(half_w, max(-half_w, self.y_m + self.vy_mps * dt_s)),
+                wrap_angle(self.heading_rad + self.yaw_rate_radps * dt_s))
+
+
+@dataclass
+class _Encounter:
+    frames: int = 0
+    min_margin_m: float = math.inf
+    keep_error: float = 0.0
+    swap_error: float = 0.0
+    evidence_frames: int = 0
+
+
+def _heading_error(a_rad: float, b_rad: float, modulo_pi: bool) -> float:
+    error = abs(wrap_angle(a_rad - b_rad))
+    return min(error, math.pi - error) if modulo_pi else error
+
+
+def _best_assignment(costs: list[list[float]], miss_cost: float) -> list[int]:
+    """Minimum-cost one-to-one assignment of rows to columns (or -1 = miss), exhaustive.
+
+    Rows are few (<= 8) and each has few gated columns, so a depth-first search with pruning is
+    exact and fast. Infinite cost means "outside the gate".
+    """
+    options = []
+    for row in costs:
+        gated = sorted((c, j) for j, c in enumerate(row) if math.isfinite(c) and c < miss_cost)
+        options.append(gated)
+    best = [math.inf, [-1] * len(costs)]
+    choice = [-1] * len(costs)
+    used: set[int] = set()
+
+    def search(i: int, total: float) -> None:
+        if total >= best[0]:
+            return
+        if i == len(costs):
+            best[0], best[1] = total, list(choice)
+            return
+        for cost, j in options[i]:
+            if j in used:
+                continue
+            used.add(j)
+            choice[i] = j
+            search(i + 1, total + cost)
+            used.discard(j)
+        choice[i] = -1
+        search(i + 1, total + miss_cost)
+
+    search(0, 0.0)
+    return best[1]
+
+
+class Tracker:
+    """The whole vision pipeline: image + capture stamp in, poses of 10 robots and ball out."""
+
+    def __init__(self, config: TrackerConfig = TrackerConfig(),
+                 camera: CameraModel = CameraModel()):
+        errors = config.validate()
+        if errors:
+            raise ValueError('invalid tracker configuration: ' + '; '.join(errors))
+        self.config = config
+        self.camera = camera
+        self._ours = [_Track('ours', i) for i in range(config.team_size)]
+        self._theirs = [_Track('theirs', i) for i in range(config.team_size)]
+        self._ball: Optional[_Track] = None
+        self._ball_misses = 0
+        self._last_stamp_s: Optional[float] = None
+        self._frame_number = 0
+        self._encounters: dict[tuple[int, int], _Encounter] = {}
+
+    # ------------------------------------------------------------------ set-up
+    def seed_tracks(self, poses: dict) -> None:
+        """Start our tracks at known poses {id: (x_m, y_m, heading_rad)} (e.g. kick-off)."""
+        for robot_id, (x_m, y_m, heading_rad) in poses.items():
+            track = self._ours[robot_id]
+            track.x_m, track.y_m, track.heading_rad = x_m, y_m, heading_rad
+            track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
+            track.state, track.misses = _COASTING, 0
+
+    def set_config(self, config: TrackerConfig) -> None:
+        """Replace thresholds at run time (team_size must not change)."""
+        errors = config.validate()
+        if errors:
+            raise ValueError('; '.join(errors))
+        self.config = replace(config, team_size=self.config.team_size)
+
+    # --------------------------------------------------------------- the frame
+    def process(self, image: np.ndarray, stamp_s: float,
+                odometry: Optional[dict] = None) -> FrameResult:
+        """Track one image captured at stamp_s (s); odometry {id: Odometry} is optional.
+
+        Raises:
+            BadImage: the image is not (height_px, width_px, 3) uint8.
+        """
+        self._check_image(image)
+        config = self.config
+        light = (lighting.estimate_light(image) if config.adaptive_light
+                 else lighting.nominal_light(image.shape[1]))
+        frame = prepare_frame(image, light, config.regions)
+        dt_s = config.nominal_frame_interval_s
+        if self._last_stamp_s is not None:
+            interval = stamp_s - self._last_stamp_s
+            if 0.0 < interval <= config.max_frame_interval_s:
+                dt_s = interval
+        self._last_stamp_s = stamp_s
+        self._frame_number += 1
+        events: list[TrackEvent] = []
+
+        detections = self._detect_ours(frame, dt_s)
+        self._update_team(self._ours, detections, dt_s, events, modulo_pi=False)
+        self._watch_encounters(events, odometry)
+        if config.track_opponents:
+            self._update_team(self._theirs, find_opponents(frame, config.regions, self.camera),
+                              dt_s, events, modulo_pi=True)
+        ball = self._update_ball(frame, dt_s)
+        robots = tuple(self._estimate(t) for t in self._ours + self._theirs)
+        return FrameResult(self._frame_number, stamp_s, robots, ball, tuple(events),
+                           light.level_ratio)
+
+    def _check_image(self, image) -> None:
+        expected = (self.camera.height_px, self.camera.width_px, 3)
+        if not isinstance(image, np.ndarray) or image.size == 0:
+            raise BadImage('image is empty')
+        if image.dtype != np.uint8:
+            raise BadImage(f'image dtype {image.dtype}, expected uint8')
+        if image.shape != expected:
+            raise BadImage(f'image shape {image.shape}, expected {expected}')
+
+    # ------------------------------------------------------------ our robots
+    def _detect_ours(self, frame: PreparedFrame, dt_s: float) -> list[RobotDetection]:
+        config = self.config
+        found: dict[tuple, RobotDetection] = {}
+        expected = 2.0 * appearance.MARKER_OFFSET_M / self.camera.metres_per_pixel
+        seen_regions: set[tuple] = set()
+
+        def add_region(region) -> None:
+            key = (region.u0 + int(region.centroid_uv[0]), region.area_px)
+            if key in seen_regions:
+                return
+            seen_regions.add(key)
+            for detection in detect_ours_in_region(frame, region, config.regions, self.camera):
+                # the same robot seen from two windows: keep the better-spaced marker pair
+                twin = next((key for key, other in found.items()
+                             if math.hypot(other.u - detection.u, other.v - detection.v)
+                             < _DUPLICATE_PX), None)
+                if twin is None:
+                    found[(detection.u, detection.v)] = detection
+                elif abs(detection.separation_px - expected) < abs(
+                        found[twin].separation_px - expected):
+                    found[twin] = detection
+
+        need_global = False
+        for track in self._ours:
+            if track.state in (_LOST, _NEW):
+                need_global = True
+                continue
+            x_m, y_m, _ = track.predicted(dt_s)
+            radius = config.search_radius_px + track.misses * (
+                config.max_speed_mps * dt_s / self.camera.metres_per_pixel)
+            region = grow_region(frame, self.camera.field_to_pixel(x_m, y_m),
+                                 min(radius, 3.0 * config.search_radius_px), config.regions)
+            if region is None:
+                need_global = True
+            else:
+                add_region(region)
+        if need_global:
+            for region in find_regions(frame, config.regions):
+                add_region(region)
+        return list(found.values())
+
+    def _costs(self, tracks, detections, dt_s: float, modulo_pi: bool):
+        config = self.config
+        gate = config.max_speed_mps * dt_s + config.gate_margin_m
+        costs = []
+        for track in tracks:
+            x_m, y_m, heading = track.predicted(dt_s)
+            row = []
+            for detection in detections:
+                distance = math.hypot(detection.x_m - x_m, detection.y_m - y_m)
+                track_gate = gate * (1 + track.misses)
+                if distance > track_gate:
+                    row.append(math.inf)
+                    continue
+                row.append(distance + config.heading_cost_m_per_rad * _heading_error(
+                    detection.heading_rad, heading, modulo_pi))
+            costs.append(row)
+        return costs
+
+    def _update_team(self, tracks: list, detections: list, dt_s: float,
+                     events: list, modulo_pi: bool) -> None:
+        config = self.config
+        live = [t for t in tracks if t.state in (_TRACKED, _COASTING)]
+        costs = self._costs(live, detections, dt_s, modulo_pi)
+        assignment = _best_assignment(costs, config.miss_cost_m)
+        claimed: set[int] = set()
+        for track, j in zip(live, assignment):
+            if j >= 0:
+                claimed.add(j)
+                self._correct(track, detections[j], dt_s, modulo_pi)
+            else:
+                self._coast(track, dt_s, events)
+        free = [d for j, d in enumerate(detections) if j not in claimed]
+        self._acquire(tracks, free, events, modulo_pi)
+
+    def _correct(self, track: _Track, detection: RobotDetection, dt_s: float,
+                 modulo_pi: bool) -> None:
+        heading = detection.heading_rad
+        if modulo_pi and abs(wrap_angle(heading - track.heading_rad)) > math.pi / 2.0:
+            heading = wrap_angle(heading + math.pi)
+        if track.state == _TRACKED:
+            blend = 0.6
+            track.vx_mps = blend * (detection.x_m - track.x_m) / dt_s + (1 - blend) * track.vx_mps
+            track.vy_mps = blend * (detection.y_m - track.y_m) / dt_s + (1 - blend) * track.vy_mps
+            track.yaw_rate_radps = (blend * wrap_angle(heading - track.heading_rad) / dt_s
+                                    + (1 - blend) * track.yaw_rate_radps)
+        else:
+            track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
+        track.x_m, track.y_m, track.heading_rad = detection.x_m, detection.y_m, heading
+        track.state, track.misses, track.confidence = _TRACKED, 0, detection.confidence
+
+    def _coast(self, track: _Track, dt_s: float, events: list) -> None:
+        track.x_m, track.y_m, track.heading_rad = track.predicted(dt_s)
+        track.misses += 1
+        track.state = _COASTING
+        if track.misses >= self.config.lost_after_frames:
+            track.state = _LOST
+            track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
+            events.append(TrackEvent(LOST_TRACK, track.team, (track.robot_id,),
+                                     f'not seen for {track.misses} frames, last at '
+                                     f'({track.x_m:.3f} m, {track.y_m:.3f} m)'))
+            for pair in [p for p in self._encounters if track.robot_id in p]:
+                if track.team == 'ours':
+                    del self._encounters[pair]
+
+    def _acquire(self, tracks: list, free: list, events: list, modulo_pi: bool) -> None:
+        """Give unclaimed detections to lost tracks (nearest) and new tracks (in order of x)."""
+        lost = [t for t in tracks if t.state == _LOST]
+        while lost and free:
+            pairs = [(math.hypot(d.x_m - t.x_m, d.y_m - t.y_m), i, j)
+                     for i, t in enumerate(lost) for j, d in enumerate(free)]
+            distance, i, j = min(pairs)
+            track, detection = lost.pop(i), free.pop(j)
+            track.state = _COASTING
+            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
+            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
+                                     f're-acquired {distance:.3f} m from its last position'))
+        new = [t for t in tracks if t.state == _NEW]
+        for track, detection in zip(new, sorted(free, key=lambda d: (d.x_m, d.y_m))):
+            track.state = _COASTING
+            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
+            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
+                                     f'first seen at ({detection.x_m:.3f} m, '
+                                     f'{detection.y_m:.3f} m)'))
+
+    # --------------------------------------------------------- swap guard
+    def _watch_encounters(self, events: list, odometry: Optional[dict]) -> None:
+        config = self.config
+        live = [t for t in self._ours if t.state in (_TRACKED, _COASTING)]
+        for a_index, a in enumerate(live):
+            for b in live[a_index + 1:]:
+                pair = (a.robot_id, b.robot_id)
+                distance = math.hypot(a.x_m - b.x_m, a.y_m - b.y_m)
+                encounter = self._encounters.get(pair)
+                if encounter is None:
+                    if distance < config.ambiguity_distance_m:
+                        self._encounters[pair] = _Encounter()
+                        events.append(TrackEvent(
+                            SUSPECTED_SWAP, 'ours', pair,
+                            f'robots {pair[0]} and {pair[1]} {distance:.3f} m apart'))
+                    continue
+                encounter.frames += 1
+                if odometry and a.robot_id in odometry and b.robot_id in odometry:
+                    self._collect_evidence(encounter, a, b, odometry)
+                if distance > config.release_distance_m:
+                    del self._encounters[pair]
+                    events.append(self._resolve(a, b, encounter))
+        for robot_id in {i for pair in self._encounters for i in pair}:
+            self._ours[robot_id].confidence = min(self._ours[robot_id].confidence, 0.5)
+
+    @staticmethod
+    def _observed_motion(track: _Track) -> tuple[float, float]:
+        forward = (track.vx_mps * math.cos(track.heading_rad)
+                   + track.vy_mps * math.sin(track.heading_rad))
+        return forward, track.yaw_rate_radps
+
+    def _collect_evidence(self, encounter: _Encounter, a: _Track, b: _Track,
+                          odometry: dict) -> None:
+        def error(track: _Track, measured: Odometry) -> float:
+            forward, yaw_rate = self._observed_motion(track)
+            # 1 m/s of speed weighs like 5 rad/s of turning
+            return ((forward - measured.forward_speed_mps) ** 2
+                    + (0.2 * (yaw_rate - measured.yaw_rate_radps)) ** 2)
+
+        if a.state != _TRACKED or b.state != _TRACKED:
+            return
+        odo_a, odo_b = odometry[a.robot_id], odometry[b.robot_id]
+        encounter.keep_error += error(a, odo_a) + error(b, odo_b)
+        encounter.swap_error += error(a, odo_b) + error(b, odo_a)
+        encounter.evidence_frames += 1
+
+    def _resolve(self, a: _Track, b: _Track, encounter: _Encounter) -> TrackEvent:
+        config = self.config
+        ids = (a.robot_id, b.robot_id)
+        if (encounter.evidence_frames >= config.min_evidence_frames
+                and encounter.swap_error < config.swap_evidence_ratio * encounter.keep_error):
+            self._exchange(a, b)
+            return TrackEvent(SWAP_RECOVERED, 'ours', ids,
+                              f're-assigned from odometry over {encounter.evidence_frames} '
+                              f'frames (error kept {encounter.keep_error:.3f}, '
+                              f'exchanged {encounter.swap_error:.3f})')
+        basis = (f'odometry over {encounter.evidence_frames} frames (error kept '
+                 f'{encounter.keep_error:.3f}, exchanged {encounter.swap_error:.3f})'
+                 if encounter.evidence_frames else 'motion continuity')
+        return TrackEvent(SWAP_RECOVERED, 'ours', ids,
+                          f'confirmed by {basis} after {encounter.frames} frames')
+
+    @staticmethod
+    def _exchange(a: _Track, b: _Track) -> None:
+        for name in ('state', 'x_m', 'y_m', 'vx_mps', 'vy_mps', 'heading_rad',
+                     'yaw_rate_radps', 'misses', 'confidence'):
+            value_a, value_b = getattr(a, name), getattr(b, name)
+            setattr(a, name, value_b)
+            setattr(b, name, value_a)
+
+    # ------------------------------------------------------------------ ball
+    def _update_ball(self, frame: PreparedFrame, dt_s: float) -> BallEstimate:
+        config = self.config
+        ball = self._ball
+        if ball is not None:
+            px, py, _ = ball.predicted(dt_s)
+            detection = find_ball(frame, config.regions, self.camera.field_to_pixel(px, py),
+                                  config.ball_search_radius_px * (1 + self._ball_misses),
+                                  self.camera)
+        else:
+            detection = find_ball(frame, config.regions, camera=self.camera)
+        if detection is None:
+            if ball is None:
+                return BallEstimate(0.0, 0.0, 0.0, 0.0, 0.0, False)
+            self._ball_misses += 1
+            ball.x_m, ball.y_m, _ = ball.predicted(dt_s)
+            estimate = BallEstimate(ball.x_m, ball.y_m, ball.vx_mps, ball.vy_mps, 0.0, False)
+            if self._ball_misses > config.max_ball_misses:
+                self._ball = None
+            return estimate
+        if ball is None:
+            self._ball = ball = _Track('ball', 0, _COASTING, detection.x_m, detection.y_m)
+        else:
+            blend = 0.6
+            ball.vx_mps = blend * (detection.x_m - ball.x_m) / dt_s + (1 - blend) * ball.vx_mps
+            ball.vy_mps = blend * (detection.y_m - ball.y_m) / dt_s + (1 - blend) * ball.vy_mps
+            ball.x_m, ball.y_m, ball.state = detection.x_m, detection.y_m, _TRACKED
+        self._ball_misses = 0
+        return BallEstimate(ball.x_m, ball.y_m, ball.vx_mps, ball.vy_mps, 1.0, True)
+
+    # -------------------------------------------------------------- output
+    @staticmethod
+    def _estimate(track: _Track) -> RobotEstimate:
+        valid = track.state == _TRACKED
+        return RobotEstimate(track.team, track.robot_id, track.x_m, track.y_m,
+                             track.heading_rad, float(track.confidence) if valid else 0.0, valid)

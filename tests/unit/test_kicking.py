@@ -1,0 +1,144 @@
+"""Kicking (section 3.2.2): each of the four cases in its situation; the goalkeeper's rule."""
+import math
+
+import pytest
+from roboroos_robot.kicking import KickCase
+from roboroos_robot.path_integration import Pose
+from roboroos_robot.schemas import SchemaKind
+
+from roboroos_common import field, robot_hardware
+from roboroos_robot import goalkeeper, kicking, navigation
+
+CONFIG = kicking.KickConfig()
+NAV = navigation.NavConfig()
+TARGET = (field.FIELD_LENGTH_M / 2.0, 0.0)      # centre of their goal
+
+
+def make_robot(x_m=0.0, y_m=0.0, heading_rad=0.0):
+    return Pose(x_m, y_m, heading_rad)
+
+
+def decide(robot, ball=(0.3, 0.0), velocity=(0.0, 0.0), running=False):
+    return kicking.decide(robot, ball, velocity, TARGET, running, CONFIG, NAV)
+
+
+def test_case1_behind_and_aligned_kicks_with_the_paper_numbers():
+    decision = decide(make_robot(0.3 - CONFIG.standoff_m, 0.01, math.radians(3)))
+    assert decision.case == KickCase.KICK
+    assert decision.schema.kind == SchemaKind.TRAVERSE
+    assert decision.schema.length == pytest.approx(0.36)
+    assert decision.schema.max_accel == robot_hardware.KICK_ACCEL_MPS2 == 3.0
+    assert decision.schema.max_speed == robot_hardware.KICK_SPEED_MPS == 3.0
+
+
+def test_case1_running_kick_is_left_to_finish():
+    decision = decide(make_robot(0.25, 0.0, 0.0), running=True)
+    assert decision.case == KickCase.KICK and decision.schema is None
+
+
+def test_case2_in_zone_misaligned_aligns_by_the_error():
+    decision = decide(make_robot(0.3 - CONFIG.standoff_m, 0.0, math.radians(40)))
+    assert decision.case == KickCase.ALIGN
+    assert decision.schema.kind == SchemaKind.ALIGN
+    assert decision.schema.length == pytest.approx(-math.radians(40))
+
+
+def test_case3_ball_rolling_into_the_zone_waits_and_aims():
+    # ball 0.5 m to the robot's right-front rolling toward the robot's kick point
+    robot = make_robot(0.0, 0.0, math.radians(30))
+    ball = (CONFIG.standoff_m, -0.5)
+    decision = decide(robot, ball=ball, velocity=(0.0, 0.8))
+    assert decision.case == KickCase.WAIT
+    assert decision.schema.kind == SchemaKind.ALIGN
+    assert decision.schema.length == pytest.approx(-math.radians(30), abs=0.05)
+    assert decision.goal_xy_m is None
+
+
+def test_case3_already_aimed_waits_with_halt():
+    decision = decide(make_robot(0.0, 0.0, 0.0), ball=(CONFIG.standoff_m, -0.5),
+                      velocity=(0.0, 0.8))
+    assert decision.case == KickCase.WAIT and decision.schema.kind == SchemaKind.HALT
+
+
+def test_case4_stationary_ball_navigates_to_the_kick_point():
+    decision = decide(make_robot(-0.8, 0.4, 0.0), ball=(0.3, -0.2))
+    assert decision.case == KickCase.NAVIGATE and decision.schema is None
+    direction = kicking.kick_direction((0.3, -0.2), TARGET)
+    expected = kicking.kick_point((0.3, -0.2), direction, CONFIG)
+    assert decision.goal_xy_m == pytest.approx(expected)
+    # the kick point is behind the ball as seen from the target
+    assert decision.goal_xy_m[0] < 0.3
+
+
+def test_case4_robot_in_front_of_the_ball_navigates_behind_it():
+    decision = decide(make_robot(0.5, 0.0, math.pi), ball=(0.3, 0.0))
+    assert decision.case == KickCase.NAVIGATE
+    assert decision.goal_xy_m[0] == pytest.approx(0.3 - CONFIG.standoff_m)
+
+
+def test_case4_moving_ball_aims_at_the_predicted_kick_point():
+    decision = decide(make_robot(-0.8, 0.0, 0.0), ball=(0.0, 0.3), velocity=(0.0, -0.4))
+    assert decision.case == KickCase.NAVIGATE
+    still = kicking.kick_point((0.0, 0.3), kicking.kick_direction((0.0, 0.3), TARGET), CONFIG)
+    assert decision.goal_xy_m[1] < still[1] - 0.1     # ahead of the ball's current position
+
+
+def test_case4_close_to_the_kick_point_approaches_directly():
+    decision = decide(make_robot(0.3 - CONFIG.standoff_m - 0.1, 0.0, 0.0))
+    assert decision.case == KickCase.NAVIGATE
+    assert decision.schema.kind == SchemaKind.TRAVERSE
+    assert decision.schema.length == pytest.approx(0.1 - 0.0, abs=0.01)
+
+
+def test_ball_velocity_from_the_last_two_reports():
+    estimator = kicking.BallVelocity()
+    estimator.update(0.0, 0.0, 0)
+    assert estimator.update(0.04, -0.02, 40_000_000) == pytest.approx((1.0, -0.5))
+    assert estimator.update(0.04, -0.02, 2_000_000_000) == (0.0, 0.0)   # too long a gap
+
+
+KEEPER = goalkeeper.KeeperConfig()
+
+
+def test_keeper_slides_along_its_line_toward_the_ball_side():
+    guard_x = goalkeeper.GOAL_LINE_X_M + KEEPER.guard_depth_m
+    decision = goalkeeper.decide(make_robot(guard_x, 0.0, math.pi / 2), (0.0, 0.2), (0.0, 0.0),
+                                 KEEPER, NAV)
+    assert not decision.clearing
+    assert decision.schema.kind == SchemaKind.TRAVERSE
+    assert decision.schema.length == pytest.approx(0.2)
+    assert decision.schema.max_accel == robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2
+    # facing -y, the same move is backwards
+    back = goalkeeper.decide(make_robot(guard_x, 0.0, -math.pi / 2), (0.0, 0.2), (0.0, 0.0),
+                             KEEPER, NAV)
+    assert back.schema.length == pytest.approx(-0.2)
+
+
+def test_keeper_stays_in_the_goal_mouth_and_inside_the_defence_area():
+    guard = goalkeeper.guard_point((0.0, 0.7), (0.0, 0.0), KEEPER)
+    assert guard[1] <= field.GOAL_WIDTH_M / 2 + KEEPER.mouth_margin_m
+    assert field.in_defence_area(*guard)
+
+
+def test_keeper_intercepts_a_ball_shot_at_the_goal():
+    guard = goalkeeper.guard_point((0.0, 0.0), (-2.0, -0.4), KEEPER)
+    expected_y = -0.4 * ((goalkeeper.GOAL_LINE_X_M + KEEPER.guard_depth_m) / -2.0)
+    assert guard[1] == pytest.approx(expected_y)
+
+
+def test_keeper_clears_a_close_ball_with_its_strong_acceleration():
+    guard_x = goalkeeper.GOAL_LINE_X_M + KEEPER.guard_depth_m
+    robot = make_robot(guard_x, 0.0, 0.0)
+    decision = goalkeeper.decide(robot, (guard_x + 0.15, 0.02), (0.0, 0.0), KEEPER, NAV)
+    assert decision.clearing
+    assert decision.schema.kind == SchemaKind.TRAVERSE
+    assert decision.schema.max_accel == pytest.approx(8.1)
+    turned = goalkeeper.decide(make_robot(guard_x, 0.0, math.pi / 2),
+                               (guard_x + 0.15, 0.0), (0.0, 0.0), KEEPER, NAV)
+    assert turned.clearing and turned.schema.kind == SchemaKind.ALIGN
+
+
+def test_keeper_off_its_line_goes_back():
+    decision = goalkeeper.decide(make_robot(-0.9, 0.3, 0.0), (0.5, 0.0), (0.0, 0.0), KEEPER, NAV)
+    assert not decision.clearing
+    assert decision.schema.kind == SchemaKind.ALIGN      # turn toward the guard point first

@@ -1,0 +1,299 @@
+"""MAPS planner: kicker choice, GOTO constraints, one kicker, referee stages, keeper, kick target."""
+import math
+
+import numpy as np
+import pytest
+from roboroos_maps.planner import (
+    CommandKind,
+    Planner,
+    PlannerConfig,
+    RefereeView,
+    Side,
+    Stage,
+    keeper_point,
+    time_to_kick_zone,
+)
+from roboroos_maps.world import TrackedRobot, WorldState, make_world
+
+from roboroos_common import field
+from roboroos_maps import potential_field
+
+PLAY = RefereeView(Stage.PLAY)
+HALF_L = field.FIELD_LENGTH_M / 2.0
+HALF_W = field.FIELD_WIDTH_M / 2.0
+
+
+def random_world(rng: np.random.Generator) -> WorldState:
+    """Ten robots and a ball at seeded random places outside each defence area, keeper in its box."""
+    def robot_xy():
+        while True:
+            x = rng.uniform(-HALF_L + 0.08, HALF_L - 0.08)
+            y = rng.uniform(-HALF_W + 0.08, HALF_W - 0.08)
+            if not field.in_defence_area(x, y) and not field.in_defence_area(x, y, ours=False):
+                return x, y
+
+    ours = [(-HALF_L + 0.08, rng.uniform(-0.2, 0.2), 0.0)]
+    ours += [(*robot_xy(), rng.uniform(-math.pi, math.pi)) for _ in range(4)]
+    theirs = [(*robot_xy(), rng.uniform(-math.pi, math.pi)) for _ in range(5)]
+    return make_world(ours=ours, theirs=theirs, ball=robot_xy())
+
+
+def kinds(plan):
+    return [c.kind for c in plan.commands]
+
+
+def kickers(plan):
+    return [c.robot_id for c in plan.commands if c.kind in (CommandKind.KICK, CommandKind.KICKOFF)]
+
+
+def test_kicker_is_the_robot_behind_the_ball_not_the_nearest_one_in_front():
+    # Ball at (0.3, 0); robot 1 is 0.15 m in front of it (wrong side), robot 2 0.25 m behind it
+    # facing the goal. Robot 2 can be in the kick zone first.
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (0.45, 0.0, math.pi), (0.05, 0.0, 0.0),
+                             (-0.8, 0.5, 0.0), (-0.8, -0.5, 0.0)], ball=(0.3, 0.0))
+    plan = Planner().plan(world, PLAY)
+    assert plan.kicker_id == 2
+    assert kickers(plan) == [2]
+
+
+def test_kicker_is_the_argmin_of_time_to_kick_zone_over_random_worlds():
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        world = random_world(rng)
+        plan = Planner().plan(world, PLAY)
+        ball = (world.ball.x_m, world.ball.y_m)
+        shot = Planner()._shot_target(ball, np.array([(r.x_m, r.y_m) for r in world.theirs]))[0]
+        direction = math.atan2(shot[1] - ball[1], shot[0] - ball[0])
+        times = {r.robot_id: time_to_kick_zone(r, ball, direction, PlannerConfig())
+                 for r in world.ours[1:]}
+        assert plan.kicker_id == min(times, key=lambda i: (times[i], i))
+
+
+def test_facing_the_ball_beats_facing_away_at_equal_distance():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.4, 0.3, -0.5), (-0.4, -0.3, 2.6),
+                             None, None], ball=(0.0, 0.0))
+    assert Planner().plan(world, PLAY).kicker_id == 1
+
+
+def test_exactly_one_kicker_when_two_robots_are_mirror_images():
+    # Robots 1 and 2 mirrored about the ball-goal line: identical times; lowest id kicks.
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.3, 0.2, -0.3), (-0.3, -0.2, 0.3),
+                             (-0.9, 0.5, 0.0), None], ball=(0.0, 0.0))
+    config = PlannerConfig()
+    ball = (0.0, 0.0)
+    assert time_to_kick_zone(world.ours[1], ball, 0.0, config) == pytest.approx(
+        time_to_kick_zone(world.ours[2], ball, 0.0, config))
+    plan = Planner().plan(world, PLAY)
+    assert kickers(plan) == [1]
+
+
+def test_exactly_one_kicker_when_two_robots_share_a_pose():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.3, 0.1, 0.0), (-0.3, 0.1, 0.0),
+                             (-0.9, 0.5, 0.0), (0.5, -0.4, 1.0)], ball=(0.0, 0.1))
+    plan = Planner().plan(world, PLAY)
+    assert kickers(plan) == [1]
+
+
+def test_never_more_than_one_kicker_and_always_one_in_play_over_random_worlds():
+    rng = np.random.default_rng(11)
+    planner = Planner()
+    for _ in range(200):
+        plan = planner.plan(random_world(rng), PLAY)
+        assert len(kickers(plan)) == 1
+        assert plan.kicker_id in (1, 2, 3, 4)
+
+
+def test_goto_targets_inside_field_outside_defence_area_and_unoccupied():
+    rng = np.random.default_rng(3)
+    planner = Planner()
+    for referee in (PLAY, RefereeView(Stage.KICKOFF, Side.OURS),
+                    RefereeView(Stage.KICKOFF, Side.THEIRS)):
+        for _ in range(80):
+            world = random_world(rng)
+            plan = planner.plan(world, referee)
+            targets = []
+            for command in plan.commands[1:]:
+                if command.kind != CommandKind.GOTO:
+                    continue
+                col, row = int(command.x), int(command.y)
+                assert 0 <= col < field.GRID_COLS and 0 <= row < field.GRID_ROWS
+                x, y = field.cell_centre(field.Cell(col, row))
+                assert not field.in_defence_area(x, y, ours=True)
+                for other in world.ours + world.theirs:
+                    if other.team == 0 and other.robot_id == command.robot_id:
+                        continue
+                    other_cell = field.world_to_cell(other.x_m, other.y_m)
+                    assert (other_cell.col, other_cell.row) != (col, row)
+                targets.append((col, row))
+            assert len(targets) == len(set(targets)), 'two robots sent to one cell'
+
+
+def test_ball_in_our_defence_area_keeper_kicks_field_robots_stay_out():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-1.0, 0.05, math.pi), (-0.5, 0.3, 0.0),
+                             (0.0, -0.3, 0.0), (0.4, 0.2, 0.0)], ball=(-1.25, 0.05))
+    plan = Planner().plan(world, PLAY)
+    assert plan.kicker_id == 0
+    assert plan.commands[0].kind == CommandKind.KICK
+    for command in plan.commands[1:]:
+        assert command.kind == CommandKind.GOTO
+        assert not field.in_defence_area(*field.cell_centre(field.Cell(int(command.x),
+                                                                       int(command.y))))
+
+
+@pytest.mark.parametrize('ball', [(0.0, 0.0), (-0.5, 0.6), (-1.0, -0.7), (1.2, 0.3)])
+def test_keeper_goto_cell_holds_a_point_on_the_goal_ball_segment(ball):
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (0.6, 0.5, 0.0), None, None, None], ball=ball)
+    command = Planner().plan(world, PLAY).commands[0]
+    assert command.kind == CommandKind.GOTO
+    x, y = keeper_point(ball, PlannerConfig())
+    cell = field.world_to_cell(x, y)
+    assert (int(command.x), int(command.y)) == (cell.col, cell.row)
+    assert abs(y) <= field.GOAL_WIDTH_M / 2.0
+    goal_x = -HALF_L
+    if abs(y) < field.GOAL_WIDTH_M / 2.0:   # not clamped: exactly on the goal-ball segment
+        cross = (x - goal_x) * ball[1] - y * (ball[0] - goal_x)
+        assert abs(cross) < 1e-9
+    assert math.hypot(x - goal_x, y) <= PlannerConfig().keeper_standoff_m + 1e-9
+
+
+def test_referee_sequence_halt_kickoff_play():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.3, 0.05, 0.0), (-0.6, 0.4, 0.0),
+                             (-0.6, -0.4, 0.0), (-0.9, 0.0, 0.0)],
+                       theirs=[(0.4, 0.0, math.pi), (0.6, 0.3, math.pi), (0.6, -0.3, math.pi),
+                               (1.0, 0.0, math.pi), (1.3, 0.0, math.pi)], ball=(0.0, 0.0))
+    config = PlannerConfig(kickoff_angle_rad=0.3)
+    planner = Planner(config)
+    for stage in (Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT):
+        plan = planner.plan(world, RefereeView(stage, Side.OURS))
+        assert kinds(plan) == [CommandKind.HALT] * 5
+        assert plan.kicker_id is None
+    plan = planner.plan(world, RefereeView(Stage.KICKOFF, Side.OURS))
+    assert kickers(plan) == [1]
+    assert plan.commands[1].x == pytest.approx(0.3)
+    for command in plan.commands[2:]:
+        assert command.kind == CommandKind.GOTO
+        x, y = field.cell_centre(field.Cell(int(command.x), int(command.y)))
+        assert x < 0.0 and math.hypot(x, y) > config.centre_circle_radius_m
+    plan = planner.plan(world, PLAY)
+    assert len(kickers(plan)) == 1
+    assert plan.commands[plan.kicker_id].kind == CommandKind.KICK
+    assert sum(k == CommandKind.GOTO for k in kinds(plan)) == 4
+    for stage in (Stage.HALF_TIME, Stage.FULL_TIME):
+        assert kinds(planner.plan(world, RefereeView(stage))) == [CommandKind.HALT] * 5
+
+
+def test_their_kickoff_everyone_in_our_half_outside_the_circle_nobody_kicks():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (0.2, 0.1, 0.0), (0.5, 0.4, 0.0),
+                             (-0.1, -0.1, 0.0), (0.8, -0.5, 0.0)], ball=(0.0, 0.0))
+    config = PlannerConfig()
+    plan = Planner(config).plan(world, RefereeView(Stage.KICKOFF, Side.THEIRS))
+    assert kickers(plan) == []
+    for command in plan.commands[1:]:
+        assert command.kind == CommandKind.GOTO
+        x, y = field.cell_centre(field.Cell(int(command.x), int(command.y)))
+        assert x < 0.0 and math.hypot(x, y) > config.centre_circle_radius_m
+
+
+def test_robots_without_a_valid_pose_halt():
+    config = PlannerConfig(stale_timeout_s=0.5)
+    world = make_world(ours=[(-1.3, 0.0, 0.0), None, (-0.3, 0.2, 0.0), (0.2, -0.4, 0.0),
+                             (0.5, 0.5, 0.0)], ball=(0.0, 0.0))
+    stale = world.ours[3]
+    ours = list(world.ours)
+    ours[3] = TrackedRobot(stale.team, 3, stale.x_m, stale.y_m, stale.heading_rad, age_s=0.8)
+    world = WorldState(world.stamp_s, world.frame_number, tuple(ours), world.theirs, world.ball)
+    plan = Planner(config).plan(world, PLAY)
+    assert plan.commands[1].kind == CommandKind.HALT
+    assert plan.commands[3].kind == CommandKind.HALT
+    assert plan.kicker_id in (2, 4)
+
+
+def test_no_ball_field_robots_halt_keeper_guards_the_goal():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.3, 0.2, 0.0), None, None, None])
+    plan = Planner().plan(world, PLAY)
+    assert plan.commands[0].kind == CommandKind.GOTO
+    assert plan.commands[1].kind == CommandKind.HALT
+    assert plan.kicker_id is None
+
+
+def test_shot_aims_at_the_open_part_of_the_goal():
+    planner = Planner()
+    open_goal = make_world(ours=[(-1.3, 0.0, 0.0), (0.5, 0.0, 0.0), None, None, None],
+                           ball=(0.6, 0.0))
+    target = planner.plan(open_goal, PLAY).kick_target_xy
+    assert target[0] == pytest.approx(HALF_L)
+    assert abs(target[1]) < field.GOAL_WIDTH_M / 2.0
+    # A defender in front of the upper half of the goal: the shot goes to the lower half.
+    blocked = make_world(ours=[(-1.3, 0.0, 0.0), (0.5, 0.0, 0.0), None, None, None],
+                         theirs=[(1.2, 0.1, math.pi)], ball=(0.6, 0.0))
+    target = Planner().plan(blocked, PLAY).kick_target_xy
+    assert target[0] == pytest.approx(HALF_L)
+    assert -field.GOAL_WIDTH_M / 2.0 < target[1] < -0.05
+
+
+def test_blocked_shot_becomes_a_pass_to_an_open_forward_teammate():
+    # Their goal mouth is walled off by three defenders; robot 3 is open up the left wing.
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.1, 0.0, 0.0), (-0.6, -0.4, 0.0),
+                             (0.7, 0.55, 0.0), None],
+                       theirs=[(1.25, -0.15, math.pi), (1.25, 0.0, math.pi),
+                               (1.25, 0.15, math.pi)], ball=(0.0, 0.0))
+    plan = Planner().plan(world, PLAY)
+    assert plan.kicker_id == 1
+    assert plan.kick_target_xy == pytest.approx((0.7, 0.55))
+
+
+def test_kicker_hysteresis_keeps_the_role_until_another_is_clearly_faster():
+    config = PlannerConfig(kicker_hysteresis_s=0.15)
+    planner = Planner(config)
+    first = make_world(ours=[(-1.3, 0.0, 0.0), (-0.3, 0.0, 0.0), (-0.35, 0.3, 0.0), None, None],
+                       ball=(0.0, 0.0))
+    assert planner.plan(first, PLAY).kicker_id == 1
+    # Robot 2 now slightly faster than robot 1: robot 1 keeps the ball.
+    close = make_world(ours=[(-1.3, 0.0, 0.0), (-0.36, 0.05, 0.0), (-0.3, 0.05, 0.0), None, None],
+                       ball=(0.0, 0.0))
+    assert planner.plan(close, PLAY).kicker_id == 1
+    # Robot 1 far away: robot 2 takes over.
+    far = make_world(ours=[(-1.3, 0.0, 0.0), (-1.0, 0.6, math.pi), (-0.3, 0.05, 0.0), None, None],
+                     ball=(0.0, 0.0))
+    assert planner.plan(far, PLAY).kicker_id == 2
+
+
+def test_planner_is_deterministic():
+    rng = np.random.default_rng(5)
+    worlds = [random_world(rng) for _ in range(20)]
+    first = [Planner().plan(w, PLAY) for w in worlds]
+    second = [Planner().plan(w, PLAY) for w in worlds]
+    assert first == second
+
+
+def test_teammate_spacing_spreads_the_support_players():
+    # Four field robots bunched together: their targets end up apart from each other.
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.2, 0.0, 0.0), (-0.25, 0.1, 0.0),
+                             (-0.25, -0.1, 0.0), (-0.3, 0.0, 0.0)], ball=(0.1, 0.0))
+    plan = Planner().plan(world, PLAY)
+    centres = [field.cell_centre(field.Cell(int(c.x), int(c.y))) for c in plan.commands[1:]
+               if c.kind == CommandKind.GOTO]
+    assert len(centres) == 3
+    gaps = [math.dist(a, b) for i, a in enumerate(centres) for b in centres[i + 1:]]
+    assert min(gaps) > 0.15
+
+
+def test_occupancy_scaling_range_and_forbidden():
+    values = np.array([[1.0, 2.0], [3.0, np.inf]])
+    forbidden = np.array([[False, True], [False, False]])
+    scaled = potential_field.scale_to_occupancy(values, forbidden)
+    assert scaled.tolist() == [[0, 100], [100, 100]]
+    assert potential_field.scale_to_occupancy(np.array([[1.0, 3.0, 2.0]])).tolist() == [[0, 100,
+                                                                                         50]]
+
+
+def test_open_for_pass_term_penalises_points_behind_an_opponent():
+    config = potential_field.FieldConfig()
+    ball = (0.0, 0.0)
+    opponent = [(0.3, 0.0)]
+    behind = potential_field.evaluate(np.array([[0.6, 0.0]]), ball, opponent, [], config)
+    beside = potential_field.evaluate(np.array([[0.6, 0.3]]), ball, opponent, [], config)
+    no_opponent = potential_field.evaluate(np.array([[0.6, 0.0], [0.6, 0.3]]), ball, [], [],
+                                           config)
+    # Relative to the same two points without the opponent, the blocked one got worse.
+    assert behind[0] - no_opponent[0] > beside[0] - no_opponent[1] + 0.1

@@ -1,0 +1,150 @@
+"""Cognitive step and packet checks: commands choose the right behaviour, bad packets rejected."""
+import math
+
+import pytest
+
+from roboroos_common import field
+from roboroos_robot import cognition, packet_checks
+from roboroos_robot.cognition import Cognition, CognitionConfig
+from roboroos_robot.packet_checks import (BallReport, CheckConfig, CommandReport, Packet,
+                                          RobotReport, SequenceGate)
+from roboroos_robot.path_integration import PathIntegrator
+from roboroos_robot.schemas import SchemaKind
+
+ROBOT_ID = 2
+
+
+def make_packet(sequence=1, me=(-0.5, 0.0, 0.0), others=(), ball=(0.5, 0.3), command=None,
+                frame_age_s=0.12, stamp_ns=1_000_000_000):
+    robots = [RobotReport(0, ROBOT_ID, *me, True)]
+    robots += [RobotReport(1, index, x, y, 0.0, True) for index, (x, y) in enumerate(others)]
+    commands = (command,) if command else ()
+    return Packet(sequence, stamp_ns, frame_age_s, tuple(robots),
+                  BallReport(ball[0], ball[1], True), commands)
+
+
+def goto(col, row):
+    return CommandReport(ROBOT_ID, packet_checks.GOTO, col, row)
+
+
+def make_cognition(role='field'):
+    return Cognition(CognitionConfig(robot_id=ROBOT_ID, role=role), PathIntegrator())
+
+
+def test_goto_aligned_robot_traverses_toward_the_goal_cell():
+    brain = make_cognition()
+    start = field.world_to_cell(-0.5, 0.0)
+    decision = brain.step(make_packet(command=goto(start.col + 8, start.row)), 10**9, False)
+    assert decision.mode == cognition.MODE_NAVIGATE
+    assert decision.schema.kind == SchemaKind.TRAVERSE
+    assert decision.next_cell == field.Cell(start.col + 1, start.row)
+    assert decision.schema.length == pytest.approx(8 * field.CELL_LENGTH_M, abs=0.06)
+
+
+def test_goto_behind_the_robot_aligns_in_45_degree_steps():
+    brain = make_cognition()
+    start = field.world_to_cell(-0.5, 0.0)
+    decision = brain.step(make_packet(me=(-0.5, 0.0, 0.3), command=goto(start.col, start.row + 5)),
+                          10**9, False)
+    assert decision.schema.kind == SchemaKind.ALIGN
+    assert decision.schema.length == pytest.approx(math.pi / 2 - 0.3)
+
+
+def test_goto_goal_blocked_halts_and_says_so():
+    brain = make_cognition()
+    decision = brain.step(make_packet(others=[(0.4, 0.0)], command=goto(*_cell(0.4, 0.0))),
+                          10**9, False)
+    assert decision.schema.kind == SchemaKind.HALT
+    assert 'obstacle' in decision.problem
+
+
+def _cell(x, y):
+    cell = field.world_to_cell(x, y)
+    return cell.col, cell.row
+
+
+def test_halt_command_and_kept_command():
+    brain = make_cognition()
+    halted = brain.step(make_packet(command=CommandReport(ROBOT_ID, packet_checks.HALT, 0, 0)),
+                        10**9, False)
+    assert halted.mode == cognition.MODE_HALTED and halted.schema.kind == SchemaKind.HALT
+    brain.step(make_packet(sequence=2, command=goto(20, 7)), 10**9, False)
+    kept = brain.step(make_packet(sequence=3), 10**9, False)       # no command for us
+    assert kept.mode == cognition.MODE_NAVIGATE
+
+
+def test_no_link_halts():
+    decision = make_cognition().no_link()
+    assert decision.mode == cognition.MODE_NO_LINK and decision.schema.kind == SchemaKind.HALT
+
+
+def test_kick_command_navigates_behind_the_ball():
+    brain = make_cognition()
+    decision = brain.step(make_packet(me=(-0.5, 0.4, 0.0), ball=(0.3, 0.0),
+                                      command=CommandReport(ROBOT_ID, packet_checks.KICK,
+                                                            1.37, 0.0)), 10**9, False)
+    assert decision.mode == cognition.MODE_KICK
+    assert decision.kick_case == 4
+    assert decision.goal_cell == field.world_to_cell(0.3 - 0.17, 0.0)
+
+
+def test_kickoff_kicks_in_the_commanded_direction():
+    brain = make_cognition()
+    decision = brain.step(make_packet(me=(0.3 - 0.17, 0.0, 0.0), ball=(0.3, 0.0),
+                                      command=CommandReport(ROBOT_ID, packet_checks.KICKOFF,
+                                                            0.0, 0.0)), 10**9, False)
+    assert decision.mode == cognition.MODE_KICKOFF and decision.kick_case == 1
+    assert decision.schema.tag == 'kick'
+
+
+def test_goalkeeper_role_guards():
+    brain = Cognition(CognitionConfig(robot_id=0, role='goalkeeper'), PathIntegrator())
+    packet = Packet(1, 10**9, 0.1, (RobotReport(0, 0, -1.27, 0.0, math.pi / 2, True),),
+                    BallReport(0.0, 0.2, True), (CommandReport(0, packet_checks.GOTO, 1, 7),))
+    decision = brain.step(packet, 10**9, False)
+    assert decision.mode == cognition.MODE_GOALKEEPER
+    assert decision.schema.kind == SchemaKind.TRAVERSE and decision.schema.length > 0
+    assert not decision.obstacles[7, 1]          # its own defence area is free for it
+
+
+CHECKS = CheckConfig()
+
+
+@pytest.mark.parametrize('packet,field_name', [
+    (make_packet(me=(math.nan, 0.0, 0.0)), 'robots[0]'),
+    (make_packet(others=[(3.0, 0.0)]), 'robots[1]'),
+    (make_packet(ball=(0.0, math.inf)), 'ball'),
+    (make_packet(command=CommandReport(ROBOT_ID, 9, 0, 0)), 'commands[0]'),
+    (make_packet(command=goto(30, 2)), 'GOTO cell'),
+    (make_packet(command=goto(3.5, 2)), 'GOTO cell'),
+    (make_packet(frame_age_s=-0.1), 'frame_age'),
+    (make_packet(frame_age_s=math.nan), 'frame_age'),
+])
+def test_bad_packets_are_rejected_naming_the_field(packet, field_name):
+    problems = packet_checks.packet_problems(packet, CHECKS)
+    assert problems and field_name in problems[0]
+
+
+def test_good_packet_and_ball_in_the_goal_pass():
+    assert packet_checks.packet_problems(make_packet(command=goto(3, 4)), CHECKS) == []
+    assert packet_checks.packet_problems(make_packet(ball=(1.45, 0.0)), CHECKS) == []
+
+
+def test_unseen_robot_with_nan_pose_is_not_a_problem():
+    packet = make_packet()
+    unseen = Packet(1, 0, 0.1, packet.robots + (RobotReport(1, 4, math.nan, math.nan, 0.0,
+                                                            False),), packet.ball, ())
+    assert packet_checks.packet_problems(unseen, CHECKS) == []
+
+
+def test_sequence_gate_rejects_stale_and_duplicates_then_adopts_a_restart():
+    gate = SequenceGate(restart_after_rejects=3)
+    assert gate.check(10) is None
+    gate.accept(10)
+    assert 'duplicate' in gate.check(10)
+    assert 'stale' in gate.check(4)
+    gate.reject()
+    gate.reject()
+    assert gate.check(1) is None                 # third stale in a row: a restarted PC
+    gate.accept(1)
+    assert gate.check(2) is None

@@ -1,0 +1,117 @@
+"""PI wheel servo (section 3) against a first-order DC-motor wheel model written here.
+
+Model per wheel: dv/dt = (pwm * v_top - v) / tau with tau = v_top / a_max, so PWM 1.0 from rest
+gives the datasheet's 3.6 m/s^2 and settles at its 3.4 m/s (robot_hardware); the encoder counts
+the wheel's travel in METRES_PER_COUNT steps. A sticky friction term and a slightly weaker motor
+than the datasheet check that the integral removes what feed-forward gets wrong.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from roboroos_common import robot_hardware
+from roboroos_robot import servo
+
+
+class MotorWheel:
+    def __init__(self, strength_ratio=1.0, friction_mps2=0.0):
+        self.tau_s = robot_hardware.FIELD_TOP_SPEED_MPS / robot_hardware.FIELD_MAX_ACCEL_MPS2
+        self.strength_ratio = strength_ratio
+        self.friction_mps2 = friction_mps2
+        self.speed_mps = 0.0
+        self.position_m = 0.0
+
+    def step(self, pwm, dt_s):
+        drive = pwm * robot_hardware.FIELD_TOP_SPEED_MPS * self.strength_ratio
+        accel = (drive - self.speed_mps) / self.tau_s
+        accel -= math.copysign(self.friction_mps2, self.speed_mps) if self.speed_mps else 0.0
+        self.speed_mps += accel * dt_s
+        self.position_m += self.speed_mps * dt_s
+
+    @property
+    def counts(self):
+        return math.floor(self.position_m / robot_hardware.METRES_PER_COUNT)
+
+
+def simulate(targets, wheel, config=servo.ServoConfig(), dt_s=0.001):
+    pi = servo.WheelPi(config)
+    odometry = servo.WheelOdometry(config.speed_window_s)
+    speeds, pwms = [], []
+    time_ns = 0
+    for target in targets:
+        odometry.update(wheel.counts, 0, time_ns)
+        pwm = pi.step(target, odometry.left_mps, dt_s)
+        assert -1.0 <= pwm <= 1.0
+        wheel.step(pwm, dt_s)
+        time_ns += int(dt_s * 1e9)
+        speeds.append(wheel.speed_mps)
+        pwms.append(pwm)
+    return np.array(speeds), np.array(pwms)
+
+
+@pytest.mark.parametrize('wheel', [MotorWheel(), MotorWheel(0.85, 0.2)],
+                         ids=['datasheet', 'weaker-with-friction'])
+def test_step_settles_without_overshoot(wheel):
+    targets = np.full(1500, 1.0)
+    speeds, _ = simulate(targets, wheel)
+    assert speeds.max() <= 1.0 * 1.03
+    assert np.abs(speeds[-500:] - 1.0).max() < 0.02
+    first = np.argmax(speeds > 0.95)
+    assert 0 < first < 500          # 0.3 s at the datasheet's 3.6 m/s^2 limit, plus slack
+    # no oscillation: once within 5 %, it stays there
+    assert np.all(np.abs(speeds[first:] - 1.0) < 0.05)
+
+
+@pytest.mark.parametrize('wheel', [MotorWheel(), MotorWheel(0.85, 0.2)],
+                         ids=['datasheet', 'weaker-with-friction'])
+def test_ramp_is_tracked_with_small_lag(wheel):
+    accel_mps2 = 2.0
+    ramp = np.minimum(np.arange(2000) * 0.001 * accel_mps2, 1.0)
+    speeds, _ = simulate(ramp, wheel)
+    assert np.abs(speeds[100:500] - ramp[100:500]).max() < 0.05
+    assert speeds.max() <= 1.03
+    assert np.abs(speeds[-500:] - 1.0).max() < 0.02
+
+
+def test_reverse_and_zero():
+    wheel = MotorWheel()
+    targets = np.concatenate([np.full(800, -0.5), np.zeros(800)])
+    speeds, _ = simulate(targets, wheel)
+    assert speeds[700] == pytest.approx(-0.5, abs=0.02)
+    assert abs(speeds[-1]) < 0.01
+    assert speeds.min() >= -0.5 * 1.03
+
+
+def test_anti_windup_after_a_long_saturation():
+    """A blocked wheel (against a wall) must not wind the integral up into a lurch."""
+    config = servo.ServoConfig()
+    pi = servo.WheelPi(config)
+    for _ in range(3000):
+        pwm = pi.step(1.0, 0.0, 0.001)
+    assert pwm == 1.0
+    pi.step(0.0, 0.0, 0.001)           # one tick of accel feed-forward for the target's drop
+    released = pi.step(0.0, 0.0, 0.001)
+    # the integral did not grow while saturated: no stored duty drives the wheel on
+    assert abs(released) < 0.05
+
+
+def test_wheel_odometry_turns_counts_into_motion():
+    odometry = servo.WheelOdometry(0.004)
+    per_m = 1.0 / robot_hardware.METRES_PER_COUNT
+    for tick in range(20):
+        t_ns = tick * 1_000_000
+        # left 0.5 m/s, right 1.5 m/s
+        odometry.update(round(0.5 * t_ns * 1e-9 * per_m), round(1.5 * t_ns * 1e-9 * per_m), t_ns)
+    assert odometry.left_mps == pytest.approx(0.5, rel=0.05)
+    assert odometry.right_mps == pytest.approx(1.5, rel=0.05)
+    assert odometry.forward_mps == pytest.approx(1.0, rel=0.05)
+    assert odometry.rotation_radps == pytest.approx(1.0 / robot_hardware.WHEEL_TRACK_M, rel=0.05)
+    pose = odometry.odometry
+    assert pose.forward_m == pytest.approx(1.0 * 0.019, rel=0.05)
+
+
+def test_wheel_targets_of_a_turn():
+    left, right = servo.wheel_targets(1.0, 2.0)
+    assert right - left == pytest.approx(2.0 * robot_hardware.WHEEL_TRACK_M)
+    assert (left + right) / 2 == pytest.approx(1.0)
