@@ -30,10 +30,11 @@ import numpy as np
 
 from roboroos_common import field
 from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
-from roboroos_vision.tracker import SWAP_RECOVERED, SUSPECTED_SWAP, Tracker, TrackerConfig
+from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Tracker, TrackerConfig
 
 FRAME_INTERVAL_S = 0.04
 MIN_SEPARATION_M = 0.20
+MAX_PUSH_M = 0.04
 LANE_OFFSET_M = 0.0625      # half of the 0.125 m between lane centres
 TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
 MATCH_RADIUS_M = 0.03
@@ -140,9 +141,11 @@ class Scene:
             delta = np.array([pose[0] - o[0], pose[1] - o[1]])
             dist = float(np.hypot(*delta))
             if dist < MIN_SEPARATION_M:
+                # pushed away smoothly (at most MAX_PUSH_M a frame): no jumps in the truth
                 direction = delta / dist if dist > 1e-9 else np.array([1.0, 0.0])
-                pose[0] = o[0] + direction[0] * MIN_SEPARATION_M
-                pose[1] = o[1] + direction[1] * MIN_SEPARATION_M
+                push = min(MIN_SEPARATION_M - dist, MAX_PUSH_M)
+                pose[0] += direction[0] * push
+                pose[1] += direction[1] * push
                 self.vel[key] = self.vel[key] + direction * 0.3
         pose[0] = float(np.clip(pose[0], -HALF_L, HALF_L))
         pose[1] = float(np.clip(pose[1], -HALF_W, HALF_W))

@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='roboroos developers',
     maintainer_email='dev@roboroos.invalid',
-    description='Shared field geometry (RoboCup-98 small-size), grid conversions, the robot hardware interface and node plumbing used by every roboroos package.',
+    description=('Shared field geometry (RoboCup-98 small-size), grid conversions, the robot '
+                 'hardware interface and node plumbing used by every roboroos package.'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

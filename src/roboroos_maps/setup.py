@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='roboroos developers',
     maintainer_email='dev@roboroos.invalid',
-    description='MAPS potential-field team planner and the broadcast RF link (paper sections 2.3-2.4).',
+    description=('MAPS potential-field team planner and the broadcast RF link (paper sections '
+                 '2.3-2.4).'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='roboroos developers',
     maintainer_email='dev@roboroos.invalid',
-    description='On-board robot software: 25 Hz cognitive loop (occupancy grid, flood fill, kicking, path integration) and 1 kHz schema/servo loop (paper section 3).',
+    description=('On-board robot software: 25 Hz cognitive loop (occupancy grid, flood fill, '
+                 'kicking, path integration) and 1 kHz schema/servo loop (paper section 3).'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -6,9 +6,9 @@ import time
 from pathlib import Path
 
 import pytest
-from roboroos_msgs.msg import RefereeState
 
 from roboroos_common.launching import ros_environment
+from roboroos_msgs.msg import RefereeState
 
 pytestmark = pytest.mark.graph
 REPO = Path(__file__).resolve().parents[2]

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from roboroos_robot.flood_fill import SQRT2, GoalBlocked, Unreachable
+from roboroos_robot.flood_fill import SQRT2, GoalBlockedError, UnreachableError
 
 from roboroos_common import field
 from roboroos_robot import flood_fill, occupancy_grid
@@ -63,7 +63,7 @@ def test_diagonal_squeeze_between_two_blocked_cells_is_not_taken():
 def test_goal_on_obstacle_raises():
     obstacles = empty_grid()
     obstacles[7, 10] = True
-    with pytest.raises(GoalBlocked):
+    with pytest.raises(GoalBlockedError):
         flood_fill.flood_fill(obstacles, field.Cell(10, 7))
 
 
@@ -72,7 +72,7 @@ def test_enclosed_goal_is_unreachable_not_faked():
     obstacles[5:10, 5] = obstacles[5:10, 9] = True
     obstacles[5, 5:10] = obstacles[9, 5:10] = True
     values = flood_fill.flood_fill(obstacles, field.Cell(7, 7))
-    with pytest.raises(Unreachable):
+    with pytest.raises(UnreachableError):
         flood_fill.choose_next_cell(values, obstacles, field.Cell(20, 7), 0.0)
 
 
@@ -109,7 +109,8 @@ def test_path_goes_around_a_robot_and_is_not_trapped_behind_it():
     path = follow(values, obstacles, start)
     assert path[-1] == goal
     assert not any(obstacles[c.row, c.col] for c in path[1:])
-    assert all(values[b.row, b.col] < values[a.row, a.col] for a, b in zip(path, path[1:]))
+    steps = zip(path, path[1:], strict=False)
+    assert all(values[b.row, b.col] < values[a.row, a.col] for a, b in steps)
     assert len(path) < 16
 
 

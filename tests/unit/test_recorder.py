@@ -2,9 +2,9 @@
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.serialization import serialize_message
-from roboroos_bringup.recorder import McapRecorder, ros2msg_schema
 from sensor_msgs.msg import Image
 
+from roboroos_bringup.recorder import McapRecorder, ros2msg_schema
 from roboroos_msgs.msg import PlannerCommand, RfPacket, RobotObservation
 
 

@@ -2,14 +2,20 @@
 import math
 
 import pytest
+from roboroos_robot.cognition import Cognition, CognitionConfig
+from roboroos_robot.packet_checks import (
+    BallReport,
+    CheckConfig,
+    CommandReport,
+    Packet,
+    RobotReport,
+    SequenceGate,
+)
+from roboroos_robot.path_integration import PathIntegrator
+from roboroos_robot.schemas import SchemaKind
 
 from roboroos_common import field
 from roboroos_robot import cognition, packet_checks
-from roboroos_robot.cognition import Cognition, CognitionConfig
-from roboroos_robot.packet_checks import (BallReport, CheckConfig, CommandReport, Packet,
-                                          RobotReport, SequenceGate)
-from roboroos_robot.path_integration import PathIntegrator
-from roboroos_robot.schemas import SchemaKind
 
 ROBOT_ID = 2
 

@@ -2,9 +2,9 @@
 import math
 
 from geometry_msgs.msg import Pose2D
-from roboroos_common.ros2cli import build_parser, message_to_yaml
 from sensor_msgs.msg import Image
 
+from roboroos_common.ros2cli import build_parser, message_to_yaml
 from roboroos_msgs.msg import RfPacket, RobotObservation
 
 

@@ -34,7 +34,8 @@ class MotorWheel:
         return math.floor(self.position_m / robot_hardware.METRES_PER_COUNT)
 
 
-def simulate(targets, wheel, config=servo.ServoConfig(), dt_s=0.001):
+def simulate(targets, wheel, config=None, dt_s=0.001):
+    config = config or servo.ServoConfig()
     pi = servo.WheelPi(config)
     odometry = servo.WheelOdometry(config.speed_window_s)
     speeds, pwms = [], []

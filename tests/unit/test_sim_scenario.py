@@ -1,4 +1,6 @@
 """Scenario files: shipped ones load, defaults fill gaps, bad files are rejected by field."""
+import math
+
 import pytest
 
 from roboroos_sim import scenario, world
@@ -61,3 +63,15 @@ def test_bad_scenarios_name_the_field(data, fragment):
 def test_unknown_name_lists_the_shipped_ones():
     with pytest.raises(scenario.ScenarioError, match='kickoff'):
         scenario.load_scenario('no_such_scenario')
+
+
+def test_random_scenario_is_seeded_and_spread_out():
+    a, b = scenario.load_scenario('random', seed=4), scenario.load_scenario('random', seed=4)
+    assert a == b
+    assert a != scenario.load_scenario('random', seed=5)
+    points = [(r.x_m, r.y_m) for r in a.robots] + [(a.ball_x_m, a.ball_y_m)]
+    gaps = [math.hypot(p[0] - q[0], p[1] - q[1]) for i, p in enumerate(points)
+            for q in points[i + 1:]]
+    assert min(gaps) >= scenario.RANDOM_MIN_GAP_M
+    for robot in a.robots:
+        assert (robot.x_m < 0) == (robot.team == 'ours')

@@ -1,1 +1,2 @@
-"""Shared field geometry (RoboCup-98 small-size), grid conversions, the robot hardware interface and node plumbing used by every roboroos package."""
+"""Shared by every roboroos package: field geometry and grid, camera calibration,
+the robot hardware interface, node plumbing and the ros2 CLI subset."""

@@ -119,12 +119,14 @@ class TopicSimSide:
     def __init__(self, node: Node, namespace: str, rate_hz: float = 100.0):
         self._limiter = _RateLimiter(rate_hz)
         self._latest = PwmCommand(0.0, 0.0, 0)
+        self.last_receive_ns = 0   # time.monotonic_ns() of the newest command (0: none yet)
         self._publisher = node.create_publisher(
             EncoderState, _topic(namespace, topics.HW_ENCODERS), HARDWARE_QOS)
         self._subscription = node.create_subscription(
             WheelCommand, _topic(namespace, topics.HW_WHEEL_CMD), self._on_command, HARDWARE_QOS)
 
     def _on_command(self, msg: WheelCommand) -> None:
+        self.last_receive_ns = time.monotonic_ns()
         self._latest = PwmCommand(_clamp_pwm(msg.left_pwm),
                                   _clamp_pwm(msg.right_pwm),
                                   _stamp_ns(msg.header.stamp))

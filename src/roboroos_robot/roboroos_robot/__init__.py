@@ -1,1 +1,2 @@
-"""On-board robot software: 25 Hz cognitive loop (occupancy grid, flood fill, kicking, path integration) and 1 kHz schema/servo loop (paper section 3)."""
+"""On-board robot software (paper section 3): 25 Hz cognitive loop (occupancy grid, flood fill,
+kicking, path integration) and 1 kHz schema/servo loop."""

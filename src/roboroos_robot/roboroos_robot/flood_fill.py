@@ -37,11 +37,11 @@ class NavigationError(ValueError):
     """The flood fill cannot give a path."""
 
 
-class GoalBlocked(NavigationError):
+class GoalBlockedError(NavigationError):
     """The goal cell is an obstacle."""
 
 
-class Unreachable(NavigationError):
+class UnreachableError(NavigationError):
     """No free path joins the robot's cell to the goal cell."""
 
 
@@ -79,7 +79,7 @@ def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     Returns:
         (GRID_ROWS, GRID_COLS) float array: 0 at the goal, inf at obstacles and unreachable cells.
     Raises:
-        GoalBlocked: the goal cell is an obstacle.
+        GoalBlockedError: the goal cell is an obstacle.
         field.OutsideField: the goal is not a cell of the grid.
     """
     if not (0 <= goal.col < COLS and 0 <= goal.row < ROWS):
@@ -88,7 +88,7 @@ def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     blocked = obstacles.ravel().tolist()
     start = goal.row * COLS + goal.col
     if blocked[start]:
-        raise GoalBlocked(f'goal cell ({goal.col}, {goal.row}) is an obstacle')
+        raise GoalBlockedError(f'goal cell ({goal.col}, {goal.row}) is an obstacle')
     inf = math.inf
     values = [inf] * (ROWS * COLS)
     values[start] = 0.0
@@ -141,8 +141,8 @@ def choose_next_cell(values: np.ndarray, obstacles: np.ndarray, current: field.C
     them is taken if that neighbour is at least inside the field; the caller sees start_blocked.
 
     Raises:
-        Unreachable: no neighbour (nor, from a blocked cell, any cell two steps out) leads to the
-            goal.
+        UnreachableError: no neighbour (nor, from a blocked cell, any cell two steps out)
+            leads to the goal.
     """
     if values[current.row, current.col] == 0.0:
         return None
@@ -151,7 +151,7 @@ def choose_next_cell(values: np.ndarray, obstacles: np.ndarray, current: field.C
     if best is None and start_blocked:
         best = _best_step(values, current, heading_rad, reach=2)
     if best is None:
-        raise Unreachable(f'no free path from cell ({current.col}, {current.row}) to the goal')
+        raise UnreachableError(f'no free path from cell ({current.col}, {current.row}) to the goal')
     step, value = best
     dcol, drow = STEPS[step]
     return NextCell(field.Cell(current.col + dcol, current.row + drow), step, value,

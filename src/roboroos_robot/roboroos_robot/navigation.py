@@ -53,7 +53,8 @@ def navigate(x_m: float, y_m: float, heading_rad: float, goal: field.Cell,
     """Choose Halt, Align or Traverse for a robot at (x, y, heading) heading for goal.
 
     Raises:
-        flood_fill.GoalBlocked, flood_fill.Unreachable: no path; the caller halts and reports.
+        flood_fill.GoalBlockedError, flood_fill.UnreachableError: no path; the caller halts
+            and reports it.
     """
     values = flood_fill.flood_fill(obstacles, goal)
     here = _clamped_cell(x_m, y_m)

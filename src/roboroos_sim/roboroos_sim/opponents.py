@@ -25,6 +25,7 @@ speed limit, rate-limited to accel_mps2 with the measured time step, and convert
 feed-forward: the motor model settles at top_speed_mps for PWM 1.0 and (back-EMF, linear)
 above a deadband that balances the skid drag, so pwm = d + (1 - d) v_wheel / top_speed_mps.
 """
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -199,6 +200,34 @@ class DiffDriveController:
         return max(-1.0, min(1.0, pwm))
 
 
+def avoid_point(pose: RobotPose, target: Target, point_xy: tuple[float, float],
+                clearance_m: float) -> Target:
+    """target, or a detour beside point_xy when the straight path passes closer than clearance_m.
+
+    The detour is clearance_m from the point, perpendicular to the path, on the side the path
+    already passes (so a robot going round the ball never drives through it).
+    """
+    sx, sy = pose.x_m, pose.y_m
+    px, py = target.x_m - sx, target.y_m - sy
+    length_sq = px * px + py * py
+    if length_sq < 1e-12:
+        return target
+    t = ((point_xy[0] - sx) * px + (point_xy[1] - sy) * py) / length_sq
+    if not 0.0 < t < 1.0:
+        return target
+    cx, cy = sx + t * px, sy + t * py                      # closest point of the path
+    ox, oy = cx - point_xy[0], cy - point_xy[1]
+    miss = math.hypot(ox, oy)
+    if miss >= clearance_m:
+        return target
+    if miss < 1e-6:                                        # dead on: pass on the left
+        length = math.sqrt(length_sq)
+        ox, oy, miss = -py / length, px / length, 1.0
+    x, y = clamp_to_field(point_xy[0] + ox / miss * clearance_m * 1.2,
+                          point_xy[1] + oy / miss * clearance_m * 1.2, field.ROBOT_WIDTH_M / 2.0)
+    return Target(x, y, None, target.speed_mps)
+
+
 def clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
     """The point moved inside the table by margin_m from every edge."""
     return (max(-HALF_LENGTH_M + margin_m, min(HALF_LENGTH_M - margin_m, x_m)),
@@ -231,6 +260,7 @@ class StrategyConfig:
     lateral_tolerance_m: float = 0.04
     switch_margin_m: float = 0.10          # a new attacker must be this much nearer the ball
     ball_lookahead_s: float = 0.2
+    ball_clearance_m: float = 0.15         # non-attackers keep their paths this far from the ball
     defender_distance_m: float = 0.45      # from their goal centre toward the ball
     support_shift_ratio: float = 0.3       # home positions move this fraction of the ball's x
     support_homes: tuple[float, ...] = (-0.25, 0.45, -0.25, -0.45, 0.35, 0.0)  # x, y pairs
@@ -331,6 +361,7 @@ class ChaserStrategy(Strategy):
     def __init__(self, config: StrategyConfig):
         self.config = config
         self.attacker_id: int | None = None
+        self.pushing = False
         self.behind_distance_m = (field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
                                   + config.behind_gap_m)
 
@@ -367,8 +398,11 @@ class ChaserStrategy(Strategy):
         push_heading = math.atan2(dy, dx)
         heading_error = abs(field.wrap_angle(push_heading - pose.heading_rad))
         behind = self.behind_distance_m
-        if (along < -0.5 * behind and abs(lateral) < cfg.lateral_tolerance_m
-                and heading_error < cfg.align_tolerance_rad):
+        slack = 2.0 if self.pushing else 1.0   # once pushing, keep at it through small errors
+        self.pushing = (along < -0.5 * behind and along > -2.0 * behind
+                        and abs(lateral) < slack * cfg.lateral_tolerance_m
+                        and heading_error < slack * cfg.align_tolerance_rad)
+        if self.pushing:
             x, y = clamp_to_field(bx + 0.3 * dx, by + 0.3 * dy, field.ROBOT_WIDTH_M / 2.0)
             return Target(x, y, None, cfg.push_speed_mps)
         if along > -0.5 * behind:
@@ -414,13 +448,33 @@ class ChaserStrategy(Strategy):
             facing = math.atan2(ball_xy[1] - spot[1], ball_xy[0] - spot[0])
             targets[defender] = Target(spot[0], spot[1], facing, cfg.support_speed_mps)
             others.remove(defender)
-        homes = [cfg.support_homes[k:k + 2] for k in range(0, len(cfg.support_homes), 2)]
-        for index, robot_id in enumerate(sorted(others)):
-            hx, hy = homes[index % len(homes)]
-            x, y = clamp_to_field(hx + cfg.support_shift_ratio * ball_xy[0], hy,
-                                  cfg.wall_margin_m)
+        homes = [clamp_to_field(cfg.support_homes[k] + cfg.support_shift_ratio * ball_xy[0],
+                                cfg.support_homes[k + 1], cfg.wall_margin_m)
+                 for k in range(0, len(cfg.support_homes), 2)]
+        for robot_id, (x, y) in self._assign_homes(world, sorted(others), homes).items():
             targets[robot_id] = Target(x, y, math.pi, cfg.support_speed_mps)
+        for robot_id, target in targets.items():
+            if robot_id != self.attacker_id and target is not None:
+                targets[robot_id] = avoid_point(world.robot(TEAM_THEIRS, robot_id), target,
+                                                ball_xy, cfg.ball_clearance_m)
         return targets
+
+    @staticmethod
+    def _assign_homes(world: WorldState, robot_ids: list[int],
+                      homes: list[tuple[float, float]]) -> dict[int, tuple[float, float]]:
+        # the assignment with the least total travel (at most 3 robots: 3! orders)
+        best, best_cost = {}, math.inf
+        count = min(len(robot_ids), len(homes))
+        for order in itertools.permutations(range(len(homes)), count):
+            cost = 0.0
+            for robot_id, home in zip(robot_ids, order, strict=False):
+                pose = world.robot(TEAM_THEIRS, robot_id)
+                cost += math.hypot(pose.x_m - homes[home][0], pose.y_m - homes[home][1])
+            if cost < best_cost - 1e-9:
+                best_cost = cost
+                best = {robot_id: homes[home]
+                        for robot_id, home in zip(robot_ids, order, strict=False)}
+        return best
 
     def kickoff_takers(self, world: WorldState) -> set[int]:
         ball_xy = (world.ball.x_m, world.ball.y_m)

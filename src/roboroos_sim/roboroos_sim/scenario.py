@@ -3,7 +3,8 @@
 A scenario names its robots by team ('ours' | 'theirs') and id (0-4; 0 is each team's goalkeeper)
 and gives each a field-frame pose (m, rad); the ball gets a position and optionally a velocity.
 Robots a scenario leaves out start at their DEFAULT_POSES (a kickoff line-up). Shipped scenarios
-live in roboroos_sim/scenarios/*.yaml and are loaded by name; any other file by path.
+live in roboroos_sim/scenarios/*.yaml and are loaded by name; any other file by path. The name
+'random' gives random_scenario(seed): every robot somewhere in its own half, seeded.
 
     name: kickoff
     description: both teams in their halves, ball on the centre spot
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from roboroos_common import field
@@ -120,18 +122,48 @@ def parse_scenario(data: object, source: str = '<memory>') -> Scenario:
         ball_vy_mps=_number(ball, 'vy_mps', f'{source}: ball', 0.0))
 
 
+RANDOM_NAME = 'random'
+RANDOM_MIN_GAP_M = 0.25       # centre distance between any two robots (and robot to ball)
+RANDOM_MARGIN_M = 0.12        # from the table edges
+
+
+def random_scenario(seed: int) -> Scenario:
+    """Robots at seeded random poses in their own halves, the ball near the centre line."""
+    rng = np.random.default_rng(seed)
+    half_l = field.FIELD_LENGTH_M / 2.0 - RANDOM_MARGIN_M
+    half_w = field.FIELD_WIDTH_M / 2.0 - RANDOM_MARGIN_M
+    ball = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-half_w, half_w)))
+    taken = [ball]
+    robots = []
+    for team in TEAMS:
+        sign = -1.0 if team == 'ours' else 1.0
+        for robot_id in range(field.TEAM_SIZE):
+            for _ in range(1000):
+                x = sign * float(rng.uniform(0.1, half_l))
+                y = float(rng.uniform(-half_w, half_w))
+                if all(math.hypot(x - a, y - b) >= RANDOM_MIN_GAP_M for a, b in taken):
+                    break
+            taken.append((x, y))
+            robots.append(PlacedRobot(team, robot_id, x, y,
+                                      float(rng.uniform(-math.pi, math.pi))))
+    return Scenario(name=f'{RANDOM_NAME}_{seed}', description=f'random poses, seed {seed}',
+                    robots=tuple(robots), ball_x_m=ball[0], ball_y_m=ball[1])
+
+
 def list_scenarios() -> list[str]:
     """Names of the scenarios shipped with the package."""
     folder = resources.files('roboroos_sim') / 'scenarios'
     return sorted(item.name[:-5] for item in folder.iterdir() if item.name.endswith('.yaml'))
 
 
-def load_scenario(name_or_path: str) -> Scenario:
-    """A shipped scenario by name ('kickoff') or any scenario file by path.
+def load_scenario(name_or_path: str, seed: int = 0) -> Scenario:
+    """A shipped scenario by name ('kickoff'), 'random' (uses seed), or a scenario file by path.
 
     Raises:
         ScenarioError: no such scenario, unreadable YAML, or invalid contents.
     """
+    if name_or_path == RANDOM_NAME:
+        return random_scenario(seed)
     if name_or_path.endswith(('.yaml', '.yml')) or '/' in name_or_path:
         path = Path(name_or_path)
         try:

@@ -31,6 +31,7 @@ Pixel coordinates (u, v) are continuous: pixel (i, j) covers [i, i+1) x [j, j+1)
 """
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Optional
 
 import cv2
@@ -51,7 +52,7 @@ class RegionConfig:
     """Thresholds and sizes of both stages (pixels, RGB 0-255 under nominal light)."""
 
     dark_threshold: float = 40.0          # average RGB below: cover; above: marker
-    min_neighbours: int = 5               # of 8; fewer: pixel rejected (kills streaks)
+    min_neighbours: int = 6               # of 8; fewer: pixel rejected (kills streaks)
     min_region_area_px: int = 80          # one robot's cover, after filtering (~170 px nominal)
     max_region_area_px: int = 420         # larger regions are treated as touching robots
     max_merged_robots: int = 3            # up to this many touching robots in one region
@@ -193,8 +194,11 @@ def _shape(mask: np.ndarray) -> tuple[float, float]:
 
 
 def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
-                config: RegionConfig) -> Optional[Region]:
+                config: RegionConfig, recentre: bool = True) -> Optional[Region]:
     """Stage 1: the solid dark region containing the seed, or nearest to it within radius_px.
+
+    A region cut by the window's edge (the seed was off-centre) is grown again in a window
+    centred on it, so stage 2 sees whole markers.
 
     Returns None when no robot-like region (size and shape) is there.
     """
@@ -222,6 +226,14 @@ def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
                 best, best_distance = label, distance
     if best == 0:
         return None
+    if recentre:
+        height, width = frame.solid_dark.shape
+        x, y = stats[best, cv2.CC_STAT_LEFT], stats[best, cv2.CC_STAT_TOP]
+        x1, y1 = x + stats[best, cv2.CC_STAT_WIDTH], y + stats[best, cv2.CC_STAT_HEIGHT]
+        if ((x == 0 and u0 > 0) or (y == 0 and v0 > 0)
+                or (x1 == u1 - u0 and u1 < width) or (y1 == v1 - v0 and v1 < height)):
+            centre = (u0 + centroids[best][0] + 0.5, v0 + centroids[best][1] + 0.5)
+            return grow_region(frame, centre, radius_px, config, recentre=False)
     return _region_from_label(labels, stats, centroids, best, u0, v0, config)
 
 
@@ -267,29 +279,44 @@ def _normalised_rgb(frame: PreparedFrame, u0: int, v0: int, u1: int, v1: int) ->
     return patch * frame.inv_gain[None, u0:u1, None]
 
 
-def _unmixing_matrix(target_rgb, base_rgb, other_rgb) -> np.ndarray:
+@lru_cache(maxsize=64)
+def _unmixing_matrix(target_rgb: tuple, base_rgb: tuple, other_rgb: tuple) -> np.ndarray:
     """P (2x3) with [a, b] = P (p - base) for p = base + a (target - base) + b (other - base)."""
     basis = np.array([np.subtract(target_rgb, base_rgb), np.subtract(other_rgb, base_rgb)],
                      dtype=np.float64).T
-    return np.linalg.pinv(basis).astype(np.float32)
+    matrix = np.linalg.pinv(basis).astype(np.float32)
+    matrix.setflags(write=False)
+    return matrix
 
 
 def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray, u_rough: float, v_rough: float,
-                       radius_px: float, unmix: np.ndarray, base_rgb) -> Optional[tuple]:
-    """Coverage-weighted centroid (window coordinates) of a disc-like blob near (u, v)."""
+                       radius_px: float, coverage_row: np.ndarray, base_rgb,
+                       iterations: int = 2) -> Optional[tuple]:
+    """Coverage-weighted centroid (window coordinates) of a disc-like blob near (u, v).
+
+    Only a small sub-window around (u, v) is touched. coverage_row (3,) maps p - base to the
+    blob's coverage of the pixel (first row of the unmixing matrix).
+    """
     h, w = allowed.shape
-    rows, cols = np.mgrid[0:h, 0:w]
-    centres_u, centres_v = cols + 0.5, rows + 0.5
-    near = ((centres_u - u_rough) ** 2 + (centres_v - v_rough) ** 2 <= radius_px ** 2) & allowed
-    if not near.any():
+    reach = int(math.ceil(radius_px)) + 2
+    su0, sv0 = max(0, int(u_rough) - reach), max(0, int(v_rough) - reach)
+    su1, sv1 = min(w, int(u_rough) + reach + 1), min(h, int(v_rough) + reach + 1)
+    if su1 <= su0 or sv1 <= sv0:
         return None
-    pixels = rgb[near] - np.asarray(base_rgb, dtype=np.float32)
-    coverage = np.clip(pixels @ unmix[0], 0.0, 1.0)
-    weight = float(coverage.sum())
-    if weight <= 0.0:
-        return None
-    return (float((coverage * centres_u[near]).sum()) / weight,
-            float((coverage * centres_v[near]).sum()) / weight, weight)
+    patch = rgb[sv0:sv1, su0:su1] - np.asarray(base_rgb, dtype=np.float32)
+    coverage = np.clip(patch @ coverage_row, 0.0, 1.0) * allowed[sv0:sv1, su0:su1]
+    centres_u = np.arange(su0, su1, dtype=np.float32)[None, :] + 0.5
+    centres_v = np.arange(sv0, sv1, dtype=np.float32)[:, None] + 0.5
+    u, v, weight = u_rough, v_rough, 0.0
+    for _ in range(iterations):
+        near = (centres_u - u) ** 2 + (centres_v - v) ** 2 <= radius_px ** 2
+        weights = coverage * near
+        weight = float(weights.sum())
+        if weight <= 0.0:
+            return None
+        u = float((weights * centres_u).sum()) / weight
+        v = float((weights * centres_v).sum()) / weight
+    return u, v, weight
 
 
 def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
@@ -326,7 +353,7 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     blobs = [label for label in range(1, count)
              if config.marker_min_area_px <= stats[label, cv2.CC_STAT_AREA]
              <= config.marker_max_area_px and not clipped(label)]
-    rows, cols = np.mgrid[0:h, 0:w]
+    rows, cols = np.ogrid[0:h, 0:w]
     markers = []
     for label in blobs:
         area = int(stats[label, cv2.CC_STAT_AREA])
@@ -339,21 +366,21 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
             continue
         cu, cv_ = centroids[label][0] + 0.5, centroids[label][1] + 0.5
         if config.subpixel:
-            prototype = front if kind == 'front' else back
-            unmix = _unmixing_matrix(prototype, config.cover_rgb, config.field_rgb)
+            prototype = config.front_prototype_rgb if kind == 'front' else config.back_prototype_rgb
+            unmix = _unmixing_matrix(tuple(prototype), tuple(config.cover_rgb),
+                                     tuple(config.field_rgb))
             # exclude the other markers' pixels, and every pixel nearer to another marker than
             # to this one, so a touching neighbour cannot pull the centroid
             allowed = (hull_mask > 0) & ((labels == 0) | blob)
-            own = (cols + 0.5 - cu) ** 2 + (rows + 0.5 - cv_) ** 2
+            own = None
             for other in blobs:
                 ou, ov = centroids[other] + 0.5
                 if other != label and (ou - cu) ** 2 + (ov - cv_) ** 2 < (4 * radius_px) ** 2:
+                    if own is None:
+                        own = (cols + 0.5 - cu) ** 2 + (rows + 0.5 - cv_) ** 2
                     allowed &= own <= (cols + 0.5 - ou) ** 2 + (rows + 0.5 - ov) ** 2
-            refined = _subpixel_centroid(rgb, allowed, cu, cv_, radius_px + 1.5, unmix,
+            refined = _subpixel_centroid(rgb, allowed, cu, cv_, radius_px + 1.5, unmix[0],
                                          config.cover_rgb)
-            if refined is not None:
-                refined = _subpixel_centroid(rgb, allowed, refined[0], refined[1],
-                                             radius_px + 1.5, unmix, config.cover_rgb)
             if refined is not None:
                 cu, cv_ = refined[0], refined[1]
         markers.append(Marker(kind, u0 + cu, v0 + cv_, area, tuple(float(c) for c in mean_rgb),
@@ -410,7 +437,7 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
     count, labels, stats, _ = cv2.connectedComponentsWithStats(solid, connectivity=8)
     marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel
     unmix = _unmixing_matrix(appearance.THEIR_MARKER_RGB, appearance.THEIR_COVER_RGB,
-                             config.field_rgb)
+                             tuple(config.field_rgb))[0]
     found = []
     for label in range(1, count):
         area = int(stats[label, cv2.CC_STAT_AREA])
@@ -431,12 +458,9 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
         cu, cv_ = m['m10'] / m['m00'] + 0.5, m['m01'] / m['m00'] + 0.5
         rgb = _normalised_rgb(frame, u0, v0, u1, v1)
         refined = _subpixel_centroid(rgb, hull_mask > 0, cu, cv_, marker_radius_px + 1.5,
-                                     unmix, appearance.THEIR_COVER_RGB)
+                                     unmix, appearance.THEIR_COVER_RGB, iterations=3)
         confidence = 0.5
         if refined is not None and refined[2] > 0.5 * math.pi * marker_radius_px ** 2:
-            refined = _subpixel_centroid(rgb, hull_mask > 0, refined[0], refined[1],
-                                         marker_radius_px + 1.5, unmix,
-                                         appearance.THEIR_COVER_RGB)
             cu, cv_ = refined[0], refined[1]
             confidence = 0.8
         angle_image = 0.5 * math.atan2(2.0 * m['mu11'], m['mu20'] - m['mu02'])
@@ -482,7 +506,7 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: Optional[tupl
         bu1, bv1 = min(width, int(u0 + cu) + 6), min(height, int(v0 + cv_) + 6)
         rgb = _normalised_rgb(frame, bu0, bv0, bu1, bv1)
         direction = np.subtract(appearance.BALL_RGB, config.field_rgb).astype(np.float32)
-        unmix = (direction / float(direction @ direction))[None, :]
+        unmix = direction / float(direction @ direction)
         radius_px = field_geometry.BALL_RADIUS_M / camera.metres_per_pixel
         allowed = np.ones(rgb.shape[:2], dtype=bool)
         refined = _subpixel_centroid(rgb, allowed, u0 + cu - bu0, v0 + cv_ - bv0,

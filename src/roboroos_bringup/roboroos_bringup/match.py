@@ -1,0 +1,176 @@
+"""Play one match of the whole graph: start every node, supervise, record, report (no ROS launch).
+
+    scripts/match.py [--config FILE] [--half-length-s S] [--opponents chaser] [--seed N] ...
+
+Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five robot nodes as
+separate processes on one ROS domain (localhost-only discovery), waits until every node is up
+(exit code 2 if the graph never comes up), prints the match clock and score as it goes and a
+warning line when a robot misses its loop rates, restarts any node that dies, and ends at full
+time, on Ctrl-C or SIGTERM with no process left behind. The output folder gets match.mcap,
+summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
+"""
+import argparse
+import logging
+import os
+import signal
+import sys
+import time
+from importlib import resources
+from pathlib import Path
+
+from roboroos_bringup.match_config import (
+    MatchConfigError,
+    MatchSettings,
+    build_node_specs,
+    load_config,
+    settings_with,
+)
+from roboroos_bringup.monitor import MonitorThread
+from roboroos_bringup.recorder import McapRecorder
+from roboroos_bringup.report import format_table, write_report
+from roboroos_bringup.supervisor import Supervisor
+
+LOG = logging.getLogger('roboroos.match')
+STAGE_NAMES = ('PRE_GAME', 'HALT', 'PLACEMENT', 'KICKOFF', 'PLAY', 'HALF_TIME', 'FULL_TIME')
+STAGE_FULL_TIME = 6
+MIN_COGNITIVE_RATE_HZ = 22.0
+MIN_SCHEMA_RATE_HZ = 950.0
+STATUS_SILENCE_S = 1.0
+
+
+def default_config_path() -> Path:
+    return Path(str(resources.files('roboroos_bringup'))).parent / 'config' / 'match.yaml'
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--config', type=Path, default=default_config_path())
+    parser.add_argument('--out', type=Path, help='output folder (default out/match_<time>)')
+    parser.add_argument('--domain-id', type=int, help='ROS domain (default: from the pid)')
+    parser.add_argument('--wall-limit-s', type=float,
+                        help='stop after this long whatever the referee says')
+    for field_name, default in vars(MatchSettings()).items():
+        flag = '--' + field_name.replace('_', '-')
+        if isinstance(default, bool):
+            parser.add_argument(flag, dest=field_name, action=argparse.BooleanOptionalAction,
+                                default=None)
+        else:
+            parser.add_argument(flag, dest=field_name, type=type(default), default=None)
+    return parser.parse_args(argv)
+
+
+class _Stop(Exception):
+    """SIGTERM: end the match cleanly."""
+
+
+def _raise_stop(signum, frame):
+    raise _Stop()
+
+
+def main(argv=None) -> int:
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        settings, nodes = load_config(args.config)
+        settings = settings_with(settings, {k: getattr(args, k) for k in vars(MatchSettings())})
+    except MatchConfigError as error:
+        print(f'match: {error}', file=sys.stderr)
+        return 2
+    domain_id = args.domain_id if args.domain_id is not None else 1 + os.getpid() % 100
+    out_dir = args.out or Path('out') / time.strftime('match_%Y%m%d_%H%M%S')
+    out_dir.mkdir(parents=True, exist_ok=True)
+    logging.basicConfig(level=logging.INFO, format='%(asctime)s %(message)s', datefmt='%H:%M:%S',
+                        handlers=[logging.StreamHandler(sys.stdout),
+                                  logging.FileHandler(out_dir / 'match.log')])
+    os.environ['ROS_DOMAIN_ID'] = str(domain_id)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    specs = build_node_specs(settings, nodes, run_id=f'm{domain_id}')
+    robot_count = sum(1 for s in specs if s.package == 'roboroos_robot')
+    wall_limit_s = args.wall_limit_s or (settings.half_length_s * settings.halves * 3 + 120)
+    LOG.info('match on ROS domain %d, %d nodes, output %s', domain_id, len(specs), out_dir)
+    LOG.info('settings: %s', settings)
+
+    signal.signal(signal.SIGTERM, _raise_stop)
+    supervisor = Supervisor(specs, domain_id, out_dir)
+    recorder = McapRecorder(out_dir / 'match.mcap')
+    monitor = None
+    code = 0
+    try:
+        supervisor.start_all()
+        monitor = MonitorThread(domain_id, recorder, robot_count, settings.record_images,
+                                settings.video_rate_hz)
+        if not _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s):
+            code = 2
+        else:
+            _play(monitor, supervisor, wall_limit_s)
+    except (KeyboardInterrupt, _Stop):
+        LOG.info('stopping on request')
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        cpu = supervisor.stop_all()
+        frames = monitor.node.video_frames if monitor else []
+        if monitor:
+            monitor.close()
+        recorder.close()
+    summary = write_report(out_dir, recorder.path, robot_count, cpu, supervisor.restarts(),
+                           supervisor.events, frames, settings.video_rate_hz,
+                           f'roboroos match, seed {settings.seed}, opponents {settings.opponents}')
+    print(format_table(summary))
+    LOG.info('report in %s', out_dir)
+    return code
+
+
+def _wait_for_graph(monitor, supervisor, specs, timeout_s: float) -> bool:
+    expected = {s.fully_qualified_name for s in specs}
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        supervisor.poll()
+        missing = expected - monitor.node_names()
+        if not missing:
+            LOG.info('all %d nodes are up', len(expected))
+            return True
+        time.sleep(0.5)
+    LOG.error('graph did not come up in %.0f s; missing nodes: %s', timeout_s,
+              ', '.join(sorted(missing)))
+    return False
+
+
+def _play(monitor, supervisor, wall_limit_s: float) -> None:
+    started = time.monotonic()
+    next_progress = started
+    while time.monotonic() - started < wall_limit_s:
+        supervisor.poll()
+        view = monitor.node.snapshot()
+        now = time.monotonic()
+        if now >= next_progress:
+            next_progress = now + 1.0
+            _print_progress(now - started, view)
+        if view.referee is not None and view.referee.stage == STAGE_FULL_TIME:
+            LOG.info('full time')
+            return
+        time.sleep(0.2)
+    LOG.warning('wall-clock limit of %.0f s reached before full time', wall_limit_s)
+
+
+def _print_progress(elapsed_s: float, view) -> None:
+    referee = view.referee
+    if referee is None:
+        LOG.info('[%6.1f s] waiting for the referee', elapsed_s)
+    else:
+        LOG.info('[%6.1f s] half %d  %3d s left  %-9s ours %d : %d theirs', elapsed_s,
+                 referee.half, referee.time_left.sec, STAGE_NAMES[referee.stage],
+                 referee.score_ours, referee.score_theirs)
+    problems = []
+    now = time.monotonic()
+    for robot_id, status in sorted(view.status.items()):
+        if now - view.status_time[robot_id] > STATUS_SILENCE_S:
+            problems.append(f'robot_{robot_id} silent for {now - view.status_time[robot_id]:.1f} s')
+        elif status.cognitive_rate_hz < MIN_COGNITIVE_RATE_HZ:
+            problems.append(f'robot_{robot_id} cognitive {status.cognitive_rate_hz:.1f} Hz')
+        elif status.schema_rate_hz < MIN_SCHEMA_RATE_HZ:
+            problems.append(f'robot_{robot_id} schema {status.schema_rate_hz:.0f} Hz')
+    if problems:
+        LOG.warning('WARNING rates: %s', '; '.join(problems))
+
+
+if __name__ == '__main__':
+    sys.exit(main())

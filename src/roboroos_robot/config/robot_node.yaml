@@ -1,0 +1,26 @@
+# robot_node: one of our robots (docs/robot.md). Run one per robot in namespace /robot_<id>.
+robot_node:
+  ros__parameters:
+    robot_id: 1                      # 0-4, 0 is the goalkeeper
+    role: field                      # field | goalkeeper
+    hw_backend: shm                  # shm (shared memory) | topic
+    hw_run_id: ''                    # empty: ROS_DOMAIN_ID, or '0'
+    path_integration: true           # false reproduces the paper's "twitching"
+    history_s: 0.5                   # s of encoder motion kept for path integration
+    align_threshold_rad: 0.17453292519943295   # 10 deg
+    packet_timeout_s: 0.5            # s without a packet -> Halt (NO_LINK)
+    schema_rate_hz: 1000.0
+    status_rate_hz: 25.0
+    traverse_speed_mps: 1.0          # paper 4.3 playing speed
+    traverse_accel_mps2: 2.0
+    halt_decel_mps2: 3.0
+    align_speed_radps: 8.0
+    align_accel_radps2: 40.0
+    robot_clearance_m: 0.15          # cell centres nearer than this to a robot are blocked
+    ball_clearance_m: 0.09           # ... to the ball
+    kick_standoff_m: 0.17            # kick point behind the ball
+    kick_timeout_s: 1.5              # a kick Traverse is left running at most this long
+    pose_margin_m: 0.05              # poses this far off the table are still accepted
+    kp_gain: 8.0                     # wheel PI, PWM per m/s
+    ki_gain: 20.0                    # wheel PI, PWM per m
+    accel_ff_gain: 1.0               # 1: the datasheet's a_max per full PWM

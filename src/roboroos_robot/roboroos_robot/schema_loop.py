@@ -1,0 +1,167 @@
+"""The 1 kHz schema/servo thread: encoders in, active schema, PI servo, PWM out (no ROS).
+
+Section 3: "The schema thread is processed at 1kHz along with the servo control subsystem." A
+plain Python thread sleeping to absolute deadlines (time.monotonic_ns), not an rclpy timer
+(docs/robot.md has the measured difference). Each tick uses the measured time since the last
+one, capped at max_dt_s, so a machine stall does not become a lurch. The cognitive thread hands
+schemas over through SchemaSlot; the loop never waits on it or on ROS.
+
+The hardware is anything with read_encoders() -> EncoderSample and write_pwm(left, right,
+write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock or
+roboroos_common.hardware_topics.TopicRobotSide. connect() returns one, or raises while the
+simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
+"""
+import collections
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from . import schemas, servo
+from .path_integration import PathIntegrator
+
+
+class SchemaSlot:
+    """A one-place mailbox from the cognitive thread to the 1 kHz thread (newest wins)."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._pending: schemas.Schema | None = None
+
+    def put(self, schema: schemas.Schema) -> None:
+        with self._lock:
+            self._pending = schema
+
+    def take(self) -> schemas.Schema | None:
+        with self._lock:
+            pending, self._pending = self._pending, None
+            return pending
+
+
+@dataclass(frozen=True)
+class LoopState:
+    """What the 1 kHz thread last did, for status and the cognitive thread."""
+
+    schema: schemas.Schema
+    finished: bool
+    set_point: schemas.SetPoint
+    forward_mps: float
+    rotation_radps: float
+    tick_rate_hz: float
+    attached: bool
+    ticks: int
+
+
+class SchemaLoop:
+    """Runs tick() at rate_hz in its own thread once start()ed."""
+
+    def __init__(self, connect: Callable[[], object], runner: schemas.SchemaRunner,
+                 servo_config: servo.ServoConfig, integrator: PathIntegrator,
+                 rate_hz: float = 1000.0, max_dt_s: float = 0.05, retry_s: float = 0.2,
+                 on_error: Callable[[str], None] | None = None):
+        self._connect = connect
+        self._hardware = None
+        self._runner = runner
+        self._servo = servo.Servo(servo_config)
+        self._odometry = servo.WheelOdometry(servo_config.speed_window_s)
+        self._integrator = integrator
+        self._period_ns = int(1e9 / rate_hz)
+        self._max_dt_s = max_dt_s
+        self._retry_ns = int(retry_s * 1e9)
+        self._on_error = on_error or (lambda message: None)
+        self.slot = SchemaSlot()
+        self._state_lock = threading.Lock()
+        self._tick_times: collections.deque[int] = collections.deque()
+        self._ticks = 0
+        self._last_tick_ns: int | None = None
+        self._next_attach_ns = 0
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._state = LoopState(runner.schema, True, runner.set_point, 0.0, 0.0, 0.0, False, 0)
+
+    @property
+    def state(self) -> LoopState:
+        with self._state_lock:
+            return self._state
+
+    def start(self) -> None:
+        self._thread = threading.Thread(target=self._run, name='schema_loop', daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2.0)
+        if self._hardware is not None:
+            try:
+                self._hardware.write_pwm(0.0, 0.0, time.time_ns())
+            except Exception:  # noqa: BLE001 - shutting down: the block may be gone already
+                pass
+            close = getattr(self._hardware, 'close', None)
+            if close is not None:
+                close()
+
+    def _run(self) -> None:
+        next_ns = time.monotonic_ns()
+        while not self._stop.is_set():
+            now_ns = time.monotonic_ns()
+            self.tick(now_ns)
+            next_ns += self._period_ns
+            if next_ns < now_ns:          # fell behind (a stall): do not burst to catch up
+                next_ns = now_ns + self._period_ns
+            delay_ns = next_ns - time.monotonic_ns()
+            if delay_ns > 0:
+                time.sleep(delay_ns * 1e-9)
+
+    def _attach(self, now_ns: int) -> bool:
+        if self._hardware is not None:
+            return True
+        if now_ns < self._next_attach_ns:
+            return False
+        self._next_attach_ns = now_ns + self._retry_ns
+        try:
+            self._hardware = self._connect()
+        except Exception as error:  # noqa: BLE001 - any failure: retry later, say why
+            self._on_error(f'hardware not ready: {error}')
+            return False
+        return True
+
+    def tick(self, now_ns: int) -> None:
+        """One servo step at monotonic time now_ns (public for tests)."""
+        if not self._attach(now_ns):
+            return
+        dt_s = 0.0 if self._last_tick_ns is None else (now_ns - self._last_tick_ns) * 1e-9
+        self._last_tick_ns = now_ns
+        dt_s = min(dt_s, self._max_dt_s)
+        sample = self._hardware.read_encoders()
+        if sample.sample_time_ns > 0:
+            self._odometry.update(sample.left_counts, sample.right_counts, sample.sample_time_ns)
+        odometry = self._odometry.odometry
+        pending = self.slot.take()
+        if pending is not None:
+            try:
+                self._runner.switch(pending, odometry)
+            except ValueError as error:
+                self._on_error(f'schema refused: {error}')
+        if sample.sample_time_ns == 0 or dt_s <= 0.0:
+            self._hardware.write_pwm(0.0, 0.0, time.time_ns())  # no encoders yet: do not drive
+        else:
+            point = self._runner.step(dt_s, odometry)
+            left, right = self._servo.step(point.forward_mps, point.rotation_radps,
+                                           self._odometry.left_mps, self._odometry.right_mps,
+                                           dt_s)
+            self._hardware.write_pwm(left, right, time.time_ns())
+            self._integrator.record(sample.sample_time_ns, odometry.forward_m,
+                                    odometry.rotation_rad)
+        self._ticks += 1
+        times = self._tick_times
+        times.append(now_ns)
+        while times and now_ns - times[0] > 1_000_000_000:
+            times.popleft()
+        span_ns = now_ns - times[0]
+        rate = (len(times) - 1) * 1e9 / span_ns if span_ns > 500_000_000 else 0.0
+        state = LoopState(self._runner.schema, self._runner.finished, self._runner.set_point,
+                          self._odometry.forward_mps, self._odometry.rotation_radps, rate, True,
+                          self._ticks)
+        with self._state_lock:
+            self._state = state

@@ -1,0 +1,122 @@
+"""Messages <-> simulator core types, for sim_node and camera_node (the only ROS-aware modules).
+
+World snapshots become /sim/ground_truth VisionFrames (field frame, stamp = the state's wall-clock
+time) and per-robot JointStates; PlaceObjects requests become validated placements; ground-truth
+VisionFrames become what the camera renderer draws.
+"""
+import math
+from dataclasses import dataclass
+
+from builtin_interfaces.msg import Time
+from sensor_msgs.msg import JointState
+
+from roboroos_common import field
+from roboroos_msgs.msg import BallObservation, RobotObservation, VisionFrame
+from roboroos_sim import camera_render, scenario, world
+
+TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
+TEAM_NAME = {code: name for name, code in TEAM_CODE.items()}
+WHEEL_JOINTS = ['left_wheel', 'right_wheel']
+PLACE_MARGIN_M = field.BALL_RADIUS_M   # placements must be this far inside the table edges
+
+
+class BadPlacement(ValueError):
+    """A PlaceObjects request that names an unknown robot or puts something off the table."""
+
+
+@dataclass(frozen=True)
+class Placement:
+    """A validated PlaceObjects request."""
+
+    robots: tuple[scenario.PlacedRobot, ...]
+    ball_xy_m: tuple[float, float] | None
+
+
+def stamp_of(time_ns: int) -> Time:
+    """builtin_interfaces/Time from nanoseconds."""
+    sec, nanosec = divmod(max(0, int(time_ns)), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def nanoseconds_of(stamp: Time) -> int:
+    """Nanoseconds from builtin_interfaces/Time."""
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def ground_truth_frame(snapshot: world.WorldSnapshot, state_time_ns: int,
+                       frame_number: int) -> VisionFrame:
+    """The whole world as a VisionFrame: every robot and the ball valid, confidence 1."""
+    msg = VisionFrame()
+    msg.header.stamp = stamp_of(state_time_ns)
+    msg.header.frame_id = 'field'
+    msg.frame_number = frame_number & 0xFFFFFFFF
+    for state in snapshot.robots:
+        robot = RobotObservation()
+        robot.team = TEAM_CODE[state.team]
+        robot.id = state.robot_id
+        robot.x, robot.y, robot.heading = state.x_m, state.y_m, state.heading_rad
+        robot.confidence = 1.0
+        robot.valid = True
+        msg.robots.append(robot)
+    ball = snapshot.ball
+    msg.ball = BallObservation(x=ball.x_m, y=ball.y_m, vx=ball.vx_mps, vy=ball.vy_mps,
+                               confidence=1.0, valid=True)
+    return msg
+
+
+def joint_state(state: world.RobotState, state_time_ns: int) -> JointState:
+    """Wheel angles (rad), speeds (rad/s) and PWM (as effort) of one robot."""
+    msg = JointState()
+    msg.header.stamp = stamp_of(state_time_ns)
+    msg.name = list(WHEEL_JOINTS)
+    msg.position = [state.left_wheel_rad, state.right_wheel_rad]
+    msg.velocity = [state.left_wheel_radps, state.right_wheel_radps]
+    msg.effort = [state.left_pwm, state.right_pwm]
+    return msg
+
+
+def placement_from_request(request) -> Placement:
+    """Validate a PlaceObjects request.
+
+    Raises:
+        BadPlacement: unknown team or id, a robot placed twice, a non-finite or off-table pose.
+    """
+    robots, seen = [], set()
+    for index, robot in enumerate(request.robots):
+        where = f'robots[{index}]'
+        if robot.team not in TEAM_NAME:
+            raise BadPlacement(f'{where}.team={robot.team} is neither TEAM_OURS nor TEAM_THEIRS')
+        team = TEAM_NAME[robot.team]
+        if not 0 <= robot.id < field.TEAM_SIZE:
+            raise BadPlacement(f'{where}.id={robot.id} must be 0..{field.TEAM_SIZE - 1}')
+        if (team, robot.id) in seen:
+            raise BadPlacement(f'{where}: {team} {robot.id} placed twice')
+        seen.add((team, robot.id))
+        if not all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading)):
+            raise BadPlacement(f'{where}: non-finite pose ({robot.x}, {robot.y}, {robot.heading})')
+        if not field.in_field(robot.x, robot.y, PLACE_MARGIN_M):
+            raise BadPlacement(f'{where}: ({robot.x:.3f} m, {robot.y:.3f} m) is off the table')
+        robots.append(scenario.PlacedRobot(team, int(robot.id), float(robot.x), float(robot.y),
+                                           float(robot.heading)))
+    ball_xy = None
+    if request.place_ball:
+        x, y = request.ball.x, request.ball.y
+        if not field.in_field(x, y, PLACE_MARGIN_M):
+            raise BadPlacement(f'ball: ({x} m, {y} m) is not finite and on the table')
+        ball_xy = (float(x), float(y))
+    return Placement(tuple(robots), ball_xy)
+
+
+def render_inputs(frame: VisionFrame) -> tuple[list[camera_render.RobotPose],
+                                               tuple[float, float] | None]:
+    """What the camera draws from a ground-truth frame (invalid or non-finite entries skipped)."""
+    robots = []
+    for robot in frame.robots:
+        if (robot.valid and robot.team in TEAM_NAME
+                and all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading))):
+            robots.append(camera_render.RobotPose(TEAM_NAME[robot.team], int(robot.id),
+                                                  robot.x, robot.y, robot.heading))
+    ball = frame.ball
+    ball_xy = (ball.x, ball.y) if ball.valid and math.isfinite(ball.x) \
+        and math.isfinite(ball.y) else None
+    return robots, ball_xy

@@ -1,0 +1,340 @@
+"""sim_node: the simulated field stepped at 1 kHz, serving the robots' hardware and ground truth.
+
+One plain thread (not an rclpy timer: ../shared/notes/ros-on-pypi.md) owns the World and is the
+only one to touch its pymunk Space. It wakes at absolute deadlines of 1 / physics_rate_hz, measures
+the time since its last wake-up and simulates exactly that (in equal steps of at most
+max_substep_s; after a stall at most max_catchup_s, the rest is dropped and shows as a real-time
+factor below 1). Each iteration it
+  1. applies queued /sim/place_objects requests (the service callback never touches the Space),
+  2. reads every robot's PWM from its hardware backend (a command older than pwm_timeout_s, or
+     none at all, counts as 0: a dead robot node stops its robot),
+  3. steps the world, takes the wall clock as the state's time,
+  4. writes every robot's encoder counts with that sample time,
+  5. publishes /sim/ground_truth (VisionFrame, stamp = state time, frame_id 'field') and the
+     JointStates (/robot_<id>/joint_states, /opponent_<id>/joint_states) when due.
+Hardware backends (hw_backend): 'shm' creates the SharedHardwareBlock of each of the ten robots
+(block_name(hw_run_id, team, id)); 'topic' serves <ns>/hw/wheel_cmd and <ns>/hw/encoders through
+roboroos_common.hardware_topics. The real-time factor, loop rate, step cost and worst stall are
+logged every status_period_s and published on /diagnostics.
+"""
+import dataclasses
+import math
+import os
+import queue
+import sys
+import threading
+import time
+from dataclasses import dataclass
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
+from roboroos_msgs.msg import VisionFrame
+from roboroos_msgs.srv import PlaceObjects
+from roboroos_sim import conversions, scenario, world
+
+param = params.param
+BACKENDS = ('shm', 'topic')
+FIXED_AT_START = ('scenario', 'seed', 'hw_backend', 'hw_run_id', 'physics_rate_hz',
+                  'hw_topic_rate_hz')
+PLACE_WAIT_S = 1.0
+GROUND_TRUTH_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+JOINT_STATE_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """sim_node parameters (config/sim_node.yaml lists the defaults)."""
+
+    scenario: str = param('kickoff', "Start scenario: a shipped name, 'random' or a YAML path")
+    seed: int = param(0, "Seed of the 'random' scenario")
+    hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
+    hw_run_id: str = param('', "Run id of the shm hardware blocks ('' = ROS_DOMAIN_ID or '0')")
+    hw_topic_rate_hz: float = param(100.0, 'Encoder messages per robot, topic backend (Hz)')
+    ground_truth_rate_hz: float = param(100.0, '/sim/ground_truth publication rate (Hz)')
+    joint_state_rate_hz: float = param(50.0, 'JointState publication rate per robot (Hz)')
+    physics_rate_hz: float = param(1000.0, 'Physics loop wake-up rate (Hz)')
+    max_substep_s: float = param(0.001, 'Longest single physics step (s)')
+    max_catchup_s: float = param(0.1, 'Most time simulated in one wake-up after a stall (s)')
+    pwm_timeout_s: float = param(0.1, 'A PWM command older than this is treated as 0 (s)')
+    status_period_s: float = param(5.0, 'Real-time factor log and /diagnostics period (s)')
+
+    def validate(self) -> list[str]:
+        errors = []
+        if self.hw_backend not in BACKENDS:
+            errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
+        for name in ('hw_topic_rate_hz', 'ground_truth_rate_hz', 'joint_state_rate_hz',
+                     'physics_rate_hz', 'max_substep_s', 'max_catchup_s', 'pwm_timeout_s',
+                     'status_period_s'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                errors.append(f'{name} {value} must be > 0')
+        if not errors and self.max_substep_s > world.MAX_STEP_S:
+            errors.append(f'max_substep_s {self.max_substep_s} s exceeds {world.MAX_STEP_S} s')
+        if not errors and self.max_catchup_s < self.max_substep_s:
+            errors.append(f'max_catchup_s {self.max_catchup_s} s < max_substep_s')
+        return errors
+
+    def run_id(self) -> str:
+        return self.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
+
+
+class _LoopStats:
+    """Counters of the physics loop over one status period."""
+
+    def __init__(self, now_ns: int):
+        self.start_ns = now_ns
+        self.wakeups = 0
+        self.steps = 0
+        self.simulated_s = 0.0
+        self.dropped_s = 0.0
+        self.step_cost_ns = 0
+        self.worst_gap_s = 0.0
+
+
+class SimNode(Node):
+    """Owns the World (in its physics thread), the hardware backends and the sim's topics."""
+
+    def __init__(self):
+        super().__init__('sim_node')
+        self._config: SimConfig = params.declare_config(self, SimConfig)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        config = self._config
+        try:
+            start = scenario.load_scenario(config.scenario, config.seed)
+        except scenario.ScenarioError as error:
+            raise node_main.StartupError(str(error)) from error
+        self._world = world.World(start)
+        self._keys = self._world.robot_keys()
+        self._shm_blocks: dict = {}
+        self._topic_sides: dict = {}
+        self._open_backend(config)
+        self._ground_truth_pub = self.create_publisher(VisionFrame, topics.GROUND_TRUTH,
+                                                       GROUND_TRUTH_QOS)
+        self._joint_pubs = {
+            key: self.create_publisher(
+                JointState,
+                topics.robot_namespace(key[1], key[0] == 'ours') + '/' + topics.JOINT_STATES,
+                JOINT_STATE_QOS)
+            for key in self._keys}
+        self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._requests: queue.SimpleQueue = queue.SimpleQueue()
+        self.create_service(PlaceObjects, topics.PLACE_OBJECTS, self._on_place_objects)
+        self.real_time_factor = 0.0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._physics_loop, name='physics', daemon=True)
+        self.get_logger().info(
+            f"scenario '{start.name}', hardware backend {config.hw_backend}"
+            + (f" (run id '{config.run_id()}')" if config.hw_backend == 'shm' else ''))
+        self._thread.start()
+
+    # --- set-up and tear-down -----------------------------------------------------------------
+    def _open_backend(self, config: SimConfig) -> None:
+        for team, robot_id in self._keys:
+            if config.hw_backend == 'shm':
+                name = hardware_interface.block_name(config.run_id(), team, robot_id)
+                try:
+                    block = hardware_interface.SharedHardwareBlock(name, create=True)
+                except (OSError, hardware_interface.HardwareInterfaceError) as error:
+                    self._close_backend()
+                    raise node_main.StartupError(f'cannot create hardware block {name}: '
+                                                 f'{error}') from error
+                block.write_encoders(hardware_interface.EncoderSample(0, 0, time.time_ns()))
+                self._shm_blocks[(team, robot_id)] = block
+            else:
+                self._topic_sides[(team, robot_id)] = hardware_topics.TopicSimSide(
+                    self, topics.robot_namespace(robot_id, team == 'ours'),
+                    config.hw_topic_rate_hz)
+
+    def _close_backend(self) -> None:
+        for block in self._shm_blocks.values():
+            block.close()
+        self._shm_blocks.clear()
+
+    def close(self) -> None:
+        """Stop the physics thread and remove the hardware blocks (called by run_node)."""
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)
+        self._close_backend()
+
+    def _on_set_parameters(self, parameters) -> SetParametersResult:
+        changes = {p.name: p.value for p in parameters}
+        fixed = [name for name in changes if name in FIXED_AT_START
+                 and changes[name] != getattr(self._config, name)]
+        if fixed:
+            return SetParametersResult(successful=False,
+                                       reason=f'{", ".join(fixed)} can only be set at start-up')
+        try:
+            candidate = dataclasses.replace(self._config, **changes)
+        except TypeError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        errors = candidate.validate()
+        if errors:
+            self.get_logger().warning('rejected parameter update: ' + '; '.join(errors))
+            return SetParametersResult(successful=False, reason='; '.join(errors))
+        self._config = candidate   # read by the physics thread at its next wake-up
+        return SetParametersResult(successful=True)
+
+    # --- the service (executor thread) --------------------------------------------------------
+    def _on_place_objects(self, request, response):
+        try:
+            placement = conversions.placement_from_request(request)
+        except conversions.BadPlacement as error:
+            self.get_logger().warning(f'place_objects rejected: {error}',
+                                      throttle_duration_sec=1.0)
+            response.success, response.message = False, str(error)
+            return response
+        done = threading.Event()
+        outcome = {}
+        self._requests.put((placement, done, outcome))
+        if not done.wait(PLACE_WAIT_S):
+            response.success = False
+            response.message = f'physics thread did not answer in {PLACE_WAIT_S} s'
+            return response
+        response.success = outcome.get('error') is None
+        response.message = outcome.get('error') or (
+            f'placed {len(placement.robots)} robots'
+            + (' and the ball' if placement.ball_xy_m else ''))
+        return response
+
+    # --- the physics thread -------------------------------------------------------------------
+    def _apply_requests(self) -> None:
+        while True:
+            try:
+                placement, done, outcome = self._requests.get_nowait()
+            except queue.Empty:
+                return
+            try:
+                for robot in placement.robots:
+                    self._world.place_robot(robot.team, robot.robot_id, robot.x_m, robot.y_m,
+                                            robot.heading_rad)
+                if placement.ball_xy_m is not None:
+                    self._world.place_ball(*placement.ball_xy_m)
+            except world.WorldError as error:
+                outcome['error'] = str(error)
+            done.set()
+
+    def _read_commands(self, config: SimConfig, wall_ns: int, monotonic_ns: int) -> None:
+        timeout_ns = int(config.pwm_timeout_s * 1e9)
+        for key in self._keys:
+            if self._shm_blocks:
+                command = self._shm_blocks[key].read_pwm()
+                fresh = command.write_time_ns > 0 and wall_ns - command.write_time_ns <= timeout_ns
+            else:
+                side = self._topic_sides[key]
+                command = side.read_pwm()
+                fresh = side.last_receive_ns > 0 \
+                    and monotonic_ns - side.last_receive_ns <= timeout_ns
+            if fresh:
+                self._world.set_pwm(key[0], key[1], command.left_pwm, command.right_pwm)
+            else:
+                self._world.set_pwm(key[0], key[1], 0.0, 0.0)
+
+    def _write_encoders(self, state_ns: int) -> None:
+        for key in self._keys:
+            left, right = self._world.encoder_counts(*key)
+            sample = hardware_interface.EncoderSample(left, right, state_ns)
+            if self._shm_blocks:
+                self._shm_blocks[key].write_encoders(sample)
+            else:
+                self._topic_sides[key].write_encoders(sample)
+
+    def _physics_loop(self) -> None:
+        try:
+            self._run_physics()
+        except Exception as error:  # a crash here must not leave the node up without physics
+            self.get_logger().fatal(f'physics thread died: {error!r}')
+            raise
+
+    def _run_physics(self) -> None:
+        config = self._config
+        period_ns = int(1e9 / config.physics_rate_hz)
+        last_ns = time.monotonic_ns()
+        deadline_ns = last_ns + period_ns
+        next_truth_ns = next_joints_ns = last_ns
+        next_status_ns = last_ns + int(config.status_period_s * 1e9)
+        stats = _LoopStats(last_ns)
+        frame_number = 0
+        while not self._stop.is_set():
+            wait_ns = deadline_ns - time.monotonic_ns()
+            if wait_ns > 0:
+                time.sleep(wait_ns / 1e9)
+            now_ns = time.monotonic_ns()
+            deadline_ns += period_ns
+            if now_ns - deadline_ns > 10 * period_ns:   # far behind: re-anchor, do not burst
+                deadline_ns = now_ns + period_ns
+            config = self._config
+            elapsed_s = (now_ns - last_ns) / 1e9
+            last_ns = now_ns
+            self._apply_requests()
+            wall_ns = time.time_ns()
+            self._read_commands(config, wall_ns, now_ns)
+            max_substeps = max(1, int(config.max_catchup_s / config.max_substep_s))
+            count, step_s = world.plan_substeps(elapsed_s, config.max_substep_s, max_substeps)
+            started_ns = time.perf_counter_ns()
+            for _ in range(count):
+                self._world.step(step_s)
+            stats.step_cost_ns += time.perf_counter_ns() - started_ns
+            state_ns = time.time_ns()
+            self._write_encoders(state_ns)
+            stats.wakeups += 1
+            stats.steps += count
+            stats.simulated_s += count * step_s
+            stats.dropped_s += elapsed_s - count * step_s
+            stats.worst_gap_s = max(stats.worst_gap_s, elapsed_s)
+            if now_ns >= next_truth_ns:
+                next_truth_ns = max(next_truth_ns + int(1e9 / config.ground_truth_rate_hz),
+                                    now_ns)
+                snapshot = self._world.snapshot()
+                self._ground_truth_pub.publish(
+                    conversions.ground_truth_frame(snapshot, state_ns, frame_number))
+                frame_number += 1
+                if now_ns >= next_joints_ns:
+                    next_joints_ns = max(next_joints_ns + int(1e9 / config.joint_state_rate_hz),
+                                         now_ns)
+                    for state in snapshot.robots:
+                        self._joint_pubs[(state.team, state.robot_id)].publish(
+                            conversions.joint_state(state, state_ns))
+            if now_ns >= next_status_ns:
+                next_status_ns = now_ns + int(config.status_period_s * 1e9)
+                self._report(stats, now_ns)
+                stats = _LoopStats(now_ns)
+
+    def _report(self, stats: _LoopStats, now_ns: int) -> None:
+        wall_s = (now_ns - stats.start_ns) / 1e9
+        rtf = stats.simulated_s / wall_s if wall_s > 0 else 0.0
+        self.real_time_factor = rtf
+        step_us = stats.step_cost_ns / 1e3 / max(stats.steps, 1)
+        loop_hz = stats.wakeups / wall_s if wall_s > 0 else 0.0
+        text = (f'real-time factor {rtf:.3f} over {wall_s:.1f} s: {loop_hz:.0f} wake-ups/s '
+                f'(budget {self._config.physics_rate_hz:.0f}), {stats.steps} steps, '
+                f'{step_us:.0f} us/step, worst gap {stats.worst_gap_s * 1e3:.0f} ms, '
+                f'dropped {stats.dropped_s:.3f} s')
+        if rtf < 0.95:
+            self.get_logger().warning(text)
+        else:
+            self.get_logger().info(text)
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.OK if rtf >= 0.95 else DiagnosticStatus.WARN,
+            name='sim_node: physics', hardware_id='roboroos_sim', message=text,
+            values=[KeyValue(key='real_time_factor', value=f'{rtf:.4f}'),
+                    KeyValue(key='wakeups_per_s', value=f'{loop_hz:.1f}'),
+                    KeyValue(key='step_cost_us', value=f'{step_us:.1f}'),
+                    KeyValue(key='worst_gap_ms', value=f'{stats.worst_gap_s * 1e3:.1f}'),
+                    KeyValue(key='dropped_s', value=f'{stats.dropped_s:.4f}')])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = conversions.stamp_of(time.time_ns())
+        self._diagnostics_pub.publish(array)
+
+
+def main(args=None):
+    sys.exit(node_main.run_node(SimNode, args))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,49 @@
+"""opponents_node drives the simulator's 'theirs' robots through their shared hardware blocks.
+
+sim_node runs the physics (motor model, traction, collisions); opponents_node reads the ground
+truth and writes PWM. The checks are on the ground truth that sim_node publishes.
+"""
+import math
+
+import pytest
+from rclpy.qos import qos_profile_sensor_data
+
+from roboroos_common import field, topics
+from roboroos_msgs.msg import RobotObservation, VisionFrame
+from roboroos_sim.opponents import StrategyConfig
+
+pytestmark = pytest.mark.graph
+
+
+def theirs(frame):
+    return {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_THEIRS and r.valid}
+
+
+def pose_errors(frame, poses):
+    robots = theirs(frame)
+    return {i: (math.hypot(robots[i].x - poses[3 * i], robots[i].y - poses[3 * i + 1]),
+                abs(field.wrap_angle(robots[i].heading - poses[3 * i + 2])))
+            for i in range(field.TEAM_SIZE) if i in robots}
+
+
+def test_static_opponents_drive_to_their_poses_and_hold(graph):
+    poses = StrategyConfig().static_poses
+    graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
+    graph.wait_for_topic(topics.GROUND_TRUTH, timeout_s=20.0)
+    start = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=1,
+                          qos=qos_profile_sensor_data)[0]
+    assert max(e for e, _ in pose_errors(start, poses).values()) > 0.2   # not there yet
+    graph.start('roboroos_sim', 'opponents_node',
+                params={'strategy': 'static', 'follow_referee': False})
+
+    def arrived(frame):
+        errors = pose_errors(frame, poses)
+        return len(errors) == field.TEAM_SIZE and all(
+            distance < 0.05 and heading < 0.2 for distance, heading in errors.values())
+
+    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                  timeout_s=30.0, until=arrived)
+    # holding: a second later they are still there
+    later = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=100,
+                          qos=qos_profile_sensor_data, timeout_s=10.0)
+    assert arrived(later[-1]), pose_errors(later[-1], poses)

@@ -1,0 +1,109 @@
+"""Closed loop without ROS: cognition + schema loop + servo driving a simulated robot.
+
+A differential-drive robot with first-order motors (as in test_servo) gets 25 Hz packets whose
+poses are 120 ms old; its 1 kHz SchemaLoop reads simulated encoders. It must reach a GOTO cell
+around a parked opponent, never entering the opponent's footprint.
+"""
+import collections
+import math
+
+import numpy as np
+
+from roboroos_common import field, robot_hardware
+from roboroos_robot import cognition, packet_checks, schemas, servo
+from roboroos_robot.cognition import Cognition, CognitionConfig
+from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
+from roboroos_robot.path_integration import PathIntegrator
+from roboroos_robot.schema_loop import SchemaLoop
+
+ROBOT_ID = 1
+TAU_S = robot_hardware.FIELD_TOP_SPEED_MPS / robot_hardware.FIELD_MAX_ACCEL_MPS2
+
+
+class SimRobot:
+    """Kinematic differential drive with first-order wheel motors; serves the hardware API."""
+
+    def __init__(self, x_m, y_m, heading_rad):
+        self.x, self.y, self.heading = x_m, y_m, heading_rad
+        self.v_left = self.v_right = 0.0
+        self.left_m = self.right_m = 0.0
+        self.pwm = (0.0, 0.0)
+        self.time_ns = 1_000_000
+
+    def read_encoders(self):
+        from roboroos_common.hardware_interface import EncoderSample
+        per = robot_hardware.METRES_PER_COUNT
+        return EncoderSample(math.floor(self.left_m / per), math.floor(self.right_m / per),
+                             self.time_ns)
+
+    def write_pwm(self, left, right, write_time_ns):
+        self.pwm = (left, right)
+
+    def step(self, dt_s):
+        top = robot_hardware.FIELD_TOP_SPEED_MPS
+        self.v_left += (self.pwm[0] * top - self.v_left) / TAU_S * dt_s
+        self.v_right += (self.pwm[1] * top - self.v_right) / TAU_S * dt_s
+        self.left_m += self.v_left * dt_s
+        self.right_m += self.v_right * dt_s
+        v = (self.v_left + self.v_right) / 2
+        w = (self.v_right - self.v_left) / robot_hardware.WHEEL_TRACK_M
+        self.x += v * math.cos(self.heading + w * dt_s / 2) * dt_s
+        self.y += v * math.sin(self.heading + w * dt_s / 2) * dt_s
+        self.heading = field.wrap_angle(self.heading + w * dt_s)
+        self.time_ns += int(dt_s * 1e9)
+
+
+def run_match(start, goal_cell, parked, seconds, latency_s=0.12, integrate=True):
+    robot = SimRobot(*start)
+    integrator = PathIntegrator(0.5, integrate)
+    brain = Cognition(CognitionConfig(robot_id=ROBOT_ID), integrator)
+    loop = SchemaLoop(lambda: robot, schemas.SchemaRunner(schemas.RunnerLimits(3.0, 40.0)),
+                      servo.ServoConfig(), integrator)
+    history = collections.deque()
+    trace, aligns, last_kind = [], 0, None
+    sequence = 0
+    for tick in range(int(seconds * 1000)):
+        now_ns = robot.time_ns
+        history.append((now_ns, robot.x, robot.y, robot.heading))
+        if tick % 40 == 0 and tick > 0:
+            capture_ns = now_ns - int(latency_s * 1e9)
+            old = next(h for h in history if h[0] >= capture_ns)
+            while history and history[0][0] < capture_ns - 10**8:
+                history.popleft()
+            sequence += 1
+            packet = Packet(sequence, now_ns, latency_s,
+                            (RobotReport(0, ROBOT_ID, old[1], old[2], old[3], True),
+                             RobotReport(1, 0, parked[0], parked[1], 0.0, True)),
+                            BallReport(1.2, 0.6, True),
+                            (CommandReport(ROBOT_ID, packet_checks.GOTO, goal_cell.col,
+                                           goal_cell.row),))
+            assert packet_checks.packet_problems(packet, packet_checks.CheckConfig()) == []
+            decision = brain.step(packet, now_ns, False)
+            assert decision.mode == cognition.MODE_NAVIGATE
+            assert not decision.problem, decision.problem
+            loop.slot.put(decision.schema)
+            if decision.schema.kind == schemas.SchemaKind.ALIGN and last_kind != 'align':
+                aligns += 1
+            last_kind = 'align' if decision.schema.kind == schemas.SchemaKind.ALIGN else 'other'
+        loop.tick(now_ns)
+        robot.step(0.001)
+        trace.append((robot.x, robot.y))
+    return robot, np.array(trace), aligns
+
+
+def test_goto_reaches_the_goal_cell_around_a_parked_robot():
+    parked = (0.0, 0.0)
+    goal = field.world_to_cell(0.6, 0.0)
+    robot, trace, _ = run_match((-0.6, 0.0, 0.0), goal, parked, seconds=6.0)
+    assert field.world_to_cell(robot.x, robot.y) == goal
+    assert math.hypot(robot.v_left, robot.v_right) < 0.05          # halted there
+    closest = np.hypot(trace[:, 0] - parked[0], trace[:, 1] - parked[1]).min()
+    assert closest > field.ROBOT_WIDTH_M                             # never touched it
+
+
+def test_without_path_integration_the_robot_turns_more_often():
+    parked = (0.0, 0.0)
+    goal = field.world_to_cell(0.6, 0.0)
+    _, _, with_pi = run_match((-0.6, 0.0, 0.0), goal, parked, 6.0)
+    _, _, without_pi = run_match((-0.6, 0.0, 0.0), goal, parked, 6.0, integrate=False)
+    assert without_pi > with_pi

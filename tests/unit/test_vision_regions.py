@@ -1,0 +1,154 @@
+"""Stage by stage tests of the vision core on images with known answers (paper section 2.2)."""
+import math
+
+import numpy as np
+import pytest
+
+from roboroos_common import appearance
+from roboroos_common.camera_model import CameraModel
+from roboroos_sim.camera_render import Lighting, RobotPose, render_frame
+from roboroos_vision.lighting import estimate_light, nominal_light
+from roboroos_vision.regions import (RegionConfig, detect_ours_in_region, find_ball,
+                                     find_markers, find_opponents, grow_region, prepare_frame,
+                                     solid_mask)
+
+CAMERA = CameraModel()
+CONFIG = RegionConfig()
+
+
+def make_field_image() -> np.ndarray:
+    image = np.empty((CAMERA.height_px, CAMERA.width_px, 3), dtype=np.uint8)
+    image[:] = appearance.FIELD_RGB
+    return image
+
+
+def render(robots, ball=None, lighting=Lighting(noise_std=1.0), seed=0) -> np.ndarray:
+    return render_frame(robots, ball, lighting, np.random.default_rng(seed), CAMERA)
+
+
+def prepared(image, adaptive=True, config=CONFIG):
+    light = estimate_light(image) if adaptive else nominal_light(image.shape[1])
+    return prepare_frame(image, light, config)
+
+
+def detect_one(image, x_m, y_m, adaptive=True, config=CONFIG):
+    frame = prepared(image, adaptive, config)
+    region = grow_region(frame, CAMERA.field_to_pixel(x_m, y_m), 20.0, config)
+    assert region is not None, 'no stage-1 region at the robot'
+    detections = detect_ours_in_region(frame, region, config, CAMERA)
+    assert len(detections) == 1, f'expected one robot, got {detections}'
+    return detections[0]
+
+
+def test_neighbour_filter_keeps_a_solid_blob_and_drops_a_thin_streak():
+    mask = np.zeros((60, 80), dtype=np.uint8)
+    mask[10:24, 10:28] = 1          # 18 x 14 px: a robot's cover
+    mask[40:42, 5:75] = 1           # 2 px wide, 70 px long: a cable or a shadow line
+    solid = solid_mask(mask, CONFIG.min_neighbours)
+    assert solid[12:22, 12:26].all(), 'the blob interior must survive'
+    assert not solid[40:42, :].any(), 'the streak must be rejected'
+
+
+def test_stage_one_grows_a_cover_but_not_a_streak():
+    image = make_field_image()
+    image[100:114, 100:118] = appearance.OUR_COVER_RGB
+    image[50:53, 20:120] = appearance.OUR_COVER_RGB   # a 3 px dark streak
+    frame = prepared(image)
+    region = grow_region(frame, (109.0, 107.0), 20.0, CONFIG)
+    assert region is not None
+    assert 150 <= region.area_px <= 252
+    assert abs(region.centroid_uv[0] - 109.0) < 0.5 and abs(region.centroid_uv[1] - 107.0) < 0.5
+    assert grow_region(frame, (70.0, 51.5), 20.0, CONFIG) is None
+
+
+def test_markers_found_and_front_told_from_back():
+    image = render([RobotPose('ours', 0, 0.3, 0.2, 0.0)])
+    frame = prepared(image)
+    region = grow_region(frame, CAMERA.field_to_pixel(0.3, 0.2), 20.0, CONFIG)
+    markers = sorted(find_markers(frame, region, CONFIG, CAMERA), key=lambda m: m.u)
+    assert [m.kind for m in markers] == ['back', 'front']   # heading +x: front on the right
+    offset_px = appearance.MARKER_OFFSET_M / CAMERA.metres_per_pixel
+    centre_u, _ = CAMERA.field_to_pixel(0.3, 0.2)
+    assert markers[1].u == pytest.approx(centre_u + offset_px, abs=0.1)
+    assert markers[0].u == pytest.approx(centre_u - offset_px, abs=0.1)
+
+
+def test_swapped_prototypes_swap_front_and_back():
+    config = RegionConfig(front_prototype_rgb=appearance.OUR_BACK_MARKER_RGB,
+                          back_prototype_rgb=appearance.OUR_FRONT_MARKER_RGB)
+    image = render([RobotPose('ours', 0, 0.0, 0.0, 0.0)])
+    detection = detect_one(image, 0.0, 0.0, config=config)
+    assert abs(abs(detection.heading_rad) - math.pi) < math.radians(1.0)
+
+
+@pytest.mark.parametrize('heading_deg', [30.0, 120.0, -150.0, -60.0, 0.0, 90.0, 180.0, -90.0])
+def test_heading_right_in_all_four_quadrants(heading_deg):
+    heading = math.radians(heading_deg)
+    image = render([RobotPose('ours', 0, -0.4, 0.25, heading)])
+    detection = detect_one(image, -0.4, 0.25)
+    assert abs(math.remainder(detection.heading_rad - heading, 2 * math.pi)) < math.radians(1.0)
+    assert math.hypot(detection.x_m + 0.4, detection.y_m - 0.25) < 0.001
+
+
+def test_subpixel_centroid_follows_a_third_of_a_pixel_shift():
+    shift_m = CAMERA.metres_per_pixel / 3.0
+    base = detect_one(render([RobotPose('ours', 0, 0.1, 0.0, 0.4)]), 0.1, 0.0)
+    moved = detect_one(render([RobotPose('ours', 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
+                       0.0)
+    assert moved.x_m - base.x_m == pytest.approx(shift_m, abs=0.05 * CAMERA.metres_per_pixel)
+    plain = RegionConfig(subpixel=False)
+    coarse = detect_one(render([RobotPose('ours', 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
+                        0.0, config=plain)
+    assert abs(moved.x_m - 0.1 - shift_m) < abs(coarse.x_m - 0.1 - shift_m) + 1e-4
+
+
+@pytest.mark.parametrize('level', [0.4, 0.7, 1.0, 1.3])
+def test_adaptive_thresholds_work_from_40_to_130_percent_light(level):
+    image = render([RobotPose('ours', 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=level))
+    detection = detect_one(image, 0.5, -0.3)
+    assert math.hypot(detection.x_m - 0.5, detection.y_m + 0.3) < 0.002
+    assert abs(math.remainder(detection.heading_rad - 2.0, 2 * math.pi)) < math.radians(2.0)
+
+
+def test_fixed_threshold_fails_in_low_light_where_adaptive_succeeds():
+    image = render([RobotPose('ours', 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=0.4))
+    frame = prepared(image, adaptive=False)
+    region = grow_region(frame, CAMERA.field_to_pixel(0.5, -0.3), 20.0, CONFIG)
+    found = [] if region is None else detect_ours_in_region(frame, region, CONFIG, CAMERA)
+    assert not found, 'at 40 % light the table is darker than the nominal threshold'
+    detect_one(image, 0.5, -0.3, adaptive=True)
+
+
+def test_light_estimate_follows_a_gradient():
+    image = render([], lighting=Lighting(gradient_ratio=0.5, noise_std=2.0))
+    light = estimate_light(image)
+    assert light.gain_per_column[0] == pytest.approx(0.75, abs=0.03)
+    assert light.gain_per_column[-1] == pytest.approx(1.25, abs=0.03)
+
+
+def test_touching_robots_in_one_region_are_both_found():
+    a = RobotPose('ours', 0, 0.0, 0.0, 0.0)
+    b = RobotPose('ours', 1, 0.0, 0.125, 0.0)        # side by side, 5 mm between covers
+    image = render([a, b])
+    frame = prepared(image)
+    region = grow_region(frame, CAMERA.field_to_pixel(0.0, 0.06), 25.0, CONFIG)
+    detections = detect_ours_in_region(frame, region, CONFIG, CAMERA)
+    found = sorted((round(d.y_m, 3) for d in detections))
+    assert found == [0.0, 0.125]
+
+
+def test_opponent_found_by_its_markings():
+    image = render([RobotPose('theirs', 0, -0.7, 0.4, 0.5), RobotPose('ours', 0, 0.7, 0.0, 0.0)])
+    opponents = find_opponents(prepared(image), CONFIG, CAMERA)
+    assert len(opponents) == 1
+    assert math.hypot(opponents[0].x_m + 0.7, opponents[0].y_m - 0.4) < 0.001
+    error = abs(math.remainder(opponents[0].heading_rad - 0.5, math.pi))
+    assert min(error, math.pi - error) < math.radians(3.0)
+
+
+def test_ball_found_by_its_colour():
+    image = render([RobotPose('ours', 0, 0.0, 0.0, 0.0)], ball=(0.31, -0.22))
+    ball = find_ball(prepared(image), CONFIG, camera=CAMERA)
+    assert ball is not None
+    assert math.hypot(ball.x_m - 0.31, ball.y_m + 0.22) < 0.001
+    assert find_ball(prepared(render([])), CONFIG, camera=CAMERA) is None
