@@ -10,10 +10,17 @@ import time
 
 import pytest
 from nav_msgs.msg import OccupancyGrid
-from roboroos_msgs.msg import (BallObservation, CommandList, PlannerCommand, RefereeState,
-                               RfPacket, RobotObservation, VisionFrame)
 
 from roboroos_maps.conversions import s_to_time, time_to_s
+from roboroos_msgs.msg import (
+    BallObservation,
+    CommandList,
+    PlannerCommand,
+    RefereeState,
+    RfPacket,
+    RobotObservation,
+    VisionFrame,
+)
 
 pytestmark = pytest.mark.graph
 DELAY_S = 0.08

@@ -1,8 +1,11 @@
-"""MAPS planner: kicker choice, GOTO constraints, one kicker, referee stages, keeper, kick target."""
+"""MAPS planner: kicker choice, GOTO constraints, one kicker, referee stages, keeper, kicks."""
 import math
 
 import numpy as np
 import pytest
+
+from roboroos_common import field
+from roboroos_maps import potential_field
 from roboroos_maps.planner import (
     CommandKind,
     Planner,
@@ -15,16 +18,13 @@ from roboroos_maps.planner import (
 )
 from roboroos_maps.world import TrackedRobot, WorldState, make_world
 
-from roboroos_common import field
-from roboroos_maps import potential_field
-
 PLAY = RefereeView(Stage.PLAY)
 HALF_L = field.FIELD_LENGTH_M / 2.0
 HALF_W = field.FIELD_WIDTH_M / 2.0
 
 
 def random_world(rng: np.random.Generator) -> WorldState:
-    """Ten robots and a ball at seeded random places outside each defence area, keeper in its box."""
+    """Ten robots and a ball at seeded random places outside the defence areas, keeper in ours."""
     def robot_xy():
         while True:
             x = rng.uniform(-HALF_L + 0.08, HALF_L - 0.08)

@@ -8,8 +8,8 @@ def make_robot(team=OURS, robot_id=1, x_m=0.0, y_m=0.0, heading_rad=0.0, valid=T
     return RobotObs(team, robot_id, x_m, y_m, heading_rad, valid)
 
 
-def make_frame(stamp_s, robots=(), ball=BallObs(0.1, 0.2), frame_number=0):
-    return FrameObs(stamp_s, frame_number, tuple(robots), ball)
+def make_frame(stamp_s, robots=(), ball=None, frame_number=0):
+    return FrameObs(stamp_s, frame_number, tuple(robots), ball or BallObs(0.1, 0.2))
 
 
 def full_team(x_m=0.0):

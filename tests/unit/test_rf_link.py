@@ -8,12 +8,12 @@ import math
 
 import numpy as np
 import pytest
-from roboroos_maps.planner import Command, CommandKind
-from roboroos_maps.rf_link import ChannelConfig, PacketAssembler, RfChannel
-from roboroos_maps.world import make_world
 
 from roboroos_common import field
 from roboroos_maps import rf_codec
+from roboroos_maps.planner import Command, CommandKind
+from roboroos_maps.rf_link import ChannelConfig, PacketAssembler, RfChannel
+from roboroos_maps.world import make_world
 
 N = 20000
 
@@ -155,7 +155,7 @@ def test_codec_round_trip_within_quantisation():
     back = rf_codec.decode(data)
     assert back.frame_age_s == pytest.approx(0.118)
     assert back.sequence == packet.sequence % 256
-    for sent, got in zip(packet.robots, back.robots):
+    for sent, got in zip(packet.robots, back.robots, strict=True):
         assert (got.team, got.robot_id, got.valid) == (sent.team, sent.robot_id, sent.valid)
         assert abs(got.x_m - sent.x_m) <= 0.0005 and abs(got.y_m - sent.y_m) <= 0.0005
         assert abs(field.wrap_angle(got.heading_rad - sent.heading_rad)) <= math.pi / 256 + 1e-9

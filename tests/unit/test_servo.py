@@ -116,3 +116,38 @@ def test_wheel_targets_of_a_turn():
     left, right = servo.wheel_targets(1.0, 2.0)
     assert right - left == pytest.approx(2.0 * robot_hardware.WHEEL_TRACK_M)
     assert (left + right) / 2 == pytest.approx(1.0)
+
+
+def _world_response(forward_targets, rotation_targets, config=None):
+    """Drive robot 1 of ours in the simulator's World (open plane) with the servo."""
+    world_module = pytest.importorskip('roboroos_sim.world')
+    config = config or servo.ServoConfig()
+    world = world_module.World(field_walls=False)
+    for team, robot_id in world.robot_keys():
+        world.place_far(team, robot_id)
+    controller = servo.Servo(config)
+    odometry = servo.WheelOdometry(config.speed_window_s)
+    measured = []
+    for tick, (forward, rotation) in enumerate(zip(forward_targets, rotation_targets,
+                                                   strict=True)):
+        left, right = world.encoder_counts('ours', 1)
+        odometry.update(left, right, tick * 1_000_000)
+        duties = controller.step(forward, rotation, odometry.left_mps, odometry.right_mps, 0.001)
+        world.set_pwm('ours', 1, *duties)
+        world.step(0.001)
+        measured.append((odometry.forward_mps, odometry.rotation_radps))
+    return np.array(measured)
+
+
+def test_gains_against_the_simulator_motor_model():
+    ticks = 1500
+    step = _world_response(np.full(ticks, 1.0), np.zeros(ticks))
+    assert step[:, 0].max() <= 1.03
+    assert np.abs(step[-300:, 0] - 1.0).max() < 0.03
+    ramp = np.minimum(np.arange(ticks) * 0.002, 1.0)
+    tracked = _world_response(ramp, np.zeros(ticks))
+    assert np.abs(tracked[100:500, 0] - ramp[100:500]).max() < 0.05
+    turn = np.minimum(np.arange(ticks) * 0.04, 8.0)
+    turned = _world_response(np.zeros(ticks), turn)
+    assert turned[:, 1].max() <= 8.0 * 1.08
+    assert np.abs(turned[-300:, 1] - 8.0).max() < 0.3

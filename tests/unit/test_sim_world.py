@@ -223,15 +223,23 @@ def test_same_inputs_same_trajectory():
     assert runs[0] == runs[1]
 
 
-@pytest.mark.parametrize('elapsed_s, expected', [
-    (0.0, (0, 0.0)), (0.0004, (1, 0.0004)), (0.001, (1, 0.001)), (0.0025, (3, 0.0025 / 3)),
-    (0.5, (100, 0.001)),
+@pytest.mark.parametrize('pending_s, count, remainder_s, dropped_s', [
+    (0.0, 0, 0.0, 0.0), (0.0004, 0, 0.0004, 0.0), (0.001, 1, 0.0, 0.0),
+    (0.0025, 2, 0.0005, 0.0), (0.5, 100, 0.0, 0.4),
 ])
-def test_plan_substeps(elapsed_s, expected):
-    count, step_s = world.plan_substeps(elapsed_s, 0.001, 100)
-    assert count == expected[0]
-    assert step_s == pytest.approx(expected[1])
-    assert step_s <= 0.001 + 1e-12
+def test_plan_substeps(pending_s, count, remainder_s, dropped_s):
+    planned = world.plan_substeps(pending_s, 0.001, 100)
+    assert planned[0] == count
+    assert planned[1:] == pytest.approx((remainder_s, dropped_s), abs=1e-12)
+
+
+def test_substeps_keep_simulated_time_with_the_clock():
+    pending_s, simulated_s = 0.0, 0.0
+    for elapsed_s in [0.0011, 0.0009, 0.0013, 0.0050, 0.0007] * 20:
+        count, pending_s, _ = world.plan_substeps(pending_s + elapsed_s, 0.001, 100)
+        simulated_s += count * 0.001
+    assert simulated_s + pending_s == pytest.approx(0.009 * 20)
+    assert pending_s < 0.001
 
 
 def test_design_meets_its_own_targets():

@@ -9,13 +9,18 @@ import numpy as np
 from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import Pose
 from nav_msgs.msg import OccupancyGrid
-from roboroos_msgs.msg import (BallObservation, CommandList, PlannerCommand, RfPacket,
-                               RobotObservation)
 
 from roboroos_common import field
 from roboroos_maps.planner import Command, CommandKind, Plan, RefereeView, Side, Stage
 from roboroos_maps.rf_link import Packet
 from roboroos_maps.world import BallObs, FrameObs, RobotObs
+from roboroos_msgs.msg import (
+    BallObservation,
+    CommandList,
+    PlannerCommand,
+    RfPacket,
+    RobotObservation,
+)
 
 
 def time_to_s(stamp: Time) -> float:
@@ -79,7 +84,8 @@ def commands_from_msg(msg) -> tuple[tuple[Command, ...], list[str]]:
     for index, entry in enumerate(msg.commands):
         label = f'commands[{index}]'
         if not 0 <= entry.robot_id < field.TEAM_SIZE:
-            problems.append(f'{label}.robot_id={entry.robot_id} is outside 0..{field.TEAM_SIZE - 1}')
+            problems.append(f'{label}.robot_id={entry.robot_id} is outside '
+                            f'0..{field.TEAM_SIZE - 1}')
             continue
         if entry.command not in {int(k) for k in CommandKind}:
             problems.append(f'{label}.command={entry.command} is not a PlannerCommand value')

@@ -14,7 +14,6 @@ import time
 import numpy as np
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
-from roboroos_msgs.msg import CommandList, RefereeState, VisionFrame
 
 from roboroos_common import field, topics
 from roboroos_common.node_main import run_node
@@ -23,6 +22,7 @@ from roboroos_maps import conversions, potential_field
 from roboroos_maps.planner import Planner, PlannerConfig
 from roboroos_maps.potential_field import FieldConfig
 from roboroos_maps.world import WorldTracker
+from roboroos_msgs.msg import CommandList, RefereeState, VisionFrame
 
 _DESCRIPTIONS = {
     'speed_mps': 'Robot playing speed for the kicker choice (m/s)',

@@ -163,7 +163,8 @@ def time_to_kick_zone(robot: TrackedRobot, ball_xy, kick_direction_rad: float,
     dx, dy = zone_x - robot.x_m, zone_y - robot.y_m
     distance = math.hypot(dx, dy)
     if distance <= config.kick_zone_radius_m:
-        return abs(field.wrap_angle(kick_direction_rad - robot.heading_rad)) / config.turn_rate_radps
+        turn = abs(field.wrap_angle(kick_direction_rad - robot.heading_rad))
+        return turn / config.turn_rate_radps
     path_rad = math.atan2(dy, dx)
     turning = (abs(field.wrap_angle(path_rad - robot.heading_rad))
                + abs(field.wrap_angle(kick_direction_rad - path_rad)))
@@ -190,12 +191,12 @@ def keeper_point(ball_xy, config: PlannerConfig) -> tuple[float, float]:
 class Planner:
     """Builds the field and the command list each frame; remembers the last kicker and targets."""
 
-    def __init__(self, config: PlannerConfig = PlannerConfig(),
-                 field_config: FieldConfig = FieldConfig()):
-        self.config = config
-        self.field_config = field_config
+    def __init__(self, config: PlannerConfig | None = None,
+                 field_config: FieldConfig | None = None):
+        self.config = config or PlannerConfig()
+        self.field_config = field_config or FieldConfig()
         self._centres = potential_field.grid_centres()          # (rows, cols, 2)
-        self._defence = self._defence_mask(config.defence_margin_m)
+        self._defence = self._defence_mask(self.config.defence_margin_m)
         self._previous_kicker: int | None = None
         self._previous_targets: dict[int, tuple[int, int]] = {}
 
@@ -386,7 +387,7 @@ class Planner:
         if mates:
             positions = np.array([(r.x_m, r.y_m) for r in mates])
             open_by = self._clearance(ball_xy, positions, opponents)
-            receivers = [(r.x_m, -r.robot_id, r) for r, c in zip(mates, open_by)
+            receivers = [(r.x_m, -r.robot_id, r) for r, c in zip(mates, open_by, strict=True)
                          if c >= self.config.pass_clearance_m]
             if receivers:
                 receiver = max(receivers, key=lambda entry: entry[:2])[2]
@@ -404,7 +405,8 @@ class Planner:
         return allowed
 
     def _best_cell(self, robot: TrackedRobot, ball_xy, opponents: np.ndarray, mates_xy,
-                   occupied: dict, claimed: set, allowed_zone: np.ndarray) -> tuple[int, int] | None:
+                   occupied: dict, claimed: set,
+                   allowed_zone: np.ndarray) -> tuple[int, int] | None:
         """argmin over allowed cells of U + travel cost - hysteresis; None if no cell is allowed."""
         value = potential_field.evaluate(self._centres, ball_xy, opponents, mates_xy,
                                          self.field_config)

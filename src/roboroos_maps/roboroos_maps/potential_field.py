@@ -1,4 +1,4 @@
-"""MAPS potential field: how good each point of the field is for one of our field robots to stand on.
+"""MAPS potential field: how good each point of the field is for one of our field robots.
 
 Paper section 2.3: "MAPS is based on the use of potential fields. Cooperation results in an
 emergent fashion without explicit communication being required. [...] The potential field
@@ -63,7 +63,7 @@ class FieldConfig:
 
 
 def grid_centres(cols: int = field.GRID_COLS, rows: int = field.GRID_ROWS) -> np.ndarray:
-    """Centres of a cols x rows grid over the field, shape (rows, cols, 2), [row, col] = (x, y) m."""
+    """Centres of a cols x rows grid over the field: (rows, cols, 2), [row, col] = (x, y) m."""
     xs = -field.FIELD_LENGTH_M / 2.0 + (np.arange(cols) + 0.5) * field.FIELD_LENGTH_M / cols
     ys = -field.FIELD_WIDTH_M / 2.0 + (np.arange(rows) + 0.5) * field.FIELD_WIDTH_M / rows
     grid_x, grid_y = np.meshgrid(xs, ys)

@@ -21,14 +21,14 @@ import time
 
 import numpy as np
 from rclpy.node import Node
-from roboroos_msgs.msg import CommandList, RfPacket, VisionFrame
 
 from roboroos_common import field, topics
 from roboroos_common.node_main import run_node
 from roboroos_common.params import declare_config, param
 from roboroos_maps import conversions, rf_codec
-from roboroos_maps.rf_link import (FRAME_AGE_MODES, ChannelConfig, PacketAssembler, RfChannel)
+from roboroos_maps.rf_link import FRAME_AGE_MODES, ChannelConfig, PacketAssembler, RfChannel
 from roboroos_maps.world import WorldState, WorldTracker
+from roboroos_msgs.msg import CommandList, RfPacket, VisionFrame
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,6 +86,7 @@ class RfNode(Node):
                                          self.config.fixed_frame_age_s)
         self.tracker = WorldTracker(self.config.position_tolerance_m)
         self._frames: collections.OrderedDict[int, WorldState] = collections.OrderedDict()
+        self._parked: dict[int, tuple] = {}
         self._empty_world = WorldState(0.0, 0, (None,) * field.TEAM_SIZE,
                                        (None,) * field.TEAM_SIZE, None)
         self.receiver_pubs = [
@@ -114,12 +115,18 @@ class RfNode(Node):
             self.get_logger().warning(
                 f'/vision/frame {msg.frame_number}: ' + '; '.join(result.problems),
                 throttle_duration_sec=self.config.log_throttle_s)
-        if result.world is None:
-            return
-        self._frames[result.world.frame_number] = result.world
-        self._frames.move_to_end(result.world.frame_number)
-        while len(self._frames) > self.config.frame_buffer:
-            self._frames.popitem(last=False)
+        if result.world is not None:
+            self._frames[result.world.frame_number] = result.world
+            self._frames.move_to_end(result.world.frame_number)
+            while len(self._frames) > self.config.frame_buffer:
+                self._frames.popitem(last=False)
+        # Command lists that overtook their own vision frame (two DDS paths) wait for it; any
+        # later frame releases them with the newest frame not after theirs.
+        for frame_number in sorted(self._parked):
+            if result.world is None or frame_number > result.world.frame_number:
+                continue
+            parked_msg, commands, send_mono_s = self._parked.pop(frame_number)
+            self._transmit(parked_msg, commands, send_mono_s, self._frame_for(frame_number))
 
     def on_commands(self, msg: CommandList) -> None:
         send_mono_s = time.monotonic()
@@ -129,13 +136,40 @@ class RfNode(Node):
                                       + '; '.join(problems),
                                       throttle_duration_sec=self.config.log_throttle_s)
         world = self._frames.get(msg.frame_number)
+        newest = next(reversed(self._frames), None)
+        if world is None and newest is not None and msg.frame_number > newest:
+            self._parked[msg.frame_number] = (msg, commands, send_mono_s)
+            while len(self._parked) > self.config.frame_buffer:
+                stale = min(self._parked)
+                old_msg, old_commands, old_send = self._parked.pop(stale)
+                self._transmit(old_msg, old_commands, old_send, self._frame_for(stale))
+            return
         if world is None:
-            world = next(reversed(self._frames.values()), None) if self._frames else None
+            world = self._frame_for(msg.frame_number)
+        self._transmit(msg, commands, send_mono_s, world)
+
+    def _frame_for(self, frame_number: int) -> WorldState:
+        """The buffered world of that frame, else the newest one before it, else an empty one."""
+        world = self._frames.get(frame_number)
+        if world is not None:
+            return world
+        earlier = [n for n in self._frames if n <= frame_number]
+        if earlier:
+            chosen = max(earlier)
+        elif self._frames:
+            chosen = next(reversed(self._frames))
+        else:
             self.get_logger().warning(
-                f'/maps/commands frame {msg.frame_number}: no such vision frame here; '
-                + ('using the latest one' if world else 'no vision yet, poses sent invalid'),
+                f'/maps/commands frame {frame_number}: no vision frame yet, poses sent invalid',
                 throttle_duration_sec=self.config.log_throttle_s)
-            world = world or self._empty_world
+            return self._empty_world
+        self.get_logger().warning(
+            f'/maps/commands frame {frame_number}: that vision frame is not here; using frame '
+            f'{chosen}', throttle_duration_sec=self.config.log_throttle_s)
+        return self._frames[chosen]
+
+    def _transmit(self, msg: CommandList, commands, send_mono_s: float,
+                  world: WorldState) -> None:
         packet = self.assembler.assemble(world, commands,
                                          conversions.time_to_s(msg.header.stamp))
         transmission = self.channel.transmit(send_mono_s)

@@ -2,9 +2,10 @@
 
 One plain thread (not an rclpy timer: ../shared/notes/ros-on-pypi.md) owns the World and is the
 only one to touch its pymunk Space. It wakes at absolute deadlines of 1 / physics_rate_hz, measures
-the time since its last wake-up and simulates exactly that (in equal steps of at most
-max_substep_s; after a stall at most max_catchup_s, the rest is dropped and shows as a real-time
-factor below 1). Each iteration it
+the time since its last wake-up and simulates it in fixed steps of max_substep_s (an
+accumulator: the remainder below one step is carried to the next wake-up and the state is stamped
+that much before the wall clock; after a stall at most max_catchup_s is simulated, the rest is
+dropped and shows as a real-time factor below 1). Each iteration it
   1. applies queued /sim/place_objects requests (the service callback never touches the Space),
   2. reads every robot's PWM from its hardware backend (a command older than pwm_timeout_s, or
      none at all, counts as 0: a dead robot node stops its robot),
@@ -247,7 +248,9 @@ class SimNode(Node):
     def _physics_loop(self) -> None:
         try:
             self._run_physics()
-        except Exception as error:  # a crash here must not leave the node up without physics
+        except Exception as error:
+            if not self.context.ok() or self._stop.is_set():
+                return   # shutting down: a publish raced the context's shutdown
             self.get_logger().fatal(f'physics thread died: {error!r}')
             raise
 
@@ -260,6 +263,7 @@ class SimNode(Node):
         next_status_ns = last_ns + int(config.status_period_s * 1e9)
         stats = _LoopStats(last_ns)
         frame_number = 0
+        pending_s = 0.0
         while not self._stop.is_set():
             wait_ns = deadline_ns - time.monotonic_ns()
             if wait_ns > 0:
@@ -275,17 +279,19 @@ class SimNode(Node):
             wall_ns = time.time_ns()
             self._read_commands(config, wall_ns, now_ns)
             max_substeps = max(1, int(config.max_catchup_s / config.max_substep_s))
-            count, step_s = world.plan_substeps(elapsed_s, config.max_substep_s, max_substeps)
+            step_s = config.max_substep_s
+            count, pending_s, dropped_s = world.plan_substeps(pending_s + elapsed_s, step_s,
+                                                              max_substeps)
             started_ns = time.perf_counter_ns()
             for _ in range(count):
                 self._world.step(step_s)
             stats.step_cost_ns += time.perf_counter_ns() - started_ns
-            state_ns = time.time_ns()
+            state_ns = wall_ns - int(pending_s * 1e9)
             self._write_encoders(state_ns)
             stats.wakeups += 1
             stats.steps += count
             stats.simulated_s += count * step_s
-            stats.dropped_s += elapsed_s - count * step_s
+            stats.dropped_s += dropped_s
             stats.worst_gap_s = max(stats.worst_gap_s, elapsed_s)
             if now_ns >= next_truth_ns:
                 next_truth_ns = max(next_truth_ns + int(1e9 / config.ground_truth_rate_hz),

@@ -84,18 +84,22 @@ def counts_of(wheel_rad: float) -> int:
     return math.floor(wheel_rad * robot_hardware.COUNTS_PER_WHEEL_REV / (2.0 * math.pi))
 
 
-def plan_substeps(elapsed_s: float, max_step_s: float, max_substeps: int) -> tuple[int, float]:
-    """Split a measured elapsed time into equal steps of at most max_step_s.
+def plan_substeps(pending_s: float, step_s: float, max_substeps: int) -> tuple[int, float, float]:
+    """Fixed-step accumulator: how many steps of step_s to take for pending_s of measured time.
 
-    At most max_substeps are taken: after a long stall the excess is dropped (the world falls
-    behind the wall clock instead of spiralling). Returns (count, step_s); count 0 for no time.
+    The remainder (< step_s) is carried to the next call. After a long stall at most
+    max_substeps are taken and the excess is dropped (the world falls behind the wall clock
+    instead of spiralling). Returns (count, remainder_s, dropped_s).
     """
-    if not elapsed_s > 0.0:
-        return 0, 0.0
-    count = max(1, math.ceil(elapsed_s / max_step_s - 1e-9))
+    if not pending_s > 0.0:
+        return 0, 0.0, 0.0
+    count = math.floor(pending_s / step_s + 1e-9)
+    dropped_s = 0.0
     if count > max_substeps:
-        return max_substeps, max_step_s
-    return count, elapsed_s / count
+        dropped_s = (count - max_substeps) * step_s
+        count = max_substeps
+    remainder_s = max(0.0, pending_s - count * step_s - dropped_s)
+    return count, remainder_s, dropped_s
 
 
 class _Robot:

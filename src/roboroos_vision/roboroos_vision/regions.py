@@ -67,6 +67,7 @@ class RegionConfig:
     separation_tolerance_px: float = 0.8  # |marker distance - 2*MARKER_OFFSET| allowed
     subpixel: bool = True                 # False: plain centroid of the marker pixels
     blue_margin: float = 40.0             # opponents: b - max(r, g) above this (nominal light)
+    opponent_min_neighbours: int = 5      # their cover is less contrasted: a milder filter
     min_opponent_area_px: int = 100
     max_opponent_area_px: int = 600
     ball_min_area_px: int = 3
@@ -433,7 +434,7 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
     margin = (config.blue_margin / frame.inv_gain)[None, :]
     blue = ((b - np.maximum(r, g)) > margin).astype(np.uint8)
-    solid = solid_mask(blue, config.min_neighbours)
+    solid = solid_mask(blue, config.opponent_min_neighbours)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(solid, connectivity=8)
     marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel
     unmix = _unmixing_matrix(appearance.THEIR_MARKER_RGB, appearance.THEIR_COVER_RGB,
