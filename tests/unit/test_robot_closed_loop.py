@@ -107,3 +107,41 @@ def test_without_path_integration_the_robot_turns_more_often():
     _, _, with_pi = run_match((-0.6, 0.0, 0.0), goal, parked, 6.0)
     _, _, without_pi = run_match((-0.6, 0.0, 0.0), goal, parked, 6.0, integrate=False)
     assert without_pi > with_pi
+
+
+def test_link_watchdog_expires_after_its_timeout():
+    watchdog = packet_checks.LinkWatchdog(0.5)
+    assert watchdog.expired(0.0)                 # nothing received yet
+    watchdog.feed(10.0)
+    assert not watchdog.expired(10.4)
+    assert watchdog.expired(10.6)
+
+
+def test_packet_loss_halts_the_robot_smoothly():
+    """Packets stop mid-run: the running schema ends at its length, then NO_LINK's Halt."""
+    robot = SimRobot(-0.8, 0.0, 0.0)
+    integrator = PathIntegrator()
+    brain = Cognition(CognitionConfig(robot_id=ROBOT_ID), integrator)
+    loop = SchemaLoop(lambda: robot, schemas.SchemaRunner(schemas.RunnerLimits(3.0, 40.0)),
+                      servo.ServoConfig(), integrator)
+    watchdog = packet_checks.LinkWatchdog(0.5)
+    goal = field.world_to_cell(1.0, 0.0)
+    speeds = []
+    for tick in range(3000):
+        now_s = tick * 0.001
+        if tick % 40 == 0 and tick < 800:        # link lost after 0.8 s, at speed
+            packet = Packet(tick + 1, robot.time_ns, 0.0,
+                            (RobotReport(0, ROBOT_ID, robot.x, robot.y, robot.heading, True),),
+                            BallReport(1.2, 0.6, True),
+                            (CommandReport(ROBOT_ID, packet_checks.GOTO, goal.col, goal.row),))
+            loop.slot.put(brain.step(packet, robot.time_ns, False).schema)
+            watchdog.feed(now_s)
+        if watchdog.expired(now_s) and loop.state.schema.tag != 'no-link':
+            loop.slot.put(brain.no_link().schema)
+        loop.tick(robot.time_ns)
+        robot.step(0.001)
+        speeds.append((robot.v_left + robot.v_right) / 2)
+    speeds = np.array(speeds)
+    assert speeds[790] > 0.8                                  # it was moving when cut off
+    assert abs(speeds[-1]) < 0.01 and loop.state.schema.tag == 'no-link'
+    assert np.abs(np.diff(speeds)).max() < 0.005              # no jerk: < 5 m/s^2 at 1 ms

@@ -108,11 +108,12 @@ def main(argv=None) -> int:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         cpu = supervisor.stop_all()
         frames = monitor.node.video_frames if monitor else []
+        camera_images = monitor.node.camera_images_seen if monitor else 0
         if monitor:
             monitor.close()
         recorder.close()
     summary = write_report(out_dir, recorder.path, robot_count, cpu, supervisor.restarts(),
-                           supervisor.events, frames, settings.video_rate_hz,
+                           supervisor.events, frames, settings.video_rate_hz, camera_images,
                            f'roboroos match, seed {settings.seed}, opponents {settings.opponents}')
     print(format_table(summary))
     LOG.info('report in %s', out_dir)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import OccupancyGrid
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -46,6 +47,7 @@ def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[ty
         topics.VISION_FRAME: (VisionFrame, _RELIABLE),
         topics.MAPS_COMMANDS: (CommandList, _RELIABLE),
         topics.MAPS_FIELD: (OccupancyGrid, _RELIABLE),
+        topics.DIAGNOSTICS: (DiagnosticArray, _RELIABLE),
     }
     for robot_id in range(robot_count):
         namespace = topics.robot_namespace(robot_id)
@@ -79,6 +81,7 @@ class MatchMonitor(Node):
         super().__init__('match_monitor', context=context)
         self.view = MatchView()
         self.video_frames: list[np.ndarray] = []
+        self.camera_images_seen = 0
         self._video_period_s = 1.0 / video_rate_hz
         self._next_video_s = 0.0
         self._recorder = recorder
@@ -118,6 +121,7 @@ class MatchMonitor(Node):
                              dict(self.view.status_time), self.view.vision, self.view.commands)
 
     def _on_image(self, image: Image) -> None:
+        self.camera_images_seen += 1
         now = time.monotonic()
         if now < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
             return

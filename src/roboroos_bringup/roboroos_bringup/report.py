@@ -49,6 +49,10 @@ class MatchSummary:
     supervisor_events: list[str] = field(default_factory=list)
     recorded_messages: int = 0
     ball_path_m: float = 0.0
+    camera_images: int = 0
+    vision_frames: int = 0
+    vision_processed_ratio: float | None = None
+    sim_real_time_factor_median: float | None = None
 
 
 def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
@@ -83,6 +87,12 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
                 previous = (state.score_ours, state.score_theirs)
                 summary.goals.append(f'half {state.half}, {state.time_left.sec} s left: '
                                      f'{state.last_event} ({previous[0]}:{previous[1]})')
+
+    summary.vision_frames = len(recording.get(topics.VISION_FRAME, []))
+    factors = [float(value.value) for _, array in recording.get(topics.DIAGNOSTICS, [])
+               for status in array.status for value in status.values
+               if value.key == 'real_time_factor']
+    summary.sim_real_time_factor_median = _percentile(factors, 50)
 
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
     summary.collisions_with_opponents = _count_contacts(truth)
@@ -217,7 +227,8 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
         else:
             axes.plot(points[:, 0], points[:, 1], color='0.85', lw=0.6, ls='--')
     axes.set_title(title)
-    axes.legend(loc='upper right', fontsize=7)
+    if trails:
+        axes.legend(loc='upper right', fontsize=7)
     figure.savefig(path, dpi=110, bbox_inches='tight')
     plt.close(figure)
 
@@ -270,6 +281,9 @@ def format_table(summary: MatchSummary) -> str:
                                                 sorted(summary.packet_loss_ratio.items()))),
             ('frame age in packets median / p95 (ms)',
              _fmt(summary.frame_age_ms_median) + ' / ' + _fmt(summary.frame_age_ms_p95)),
+            ('vision frames / camera images', f'{summary.vision_frames} / '
+             f'{summary.camera_images} ({_fmt_ratio(summary.vision_processed_ratio)})'),
+            ('simulator real-time factor median', _fmt(summary.sim_real_time_factor_median, 3)),
             ('cognitive loop rate median (Hz)', _fmt_map(summary.cognitive_rate_hz_median)),
             ('schema loop rate median (Hz)', _fmt_map(summary.schema_rate_hz_median)),
             ('CPU per node (% of one core)', _fmt_map(summary.node_cpu_percent)),
@@ -281,8 +295,12 @@ def format_table(summary: MatchSummary) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def _fmt(value) -> str:
-    return '-' if value is None else f'{value:.1f}'
+def _fmt(value, digits: int = 1) -> str:
+    return '-' if value is None else f'{value:.{digits}f}'
+
+
+def _fmt_ratio(value) -> str:
+    return '-' if value is None else f'{value:.1%}'
 
 
 def _fmt_map(values: dict) -> str:
@@ -292,9 +310,12 @@ def _fmt_map(values: dict) -> str:
 
 def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dict,
                  restarts: dict, events: list, frames: list, video_rate_hz: float,
-                 title: str) -> MatchSummary:
+                 camera_images: int, title: str) -> MatchSummary:
     recording = read_recording(recording_path)
     summary = summarise(recording, robot_count)
+    summary.camera_images = camera_images
+    if camera_images:
+        summary.vision_processed_ratio = summary.vision_frames / camera_images
     summary.node_cpu_percent = cpu
     summary.total_cpu_percent = float(sum(cpu.values()))
     summary.restarts = {k: v for k, v in restarts.items() if v}

@@ -27,6 +27,8 @@ class _Running:
     cpu_s_before_restarts: float = 0.0   # CPU of the earlier incarnations of this node
     last_cpu_s: float = 0.0              # latest reading of the current one (lost once it exits)
     psutil_process: psutil.Process | None = None
+    restart_at: float | None = None      # monotonic time of a pending restart
+    quick_failures: int = 0              # consecutive exits soon after a start: backs off
 
     def total_cpu_s(self) -> float:
         return self.cpu_s_before_restarts + self.last_cpu_s
@@ -36,12 +38,15 @@ class Supervisor:
     """Starts NodeSpecs on one ROS domain and restarts the ones that exit while supervising."""
 
     def __init__(self, specs: list[NodeSpec], domain_id: int, out_dir: Path,
-                 restart_delay_s: float = 1.0):
+                 restart_delay_s: float = 0.5, max_restart_delay_s: float = 10.0,
+                 quick_failure_s: float = 5.0):
         self.specs = specs
         self.domain_id = domain_id
         self.out_dir = out_dir
         self.log_dir = out_dir / 'logs'
         self.restart_delay_s = restart_delay_s
+        self.max_restart_delay_s = max_restart_delay_s
+        self.quick_failure_s = quick_failure_s
         self.running: dict[str, _Running] = {}
         self.events: list[str] = []
         self._started_at = time.monotonic()
@@ -60,29 +65,40 @@ class Supervisor:
         self._write_pids()
 
     def poll(self) -> list[str]:
-        """Restart every node that has exited; returns the keys restarted."""
+        """Restart nodes that have exited (after a delay that doubles while they keep failing
+        right after starting); returns the keys restarted in this call."""
         restarted = []
+        now = time.monotonic()
         for key, entry in self.running.items():
             if entry.process.alive():
                 entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
                 continue
-            code = entry.process.popen.returncode
-            entry.cpu_s_before_restarts += entry.last_cpu_s
-            entry.last_cpu_s = 0.0
-            entry.process.stop()
-            message = (f'{key} exited with code {code} after '
-                       f'{time.monotonic() - entry.process.started_at:.1f} s: restarting '
-                       f'(restart #{entry.restarts + 1})')
-            LOG.warning(message)
-            self.events.append(f'{time.monotonic() - self._started_at:.1f} s: {message}')
-            time.sleep(self.restart_delay_s)
-            entry.process = self._launch(entry.spec)
-            entry.psutil_process = _psutil(entry.process.pid)
-            entry.restarts += 1
-            restarted.append(key)
+            if entry.restart_at is None:
+                self._schedule_restart(key, entry, now)
+            elif now >= entry.restart_at:
+                entry.restart_at = None
+                entry.process = self._launch(entry.spec)
+                entry.psutil_process = _psutil(entry.process.pid)
+                entry.restarts += 1
+                restarted.append(key)
         if restarted:
             self._write_pids()
         return restarted
+
+    def _schedule_restart(self, key: str, entry: _Running, now: float) -> None:
+        code = entry.process.popen.returncode
+        lived_s = now - entry.process.started_at
+        entry.cpu_s_before_restarts += entry.last_cpu_s
+        entry.last_cpu_s = 0.0
+        entry.process.stop()
+        entry.quick_failures = entry.quick_failures + 1 if lived_s < self.quick_failure_s else 0
+        delay_s = min(self.max_restart_delay_s,
+                      self.restart_delay_s * 2 ** max(0, entry.quick_failures - 1))
+        entry.restart_at = now + delay_s
+        message = (f'{key} exited with code {code} after {lived_s:.1f} s: restarting in '
+                   f'{delay_s:.1f} s (restart #{entry.restarts + 1})')
+        LOG.warning(message)
+        self.events.append(f'{now - self._started_at:.1f} s: {message}')
 
     def cpu_percent(self) -> dict[str, float]:
         """Each node's CPU use since the match started, in % of one core."""

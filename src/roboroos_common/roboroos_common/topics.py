@@ -10,6 +10,7 @@ MAPS_FIELD = '/maps/potential_field'        # nav_msgs/OccupancyGrid
 REFEREE_STATE = '/referee/state'            # roboroos_msgs/RefereeState
 GROUND_TRUTH = '/sim/ground_truth'          # roboroos_msgs/VisionFrame: referee/opponents/eval only
 PLACE_OBJECTS = '/sim/place_objects'        # roboroos_msgs/srv/PlaceObjects
+DIAGNOSTICS = '/diagnostics'                # diagnostic_msgs/DiagnosticArray (sim real-time factor)
 
 # relative to /robot_<id> (ours) or /opponent_<id> (theirs)
 RF_PACKET = 'rf/packet'                     # roboroos_msgs/RfPacket, as this receiver got it

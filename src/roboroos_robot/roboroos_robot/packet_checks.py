@@ -161,3 +161,17 @@ class SequenceGate:
 
     def reject(self) -> None:
         self._stale_in_a_row += 1
+
+
+class LinkWatchdog:
+    """No accepted packet for timeout_s (or none yet): the link is down and the robot halts."""
+
+    def __init__(self, timeout_s: float):
+        self.timeout_s = timeout_s
+        self._last_s: float | None = None
+
+    def feed(self, now_s: float) -> None:
+        self._last_s = now_s
+
+    def expired(self, now_s: float) -> bool:
+        return self._last_s is None or now_s - self._last_s > self.timeout_s

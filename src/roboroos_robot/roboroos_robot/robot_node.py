@@ -148,7 +148,7 @@ class RobotNode(Node):
         self._received = 0
         self._rejected = 0
         self._accepted_times: collections.deque[float] = collections.deque()
-        self._last_packet_s: float | None = None
+        self._watchdog = packet_checks.LinkWatchdog(config.packet_timeout_s)
         self._kick_started_s = -math.inf
         self._decision = self._cognition.no_link()
         self._frame_age_s = 0.0
@@ -190,7 +190,7 @@ class RobotNode(Node):
             self._reject('; '.join(problems))
             return
         self._gate.accept(packet.sequence)
-        self._last_packet_s = now_s
+        self._watchdog.feed(now_s)
         self._accepted_times.append(now_s)
         self._frame_age_s = packet.frame_age_s
         state = self._loop.state
@@ -211,9 +211,8 @@ class RobotNode(Node):
 
     def _on_status_timer(self) -> None:
         now_s = time.monotonic()
-        silent = (self._last_packet_s is None
-                  or now_s - self._last_packet_s > self._config.packet_timeout_s)
-        if silent:
+        self._watchdog.timeout_s = self._config.packet_timeout_s
+        if self._watchdog.expired(now_s):
             if self._decision.mode != cognition.MODE_NO_LINK:
                 self.get_logger().warning(
                     f'no packet for {self._config.packet_timeout_s:.2f} s: halting (NO_LINK)')

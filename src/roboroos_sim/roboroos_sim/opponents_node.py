@@ -6,6 +6,12 @@ roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute
 (roboroos_common.hardware_interface, block_name(hw_run_id, 'theirs', id), created by sim_node).
 Blocks are attached lazily, so the node may start before the simulator. The robots stop when
 ground truth is older than ground_truth_timeout_s, and in HALT/PLACEMENT/HALF_TIME/FULL_TIME.
+
+GIL note: a PWM write is a seqlock (sequence odd, values, sequence even) made of three Python
+calls; if the interpreter hands the GIL to the executor thread between them, the block stays
+"odd" for a whole switch interval (5 ms by default) and the simulator's reader gives up. The
+node raises the switch interval to SWITCH_INTERVAL_S: both threads release the GIL long before
+it whenever they wait, so a forced hand-over (the only kind that can split a write) never comes.
 """
 import dataclasses
 import math
@@ -40,6 +46,7 @@ from roboroos_sim.opponents import (
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 _DEFAULT_STRATEGY = StrategyConfig()
+SWITCH_INTERVAL_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -111,6 +118,7 @@ class OpponentsNode(Node):
         self._referee = None
         self._blocks: dict[int, SharedHardwareBlock] = {}
         self._stop = threading.Event()
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
         self.loop_stats = {'ticks': 0, 'late': 0}
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
                                  qos_profile_sensor_data)

@@ -1,0 +1,100 @@
+"""sim_node and camera_node as real processes: ground truth, joint states, placing, both backends."""
+import math
+import time
+
+import pytest
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Image, JointState
+
+from roboroos_common import hardware_topics, robot_hardware, topics
+from roboroos_msgs.msg import RobotObservation, VisionFrame
+from roboroos_msgs.srv import PlaceObjects
+
+pytestmark = pytest.mark.graph
+RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def call_place(graph, request, timeout_s=15.0):
+    client = graph.node.create_client(PlaceObjects, topics.PLACE_OBJECTS)
+    try:
+        assert client.wait_for_service(timeout_sec=timeout_s), 'no /sim/place_objects service'
+        future = client.call_async(request)
+        deadline = time.monotonic() + timeout_s
+        while not future.done():
+            assert time.monotonic() < deadline, 'place_objects did not answer'
+            time.sleep(0.05)
+        return future.result()
+    finally:
+        graph.node.destroy_client(client)
+
+
+def robot(frame, team, robot_id):
+    return next(r for r in frame.robots if r.team == team and r.id == robot_id)
+
+
+def test_ground_truth_joint_states_place_objects_and_camera(graph):
+    graph.start('roboroos_sim', 'sim_node',
+                params={'hw_run_id': f'graphtest{graph.domain_id}', 'scenario': 'kickoff'})
+    graph.start('roboroos_sim', 'camera_node', params={'seed': 3})
+    frames = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=5, qos=RELIABLE)
+    assert len(frames[-1].robots) == 10 and frames[-1].ball.valid
+    assert frames[-1].header.frame_id == 'field'
+    stamp_s = frames[-1].header.stamp.sec + frames[-1].header.stamp.nanosec * 1e-9
+    assert abs(stamp_s - time.time()) < 2.0
+    joints = graph.collect('/opponent_3/joint_states', JointState, count=2, qos=RELIABLE)
+    assert list(joints[-1].name) == ['left_wheel', 'right_wheel']
+    graph.collect('/robot_0/joint_states', JointState, count=1, qos=RELIABLE)
+
+    request = PlaceObjects.Request()
+    request.robots = [RobotObservation(team=RobotObservation.TEAM_THEIRS, id=2, x=0.4, y=-0.3,
+                                       heading=1.0)]
+    request.place_ball = True
+    request.ball.x, request.ball.y = -0.5, 0.25
+    response = call_place(graph, request)
+    assert response.success, response.message
+    placed = graph.collect(
+        topics.GROUND_TRUTH, VisionFrame, qos=RELIABLE,
+        until=lambda f: abs(robot(f, RobotObservation.TEAM_THEIRS, 2).x - 0.4) < 1e-3)[-1]
+    assert robot(placed, RobotObservation.TEAM_THEIRS, 2).y == pytest.approx(-0.3, abs=1e-3)
+    assert (placed.ball.x, placed.ball.y) == pytest.approx((-0.5, 0.25), abs=1e-3)
+
+    bad = PlaceObjects.Request()
+    bad.robots = [RobotObservation(team=RobotObservation.TEAM_OURS, id=1, x=5.0, y=0.0)]
+    response = call_place(graph, bad)
+    assert not response.success and 'robots[0]' in response.message
+
+    image = graph.collect(topics.CAMERA_IMAGE, Image, count=1, qos=RELIABLE)[0]
+    assert (image.height, image.width, image.encoding) == (217, 376, 'rgb8')
+    assert image.header.frame_id == 'camera'
+    assert len(image.data) == 217 * 376 * 3
+
+
+def test_topic_backend_carries_pwm_and_counts(graph):
+    graph.start('roboroos_sim', 'sim_node',
+                params={'hw_backend': 'topic', 'hw_topic_rate_hz': 100.0})
+    robot_side = hardware_topics.TopicRobotSide(graph.node, topics.robot_namespace(2),
+                                                max_rate_hz=100.0)
+    deadline = time.monotonic() + 15.0
+    while robot_side.read_encoders().sample_time_ns == 0:
+        graph.check_alive()
+        assert time.monotonic() < deadline, 'no encoder message on /robot_2/hw/encoders'
+        time.sleep(0.05)
+    start = robot_side.read_encoders()
+    end_time = time.monotonic() + 1.0
+    while time.monotonic() < end_time:
+        robot_side.write_pwm(0.3, 0.3, time.time_ns())
+        time.sleep(0.002)
+    robot_side.write_pwm(0.0, 0.0, time.time_ns())
+    moved = robot_side.read_encoders()
+    assert moved.sample_time_ns > start.sample_time_ns
+    turned_m = (moved.left_counts - start.left_counts) * robot_hardware.METRES_PER_COUNT
+    assert turned_m > 0.3                     # ~1 m/s for ~1 s, minus start-up
+    assert moved.right_counts - start.right_counts > 0
+    joints = graph.collect('/robot_2/joint_states', JointState, count=1, qos=RELIABLE)
+    assert all(math.isfinite(v) for v in joints[0].position)
+    # no command any more: the sim times the last one out and the wheels stop
+    time.sleep(1.0)
+    a = robot_side.read_encoders()
+    time.sleep(0.3)
+    b = robot_side.read_encoders()
+    assert abs(b.left_counts - a.left_counts) < 50

@@ -1,0 +1,174 @@
+"""Tracking across frames: identities through close passes, lost robots, swap guard, bad input."""
+import math
+
+import numpy as np
+import pytest
+
+from roboroos_common.camera_model import CameraModel
+from roboroos_sim.camera_render import LIGHTING_PROFILES, Lighting, RobotPose, render_frame
+from roboroos_vision.tracker import (LOST_TRACK, NEW_TRACK, SUSPECTED_SWAP, SWAP_RECOVERED,
+                                     BadImage, Odometry, Tracker, TrackerConfig,
+                                     _best_assignment)
+
+CAMERA = CameraModel()
+DT_S = 0.04
+
+
+def render(robots, ball=None, lighting=Lighting(noise_std=1.0), rng=None):
+    rng = rng if rng is not None else np.random.default_rng(0)
+    return render_frame(robots, ball, lighting, rng, CAMERA)
+
+
+def ours(robot_id, x_m, y_m, heading_rad):
+    return RobotPose('ours', robot_id, x_m, y_m, heading_rad)
+
+
+def estimate(result, robot_id, team='ours'):
+    return next(r for r in result.robots if r.team == team and r.robot_id == robot_id)
+
+
+def run_close_pass(lighting, speed_mps=1.0, lane_m=0.0625, seed=3):
+    """Robots 0 and 1 pass each other in opposite lanes 2*lane_m apart; 2 and 3 stand by."""
+    rng = np.random.default_rng(seed)
+    tracker = Tracker(TrackerConfig(team_size=4, track_opponents=False))
+    frames = int(1.2 / (speed_mps * DT_S))
+    events, errors = [], []
+    # ids are given in order of x at start-up: truth robot 3 (x=-0.9) gets track 0, and so on
+    track_of = {3: 0, 0: 1, 1: 2, 2: 3}
+    for k in range(frames):
+        travelled = -0.6 + speed_mps * DT_S * k
+        truth = {0: (travelled, lane_m, 0.0), 1: (-travelled, -lane_m, math.pi),
+                 2: (0.9, 0.4, 1.0), 3: (-0.9, -0.4, -2.0)}
+        result = tracker.process(render([ours(i, *p) for i, p in truth.items()],
+                                        lighting=lighting, rng=rng), k * DT_S)
+        events.extend(result.events)
+        for robot_id, (x_m, y_m, _) in truth.items():
+            est = estimate(result, track_of[robot_id])
+            assert est.valid, f'frame {k}: robot {robot_id} not detected'
+            errors.append(math.hypot(est.x_m - x_m, est.y_m - y_m))
+    return events, errors, truth
+
+
+@pytest.mark.parametrize('profile', ['nominal', 'low_noisy', 'flicker'])
+def test_close_pass_keeps_identities(profile):
+    events, errors, _ = run_close_pass(LIGHTING_PROFILES[profile])
+    assert max(errors) < 0.005, 'a track jumped to the other robot'
+    kinds = [e.kind for e in events]
+    assert SUSPECTED_SWAP in kinds and SWAP_RECOVERED in kinds
+    resolution = next(e for e in events if e.kind == SWAP_RECOVERED)
+    assert 'confirmed' in resolution.detail
+
+
+def test_start_up_ids_follow_x_and_close_pass_keeps_them():
+    rng = np.random.default_rng(1)
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    positions = {}
+    for k in range(40):
+        s = -0.6 + 1.2 * k / 39
+        truth = [ours(0, s, 0.0625, 0.0), ours(1, -s, -0.0625, math.pi)]
+        result = tracker.process(render(truth, rng=rng), k * DT_S)
+        positions[k] = (estimate(result, 0).x_m, estimate(result, 1).x_m)
+    # track 0 started on the robot at x = -0.6 and must end on it (now at x = +0.6)
+    assert positions[0][0] == pytest.approx(-0.6, abs=0.002)
+    assert positions[39][0] == pytest.approx(0.6, abs=0.002)
+    assert positions[39][1] == pytest.approx(-0.6, abs=0.002)
+
+
+def test_lost_robot_is_reported_and_reacquired():
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False,
+                                    lost_after_frames=3))
+    rng = np.random.default_rng(2)
+    seen = []
+    for k in range(20):
+        robots = [ours(0, -0.5, 0.0, 0.0)]
+        if not 5 <= k < 12:            # robot 1 leaves the image for 7 frames...
+            robots.append(ours(1, 0.5 if k < 5 else 0.8, 0.3, 1.0))   # ... and comes back
+        result = tracker.process(render(robots, rng=rng), k * DT_S)
+        seen.append((k, result))
+    events = [(k, e) for k, r in seen for e in r.events]
+    lost = [k for k, e in events if e.kind == LOST_TRACK]
+    found = [k for k, e in events if e.kind == NEW_TRACK and 're-acquired' in e.detail]
+    assert lost == [7], 'lost after 3 missed frames'
+    assert found == [12]
+    final = estimate(seen[-1][1], 1)
+    assert final.valid and math.hypot(final.x_m - 0.8, final.y_m - 0.3) < 0.002
+    assert not estimate(seen[8][1], 1).valid
+    assert estimate(seen[8][1], 0).valid
+
+
+def test_odometry_reassigns_identities_that_started_swapped():
+    """Tracks seeded on the wrong robots are exchanged once odometry contradicts them."""
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    # robot 0 really stands at y=+0.07 and drives off along +x; robot 1 stays at y=-0.07
+    tracker.seed_tracks({0: (0.0, -0.07, 0.0), 1: (0.0, 0.07, 0.0)})   # wrong way round
+    rng = np.random.default_rng(4)
+    events = []
+    for k in range(25):
+        moving_x = 0.0 + 0.8 * DT_S * k
+        robots = [ours(0, moving_x, 0.07, 0.0), ours(1, 0.0, -0.07, 0.0)]
+        odometry = {0: Odometry(0.8, 0.0), 1: Odometry(0.0, 0.0)}
+        result = tracker.process(render(robots, rng=rng), k * DT_S, odometry)
+        events.extend(result.events)
+    recovered = [e for e in events if e.kind == SWAP_RECOVERED]
+    assert recovered and 're-assigned' in recovered[0].detail
+    assert estimate(result, 0).y_m == pytest.approx(0.07, abs=0.002)
+    assert estimate(result, 0).x_m == pytest.approx(0.8 * DT_S * 24, abs=0.003)
+    assert estimate(result, 1).y_m == pytest.approx(-0.07, abs=0.002)
+
+
+def test_odometry_that_agrees_confirms_identities():
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    tracker.seed_tracks({0: (0.0, 0.07, 0.0), 1: (0.0, -0.07, 0.0)})
+    rng = np.random.default_rng(5)
+    events = []
+    for k in range(25):
+        robots = [ours(0, 0.8 * DT_S * k, 0.07, 0.0), ours(1, 0.0, -0.07, 0.0)]
+        odometry = {0: Odometry(0.8, 0.0), 1: Odometry(0.0, 0.0)}
+        result = tracker.process(render(robots, rng=rng), k * DT_S, odometry)
+        events.extend(result.events)
+    recovered = [e for e in events if e.kind == SWAP_RECOVERED]
+    assert recovered and 'confirmed' in recovered[0].detail
+    assert estimate(result, 0).y_m == pytest.approx(0.07, abs=0.002)
+
+
+def test_opponents_and_ball_are_tracked():
+    tracker = Tracker(TrackerConfig())
+    rng = np.random.default_rng(6)
+    for k in range(10):
+        x = -0.5 + 0.04 * k
+        robots = [ours(0, 0.0, -0.4, 0.0), RobotPose('theirs', 0, x, 0.3, 0.3)]
+        result = tracker.process(render(robots, ball=(0.5, 0.1 - 0.02 * k), rng=rng), k * DT_S)
+    theirs = estimate(result, 0, 'theirs')
+    assert theirs.valid and math.hypot(theirs.x_m - x, theirs.y_m - 0.3) < 0.002
+    assert abs(math.remainder(theirs.heading_rad - 0.3, 2 * math.pi)) < math.radians(3.0)
+    assert result.ball.valid
+    assert math.hypot(result.ball.x_m - 0.5, result.ball.y_m - (0.1 - 0.18)) < 0.002
+    assert result.ball.vy_mps == pytest.approx(-0.5, abs=0.1)
+    assert len(result.robots) == 10
+    assert sum(r.valid for r in result.robots) == 2
+
+
+@pytest.mark.parametrize('image, reason', [
+    (np.zeros((217, 376, 3), dtype=np.float32), 'dtype'),
+    (np.zeros((100, 376, 3), dtype=np.uint8), 'shape'),
+    (np.zeros((217, 376), dtype=np.uint8), 'shape'),
+    (np.zeros((0,), dtype=np.uint8), 'empty'),
+])
+def test_bad_images_are_rejected(image, reason):
+    tracker = Tracker()
+    with pytest.raises(BadImage, match=reason):
+        tracker.process(image, 0.0)
+    good = tracker.process(render([ours(0, 0.0, 0.0, 0.0)]), 0.04)
+    assert estimate(good, 0).valid, 'the tracker keeps working after a bad image'
+
+
+def test_assignment_is_optimal_where_greedy_is_not():
+    # greedy would give row 0 column 0 (cost 1) and row 1 a miss; optimal pairs 0-1 and 1-0
+    costs = [[1.0, 2.0], [1.5, math.inf]]
+    assert _best_assignment(costs, miss_cost=10.0) == [1, 0]
+    assert _best_assignment([[math.inf], [math.inf]], miss_cost=10.0) == [-1, -1]
+
+
+def test_invalid_configuration_is_refused():
+    with pytest.raises(ValueError, match='release_distance_m'):
+        Tracker(TrackerConfig(ambiguity_distance_m=0.3, release_distance_m=0.2))
