@@ -105,11 +105,16 @@ def bench_cores(frames: int) -> None:
 def bench_nodes(seconds: float) -> None:
     import psutil
     import rclpy
-    from roboroos_msgs.msg import (BallObservation, RefereeState, RfPacket, RobotObservation,
-                                   VisionFrame)
 
     from roboroos_common.launching import start_node
     from roboroos_maps.conversions import s_to_time, time_to_s
+    from roboroos_msgs.msg import (
+        BallObservation,
+        RefereeState,
+        RfPacket,
+        RobotObservation,
+        VisionFrame,
+    )
 
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     domain = int(os.environ.get('ROS_DOMAIN_ID', '41'))
@@ -134,8 +139,12 @@ def bench_nodes(seconds: float) -> None:
     rng = np.random.default_rng(2)
     try:
         time.sleep(3.0)   # discovery
-        for process in processes:
-            psutil.Process(process.pid).cpu_percent(None)
+        # A console script may run the node in a child process: measure the whole tree.
+        trees = [[psutil.Process(p.pid)] + psutil.Process(p.pid).children(recursive=True)
+                 for p in processes]
+        for tree in trees:
+            for proc in tree:
+                proc.cpu_percent(None)
         start = time.monotonic()
         next_s = start
         index = 0
@@ -156,7 +165,8 @@ def bench_nodes(seconds: float) -> None:
             index += 1
             next_s += 0.04
             time.sleep(max(0.0, next_s - time.monotonic()))
-        cpu = [psutil.Process(p.pid).cpu_percent(None) for p in processes]
+        cpu = [sum(proc.cpu_percent(None) for proc in tree) for tree in trees]
+        shapes = [len(tree) for tree in trees]
     finally:
         for process in processes:
             process.stop()
@@ -167,6 +177,7 @@ def bench_nodes(seconds: float) -> None:
     print('|---|---|')
     for process, value in zip(processes, cpu, strict=True):
         print(f'| {process.label} | {value:.1f} |')
+    print(f'(processes per node tree: {shapes})')
     if ages:
         ms = np.array(ages) * 1000.0
         print(f'/robot_1/rf/packet: {len(ms)} packets, frame age median {np.median(ms):.1f} ms, '

@@ -178,3 +178,9 @@ def no_node_left_behind():
         time.sleep(0.2)
     leftovers = _leftover_node_processes()
     assert not leftovers, 'node processes left running:\n' + '\n'.join(leftovers)
+
+
+@pytest.fixture(scope='session')
+def allocate_domain_id():
+    """For tests that run a whole graph themselves (scripts/match.py): a fresh domain id."""
+    return next_domain_id

@@ -95,8 +95,9 @@ def test_status_grid_rejections_and_no_link(graph):
             stop.set()
             feeder.join(timeout=2.0)
         halted = graph.collect(f'/robot_{ROBOT_ID}/status', RobotStatus, timeout_s=10.0,
-                               until=lambda m: m.mode == RobotStatus.MODE_NO_LINK)
-        assert halted[-1].schema == RobotStatus.SCHEMA_HALT
+                               until=lambda m: m.mode == RobotStatus.MODE_NO_LINK
+                               and m.schema == RobotStatus.SCHEMA_HALT)
+        assert halted[-1].packets_received >= halted[-1].packets_rejected >= 5
     finally:
         block.close()
 

@@ -1,4 +1,4 @@
-"""sim_node and camera_node as real processes: ground truth, joint states, placing, both backends."""
+"""sim_node and camera_node as processes: ground truth, joint states, placing, both backends."""
 import math
 import time
 

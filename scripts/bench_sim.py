@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""Benchmark of the simulator: physics step, sim_node real-time factor and CPU, camera, shm cost.
+
+Usage: .venv/bin/python scripts/bench_sim.py [--seconds 20] [--domain 11]
+Prints one table. The sim_node + camera_node part starts both as real processes on the given
+ROS_DOMAIN_ID (localhost discovery) and always stops them.
+"""
+import argparse
+import os
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import psutil
+
+from roboroos_common import hardware_interface, launching
+from roboroos_sim import camera_render, world
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def physics_step_us(steps: int) -> float:
+    w = world.World()
+    for index, key in enumerate(w.robot_keys()):
+        w.set_pwm(*key, 0.4 + 0.05 * index, 0.5)
+    started = time.perf_counter()
+    for _ in range(steps):
+        w.step(0.001)
+    return (time.perf_counter() - started) / steps * 1e6
+
+
+def camera_ms(frames: int) -> float:
+    robots = [camera_render.RobotPose('ours' if i < 5 else 'theirs', i % 5, -1.0 + 0.2 * i,
+                                      0.3 * (i % 3 - 1), 0.4 * i) for i in range(10)]
+    rng = np.random.default_rng(0)
+    lighting = camera_render.LIGHTING_PROFILES['nominal']
+    camera_render.render_frame(robots, (0.1, 0.1), lighting, rng)
+    started = time.perf_counter()
+    for _ in range(frames):
+        camera_render.render_frame(robots, (0.1, 0.1), lighting, rng)
+    return (time.perf_counter() - started) / frames * 1e3
+
+
+def shm_us(rounds: int) -> float:
+    with tempfile.TemporaryDirectory() as directory:
+        name = hardware_interface.block_name('bench', 'ours', 1)
+        sim = hardware_interface.SharedHardwareBlock(name, create=True, directory=directory)
+        robot = hardware_interface.SharedHardwareBlock(name, create=False, directory=directory)
+        sample = hardware_interface.EncoderSample(1, 2, 3)
+        started = time.perf_counter()
+        for i in range(rounds):
+            # one millisecond of one robot: both sides read and write once
+            sim.read_pwm()
+            sim.write_encoders(sample)
+            robot.read_encoders()
+            robot.write_pwm(0.1, 0.2, i)
+        cost = (time.perf_counter() - started) / rounds * 1e6
+        robot.close()
+        sim.close()
+    return cost
+
+
+def node_run(seconds: float, domain_id: int) -> tuple[float, float, float]:
+    """(real-time factor, sim_node CPU %, camera_node CPU %) over `seconds`."""
+    log_dir = Path(tempfile.mkdtemp(prefix='bench_sim_'))
+    sim = launching.start_node('roboroos_sim', 'sim_node', domain_id, log_dir,
+                               params={'status_period_s': seconds,
+                                       'hw_run_id': f'bench{domain_id}'})
+    camera = launching.start_node('roboroos_sim', 'camera_node', domain_id, log_dir)
+    try:
+        time.sleep(3.0)   # start-up and discovery
+        processes = [psutil.Process(sim.pid), psutil.Process(camera.pid)]
+        # the node runs in a child of the console-script wrapper when one exists
+        processes = [p.children(recursive=True)[-1] if p.children(recursive=True) else p
+                     for p in processes]
+        for p in processes:
+            p.cpu_percent(None)
+        deadline = time.monotonic() + seconds + 1.5
+        time.sleep(seconds)
+        cpu = [p.cpu_percent(None) for p in processes]
+        rtf = float('nan')
+        while time.monotonic() < deadline:
+            found = re.findall(r'real-time factor ([0-9.]+)', sim.log_tail(200))
+            if found:
+                rtf = float(found[-1])
+                break
+            time.sleep(0.2)
+        return rtf, cpu[0], cpu[1]
+    finally:
+        camera.stop()
+        sim.stop()
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument('--seconds', type=float, default=20.0)
+    parser.add_argument('--domain', type=int, default=int(os.environ.get('ROS_DOMAIN_ID', 11)))
+    args = parser.parse_args()
+    os.chdir(REPO)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    print(f'running: physics, camera and shm micro-benchmarks, then sim_node + camera_node for '
+          f'{args.seconds:.0f} s on domain {args.domain}', flush=True)
+    rows = [('physics step, 10 robots + ball (us)', f'{physics_step_us(5000):.0f}'),
+            ('camera render, nominal light (ms/frame)', f'{camera_ms(200):.2f}'),
+            ('shm hardware read+write, both sides, per robot per ms (us)', f'{shm_us(20000):.1f}')]
+    rtf, sim_cpu, camera_cpu = node_run(args.seconds, args.domain)
+    rows += [(f'sim_node real-time factor over {args.seconds:.0f} s', f'{rtf:.3f}'),
+             ('sim_node CPU, 10 robots, 1 kHz, shm (% of a core)', f'{sim_cpu:.0f}'),
+             ('camera_node CPU, 25 Hz (% of a core)', f'{camera_cpu:.0f}')]
+    width = max(len(name) for name, _ in rows)
+    print(f'| {"measure":<{width}} | value |')
+    print(f'|{"-" * (width + 2)}|-------|')
+    for name, value in rows:
+        print(f'| {name:<{width}} | {value:>5} |')
+    return 0 if np.isfinite(rtf) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

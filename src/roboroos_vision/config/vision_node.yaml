@@ -1,0 +1,25 @@
+# vision_node defaults (roboroos_vision/vision_node.py, VisionNodeConfig). No random source.
+vision_node:
+  ros__parameters:
+    dark_threshold: 40.0            # average RGB at nominal light: cover below, markers above
+    min_neighbours: 6               # dark neighbours (of 8) a cover pixel needs
+    min_region_area_px: 80
+    max_region_area_px: 420         # one robot; up to 3x for touching robots
+    min_region_width_px: 7.0
+    marker_min_area_px: 6
+    marker_max_area_px: 60
+    front_prototype_rgb: [250, 90, 210]   # magenta (appearance.OUR_FRONT_MARKER_RGB)
+    back_prototype_rgb: [90, 235, 250]    # cyan (appearance.OUR_BACK_MARKER_RGB)
+    separation_tolerance_px: 0.8
+    subpixel: true
+    adaptive_light: true
+    search_radius_px: 20.0
+    max_speed_mps: 2.5
+    lost_after_frames: 5
+    ambiguity_distance_m: 0.16
+    release_distance_m: 0.22
+    track_opponents: true
+    use_odometry: true
+    odometry_timeout_s: 0.2
+    buffer_slots: 2
+    stats_period_s: 10.0

@@ -1,0 +1,223 @@
+"""vision_node: /camera/image_raw (rgb8) in, /vision/frame (roboroos_msgs/VisionFrame) out.
+
+A thin shell over tracker.Tracker (paper section 2.2). The image callback only validates the
+stamp and stores the image in a rotating buffer (frame_buffer.py); a worker thread takes the
+newest frame, runs the tracker and publishes the VisionFrame with header.stamp = the image's
+capture stamp, frame_id 'field', the frame number, the processing time (image received -> frame
+published) and all ten robots (valid=false for those not seen) and the ball. Every TrackEvent
+(new or lost track, suspected swap, recovery) goes on the frame and into the log.
+
+Optional identity evidence: with use_odometry, each of our robots' /robot_<id>/joint_states
+(wheel speeds, the robot's own encoders, not vision) gives its forward speed and yaw rate, which
+the tracker compares with the tracks' motion to resolve suspected swaps. The node never
+subscribes to /sim/ground_truth.
+"""
+import math
+import statistics
+import sys
+import threading
+import time
+from dataclasses import dataclass
+
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from roboroos_msgs.msg import VisionFrame
+from sensor_msgs.msg import Image, JointState
+
+from roboroos_common import appearance, field, node_main, params, topics
+from roboroos_common.camera_model import CameraModel
+from roboroos_vision import conversions
+from roboroos_vision.frame_buffer import FrameBuffer
+from roboroos_vision.regions import RegionConfig
+from roboroos_vision.tracker import (LOST_TRACK, NEW_TRACK, BadImage, Tracker,
+                                     TrackerConfig)
+
+param = params.param
+
+
+@dataclass(frozen=True)
+class VisionNodeConfig:
+    """vision_node parameters (config/vision_node.yaml lists the defaults)."""
+
+    dark_threshold: float = param(40.0, 'Average RGB (0-255, at nominal light) below which a '
+                                        'pixel is cover; markers are above it')
+    min_neighbours: int = param(6, 'Dark neighbours (of 8) a cover pixel needs, fewer: rejected')
+    min_region_area_px: int = param(80, 'Smallest cover region (pixels)')
+    max_region_area_px: int = param(420, 'Largest single-robot cover region (pixels)')
+    min_region_width_px: float = param(7.0, 'Narrowest cover region, from second moments (px)')
+    marker_min_area_px: int = param(6, 'Smallest marker region (pixels)')
+    marker_max_area_px: int = param(60, 'Largest marker region (pixels)')
+    front_prototype_rgb: tuple = param(appearance.OUR_FRONT_MARKER_RGB,
+                                       'Front marker prototype colour (RGB 0-255)')
+    back_prototype_rgb: tuple = param(appearance.OUR_BACK_MARKER_RGB,
+                                      'Back marker prototype colour (RGB 0-255)')
+    separation_tolerance_px: float = param(0.8, 'Allowed error of the marker spacing (px)')
+    subpixel: bool = param(True, 'Coverage-weighted sub-pixel marker centroids')
+    adaptive_light: bool = param(True, 'Scale thresholds and prototypes with the light '
+                                       'estimated from the table green')
+    search_radius_px: float = param(20.0, 'Stage-1 search window half-size around a '
+                                          'prediction (px)')
+    max_speed_mps: float = param(2.5, 'Fastest robot motion the gate allows (m/s)')
+    lost_after_frames: int = param(5, 'Missed frames before a track is lost')
+    ambiguity_distance_m: float = param(0.16, 'Two of ours closer than this: suspected swap (m)')
+    release_distance_m: float = param(0.22, 'Encounter resolved when farther apart again (m)')
+    track_opponents: bool = param(True, 'Track the opponents (dark-blue covers)')
+    use_odometry: bool = param(True, 'Use /robot_<id>/joint_states wheel speeds to resolve '
+                                     'suspected swaps')
+    odometry_timeout_s: float = param(0.2, 'Ignore wheel speeds older than this (s)')
+    buffer_slots: int = param(2, 'Slots of the rotating frame buffer')
+    stats_period_s: float = param(10.0, 'Period of the throughput log line (s)')
+
+    def to_core(self) -> TrackerConfig:
+        regions = RegionConfig(
+            dark_threshold=float(self.dark_threshold), min_neighbours=int(self.min_neighbours),
+            min_region_area_px=int(self.min_region_area_px),
+            max_region_area_px=int(self.max_region_area_px),
+            min_region_width_px=float(self.min_region_width_px),
+            marker_min_area_px=int(self.marker_min_area_px),
+            marker_max_area_px=int(self.marker_max_area_px),
+            front_prototype_rgb=tuple(int(c) for c in self.front_prototype_rgb),
+            back_prototype_rgb=tuple(int(c) for c in self.back_prototype_rgb),
+            separation_tolerance_px=float(self.separation_tolerance_px),
+            subpixel=bool(self.subpixel))
+        return TrackerConfig(
+            regions=regions, adaptive_light=bool(self.adaptive_light),
+            track_opponents=bool(self.track_opponents),
+            search_radius_px=float(self.search_radius_px),
+            max_speed_mps=float(self.max_speed_mps),
+            lost_after_frames=int(self.lost_after_frames),
+            ambiguity_distance_m=float(self.ambiguity_distance_m),
+            release_distance_m=float(self.release_distance_m))
+
+    def validate(self) -> list[str]:
+        errors = []
+        try:
+            errors += self.to_core().validate()
+        except (TypeError, ValueError) as error:
+            errors.append(str(error))
+        if not (math.isfinite(self.odometry_timeout_s) and self.odometry_timeout_s > 0.0):
+            errors.append(f'odometry_timeout_s {self.odometry_timeout_s} must be > 0')
+        if not 1 <= self.buffer_slots <= 16:
+            errors.append(f'buffer_slots {self.buffer_slots} must be in [1, 16]')
+        if not self.stats_period_s > 0.0:
+            errors.append(f'stats_period_s {self.stats_period_s} must be > 0')
+        return errors
+
+
+class VisionNode(Node):
+    """Camera images in, tracked robots and ball out; processing on a worker thread."""
+
+    def __init__(self):
+        super().__init__('vision_node')
+        self._config: VisionNodeConfig = params.declare_config(self, VisionNodeConfig)
+        self._camera = CameraModel()
+        self._tracker = Tracker(self._config.to_core(), self._camera)
+        self._tracker_lock = threading.Lock()
+        params.watch_config(self, lambda: self._config, self._apply)
+        self._buffer = FrameBuffer(self._config.buffer_slots)
+        self._rejected = 0
+        self._processing_s: list[float] = []
+        self._odometry: dict[int, tuple] = {}
+        self._odometry_lock = threading.Lock()
+        self._publisher = self.create_publisher(
+            VisionFrame, topics.VISION_FRAME,
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(
+            Image, topics.CAMERA_IMAGE, self._on_image,
+            QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE))
+        if self._config.use_odometry:
+            for robot_id in range(field.TEAM_SIZE):
+                name = topics.robot_namespace(robot_id) + '/' + topics.JOINT_STATES
+                self.create_subscription(
+                    JointState, name, lambda msg, i=robot_id: self._on_joint_state(i, msg),
+                    QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
+        self._stats_timer = self.create_timer(self._config.stats_period_s, self._log_stats)
+        self._running = True
+        self._worker = threading.Thread(target=self._work, name='vision_worker', daemon=True)
+        self._worker.start()
+
+    def _apply(self, config: VisionNodeConfig) -> None:
+        with self._tracker_lock:
+            self._tracker.set_config(config.to_core())
+        self._config = config
+
+    # ----------------------------------------------------------------- input
+    def _on_image(self, msg: Image) -> None:
+        received_s = time.monotonic()
+        try:
+            pixels = conversions.image_to_array(msg, self._camera.width_px,
+                                                self._camera.height_px)
+        except BadImage as error:
+            self._rejected += 1
+            self.get_logger().warning(f'image rejected ({self._rejected} so far): {error}',
+                                      throttle_duration_sec=2.0)
+            return
+        stamp_s = conversions.stamp_seconds(msg.header.stamp)
+        if not self._buffer.put((pixels, msg.header.stamp), stamp_s, received_s):
+            self.get_logger().warning(
+                f'late image (capture {stamp_s:.3f} s is not newer than the last one): dropped',
+                throttle_duration_sec=2.0)
+
+    def _on_joint_state(self, robot_id: int, msg: JointState) -> None:
+        try:
+            odometry = conversions.odometry_from_joint_state(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'robot {robot_id} joint_states: {error}',
+                                      throttle_duration_sec=5.0)
+            return
+        with self._odometry_lock:
+            self._odometry[robot_id] = (odometry, time.monotonic())
+
+    def _fresh_odometry(self) -> dict:
+        now = time.monotonic()
+        with self._odometry_lock:
+            return {i: odo for i, (odo, at) in self._odometry.items()
+                    if now - at <= self._config.odometry_timeout_s}
+
+    # ---------------------------------------------------------------- worker
+    def _work(self) -> None:
+        while self._running:
+            frame = self._buffer.take(timeout_s=0.2)
+            if frame is None or not self._running:
+                continue
+            pixels, stamp = frame.payload
+            odometry = self._fresh_odometry() if self._config.use_odometry else None
+            try:
+                with self._tracker_lock:
+                    result = self._tracker.process(pixels, frame.stamp_s, odometry)
+            except BadImage as error:
+                self.get_logger().warning(f'image rejected by the tracker: {error}',
+                                          throttle_duration_sec=2.0)
+                continue
+            for event in result.events:
+                text = f'{event.kind} {event.team} {list(event.ids)}: {event.detail}'
+                if event.kind in (NEW_TRACK, LOST_TRACK):
+                    self.get_logger().info(text)
+                else:
+                    self.get_logger().warning(text)
+            processing_s = time.monotonic() - frame.received_s
+            self._publisher.publish(conversions.frame_to_msg(result, stamp, processing_s))
+            self._processing_s.append(processing_s)
+
+    def _log_stats(self) -> None:
+        counts = self._buffer.counts()
+        times, self._processing_s = self._processing_s, []
+        median_ms = 1000.0 * statistics.median(times) if times else float('nan')
+        self.get_logger().info(
+            f'{counts.taken} frames processed, {counts.dropped} dropped, {counts.late} late, '
+            f'{self._rejected} rejected; {len(times)} in the last '
+            f'{self._config.stats_period_s:.0f} s, median processing {median_ms:.1f} ms')
+
+    def close(self) -> None:
+        """Stop the worker (run_node calls this before destroying the node)."""
+        self._running = False
+        self._buffer.close()
+        self._worker.join(timeout=2.0)
+
+
+def main(args=None):
+    sys.exit(node_main.run_node(VisionNode, args))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,135 @@
+"""A short match of the whole graph, run the way users run it (scripts/match.py), with one robot
+node killed on purpose during play: the supervisor must bring it back and the robot must move again.
+One match serves all the tests of this module (it is the most expensive thing CI does)."""
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from roboroos_bringup.report import read_recording
+from roboroos_common import field
+
+pytestmark = pytest.mark.graph
+REPO = Path(__file__).resolve().parents[2]
+PLAY_S = 25.0
+KILLED = 'robot_2'
+KILLED_ID = 2
+
+
+class MatchRun:
+    def __init__(self, out: Path, result: subprocess.CompletedProcess, killed_at_s: float | None):
+        self.out = out
+        self.result = result
+        self.killed_at_s = killed_at_s
+        self.recording = read_recording(out / 'match.mcap')
+
+
+@pytest.fixture(scope='module')
+def match(tmp_path_factory, allocate_domain_id):
+    out = tmp_path_factory.mktemp('match')
+    argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
+            '--domain-id', str(allocate_domain_id()), '--halves', '1',
+            '--half-length-s', str(PLAY_S), '--opponents', 'wander', '--seed', '3',
+            '--wall-limit-s', '150']
+    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               cwd=REPO, start_new_session=True)
+    killed_at_s = None
+    deadline = time.monotonic() + 240
+    try:
+        while process.poll() is None and time.monotonic() < deadline:
+            time.sleep(1.0)
+            log = (out / 'match.log').read_text() if (out / 'match.log').exists() else ''
+            if killed_at_s is None and log.count(' PLAY ') >= 8:   # ~8 s into play
+                pid = json.loads((out / 'processes.json').read_text())[KILLED]['pid']
+                os.kill(pid, signal.SIGKILL)
+                killed_at_s = time.time()
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGINT)
+        stdout, _ = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+    return MatchRun(out, subprocess.CompletedProcess(argv, process.returncode, stdout, ''),
+                    killed_at_s)
+
+
+def truth_frames(run: MatchRun):
+    return [m for _, m in run.recording['/sim/ground_truth']]
+
+
+def stamp_s(header) -> float:
+    return header.stamp.sec + header.stamp.nanosec * 1e-9
+
+
+def test_match_runs_to_full_time_and_leaves_its_files(match):
+    assert match.result.returncode == 0, match.result.stdout[-3000:]
+    assert 'full time' in match.result.stdout
+    for name in ('match.mcap', 'summary.md', 'summary.json', 'score.txt', 'trails.png',
+                 'flood_fill.png', 'camera.gif', 'processes.json'):
+        assert (match.out / name).stat().st_size > 0, name
+
+
+def test_score_and_summary_agree_with_the_referee(match):
+    final = [m for _, m in match.recording['/referee/state']][-1]
+    assert final.stage == final.STAGE_FULL_TIME
+    summary = json.loads((match.out / 'summary.json').read_text())
+    assert (summary['score_ours'], summary['score_theirs']) == (final.score_ours,
+                                                                final.score_theirs)
+    assert (match.out / 'score.txt').read_text().split() == [str(final.score_ours),
+                                                             str(final.score_theirs)]
+    assert f'| final score (ours : theirs) | {final.score_ours} : {final.score_theirs} |' in \
+        (match.out / 'summary.md').read_text()
+
+
+def test_the_ball_moves(match):
+    balls = [(f.ball.x, f.ball.y) for f in truth_frames(match)]
+    travelled = sum(math.dist(a, b) for a, b in zip(balls, balls[1:], strict=False))
+    assert travelled > 0.5, f'the ball travelled only {travelled:.2f} m'
+
+
+def test_robots_reach_their_goto_targets(match):
+    """Some robot stands in the cell MAPS told it to go to, as the ground truth shows it."""
+    truth = truth_frames(match)
+    times = [stamp_s(f.header) for f in truth]
+    reached = set()
+    for robot_id in range(1, 5):
+        for _, status in match.recording.get(f'/robot_{robot_id}/status', []):
+            if status.mode != status.MODE_NAVIGATE or status.target_cell_x < 0:
+                continue
+            index = min(range(len(times)), key=lambda i: abs(times[i] - stamp_s(status.header)))
+            robot = next(r for r in truth[index].robots if r.team == 0 and r.id == robot_id)
+            if not field.in_field(robot.x, robot.y):
+                continue
+            cell = field.world_to_cell(robot.x, robot.y)
+            if (cell.col, cell.row) == (status.target_cell_x, status.target_cell_y):
+                reached.add(robot_id)
+                break
+    assert len(reached) >= 2, f'robots that reached a GOTO target: {sorted(reached)}'
+
+
+def test_a_killed_robot_node_is_restarted_and_moves_again(match):
+    assert match.killed_at_s is not None, 'play never went on long enough to kill a robot'
+    assert f'{KILLED} exited with code -9' in match.result.stdout
+    processes = json.loads((match.out / 'processes.json').read_text())
+    assert processes[KILLED]['restarts'] == 1
+    statuses = [s for _, s in match.recording[f'/robot_{KILLED_ID}/status']]
+    assert any(stamp_s(s.header) > match.killed_at_s + 1.0 for s in statuses), \
+        'the restarted robot never published its status'
+    after = [(f.header, next(r for r in f.robots if r.team == 0 and r.id == KILLED_ID))
+             for f in truth_frames(match) if stamp_s(f.header) > match.killed_at_s + 3.0]
+    positions = [(r.x, r.y) for _, r in after]
+    moved = max(math.dist(positions[0], p) for p in positions)
+    assert moved > 0.05, f'robot {KILLED_ID} moved only {moved:.3f} m after its restart'
+
+
+def test_the_recording_holds_every_main_topic(match):
+    for topic in ('/referee/state', '/vision/frame', '/maps/commands', '/sim/ground_truth',
+                  '/robot_1/rf/packet', '/robot_1/status', '/robot_1/grid'):
+        assert len(match.recording.get(topic, [])) > 10, topic
