@@ -136,7 +136,45 @@ def main() -> int:
     print(f'{"schema loop":40s} {rate:10.1f} ticks/s')
     print(f'{"bare loop":40s} {bare_rate:10.1f} ticks/s')
     print(f'{"ratio":40s} {rate / bare_rate:10.3f}')
+    servo_against_world()
     return 0
+
+
+def servo_against_world(ticks: int = 1500) -> None:
+    """The PI servo driving robot 1 in roboroos_sim's World (open plane), 1 ms steps."""
+    import numpy as np
+
+    from roboroos_sim.world import World
+
+    def response(forward, rotation):
+        world = World(field_walls=False)
+        for team, robot_id in world.robot_keys():
+            world.place_far(team, robot_id)
+        config = servo.ServoConfig()
+        controller = servo.Servo(config)
+        odometry = servo.WheelOdometry(config.speed_window_s)
+        measured = []
+        for tick, (v, w) in enumerate(zip(forward, rotation, strict=True)):
+            odometry.update(*world.encoder_counts('ours', 1), tick * 1_000_000)
+            world.set_pwm('ours', 1, *controller.step(v, w, odometry.left_mps,
+                                                     odometry.right_mps, 0.001))
+            world.step(0.001)
+            measured.append((odometry.forward_mps, odometry.rotation_radps))
+        return np.array(measured)
+
+    zeros = np.zeros(ticks)
+    step = response(np.full(ticks, 1.0), zeros)
+    ramp = np.minimum(np.arange(ticks) * 0.002, 1.0)
+    ramped = response(ramp, zeros)
+    turn = np.minimum(np.arange(ticks) * 0.04, 8.0)
+    turned = response(zeros, turn)
+    print('\nPI servo (default gains) against roboroos_sim World, field robot:')
+    print(f'{"1 m/s step: overshoot":40s} {100 * (step[:, 0].max() - 1.0):10.1f} %')
+    print(f'{"1 m/s step: time to 95 %":40s} {np.argmax(step[:, 0] > 0.95):10d} ms')
+    print(f'{"2 m/s^2 ramp: worst lag 0.1-0.5 s":40s} '
+          f'{np.abs(ramped[100:500, 0] - ramp[100:500]).max():10.3f} m/s')
+    print(f'{"40 rad/s^2 ramp to 8 rad/s: overshoot":40s} '
+          f'{100 * (turned[:, 1].max() / 8.0 - 1.0):10.1f} %')
 
 
 if __name__ == '__main__':

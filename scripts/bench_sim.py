@@ -6,6 +6,7 @@ Prints one table. The sim_node + camera_node part starts both as real processes 
 ROS_DOMAIN_ID (localhost discovery) and always stops them.
 """
 import argparse
+import math
 import os
 import re
 import sys
@@ -20,6 +21,48 @@ from roboroos_common import hardware_interface, launching
 from roboroos_sim import camera_render, world
 
 REPO = Path(__file__).resolve().parents[1]
+
+
+def drive_run(robot_id: int, left_pwm: float, right_pwm: float, seconds: float):
+    """Peak linear accel (m/s^2), final speed (m/s), peak angular accel, final rate (rad/s)."""
+    w = world.World(field_walls=False)
+    for key in w.robot_keys():
+        w.place_far(*key)
+    w.place_robot('ours', robot_id, 0.0, 0.0, 0.0)
+    w.set_pwm('ours', robot_id, left_pwm, right_pwm)
+    speeds, rates = [], []
+    for _ in range(round(seconds * 1000)):
+        w.step(0.001)
+        state = w.robot_state('ours', robot_id)
+        speeds.append(math.hypot(state.vx_mps, state.vy_mps))
+        rates.append(abs(state.omega_radps))
+
+    def peak(samples):
+        return max(abs(samples[i + 20] - samples[i]) / 0.02 for i in range(len(samples) - 20))
+    return peak(speeds), speeds[-1], peak(rates), rates[-1]
+
+
+def ball_run() -> tuple[float, float]:
+    """Ball deceleration (m/s^2) from 1 m/s, and the wall restitution at 1 m/s."""
+    w = world.World()
+    for key in w.robot_keys():
+        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == 'ours' else 0.6, 0.0)
+    w.place_ball(-1.0, 0.3, 1.0, 0.0)
+    speeds = []
+    for _ in range(1000):
+        w.step(0.001)
+        speeds.append(w.ball_state().vx_mps)
+    decel = (speeds[100] - speeds[900]) / 0.8
+    w.place_ball(1.0, 0.5, 0.0, 1.0)
+    previous, restitution = 1.0, float('nan')
+    for _ in range(1000):
+        w.step(0.001)
+        vy = w.ball_state().vy_mps
+        if vy < 0.0:
+            restitution = -vy / previous
+            break
+        previous = vy
+    return decel, restitution
 
 
 def physics_step_us(steps: int) -> float:
@@ -103,7 +146,22 @@ def main() -> int:
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     print(f'running: physics, camera and shm micro-benchmarks, then sim_node + camera_node for '
           f'{args.seconds:.0f} s on domain {args.domain}', flush=True)
-    rows = [('physics step, 10 robots + ball (us)', f'{physics_step_us(5000):.0f}'),
+    field_run = drive_run(1, 1.0, 1.0, 4.0)
+    keeper_run = drive_run(0, 1.0, 1.0, 4.0)
+    field_turn = drive_run(1, 1.0, -1.0, 1.0)
+    keeper_turn = drive_run(0, 1.0, -1.0, 1.0)
+    decel, restitution = ball_run()
+    rows = [('field robot peak accel, PWM 1.0 from rest (m/s^2)', f'{field_run[0]:.2f}'),
+            ('field robot speed after 4 s at PWM 1.0 (m/s)', f'{field_run[1]:.2f}'),
+            ('goalkeeper peak accel (m/s^2)', f'{keeper_run[0]:.2f}'),
+            ('goalkeeper speed after 4 s (m/s)', f'{keeper_run[1]:.2f}'),
+            ('field robot spin PWM +1/-1: peak rad/s^2', f'{field_turn[2]:.0f}'),
+            ('field robot spin PWM +1/-1: rate after 1 s (rad/s)', f'{field_turn[3]:.1f}'),
+            ('goalkeeper spin: peak rad/s^2', f'{keeper_turn[2]:.0f}'),
+            ('goalkeeper spin: rate after 1 s (rad/s)', f'{keeper_turn[3]:.1f}'),
+            ('ball rolling deceleration (m/s^2)', f'{decel:.3f}'),
+            ('ball-wall restitution at 1 m/s', f'{restitution:.3f}'),
+            ('physics step, 10 robots + ball (us)', f'{physics_step_us(5000):.0f}'),
             ('camera render, nominal light (ms/frame)', f'{camera_ms(200):.2f}'),
             ('shm hardware read+write, both sides, per robot per ms (us)', f'{shm_us(20000):.1f}')]
     rtf, sim_cpu, camera_cpu = node_run(args.seconds, args.domain)
@@ -111,10 +169,10 @@ def main() -> int:
              ('sim_node CPU, 10 robots, 1 kHz, shm (% of a core)', f'{sim_cpu:.0f}'),
              ('camera_node CPU, 25 Hz (% of a core)', f'{camera_cpu:.0f}')]
     width = max(len(name) for name, _ in rows)
-    print(f'| {"measure":<{width}} | value |')
-    print(f'|{"-" * (width + 2)}|-------|')
+    print(f'| {"measure":<{width}} |  value |')
+    print(f'|{"-" * (width + 2)}|--------|')
     for name, value in rows:
-        print(f'| {name:<{width}} | {value:>5} |')
+        print(f'| {name:<{width}} | {value:>6} |')
     return 0 if np.isfinite(rtf) else 1
 
 

@@ -10,7 +10,9 @@ one row per profile:
 - position RMS (mm) and heading RMS (deg) of our robots (opponents' position RMS too);
 - identity swaps: how many times the track on one of our robots carries another id than the one
   it was first given (frames to recover: the longest such stretch, '-' when none);
-- per-frame processing time of Tracker.process (median, p99, ms; one core, this machine).
+- per-frame processing time of Tracker.process (median, p99, ms), as wall-clock time and as the
+  CPU time of the calling thread (time.thread_time: what one core spends, without the time the
+  shared machine lets other processes run).
 
 Scenes: our robots 0, 3, 4 and the five opponents random-walk (speed <= --max-speed m/s, smooth
 accelerations, kept >= 0.2 m from every robot and inside the table); our robots 1 and 2 repeat
@@ -19,6 +21,7 @@ i.e. 5 mm between the covers), an escort (side by side in the same direction, th
 a head-on collision (they stop touching, wait and back off). The ball random-walks faster.
 
 Usage: .venv/bin/python scripts/eval_vision.py [--frames 1000] [--seed 1] [--profiles a,b]
+       [--fixed-light] [--plain-centroids]   (the paper's settings, for comparison)
 """
 import argparse
 import math
@@ -26,15 +29,19 @@ import os
 import sys
 import time
 
+import cv2
 import numpy as np
 
 from roboroos_common import field
 from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
+from roboroos_vision.regions import RegionConfig
 from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Tracker, TrackerConfig
 
 FRAME_INTERVAL_S = 0.04
 MIN_SEPARATION_M = 0.20
 MAX_PUSH_M = 0.04
+AVOID_RADIUS_M = 0.40
+AVOID_ACCEL_MPS2 = 40.0
 LANE_OFFSET_M = 0.0625      # half of the 0.125 m between lane centres
 TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
 MATCH_RADIUS_M = 0.03
@@ -150,13 +157,27 @@ class Scene:
         pose[0] = float(np.clip(pose[0], -HALF_L, HALF_L))
         pose[1] = float(np.clip(pose[1], -HALF_W, HALF_W))
 
+    def _repulsion(self, key) -> np.ndarray:
+        """Steering acceleration (m/s^2) away from robots nearer than AVOID_RADIUS_M."""
+        pose = self.poses[key]
+        accel = np.zeros(2)
+        for other, o in self.poses.items():
+            if other == key:
+                continue
+            delta = np.array([pose[0] - o[0], pose[1] - o[1]])
+            dist = float(np.hypot(*delta))
+            if 1e-9 < dist < AVOID_RADIUS_M:
+                accel += delta / dist * AVOID_ACCEL_MPS2 * (AVOID_RADIUS_M - dist) / AVOID_RADIUS_M
+        return accel
+
     def step(self) -> None:
         self._move_scripted()
         rng = self.rng
         for key, pose in self.poses.items():
             if key in self.scripted:
                 continue
-            vel = self.vel[key] + rng.normal(0.0, 3.0, 2) * FRAME_INTERVAL_S
+            vel = self.vel[key] + (rng.normal(0.0, 3.0, 2)
+                                   + self._repulsion(key)) * FRAME_INTERVAL_S
             speed = float(np.hypot(*vel))
             if speed > self.max_speed:
                 vel *= self.max_speed / speed
@@ -192,13 +213,14 @@ class Scene:
         return [RobotPose(team, i, p[0], p[1], p[2]) for (team, i), p in self.poses.items()]
 
 
-def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float) -> dict:
+def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
+             config: TrackerConfig | None = None) -> dict:
     rng = np.random.default_rng(seed)
     scene = Scene(rng, max_speed_mps)
     render_rng = np.random.default_rng(seed + 1000)
-    tracker = Tracker(TrackerConfig())
+    tracker = Tracker(config or TrackerConfig())
     lighting = LIGHTING_PROFILES[profile]
-    times, pos_err, head_err, opp_err = [], [], [], []
+    times, cpu_times, pos_err, head_err, opp_err = [], [], [], [], []
     detected = {'ours': 0, 'theirs': 0}
     total = {'ours': 0, 'theirs': 0}
     mapping: dict = {}
@@ -208,9 +230,10 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float) -> dict
     for k in range(frames):
         scene.step()
         image = render_frame(scene.robots(), tuple(scene.ball), lighting, render_rng)
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         result = tracker.process(image, k * FRAME_INTERVAL_S)
         times.append(time.perf_counter() - start)
+        cpu_times.append(time.thread_time() - start_cpu)
         suspected += sum(1 for e in result.events if e.kind == SUSPECTED_SWAP)
         recovered += sum(1 for e in result.events if e.kind == SWAP_RECOVERED)
         for (team, i), pose in scene.poses.items():
@@ -242,6 +265,7 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float) -> dict
                 recover.append(wrong_run.pop(key))
     recover.extend(wrong_run.values())
     times_ms = np.array(times) * 1000.0
+    cpu_ms = np.array(cpu_times) * 1000.0
     return {
         'profile': profile,
         'det_ours': detected['ours'] / max(1, total['ours']),
@@ -256,6 +280,8 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float) -> dict
         'recovered': recovered,
         'median_ms': float(np.median(times_ms)),
         'p99_ms': float(np.percentile(times_ms, 99)),
+        'cpu_median_ms': float(np.median(cpu_ms)),
+        'cpu_p99_ms': float(np.percentile(cpu_ms, 99)),
     }
 
 
@@ -266,13 +292,21 @@ def main() -> int:
     parser.add_argument('--max-speed', type=float, default=1.5, help='robot speed limit (m/s)')
     parser.add_argument('--profiles', default=','.join(LIGHTING_PROFILES),
                         help='comma-separated lighting profiles')
+    parser.add_argument('--fixed-light', action='store_true',
+                        help="the paper's fixed thresholds (adaptive light off)")
+    parser.add_argument('--plain-centroids', action='store_true',
+                        help='plain marker-pixel centroids (sub-pixel refinement off)')
     args = parser.parse_args()
+    config = TrackerConfig(adaptive_light=not args.fixed_light,
+                           regions=RegionConfig(subpixel=not args.plain_centroids))
     os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
+    cv2.setNumThreads(1)    # one core, as the node runs it
     print(f'eval_vision: {args.frames} frames per profile, seed {args.seed}, '
-          f'max speed {args.max_speed} m/s', flush=True)
+          f'max speed {args.max_speed} m/s, adaptive light {config.adaptive_light}, '
+          f'sub-pixel {config.regions.subpixel}', flush=True)
     header = ('| profile | detect ours | detect theirs | pos RMS ours (mm) | heading RMS (deg) '
               '| pos RMS theirs (mm) | id swaps | frames to recover | suspected / resolved '
-              '| median (ms) | p99 (ms) |')
+              '| wall median / p99 (ms) | CPU median / p99 (ms) |')
     print(header)
     print('|' + '---|' * (header.count('|') - 1))
     failed = False
@@ -280,12 +314,13 @@ def main() -> int:
         if profile not in LIGHTING_PROFILES:
             print(f'unknown profile {profile!r}; known: {", ".join(LIGHTING_PROFILES)}')
             return 2
-        r = evaluate(profile, args.frames, args.seed, args.max_speed)
+        r = evaluate(profile, args.frames, args.seed, args.max_speed, config)
         recover = '-' if r['recover'] is None else str(r['recover'])
         print(f"| {profile} | {100 * r['det_ours']:.2f} % | {100 * r['det_theirs']:.2f} % "
               f"| {r['pos_rms_mm']:.2f} | {r['head_rms_deg']:.2f} | {r['opp_rms_mm']:.2f} "
               f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} "
-              f"| {r['median_ms']:.2f} | {r['p99_ms']:.2f} |", flush=True)
+              f"| {r['median_ms']:.2f} / {r['p99_ms']:.2f} "
+              f"| {r['cpu_median_ms']:.2f} / {r['cpu_p99_ms']:.2f} |", flush=True)
         failed |= r['swaps'] > 0 or r['det_ours'] < 0.995
     return 1 if failed else 0
 

@@ -24,10 +24,13 @@ from roboroos_common.launching import NodeProcess, start_node
 _DOMAIN_BASE = 101
 _DOMAIN_SPAN = 130
 _domains = itertools.count((os.getpid() * 17) % _DOMAIN_SPAN)
+_used_domains: set[str] = set()
 
 
 def next_domain_id() -> int:
-    return _DOMAIN_BASE + next(_domains) % _DOMAIN_SPAN
+    domain_id = _DOMAIN_BASE + next(_domains) % _DOMAIN_SPAN
+    _used_domains.add(str(domain_id))
+    return domain_id
 
 
 class WaitTimeout(AssertionError):
@@ -154,7 +157,8 @@ def graph(tmp_path):
 
 
 def _leftover_node_processes() -> list[str]:
-    """Command lines of running roboroos node executables (<prefix>/lib/roboroos_*/...)."""
+    """Command lines of roboroos node executables (<prefix>/lib/roboroos_*/...) still running on
+    a domain this test session used (other sessions on the machine are not ours to judge)."""
     found = []
     for proc in Path('/proc').iterdir():
         if not proc.name.isdigit() or int(proc.name) == os.getpid():
@@ -162,10 +166,13 @@ def _leftover_node_processes() -> list[str]:
         try:
             cmdline = (proc / 'cmdline').read_bytes().replace(b'\0', b' ').decode(errors='replace')
             state = (proc / 'stat').read_text().rsplit(')', 1)[1].split()[0]
+            environ = (proc / 'environ').read_bytes().split(b'\0')
         except (FileNotFoundError, ProcessLookupError, PermissionError):
             continue
-        if '/lib/roboroos_' in cmdline and state != 'Z':
-            found.append(f'{proc.name}: {cmdline.strip()}')
+        domain = next((e[len(b'ROS_DOMAIN_ID='):].decode() for e in environ
+                       if e.startswith(b'ROS_DOMAIN_ID=')), None)
+        if '/lib/roboroos_' in cmdline and state != 'Z' and domain in _used_domains:
+            found.append(f'{proc.name} (domain {domain}): {cmdline.strip()}')
     return found
 
 

@@ -135,3 +135,56 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
     # Injected 80 ms plus planning and two DDS hops; never less than the injected delay.
     assert ages[0] >= DELAY_S - 0.001
     assert median < DELAY_S + 0.06, f'median frame age {median:.3f} s'
+
+
+def test_broadcast_loss_hits_every_receiver_alike(graph):
+    # rf_node alone, fed by the test; only broadcast loss: robots 1 and 2 miss the same packets.
+    graph.start('roboroos_maps', 'rf_node', params={
+        'delay_mean_s': 0.02, 'delay_jitter_s': 0.005, 'broadcast_loss_ratio': 0.3,
+        'receiver_loss_ratio': 0.0, 'seed': 11})
+    frames = graph.publisher('/vision/frame', VisionFrame)
+    commands = graph.publisher('/maps/commands', CommandList)
+    graph.wait_for_topic('/robot_2/rf/packet', timeout_s=30.0)
+    got = {1: {}, 2: {}}
+    lock = threading.Lock()
+
+    def keep(robot_id):
+        def on_packet(msg):
+            with lock:
+                got[robot_id][msg.sequence] = time_to_s(msg.header.stamp)
+        return on_packet
+
+    subscriptions = [graph.node.create_subscription(RfPacket, f'/robot_{i}/rf/packet', keep(i),
+                                                    10) for i in (1, 2)]
+    deadline = time.monotonic() + 10.0
+    while not all(s.get_publisher_count() >= 1 for s in subscriptions):
+        assert time.monotonic() < deadline, 'probe subscriptions never matched rf_node'
+        time.sleep(0.05)
+    sent = 60
+    for index in range(sent):
+        stamp_s = time.time()
+        frames.publish(make_frame(index, stamp_s))
+        msg = CommandList(frame_number=index)
+        msg.header.stamp = s_to_time(stamp_s)
+        msg.commands = [PlannerCommand(robot_id=i, command=PlannerCommand.HALT) for i in range(5)]
+        commands.publish(msg)
+        time.sleep(0.04)
+    time.sleep(0.5)
+    for subscription in subscriptions:
+        graph.node.destroy_subscription(subscription)
+    graph.check_alive()
+    with lock:
+        assert got[1] and got[2], 'no packet reached robot 1 or robot 2'
+        # Compare from the first packet both subscriptions could have seen.
+        first = max(min(got[1]), min(got[2]))
+        seen = {i: {s for s in got[i] if s >= first} for i in (1, 2)}
+        assert seen[1] == seen[2], ('broadcast loss must be the same for every receiver: '
+                                    f'only 1: {sorted(seen[1] - seen[2])}, '
+                                    f'only 2: {sorted(seen[2] - seen[1])}')
+        span = sent - first
+        received = len(seen[1])
+        assert 0 < received < span, f'{received} of {span} packets: no loss, or all lost'
+        # Loss 0.3: 0.7 * span expected, within 4 standard deviations (+1 for the first one).
+        assert abs(received - 0.7 * span) < 4 * math.sqrt(span * 0.3 * 0.7) + 1
+        for sequence, stamp_s in got[1].items():
+            assert got[2][sequence] == stamp_s   # one transmission, one stamp

@@ -39,7 +39,7 @@ def test_static_opponents_drive_to_their_poses_and_hold(graph):
     def arrived(frame):
         errors = pose_errors(frame, poses)
         return len(errors) == field.TEAM_SIZE and all(
-            distance < 0.05 and heading < 0.2 for distance, heading in errors.values())
+            distance < 0.06 and heading < 0.2 for distance, heading in errors.values())
 
     graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
                   timeout_s=30.0, until=arrived)

@@ -102,63 +102,126 @@ def test_status_grid_rejections_and_no_link(graph):
         block.close()
 
 
-SCENARIO = """name: robot_goto_test
-description: our robot 1 west of an opponent parked on the centre spot; everyone else far.
-ball: {x_m: 1.1, y_m: 0.62}
-robots:
-  - {team: ours, id: 0, x_m: -1.25, y_m: 0.0, heading_rad: 0.0}
-  - {team: ours, id: 1, x_m: -0.55, y_m: 0.0, heading_rad: 0.0}
-  - {team: ours, id: 2, x_m: -1.1, y_m: 0.62, heading_rad: 0.0}
-  - {team: ours, id: 3, x_m: -1.1, y_m: -0.62, heading_rad: 0.0}
-  - {team: ours, id: 4, x_m: -0.8, y_m: -0.62, heading_rad: 0.0}
-  - {team: theirs, id: 0, x_m: 1.25, y_m: 0.0, heading_rad: 3.14159}
-  - {team: theirs, id: 1, x_m: 0.0, y_m: 0.0, heading_rad: 1.5708}
-  - {team: theirs, id: 2, x_m: 0.8, y_m: 0.62, heading_rad: 0.0}
-  - {team: theirs, id: 3, x_m: 0.8, y_m: -0.62, heading_rad: 0.0}
-  - {team: theirs, id: 4, x_m: 1.1, y_m: -0.62, heading_rad: 0.0}
-"""
+def scenario_yaml(me, ball, parked) -> str:
+    """Our robot 1 at me (x, y, heading), an opponent parked at parked, everyone else far."""
+    far = [('ours', 0, -1.25, 0.0), ('ours', 2, -1.1, 0.62), ('ours', 3, -1.1, -0.62),
+           ('ours', 4, -0.8, -0.62), ('theirs', 0, 1.25, 0.0), ('theirs', 2, 0.8, 0.62),
+           ('theirs', 3, 0.8, -0.62), ('theirs', 4, 1.1, -0.62)]
+    lines = ['name: robot_node_test', 'description: robot 1 and one parked opponent',
+             f'ball: {{x_m: {ball[0]}, y_m: {ball[1]}}}', 'robots:',
+             f'  - {{team: ours, id: 1, x_m: {me[0]}, y_m: {me[1]}, heading_rad: {me[2]}}}',
+             f'  - {{team: theirs, id: 1, x_m: {parked[0]}, y_m: {parked[1]}, '
+             'heading_rad: 1.5708}']
+    lines += [f'  - {{team: {t}, id: {i}, x_m: {x}, y_m: {y}, heading_rad: 0.0}}'
+              for t, i, x, y in far]
+    return '\n'.join(lines) + '\n'
+
+
+class SimulatedMatch:
+    """sim_node + robot_node 1; the test plays vision, MAPS and radio from ground truth."""
+
+    def __init__(self, graph, tmp_path, me, ball, parked):
+        scenario = tmp_path / 'robot_node_test.yaml'
+        scenario.write_text(scenario_yaml(me, ball, parked))
+        run_id = f's{os.getpid()}'
+        self.graph = graph
+        graph.start('roboroos_sim', 'sim_node', params={'scenario': str(scenario),
+                                                        'hw_run_id': run_id})
+        graph.wait_for_topic('/sim/ground_truth', timeout_s=20.0)
+        graph.start('roboroos_robot', 'robot_node', namespace=f'/robot_{ROBOT_ID}',
+                    params={'robot_id': ROBOT_ID, 'hw_run_id': run_id})
+        graph.wait_for_topic(f'/robot_{ROBOT_ID}/status', timeout_s=20.0)
+        self.publisher = graph.publisher(f'/robot_{ROBOT_ID}/rf/packet', RfPacket)
+        self.latest: list[VisionFrame] = []
+        self.frames = 0
+        self.statuses: list[RobotStatus] = []
+        graph.node.create_subscription(VisionFrame, '/sim/ground_truth', self._on_truth, 10)
+        graph.node.create_subscription(RobotStatus, f'/robot_{ROBOT_ID}/status',
+                                       self.statuses.append, 10)
+        self.watchers = []
+
+    def _on_truth(self, frame: VisionFrame) -> None:
+        self.frames += 1
+        self.latest[:] = [frame]
+        for watcher in self.watchers:
+            watcher(frame)
+
+    def run(self, command, done: threading.Event, timeout_s: float) -> None:
+        """Send 25 Hz packets built from the newest ground truth until done or timeout."""
+        deadline = time.monotonic() + timeout_s
+        sequence = 0
+        while not done.is_set() and time.monotonic() < deadline:
+            self.graph.check_alive()
+            time.sleep(0.04)
+            if not self.latest:
+                continue
+            frame = self.latest[0]
+            sequence += 1
+            packet = make_packet(sequence, self.graph.node.get_clock().now().to_msg(),
+                                 list(frame.robots), (frame.ball.x, frame.ball.y), command)
+            age_ns = max(0, time.time_ns() - (frame.header.stamp.sec * 10**9
+                                              + frame.header.stamp.nanosec))
+            packet.frame_age.sec, packet.frame_age.nanosec = divmod(age_ns, 10**9)
+            self.publisher.publish(packet)
+
+    def report(self) -> str:
+        me = None
+        if self.latest:
+            me = [r for r in self.latest[0].robots if r.team == 0 and r.id == ROBOT_ID][0]
+            me = (round(me.x, 3), round(me.y, 3), round(me.heading, 2))
+        ball = (round(self.latest[0].ball.x, 3), round(self.latest[0].ball.y, 3)) \
+            if self.latest else None
+        trail = [(m.mode, m.schema, m.kick_case, m.next_cell_x, m.next_cell_y,
+                  round(m.compensated_pose.x, 3), round(m.compensated_pose.y, 3),
+                  round(m.compensated_pose.theta, 2)) for m in self.statuses[-8:]]
+        rejected = self.statuses[-1].packets_rejected if self.statuses else None
+        return (f'truth robot {me} ball {ball}; {self.frames} frames; rejected {rejected}; '
+                f'last statuses (mode, schema, kick case, next cell, pose) {trail}'
+                + self.graph._logs())
+
+
+def _robot(frame, team, robot_id):
+    return [r for r in frame.robots if r.team == team and r.id == robot_id][0]
 
 
 def test_goto_around_a_parked_robot_with_the_simulator(graph, tmp_path):
-    scenario = tmp_path / 'robot_goto.yaml'
-    scenario.write_text(SCENARIO)
-    run_id = f's{os.getpid()}'
-    graph.start('roboroos_sim', 'sim_node', params={'scenario': str(scenario),
-                                                    'hw_run_id': run_id})
-    graph.wait_for_topic('/sim/ground_truth', timeout_s=20.0)
-    graph.start('roboroos_robot', 'robot_node', namespace=f'/robot_{ROBOT_ID}',
-                params={'robot_id': ROBOT_ID, 'hw_run_id': run_id})
-    graph.wait_for_topic(f'/robot_{ROBOT_ID}/status', timeout_s=20.0)
-    publisher = graph.publisher(f'/robot_{ROBOT_ID}/rf/packet', RfPacket)
+    parked = (0.0, 0.0)
+    match = SimulatedMatch(graph, tmp_path, (-0.55, 0.0, 0.0), (1.1, 0.62), parked)
     goal = field.world_to_cell(0.6, 0.0)
-    latest: list[VisionFrame] = []
     closest = [math.inf]
     reached = threading.Event()
 
-    def on_truth(frame: VisionFrame) -> None:
-        latest[:] = [frame]
-        me = [r for r in frame.robots if r.team == 0 and r.id == ROBOT_ID][0]
-        parked = [r for r in frame.robots if r.team == 1 and r.id == 1][0]
-        closest[0] = min(closest[0], math.hypot(me.x - parked.x, me.y - parked.y))
+    def watch(frame: VisionFrame) -> None:
+        me = _robot(frame, 0, ROBOT_ID)
+        closest[0] = min(closest[0], math.hypot(me.x - parked[0], me.y - parked[1]))
         if field.in_field(me.x, me.y) and field.world_to_cell(me.x, me.y) == goal:
             reached.set()
 
-    graph.node.create_subscription(VisionFrame, '/sim/ground_truth', on_truth, 10)
-    deadline = time.monotonic() + 30.0
-    sequence = 0
-    while not reached.is_set() and time.monotonic() < deadline:
-        graph.check_alive()
-        time.sleep(0.04)
-        if not latest:
-            continue
-        frame = latest[0]
-        sequence += 1
-        packet = make_packet(sequence, graph.node.get_clock().now().to_msg(),
-                             list(frame.robots), (frame.ball.x, frame.ball.y), goto(goal))
-        age_ns = max(0, time.time_ns() - (frame.header.stamp.sec * 10**9
-                                          + frame.header.stamp.nanosec))
-        packet.frame_age.sec, packet.frame_age.nanosec = divmod(age_ns, 10**9)
-        publisher.publish(packet)
+    match.watchers.append(watch)
+    match.run(goto(goal), reached, timeout_s=30.0)
     assert reached.is_set(), (f'robot {ROBOT_ID} did not reach cell ({goal.col}, {goal.row}) '
-                              f'in 30 s; closest approach to the parked robot {closest[0]:.3f} m')
+                              f'in 30 s; closest approach to the parked robot {closest[0]:.3f} m; '
+                              + match.report())
     assert closest[0] > (field.ROBOT_LENGTH_M + field.ROBOT_WIDTH_M) / 2.0
+
+
+def test_kick_sends_the_ball_toward_the_target_with_the_simulator(graph, tmp_path):
+    """The robot starts beside and behind the ball; it must get behind it and kick it on."""
+    ball = (0.0, 0.0)
+    match = SimulatedMatch(graph, tmp_path, (-0.5, 0.35, 0.0), ball, (0.0, -0.55))
+    target = (field.FIELD_LENGTH_M / 2.0, 0.0)
+    kicked = threading.Event()
+    cases = set()
+    match.graph.node.create_subscription(RobotStatus, f'/robot_{ROBOT_ID}/status',
+                                         lambda m: cases.add(m.kick_case), 10)
+
+    def watch(frame: VisionFrame) -> None:
+        if frame.ball.x > ball[0] + 0.3:
+            kicked.set()
+
+    match.watchers.append(watch)
+    command = PlannerCommand(robot_id=ROBOT_ID, command=PlannerCommand.KICK, x=target[0],
+                             y=target[1])
+    match.run(command, kicked, timeout_s=30.0)
+    assert kicked.is_set(), f'ball not kicked 0.3 m toward {target} in 30 s; ' + match.report()
+    assert 4 in cases and 1 in cases

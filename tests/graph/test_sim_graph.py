@@ -6,7 +6,7 @@ import pytest
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
-from roboroos_common import hardware_topics, robot_hardware, topics
+from roboroos_common import hardware_interface, hardware_topics, robot_hardware, topics
 from roboroos_msgs.msg import RobotObservation, VisionFrame
 from roboroos_msgs.srv import PlaceObjects
 
@@ -98,3 +98,33 @@ def test_topic_backend_carries_pwm_and_counts(graph):
     time.sleep(0.3)
     b = robot_side.read_encoders()
     assert abs(b.left_counts - a.left_counts) < 50
+
+
+def test_shm_backend_serves_pwm_and_counts_and_times_out(graph):
+    run_id = f'graphshm{graph.domain_id}'
+    graph.start('roboroos_sim', 'sim_node', params={'hw_run_id': run_id})
+    graph.collect(topics.GROUND_TRUTH, VisionFrame, count=1, qos=RELIABLE)
+    block = hardware_interface.SharedHardwareBlock(
+        hardware_interface.block_name(run_id, 'ours', 1), create=False)
+    try:
+        start = block.read_encoders()
+        assert abs(start.sample_time_ns - time.time_ns()) < 1e9   # fresh: the sim is stepping
+        end_time = time.monotonic() + 0.8
+        while time.monotonic() < end_time:
+            block.write_pwm(0.4, 0.2, time.time_ns())
+            time.sleep(0.001)
+        driving = block.read_encoders()
+        joints = graph.collect('/robot_1/joint_states', JointState, count=1, qos=RELIABLE)[0]
+        left_m = (driving.left_counts - start.left_counts) * robot_hardware.METRES_PER_COUNT
+        right_m = (driving.right_counts - start.right_counts) * robot_hardware.METRES_PER_COUNT
+        assert left_m > 0.3 and right_m > 0.1 and left_m > right_m
+        # the robot node "dies": its last command ages out and the wheels stop
+        time.sleep(1.0)
+        a = block.read_encoders()
+        time.sleep(0.3)
+        b = block.read_encoders()
+        assert b.sample_time_ns > a.sample_time_ns
+        assert abs(b.left_counts - a.left_counts) < 50
+        assert list(joints.effort) in ([pytest.approx(0.4), pytest.approx(0.2)], [0.0, 0.0])
+    finally:
+        block.close()

@@ -3,10 +3,10 @@ import math
 
 import numpy as np
 import pytest
-from roboroos_robot.flood_fill import SQRT2, GoalBlockedError, UnreachableError
 
 from roboroos_common import field
 from roboroos_robot import flood_fill, occupancy_grid
+from roboroos_robot.flood_fill import SQRT2, GoalBlockedError, UnreachableError
 
 ROWS, COLS = field.GRID_ROWS, field.GRID_COLS
 

@@ -2,12 +2,12 @@
 import math
 
 import pytest
-from roboroos_robot.kicking import KickCase
-from roboroos_robot.path_integration import Pose
-from roboroos_robot.schemas import SchemaKind
 
 from roboroos_common import field, robot_hardware
 from roboroos_robot import goalkeeper, kicking, navigation
+from roboroos_robot.kicking import KickCase
+from roboroos_robot.path_integration import Pose
+from roboroos_robot.schemas import SchemaKind
 
 CONFIG = kicking.KickConfig()
 NAV = navigation.NavConfig()

@@ -297,3 +297,21 @@ def test_open_for_pass_term_penalises_points_behind_an_opponent():
                                            config)
     # Relative to the same two points without the opponent, the blocked one got worse.
     assert behind[0] - no_opponent[0] > beside[0] - no_opponent[1] + 0.1
+
+
+def test_a_defender_emerges_between_ball_and_goal_when_the_ball_is_in_our_half():
+    theirs = [(-0.4, 0.1, 3.0), (-0.7, -0.3, 3.0), (0.3, 0.5, 3.0), (0.9, 0.0, 3.0),
+              (1.3, 0.0, 3.0)]
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (-0.2, 0.3, 0.0), (0.3, -0.3, 0.0),
+                             (0.6, 0.4, 0.0), (-0.6, 0.0, 0.0)], theirs=theirs,
+                       ball=(-0.6, 0.35))
+    plan = Planner().plan(world, PLAY)
+    ball = np.array([-0.6, 0.35])
+    goal = np.array(potential_field.OUR_GOAL_XY)
+    gaps = []
+    for command in plan.commands[1:]:
+        if command.kind == CommandKind.GOTO:
+            centre = np.array(field.cell_centre(field.Cell(int(command.x), int(command.y))))
+            if centre[0] < ball[0]:
+                gaps.append(float(potential_field.segment_distance(centre, goal, ball)))
+    assert gaps and min(gaps) < 0.15, 'no field robot covers the ball-goal line'

@@ -96,3 +96,12 @@ def test_bad_ids_teams_duplicates_and_non_finite_stamp():
     assert any('robots[3] (ours 1): duplicate' in p for p in result.problems)
     assert result.world.ours[1].x_m == 0.1
     assert tracker.update(make_frame(math.nan)).world is None
+
+
+def test_robot_in_a_goal_mouth_is_off_the_table_like_the_robots_packet_check():
+    tracker = WorldTracker(position_tolerance_m=0.05)
+    tracker.update(make_frame(1.0, [make_robot(x_m=1.2)]))
+    result = tracker.update(make_frame(1.04, [make_robot(x_m=1.5)]))
+    assert result.problems and result.world.ours[1].x_m == 1.2
+    edge = tracker.update(make_frame(1.08, [make_robot(x_m=1.40)]))
+    assert edge.problems == () and edge.world.ours[1].x_m == 1.40

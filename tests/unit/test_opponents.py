@@ -10,6 +10,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+
+from roboroos_common import field, robot_hardware
 from roboroos_sim.opponents import (
     ChaserStrategy,
     ControllerConfig,
@@ -19,9 +21,8 @@ from roboroos_sim.opponents import (
     Target,
     UnknownStrategyError,
     WanderStrategy,
-    deadband_ratio,
+    drive_model,
     make_strategy,
-    top_speed_mps,
 )
 from roboroos_sim.referee import (
     TEAM_OURS,
@@ -34,8 +35,6 @@ from roboroos_sim.referee import (
     WorldState,
 )
 
-from roboroos_common import field, robot_hardware
-
 DT_S = 0.01
 LAG_S = 0.05
 HALF_L = field.FIELD_LENGTH_M / 2.0
@@ -47,10 +46,7 @@ def make_pose(robot_id, x_m, y_m, heading_rad=math.pi, team=TEAM_THEIRS):
 
 
 def settled_speed_mps(robot_id, pwm):
-    deadband = deadband_ratio(robot_id, ControllerConfig())
-    if abs(pwm) <= deadband:
-        return 0.0
-    return math.copysign(top_speed_mps(robot_id) * (abs(pwm) - deadband) / (1.0 - deadband), pwm)
+    return drive_model(robot_id).settled_speed_mps(pwm)
 
 
 class KinematicField:
@@ -58,7 +54,7 @@ class KinematicField:
 
     def __init__(self, poses, ball=(0.0, 0.0), ours=()):
         self.poses = {p.robot_id: p for p in poses}
-        self.wheels = {p.robot_id: (0.0, 0.0) for p in poses}
+        self.wheels = {p.robot_id: (0.0, 0.0) for p in poses}   # (v, omega)
         self.ours = tuple(ours)
         self.ball = BallState(*ball)
         self.time_s = 0.0
@@ -67,15 +63,16 @@ class KinematicField:
         return WorldState(self.time_s, tuple(self.poses.values()) + self.ours, self.ball)
 
     def apply(self, commands, dt_s=DT_S):
-        track = robot_hardware.WHEEL_TRACK_M
+        gain = dt_s / (LAG_S + dt_s)
         for robot_id, pwm in commands.items():
-            left, right = self.wheels[robot_id]
-            gain = dt_s / (LAG_S + dt_s)
-            left += gain * (settled_speed_mps(robot_id, pwm.left) - left)
-            right += gain * (settled_speed_mps(robot_id, pwm.right) - right)
-            self.wheels[robot_id] = (left, right)
+            model = drive_model(robot_id)
+            v_now, omega_now = self.wheels[robot_id]
+            v_settled = model.settled_speed_mps((pwm.left + pwm.right) / 2.0)
+            omega_settled = model.settled_turn_radps((pwm.right - pwm.left) / 2.0, v_now)
+            v = v_now + gain * (v_settled - v_now)
+            omega = omega_now + gain * (omega_settled - omega_now)
+            self.wheels[robot_id] = (v, omega)
             pose = self.poses[robot_id]
-            v, omega = (left + right) / 2.0, (right - left) / track
             heading = field.wrap_angle(pose.heading_rad + omega * dt_s)
             self.poses[robot_id] = replace(
                 pose, x_m=pose.x_m + v * math.cos(heading) * dt_s,
@@ -117,8 +114,7 @@ def make_team(name, **changes):
 @pytest.mark.parametrize('goal', [(0.5, 0.3, 0.0), (-0.4, -0.2, math.pi / 2.0),
                                   (0.0, 0.0, -math.pi)])
 def test_controller_reaches_pose_and_stops(goal):
-    config = ControllerConfig()
-    controller = DiffDriveController(config, top_speed_mps(1), deadband_ratio(1, config))
+    controller = DiffDriveController(ControllerConfig(), drive_model(1))
     sim = KinematicField([make_pose(1, 0.0, 0.0, 0.0)])
     sim.poses[1] = make_pose(1, 0.0, -0.3, 0.3)
     target = Target(*goal, speed_mps=1.0)
@@ -131,14 +127,13 @@ def test_controller_reaches_pose_and_stops(goal):
 
 
 def test_controller_feed_forward_pwm_matches_cruise_speed():
-    config = ControllerConfig()
-    controller = DiffDriveController(config, top_speed_mps(2), deadband_ratio(2, config))
+    controller = DiffDriveController(ControllerConfig(), drive_model(2))
     pose = make_pose(2, 0.0, 0.0, 0.0)
     target = Target(10.0, 0.0, None, 1.0)   # far ahead, straight
     for _ in range(200):
         pwm = controller.step(pose, target, DT_S)
     assert settled_speed_mps(2, pwm.left) == pytest.approx(1.0)
-    deadband = config.field_deadband_ratio
+    deadband = drive_model(2).deadband_ratio
     assert pwm.left == pytest.approx(
         deadband + (1.0 - deadband) / robot_hardware.FIELD_TOP_SPEED_MPS)
     assert pwm.right == pytest.approx(pwm.left)
@@ -146,17 +141,17 @@ def test_controller_feed_forward_pwm_matches_cruise_speed():
 
 def test_controller_ramps_no_faster_than_accel_limit():
     config = ControllerConfig(accel_mps2=3.0)
-    controller = DiffDriveController(config, top_speed_mps(2))
+    controller = DiffDriveController(config, drive_model(2))
     pose = make_pose(2, 0.0, 0.0, 0.0)
     speeds = []
     for _ in range(5):
         pwm = controller.step(pose, Target(10.0, 0.0, None, 3.0), 0.01)
-        speeds.append(pwm.left * robot_hardware.FIELD_TOP_SPEED_MPS)
+        speeds.append(settled_speed_mps(2, pwm.left))
     assert speeds == pytest.approx([0.03, 0.06, 0.09, 0.12, 0.15])
 
 
 def test_controller_drives_backwards_to_a_point_behind():
-    controller = DiffDriveController(ControllerConfig(), top_speed_mps(0))
+    controller = DiffDriveController(ControllerConfig(), drive_model(0))
     pose = make_pose(0, 1.2, 0.0, math.pi / 2.0)
     for _ in range(20):
         pwm = controller.step(pose, Target(1.2, -0.2, math.pi / 2.0, 1.0), DT_S)
@@ -221,8 +216,9 @@ def test_wander_stays_on_the_field_and_keeps_moving():
     assert np.all(travelled[1:] > 10.0), travelled     # ~0.5 m/s for 60 s, minus turns
     speeds = np.linalg.norm(np.diff(track, axis=0), axis=2) / DT_S
     assert np.max(speeds[:, 1:]) < 0.6
-    keeper_x = track[:, 0, 0]
-    assert np.all(keeper_x > HALF_L - field.DEFENCE_AREA_DEPTH_M - 0.1)
+    keeper_x = track[:, 0, 0]   # the keeper wanders in front of its goal (detours aside)
+    assert np.all(keeper_x > HALF_L - 2.0 * field.DEFENCE_AREA_DEPTH_M)
+    assert np.mean(keeper_x > HALF_L - field.DEFENCE_AREA_DEPTH_M) > 0.8
 
 
 def test_wander_waypoints_avoid_walls_and_defence_areas():
@@ -261,6 +257,15 @@ def test_chaser_goes_round_a_ball_it_is_in_front_of():
     pose = make_pose(1, -0.3, 0.0, 0.0)      # between the ball and our goal
     target = strategy.attack_target(pose, (0.0, 0.0))
     assert abs(target.y_m) > 0.1             # a detour beside the ball, not through it
+
+
+def test_chaser_pushes_along_the_side_wall_when_it_cannot_get_behind():
+    strategy = ChaserStrategy(StrategyConfig())
+    ball_xy = (-0.5, HALF_W - 0.04)          # against the +y wall
+    target = strategy.attack_target(make_pose(1, 0.0, 0.3, math.pi), ball_xy)
+    assert field.in_field(target.x_m, target.y_m, margin_m=field.ROBOT_WIDTH_M / 2.0)
+    assert target.x_m > ball_xy[0] + 0.1 and abs(target.y_m - ball_xy[1]) < 0.06
+    assert target.heading_rad == pytest.approx(math.pi)
 
 
 def test_chaser_attacker_switch_has_hysteresis():

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+
 from roboroos_robot.path_integration import PathIntegrator, Pose
 
 

@@ -2,6 +2,9 @@
 import math
 
 import pytest
+
+from roboroos_common import field
+from roboroos_robot import cognition, packet_checks
 from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.packet_checks import (
     BallReport,
@@ -13,9 +16,6 @@ from roboroos_robot.packet_checks import (
 )
 from roboroos_robot.path_integration import PathIntegrator
 from roboroos_robot.schemas import SchemaKind
-
-from roboroos_common import field
-from roboroos_robot import cognition, packet_checks
 
 ROBOT_ID = 2
 

@@ -3,9 +3,9 @@ import math
 
 import numpy as np
 import pytest
-from roboroos_robot.schemas import Odometry, SchemaKind, SchemaRunner
 
 from roboroos_robot import schemas
+from roboroos_robot.schemas import Odometry, SchemaKind, SchemaRunner
 
 LIMITS = schemas.RunnerLimits(forward_decel_mps2=2.0, rotation_decel_radps2=20.0)
 

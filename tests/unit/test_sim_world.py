@@ -4,7 +4,7 @@ import math
 import pytest
 
 from roboroos_common import field, robot_hardware
-from roboroos_sim import drive_model, world
+from roboroos_sim import drive_model, scenario, world
 
 DT_S = 0.001
 
@@ -199,6 +199,21 @@ def test_place_zeroes_velocities_and_snapshot_is_plain_data():
         w.place_ball(float('nan'), 0.0)
     with pytest.raises(world.WorldError):
         w.step(0.0)
+
+
+def test_place_moves_several_robots_and_the_ball():
+    w = world.World()
+    w.place([scenario.PlacedRobot('ours', 4, 0.2, 0.3, 0.5),
+             scenario.PlacedRobot('theirs', 0, 1.2, 0.0, 3.0)], (-0.3, -0.1))
+    assert (w.robot_state('ours', 4).x_m, w.robot_state('theirs', 0).x_m) == (0.2, 1.2)
+    assert (w.ball_state().x_m, w.ball_state().y_m) == (-0.3, -0.1)
+
+
+def test_goalkeepers_are_id_zero_of_each_team():
+    w = world.World()
+    kinds = {key: w.robot_spec(*key).kind for key in w.robot_keys()}
+    assert kinds[('ours', 0)] == kinds[('theirs', 0)] == 'goalkeeper'
+    assert {kinds[key] for key in kinds if key[1] != 0} == {'field'}
 
 
 def test_nan_pwm_stops_the_motor():

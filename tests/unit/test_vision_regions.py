@@ -8,11 +8,19 @@ from roboroos_common import appearance
 from roboroos_common.camera_model import CameraModel
 from roboroos_sim.camera_render import Lighting, RobotPose, render_frame
 from roboroos_vision.lighting import estimate_light, nominal_light
-from roboroos_vision.regions import (RegionConfig, detect_ours_in_region, find_ball,
-                                     find_markers, find_opponents, grow_region, prepare_frame,
-                                     solid_mask)
+from roboroos_vision.regions import (
+    RegionConfig,
+    detect_ours_in_region,
+    find_ball,
+    find_markers,
+    find_opponents,
+    grow_region,
+    prepare_frame,
+    solid_mask,
+)
 
 CAMERA = CameraModel()
+QUIET = Lighting(noise_std=1.0)
 CONFIG = RegionConfig()
 
 
@@ -22,7 +30,7 @@ def make_field_image() -> np.ndarray:
     return image
 
 
-def render(robots, ball=None, lighting=Lighting(noise_std=1.0), seed=0) -> np.ndarray:
+def render(robots, ball=None, lighting=QUIET, seed=0) -> np.ndarray:
     return render_frame(robots, ball, lighting, np.random.default_rng(seed), CAMERA)
 
 
@@ -133,7 +141,7 @@ def test_touching_robots_in_one_region_are_both_found():
     frame = prepared(image)
     region = grow_region(frame, CAMERA.field_to_pixel(0.0, 0.06), 25.0, CONFIG)
     detections = detect_ours_in_region(frame, region, CONFIG, CAMERA)
-    found = sorted((round(d.y_m, 3) for d in detections))
+    found = sorted(round(d.y_m, 3) for d in detections)
     assert found == [0.0, 0.125]
 
 

@@ -6,15 +6,24 @@ import pytest
 
 from roboroos_common.camera_model import CameraModel
 from roboroos_sim.camera_render import LIGHTING_PROFILES, Lighting, RobotPose, render_frame
-from roboroos_vision.tracker import (LOST_TRACK, NEW_TRACK, SUSPECTED_SWAP, SWAP_RECOVERED,
-                                     BadImage, Odometry, Tracker, TrackerConfig,
-                                     _best_assignment)
+from roboroos_vision.tracker import (
+    LOST_TRACK,
+    NEW_TRACK,
+    SUSPECTED_SWAP,
+    SWAP_RECOVERED,
+    BadImage,
+    Odometry,
+    Tracker,
+    TrackerConfig,
+    _best_assignment,
+)
 
 CAMERA = CameraModel()
+QUIET = Lighting(noise_std=1.0)
 DT_S = 0.04
 
 
-def render(robots, ball=None, lighting=Lighting(noise_std=1.0), rng=None):
+def render(robots, ball=None, lighting=QUIET, rng=None):
     rng = rng if rng is not None else np.random.default_rng(0)
     return render_frame(robots, ball, lighting, rng, CAMERA)
 

@@ -21,7 +21,7 @@ maps_node:
     attack_gain: 1.0  # Field: pull toward the opponent goal (unitless)
     support_gain: 1.5  # Field: pull toward the ring of support_radius_m around the ball (unitless)
     support_radius_m: 0.4  # Field: preferred distance from the ball (m)
-    defend_gain: 1.5  # Field: pull onto the ball-to-our-goal line (unitless)
+    defend_gain: 3.0  # Field: pull onto the ball-to-our-goal line (unitless)
     spacing_gain: 0.8  # Field: push away from teammates (unitless)
     spacing_sigma_m: 0.25  # Field: width of the teammate push (m)
     opponent_gain: 0.4  # Field: push away from opponents (unitless)

@@ -391,7 +391,10 @@ class Planner:
                          if c >= self.config.pass_clearance_m]
             if receivers:
                 receiver = max(receivers, key=lambda entry: entry[:2])[2]
-                return receiver.x_m, receiver.y_m
+                return (min(max(receiver.x_m, -field.FIELD_LENGTH_M / 2.0),
+                            field.FIELD_LENGTH_M / 2.0),
+                        min(max(receiver.y_m, -field.FIELD_WIDTH_M / 2.0),
+                            field.FIELD_WIDTH_M / 2.0))
         return shot_xy
 
     def _zone_mask(self, kickoff: bool) -> np.ndarray:

@@ -39,7 +39,7 @@ class FieldConfig:
     attack_gain: float = 1.0
     support_gain: float = 1.5
     support_radius_m: float = 0.40
-    defend_gain: float = 1.5
+    defend_gain: float = 3.0
     spacing_gain: float = 0.8
     spacing_sigma_m: float = 0.25
     opponent_gain: float = 0.4

@@ -124,23 +124,20 @@ def make_world(ours=(), theirs=(), ball=None, stamp_s: float = 0.0,
 
 
 def robot_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
-    """A robot centre can be on the table (within tolerance_m of its edge) or in a goal mouth."""
-    if not (math.isfinite(x_m) and math.isfinite(y_m)):
-        return False
-    if field.in_field(x_m, y_m, margin_m=-tolerance_m):
-        return True
-    return _in_goal_box(x_m, y_m, tolerance_m)
+    """A robot centre must be on the table, within tolerance_m beyond its edge at most.
+
+    The same rule as the robot's packet check (roboroos_robot.packet_checks, pose_margin_m), so
+    a pose accepted here never gets a whole packet rejected on the robot.
+    """
+    return field.in_field(x_m, y_m, margin_m=-tolerance_m)
 
 
 def ball_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
-    """The ball can be on the table or inside either goal (a goal is scored there)."""
-    return robot_position_ok(x_m, y_m, tolerance_m)
-
-
-def _in_goal_box(x_m: float, y_m: float, tolerance_m: float) -> bool:
-    half_length = field.FIELD_LENGTH_M / 2.0
-    return (half_length <= abs(x_m) <= half_length + field.GOAL_DEPTH_M + tolerance_m
-            and abs(y_m) <= field.GOAL_WIDTH_M / 2.0 + tolerance_m)
+    """The ball can be on the table (within tolerance_m) or inside either goal."""
+    if field.in_field(x_m, y_m, margin_m=-tolerance_m):
+        return True
+    return (math.isfinite(x_m) and field.in_goal_mouth_y(y_m)
+            and abs(x_m) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M)
 
 
 class WorldTracker:

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
 from rclpy.qos import qos_profile_system_default
-from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param, watch_config
 
 from roboroos_common import hardware_interface, robot_hardware, topics
+from roboroos_common.node_main import run_node
+from roboroos_common.params import declare_config, param, watch_config
 from roboroos_msgs.msg import RfPacket, RobotStatus
 
 from . import (
@@ -153,7 +153,7 @@ class RobotNode(Node):
         self._decision = self._cognition.no_link()
         self._frame_age_s = 0.0
         self._status_pub = self.create_publisher(RobotStatus, topics.ROBOT_STATUS, 10)
-        self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 10)
+        self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 1)
         self.create_subscription(RfPacket, topics.RF_PACKET, self._on_packet,
                                  qos_profile_system_default)
         self.create_timer(1.0 / config.status_rate_hz, self._on_status_timer)

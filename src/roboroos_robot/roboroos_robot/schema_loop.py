@@ -17,6 +17,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from roboroos_common import hardware_interface
+
 from . import schemas, servo
 from .path_integration import PathIntegrator
 
@@ -73,6 +75,7 @@ class SchemaLoop:
         self._state_lock = threading.Lock()
         self._tick_times: collections.deque[int] = collections.deque()
         self._ticks = 0
+        self.read_failures = 0
         self._last_tick_ns: int | None = None
         self._next_attach_ns = 0
         self._stop = threading.Event()
@@ -105,7 +108,10 @@ class SchemaLoop:
         next_ns = time.monotonic_ns()
         while not self._stop.is_set():
             now_ns = time.monotonic_ns()
-            self.tick(now_ns)
+            try:
+                self.tick(now_ns)
+            except Exception as error:  # noqa: BLE001 - the 1 kHz thread must never die
+                self._on_error(f'schema loop tick failed: {type(error).__name__}: {error}')
             next_ns += self._period_ns
             if next_ns < now_ns:          # fell behind (a stall): do not burst to catch up
                 next_ns = now_ns + self._period_ns
@@ -133,7 +139,13 @@ class SchemaLoop:
         dt_s = 0.0 if self._last_tick_ns is None else (now_ns - self._last_tick_ns) * 1e-9
         self._last_tick_ns = now_ns
         dt_s = min(dt_s, self._max_dt_s)
-        sample = self._hardware.read_encoders()
+        try:
+            sample = self._hardware.read_encoders()
+        except hardware_interface.HardwareInterfaceError as error:
+            # the writer was descheduled mid-write: keep the last PWM, try again next tick
+            self.read_failures += 1
+            self._on_error(f'encoder read failed ({self.read_failures} so far): {error}')
+            return
         if sample.sample_time_ns > 0:
             self._odometry.update(sample.left_counts, sample.right_counts, sample.sample_time_ns)
         odometry = self._odometry.odometry

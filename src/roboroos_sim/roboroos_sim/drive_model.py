@@ -163,6 +163,69 @@ def motor_torque_nm(spec: RobotSpec, pwm: float, wheel_radps: float) -> float:
     return spec.motors_per_wheel * gear * k * current_a
 
 
+class DriveModel:
+    """drive_forces() for one spec with its constants worked out once (the 1 kHz hot path)."""
+
+    def __init__(self, spec: RobotSpec):
+        self.spec = spec
+        m, inertia = spec.mass_kg, spec.moment_kgm2
+        r, j, d = spec.wheel_radius_m, spec.wheel_inertia_kgm2, spec.half_track_m
+        self._m, self._r, self._j, self._d = m, r, j, d
+        self._diag = 1.0 / m + d * d / inertia + r * r / j
+        self._off = 1.0 / m - d * d / inertia
+        self._det = self._diag * self._diag - self._off * self._off
+        self._limit = spec.traction_limit_n
+        # tau = n G k (pwm V - k G w) / R = volts_gain * pwm - emf_gain * w
+        self._volts_gain = (spec.motors_per_wheel * spec.gear_ratio * spec.motor_constant_nm_per_a
+                            * spec.supply_v / spec.winding_resistance_ohm)
+        self._emf_gain = (spec.motors_per_wheel * (spec.gear_ratio
+                                                   * spec.motor_constant_nm_per_a) ** 2
+                          / spec.winding_resistance_ohm)
+        self._skid_n = spec.skid_friction_ratio * spec.skid_normal_n
+        self._skid_offset = spec.skid_offset_m
+        self._scrub = spec.yaw_scrub_torque_nm
+
+    def step(self, vx_mps: float, vy_mps: float, wz_radps: float, left_radps: float,
+             right_radps: float, left_pwm: float, right_pwm: float, dt_s: float) -> tuple:
+        """(force_x, force_y, torque, left_radps', right_radps', left_slips, right_slips)."""
+        r, j, d, limit = self._r, self._j, self._d, self._limit
+        tau_l = self._volts_gain * _clamp_pwm(left_pwm) - self._emf_gain * left_radps
+        tau_r = self._volts_gain * _clamp_pwm(right_pwm) - self._emf_gain * right_radps
+        # Longitudinal: zero slip at both contacts after the step (left y=+d, right y=-d).
+        rhs_l = (left_radps * r - (vx_mps - wz_radps * d)) / dt_s + r * tau_l / j
+        rhs_r = (right_radps * r - (vx_mps + wz_radps * d)) / dt_s + r * tau_r / j
+        f_l = (self._diag * rhs_l - self._off * rhs_r) / self._det
+        f_r = (self._diag * rhs_r - self._off * rhs_l) / self._det
+        slipping_l = abs(f_l) > limit
+        slipping_r = abs(f_r) > limit
+        if slipping_l:
+            f_l = math.copysign(limit, f_l)
+        if slipping_r:
+            f_r = math.copysign(limit, f_r)
+        # Lateral: cancel the sideways velocity, within what the friction circle leaves.
+        lat_each = -self._m * vy_mps / (2.0 * dt_s)
+        room_l = math.sqrt(max(limit * limit - f_l * f_l, 0.0))
+        room_r = math.sqrt(max(limit * limit - f_r * f_r, 0.0))
+        force_x = f_l + f_r
+        force_y = max(-room_l, min(lat_each, room_l)) + max(-room_r, min(lat_each, room_r))
+        torque = d * (f_r - f_l)   # left at (0, +d): tau = -d f_l; right at (0, -d): +d f_r
+        # Skids at (+-s, 0): velocity (vx, vy +- wz s), Coulomb friction against it.
+        if self._skid_n > 0.0:
+            s = self._skid_offset
+            for sign in (1.0, -1.0):
+                uy = vy_mps + sign * wz_radps * s
+                gain = self._skid_n / max(math.hypot(vx_mps, uy), SKID_SLIP_MPS)
+                force_x -= gain * vx_mps
+                force_y -= gain * uy
+                torque -= sign * s * gain * uy
+        if self._scrub > 0.0:
+            torque -= self._scrub * wz_radps / max(abs(wz_radps), YAW_SLIP_RADPS)
+        return (force_x, force_y, torque,
+                left_radps + dt_s * (tau_l - r * f_l) / j,
+                right_radps + dt_s * (tau_r - r * f_r) / j,
+                slipping_l, slipping_r)
+
+
 def drive_forces(spec: RobotSpec, vx_mps: float, vy_mps: float, wz_radps: float,
                  left_radps: float, right_radps: float, left_pwm: float, right_pwm: float,
                  dt_s: float) -> DriveForces:
@@ -175,52 +238,5 @@ def drive_forces(spec: RobotSpec, vx_mps: float, vy_mps: float, wz_radps: float,
         left_pwm, right_pwm: duties in -1..1 (NaN counts as 0).
         dt_s: the step (s), > 0.
     """
-    m, inertia, r, j = spec.mass_kg, spec.moment_kgm2, spec.wheel_radius_m, spec.wheel_inertia_kgm2
-    d = spec.half_track_m
-    tau_l = motor_torque_nm(spec, left_pwm, left_radps)
-    tau_r = motor_torque_nm(spec, right_pwm, right_radps)
-    # Longitudinal: zero slip at both contacts after the step (left at y=+d, right at y=-d).
-    slip_l = left_radps * r - (vx_mps - wz_radps * d)
-    slip_r = right_radps * r - (vx_mps + wz_radps * d)
-    diag = 1.0 / m + d * d / inertia + r * r / j
-    off = 1.0 / m - d * d / inertia
-    rhs_l = slip_l / dt_s + r * tau_l / j
-    rhs_r = slip_r / dt_s + r * tau_r / j
-    det = diag * diag - off * off
-    f_l = (diag * rhs_l - off * rhs_r) / det
-    f_r = (diag * rhs_r - off * rhs_l) / det
-    limit = spec.traction_limit_n
-    slipping_l = abs(f_l) > limit
-    slipping_r = abs(f_r) > limit
-    if slipping_l:
-        f_l = math.copysign(limit, f_l)
-    if slipping_r:
-        f_r = math.copysign(limit, f_r)
-    # Lateral: cancel the sideways velocity, within what the friction circle leaves.
-    lat_each = -m * vy_mps / (2.0 * dt_s)
-    lat_l = max(-math.sqrt(max(limit * limit - f_l * f_l, 0.0)),
-                min(lat_each, math.sqrt(max(limit * limit - f_l * f_l, 0.0))))
-    lat_r = max(-math.sqrt(max(limit * limit - f_r * f_r, 0.0)),
-                min(lat_each, math.sqrt(max(limit * limit - f_r * f_r, 0.0))))
-    force_x = f_l + f_r
-    force_y = lat_l + lat_r
-    torque = d * (f_r - f_l)   # left at (0, +d): tau = -d f_l; right at (0, -d): +d f_r
-    # Skids at (+-s, 0): velocity (vx, vy +- wz s), Coulomb friction against it.
-    if spec.skid_friction_ratio > 0.0:
-        friction_n = spec.skid_friction_ratio * spec.skid_normal_n
-        s = spec.skid_offset_m
-        for sign in (1.0, -1.0):
-            ux, uy = vx_mps, vy_mps + sign * wz_radps * s
-            speed = math.hypot(ux, uy)
-            gain = friction_n / max(speed, SKID_SLIP_MPS)
-            fx, fy = -gain * ux, -gain * uy
-            force_x += fx
-            force_y += fy
-            torque += sign * s * fy
-    if spec.yaw_scrub_torque_nm > 0.0:
-        torque -= spec.yaw_scrub_torque_nm * wz_radps / max(abs(wz_radps), YAW_SLIP_RADPS)
-    return DriveForces(
-        force_x_n=force_x, force_y_n=force_y, torque_nm=torque,
-        left_wheel_radps=left_radps + dt_s * (tau_l - r * f_l) / j,
-        right_wheel_radps=right_radps + dt_s * (tau_r - r * f_r) / j,
-        left_slipping=slipping_l, right_slipping=slipping_r)
+    return DriveForces(*DriveModel(spec).step(vx_mps, vy_mps, wz_radps, left_radps, right_radps,
+                                              left_pwm, right_pwm, dt_s))

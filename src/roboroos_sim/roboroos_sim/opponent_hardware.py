@@ -12,12 +12,14 @@ could take some fields old and some new; every field is an aligned 8-byte value,
 is still a valid command of this or the previous period. Drop this module once the shared reader
 tolerates a descheduled writer.
 """
+import struct
+
 from roboroos_common import hardware_interface
 from roboroos_common.hardware_interface import SharedHardwareBlock
 
 _PWM = hardware_interface._PWM            # '<Qddq': sequence, left, right, write time (ns)
 _PWM_OFFSET = hardware_interface._PWM_OFFSET
-_SEQUENCE = hardware_interface.struct.Struct('<Q')
+_SEQUENCE = struct.Struct('<Q')
 
 
 class SingleCopyPwmBlock(SharedHardwareBlock):

@@ -22,8 +22,10 @@ the target point and distance d,
 driving backwards when the target is behind (|alpha| > pi/2, with hysteresis), then turning in
 place to the target heading. Wheel speeds v -+ omega b/2 (track b) are scaled to the robot's
 speed limit, rate-limited to accel_mps2 with the measured time step, and converted to PWM by
-feed-forward: the motor model settles at top_speed_mps for PWM 1.0 and (back-EMF, linear)
-above a deadband that balances the skid drag, so pwm = d + (1 - d) v_wheel / top_speed_mps.
+feed-forward (DriveModel): with back-EMF a motor settles at a speed linear in PWM above a
+deadband d that balances the constant drag, PWM 1.0 settling at the top speed, so the common
+PWM is d + (1 - d) v / v_top and the differential PWM (turning) likewise with its own measured
+deadband and top turn rate (the keeper's extra wheels scrub: it needs PWM 0.5 to turn at all).
 """
 import itertools
 import math
@@ -78,8 +80,6 @@ class ControllerConfig:
     heading_tolerance_rad: float = 0.08
     accel_mps2: float = 3.0               # wheel speed rate limit, below the traction limit
     min_speed_mps: float = 0.1            # creep speed for the last centimetres
-    field_deadband_ratio: float = 0.08    # PWM that just balances a field robot's skid drag
-    keeper_deadband_ratio: float = 0.0    # the keeper has no skids
     allow_reverse: bool = True
     reverse_hysteresis_rad: float = 0.3
 
@@ -90,38 +90,85 @@ class ControllerConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 errors.append(f'{name} {value} must be > 0')
-        for name in ('field_deadband_ratio', 'keeper_deadband_ratio'):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and 0.0 <= value < 0.5):
-                errors.append(f'{name} {value} must be in [0, 0.5)')
         if not self.resume_tolerance_m >= self.position_tolerance_m:
             errors.append(f'resume_tolerance_m {self.resume_tolerance_m} must be >= '
                           f'position_tolerance_m {self.position_tolerance_m}')
         return errors
 
 
-def top_speed_mps(robot_id: int) -> float:
-    """Speed (m/s) at which PWM 1.0 settles for this robot (the keeper is geared lower)."""
-    if robot_id == field.GOALKEEPER_ID:
-        return robot_hardware.GOALKEEPER_TOP_SPEED_MPS
-    return robot_hardware.FIELD_TOP_SPEED_MPS
+@dataclass(frozen=True)
+class DriveModel:
+    """How one robot kind's PWM maps to settled motion (the feed-forward's inverse model).
+
+    Common PWM p (both wheels alike) settles at v = v_top (p - d) / (1 - d) above the deadband d
+    that balances the constant drag; differential PWM q (right = +q, left = -q) settles at
+    omega = omega_top (q - d_turn) / (1 - d_turn). Measured on roboroos_sim.world
+    (scripts/measure_opponent_drive.py, docs/referee_opponents.md).
+    """
+
+    top_speed_mps: float
+    deadband_ratio: float
+    top_turn_radps: float
+    turn_deadband_ratio: float
+    turn_deadband_fade_mps: float   # the turn deadband fades out as the robot drives this fast
+
+    def settled_speed_mps(self, pwm: float) -> float:
+        """Linear speed at which a common PWM settles (the model the feed-forward inverts)."""
+        if abs(pwm) <= self.deadband_ratio:
+            return 0.0
+        return math.copysign(self.top_speed_mps * (abs(pwm) - self.deadband_ratio)
+                             / (1.0 - self.deadband_ratio), pwm)
+
+    def settled_turn_radps(self, pwm: float, speed_mps: float = 0.0) -> float:
+        """Turn rate at which a differential PWM settles, driving at speed_mps."""
+        deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
+        if abs(pwm) <= deadband:
+            return 0.0
+        return math.copysign(self.top_turn_radps * (abs(pwm) - deadband) / (1.0 - deadband),
+                             pwm)
+
+    def _turn_fade(self, speed_mps: float) -> float:
+        return max(0.0, 1.0 - abs(speed_mps) / self.turn_deadband_fade_mps)
+
+    def pwm_for(self, speed_mps: float, turn_radps: float) -> WheelPwm:
+        """PWM at which the robot settles at speed_mps and turn_radps (the inverse model).
+
+        The deadbands are faded in over the first 1 cm/s (0.2 rad/s), where the simulator's
+        friction is regularised, so that a zero command is a zero PWM.
+        """
+        common = (self.deadband_ratio * max(-1.0, min(1.0, speed_mps / 0.01))
+                  + (1.0 - self.deadband_ratio) * speed_mps / self.top_speed_mps)
+        turn_deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
+        differential = (turn_deadband * max(-1.0, min(1.0, turn_radps / 0.2))
+                        + (1.0 - turn_deadband) * turn_radps / self.top_turn_radps)
+        return WheelPwm(max(-1.0, min(1.0, common - differential)),
+                        max(-1.0, min(1.0, common + differential)))
 
 
-def deadband_ratio(robot_id: int, config: ControllerConfig) -> float:
-    """PWM that balances this robot's constant drag (feed-forward offset)."""
-    if robot_id == field.GOALKEEPER_ID:
-        return config.keeper_deadband_ratio
-    return config.field_deadband_ratio
+# Measured with scripts/measure_opponent_drive.py on roboroos_sim.world (1.5 s settles):
+# field robot: PWM 0.2 -> 0.40 m/s, 0.3 -> 0.73 m/s; turning 0.2 -> 6.6 rad/s, 0.3 -> 12.9 rad/s,
+# 1.0 -> 55.9 rad/s. Keeper: 2.5 m/s per PWM, no deadband; turning needs PWM 0.5 (scrub of its
+# extra wheel pair), 0.6 -> 4.9 rad/s, 1.0 -> 24.7 rad/s.
+FIELD_DRIVE = DriveModel(top_speed_mps=robot_hardware.FIELD_TOP_SPEED_MPS, deadband_ratio=0.08,
+                         top_turn_radps=55.9, turn_deadband_ratio=0.095,
+                         turn_deadband_fade_mps=0.3)
+KEEPER_DRIVE = DriveModel(top_speed_mps=robot_hardware.GOALKEEPER_TOP_SPEED_MPS,
+                          deadband_ratio=0.0, top_turn_radps=24.7, turn_deadband_ratio=0.50,
+                          turn_deadband_fade_mps=math.inf)
+
+
+def drive_model(robot_id: int) -> DriveModel:
+    """The drive model of one of their robots (0 is the four-motor goalkeeper)."""
+    return KEEPER_DRIVE if robot_id == field.GOALKEEPER_ID else FIELD_DRIVE
 
 
 class DiffDriveController:
     """Pose error -> wheel PWM for one robot; keeps its last wheel speeds for the rate limit."""
 
-    def __init__(self, config: ControllerConfig, top_speed: float, deadband_ratio: float = 0.0,
+    def __init__(self, config: ControllerConfig, model: DriveModel,
                  track_m: float = robot_hardware.WHEEL_TRACK_M):
         self.config = config
-        self.top_speed_mps = top_speed
-        self.deadband_ratio = deadband_ratio
+        self.model = model
         self.track_m = track_m
         self._wheels_mps = (0.0, 0.0)
         self._reverse = False
@@ -184,28 +231,17 @@ class DiffDriveController:
         ramped = tuple(last + max(-max_change, min(max_change, want - last))
                        for last, want in zip(self._wheels_mps, wanted, strict=True))
         self._wheels_mps = ramped
-        return WheelPwm(*(self.feed_forward_pwm(speed) for speed in ramped))
-
-    def feed_forward_pwm(self, wheel_mps: float) -> float:
-        """PWM at which a wheel settles at wheel_mps: deadband + (1 - deadband) v / v_top.
-
-        A motor with back-EMF gives force F_stall (pwm - v / v_free); it balances the constant
-        skid drag F_d at pwm = F_d / F_stall + v / v_free, and PWM 1.0 settles at v_top, so
-        v_free = v_top / (1 - deadband). The deadband is faded in over 1 cm/s (where the
-        simulator's skid friction is regularised) so that a zero command is a zero PWM.
-        """
-        fade = max(-1.0, min(1.0, wheel_mps / 0.01))
-        pwm = (self.deadband_ratio * fade
-               + (1.0 - self.deadband_ratio) * wheel_mps / self.top_speed_mps)
-        return max(-1.0, min(1.0, pwm))
+        left, right = ramped
+        return self.model.pwm_for((left + right) / 2.0, (right - left) / self.track_m)
 
 
 def avoid_point(pose: RobotPose, target: Target, point_xy: tuple[float, float],
                 clearance_m: float) -> Target:
     """target, or a detour beside point_xy when the straight path passes closer than clearance_m.
 
-    The detour is clearance_m from the point, perpendicular to the path, on the side the path
-    already passes (so a robot going round the ball never drives through it).
+    The detour is 1.2 clearance_m from the point, perpendicular to the path: on the side the
+    path already passes, or, when it passes within clearance_m / 2 (nearly head-on), on the
+    right of the direction of travel, so two robots meeting head-on both keep right and part.
     """
     sx, sy = pose.x_m, pose.y_m
     px, py = target.x_m - sx, target.y_m - sy
@@ -220,9 +256,9 @@ def avoid_point(pose: RobotPose, target: Target, point_xy: tuple[float, float],
     miss = math.hypot(ox, oy)
     if miss >= clearance_m:
         return target
-    if miss < 1e-6:                                        # dead on: pass on the left
+    if miss < clearance_m / 2.0:                           # nearly head-on: keep right
         length = math.sqrt(length_sq)
-        ox, oy, miss = -py / length, px / length, 1.0
+        ox, oy, miss = py / length, -px / length, 1.0
     x, y = clamp_to_field(point_xy[0] + ox / miss * clearance_m * 1.2,
                           point_xy[1] + oy / miss * clearance_m * 1.2, field.ROBOT_WIDTH_M / 2.0)
     return Target(x, y, None, target.speed_mps)
@@ -392,12 +428,13 @@ class ChaserStrategy(Strategy):
         bx, by = ball_xy
         norm = math.hypot(aim_x - bx, aim_y - by) or 1.0
         dx, dy = (aim_x - bx) / norm, (aim_y - by) / norm          # ball -> our goal
+        behind = self.behind_distance_m
+        dx, dy = self._fit_push_direction(bx, by, dx, dy)
         nx, ny = -dy, dx
         rx, ry = pose.x_m - bx, pose.y_m - by
         along, lateral = rx * dx + ry * dy, rx * nx + ry * ny       # along < 0: behind the ball
         push_heading = math.atan2(dy, dx)
         heading_error = abs(field.wrap_angle(push_heading - pose.heading_rad))
-        behind = self.behind_distance_m
         slack = 2.0 if self.pushing else 1.0   # once pushing, keep at it through small errors
         self.pushing = (along < -0.5 * behind and along > -2.0 * behind
                         and abs(lateral) < slack * cfg.lateral_tolerance_m
@@ -414,6 +451,21 @@ class ChaserStrategy(Strategy):
             return Target(x, y, None, cfg.approach_speed_mps)
         x, y = clamp_to_field(bx - dx * behind, by - dy * behind, field.ROBOT_WIDTH_M / 2.0)
         return Target(x, y, push_heading, cfg.approach_speed_mps)
+
+    def _fit_push_direction(self, bx: float, by: float, dx: float,
+                            dy: float) -> tuple[float, float]:
+        """The push direction, turned along a wall when the robot cannot get behind the ball.
+
+        Near a side wall the robot pushes along it toward our end; near an end wall it pushes
+        along that wall toward the middle. In a corner nothing fits: the referee's drop ball
+        (ball stuck) sorts that out.
+        """
+        behind, half_robot = self.behind_distance_m, field.ROBOT_WIDTH_M / 2.0 + 0.01
+        if abs(by - dy * behind) > HALF_WIDTH_M - half_robot:      # behind point in the wall
+            dx, dy = -1.0, 0.0
+        if abs(bx - dx * behind) > HALF_LENGTH_M - half_robot:
+            dx, dy = 0.0, (-1.0 if by > 0.0 else 1.0)
+        return dx, dy
 
     def keeper_target(self, world: WorldState) -> Target:
         """On their goal line, at the ball's y limited to the goal mouth, facing along the line."""
@@ -494,14 +546,37 @@ def make_strategy(name: str, config: StrategyConfig) -> Strategy:
     return kinds[name](config)
 
 
-class OpponentTeam:
-    """Strategy + five controllers + the referee's rules: world in, PWM per robot out."""
+def avoid_robots(world: WorldState, pose: RobotPose, target: Target,
+                 clearance_m: float) -> Target:
+    """target, or a detour round the first other robot that lies on the straight path to it."""
+    path_m = math.hypot(target.x_m - pose.x_m, target.y_m - pose.y_m)
+    blockers = sorted(
+        ((math.hypot(other.x_m - pose.x_m, other.y_m - pose.y_m), other)
+         for other in world.robots
+         if (other.team, other.robot_id) != (pose.team, pose.robot_id)),
+        key=lambda item: item[0])
+    for distance, other in blockers:
+        if distance > path_m + clearance_m:
+            break
+        detour = avoid_point(pose, target, (other.x_m, other.y_m), clearance_m)
+        if detour is not target:
+            return detour
+    return target
 
-    def __init__(self, strategy: Strategy, controller_config: ControllerConfig):
+
+class OpponentTeam:
+    """Strategy + five controllers + the referee's rules: world in, PWM per robot out.
+
+    Every target is checked against the other robots (both teams): a path that would run into
+    one gets a detour beside it (robot_clearance_m between centres).
+    """
+
+    def __init__(self, strategy: Strategy, controller_config: ControllerConfig,
+                 robot_clearance_m: float = 0.2):
+        self.robot_clearance_m = robot_clearance_m
         self.strategy = strategy
         self.controllers = {
-            i: DiffDriveController(controller_config, top_speed_mps(i),
-                                   deadband_ratio(i, controller_config))
+            i: DiffDriveController(controller_config, drive_model(i))
             for i in range(field.TEAM_SIZE)}
         self.last_targets: dict[int, Target | None] = {}
 
@@ -524,6 +599,8 @@ class OpponentTeam:
         for robot_id, controller in self.controllers.items():
             pose = world.robot(TEAM_THEIRS, robot_id)
             target = targets.get(robot_id)
+            if pose is not None and target is not None:
+                target = avoid_robots(world, pose, target, self.robot_clearance_m)
             if pose is None:
                 controller.reset()
                 commands[robot_id] = STOPPED

@@ -7,11 +7,7 @@ roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute
 Blocks are attached lazily, so the node may start before the simulator. The robots stop when
 ground truth is older than ground_truth_timeout_s, and in HALT/PLACEMENT/HALF_TIME/FULL_TIME.
 
-GIL note: a PWM write is a seqlock (sequence odd, values, sequence even) made of three Python
-calls; if the interpreter hands the GIL to the executor thread between them, the block stays
-"odd" for a whole switch interval (5 ms by default) and the simulator's reader gives up. The
-node raises the switch interval to SWITCH_INTERVAL_S: both threads release the GIL long before
-it whenever they wait, so a forced hand-over (the only kind that can split a write) never comes.
+PWM goes through opponent_hardware.SingleCopyPwmBlock (a one-copy write; see why there).
 """
 import dataclasses
 import math
@@ -23,18 +19,18 @@ from dataclasses import dataclass
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+
+from roboroos_common import field, topics
 from roboroos_common.hardware_interface import (
     HardwareInterfaceError,
-    SharedHardwareBlock,
     block_name,
 )
 from roboroos_common.node_main import run_node
 from roboroos_common.params import declare_config, param, watch_config
-
-from roboroos_common import field, topics
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import opponent_conversions as conversions
+from roboroos_sim.opponent_hardware import SingleCopyPwmBlock
 from roboroos_sim.opponents import (
     STRATEGIES,
     ControllerConfig,
@@ -46,7 +42,6 @@ from roboroos_sim.opponents import (
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 _DEFAULT_STRATEGY = StrategyConfig()
-SWITCH_INTERVAL_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -116,9 +111,8 @@ class OpponentsNode(Node):
         self._world = None
         self._world_received_s = -math.inf
         self._referee = None
-        self._blocks: dict[int, SharedHardwareBlock] = {}
+        self._blocks: dict[int, SingleCopyPwmBlock] = {}
         self._stop = threading.Event()
-        sys.setswitchinterval(SWITCH_INTERVAL_S)
         self.loop_stats = {'ticks': 0, 'late': 0}
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
                                  qos_profile_sensor_data)
@@ -164,7 +158,7 @@ class OpponentsNode(Node):
             if robot_id in self._blocks:
                 continue
             try:
-                self._blocks[robot_id] = SharedHardwareBlock(
+                self._blocks[robot_id] = SingleCopyPwmBlock(
                     block_name(run_id, 'theirs', robot_id), create=False)
                 self.get_logger().info(f'attached hardware block of opponent {robot_id}')
             except HardwareInterfaceError as error:

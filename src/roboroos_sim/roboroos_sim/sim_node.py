@@ -36,7 +36,7 @@ from sensor_msgs.msg import JointState
 from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
-from roboroos_sim import conversions, scenario, world
+from roboroos_sim import conversions, hardware_server, scenario, world
 
 param = params.param
 BACKENDS = ('shm', 'topic')
@@ -114,6 +114,8 @@ class SimNode(Node):
         self._shm_blocks: dict = {}
         self._topic_sides: dict = {}
         self._open_backend(config)
+        self._hardware = hardware_server.HardwareServer(
+            self._world, self._shm_blocks or self._topic_sides, config.pwm_timeout_s)
         self._ground_truth_pub = self.create_publisher(VisionFrame, topics.GROUND_TRUTH,
                                                        GROUND_TRUTH_QOS)
         self._joint_pubs = {
@@ -122,7 +124,7 @@ class SimNode(Node):
                 topics.robot_namespace(key[1], key[0] == 'ours') + '/' + topics.JOINT_STATES,
                 JOINT_STATE_QOS)
             for key in self._keys}
-        self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, 10)
         self._requests: queue.SimpleQueue = queue.SimpleQueue()
         self.create_service(PlaceObjects, topics.PLACE_OBJECTS, self._on_place_objects)
         self.real_time_factor = 0.0
@@ -211,39 +213,10 @@ class SimNode(Node):
             except queue.Empty:
                 return
             try:
-                for robot in placement.robots:
-                    self._world.place_robot(robot.team, robot.robot_id, robot.x_m, robot.y_m,
-                                            robot.heading_rad)
-                if placement.ball_xy_m is not None:
-                    self._world.place_ball(*placement.ball_xy_m)
+                self._world.place(placement.robots, placement.ball_xy_m)
             except world.WorldError as error:
                 outcome['error'] = str(error)
             done.set()
-
-    def _read_commands(self, config: SimConfig, wall_ns: int, monotonic_ns: int) -> None:
-        timeout_ns = int(config.pwm_timeout_s * 1e9)
-        for key in self._keys:
-            if self._shm_blocks:
-                command = self._shm_blocks[key].read_pwm()
-                fresh = command.write_time_ns > 0 and wall_ns - command.write_time_ns <= timeout_ns
-            else:
-                side = self._topic_sides[key]
-                command = side.read_pwm()
-                fresh = side.last_receive_ns > 0 \
-                    and monotonic_ns - side.last_receive_ns <= timeout_ns
-            if fresh:
-                self._world.set_pwm(key[0], key[1], command.left_pwm, command.right_pwm)
-            else:
-                self._world.set_pwm(key[0], key[1], 0.0, 0.0)
-
-    def _write_encoders(self, state_ns: int) -> None:
-        for key in self._keys:
-            left, right = self._world.encoder_counts(*key)
-            sample = hardware_interface.EncoderSample(left, right, state_ns)
-            if self._shm_blocks:
-                self._shm_blocks[key].write_encoders(sample)
-            else:
-                self._topic_sides[key].write_encoders(sample)
 
     def _physics_loop(self) -> None:
         try:
@@ -277,7 +250,8 @@ class SimNode(Node):
             last_ns = now_ns
             self._apply_requests()
             wall_ns = time.time_ns()
-            self._read_commands(config, wall_ns, now_ns)
+            self._hardware.timeout_s = config.pwm_timeout_s
+            self._hardware.read_commands(wall_ns, now_ns)
             max_substeps = max(1, int(config.max_catchup_s / config.max_substep_s))
             step_s = config.max_substep_s
             count, pending_s, dropped_s = world.plan_substeps(pending_s + elapsed_s, step_s,
@@ -287,7 +261,7 @@ class SimNode(Node):
                 self._world.step(step_s)
             stats.step_cost_ns += time.perf_counter_ns() - started_ns
             state_ns = wall_ns - int(pending_s * 1e9)
-            self._write_encoders(state_ns)
+            self._hardware.write_encoders(state_ns)
             stats.wakeups += 1
             stats.steps += count
             stats.simulated_s += count * step_s
@@ -320,7 +294,9 @@ class SimNode(Node):
         text = (f'real-time factor {rtf:.3f} over {wall_s:.1f} s: {loop_hz:.0f} wake-ups/s '
                 f'(budget {self._config.physics_rate_hz:.0f}), {stats.steps} steps, '
                 f'{step_us:.0f} us/step, worst gap {stats.worst_gap_s * 1e3:.0f} ms, '
-                f'dropped {stats.dropped_s:.3f} s')
+                f'dropped {stats.dropped_s:.3f} s; robots without a fresh PWM command: '
+                + (', '.join(f'{team} {rid}' for team, rid in self._hardware.stale_robots)
+                   or 'none'))
         if rtf < 0.95:
             self.get_logger().warning(text)
         else:

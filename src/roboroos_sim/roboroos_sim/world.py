@@ -23,6 +23,7 @@ from roboroos_sim import drive_model, scenario
 
 BALL_ROLLING_DECEL_MPS2 = 0.20      # rolling resistance coefficient ~0.02 on a painted table
 BALL_SLIP_MPS = 0.005               # rolling friction regularised below this speed
+BALL_SPIN_DECAY_S = 0.1             # spin about the vertical axis dies out on the cloth
 BALL_ELASTICITY = 0.85
 WALL_ELASTICITY = 0.80              # ball-wall restitution 0.68
 GOAL_WALL_ELASTICITY = 0.30         # the goal box is lined (net): ball-goal restitution 0.26
@@ -109,6 +110,7 @@ class _Robot:
         self.team = team
         self.robot_id = robot_id
         self.spec = spec
+        self.model = drive_model.DriveModel(spec)
         self.body = pymunk.Body(spec.mass_kg, spec.moment_kgm2)
         self.shape = pymunk.Poly.create_box(self.body, (field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M),
                                             radius=0.002)
@@ -216,6 +218,18 @@ class World:
         robot.left_radps = robot.right_radps = 0.0
         self.space.reindex_shapes_for_body(robot.body)
 
+    def place(self, robots: tuple[scenario.PlacedRobot, ...] | list = (),
+              ball_xy_m: tuple[float, float] | None = None) -> None:
+        """Move any robots and, if given, the ball by hand (all at rest).
+
+        Raises:
+            WorldError: unknown robot or non-finite value (nothing after it is moved).
+        """
+        for robot in robots:
+            self.place_robot(robot.team, robot.robot_id, robot.x_m, robot.y_m, robot.heading_rad)
+        if ball_xy_m is not None:
+            self.place_ball(float(ball_xy_m[0]), float(ball_xy_m[1]))
+
     def place_far(self, team: str, robot_id: int) -> None:
         """Park a robot far from everything (for open-plane tests)."""
         index = scenario.TEAMS.index(team) * field.TEAM_SIZE + int(robot_id)
@@ -246,6 +260,10 @@ class World:
         robot = self._robot(team, robot_id)
         return counts_of(robot.left_rad), counts_of(robot.right_rad)
 
+    def robot_spec(self, team: str, robot_id: int) -> drive_model.RobotSpec:
+        """The drive spec of one robot (goalkeepers: id 0 of each team)."""
+        return self._robot(team, robot_id).spec
+
     def robot_keys(self) -> list[tuple[str, int]]:
         """(team, id) of every robot, ours first."""
         return list(self._robots)
@@ -272,27 +290,27 @@ class World:
         if speed > 0.0:
             gain = field.BALL_MASS_KG * BALL_ROLLING_DECEL_MPS2 / max(speed, BALL_SLIP_MPS)
             ball.force = (-gain * vx, -gain * vy)
-        ball.angular_velocity *= 0.99
+        ball.angular_velocity *= max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
         self.space.step(dt_s)
         self._time_s += dt_s
 
     @staticmethod
     def _drive(robot: _Robot, dt_s: float) -> None:
         body = robot.body
-        c, s = body.rotation_vector
+        angle = body.angle
+        c, s = math.cos(angle), math.sin(angle)
         wx, wy = body.velocity
-        forces = drive_model.drive_forces(
-            robot.spec, c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
+        fx, fy, torque, left_radps, right_radps, slip_l, slip_r = robot.model.step(
+            c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
             robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
-        fx, fy = forces.force_x_n, forces.force_y_n
         body.force = (c * fx - s * fy, s * fx + c * fy)
-        body.torque = forces.torque_nm
+        body.torque = torque
         # the wheel angle advances with the mean speed over the step (trapezoid)
-        robot.left_rad += 0.5 * (robot.left_radps + forces.left_wheel_radps) * dt_s
-        robot.right_rad += 0.5 * (robot.right_radps + forces.right_wheel_radps) * dt_s
-        robot.left_radps = forces.left_wheel_radps
-        robot.right_radps = forces.right_wheel_radps
-        robot.slipping = (forces.left_slipping, forces.right_slipping)
+        robot.left_rad += 0.5 * (robot.left_radps + left_radps) * dt_s
+        robot.right_rad += 0.5 * (robot.right_radps + right_radps) * dt_s
+        robot.left_radps = left_radps
+        robot.right_radps = right_radps
+        robot.slipping = (slip_l, slip_r)
 
     # --- reading ------------------------------------------------------------------------------
     def robot_state(self, team: str, robot_id: int) -> RobotState:

@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Duration
-from roboroos_msgs.msg import BallObservation, RobotObservation, TrackEvent, VisionFrame
 from sensor_msgs.msg import Image
 
 from roboroos_common import robot_hardware
+from roboroos_msgs.msg import BallObservation, RobotObservation, TrackEvent, VisionFrame
 from roboroos_vision import tracker
 
 TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
@@ -47,16 +47,25 @@ def stamp_seconds(stamp) -> float:
 
 
 def odometry_from_joint_state(msg) -> tracker.Odometry:
-    """Forward speed and yaw rate of a differential-drive robot from its wheel speeds.
+    """Forward speed and yaw rate of a differential-drive robot from its wheel speeds (rad/s).
+
+    Wheels are found by name ('left_wheel', 'right_wheel', as roboroos_sim publishes them), else
+    taken as velocity[0] (left) and velocity[1] (right).
 
     v = r (w_l + w_r) / 2,  omega = r (w_r - w_l) / track  (robot_hardware constants).
 
     Raises:
         ValueError: fewer than two finite wheel speeds.
     """
-    if len(msg.velocity) < 2 or not all(math.isfinite(v) for v in msg.velocity[:2]):
-        raise ValueError(f'joint_states velocity {list(msg.velocity)}: need two finite values')
-    left, right = float(msg.velocity[0]), float(msg.velocity[1])
+    names = list(msg.name)
+    left_index, right_index = 0, 1
+    if 'left_wheel' in names and 'right_wheel' in names:
+        left_index, right_index = names.index('left_wheel'), names.index('right_wheel')
+    if len(msg.velocity) <= max(left_index, right_index):
+        raise ValueError(f'joint_states velocity {list(msg.velocity)}: need both wheels')
+    left, right = float(msg.velocity[left_index]), float(msg.velocity[right_index])
+    if not (math.isfinite(left) and math.isfinite(right)):
+        raise ValueError(f'joint_states wheel speeds ({left}, {right}) rad/s are not finite')
     radius = robot_hardware.WHEEL_RADIUS_M
     return tracker.Odometry(radius * (left + right) / 2.0,
                             radius * (right - left) / robot_hardware.WHEEL_TRACK_M)

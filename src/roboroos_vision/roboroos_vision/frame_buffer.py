@@ -9,7 +9,7 @@ is never processed after a newer one. Thread-safe; no ROS.
 import threading
 from collections import deque
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,7 @@ class FrameBuffer:
             raise ValueError(f'slots {slots} must be >= 1')
         self._ring: deque[BufferedFrame] = deque(maxlen=slots)
         self._ready = threading.Condition()
-        self._newest_stamp_s: Optional[float] = None
+        self._newest_stamp_s: float | None = None
         self._stored = self._taken = self._dropped = self._late = 0
         self._closed = False
 
@@ -53,7 +53,7 @@ class FrameBuffer:
             self._ready.notify()
             return True
 
-    def take(self, timeout_s: float) -> Optional[BufferedFrame]:
+    def take(self, timeout_s: float) -> BufferedFrame | None:
         """The newest stored frame (older ones are dropped), or None after timeout_s / close."""
         with self._ready:
             if not self._ring and not self._closed:

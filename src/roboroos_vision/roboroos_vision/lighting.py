@@ -40,7 +40,7 @@ def nominal_light(width_px: int) -> LightEstimate:
     return LightEstimate(np.ones(width_px, dtype=np.float32), 1.0, 0)
 
 
-def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 3,
+def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
                    min_gain_ratio: float = 0.1) -> LightEstimate:
     """Gain per column of an RGB image from its table-green pixels.
 

@@ -32,7 +32,6 @@ Pixel coordinates (u, v) are continuous: pixel (i, j) covers [i, i+1) x [j, j+1)
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Optional
 
 import cv2
 import numpy as np
@@ -40,9 +39,9 @@ import numpy as np
 from roboroos_common import appearance
 from roboroos_common import field as field_geometry
 from roboroos_common.camera_model import CameraModel
-
 from roboroos_vision.lighting import LightEstimate
 
+DEFAULT_CAMERA = CameraModel()
 _NEIGHBOUR_KERNEL = np.array([[1, 1, 1], [1, 0, 1], [1, 1, 1]], dtype=np.float32)
 _DILATE_KERNEL = np.ones((3, 3), dtype=np.uint8)
 
@@ -100,7 +99,7 @@ class PreparedFrame:
     image: np.ndarray          # (H, W, 3) uint8 RGB
     light: LightEstimate
     inv_gain: np.ndarray       # (W,) float32, 1 / gain(u)
-    intensity: np.ndarray      # (H, W) float32 average RGB under nominal light
+    rgb_sum: np.ndarray        # (H, W) uint16 R + G + B as captured
     solid_dark: np.ndarray     # (H, W) uint8 0/1: dark with enough dark neighbours
 
 
@@ -158,10 +157,11 @@ def prepare_frame(image: np.ndarray, light: LightEstimate, config: RegionConfig)
     inv_gain = (1.0 / light.gain_per_column).astype(np.float32)
     r, g, b = cv2.split(image)
     total = cv2.add(cv2.add(r, g, dtype=cv2.CV_16U), b, dtype=cv2.CV_16U)
-    intensity = total.astype(np.float32) * (inv_gain / 3.0)[None, :]
-    dark = (intensity < config.dark_threshold).astype(np.uint8)
+    # average RGB / gain(u) < threshold  <=>  R + G + B < 3 threshold gain(u)
+    limit = (3.0 * config.dark_threshold * light.gain_per_column).astype(np.float32)
+    dark = (total < limit[None, :]).astype(np.uint8)
     solid = solid_mask(dark, config.min_neighbours)
-    return PreparedFrame(image, light, inv_gain, intensity, solid)
+    return PreparedFrame(image, light, inv_gain, total, solid)
 
 
 def solid_mask(mask: np.ndarray, min_neighbours: int) -> np.ndarray:
@@ -195,7 +195,7 @@ def _shape(mask: np.ndarray) -> tuple[float, float]:
 
 
 def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
-                config: RegionConfig, recentre: bool = True) -> Optional[Region]:
+                config: RegionConfig, recentre: bool = True) -> Region | None:
     """Stage 1: the solid dark region containing the seed, or nearest to it within radius_px.
 
     A region cut by the window's edge (the seed was off-centre) is grown again in a window
@@ -238,7 +238,7 @@ def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
     return _region_from_label(labels, stats, centroids, best, u0, v0, config)
 
 
-def _region_from_label(labels, stats, centroids, label, u0, v0, config) -> Optional[Region]:
+def _region_from_label(labels, stats, centroids, label, u0, v0, config) -> Region | None:
     area = int(stats[label, cv2.CC_STAT_AREA])
     if not (config.min_region_area_px <= area
             <= config.max_region_area_px * config.max_merged_robots):
@@ -292,7 +292,7 @@ def _unmixing_matrix(target_rgb: tuple, base_rgb: tuple, other_rgb: tuple) -> np
 
 def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray, u_rough: float, v_rough: float,
                        radius_px: float, coverage_row: np.ndarray, base_rgb,
-                       iterations: int = 2) -> Optional[tuple]:
+                       iterations: int = 2) -> tuple | None:
     """Coverage-weighted centroid (window coordinates) of a disc-like blob near (u, v).
 
     Only a small sub-window around (u, v) is touched. coverage_row (3,) maps p - base to the
@@ -321,7 +321,7 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray, u_rough: float, v_r
 
 
 def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
-                 camera: CameraModel = CameraModel()) -> list[Marker]:
+                 camera: CameraModel = DEFAULT_CAMERA) -> list[Marker]:
     """Stage 2: the front and back marker regions inside a stage-1 region."""
     points = cv2.findNonZero(region.mask)
     hull = cv2.convexHull(points)
@@ -331,14 +331,19 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     h, w = region.mask.shape
     u0, v0 = region.u0, region.v0
     rgb = _normalised_rgb(frame, u0, v0, u0 + w, v0 + h)
-    bright = (frame.intensity[v0:v0 + h, u0:u0 + w] > config.dark_threshold) & (hull_mask > 0)
+    intensity = frame.rgb_sum[v0:v0 + h, u0:u0 + w] * (frame.inv_gain[u0:u0 + w] / 3.0)
+    bright = (intensity > config.dark_threshold) & (hull_mask > 0)
     front = np.asarray(config.front_prototype_rgb, dtype=np.float32)
     back = np.asarray(config.back_prototype_rgb, dtype=np.float32)
     table = np.asarray(config.field_rgb, dtype=np.float32)
-    d_front = ((rgb - front) ** 2).sum(axis=2)
-    d_back = ((rgb - back) ** 2).sum(axis=2)
-    d_table = ((rgb - table) ** 2).sum(axis=2)
-    marker_mask = (bright & (np.minimum(d_front, d_back) < d_table)).astype(np.uint8)
+    rows_b, cols_b = np.nonzero(bright)
+    candidates = rgb[rows_b, cols_b]
+    d_front = ((candidates - front) ** 2).sum(axis=1)
+    d_back = ((candidates - back) ** 2).sum(axis=1)
+    d_table = ((candidates - table) ** 2).sum(axis=1)
+    keep = np.minimum(d_front, d_back) < d_table
+    marker_mask = np.zeros((h, w), dtype=np.uint8)
+    marker_mask[rows_b[keep], cols_b[keep]] = 1
     count, labels, stats, centroids = cv2.connectedComponentsWithStats(marker_mask,
                                                                        connectivity=8)
     radius_px = appearance.MARKER_RADIUS_M / camera.metres_per_pixel
@@ -390,7 +395,7 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
 
 
 def pair_markers(markers: list[Marker], config: RegionConfig,
-                 camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+                 camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
     """Robots from front/back marker pairs at the markers' spacing, each marker used once."""
     expected = 2.0 * appearance.MARKER_OFFSET_M / camera.metres_per_pixel
     candidates = []
@@ -422,18 +427,18 @@ def pair_markers(markers: list[Marker], config: RegionConfig,
 
 
 def detect_ours_in_region(frame: PreparedFrame, region: Region, config: RegionConfig,
-                          camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+                          camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
     """Both stages on one region: the robots (one, or several touching) it holds."""
     return pair_markers(find_markers(frame, region, config, camera), config, camera)
 
 
 def find_opponents(frame: PreparedFrame, config: RegionConfig,
-                   camera: CameraModel = CameraModel()) -> list[RobotDetection]:
+                   camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
     """Opponents: solid blue-dominant blobs, positioned by their yellow centre marker."""
-    image = frame.image.astype(np.int16)
-    r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    margin = (config.blue_margin / frame.inv_gain)[None, :]
-    blue = ((b - np.maximum(r, g)) > margin).astype(np.uint8)
+    r, g, b = cv2.split(frame.image)
+    excess = cv2.subtract(b, cv2.max(r, g))          # saturates at 0 where b <= max(r, g)
+    margin = (config.blue_margin / frame.inv_gain).astype(np.float32)
+    blue = (excess > margin[None, :]).astype(np.uint8)
     solid = solid_mask(blue, config.opponent_min_neighbours)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(solid, connectivity=8)
     marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel
@@ -472,9 +477,9 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
     return found
 
 
-def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: Optional[tuple] = None,
+def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None = None,
               radius_px: float = 0.0,
-              camera: CameraModel = CameraModel()) -> Optional[BallDetection]:
+              camera: CameraModel = DEFAULT_CAMERA) -> BallDetection | None:
     """The orange blob nearest the seed (within radius_px), or the largest one without a seed."""
     height, width = frame.solid_dark.shape
     if seed_uv is None:

@@ -25,8 +25,7 @@ Each frame (image + capture stamp):
 Field frame (REP 103), metres, radians, seconds. No ROS in here.
 """
 import math
-from dataclasses import dataclass, field, replace
-from typing import Optional
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -34,11 +33,19 @@ from roboroos_common import appearance
 from roboroos_common import field as field_geometry
 from roboroos_common.camera_model import CameraModel
 from roboroos_common.field import wrap_angle
-
 from roboroos_vision import lighting
-from roboroos_vision.regions import (PreparedFrame, RegionConfig, RobotDetection,
-                                     detect_ours_in_region, find_ball, find_opponents,
-                                     find_regions, grow_region, prepare_frame)
+from roboroos_vision.regions import (
+    DEFAULT_CAMERA,
+    PreparedFrame,
+    RegionConfig,
+    RobotDetection,
+    detect_ours_in_region,
+    find_ball,
+    find_opponents,
+    find_regions,
+    grow_region,
+    prepare_frame,
+)
 
 NEW_TRACK = 'new_track'
 LOST_TRACK = 'lost_track'
@@ -218,7 +225,7 @@ class Tracker:
     """The whole vision pipeline: image + capture stamp in, poses of 10 robots and ball out."""
 
     def __init__(self, config: TrackerConfig = TrackerConfig(),
-                 camera: CameraModel = CameraModel()):
+                 camera: CameraModel = DEFAULT_CAMERA):
         errors = config.validate()
         if errors:
             raise ValueError('invalid tracker configuration: ' + '; '.join(errors))
@@ -226,9 +233,9 @@ class Tracker:
         self.camera = camera
         self._ours = [_Track('ours', i) for i in range(config.team_size)]
         self._theirs = [_Track('theirs', i) for i in range(config.team_size)]
-        self._ball: Optional[_Track] = None
+        self._ball: _Track | None = None
         self._ball_misses = 0
-        self._last_stamp_s: Optional[float] = None
+        self._last_stamp_s: float | None = None
         self._frame_number = 0
         self._encounters: dict[tuple[int, int], _Encounter] = {}
 
@@ -250,7 +257,7 @@ class Tracker:
 
     # --------------------------------------------------------------- the frame
     def process(self, image: np.ndarray, stamp_s: float,
-                odometry: Optional[dict] = None) -> FrameResult:
+                odometry: dict | None = None) -> FrameResult:
         """Track one image captured at stamp_s (s); odometry {id: Odometry} is optional.
 
         Raises:
@@ -357,7 +364,7 @@ class Tracker:
         costs = self._costs(live, detections, dt_s, modulo_pi)
         assignment = _best_assignment(costs, config.miss_cost_m)
         claimed: set[int] = set()
-        for track, j in zip(live, assignment):
+        for track, j in zip(live, assignment, strict=True):
             if j >= 0:
                 claimed.add(j)
                 self._correct(track, detections[j], dt_s, modulo_pi)
@@ -409,7 +416,8 @@ class Tracker:
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
                                      f're-acquired {distance:.3f} m from its last position'))
         new = [t for t in tracks if t.state == _NEW]
-        for track, detection in zip(new, sorted(free, key=lambda d: (d.x_m, d.y_m))):
+        by_x = sorted(free, key=lambda d: (d.x_m, d.y_m))
+        for track, detection in zip(new, by_x, strict=False):
             track.state = _COASTING
             self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
@@ -417,7 +425,7 @@ class Tracker:
                                      f'{detection.y_m:.3f} m)'))
 
     # --------------------------------------------------------- swap guard
-    def _watch_encounters(self, events: list, odometry: Optional[dict]) -> None:
+    def _watch_encounters(self, events: list, odometry: dict | None) -> None:
         config = self.config
         live = [t for t in self._ours if t.state in (_TRACKED, _COASTING)]
         for a_index, a in enumerate(live):

@@ -19,18 +19,18 @@ import threading
 import time
 from dataclasses import dataclass
 
+import cv2
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from roboroos_msgs.msg import VisionFrame
 from sensor_msgs.msg import Image, JointState
 
 from roboroos_common import appearance, field, node_main, params, topics
 from roboroos_common.camera_model import CameraModel
+from roboroos_msgs.msg import VisionFrame
 from roboroos_vision import conversions
 from roboroos_vision.frame_buffer import FrameBuffer
 from roboroos_vision.regions import RegionConfig
-from roboroos_vision.tracker import (LOST_TRACK, NEW_TRACK, BadImage, Tracker,
-                                     TrackerConfig)
+from roboroos_vision.tracker import LOST_TRACK, NEW_TRACK, BadImage, Tracker, TrackerConfig
 
 param = params.param
 
@@ -109,6 +109,8 @@ class VisionNode(Node):
 
     def __init__(self):
         super().__init__('vision_node')
+        # the worker is the one core vision gets (paper: one PC); no OpenCV thread pool on top
+        cv2.setNumThreads(1)
         self._config: VisionNodeConfig = params.declare_config(self, VisionNodeConfig)
         self._camera = CameraModel()
         self._tracker = Tracker(self._config.to_core(), self._camera)

@@ -1,0 +1,60 @@
+"""The simulator's side of the robot hardware interface, for any backend (no ROS here).
+
+Each physics wake-up, read_commands() copies every robot's PWM from its backend into the World
+(a command older than the timeout, or none yet, is applied as 0: a robot whose node died stops)
+and write_encoders() hands every robot's cumulative counts, with the state's sample time, back.
+A backend is anything with read_pwm() -> PwmCommand and write_encoders(EncoderSample): the
+shared-memory SharedHardwareBlock or hardware_topics.TopicSimSide. A command's age is judged by
+its write time against the wall clock when both sides share a host (shm), and by the receive
+time on the simulator's own monotonic clock when it came over topics (another host's clock need
+not agree with ours): see command_age_ns().
+"""
+from roboroos_common import hardware_interface
+from roboroos_sim import world
+
+
+def command_age_ns(backend, command: hardware_interface.PwmCommand, wall_ns: int,
+                   monotonic_ns: int) -> int | None:
+    """Age of the backend's newest command in ns, or None when it has never had one."""
+    receive_ns = getattr(backend, 'last_receive_ns', None)
+    if receive_ns is not None:                      # topic backend: our own receive time
+        return monotonic_ns - receive_ns if receive_ns > 0 else None
+    if command.write_time_ns <= 0:                  # shm backend: the writer's wall clock
+        return None
+    return wall_ns - command.write_time_ns
+
+
+class HardwareServer:
+    """Moves PWM in and encoder counts out between a World and one backend per robot.
+
+    Args:
+        sim_world: the world (only the physics thread may call this object).
+        backends: {(team, robot_id): backend} for the robots served.
+        timeout_s: commands older than this are applied as 0.
+    """
+
+    def __init__(self, sim_world: world.World, backends: dict, timeout_s: float):
+        self._world = sim_world
+        self._backends = dict(backends)
+        self.timeout_s = timeout_s
+        self.stale_robots: tuple = ()
+
+    def read_commands(self, wall_ns: int, monotonic_ns: int) -> None:
+        """Set every served robot's PWM from its backend (0 when stale or missing)."""
+        timeout_ns = int(self.timeout_s * 1e9)
+        stale = []
+        for key, backend in self._backends.items():
+            command = backend.read_pwm()
+            age_ns = command_age_ns(backend, command, wall_ns, monotonic_ns)
+            if age_ns is not None and age_ns <= timeout_ns:
+                self._world.set_pwm(key[0], key[1], command.left_pwm, command.right_pwm)
+            else:
+                self._world.set_pwm(key[0], key[1], 0.0, 0.0)
+                stale.append(key)
+        self.stale_robots = tuple(stale)
+
+    def write_encoders(self, sample_time_ns: int) -> None:
+        """Give every served robot its cumulative counts, sampled at sample_time_ns."""
+        for key, backend in self._backends.items():
+            left, right = self._world.encoder_counts(*key)
+            backend.write_encoders(hardware_interface.EncoderSample(left, right, sample_time_ns))
