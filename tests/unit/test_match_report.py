@@ -1,6 +1,7 @@
 """Match summary from a recording (roboroos_bringup.report), on synthetic topic data."""
 import math
 
+from roboroos_bringup.report import format_table, summarise
 from roboroos_msgs.msg import (
     CommandList,
     PlannerCommand,
@@ -10,8 +11,6 @@ from roboroos_msgs.msg import (
     RobotStatus,
     VisionFrame,
 )
-
-from roboroos_bringup.report import format_table, summarise
 
 
 def stamp(msg, t_s):

@@ -76,7 +76,8 @@ class TrackerConfig:
     lost_after_frames: int = 5           # misses before a track is declared lost
     ambiguity_distance_m: float = 0.16   # two of ours closer: identity may be exchanged
     release_distance_m: float = 0.22     # ... farther again: encounter resolved
-    swap_evidence_ratio: float = 0.5     # swapped odometry error below ratio * kept: re-assign
+    swap_evidence_ratio: float = 0.5     # exchanged labelling's error below ratio * kept: swap
+    min_swap_evidence_m: float = 0.05    # kept labelling's error must exceed this to swap
     min_evidence_frames: int = 3
     nominal_frame_interval_s: float = 0.04
     max_frame_interval_s: float = 0.5
@@ -175,11 +176,12 @@ class _Track:
 
 @dataclass
 class _Encounter:
+    """Two of our tracks closer than ambiguity_distance_m, and the evidence gathered since."""
+
+    reckoned: dict                  # id -> [x_m, y_m, heading_rad] dead-reckoned from the start
     frames: int = 0
-    min_margin_m: float = math.inf
-    keep_error: float = 0.0
-    swap_error: float = 0.0
     evidence_frames: int = 0
+    odometry_complete: bool = True
 
 
 def _heading_error(a_rad: float, b_rad: float, modulo_pi: bool) -> float:
@@ -279,7 +281,7 @@ class Tracker:
 
         detections = self._detect_ours(frame, dt_s)
         self._update_team(self._ours, detections, dt_s, events, modulo_pi=False)
-        self._watch_encounters(events, odometry)
+        self._watch_encounters(events, odometry, dt_s)
         if config.track_opponents:
             self._update_team(self._theirs, find_opponents(frame, config.regions, self.camera),
                               dt_s, events, modulo_pi=True)
@@ -425,7 +427,7 @@ class Tracker:
                                      f'{detection.y_m:.3f} m)'))
 
     # --------------------------------------------------------- swap guard
-    def _watch_encounters(self, events: list, odometry: dict | None) -> None:
+    def _watch_encounters(self, events: list, odometry: dict | None, dt_s: float) -> None:
         config = self.config
         live = [t for t in self._ours if t.state in (_TRACKED, _COASTING)]
         for a_index, a in enumerate(live):
@@ -435,14 +437,14 @@ class Tracker:
                 encounter = self._encounters.get(pair)
                 if encounter is None:
                     if distance < config.ambiguity_distance_m:
-                        self._encounters[pair] = _Encounter()
+                        self._encounters[pair] = _Encounter(reckoned={
+                            t.robot_id: [t.x_m, t.y_m, t.heading_rad] for t in (a, b)})
                         events.append(TrackEvent(
                             SUSPECTED_SWAP, 'ours', pair,
                             f'robots {pair[0]} and {pair[1]} {distance:.3f} m apart'))
                     continue
                 encounter.frames += 1
-                if odometry and a.robot_id in odometry and b.robot_id in odometry:
-                    self._collect_evidence(encounter, a, b, odometry)
+                self._dead_reckon(encounter, odometry, dt_s)
                 if distance > config.release_distance_m:
                     del self._encounters[pair]
                     events.append(self._resolve(a, b, encounter))
@@ -450,41 +452,45 @@ class Tracker:
             self._ours[robot_id].confidence = min(self._ours[robot_id].confidence, 0.5)
 
     @staticmethod
-    def _observed_motion(track: _Track) -> tuple[float, float]:
-        forward = (track.vx_mps * math.cos(track.heading_rad)
-                   + track.vy_mps * math.sin(track.heading_rad))
-        return forward, track.yaw_rate_radps
-
-    def _collect_evidence(self, encounter: _Encounter, a: _Track, b: _Track,
-                          odometry: dict) -> None:
-        def error(track: _Track, measured: Odometry) -> float:
-            forward, yaw_rate = self._observed_motion(track)
-            # 1 m/s of speed weighs like 5 rad/s of turning
-            return ((forward - measured.forward_speed_mps) ** 2
-                    + (0.2 * (yaw_rate - measured.yaw_rate_radps)) ** 2)
-
-        if a.state != _TRACKED or b.state != _TRACKED:
+    def _dead_reckon(encounter: _Encounter, odometry: dict | None, dt_s: float) -> None:
+        """Advance each robot's pose from the encounter's start by its own wheel odometry."""
+        if not encounter.odometry_complete:
             return
-        odo_a, odo_b = odometry[a.robot_id], odometry[b.robot_id]
-        encounter.keep_error += error(a, odo_a) + error(b, odo_b)
-        encounter.swap_error += error(a, odo_b) + error(b, odo_a)
+        if not odometry or any(i not in odometry for i in encounter.reckoned):
+            encounter.odometry_complete = False     # a gap: the reckoning is no evidence
+            return
+        for robot_id, pose in encounter.reckoned.items():
+            motion = odometry[robot_id]
+            mid_heading = pose[2] + 0.5 * motion.yaw_rate_radps * dt_s
+            pose[0] += motion.forward_speed_mps * math.cos(mid_heading) * dt_s
+            pose[1] += motion.forward_speed_mps * math.sin(mid_heading) * dt_s
+            pose[2] = wrap_angle(pose[2] + motion.yaw_rate_radps * dt_s)
         encounter.evidence_frames += 1
 
+    def _pose_error(self, track: _Track, reckoned: list) -> float:
+        """Squared distance (m^2) of a track from a dead-reckoned pose, heading included."""
+        heading_m = self.config.heading_cost_m_per_rad * abs(
+            wrap_angle(track.heading_rad - reckoned[2]))
+        return (track.x_m - reckoned[0]) ** 2 + (track.y_m - reckoned[1]) ** 2 + heading_m ** 2
+
     def _resolve(self, a: _Track, b: _Track, encounter: _Encounter) -> TrackEvent:
+        """End an encounter: keep the ids, or exchange them if odometry clearly says so."""
         config = self.config
         ids = (a.robot_id, b.robot_id)
-        if (encounter.evidence_frames >= config.min_evidence_frames
-                and encounter.swap_error < config.swap_evidence_ratio * encounter.keep_error):
-            self._exchange(a, b)
+        if encounter.odometry_complete and encounter.evidence_frames >= config.min_evidence_frames:
+            ra, rb = encounter.reckoned[a.robot_id], encounter.reckoned[b.robot_id]
+            keep = math.sqrt(self._pose_error(a, ra) + self._pose_error(b, rb))
+            swap = math.sqrt(self._pose_error(a, rb) + self._pose_error(b, ra))
+            evidence = (f'odometry over {encounter.evidence_frames} frames: tracks are '
+                        f'{keep:.3f} m from the robots\' dead reckoning as labelled, '
+                        f'{swap:.3f} m if exchanged')
+            if keep > config.min_swap_evidence_m and swap < config.swap_evidence_ratio * keep:
+                self._exchange(a, b)
+                return TrackEvent(SWAP_RECOVERED, 'ours', ids, f're-assigned from {evidence}')
             return TrackEvent(SWAP_RECOVERED, 'ours', ids,
-                              f're-assigned from odometry over {encounter.evidence_frames} '
-                              f'frames (error kept {encounter.keep_error:.3f}, '
-                              f'exchanged {encounter.swap_error:.3f})')
-        basis = (f'odometry over {encounter.evidence_frames} frames (error kept '
-                 f'{encounter.keep_error:.3f}, exchanged {encounter.swap_error:.3f})'
-                 if encounter.evidence_frames else 'motion continuity')
+                              f'confirmed by {evidence} after {encounter.frames} frames')
         return TrackEvent(SWAP_RECOVERED, 'ours', ids,
-                          f'confirmed by {basis} after {encounter.frames} frames')
+                          f'confirmed by motion continuity after {encounter.frames} frames')
 
     @staticmethod
     def _exchange(a: _Track, b: _Track) -> None:
