@@ -35,7 +35,7 @@ import numpy as np
 from roboroos_common import field
 from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
 from roboroos_vision.regions import RegionConfig
-from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Tracker, TrackerConfig
+from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Odometry, Tracker, TrackerConfig
 
 FRAME_INTERVAL_S = 0.04
 MIN_SEPARATION_M = 0.20
@@ -70,49 +70,54 @@ class Scene:
 
     # -- scripted encounters of our robots 1 and 2 --------------------------------------
     def _plan_episode(self) -> None:
+        """Script one encounter of robots 1 and 2 as unicycle motion (forward speed, turn rate).
+
+        Every step is what a differential-drive robot can do, so wheel odometry (forward speed
+        and yaw rate) describes the motion exactly.
+        """
         rng = self.rng
         kind = rng.choice(['pass', 'escort', 'collision'])
         centre = np.array([rng.uniform(-0.7, 0.7), rng.uniform(-0.25, 0.25)])
         phi = rng.uniform(-math.pi, math.pi)
         speed = rng.uniform(0.4, min(1.5, self.max_speed))
-        rot = np.array([[math.cos(phi), -math.sin(phi)], [math.sin(phi), math.cos(phi)]])
         n = max(2, int(0.8 / speed / FRAME_INTERVAL_S))
         if kind == 'pass':
-            a0, a1 = (-0.4, LANE_OFFSET_M), (0.4, LANE_OFFSET_M)
-            b0, b1 = (0.4, -LANE_OFFSET_M), (-0.4, -LANE_OFFSET_M)
-            ha, hb = 0.0, math.pi
-            legs = [(a0, a1, b0, b1, n)]
+            start_a, start_b = (-0.4, LANE_OFFSET_M, 0.0), (0.4, -LANE_OFFSET_M, math.pi)
+            legs = [(n, speed, 0.0, speed, 0.0)]
         elif kind == 'escort':
-            a0, a1 = (-0.4, LANE_OFFSET_M), (0.4, LANE_OFFSET_M + 0.2)
-            b0, b1 = (-0.4, -LANE_OFFSET_M), (0.4, -LANE_OFFSET_M - 0.2)
-            ha = hb = 0.0
-            mid = max(2, n // 2)
-            legs = [(a0, (0.0, LANE_OFFSET_M), b0, (0.0, -LANE_OFFSET_M), mid),
-                    ((0.0, LANE_OFFSET_M), a1, (0.0, -LANE_OFFSET_M), b1, mid)]
-        else:
-            touch = TOUCH_SEPARATION_M / 2.0
-            a0, b0 = (-0.4, 0.0), (0.4, 0.0)
-            ha, hb = 0.0, math.pi
+            start_a, start_b = (-0.4, LANE_OFFSET_M, 0.0), (-0.4, -LANE_OFFSET_M, 0.0)
             half = max(2, n // 2)
-            legs = [(a0, (-touch, 0.0), b0, (touch, 0.0), half),
-                    ((-touch, 0.0), (-touch, 0.0), (touch, 0.0), (touch, 0.0), 10),
-                    ((-touch, 0.0), (-0.3, 0.0), (touch, 0.0), (0.3, 0.0), half)]
-        steps = []
-        for pa0, pa1, pb0, pb1, count in legs:
-            for k in range(count):
-                s = (k + 1) / count
-                pa = centre + rot @ (np.array(pa0) + s * (np.subtract(pa1, pa0)))
-                pb = centre + rot @ (np.array(pb0) + s * (np.subtract(pb1, pb0)))
-                steps.append((pa, pb))
-        start_a = centre + rot @ np.array(legs[0][0])
-        start_b = centre + rot @ np.array(legs[0][2])
-        self.script = [('transit', start_a, start_b, ha + phi, hb + phi)] + [
-            ('move', pa, pb, ha + phi, hb + phi) for pa, pb in steps]
+            legs = [(half, speed, 0.0, speed, 0.0), (half, speed, 1.2, speed, -1.2)]
+        else:
+            start_a, start_b = (-0.4, 0.0, 0.0), (0.4, 0.0, math.pi)
+            gap = (0.8 - TOUCH_SEPARATION_M) / 2.0
+            steps = max(2, math.ceil(gap / (speed * FRAME_INTERVAL_S)))
+            closing = gap / (steps * FRAME_INTERVAL_S)
+            half = max(2, n // 2)
+            legs = [(steps, closing, 0.0, closing, 0.0), (10, 0.0, 0.0, 0.0, 0.0),
+                    (half, -speed, 0.0, -speed, 0.0)]
+        rot = np.array([[math.cos(phi), -math.sin(phi)], [math.sin(phi), math.cos(phi)]])
+
+        def placed(pose):
+            xy = centre + rot @ np.array(pose[:2])
+            return [float(xy[0]), float(xy[1]), math.remainder(pose[2] + phi, 2 * math.pi)]
+
+        a, b = placed(start_a), placed(start_b)
+        self.script = [('transit', a[:2], b[:2], a[2], b[2], None)]
+        for count, va, wa, vb, wb in legs:
+            for _ in range(count):
+                for pose, v, w in ((a, va, wa), (b, vb, wb)):
+                    mid = pose[2] + 0.5 * w * FRAME_INTERVAL_S
+                    pose[0] += v * math.cos(mid) * FRAME_INTERVAL_S
+                    pose[1] += v * math.sin(mid) * FRAME_INTERVAL_S
+                    pose[2] = math.remainder(pose[2] + w * FRAME_INTERVAL_S, 2 * math.pi)
+                self.script.append(('move', list(a[:2]), list(b[:2]), a[2], b[2],
+                                    ((va, wa), (vb, wb))))
 
     def _move_scripted(self) -> None:
         if not self.script:
             self._plan_episode()
-        kind, pa, pb, ha, hb = self.script[0]
+        kind, pa, pb, ha, hb, _ = self.script[0]
         a, b = self.poses[('ours', 1)], self.poses[('ours', 2)]
         if kind == 'transit':
             step = self.max_speed * 0.8 * FRAME_INTERVAL_S
@@ -171,6 +176,18 @@ class Scene:
         return accel
 
     def step(self) -> None:
+        before = {key: list(pose) for key, pose in self.poses.items()}
+        self._step_all()
+        # what each robot's wheel encoders measure: forward speed and yaw rate over the step
+        self.odometry = {}
+        for key, pose in self.poses.items():
+            turn = math.remainder(pose[2] - before[key][2], 2 * math.pi)
+            mid = before[key][2] + 0.5 * turn
+            forward = ((pose[0] - before[key][0]) * math.cos(mid)
+                       + (pose[1] - before[key][1]) * math.sin(mid))
+            self.odometry[key] = (forward / FRAME_INTERVAL_S, turn / FRAME_INTERVAL_S)
+
+    def _step_all(self) -> None:
         self._move_scripted()
         rng = self.rng
         for key, pose in self.poses.items():
@@ -214,7 +231,8 @@ class Scene:
 
 
 def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
-             config: TrackerConfig | None = None) -> dict:
+             config: TrackerConfig | None = None, use_odometry: bool = False,
+             inject_swaps: bool = False) -> dict:
     rng = np.random.default_rng(seed)
     scene = Scene(rng, max_speed_mps)
     render_rng = np.random.default_rng(seed + 1000)
@@ -226,16 +244,39 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
     mapping: dict = {}
     wrong_run = {}
     swaps, recover = 0, []
-    suspected = recovered = 0
+    suspected = recovered = injected = reassigned = 0
+    odometry_rng = np.random.default_rng(seed + 2000)
+    pending_injections: list = []
     for k in range(frames):
         scene.step()
         image = render_frame(scene.robots(), tuple(scene.ball), lighting, render_rng)
+        odometry = None
+        if use_odometry:
+            # encoder noise: 0.02 m/s and 0.05 rad/s per frame; keyed by the robots' real ids,
+            # which are the tracker's ids (they are assigned in order of x, as the robots start)
+            odometry = {}
+            for (team, i), (v, w) in scene.odometry.items():
+                if team == 'ours':
+                    odometry[i] = Odometry(v + odometry_rng.normal(0.0, 0.02),
+                                           w + odometry_rng.normal(0.0, 0.05))
         start, start_cpu = time.perf_counter(), time.thread_time()
-        result = tracker.process(image, k * FRAME_INTERVAL_S)
+        result = tracker.process(image, k * FRAME_INTERVAL_S, odometry)
         times.append(time.perf_counter() - start)
         cpu_times.append(time.thread_time() - start_cpu)
-        suspected += sum(1 for e in result.events if e.kind == SUSPECTED_SWAP)
-        recovered += sum(1 for e in result.events if e.kind == SWAP_RECOVERED)
+        for event in result.events:
+            if event.kind == SUSPECTED_SWAP:
+                suspected += 1
+                pending_injections.append((k + 2, event.ids))
+            elif event.kind == SWAP_RECOVERED:
+                recovered += 1
+                reassigned += 're-assigned' in event.detail
+        if inject_swaps:
+            # the fatal error of 1998, made to happen: exchange two tracks mid-encounter
+            for _, ids in [p for p in pending_injections if p[0] == k]:
+                if ids in tracker._encounters:
+                    tracker._exchange(tracker._ours[ids[0]], tracker._ours[ids[1]])
+                    injected += 1
+        pending_injections = [p for p in pending_injections if p[0] > k]
         for (team, i), pose in scene.poses.items():
             total[team] += 1
             best, best_d = None, MATCH_RADIUS_M
@@ -278,6 +319,8 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
         'recover': max(recover) if recover else None,
         'suspected': suspected,
         'recovered': recovered,
+        'injected': injected,
+        'reassigned': reassigned,
         'median_ms': float(np.median(times_ms)),
         'p99_ms': float(np.percentile(times_ms, 99)),
         'cpu_median_ms': float(np.median(cpu_ms)),
@@ -296,6 +339,10 @@ def main() -> int:
                         help="the paper's fixed thresholds (adaptive light off)")
     parser.add_argument('--plain-centroids', action='store_true',
                         help='plain marker-pixel centroids (sub-pixel refinement off)')
+    parser.add_argument('--odometry', action='store_true',
+                        help="feed our robots' wheel odometry (truth motion + noise)")
+    parser.add_argument('--inject-swaps', action='store_true',
+                        help='exchange two tracks 2 frames into every encounter (tests recovery)')
     args = parser.parse_args()
     config = TrackerConfig(adaptive_light=not args.fixed_light,
                            regions=RegionConfig(subpixel=not args.plain_centroids))
@@ -303,9 +350,11 @@ def main() -> int:
     cv2.setNumThreads(1)    # one core, as the node runs it
     print(f'eval_vision: {args.frames} frames per profile, seed {args.seed}, '
           f'max speed {args.max_speed} m/s, adaptive light {config.adaptive_light}, '
-          f'sub-pixel {config.regions.subpixel}', flush=True)
+          f'sub-pixel {config.regions.subpixel}, odometry {args.odometry}, '
+          f'injected swaps {args.inject_swaps}', flush=True)
     header = ('| profile | detect ours | detect theirs | pos RMS ours (mm) | heading RMS (deg) '
-              '| pos RMS theirs (mm) | id swaps | frames to recover | suspected / resolved '
+              '| pos RMS theirs (mm) | id swaps | frames to recover '
+              '| suspected / resolved / re-assigned / injected '
               '| wall median / p99 (ms) | CPU median / p99 (ms) |')
     print(header)
     print('|' + '---|' * (header.count('|') - 1))
@@ -314,11 +363,13 @@ def main() -> int:
         if profile not in LIGHTING_PROFILES:
             print(f'unknown profile {profile!r}; known: {", ".join(LIGHTING_PROFILES)}')
             return 2
-        r = evaluate(profile, args.frames, args.seed, args.max_speed, config)
+        r = evaluate(profile, args.frames, args.seed, args.max_speed, config, args.odometry,
+                     args.inject_swaps)
         recover = '-' if r['recover'] is None else str(r['recover'])
         print(f"| {profile} | {100 * r['det_ours']:.2f} % | {100 * r['det_theirs']:.2f} % "
               f"| {r['pos_rms_mm']:.2f} | {r['head_rms_deg']:.2f} | {r['opp_rms_mm']:.2f} "
-              f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} "
+              f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} / "
+              f"{r['reassigned']} / {r['injected']} "
               f"| {r['median_ms']:.2f} / {r['p99_ms']:.2f} "
               f"| {r['cpu_median_ms']:.2f} / {r['cpu_p99_ms']:.2f} |", flush=True)
         failed |= r['swaps'] > 0 or r['det_ours'] < 0.995

@@ -14,6 +14,7 @@ import pytest
 
 from roboroos_bringup.report import read_recording
 from roboroos_common import field
+from roboroos_msgs.msg import RefereeState, RobotStatus
 
 pytestmark = pytest.mark.graph
 REPO = Path(__file__).resolve().parents[2]
@@ -78,7 +79,7 @@ def test_match_runs_to_full_time_and_leaves_its_files(match):
 
 def test_score_and_summary_agree_with_the_referee(match):
     final = [m for _, m in match.recording['/referee/state']][-1]
-    assert final.stage == final.STAGE_FULL_TIME
+    assert final.stage == RefereeState.STAGE_FULL_TIME
     summary = json.loads((match.out / 'summary.json').read_text())
     assert (summary['score_ours'], summary['score_theirs']) == (final.score_ours,
                                                                 final.score_theirs)
@@ -101,7 +102,7 @@ def test_robots_reach_their_goto_targets(match):
     reached = set()
     for robot_id in range(1, 5):
         for _, status in match.recording.get(f'/robot_{robot_id}/status', []):
-            if status.mode != status.MODE_NAVIGATE or status.target_cell_x < 0:
+            if status.mode != RobotStatus.MODE_NAVIGATE or status.target_cell_x < 0:
                 continue
             index = min(range(len(times)), key=lambda i: abs(times[i] - stamp_s(status.header)))
             robot = next(r for r in truth[index].robots if r.team == 0 and r.id == robot_id)

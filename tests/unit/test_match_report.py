@@ -1,7 +1,10 @@
 """Match summary from a recording (roboroos_bringup.report), on synthetic topic data."""
 import math
 
-from roboroos_bringup.report import format_table, summarise
+from rclpy.serialization import serialize_message
+
+from roboroos_bringup.recorder import McapRecorder
+from roboroos_bringup.report import format_table, read_recording, summarise
 from roboroos_msgs.msg import (
     CommandList,
     PlannerCommand,
@@ -27,7 +30,20 @@ def truth_frame(t_s, ours_x, theirs_x, ball_xy):
     return frame
 
 
-def test_contacts_packets_goals_and_kick_error():
+def through_mcap(recording: dict, tmp_path) -> dict:
+    """Write the synthetic topics to MCAP and read them back, as a match report does."""
+    recorder = McapRecorder(tmp_path / 'synthetic.mcap')
+    for topic, messages in recording.items():
+        msg_class = type(messages[0][1])
+        module = msg_class.__module__.split('.')
+        recorder.add_topic(topic, f'{module[0]}/{module[1]}/{msg_class.__name__}')
+        for log_time, msg in messages:
+            recorder.write(topic, serialize_message(msg), log_time, log_time)
+    recorder.close()
+    return read_recording(recorder.path)
+
+
+def test_contacts_packets_goals_and_kick_error(tmp_path):
     recording = {}
     # ours approaches theirs, touches (centres 0.10 m apart), separates, touches again
     xs = [0.5, 0.3, 0.1, 0.1, 0.4, 0.1]
@@ -64,7 +80,7 @@ def test_contacts_packets_goals_and_kick_error():
         (2, RefereeState(stage=6, half=2, score_ours=1, score_theirs=0)),
     ]
 
-    summary = summarise(recording, robot_count=2)
+    summary = summarise(through_mcap(recording, tmp_path), robot_count=2)
 
     assert summary.collisions_with_opponents == 2
     assert summary.packets_transmitted == 4

@@ -268,6 +268,19 @@ def test_chaser_pushes_along_the_side_wall_when_it_cannot_get_behind():
     assert target.heading_rad == pytest.approx(math.pi)
 
 
+def test_chaser_turns_the_push_when_a_robot_blocks_the_line():
+    strategy = ChaserStrategy(StrategyConfig())
+    ball_xy = (0.0, 0.0)
+    blocker = (-0.2, 0.0)                    # one of ours right in the push line to our goal
+    target = strategy.attack_target(make_pose(1, 0.5, 0.0, math.pi), ball_xy, (blocker,))
+    push = np.array([ball_xy[0] - target.x_m, ball_xy[1] - target.y_m])
+    push /= np.linalg.norm(push)
+    assert push[0] < 0.0                     # still toward our half
+    assert abs(push[1]) > 0.4                # but round the blocker
+    free = strategy.attack_target(make_pose(1, 0.5, 0.0, math.pi), ball_xy, ())
+    assert free.y_m == pytest.approx(0.0)
+
+
 def test_chaser_attacker_switch_has_hysteresis():
     strategy = ChaserStrategy(StrategyConfig(switch_margin_m=0.1))
     poses = [make_pose(0, HALF_L - 0.1, 0.0), make_pose(1, 0.20, 0.0), make_pose(2, -0.25, 0.0),

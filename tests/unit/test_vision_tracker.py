@@ -105,39 +105,60 @@ def test_lost_robot_is_reported_and_reacquired():
     assert estimate(seen[8][1], 0).valid
 
 
-def test_odometry_reassigns_identities_that_started_swapped():
-    """Tracks seeded on the wrong robots are exchanged once odometry contradicts them."""
+def pass_with_odometry(inject_swap: bool, seed: int = 4):
+    """Robots 0 and 1 pass 0.14 m apart at 1 m/s, wheel odometry supplied for both.
+
+    With inject_swap, the tracker's two tracks are exchanged while the robots are side by side:
+    the fatal error of the 1998 system, made to happen on purpose.
+    """
     tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
-    # robot 0 really stands at y=+0.07 and drives off along +x; robot 1 stays at y=-0.07
-    tracker.seed_tracks({0: (0.0, -0.07, 0.0), 1: (0.0, 0.07, 0.0)})   # wrong way round
-    rng = np.random.default_rng(4)
-    events = []
-    for k in range(25):
-        moving_x = 0.0 + 0.8 * DT_S * k
-        robots = [ours(0, moving_x, 0.07, 0.0), ours(1, 0.0, -0.07, 0.0)]
-        odometry = {0: Odometry(0.8, 0.0), 1: Odometry(0.0, 0.0)}
+    rng = np.random.default_rng(seed)
+    events, injected = [], False
+    for k in range(30):
+        s = -0.6 + 1.0 * DT_S * k
+        robots = [ours(0, s, 0.07, 0.0), ours(1, -s, -0.07, math.pi)]
+        odometry = {0: Odometry(1.0, 0.0), 1: Odometry(1.0, 0.0)}
         result = tracker.process(render(robots, rng=rng), k * DT_S, odometry)
         events.extend(result.events)
+        if inject_swap and not injected and abs(s) < 0.03:
+            tracker._exchange(tracker._ours[0], tracker._ours[1])
+            injected = True
+    return events, result
+
+
+def test_odometry_recovers_a_swap_made_during_a_close_pass():
+    events, result = pass_with_odometry(inject_swap=True)
+    kinds = [e.kind for e in events]
+    assert kinds.count(SUSPECTED_SWAP) == 1
     recovered = [e for e in events if e.kind == SWAP_RECOVERED]
-    assert recovered and 're-assigned' in recovered[0].detail
-    assert estimate(result, 0).y_m == pytest.approx(0.07, abs=0.002)
-    assert estimate(result, 0).x_m == pytest.approx(0.8 * DT_S * 24, abs=0.003)
-    assert estimate(result, 1).y_m == pytest.approx(-0.07, abs=0.002)
+    assert len(recovered) == 1 and 're-assigned' in recovered[0].detail
+    # robot 0 drove towards +x and is at x = +0.56 at the end; robot 1 at -0.56
+    assert estimate(result, 0).x_m == pytest.approx(0.56, abs=0.003)
+    assert estimate(result, 1).x_m == pytest.approx(-0.56, abs=0.003)
 
 
 def test_odometry_that_agrees_confirms_identities():
-    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
-    tracker.seed_tracks({0: (0.0, 0.07, 0.0), 1: (0.0, -0.07, 0.0)})
-    rng = np.random.default_rng(5)
-    events = []
-    for k in range(25):
-        robots = [ours(0, 0.8 * DT_S * k, 0.07, 0.0), ours(1, 0.0, -0.07, 0.0)]
-        odometry = {0: Odometry(0.8, 0.0), 1: Odometry(0.0, 0.0)}
-        result = tracker.process(render(robots, rng=rng), k * DT_S, odometry)
-        events.extend(result.events)
+    events, result = pass_with_odometry(inject_swap=False)
     recovered = [e for e in events if e.kind == SWAP_RECOVERED]
-    assert recovered and 'confirmed' in recovered[0].detail
-    assert estimate(result, 0).y_m == pytest.approx(0.07, abs=0.002)
+    assert len(recovered) == 1 and 'confirmed by odometry' in recovered[0].detail
+    assert estimate(result, 0).x_m == pytest.approx(0.56, abs=0.003)
+
+
+def test_without_odometry_a_swap_made_during_a_pass_is_only_confirmed():
+    """Documents the limit: identical robots, symmetric motion, no odometry: nothing to go on."""
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    rng = np.random.default_rng(4)
+    events = []
+    for k in range(30):
+        s = -0.6 + 1.0 * DT_S * k
+        robots = [ours(0, s, 0.07, 0.0), ours(1, -s, -0.07, math.pi)]
+        result = tracker.process(render(robots, rng=rng), k * DT_S)
+        events.extend(result.events)
+        if k == 15:
+            tracker._exchange(tracker._ours[0], tracker._ours[1])
+    recovered = [e for e in events if e.kind == SWAP_RECOVERED]
+    assert recovered and 'motion continuity' in recovered[0].detail
+    assert estimate(result, 0).x_m == pytest.approx(-0.56, abs=0.003)
 
 
 def test_opponents_and_ball_are_tracked():

@@ -20,6 +20,11 @@ from PIL import Image as PilImage  # noqa: E402
 
 from roboroos_common import field as geometry  # noqa: E402
 from roboroos_common import topics  # noqa: E402
+from roboroos_msgs.msg import PlannerCommand, RobotObservation  # noqa: E402
+
+# Messages decoded from MCAP are plain objects without the message constants: use the classes'.
+TEAM_OURS = RobotObservation.TEAM_OURS
+TEAM_THEIRS = RobotObservation.TEAM_THEIRS
 
 KICK_CASE_TRAVERSE = 1          # RobotStatus.kick_case of the paper's first case: the kick itself
 CONTACT_DISTANCE_M = geometry.ROBOT_WIDTH_M + 0.01
@@ -133,8 +138,8 @@ def _count_contacts(truth: list) -> int:
     touching = set()
     onsets = 0
     for frame in truth:
-        ours = [r for r in frame.robots if r.team == r.TEAM_OURS]
-        theirs = [r for r in frame.robots if r.team == r.TEAM_THEIRS]
+        ours = [r for r in frame.robots if r.team == TEAM_OURS]
+        theirs = [r for r in frame.robots if r.team == TEAM_THEIRS]
         now = {(a.id, b.id) for a in ours for b in theirs
                if math.hypot(a.x - b.x, a.y - b.y) < CONTACT_DISTANCE_M}
         onsets += len(now - touching)
@@ -170,7 +175,7 @@ def _one_kick_error(kick_s, robot_id, truth, truth_times, commands, command_time
     command_list = commands[int(np.clip(np.searchsorted(command_times, kick_s), 0,
                                         len(commands) - 1))]
     target = next(((c.x, c.y) for c in command_list.commands
-                   if c.robot_id == robot_id and c.command == c.KICK), None)
+                   if c.robot_id == robot_id and c.command == PlannerCommand.KICK), None)
     start = int(np.searchsorted(truth_times, kick_s))
     end = int(np.searchsorted(truth_times, kick_s + KICK_DIRECTION_DELAY_S))
     if target is None or end >= len(truth) or start >= end:
@@ -221,7 +226,7 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
         points = np.array(points)
         if key == 'ball':
             axes.plot(points[:, 0], points[:, 1], color='orange', lw=1.2, label='ball')
-        elif key[0] == 0:
+        elif key[0] == TEAM_OURS:
             axes.plot(points[:, 0], points[:, 1], color=colours(key[1]), lw=1.0,
                       label=f'robot {key[1]}')
         else:

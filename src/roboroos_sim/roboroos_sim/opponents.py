@@ -398,6 +398,7 @@ class ChaserStrategy(Strategy):
         self.config = config
         self.attacker_id: int | None = None
         self.pushing = False
+        self._push_direction: tuple[float, float] | None = None
         self.behind_distance_m = (field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
                                   + config.behind_gap_m)
 
@@ -421,15 +422,22 @@ class ChaserStrategy(Strategy):
             return current
         return nearest
 
-    def attack_target(self, pose: RobotPose, ball_xy) -> Target:
-        """Get behind the ball on the line from our goal through it, then push through it."""
+    def attack_target(self, pose: RobotPose, ball_xy,
+                      obstacles: tuple[tuple[float, float], ...] = ()) -> Target:
+        """Get behind the ball on the line from our goal through it, then push through it.
+
+        obstacles: the other robots' positions (m). When the spot behind the ball or the push
+        line is blocked by one, the push turns by 30-degree steps (up to 90) to a free line;
+        the direction is kept while pushing.
+        """
         cfg = self.config
-        aim_x, aim_y = -HALF_LENGTH_M, 0.0
         bx, by = ball_xy
-        norm = math.hypot(aim_x - bx, aim_y - by) or 1.0
-        dx, dy = (aim_x - bx) / norm, (aim_y - by) / norm          # ball -> our goal
         behind = self.behind_distance_m
-        dx, dy = self._fit_push_direction(bx, by, dx, dy)
+        if self.pushing and self._push_direction is not None:
+            dx, dy = self._push_direction
+        else:
+            dx, dy = self._choose_push_direction(bx, by, obstacles)
+        self._push_direction = (dx, dy)
         nx, ny = -dy, dx
         rx, ry = pose.x_m - bx, pose.y_m - by
         along, lateral = rx * dx + ry * dy, rx * nx + ry * ny       # along < 0: behind the ball
@@ -451,6 +459,42 @@ class ChaserStrategy(Strategy):
             return Target(x, y, None, cfg.approach_speed_mps)
         x, y = clamp_to_field(bx - dx * behind, by - dy * behind, field.ROBOT_WIDTH_M / 2.0)
         return Target(x, y, push_heading, cfg.approach_speed_mps)
+
+    def _choose_push_direction(self, bx: float, by: float,
+                               obstacles: tuple[tuple[float, float], ...]) -> tuple[float, float]:
+        aim_x, aim_y = -HALF_LENGTH_M, 0.0
+        norm = math.hypot(aim_x - bx, aim_y - by) or 1.0
+        direct = self._fit_push_direction(bx, by, (aim_x - bx) / norm, (aim_y - by) / norm)
+        base = math.atan2(direct[1], direct[0])
+        for offset_deg in (0, 30, -30, 60, -60, 90, -90):
+            angle = base + math.radians(offset_deg)
+            candidate = self._fit_push_direction(bx, by, math.cos(angle), math.sin(angle))
+            if not self._blocked(bx, by, candidate, obstacles):
+                return candidate
+        return direct
+
+    def _blocked(self, bx: float, by: float, direction: tuple[float, float],
+                 obstacles: tuple[tuple[float, float], ...]) -> bool:
+        """True when the spot behind the ball is off the table or taken by a robot, or the next
+        0.3 m of push run into a wall (not the goal mouth) or a robot."""
+        dx, dy = direction
+        spot_x, spot_y = bx - dx * self.behind_distance_m, by - dy * self.behind_distance_m
+        # the spot may be a little inside the wall margin (the target is clamped, the robot
+        # then pushes within lateral_tolerance_m); the push must not run into a wall
+        spot_margin_m = field.ROBOT_WIDTH_M / 2.0 - self.config.lateral_tolerance_m
+        if not field.in_field(spot_x, spot_y, margin_m=spot_margin_m):
+            return True
+        if not field.in_field(bx + 0.3 * dx, by + 0.3 * dy, margin_m=field.BALL_RADIUS_M):
+            if abs(bx + 0.3 * dx) <= HALF_LENGTH_M or not field.in_goal_mouth_y(by + 0.3 * dy):
+                return True
+        for ox, oy in obstacles:
+            if math.hypot(ox - spot_x, oy - spot_y) < field.ROBOT_LENGTH_M:
+                return True
+            along = (ox - bx) * dx + (oy - by) * dy
+            lateral = abs(-(ox - bx) * dy + (oy - by) * dx)
+            if 0.0 < along < 0.3 and lateral < field.ROBOT_LENGTH_M * 0.8:
+                return True
+        return False
 
     def _fit_push_direction(self, bx: float, by: float, dx: float,
                             dy: float) -> tuple[float, float]:
@@ -483,7 +527,9 @@ class ChaserStrategy(Strategy):
         targets: dict[int, Target | None] = {field.GOALKEEPER_ID: self.keeper_target(world)}
         if self.attacker_id is not None:
             pose = world.robot(TEAM_THEIRS, self.attacker_id)
-            targets[self.attacker_id] = self.attack_target(pose, ball_xy)
+            obstacles = tuple((r.x_m, r.y_m) for r in world.robots
+                              if (r.team, r.robot_id) != (TEAM_THEIRS, self.attacker_id))
+            targets[self.attacker_id] = self.attack_target(pose, ball_xy, obstacles)
         others = [i for i in range(field.TEAM_SIZE)
                   if i not in targets and world.robot(TEAM_THEIRS, i) is not None]
         # defender: on the line from their goal centre to the ball, outside the defence area
