@@ -6,7 +6,8 @@ Runs the real camera renderer (roboroos_sim.camera_render) and the real tracker
 one row per profile:
 
 - detection: fraction of (frame, robot) pairs where a valid track lies within 30 mm of the truth
-  (our five robots and the five opponents counted separately);
+  (our five robots and the five opponents counted separately); robot-frames where the scene put
+  two covers on top of each other are not scored ('not scored' column);
 - position RMS (mm) and heading RMS (deg) of our robots (opponents' position RMS too);
 - identity swaps: how many times the track on one of our robots carries another id than the one
   it was first given (frames to recover: the longest such stretch, '-' when none);
@@ -17,8 +18,10 @@ one row per profile:
 Scenes: our robots 0, 3, 4 and the five opponents random-walk (speed <= --max-speed m/s, smooth
 accelerations, kept >= 0.2 m from every robot and inside the table); our robots 1 and 2 repeat
 scripted encounters in random places and directions: a close pass (opposite lanes 0.125 m apart,
-i.e. 5 mm between the covers), an escort (side by side in the same direction, then diverging) and
-a head-on collision (they stop touching, wait and back off). The ball random-walks faster.
+i.e. 5 mm between the covers), an escort (side by side in the same direction, then one pulls
+ahead and both turn apart) and a head-on collision (they stop 5 mm apart, wait and back off). The
+scripted motion is unicycle motion (forward speed and turn rate), as a differential drive makes
+it. The ball random-walks faster.
 
 Usage: .venv/bin/python scripts/eval_vision.py [--frames 1000] [--seed 1] [--profiles a,b]
        [--fixed-light] [--plain-centroids]   (the paper's settings, for comparison)
@@ -39,9 +42,9 @@ from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Odometry, Tr
 
 FRAME_INTERVAL_S = 0.04
 MIN_SEPARATION_M = 0.20
-MAX_PUSH_M = 0.04
-AVOID_RADIUS_M = 0.40
-AVOID_ACCEL_MPS2 = 40.0
+MAX_PUSH_M = 0.06
+AVOID_RADIUS_M = 0.45
+AVOID_ACCEL_MPS2 = 60.0
 LANE_OFFSET_M = 0.0625      # half of the 0.125 m between lane centres
 TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
 MATCH_RADIUS_M = 0.03
@@ -85,9 +88,14 @@ class Scene:
             start_a, start_b = (-0.4, LANE_OFFSET_M, 0.0), (0.4, -LANE_OFFSET_M, math.pi)
             legs = [(n, speed, 0.0, speed, 0.0)]
         elif kind == 'escort':
+            # side by side, then a pulls ahead until its rear clears b's front, then both
+            # turn away (turning while side by side would swing the rear corners together)
             start_a, start_b = (-0.4, LANE_OFFSET_M, 0.0), (-0.4, -LANE_OFFSET_M, 0.0)
             half = max(2, n // 2)
-            legs = [(half, speed, 0.0, speed, 0.0), (half, speed, 1.2, speed, -1.2)]
+            ahead = max(2, math.ceil(0.2 / (1.2 * speed * FRAME_INTERVAL_S)))
+            legs = [(half, speed, 0.0, speed, 0.0),
+                    (ahead, 1.6 * speed, 0.0, 0.4 * speed, 0.0),
+                    (max(2, int(0.5 / FRAME_INTERVAL_S)), speed, 1.2, speed, -1.2)]
         else:
             start_a, start_b = (-0.4, 0.0, 0.0), (0.4, 0.0, math.pi)
             gap = (0.8 - TOUCH_SEPARATION_M) / 2.0
@@ -122,12 +130,14 @@ class Scene:
         if kind == 'transit':
             step = self.max_speed * 0.8 * FRAME_INTERVAL_S
             done = True
-            for pose, target, heading in ((a, pa, ha), (b, pb, hb)):
+            for key, target, heading in ((('ours', 1), pa, ha), (('ours', 2), pb, hb)):
+                pose = self.poses[key]
                 delta = np.subtract(target, pose[:2])
                 dist = float(np.hypot(*delta))
                 if dist > step:
-                    pose[0] += delta[0] / dist * step
-                    pose[1] += delta[1] / dist * step
+                    direction = self._around_others(key, delta / dist)
+                    pose[0] += direction[0] * step
+                    pose[1] += direction[1] * step
                     done = False
                 else:
                     pose[0], pose[1] = target
@@ -136,13 +146,32 @@ class Scene:
                 if abs(turn) > limit:
                     done = False
                 pose[2] = math.remainder(pose[2] + max(-limit, min(limit, turn)), 2 * math.pi)
-            self._separate(('ours', 2), [('ours', 1)])
             if done:
                 self.script.pop(0)
         else:
             a[0], a[1], a[2] = pa[0], pa[1], ha
             b[0], b[1], b[2] = pb[0], pb[1], hb
             self.script.pop(0)
+
+    def _around_others(self, key, direction: np.ndarray) -> np.ndarray:
+        """A transit direction that does not close in on robots nearer than AVOID_RADIUS_M."""
+        pose = self.poses[key]
+        for other, o in self.poses.items():
+            if other == key:
+                continue
+            away = np.array([pose[0] - o[0], pose[1] - o[1]])
+            dist = float(np.hypot(*away))
+            if not 1e-9 < dist < AVOID_RADIUS_M:
+                continue
+            away /= dist
+            closing = -float(direction @ away)
+            if closing > 0.0:
+                # keep only the part of the motion that goes around the other robot
+                direction = direction + closing * away
+                norm = float(np.hypot(*direction))
+                direction = (direction / norm if norm > 1e-6
+                             else np.array([-away[1], away[0]]))
+        return direction
 
     def _separate(self, key, others) -> None:
         pose = self.poses[key]
@@ -226,6 +255,26 @@ class Scene:
                 self.ball[axis] = math.copysign(limit, self.ball[axis])
                 self.ball_vel[axis] = -self.ball_vel[axis]
 
+    def overlapping(self) -> set:
+        """Robots whose cover overlaps another's (a physically impossible scene: not scored).
+
+        Random walkers pinned between a wall and a scripted robot can be pushed into it; this
+        happens in well under 1 % of frames.
+        """
+        hidden = set()
+        items = list(self.poses.items())
+        for index, (key, p) in enumerate(items):
+            for other, q in items[index + 1:]:
+                if math.hypot(p[0] - q[0], p[1] - q[1]) >= MIN_SEPARATION_M:
+                    continue
+                size = (1000.0 * field.ROBOT_LENGTH_M, 1000.0 * field.ROBOT_WIDTH_M)
+                found, _ = cv2.rotatedRectangleIntersection(
+                    ((1000.0 * p[0], 1000.0 * p[1]), size, math.degrees(p[2])),
+                    ((1000.0 * q[0], 1000.0 * q[1]), size, math.degrees(q[2])))
+                if found != cv2.INTERSECT_NONE:
+                    hidden.update((key, other))
+        return hidden
+
     def robots(self) -> list:
         return [RobotPose(team, i, p[0], p[1], p[2]) for (team, i), p in self.poses.items()]
 
@@ -244,7 +293,7 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
     mapping: dict = {}
     wrong_run = {}
     swaps, recover = 0, []
-    suspected = recovered = injected = reassigned = 0
+    suspected = recovered = injected = reassigned = occluded = 0
     odometry_rng = np.random.default_rng(seed + 2000)
     pending_injections: list = []
     for k in range(frames):
@@ -277,7 +326,11 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
                     tracker._exchange(tracker._ours[ids[0]], tracker._ours[ids[1]])
                     injected += 1
         pending_injections = [p for p in pending_injections if p[0] > k]
+        hidden = scene.overlapping()
+        occluded += len(hidden)
         for (team, i), pose in scene.poses.items():
+            if (team, i) in hidden:
+                continue    # the scene put two covers on top of each other: not scored
             total[team] += 1
             best, best_d = None, MATCH_RADIUS_M
             for est in result.robots:
@@ -320,6 +373,7 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
         'suspected': suspected,
         'recovered': recovered,
         'injected': injected,
+        'occluded': occluded,
         'reassigned': reassigned,
         'median_ms': float(np.median(times_ms)),
         'p99_ms': float(np.percentile(times_ms, 99)),
@@ -355,7 +409,7 @@ def main() -> int:
     header = ('| profile | detect ours | detect theirs | pos RMS ours (mm) | heading RMS (deg) '
               '| pos RMS theirs (mm) | id swaps | frames to recover '
               '| suspected / resolved / re-assigned / injected '
-              '| wall median / p99 (ms) | CPU median / p99 (ms) |')
+              '| wall median / p99 (ms) | CPU median / p99 (ms) | not scored |')
     print(header)
     print('|' + '---|' * (header.count('|') - 1))
     failed = False
@@ -371,7 +425,8 @@ def main() -> int:
               f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} / "
               f"{r['reassigned']} / {r['injected']} "
               f"| {r['median_ms']:.2f} / {r['p99_ms']:.2f} "
-              f"| {r['cpu_median_ms']:.2f} / {r['cpu_p99_ms']:.2f} |", flush=True)
+              f"| {r['cpu_median_ms']:.2f} / {r['cpu_p99_ms']:.2f} | {r['occluded']} |",
+              flush=True)
         failed |= r['swaps'] > 0 or r['det_ours'] < 0.995
     return 1 if failed else 0
 

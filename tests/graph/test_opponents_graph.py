@@ -6,11 +6,12 @@ truth and writes PWM. The checks are on the ground truth that sim_node publishes
 import math
 
 import pytest
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
 from roboroos_common import field, topics
-from roboroos_msgs.msg import RobotObservation, VisionFrame
+from roboroos_msgs.msg import RefereeState, RobotObservation, VisionFrame
 from roboroos_sim.opponents import StrategyConfig
+from roboroos_sim.referee import TEAM_OURS, Side, kickoff_formation
 
 pytestmark = pytest.mark.graph
 
@@ -47,3 +48,28 @@ def test_static_opponents_drive_to_their_poses_and_hold(graph):
     later = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=100,
                           qos=qos_profile_sensor_data, timeout_s=10.0)
     assert arrived(later[-1]), pose_errors(later[-1], poses)
+
+
+def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
+    graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
+    graph.start('roboroos_sim', 'opponents_node', params={'strategy': 'chaser'})
+    graph.start('roboroos_sim', 'referee_node',
+                params={'half_length_s': 30.0, 'kickoff_first': 'theirs', 'placement_s': 2.0,
+                        'kickoff_timeout_s': 20.0})
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
+                           until=lambda m: m.stage == RefereeState.STAGE_PLAY)
+    stages = [m.stage for m in states]
+    assert RefereeState.STAGE_KICKOFF in stages, stages
+    kickoff = states[stages.index(RefereeState.STAGE_KICKOFF)]
+    assert kickoff.kickoff_side == RefereeState.SIDE_THEIRS
+    # their kicker (placed behind the ball by the referee) kicked well before the timeout
+    assert states[-1].last_event == 'kickoff taken'
+    frame = graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                          timeout_s=5.0, until=lambda m: m.ball.x < -0.1)[-1]
+    # ours (no robot nodes: they stand still) are where the referee's placement put them
+    placed = {p.robot_id: p for p in kickoff_formation(Side.THEIRS) if p.team == TEAM_OURS}
+    ours = {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_OURS}
+    for robot_id, pose in placed.items():
+        assert math.hypot(ours[robot_id].x - pose.x_m, ours[robot_id].y - pose.y_m) < 0.03

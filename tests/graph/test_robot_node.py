@@ -9,7 +9,12 @@ import pytest
 from nav_msgs.msg import OccupancyGrid
 
 from roboroos_common import field
-from roboroos_common.hardware_interface import EncoderSample, SharedHardwareBlock, block_name
+from roboroos_common.hardware_interface import (
+    EncoderSample,
+    HardwareInterfaceError,
+    SharedHardwareBlock,
+    block_name,
+)
 from roboroos_msgs.msg import (
     BallObservation,
     PlannerCommand,
@@ -43,6 +48,16 @@ def observation(team, robot_id, x, y, heading):
 def goto(cell):
     return PlannerCommand(robot_id=ROBOT_ID, command=PlannerCommand.GOTO, x=float(cell.col),
                           y=float(cell.row))
+
+
+def read_pwm(block, attempts=5):
+    """block.read_pwm(), retried: the node's writer may be descheduled mid-write."""
+    for _ in range(attempts - 1):
+        try:
+            return block.read_pwm()
+        except HardwareInterfaceError:
+            time.sleep(0.01)
+    return block.read_pwm()
 
 
 def test_status_grid_rejections_and_no_link(graph):
@@ -86,7 +101,7 @@ def test_status_grid_rejections_and_no_link(graph):
             parked = field.world_to_cell(0.0, 0.0)
             assert grid.data[parked.row * field.GRID_COLS + parked.col] == 100
             assert grid.data[goal.row * field.GRID_COLS + goal.col] == 0
-            assert block.read_pwm().write_time_ns > 0           # the 1 kHz loop drives it
+            assert read_pwm(block).write_time_ns > 0           # the 1 kHz loop drives it
             bad.set()
             rejected = graph.collect(f'/robot_{ROBOT_ID}/status', RobotStatus, timeout_s=10.0,
                                      until=lambda m: m.packets_rejected >= 5)
@@ -117,28 +132,33 @@ def scenario_yaml(me, ball, parked) -> str:
     return '\n'.join(lines) + '\n'
 
 
+# The default backend: shared memory between sim_node and the robot node.
+SIM_BACKEND = 'shm'
+
+
 class SimulatedMatch:
     """sim_node + robot_node 1; the test plays vision, MAPS and radio from ground truth."""
 
-    def __init__(self, graph, tmp_path, me, ball, parked):
+    def __init__(self, graph, tmp_path, me, ball, parked, backend=SIM_BACKEND):
         scenario = tmp_path / 'robot_node_test.yaml'
         scenario.write_text(scenario_yaml(me, ball, parked))
         run_id = f's{os.getpid()}'
         self.graph = graph
         graph.start('roboroos_sim', 'sim_node', params={'scenario': str(scenario),
-                                                        'hw_run_id': run_id})
+                                                        'hw_run_id': run_id,
+                                                        'hw_backend': backend})
         graph.wait_for_topic('/sim/ground_truth', timeout_s=20.0)
         graph.start('roboroos_robot', 'robot_node', namespace=f'/robot_{ROBOT_ID}',
-                    params={'robot_id': ROBOT_ID, 'hw_run_id': run_id})
+                    params={'robot_id': ROBOT_ID, 'hw_run_id': run_id, 'hw_backend': backend})
         graph.wait_for_topic(f'/robot_{ROBOT_ID}/status', timeout_s=20.0)
         self.publisher = graph.publisher(f'/robot_{ROBOT_ID}/rf/packet', RfPacket)
         self.latest: list[VisionFrame] = []
         self.frames = 0
         self.statuses: list[RobotStatus] = []
+        self.watchers = []
         graph.node.create_subscription(VisionFrame, '/sim/ground_truth', self._on_truth, 10)
         graph.node.create_subscription(RobotStatus, f'/robot_{ROBOT_ID}/status',
                                        self.statuses.append, 10)
-        self.watchers = []
 
     def _on_truth(self, frame: VisionFrame) -> None:
         self.frames += 1

@@ -21,6 +21,7 @@ from roboroos_sim.opponents import (
     Target,
     UnknownStrategyError,
     WanderStrategy,
+    WheelPwm,
     drive_model,
     make_strategy,
 )
@@ -137,6 +138,20 @@ def test_controller_feed_forward_pwm_matches_cruise_speed():
     assert pwm.left == pytest.approx(
         deadband + (1.0 - deadband) / robot_hardware.FIELD_TOP_SPEED_MPS)
     assert pwm.right == pytest.approx(pwm.left)
+
+
+@pytest.mark.parametrize('robot_id', [0, 1])
+def test_feed_forward_inverts_the_drive_model(robot_id):
+    model = drive_model(robot_id)
+    for speed in (-1.5, -0.4, 0.05, 0.5, 2.0):
+        pwm = model.pwm_for(speed, 0.0)
+        assert pwm.left == pwm.right
+        assert model.settled_speed_mps(pwm.left) == pytest.approx(speed)
+    for turn in (-6.0, -1.0, 0.5, 4.0):
+        pwm = model.pwm_for(0.0, turn)
+        differential = (pwm.right - pwm.left) / 2.0
+        assert model.settled_turn_radps(differential) == pytest.approx(turn)
+    assert model.pwm_for(0.0, 0.0) == WheelPwm(0.0, 0.0)
 
 
 def test_controller_ramps_no_faster_than_accel_limit():

@@ -3,6 +3,8 @@ import math
 
 import numpy as np
 import pytest
+
+from roboroos_common import field
 from roboroos_sim.referee import (
     TEAM_OURS,
     TEAM_THEIRS,
@@ -18,8 +20,6 @@ from roboroos_sim.referee import (
     kickoff_formation,
     nearest_neutral_spot,
 )
-
-from roboroos_common import field
 
 DT_S = 0.01
 HALF_L = field.FIELD_LENGTH_M / 2.0

@@ -8,6 +8,7 @@ import collections
 import math
 
 import numpy as np
+import pytest
 
 from roboroos_common import field, robot_hardware
 from roboroos_robot import cognition, packet_checks, schemas, servo
@@ -145,3 +146,50 @@ def test_packet_loss_halts_the_robot_smoothly():
     assert speeds[790] > 0.8                                  # it was moving when cut off
     assert abs(speeds[-1]) < 0.01 and loop.state.schema.tag == 'no-link'
     assert np.abs(np.diff(speeds)).max() < 0.005              # no jerk: < 5 m/s^2 at 1 ms
+
+
+class SimKeeper(SimRobot):
+    """The four-motor goalkeeper: 8.1 m/s^2 from rest, 2.5 m/s top speed."""
+
+    def step(self, dt_s):
+        top = robot_hardware.GOALKEEPER_TOP_SPEED_MPS
+        tau = top / robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2
+        self.v_left += (self.pwm[0] * top - self.v_left) / tau * dt_s
+        self.v_right += (self.pwm[1] * top - self.v_right) / tau * dt_s
+        self.left_m += self.v_left * dt_s
+        self.right_m += self.v_right * dt_s
+        v = (self.v_left + self.v_right) / 2
+        w = (self.v_right - self.v_left) / robot_hardware.WHEEL_TRACK_M
+        self.x += v * math.cos(self.heading + w * dt_s / 2) * dt_s
+        self.y += v * math.sin(self.heading + w * dt_s / 2) * dt_s
+        self.heading = field.wrap_angle(self.heading + w * dt_s)
+        self.time_ns += int(dt_s * 1e9)
+
+
+def test_goalkeeper_follows_the_ball_along_its_line_and_stays_in_the_area():
+    guard_x = -field.FIELD_LENGTH_M / 2 + 0.10
+    keeper = SimKeeper(guard_x, 0.0, 0.0)
+    integrator = PathIntegrator()
+    brain = Cognition(CognitionConfig(robot_id=0, role='goalkeeper'), integrator)
+    keeper_servo = servo.ServoConfig(top_speed_mps=robot_hardware.GOALKEEPER_TOP_SPEED_MPS,
+                                     max_accel_mps2=robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2)
+    loop = SchemaLoop(lambda: keeper, schemas.SchemaRunner(schemas.RunnerLimits(8.1, 15.0)),
+                      keeper_servo, integrator)
+    ball_y = [0.2] * 2000 + [-0.2] * 2000
+    positions = []
+    for tick in range(4000):
+        if tick % 40 == 0:
+            packet = Packet(tick + 1, keeper.time_ns, 0.0,
+                            (RobotReport(0, 0, keeper.x, keeper.y, keeper.heading, True),),
+                            BallReport(-0.3, ball_y[tick], True),
+                            (CommandReport(0, packet_checks.GOTO, 1, 7),))
+            decision = brain.step(packet, keeper.time_ns, False)
+            assert decision.mode == cognition.MODE_GOALKEEPER
+            loop.slot.put(decision.schema)
+        loop.tick(keeper.time_ns)
+        keeper.step(0.001)
+        positions.append((keeper.x, keeper.y))
+    positions = np.array(positions)
+    assert positions[1999, 1] == pytest.approx(0.2, abs=0.03)       # followed the ball to +y
+    assert positions[-1, 1] == pytest.approx(-0.2, abs=0.03)        # and back across
+    assert all(field.in_defence_area(x, y) for x, y in positions)

@@ -7,7 +7,10 @@ robot node's 1 kHz servo loop reads and writes it every millisecond.
 On one host the two sides share a small memory-mapped file in /dev/shm per robot (one page), so a
 read or write costs a few microseconds instead of a DDS message. Each direction has its own
 sequence lock: the writer makes the counter odd, writes, makes it even; a reader retries while
-the counter is odd or changed under it. The other backend (robot nodes on another host) carries
+the counter is odd or changed under it. The writer can be descheduled mid-write for tens of
+milliseconds on a loaded machine, so a reader never waits for it: after a short spin it returns
+the last consistent record it read (a stale sample, whose time stamp says how old it is), and
+raises only if it has never read one. The other backend (robot nodes on another host) carries
 the same data over ROS topics: see roboroos_common.hardware_topics.
 
 Layout (little-endian), offsets in bytes:
@@ -30,11 +33,11 @@ _VERSION = struct.Struct('<I')
 _ENCODER_OFFSET = 0
 _PWM_OFFSET = 32
 _VERSION_OFFSET = 64
-_MAX_RETRIES = 1000
+_SPIN_RETRIES = 200
 
 
 class HardwareInterfaceError(RuntimeError):
-    """The shared block is missing, of another layout, or unreadable."""
+    """The shared block is missing, of another layout, or was never readable."""
 
 
 @dataclass(frozen=True)
@@ -91,6 +94,7 @@ class SharedHardwareBlock:
             self._map = mmap.mmap(fd, _SIZE_BYTES)
         finally:
             os.close(fd)
+        self._last_good: dict[int, tuple] = {}
         if create:
             _VERSION.pack_into(self._map, _VERSION_OFFSET, LAYOUT_VERSION)
         else:
@@ -101,17 +105,21 @@ class SharedHardwareBlock:
 
     def _write(self, layout: struct.Struct, offset: int, *values) -> None:
         (sequence,) = struct.unpack_from('<Q', self._map, offset)
+        sequence += sequence % 2   # a writer killed mid-write left it odd: start from even
         struct.pack_into('<Q', self._map, offset, sequence + 1)
         layout.pack_into(self._map, offset, sequence + 1, *values)
         struct.pack_into('<Q', self._map, offset, sequence + 2)
 
     def _read(self, layout: struct.Struct, offset: int) -> tuple:
-        for _ in range(_MAX_RETRIES):
+        for _ in range(_SPIN_RETRIES):
             before = struct.unpack_from('<Q', self._map, offset)[0]
             values = layout.unpack_from(self._map, offset)
             if before % 2 == 0 and values[0] == before:
+                self._last_good[offset] = values[1:]
                 return values[1:]
-        raise HardwareInterfaceError(f'hardware block {self.path}: writer never finished')
+        if offset in self._last_good:   # writer descheduled mid-write: the previous record
+            return self._last_good[offset]
+        raise HardwareInterfaceError(f'hardware block {self.path}: no complete record yet')
 
     def write_encoders(self, sample: EncoderSample) -> None:
         self._write(_ENCODER, _ENCODER_OFFSET, sample.left_counts, sample.right_counts,

@@ -67,9 +67,15 @@ class Cognition:
         self._ball_velocity = kicking.BallVelocity()
         self._last_pose: Pose | None = None
         self._last_capture_ns = 0
-        self._grid_config = (config.grid if config.role == 'field' else occupancy_grid.GridConfig(
-            config.grid.robot_clearance_m, config.grid.ball_clearance_m, False,
-            config.grid.block_wall_cells))
+
+    @property
+    def _grid_config(self) -> occupancy_grid.GridConfig:
+        """The grid as this role sees it: the goalkeeper's defence area is not an obstacle."""
+        grid = self.config.grid
+        if self.config.role == 'field':
+            return grid
+        return occupancy_grid.GridConfig(grid.robot_clearance_m, grid.ball_clearance_m, False,
+                                         grid.block_wall_cells)
 
     def no_link(self) -> Decision:
         """No packet for too long: stop (section 3.1, the schemas' reason for a length)."""

@@ -40,9 +40,10 @@ from . import (
 from .path_integration import PathIntegrator, Pose
 from .schema_loop import SchemaLoop
 
-# The cognitive callback holds the GIL for ~1 ms; a short switch interval lets the 1 kHz thread
-# in promptly instead of after CPython's default 5 ms.
-GIL_SWITCH_INTERVAL_S = 0.0002
+# CPython's GIL switch interval is left at its default 5 ms on purpose: the cognitive step takes
+# ~0.3 ms, so the 1 kHz thread waits at most that long, while a shorter interval lets the GIL be
+# taken from the 1 kHz thread between the three stores of a seqlocked PWM write, leaving the
+# block's sequence odd for a whole cognitive step (docs/robot.md, "Threads").
 
 
 @dataclass(frozen=True)
@@ -113,7 +114,6 @@ class RobotNode(Node):
         super().__init__('robot_node')
         self._config = declare_config(self, RobotConfig)
         config = self._config
-        sys.setswitchinterval(GIL_SWITCH_INTERVAL_S)
         run_id = config.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
         keeper = config.role == 'goalkeeper'
         self._servo_config = servo.ServoConfig(

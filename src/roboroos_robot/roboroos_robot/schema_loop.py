@@ -95,6 +95,8 @@ class SchemaLoop:
         self._stop.set()
         if self._thread is not None:
             self._thread.join(timeout=2.0)
+            if self._thread.is_alive():
+                return                    # never two writers on one seqlocked block
         if self._hardware is not None:
             try:
                 self._hardware.write_pwm(0.0, 0.0, time.time_ns())

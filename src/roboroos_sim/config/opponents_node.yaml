@@ -1,4 +1,4 @@
-# opponents_node defaults (generated from roboroos_sim.opponents_node.OpponentsNodeConfig); units in the names.
+# opponents_node defaults (as in roboroos_sim.opponents_node.OpponentsNodeConfig); units in names.
 opponents_node:
   ros__parameters:
     strategy: 'chaser'   # Team behaviour: 'static', 'wander' or 'chaser'
@@ -7,6 +7,7 @@ opponents_node:
     hw_run_id: ''   # Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')
     follow_referee: true   # Obey /referee/state (stop in HALT, PLACEMENT, ...)
     ground_truth_timeout_s: 0.3   # Stop the robots when ground truth is older (s)
+    status_period_s: 10.0   # Control loop rate log period (s)
     static_poses: [1.15, 0.0, 1.5707963267948966,   # robot 0 (keeper)
                    0.6, 0.35, 3.141592653589793,
                    0.6, -0.35, 3.141592653589793,

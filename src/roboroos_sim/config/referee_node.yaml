@@ -1,4 +1,4 @@
-# referee_node defaults (generated from roboroos_sim.referee_node.RefereeNodeConfig); units in the names.
+# referee_node defaults (as in roboroos_sim.referee_node.RefereeNodeConfig); units in names.
 referee_node:
   ros__parameters:
     half_length_s: 60.0   # Playing time of one half (s); the clock runs in PLAY only

@@ -145,15 +145,15 @@ class DriveModel:
                         max(-1.0, min(1.0, common + differential)))
 
 
-# Measured with scripts/measure_opponent_drive.py on roboroos_sim.world (1.5 s settles):
-# field robot: PWM 0.2 -> 0.40 m/s, 0.3 -> 0.73 m/s; turning 0.2 -> 6.6 rad/s, 0.3 -> 12.9 rad/s,
-# 1.0 -> 55.9 rad/s. Keeper: 2.5 m/s per PWM, no deadband; turning needs PWM 0.5 (scrub of its
-# extra wheel pair), 0.6 -> 4.9 rad/s, 1.0 -> 24.7 rad/s.
+# Measured with scripts/measure_opponent_drive.py on roboroos_sim.world (4 s settles): field
+# robot 0.444 m/s at PWM 0.2, 0.813 at 0.3, 3.392 at 1.0; turning 7.68 rad/s at 0.2, 15.02 at 0.3,
+# 66.4 at 1.0. Keeper 2.5 m/s per PWM, no deadband; turning needs PWM 0.5 (the scrub of its
+# extra wheel pair): 4.90 rad/s at 0.6, 9.90 at 0.7, 24.9 at 1.0.
 FIELD_DRIVE = DriveModel(top_speed_mps=robot_hardware.FIELD_TOP_SPEED_MPS, deadband_ratio=0.08,
-                         top_turn_radps=55.9, turn_deadband_ratio=0.095,
+                         top_turn_radps=66.4, turn_deadband_ratio=0.095,
                          turn_deadband_fade_mps=0.3)
 KEEPER_DRIVE = DriveModel(top_speed_mps=robot_hardware.GOALKEEPER_TOP_SPEED_MPS,
-                          deadband_ratio=0.0, top_turn_radps=24.7, turn_deadband_ratio=0.50,
+                          deadband_ratio=0.0, top_turn_radps=24.9, turn_deadband_ratio=0.50,
                           turn_deadband_fade_mps=math.inf)
 
 

@@ -4,10 +4,9 @@ Reads /sim/ground_truth (their own poses, ours and the ball) and /referee/state,
 roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute deadlines
 (time.monotonic, measured time step), and writes PWM into each robot's shared hardware block
 (roboroos_common.hardware_interface, block_name(hw_run_id, 'theirs', id), created by sim_node).
-Blocks are attached lazily, so the node may start before the simulator. The robots stop when
+Blocks are attached lazily (and again when the simulator recreates them), so the node may
+start before the simulator or outlive a restart of it. The robots stop when
 ground truth is older than ground_truth_timeout_s, and in HALT/PLACEMENT/HALF_TIME/FULL_TIME.
-
-PWM goes through opponent_hardware.SingleCopyPwmBlock (a one-copy write; see why there).
 """
 import dataclasses
 import math
@@ -23,6 +22,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from roboroos_common import field, topics
 from roboroos_common.hardware_interface import (
     HardwareInterfaceError,
+    SharedHardwareBlock,
     block_name,
 )
 from roboroos_common.node_main import run_node
@@ -30,7 +30,6 @@ from roboroos_common.params import declare_config, param, watch_config
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import opponent_conversions as conversions
-from roboroos_sim.opponent_hardware import SingleCopyPwmBlock
 from roboroos_sim.opponents import (
     STRATEGIES,
     ControllerConfig,
@@ -52,6 +51,7 @@ class OpponentsNodeConfig:
     hw_run_id: str = param('', "Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')")
     follow_referee: bool = param(True, 'Obey /referee/state (stop in HALT, PLACEMENT, ...)')
     ground_truth_timeout_s: float = param(0.3, 'Stop the robots when ground truth is older (s)')
+    status_period_s: float = param(10.0, 'Control loop rate log period (s)')
     static_poses: tuple = param(_DEFAULT_STRATEGY.static_poses,
                                 'static: x (m), y (m), heading (rad) of robots 0-4, flattened')
     static_speed_mps: float = param(_DEFAULT_STRATEGY.static_speed_mps,
@@ -94,6 +94,8 @@ class OpponentsNodeConfig:
             errors.append(f'strategy {self.strategy!r} is not one of {", ".join(STRATEGIES)}')
         if not 10.0 <= self.control_rate_hz <= 1000.0:
             errors.append(f'control_rate_hz {self.control_rate_hz} must be in [10, 1000] Hz')
+        if not self.status_period_s > 0.0:
+            errors.append(f'status_period_s {self.status_period_s} must be > 0 s')
         if not self.ground_truth_timeout_s > 0.0:
             errors.append(f'ground_truth_timeout_s {self.ground_truth_timeout_s} must be > 0 s')
         return errors + self.strategy_config().validate() + self.controller_config().validate()
@@ -111,9 +113,14 @@ class OpponentsNode(Node):
         self._world = None
         self._world_received_s = -math.inf
         self._referee = None
-        self._blocks: dict[int, SingleCopyPwmBlock] = {}
+        self._blocks: dict[int, SharedHardwareBlock] = {}
+        self._inodes: dict[int, int] = {}
         self._stop = threading.Event()
-        self.loop_stats = {'ticks': 0, 'late': 0}
+        self._ticks = 0
+        self._late = 0
+        self._worst_step_s = 0.0
+        self._status_since = (time.monotonic(), 0, 0)
+        self.create_timer(self.config.status_period_s, self._log_status)
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
                                  qos_profile_sensor_data)
         self.create_subscription(RefereeStateMsg, topics.REFEREE_STATE, self._on_referee,
@@ -153,16 +160,36 @@ class OpponentsNode(Node):
             self.get_logger().info(f'referee: {state.stage.name}, kickoff '
                                    f'{state.kickoff_side.name}', throttle_duration_sec=0.5)
 
+    def _drop_replaced_blocks(self) -> None:
+        """Detach blocks whose file is gone or was recreated (a restarted simulator)."""
+        for robot_id, block in list(self._blocks.items()):
+            try:
+                current = os.stat(block.path).st_ino
+            except FileNotFoundError:
+                current = None
+            if current != self._inodes.get(robot_id):
+                self.get_logger().warning(
+                    f'hardware block of opponent {robot_id} was removed or recreated: '
+                    f'attaching again')
+                block.close()
+                del self._blocks[robot_id]
+
     def _attach_blocks(self, run_id: str) -> None:
         for robot_id in range(field.TEAM_SIZE):
             if robot_id in self._blocks:
                 continue
             try:
-                self._blocks[robot_id] = SingleCopyPwmBlock(
-                    block_name(run_id, 'theirs', robot_id), create=False)
-                self.get_logger().info(f'attached hardware block of opponent {robot_id}')
+                block = SharedHardwareBlock(block_name(run_id, 'theirs', robot_id), create=False)
             except HardwareInterfaceError as error:
                 self.get_logger().warning(f'{error}', throttle_duration_sec=5.0)
+                continue
+            try:
+                self._inodes[robot_id] = os.stat(block.path).st_ino
+            except FileNotFoundError:   # removed again at once: try next time
+                block.close()
+                continue
+            self._blocks[robot_id] = block
+            self.get_logger().info(f'attached hardware block of opponent {robot_id}')
 
     def _control_loop(self) -> None:
         period_s = 1.0 / self.config.control_rate_hz
@@ -171,18 +198,32 @@ class OpponentsNode(Node):
         next_attach = next_deadline
         while not self._stop.is_set():
             now = time.monotonic()
-            if len(self._blocks) < field.TEAM_SIZE and now >= next_attach:
-                self._attach_blocks(self.config.run_id())
+            if now >= next_attach:
+                self._drop_replaced_blocks()
+                if len(self._blocks) < field.TEAM_SIZE:
+                    self._attach_blocks(self.config.run_id())
                 next_attach = now + 1.0
             dt_s, last_tick = now - last_tick, now
+            self._worst_step_s = max(self._worst_step_s, dt_s)
             self._tick(now, dt_s)
             period_s = 1.0 / self.config.control_rate_hz
             next_deadline += period_s
             if next_deadline < time.monotonic():   # a stall: skip the missed ticks
-                self.loop_stats['late'] += 1
+                self._late += 1
                 next_deadline = time.monotonic() + period_s
             self._stop.wait(max(0.0, next_deadline - time.monotonic()))
-            self.loop_stats['ticks'] += 1
+            self._ticks += 1
+
+    def _log_status(self) -> None:
+        now = time.monotonic()
+        since, ticks, late = self._status_since
+        self._status_since = (now, self._ticks, self._late)
+        worst, self._worst_step_s = self._worst_step_s, 0.0
+        rate_hz = (self._ticks - ticks) / max(1e-9, now - since)
+        self.get_logger().info(
+            f'control loop {rate_hz:.1f} Hz (budget {self.config.control_rate_hz:.0f} Hz), '
+            f'{self._late - late} late, worst step {worst * 1e3:.1f} ms, '
+            f'{len(self._blocks)}/{field.TEAM_SIZE} blocks attached')
 
     def _tick(self, now: float, dt_s: float) -> None:
         with self._lock:

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param, watch_config
 
 from roboroos_common import topics
+from roboroos_common.node_main import run_node
+from roboroos_common.params import declare_config, param, watch_config
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects

@@ -195,11 +195,12 @@ def _shape(mask: np.ndarray) -> tuple[float, float]:
 
 
 def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
-                config: RegionConfig, recentre: bool = True) -> Region | None:
+                config: RegionConfig, regrow: int = 2) -> Region | None:
     """Stage 1: the solid dark region containing the seed, or nearest to it within radius_px.
 
-    A region cut by the window's edge (the seed was off-centre) is grown again in a window
-    centred on it, so stage 2 sees whole markers.
+    A region cut by the window's edge (the seed was off-centre, or touching robots make it
+    long) is grown again, up to `regrow` times, in a window centred on it and large enough for
+    all of it that was seen plus a margin, so stage 2 sees whole markers.
 
     Returns None when no robot-like region (size and shape) is there.
     """
@@ -227,14 +228,15 @@ def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
                 best, best_distance = label, distance
     if best == 0:
         return None
-    if recentre:
+    if regrow > 0:
         height, width = frame.solid_dark.shape
         x, y = stats[best, cv2.CC_STAT_LEFT], stats[best, cv2.CC_STAT_TOP]
-        x1, y1 = x + stats[best, cv2.CC_STAT_WIDTH], y + stats[best, cv2.CC_STAT_HEIGHT]
+        w, h = stats[best, cv2.CC_STAT_WIDTH], stats[best, cv2.CC_STAT_HEIGHT]
         if ((x == 0 and u0 > 0) or (y == 0 and v0 > 0)
-                or (x1 == u1 - u0 and u1 < width) or (y1 == v1 - v0 and v1 < height)):
-            centre = (u0 + centroids[best][0] + 0.5, v0 + centroids[best][1] + 0.5)
-            return grow_region(frame, centre, radius_px, config, recentre=False)
+                or (x + w == u1 - u0 and u1 < width) or (y + h == v1 - v0 and v1 < height)):
+            centre = (u0 + x + w / 2.0, v0 + y + h / 2.0)
+            return grow_region(frame, centre, max(radius_px, max(w, h) / 2.0 + 8.0), config,
+                               regrow - 1)
     return _region_from_label(labels, stats, centroids, best, u0, v0, config)
 
 

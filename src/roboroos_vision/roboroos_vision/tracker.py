@@ -14,11 +14,12 @@ Each frame (image + capture stamp):
    detections go to lost tracks (nearest last known position) or, at start-up, to new tracks in
    order of x (id 0, the goalkeeper, is the one nearest our goal);
 5. identity-swap guard: when two of our tracks come within ambiguity_distance_m an encounter starts
-   (SUSPECTED_SWAP); while it lasts both carry lower confidence and, if robot odometry is supplied,
-   each track's observed forward speed and yaw rate are compared with both robots' own
-   measurements. When the two are release_distance_m apart again the encounter ends: identities
-   are exchanged if the odometry fits the exchanged labelling clearly better (SWAP_RECOVERED,
-   're-assigned'), otherwise kept (SWAP_RECOVERED, 'confirmed'); the detail carries the evidence.
+   (SUSPECTED_SWAP); while it lasts both carry lower confidence and, if wheel odometry of both
+   robots is supplied every frame, each robot is dead-reckoned from its pose at the start with its
+   own forward speed and yaw rate. When the two are release_distance_m apart again the encounter
+   ends: the ids are exchanged if the tracks fit the exchanged dead-reckoned poses clearly better
+   (SWAP_RECOVERED, 're-assigned'), otherwise kept (SWAP_RECOVERED, 'confirmed'); the detail
+   carries the evidence (metres). Without odometry the per-frame assignment is all there is.
 6. opponents are tracked the same way (heading modulo pi, resolved by continuity), the ball by
    its colour in a window around its prediction (whole image when lost).
 
@@ -78,7 +79,7 @@ class TrackerConfig:
     release_distance_m: float = 0.22     # ... farther again: encounter resolved
     swap_evidence_ratio: float = 0.5     # exchanged labelling's error below ratio * kept: swap
     min_swap_evidence_m: float = 0.05    # kept labelling's error must exceed this to swap
-    min_evidence_frames: int = 3
+    min_evidence_frames: int = 3         # odometry frames an encounter needs to decide
     nominal_frame_interval_s: float = 0.04
     max_frame_interval_s: float = 0.5
     ball_search_radius_px: float = 30.0

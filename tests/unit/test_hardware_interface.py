@@ -1,0 +1,84 @@
+"""The shared-memory hardware block when its writer is descheduled in the middle of a write."""
+import struct
+
+import pytest
+
+from roboroos_common.hardware_interface import (
+    EncoderSample,
+    HardwareInterfaceError,
+    SharedHardwareBlock,
+)
+
+
+@pytest.fixture
+def blocks(tmp_path):
+    sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    robot = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
+    yield sim, robot
+    robot.close()
+    sim.close()
+
+
+def stall_mid_write(block: SharedHardwareBlock, offset: int) -> None:
+    """Leave a record as a writer paused between its two sequence increments would."""
+    (sequence,) = struct.unpack_from('<Q', block._map, offset)
+    struct.pack_into('<Q', block._map, offset, sequence + 1)
+    struct.pack_into('<q', block._map, offset + 8, 999_999)   # half of a new record
+
+
+def resume_write(block: SharedHardwareBlock, offset: int) -> None:
+    """The paused writer finishes: its last step makes the sequence even again."""
+    (sequence,) = struct.unpack_from('<Q', block._map, offset)
+    struct.pack_into('<Q', block._map, offset, sequence + 1)
+
+
+def test_a_stalled_writer_gives_the_last_complete_record(blocks):
+    sim, robot = blocks
+    sim.write_encoders(EncoderSample(10, 20, 1_000))
+    assert robot.read_encoders() == EncoderSample(10, 20, 1_000)
+    stall_mid_write(sim, 0)
+    assert robot.read_encoders() == EncoderSample(10, 20, 1_000)
+    resume_write(sim, 0)
+    sim.write_encoders(EncoderSample(11, 21, 2_000))
+    assert robot.read_encoders() == EncoderSample(11, 21, 2_000)
+
+
+def test_pwm_direction_too_and_nan_is_stopped(blocks):
+    sim, robot = blocks
+    robot.write_pwm(0.25, float('nan'), 5)
+    assert sim.read_pwm().left_pwm == 0.25 and sim.read_pwm().right_pwm == 0.0
+    stall_mid_write(robot, 32)
+    assert sim.read_pwm().write_time_ns == 5
+    resume_write(robot, 32)
+    robot.write_pwm(2.0, -3.0, 6)
+    command = sim.read_pwm()
+    assert (command.left_pwm, command.right_pwm, command.write_time_ns) == (1.0, -1.0, 6)
+
+
+def test_a_block_never_read_completely_is_an_error(tmp_path):
+    sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    robot = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
+    try:
+        stall_mid_write(sim, 0)
+        with pytest.raises(HardwareInterfaceError, match='no complete record'):
+            robot.read_encoders()
+    finally:
+        robot.close()
+        sim.close()
+
+
+def test_attaching_before_the_simulator_created_the_block_says_so(tmp_path):
+    with pytest.raises(HardwareInterfaceError, match='is the simulator running'):
+        SharedHardwareBlock('absent', create=False, directory=str(tmp_path))
+
+
+def test_a_writer_killed_mid_write_does_not_wedge_the_block(blocks, tmp_path):
+    sim, robot = blocks
+    robot.write_pwm(0.1, 0.1, 1)
+    stall_mid_write(robot, 32)        # and it never resumes: the node was SIGKILLed
+    restarted = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
+    try:
+        restarted.write_pwm(0.5, -0.5, 2)
+        assert sim.read_pwm().write_time_ns == 2
+    finally:
+        restarted.close()
