@@ -211,6 +211,18 @@ def _draw_field(axes) -> None:
     axes.set_ylabel('y (m)')
 
 
+_OUR_COLOURS = ('tab:blue', 'tab:green', 'tab:red', 'tab:purple', 'tab:cyan')
+_PLACEMENT_JUMP_M = 0.15   # farther than anything moves between two ground-truth samples
+
+
+def _continuous_segments(points: np.ndarray) -> list[np.ndarray]:
+    """Split a trail where an object was placed by hand (a jump), so no line crosses the field."""
+    if len(points) < 2:
+        return [points]
+    jumps = np.nonzero(np.linalg.norm(np.diff(points, axis=0), axis=1) > _PLACEMENT_JUMP_M)[0]
+    return [segment for segment in np.split(points, jumps + 1) if len(segment) > 1]
+
+
 def plot_trails(recording: dict, path: Path, title: str) -> None:
     """Robot and ball trails over the field from ground truth (the paper's Figures 5 and 6)."""
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
@@ -221,16 +233,17 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
         trails['ball'].append((frame.ball.x, frame.ball.y))
     figure, axes = plt.subplots(figsize=(10, 6))
     _draw_field(axes)
-    colours = plt.get_cmap('tab10')
     for key, points in sorted(trails.items(), key=str):
-        points = np.array(points)
         if key == 'ball':
-            axes.plot(points[:, 0], points[:, 1], color='orange', lw=1.2, label='ball')
+            style = {'color': 'orange', 'lw': 1.2, 'label': 'ball'}
         elif key[0] == TEAM_OURS:
-            axes.plot(points[:, 0], points[:, 1], color=colours(key[1]), lw=1.0,
-                      label=f'robot {key[1]}')
+            style = {'color': _OUR_COLOURS[key[1] % len(_OUR_COLOURS)], 'lw': 1.0,
+                     'label': f'robot {key[1]}'}
         else:
-            axes.plot(points[:, 0], points[:, 1], color='0.85', lw=0.6, ls='--')
+            style = {'color': '0.85', 'lw': 0.6, 'ls': '--'}
+        for segment in _continuous_segments(np.array(points)):
+            axes.plot(segment[:, 0], segment[:, 1], **style)
+            style.pop('label', None)
     axes.set_title(title)
     if trails:
         axes.legend(loc='upper right', fontsize=7)

@@ -1,8 +1,9 @@
 """Entry-point plumbing shared by every roboroos node (Jazzy habits from ros2/demos).
 
 run_node() initialises rclpy, builds the node, spins it, treats Ctrl-C, SIGTERM
-(ExternalShutdownException) and the RCLError a SIGINT can raise mid-wait as a normal exit, and
-always destroys the node and shuts rclpy down.
+(ExternalShutdownException), and the RCLError or pybind RuntimeError that a SIGINT can raise in
+the middle of a wait or a take as a normal exit, and always destroys the node and shuts rclpy
+down.
 """
 from collections.abc import Callable
 
@@ -28,10 +29,10 @@ def run_node(make_node: Callable[[], Node], args=None) -> int:
         code = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except rclpy._rclpy_pybind11.RCLError as error:
+    except (rclpy._rclpy_pybind11.RCLError, RuntimeError):
         if rclpy.ok():
             raise
-        del error  # context invalidated by a signal during a wait: a normal exit
+        # the context was shut down by a signal in the middle of a wait or a take: normal exit
     finally:
         if node is not None:
             close = getattr(node, 'close', None)

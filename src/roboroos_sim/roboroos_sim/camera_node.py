@@ -73,6 +73,8 @@ class CameraNode(Node):
         self._latest: VisionFrame | None = None
         self._latest_received_s = 0.0
         self._frames = 0
+        self._last_rendered: VisionFrame | None = None
+        self._repeats_skipped = 0
         self._publisher = self.create_publisher(
             Image, topics.CAMERA_IMAGE, QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE))
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_truth,
@@ -100,6 +102,15 @@ class CameraNode(Node):
                                       throttle_duration_sec=5.0)
             return
         frame = self._latest
+        if frame is self._last_rendered:
+            # no new world state since the last capture (a stall upstream): a second image of
+            # the same instant would only be dropped by vision as not newer than the last
+            self._repeats_skipped += 1
+            self.get_logger().info(
+                f'{self._repeats_skipped} captures skipped so far: no new world state since '
+                f'the last one ({self._frames} images published)', throttle_duration_sec=10.0)
+            return
+        self._last_rendered = frame
         robots, ball_xy = conversions.render_inputs(frame)
         try:
             pixels = camera_render.render_frame(robots, ball_xy, self._lighting, self._rng)
