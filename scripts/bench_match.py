@@ -18,23 +18,18 @@ from pathlib import Path
 import psutil
 
 from roboroos_bringup.report import read_recording
+from roboroos_common.deadline import DeadlinePacer
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 def bare_loop(duration_s: float) -> None:
-    """A bare Python thread sleeping to absolute 1 ms deadlines; prints ticks per second."""
-    period = 0.001
+    """A bare loop paced like the schema loops (same DeadlinePacer); prints ticks per second."""
+    pacer = DeadlinePacer(0.001)
     start = time.monotonic()
-    deadline = start
     ticks = 0
     while time.monotonic() - start < duration_s:
-        deadline += period
-        delay = deadline - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        elif delay < -0.1:          # a stall: do not try to catch up a whole stall
-            deadline = time.monotonic()
+        pacer.wait()
         ticks += 1
     print(json.dumps({'ticks_per_s': ticks / (time.monotonic() - start)}))
 

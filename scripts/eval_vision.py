@@ -72,7 +72,7 @@ class Scene:
         self.scripted = {('ours', 1), ('ours', 2)}
 
     # -- scripted encounters of our robots 1 and 2 --------------------------------------
-    def _plan_episode(self) -> None:
+    def _plan_episode(self) -> list:
         """Script one encounter of robots 1 and 2 as unicycle motion (forward speed, turn rate).
 
         Every step is what a differential-drive robot can do, so wheel odometry (forward speed
@@ -111,7 +111,7 @@ class Scene:
             return [float(xy[0]), float(xy[1]), math.remainder(pose[2] + phi, 2 * math.pi)]
 
         a, b = placed(start_a), placed(start_b)
-        self.script = [('transit', a[:2], b[:2], a[2], b[2], None)]
+        script = [('transit', a[:2], b[:2], a[2], b[2], None)]
         for count, va, wa, vb, wb in legs:
             for _ in range(count):
                 for pose, v, w in ((a, va, wa), (b, vb, wb)):
@@ -119,12 +119,23 @@ class Scene:
                     pose[0] += v * math.cos(mid) * FRAME_INTERVAL_S
                     pose[1] += v * math.sin(mid) * FRAME_INTERVAL_S
                     pose[2] = math.remainder(pose[2] + w * FRAME_INTERVAL_S, 2 * math.pi)
-                self.script.append(('move', list(a[:2]), list(b[:2]), a[2], b[2],
-                                    ((va, wa), (vb, wb))))
+                script.append(('move', list(a[:2]), list(b[:2]), a[2], b[2],
+                               ((va, wa), (vb, wb))))
+        return script
+
+    def _plan_inside(self) -> None:
+        """An encounter that stays on the table (re-drawn until it does)."""
+        for _ in range(50):
+            script = self._plan_episode()
+            if all(abs(step[p][0]) <= HALF_L and abs(step[p][1]) <= HALF_W
+                   for step in script for p in (1, 2)):
+                self.script = script
+                return
+        raise RuntimeError('no encounter fits on the table')
 
     def _move_scripted(self) -> None:
         if not self.script:
-            self._plan_episode()
+            self._plan_inside()
         kind, pa, pb, ha, hb, _ = self.script[0]
         a, b = self.poses[('ours', 1)], self.poses[('ours', 2)]
         if kind == 'transit':

@@ -91,8 +91,10 @@ class MatchMonitor(Node):
             recorder.add_topic(topic, _type_name(msg_class))
             self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
                                      qos, raw=True)
+        # raw: only the frames kept for the video are worth turning into Python objects
         self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image,
-                                 QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE))
+                                 QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE),
+                                 raw=True)
 
     def _recording_callback(self, topic: str, msg_class: type):
         def on_raw(data: bytes) -> None:
@@ -120,12 +122,13 @@ class MatchMonitor(Node):
             return MatchView(self.view.referee, dict(self.view.status),
                              dict(self.view.status_time), self.view.vision, self.view.commands)
 
-    def _on_image(self, image: Image) -> None:
+    def _on_image(self, data: bytes) -> None:
         self.camera_images_seen += 1
         now = time.monotonic()
         if now < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
             return
         self._next_video_s = now + self._video_period_s
+        image = deserialize_message(data, Image)
         if image.encoding != 'rgb8' or len(image.data) != image.height * image.width * 3:
             return
         frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()

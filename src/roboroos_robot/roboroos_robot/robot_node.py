@@ -239,7 +239,13 @@ class RobotNode(Node):
         self._loop.stop()
 
 
+# The 1 kHz thread shares the GIL with the executor thread; with the default 5 ms switch interval
+# a busy callback could hold it for five ticks. 0.5 ms keeps the wait below one tick.
+GIL_SWITCH_INTERVAL_S = 0.0005
+
+
 def main(args=None):
+    sys.setswitchinterval(GIL_SWITCH_INTERVAL_S)
     sys.exit(run_node(RobotNode, args))
 
 

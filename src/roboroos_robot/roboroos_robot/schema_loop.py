@@ -1,9 +1,10 @@
 """The 1 kHz schema/servo thread: encoders in, active schema, PI servo, PWM out (no ROS).
 
 Section 3: "The schema thread is processed at 1kHz along with the servo control subsystem." A
-plain Python thread sleeping to absolute deadlines (time.monotonic_ns), not an rclpy timer
-(docs/robot.md has the measured difference). Each tick uses the measured time since the last
-one, capped at max_dt_s, so a machine stall does not become a lurch. The cognitive thread hands
+plain Python thread sleeping to absolute deadlines (roboroos_common.deadline: late ticks caught
+up, stalls given up), not an rclpy timer (docs/robot.md has the measured difference). Each tick
+uses the measured time since the last one, capped at max_dt_s, so a machine stall does not
+become a lurch. The cognitive thread hands
 schemas over through SchemaSlot; the loop never waits on it or on ROS.
 
 The hardware is anything with read_encoders() -> EncoderSample and write_pwm(left, right,
@@ -18,6 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from roboroos_common import hardware_interface
+from roboroos_common.deadline import DeadlinePacer
 
 from . import schemas, servo
 from .path_integration import PathIntegrator
@@ -107,19 +109,13 @@ class SchemaLoop:
                 close()
 
     def _run(self) -> None:
-        next_ns = time.monotonic_ns()
+        pacer = DeadlinePacer(self._period_ns * 1e-9)
         while not self._stop.is_set():
-            now_ns = time.monotonic_ns()
             try:
-                self.tick(now_ns)
+                self.tick(time.monotonic_ns())
             except Exception as error:  # noqa: BLE001 - the 1 kHz thread must never die
                 self._on_error(f'schema loop tick failed: {type(error).__name__}: {error}')
-            next_ns += self._period_ns
-            if next_ns < now_ns:          # fell behind (a stall): do not burst to catch up
-                next_ns = now_ns + self._period_ns
-            delay_ns = next_ns - time.monotonic_ns()
-            if delay_ns > 0:
-                time.sleep(delay_ns * 1e-9)
+            pacer.wait()
 
     def _attach(self, now_ns: int) -> bool:
         if self._hardware is not None:

@@ -308,7 +308,9 @@ class Tracker:
         seen_regions: set[tuple] = set()
 
         def add_region(region) -> None:
-            key = (region.u0 + int(region.centroid_uv[0]), region.area_px)
+            # the same region grown from two seeds (touching robots) is examined once
+            key = (round(region.centroid_uv[0], 2), round(region.centroid_uv[1], 2),
+                   region.area_px)
             if key in seen_regions:
                 return
             seen_regions.add(key)
