@@ -15,6 +15,7 @@ from roboroos_common.field import GOALKEEPER_ID
 
 OPPONENT_STRATEGIES = ('static', 'wander', 'chaser')
 LIGHTING_PROFILES = ('nominal', 'low', 'bright', 'gradient', 'flicker')
+GRID_ROBOT_ID = 1   # the robot whose occupancy grid a match records (the Figure 4 plot)
 
 
 class MatchConfigError(ValueError):

@@ -20,6 +20,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Image
 
+from roboroos_bringup.match_config import GRID_ROBOT_ID
 from roboroos_bringup.recorder import McapRecorder
 from roboroos_common import field as geometry
 from roboroos_common import topics
@@ -40,7 +41,8 @@ _MAX_VIDEO_FRAMES = 900
 
 
 def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[type, QoSProfile]]:
-    """Topic -> (message class, QoS) of everything the match records."""
+    """Topic -> (message class, QoS) of everything the match records (one robot's grid: five
+    would cost the match process 100 more messages a second for one plot)."""
     table = {
         topics.REFEREE_STATE: (RefereeState, _LATCHED),
         topics.GROUND_TRUTH: (VisionFrame, _RELIABLE),
@@ -53,7 +55,8 @@ def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[ty
         namespace = topics.robot_namespace(robot_id)
         table[f'{namespace}/{topics.RF_PACKET}'] = (RfPacket, _RELIABLE)
         table[f'{namespace}/{topics.ROBOT_STATUS}'] = (RobotStatus, _RELIABLE)
-        table[f'{namespace}/{topics.ROBOT_GRID}'] = (OccupancyGrid, _RELIABLE)
+        if robot_id == GRID_ROBOT_ID:
+            table[f'{namespace}/{topics.ROBOT_GRID}'] = (OccupancyGrid, _RELIABLE)
     if record_images:
         table[topics.CAMERA_IMAGE] = (Image, _RELIABLE)
     return table

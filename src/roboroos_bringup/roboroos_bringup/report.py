@@ -18,6 +18,7 @@ from mcap.reader import make_reader  # noqa: E402
 from mcap_ros2.decoder import DecoderFactory  # noqa: E402
 from PIL import Image as PilImage  # noqa: E402
 
+from roboroos_bringup.match_config import GRID_ROBOT_ID  # noqa: E402
 from roboroos_common import field as geometry  # noqa: E402
 from roboroos_common import topics  # noqa: E402
 from roboroos_msgs.msg import PlannerCommand, RobotObservation  # noqa: E402
@@ -251,7 +252,7 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
     plt.close(figure)
 
 
-def plot_flood_fill(recording: dict, path: Path, robot_id: int = 1) -> bool:
+def plot_flood_fill(recording: dict, path: Path, robot_id: int = GRID_ROBOT_ID) -> bool:
     """Contour of one robot's flood-fill grid half way through the match (paper Figure 4)."""
     grids = [m for _, m in recording.get(
         f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_GRID}', [])]
