@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
+import rclpy
 
 from roboroos_bringup.report import read_recording
 from roboroos_common import field
@@ -24,29 +25,52 @@ KILLED_ID = 2
 
 
 class MatchRun:
-    def __init__(self, out: Path, result: subprocess.CompletedProcess, killed_at_s: float | None):
+    def __init__(self, out: Path, result: subprocess.CompletedProcess, killed_at_s: float | None,
+                 truth_subscribers: set[str]):
         self.out = out
         self.result = result
         self.killed_at_s = killed_at_s
+        self.truth_subscribers = truth_subscribers
         self.recording = read_recording(out / 'match.mcap')
+
+
+def ground_truth_subscribers(domain_id: int) -> set[str]:
+    """Fully qualified names of the nodes subscribed to /sim/ground_truth on the live graph."""
+    context = rclpy.context.Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.create_node('ground_truth_auditor', context=context)
+    try:
+        deadline = time.monotonic() + 5.0
+        names = set()
+        while time.monotonic() < deadline:   # discovery trickles in: keep the largest answer
+            infos = node.get_subscriptions_info_by_topic('/sim/ground_truth')
+            names |= {(i.node_namespace.rstrip('/') + '/' + i.node_name) for i in infos}
+            time.sleep(0.25)
+        return names
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
 
 
 @pytest.fixture(scope='module')
 def match(tmp_path_factory, allocate_domain_id):
     out = tmp_path_factory.mktemp('match')
+    domain_id = allocate_domain_id()
     argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
-            '--domain-id', str(allocate_domain_id()), '--halves', '1',
+            '--domain-id', str(domain_id), '--halves', '1',
             '--half-length-s', str(PLAY_S), '--opponents', 'wander', '--seed', '3',
             '--wall-limit-s', '150']
     process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                cwd=REPO, start_new_session=True)
     killed_at_s = None
+    truth_subscribers = set()
     deadline = time.monotonic() + 240
     try:
         while process.poll() is None and time.monotonic() < deadline:
             time.sleep(1.0)
             log = (out / 'match.log').read_text() if (out / 'match.log').exists() else ''
             if killed_at_s is None and log.count(' PLAY ') >= 8:   # ~8 s into play
+                truth_subscribers = ground_truth_subscribers(domain_id)
                 pid = json.loads((out / 'processes.json').read_text())[KILLED]['pid']
                 os.kill(pid, signal.SIGKILL)
                 killed_at_s = time.time()
@@ -58,7 +82,7 @@ def match(tmp_path_factory, allocate_domain_id):
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
     return MatchRun(out, subprocess.CompletedProcess(argv, process.returncode, stdout, ''),
-                    killed_at_s)
+                    killed_at_s, truth_subscribers)
 
 
 def truth_frames(run: MatchRun):
@@ -134,3 +158,10 @@ def test_the_recording_holds_every_main_topic(match):
     for topic in ('/referee/state', '/vision/frame', '/maps/commands', '/sim/ground_truth',
                   '/robot_1/rf/packet', '/robot_1/status', '/robot_1/grid'):
         assert len(match.recording.get(topic, [])) > 10, topic
+
+
+def test_no_team_node_reads_the_ground_truth(match):
+    """Vision, MAPS, RF and the robots must not cheat (issue 3): only the camera, the referee,
+    the opponents and the match recorder may subscribe to /sim/ground_truth."""
+    assert {'/camera', '/referee', '/opponents'} <= match.truth_subscribers
+    assert match.truth_subscribers <= {'/camera', '/referee', '/opponents', '/match_monitor'}
