@@ -147,8 +147,8 @@ class Scene:
                 dist = float(np.hypot(*delta))
                 if dist > step:
                     direction = self._around_others(key, delta / dist)
-                    pose[0] += direction[0] * step
-                    pose[1] += direction[1] * step
+                    pose[0] = float(np.clip(pose[0] + direction[0] * step, -HALF_L, HALF_L))
+                    pose[1] = float(np.clip(pose[1] + direction[1] * step, -HALF_W, HALF_W))
                     done = False
                 else:
                     pose[0], pose[1] = target

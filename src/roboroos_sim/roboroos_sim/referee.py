@@ -26,10 +26,10 @@ import enum
 import math
 from dataclasses import dataclass, replace
 
-from roboroos_common import field
+from roboroos_common import field, kickoff
 
-TEAM_OURS = 0     # RobotObservation.TEAM_OURS
-TEAM_THEIRS = 1   # RobotObservation.TEAM_THEIRS
+TEAM_OURS = kickoff.TEAM_OURS       # RobotObservation.TEAM_OURS
+TEAM_THEIRS = kickoff.TEAM_THEIRS   # RobotObservation.TEAM_THEIRS
 
 # Neutral spots for drop balls: the centre and the four quarter points of the field.
 NEUTRAL_SPOTS_M = ((0.0, 0.0),
@@ -38,7 +38,7 @@ NEUTRAL_SPOTS_M = ((0.0, 0.0),
                    (-field.FIELD_LENGTH_M / 4.0, field.FIELD_WIDTH_M / 4.0),
                    (-field.FIELD_LENGTH_M / 4.0, -field.FIELD_WIDTH_M / 4.0))
 
-KICKOFF_CLEARANCE_M = 0.25   # the defending side keeps this far from the ball at a kickoff
+KICKOFF_CLEARANCE_M = kickoff.KICKOFF_CLEARANCE_M
 
 
 class Stage(enum.IntEnum):
@@ -183,29 +183,10 @@ class RefereeOutput:
 
 
 def kickoff_formation(kickoff_side: Side) -> tuple[RobotPose, ...]:
-    """Both teams' poses for a kickoff with the ball at the centre.
-
-    Every robot is in its own half; each goalkeeper (id 0) stands in front of its goal facing
-    along the goal line (it moves sideways along it); the kicking side's robot 1 stands behind
-    the ball facing the opponent goal; the defending side keeps KICKOFF_CLEARANCE_M away.
-    """
-    half_length = field.FIELD_LENGTH_M / 2.0
-    keeper_x = half_length - field.ROBOT_LENGTH_M / 2.0 - 0.02
-    kicker_x = field.BALL_RADIUS_M + field.ROBOT_LENGTH_M / 2.0 + 0.02
-    clear_x = KICKOFF_CLEARANCE_M + field.ROBOT_LENGTH_M / 2.0
-    poses = []
-    for team, side in ((TEAM_OURS, Side.OURS), (TEAM_THEIRS, Side.THEIRS)):
-        # Formation written for a team in the -x half attacking +x, mirrored for theirs.
-        first = (clear_x if kickoff_side != side else kicker_x, 0.0)
-        layout = [(keeper_x, 0.0), first, (0.45, 0.40), (0.45, -0.40), (0.85, 0.0)]
-        sign = -1.0 if team == TEAM_OURS else 1.0
-        for robot_id, (depth_m, y_m) in enumerate(layout):
-            if robot_id == field.GOALKEEPER_ID:
-                heading = math.pi / 2.0
-            else:
-                heading = 0.0 if team == TEAM_OURS else math.pi
-            poses.append(RobotPose(team, robot_id, sign * depth_m, y_m, heading))
-    return tuple(poses)
+    """Both teams' poses for a kickoff by kickoff_side (roboroos_common.kickoff has the rule)."""
+    kicking_team = {Side.OURS: TEAM_OURS, Side.THEIRS: TEAM_THEIRS}.get(kickoff_side)
+    return tuple(RobotPose(p.team, p.robot_id, p.x_m, p.y_m, p.heading_rad)
+                 for p in kickoff.kickoff_formation(kicking_team))
 
 
 def nearest_neutral_spot(x_m: float, y_m: float) -> tuple[float, float]:
