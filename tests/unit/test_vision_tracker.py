@@ -202,3 +202,34 @@ def test_assignment_is_optimal_where_greedy_is_not():
 def test_invalid_configuration_is_refused():
     with pytest.raises(ValueError, match='release_distance_m'):
         Tracker(TrackerConfig(ambiguity_distance_m=0.3, release_distance_m=0.2))
+
+
+def formation_of(robots):
+    return {(r.team, r.robot_id): (r.x_m, r.y_m) for r in robots}
+
+
+def test_formation_names_robots_where_order_of_x_would_not():
+    # a kickoff-like layout: robot 1 is the one nearest the centre, 4 sits behind 2 and 3
+    robots = [ours(0, -1.27, 0.0, 1.57), ours(1, -0.12, 0.0, 0.0), ours(2, -0.45, 0.4, 0.0),
+              ours(3, -0.45, -0.4, 0.0), ours(4, -0.85, 0.0, 0.0)]
+    tracker = Tracker(TrackerConfig(track_opponents=False))
+    tracker.set_formation({key: (x + 0.03, y - 0.02) for key, (x, y) in
+                           formation_of(robots).items()})   # placed by hand: a little off
+    result = tracker.process(render(robots), 0.0)
+    for robot in robots:
+        est = estimate(result, robot.robot_id)
+        assert est.valid and math.hypot(est.x_m - robot.x_m, est.y_m - robot.y_m) < 0.002
+    plain = Tracker(TrackerConfig(track_opponents=False)).process(render(robots), 0.0)
+    assert estimate(plain, 1).x_m == pytest.approx(-0.85, abs=0.002), 'x order differs'
+
+
+def test_placement_restarts_every_track_from_the_formation():
+    before = [ours(0, -0.5, 0.2, 0.0), ours(1, 0.5, -0.2, 0.0)]
+    after = [ours(0, 0.6, 0.3, 3.0), ours(1, -0.6, -0.3, 0.0)]    # moved by hand, far
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    tracker.process(render(before), 0.0)
+    tracker.place(formation_of(after))
+    result = tracker.process(render(after), 0.04)
+    assert estimate(result, 0).x_m == pytest.approx(0.6, abs=0.002)
+    assert estimate(result, 1).x_m == pytest.approx(-0.6, abs=0.002)
+    assert sum(e.kind == NEW_TRACK for e in result.events) == 2

@@ -21,5 +21,6 @@ vision_node:
     track_opponents: true
     use_odometry: true
     odometry_timeout_s: 0.2
+    use_kickoff_formation: true     # name tracks by roboroos_common.kickoff; restart at kickoffs
     buffer_slots: 2
     stats_period_s: 10.0

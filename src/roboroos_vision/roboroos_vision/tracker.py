@@ -11,8 +11,9 @@ Each frame (image + capture stamp):
    cost = |position - prediction| + heading_cost_m_per_rad * |heading - predicted heading|
    over all one-to-one assignments within each track's gate (missing is allowed at miss_cost_m),
    so identity is carried by motion: position, velocity and heading continuity. Unclaimed
-   detections go to lost tracks (nearest last known position) or, at start-up, to new tracks in
-   order of x (id 0, the goalkeeper, is the one nearest our goal);
+   detections go to lost tracks (nearest last known position) or, at start-up and after a
+   placement, to new tracks: nearest their formation place (set_formation / place, e.g. the
+   kickoff formation) or, without one, in order of x (id 0 nearest our goal);
 5. identity-swap guard: when two of our tracks come within ambiguity_distance_m an encounter starts
    (SUSPECTED_SWAP); while it lasts both carry lower confidence and, if wheel odometry of both
    robots is supplied every frame, each robot is dead-reckoned from its pose at the start with its
@@ -241,6 +242,7 @@ class Tracker:
         self._last_stamp_s: float | None = None
         self._frame_number = 0
         self._encounters: dict[tuple[int, int], _Encounter] = {}
+        self._formation: dict[str, dict[int, tuple]] = {}   # team -> {id: (x_m, y_m)}
 
     # ------------------------------------------------------------------ set-up
     def seed_tracks(self, poses: dict) -> None:
@@ -250,6 +252,29 @@ class Tracker:
             track.x_m, track.y_m, track.heading_rad = x_m, y_m, heading_rad
             track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
             track.state, track.misses = _COASTING, 0
+
+    def set_formation(self, poses: dict) -> None:
+        """Where robots are expected when first seen: {(team, id): (x_m, y_m)}.
+
+        New tracks then take the detections nearest their formation places (minimum total
+        distance) instead of being numbered in order of x.
+        """
+        formation: dict[str, dict[int, tuple]] = {}
+        for (team, robot_id), (x_m, y_m) in poses.items():
+            formation.setdefault(team, {})[int(robot_id)] = (float(x_m), float(y_m))
+        self._formation = formation
+
+    def place(self, poses: dict) -> None:
+        """Robots were moved by hand into `poses` (as set_formation): all tracks start anew.
+
+        Motion continuity says nothing across a placement; the formation is then the only
+        knowledge of who is who, so every track becomes new and is re-acquired from it.
+        """
+        self.set_formation(poses)
+        for track in self._ours + self._theirs:
+            track.state, track.misses, track.confidence = _NEW, 0, 0.0
+            track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
+        self._encounters.clear()
 
     def set_config(self, config: TrackerConfig) -> None:
         """Replace thresholds at run time (team_size must not change)."""
@@ -421,12 +446,24 @@ class Tracker:
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
                                      f're-acquired {distance:.3f} m from its last position'))
         new = [t for t in tracks if t.state == _NEW]
-        by_x = sorted(free, key=lambda d: (d.x_m, d.y_m))
-        for track, detection in zip(new, by_x, strict=False):
+        if not new or not free:
+            return
+        places = self._formation.get(new[0].team, {})
+        if places and all(t.robot_id in places for t in new):
+            # nearest formation place, by minimum total distance over all new tracks
+            costs = [[math.hypot(d.x_m - places[t.robot_id][0], d.y_m - places[t.robot_id][1])
+                      for d in free] for t in new]
+            pairs = [(t, free[j]) for t, j in zip(new, _best_assignment(costs, 1e6),
+                                                  strict=True) if j >= 0]
+            how = 'at its formation place'
+        else:
+            pairs = list(zip(new, sorted(free, key=lambda d: (d.x_m, d.y_m)), strict=False))
+            how = 'in order of x'
+        for track, detection in pairs:
             track.state = _COASTING
             self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
-                                     f'first seen at ({detection.x_m:.3f} m, '
+                                     f'first seen {how} ({detection.x_m:.3f} m, '
                                      f'{detection.y_m:.3f} m)'))
 
     # --------------------------------------------------------- swap guard

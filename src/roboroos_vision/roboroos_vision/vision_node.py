@@ -24,9 +24,9 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
-from roboroos_common import appearance, field, node_main, params, topics
+from roboroos_common import appearance, field, kickoff, node_main, params, topics
 from roboroos_common.camera_model import CameraModel
-from roboroos_msgs.msg import VisionFrame
+from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_vision import conversions
 from roboroos_vision.frame_buffer import FrameBuffer
 from roboroos_vision.regions import RegionConfig
@@ -65,6 +65,9 @@ class VisionNodeConfig:
     use_odometry: bool = param(True, 'Use /robot_<id>/joint_states wheel speeds to resolve '
                                      'suspected swaps')
     odometry_timeout_s: float = param(0.2, 'Ignore wheel speeds older than this (s)')
+    use_kickoff_formation: bool = param(True, 'Name new tracks by the kickoff formation '
+                                              '(roboroos_common.kickoff) and restart them when '
+                                              'the referee starts a kickoff')
     buffer_slots: int = param(2, 'Slots of the rotating frame buffer')
     stats_period_s: float = param(10.0, 'Period of the throughput log line (s)')
 
@@ -133,6 +136,12 @@ class VisionNode(Node):
                 self.create_subscription(
                     JointState, name, lambda msg, i=robot_id: self._on_joint_state(i, msg),
                     QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
+        self._referee_stage = None
+        if self._config.use_kickoff_formation:
+            self._tracker.set_formation(self._formation(None))
+            self.create_subscription(
+                RefereeState, topics.REFEREE_STATE, self._on_referee,
+                QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
         self._stats_timer = self.create_timer(self._config.stats_period_s, self._log_stats)
         self._running = True
         self._worker = threading.Thread(target=self._work, name='vision_worker', daemon=True)
@@ -159,6 +168,25 @@ class VisionNode(Node):
             self.get_logger().warning(
                 f'late image (capture {stamp_s:.3f} s is not newer than the last one): dropped',
                 throttle_duration_sec=2.0)
+
+    @staticmethod
+    def _formation(kicking_team) -> dict:
+        names = {kickoff.TEAM_OURS: 'ours', kickoff.TEAM_THEIRS: 'theirs'}
+        return {(names[p.team], p.robot_id): (p.x_m, p.y_m)
+                for p in kickoff.kickoff_formation(kicking_team)}
+
+    def _on_referee(self, msg: RefereeState) -> None:
+        """At the start of a kickoff the robots stand in the formation: restart the tracks."""
+        entering = msg.stage == RefereeState.STAGE_KICKOFF and self._referee_stage not in (
+            None, RefereeState.STAGE_KICKOFF)
+        self._referee_stage = msg.stage
+        if not entering:
+            return
+        kicking = {RefereeState.SIDE_OURS: kickoff.TEAM_OURS,
+                   RefereeState.SIDE_THEIRS: kickoff.TEAM_THEIRS}.get(msg.kickoff_side)
+        with self._tracker_lock:
+            self._tracker.place(self._formation(kicking))
+        self.get_logger().info('kickoff: every track restarts from the kickoff formation')
 
     def _on_joint_state(self, robot_id: int, msg: JointState) -> None:
         try:
