@@ -40,13 +40,18 @@ def ground_truth_subscribers(domain_id: int) -> set[str]:
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node('ground_truth_auditor', context=context)
     try:
-        deadline = time.monotonic() + 5.0
-        names = set()
-        while time.monotonic() < deadline:   # discovery trickles in: keep the largest answer
+        # Discovery trickles in: an endpoint can show up before its node's name does. Ask until
+        # two answers in a row name every subscriber, and return the names seen.
+        deadline = time.monotonic() + 15.0
+        names, clean_rounds = set(), 0
+        while time.monotonic() < deadline and clean_rounds < 2:
+            time.sleep(0.5)
             infos = node.get_subscriptions_info_by_topic('/sim/ground_truth')
-            names |= {(i.node_namespace.rstrip('/') + '/' + i.node_name) for i in infos}
-            time.sleep(0.25)
-        return names
+            answer = {(i.node_namespace.rstrip('/') + '/' + i.node_name) for i in infos}
+            unknown = any('_UNKNOWN_' in name for name in answer)
+            clean_rounds = 0 if unknown else clean_rounds + 1
+            names |= answer
+        return {n for n in names if '_UNKNOWN_' not in n} if clean_rounds >= 2 else names
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)
