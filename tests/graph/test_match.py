@@ -21,6 +21,8 @@ pytestmark = pytest.mark.graph
 REPO = Path(__file__).resolve().parents[2]
 PLAY_S = 25.0
 KILLED = 'robot_2'
+EXPECTED_TRUTH_READERS = {'/camera', '/referee', '/opponents'}
+ALLOWED_TRUTH_READERS = EXPECTED_TRUTH_READERS | {'/match_monitor'}
 KILLED_ID = 2
 
 
@@ -40,18 +42,18 @@ def ground_truth_subscribers(domain_id: int) -> set[str]:
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node('ground_truth_auditor', context=context)
     try:
-        # Discovery trickles in: an endpoint can show up before its node's name does. Ask until
-        # two answers in a row name every subscriber, and return the names seen.
-        deadline = time.monotonic() + 15.0
-        names, clean_rounds = set(), 0
-        while time.monotonic() < deadline and clean_rounds < 2:
+        # Discovery trickles in, and an endpoint can show up before its node's name does: ask
+        # until the expected readers are all seen and an answer names every subscriber.
+        deadline = time.monotonic() + 20.0
+        names = set()
+        while time.monotonic() < deadline:
             time.sleep(0.5)
             infos = node.get_subscriptions_info_by_topic('/sim/ground_truth')
             answer = {(i.node_namespace.rstrip('/') + '/' + i.node_name) for i in infos}
-            unknown = any('_UNKNOWN_' in name for name in answer)
-            clean_rounds = 0 if unknown else clean_rounds + 1
-            names |= answer
-        return {n for n in names if '_UNKNOWN_' not in n} if clean_rounds >= 2 else names
+            names |= {n for n in answer if '_UNKNOWN_' not in n}
+            if EXPECTED_TRUTH_READERS <= names and not any('_UNKNOWN_' in n for n in answer):
+                return names
+        return names | {n for n in answer if '_UNKNOWN_' in n}
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=context)
@@ -168,5 +170,5 @@ def test_the_recording_holds_every_main_topic(match):
 def test_no_team_node_reads_the_ground_truth(match):
     """Vision, MAPS, RF and the robots must not cheat (issue 3): only the camera, the referee,
     the opponents and the match recorder may subscribe to /sim/ground_truth."""
-    assert {'/camera', '/referee', '/opponents'} <= match.truth_subscribers
-    assert match.truth_subscribers <= {'/camera', '/referee', '/opponents', '/match_monitor'}
+    assert EXPECTED_TRUTH_READERS <= match.truth_subscribers
+    assert match.truth_subscribers <= ALLOWED_TRUTH_READERS
