@@ -16,10 +16,11 @@ match:
   video_rate_hz: 5.0           # camera frames kept for the GIF
 
 nodes:
-  # 50 Hz ground truth is plenty for the 25 Hz camera, the referee and the opponents, and halves
-  # what its four subscribers spend on it (docs/results.md, CPU budget)
+  # 50 Hz ground truth is plenty for the 25 Hz camera, the referee and the opponents, and joint
+  # states at 25 Hz for vision's swap guard: both halve what their subscribers spend on them
+  # (docs/results.md, CPU budget)
   sim:       {package: roboroos_sim, executable: sim_node,
-              params: {scenario: kickoff, ground_truth_rate_hz: 50.0}}
+              params: {scenario: kickoff, ground_truth_rate_hz: 50.0, joint_state_rate_hz: 25.0}}
   camera:    {package: roboroos_sim, executable: camera_node}
   referee:   {package: roboroos_sim, executable: referee_node}
   opponents: {package: roboroos_sim, executable: opponents_node}

@@ -14,7 +14,7 @@ import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import OccupancyGrid
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -189,13 +189,19 @@ class MatchMonitor(Node):
 
 
 class MonitorThread:
-    """Spins a MatchMonitor on its own context and thread."""
+    """Spins a MatchMonitor on its own context and thread.
+
+    The monitor takes ~400 messages a second; rclpy's EventsExecutor handles them for about a
+    third of the CPU of the SingleThreadedExecutor (../shared/notes/ros-on-pypi.md). It ignores
+    signals, which is fine here: it is spun with timeouts in a daemon thread and the main thread
+    handles Ctrl-C and SIGTERM.
+    """
 
     def __init__(self, domain_id: int, recorder: McapRecorder, robot_count: int,
                  record_images: bool, video_rate_hz: float):
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = EventsExecutor(context=self.context)
         self.node = MatchMonitor(recorder, robot_count, record_images, video_rate_hz,
                                  context=self.context)
         self.executor.add_node(self.node)

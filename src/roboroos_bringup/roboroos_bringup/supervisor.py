@@ -17,6 +17,7 @@ from roboroos_bringup.match_config import NodeSpec
 from roboroos_common.launching import NodeProcess, start_node
 
 LOG = logging.getLogger('roboroos.supervisor')
+CPU_SAMPLE_PERIOD_S = 2.0   # reading /proc for a dozen processes is not free: not every poll
 
 
 @dataclass
@@ -50,6 +51,7 @@ class Supervisor:
         self.running: dict[str, _Running] = {}
         self.events: list[str] = []
         self._started_at = time.monotonic()
+        self._next_cpu_sample_s = 0.0
 
     def _launch(self, spec: NodeSpec) -> NodeProcess:
         process = start_node(spec.package, spec.executable, self.domain_id, self.log_dir,
@@ -69,9 +71,13 @@ class Supervisor:
         right after starting); returns the keys restarted in this call."""
         restarted = []
         now = time.monotonic()
+        sample_cpu = now >= self._next_cpu_sample_s
+        if sample_cpu:
+            self._next_cpu_sample_s = now + CPU_SAMPLE_PERIOD_S
         for key, entry in self.running.items():
             if entry.process.alive():
-                entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
+                if sample_cpu:
+                    entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
                 continue
             if entry.restart_at is None:
                 self._schedule_restart(key, entry, now)
@@ -136,19 +142,11 @@ def _psutil(pid: int) -> psutil.Process | None:
 
 
 def _cpu_seconds(process: psutil.Process | None) -> float:
-    """User + system CPU seconds of a process and its children (0 once it is gone)."""
+    """User + system CPU seconds of a node process (0 once it is gone; nodes spawn no children)."""
     if process is None:
         return 0.0
     try:
-        with process.oneshot():
-            times = process.cpu_times()
-            total = times.user + times.system
-        for child in process.children(recursive=True):
-            try:
-                child_times = child.cpu_times()
-                total += child_times.user + child_times.system
-            except psutil.NoSuchProcess:
-                pass
-        return total
+        times = process.cpu_times()
+        return times.user + times.system
     except psutil.NoSuchProcess:
         return 0.0

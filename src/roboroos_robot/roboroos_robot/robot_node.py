@@ -6,8 +6,9 @@ Two threads as on the real robot:
   schema goes to the schema thread through a locked slot. Runs in the rclpy callback.
 - schema/servo, 1 kHz, a plain thread (schema_loop.py) on the hardware interface the simulator
   serves: shared memory (hw_backend 'shm') or topics ('topic').
-Publishes `status` (RobotStatus) and `grid` (OccupancyGrid) at status_rate_hz; no packet for
-packet_timeout_s halts the robot (mode NO_LINK). Namespace /robot_<id> from --ros-args.
+Publishes `status` (RobotStatus) at status_rate_hz and `grid` (OccupancyGrid, for people to look
+at) at grid_rate_hz; no packet for packet_timeout_s halts the robot (mode NO_LINK). Namespace
+/robot_<id> from --ros-args.
 """
 import collections
 import dataclasses
@@ -57,7 +58,8 @@ class RobotConfig:
     align_threshold_rad: float = param(math.radians(10.0), 'Align when off by more than (rad)')
     packet_timeout_s: float = param(0.5, 'Halt (NO_LINK) after no packet for (s)')
     schema_rate_hz: float = param(1000.0, 'Schema/servo loop rate (Hz)')
-    status_rate_hz: float = param(25.0, 'Status and grid publishing rate (Hz)')
+    status_rate_hz: float = param(25.0, 'Status publishing rate (Hz)')
+    grid_rate_hz: float = param(5.0, 'Occupancy-grid publishing rate, at most status_rate_hz (Hz)')
     traverse_speed_mps: float = param(robot_hardware.PLAYING_SPEED_MPS,
                                       'Navigation Traverse speed (m/s)')
     traverse_accel_mps2: float = param(2.0, 'Navigation Traverse acceleration (m/s^2)')
@@ -82,6 +84,7 @@ class RobotConfig:
         if self.hw_backend not in ('shm', 'topic'):
             errors.append(f"hw_backend {self.hw_backend!r} is not 'shm' or 'topic'")
         for name in ('history_s', 'packet_timeout_s', 'schema_rate_hz', 'status_rate_hz',
+                     'grid_rate_hz',
                      'traverse_speed_mps', 'traverse_accel_mps2', 'halt_decel_mps2',
                      'align_speed_radps', 'align_accel_radps2', 'robot_clearance_m',
                      'ball_clearance_m', 'kick_standoff_m', 'kick_timeout_s'):
@@ -152,6 +155,7 @@ class RobotNode(Node):
         self._kick_started_s = -math.inf
         self._decision = self._cognition.no_link()
         self._frame_age_s = 0.0
+        self._next_grid_s = 0.0
         self._status_pub = self.create_publisher(RobotStatus, topics.ROBOT_STATUS, 10)
         self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 1)
         self.create_subscription(RfPacket, topics.RF_PACKET, self._on_packet,
@@ -230,7 +234,8 @@ class RobotNode(Node):
             decision.next_cell, decision.kick_case, pose, self._frame_age_s,
             float(len(self._accepted_times)), state.tick_rate_hz, self._received,
             self._rejected, stamp))
-        if decision.obstacles is not None:
+        if decision.obstacles is not None and now_s >= self._next_grid_s:
+            self._next_grid_s = now_s + 1.0 / self._config.grid_rate_hz
             self._grid_pub.publish(conversions.grid_to_msg(decision.values, decision.obstacles,
                                                            stamp))
 
