@@ -5,7 +5,7 @@ match:
   halves: 2
   seed: 1                      # given to every node that has a `seed` parameter
   opponents: chaser            # static | wander | chaser
-  rf_delay_mean_s: 0.08        # RF delay; with vision and planning, ~120 ms capture-to-robot
+  rf_delay_mean_s: 0.07        # RF delay; with camera, vision and planning ~120 ms capture-to-use
   rf_delay_jitter_s: 0.02
   rf_broadcast_loss_ratio: 0.02
   rf_receiver_loss_ratio: 0.02

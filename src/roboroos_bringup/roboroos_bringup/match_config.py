@@ -28,7 +28,7 @@ class MatchSettings:
     halves: int = 2
     seed: int = 1
     opponents: str = 'chaser'
-    rf_delay_mean_s: float = 0.08
+    rf_delay_mean_s: float = 0.07
     rf_delay_jitter_s: float = 0.02
     rf_broadcast_loss_ratio: float = 0.02
     rf_receiver_loss_ratio: float = 0.02
