@@ -280,7 +280,9 @@ def plot_flood_fill(recording: dict, path: Path, robot_id: int = GRID_ROBOT_ID) 
 def write_video(frames: list, path: Path, rate_hz: float) -> bool:
     if not frames:
         return False
-    images = [PilImage.fromarray(f).quantize(colors=64) for f in frames]
+    # a full palette per frame keeps the marker and ball colours a person tells robots apart by
+    images = [PilImage.fromarray(f).quantize(colors=256, method=PilImage.Quantize.FASTOCTREE)
+              for f in frames]
     images[0].save(path, save_all=True, append_images=images[1:],
                    duration=int(1000 / rate_hz), loop=0, optimize=False)
     return True
