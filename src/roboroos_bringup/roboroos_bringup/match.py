@@ -33,8 +33,10 @@ from roboroos_bringup.supervisor import Supervisor
 LOG = logging.getLogger('roboroos.match')
 STAGE_NAMES = ('PRE_GAME', 'HALT', 'PLACEMENT', 'KICKOFF', 'PLAY', 'HALF_TIME', 'FULL_TIME')
 STAGE_FULL_TIME = 6
-MIN_COGNITIVE_RATE_HZ = 22.0
+MIN_COGNITIVE_RATE_HZ = 20.0   # 25 Hz packets less the injected losses and dropped frames
 MIN_SCHEMA_RATE_HZ = 950.0
+MIN_VISION_RATE_HZ = 22.0
+MIN_REAL_TIME_FACTOR = 0.99
 STATUS_SILENCE_S = 1.0
 
 
@@ -169,6 +171,16 @@ def _print_progress(elapsed_s: float, view) -> None:
             problems.append(f'robot_{robot_id} cognitive {status.cognitive_rate_hz:.1f} Hz')
         elif status.schema_rate_hz < MIN_SCHEMA_RATE_HZ:
             problems.append(f'robot_{robot_id} schema {status.schema_rate_hz:.0f} Hz')
+    if referee is not None and len(view.vision_arrivals) > 1:
+        span_s = view.vision_arrivals[-1] - view.vision_arrivals[0]
+        vision_hz = (len(view.vision_arrivals) - 1) / span_s if span_s > 0 else 0.0
+        if now - view.vision_arrivals[-1] > STATUS_SILENCE_S:
+            problems.append(f'vision silent for {now - view.vision_arrivals[-1]:.1f} s')
+        elif span_s > 1.5 and vision_hz < MIN_VISION_RATE_HZ:
+            problems.append(f'vision {vision_hz:.1f} frames/s')
+    if view.sim_real_time_factor is not None and \
+            view.sim_real_time_factor < MIN_REAL_TIME_FACTOR:
+        problems.append(f'simulator real-time factor {view.sim_real_time_factor:.3f}')
     if problems:
         LOG.warning('WARNING rates: %s', '; '.join(problems))
 

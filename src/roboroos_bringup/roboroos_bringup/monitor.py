@@ -76,6 +76,8 @@ class MatchView:
     status_time: dict[int, float] = field(default_factory=dict)
     vision: VisionFrame | None = None
     commands: CommandList | None = None
+    vision_arrivals: list[float] = field(default_factory=list)   # monotonic s, last 2 s
+    sim_real_time_factor: float | None = None
 
 
 class MatchMonitor(Node):
@@ -103,8 +105,8 @@ class MatchMonitor(Node):
         def on_raw(data: bytes) -> None:
             now_ns = time.time_ns()
             self._recorder.write(topic, data, now_ns, now_ns)
-            if msg_class in (RefereeState, RobotStatus, VisionFrame, CommandList) \
-                    and topic != topics.GROUND_TRUTH:
+            if msg_class in (RefereeState, RobotStatus, VisionFrame, CommandList,
+                             DiagnosticArray) and topic != topics.GROUND_TRUTH:
                 self._update_view(topic, deserialize_message(data, msg_class))
         return on_raw
 
@@ -117,13 +119,24 @@ class MatchMonitor(Node):
                 self.view.status_time[msg.robot_id] = time.monotonic()
             elif isinstance(msg, VisionFrame):
                 self.view.vision = msg
+                now = time.monotonic()
+                arrivals = self.view.vision_arrivals
+                arrivals.append(now)
+                while arrivals and now - arrivals[0] > 2.0:
+                    arrivals.pop(0)
+            elif isinstance(msg, DiagnosticArray):
+                for status in msg.status:
+                    for entry in status.values:
+                        if entry.key == 'real_time_factor':
+                            self.view.sim_real_time_factor = float(entry.value)
             elif isinstance(msg, CommandList):
                 self.view.commands = msg
 
     def snapshot(self) -> MatchView:
         with self._lock:
             return MatchView(self.view.referee, dict(self.view.status),
-                             dict(self.view.status_time), self.view.vision, self.view.commands)
+                             dict(self.view.status_time), self.view.vision, self.view.commands,
+                             list(self.view.vision_arrivals), self.view.sim_real_time_factor)
 
     def _on_image(self, data: bytes) -> None:
         self.camera_images_seen += 1
