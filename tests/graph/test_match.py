@@ -67,8 +67,10 @@ def match(tmp_path_factory, allocate_domain_id):
             '--domain-id', str(domain_id), '--halves', '1',
             '--half-length-s', str(PLAY_S), '--opponents', 'wander', '--seed', '3',
             '--wall-limit-s', '150']
-    process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               cwd=REPO, start_new_session=True)
+    console = out / 'console.txt'   # a file, not a pipe: a full pipe would stall the match
+    with console.open('w') as console_file:
+        process = subprocess.Popen(argv, stdout=console_file, stderr=subprocess.STDOUT,
+                                   cwd=REPO, start_new_session=True)
     killed_at_s = None
     truth_subscribers = set()
     deadline = time.monotonic() + 240
@@ -81,14 +83,18 @@ def match(tmp_path_factory, allocate_domain_id):
                 pid = json.loads((out / 'processes.json').read_text())[KILLED]['pid']
                 os.kill(pid, signal.SIGKILL)
                 killed_at_s = time.time()
+    finally:
+        # SIGINT lets the match stop its nodes (they run in sessions of their own, out of reach
+        # of a signal to the match's group); SIGKILL only if it does not manage that in time
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGINT)
-        stdout, _ = process.communicate(timeout=60)
-    finally:
-        if process.poll() is None:
+        try:
+            process.wait(timeout=60)
+        except subprocess.TimeoutExpired:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
-    return MatchRun(out, subprocess.CompletedProcess(argv, process.returncode, stdout, ''),
+    return MatchRun(out, subprocess.CompletedProcess(argv, process.returncode,
+                                                     console.read_text(), ''),
                     killed_at_s, truth_subscribers)
 
 
