@@ -6,7 +6,7 @@ seen from our goal, metres, radians counter-clockwise from +x. Our goal is at x 
 Sources: ../shared/notes/robocup-98-small-size.md (table-tennis table 2.74 x 1.525 m, 10 cm walls,
 50 cm x 18 cm goals, 3 cm corner panels, robots <= 180 cm^2 and <= 18 cm long, 42.7 mm golf ball)
 and the paper (section 3.2.1: a 30x15 grid, each robot covering at least one cell). The defence
-area is not confirmed by the notes; DEFENCE_AREA_* are our choice (docs/field.md says why).
+area is not confirmed by the notes; DEFENCE_AREA_* are our choice (docs/simulator.md says why).
 """
 import math
 from dataclasses import dataclass
