@@ -25,3 +25,8 @@ robot_node:
     kp_gain: 8.0                     # wheel PI, PWM per m/s
     ki_gain: 20.0                    # wheel PI, PWM per m
     accel_ff_gain: 1.0               # 1: the datasheet's a_max per full PWM
+    motion_mode: paper               # paper (Align, then Traverse) | curve (docs/robot.md)
+    look_ahead_cells: 0              # 0: steer at the next cell (paper); k: farthest clear of k
+    curve_lateral_accel_mps2: 3.0    # Curve: bound on v * w
+    curve_max_turn_rad: 1.7453292519943295     # 100 deg: larger turns still Align
+    curve_turn_distance_m: 0.15      # Curve: the rest of a turn fits into this much travel

@@ -74,6 +74,13 @@ class RobotConfig:
     kp_gain: float = param(8.0, 'Wheel PI proportional gain (PWM per m/s)')
     ki_gain: float = param(20.0, 'Wheel PI integral gain (PWM per m)')
     accel_ff_gain: float = param(1.0, 'Acceleration feed-forward gain (1: datasheet)')
+    motion_mode: str = param('paper', "Turns: 'paper' (Align, then Traverse) or 'curve'")
+    look_ahead_cells: int = param(0, 'Steer at the farthest clear of this many descent cells '
+                                     '(0: the next cell, as in the paper)')
+    curve_lateral_accel_mps2: float = param(3.0, 'Curve: bound on speed times turn rate (m/s^2)')
+    curve_max_turn_rad: float = param(math.radians(100.0),
+                                      'Curve: larger turns still Align (rad)')
+    curve_turn_distance_m: float = param(0.15, 'Curve: travel the rest of a turn must fit in (m)')
 
     def validate(self) -> list[str]:
         errors = []
@@ -87,7 +94,8 @@ class RobotConfig:
                      'grid_rate_hz',
                      'traverse_speed_mps', 'traverse_accel_mps2', 'halt_decel_mps2',
                      'align_speed_radps', 'align_accel_radps2', 'robot_clearance_m',
-                     'ball_clearance_m', 'kick_standoff_m', 'kick_timeout_s'):
+                     'ball_clearance_m', 'kick_standoff_m', 'kick_timeout_s',
+                     'curve_lateral_accel_mps2', 'curve_max_turn_rad', 'curve_turn_distance_m'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 errors.append(f'{name} {value} must be > 0')
@@ -96,6 +104,10 @@ class RobotConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 errors.append(f'{name} {value} must be >= 0')
+        if self.motion_mode not in navigation.MOTION_MODES:
+            errors.append(f"motion_mode {self.motion_mode!r} is not 'paper' or 'curve'")
+        if not 0 <= self.look_ahead_cells <= 10:
+            errors.append(f'look_ahead_cells {self.look_ahead_cells} is not 0..10')
         return errors
 
 
@@ -105,7 +117,10 @@ def _cognition_config(config: RobotConfig) -> cognition.CognitionConfig:
         grid=occupancy_grid.GridConfig(config.robot_clearance_m, config.ball_clearance_m),
         nav=navigation.NavConfig(config.align_threshold_rad, config.traverse_speed_mps,
                                  config.traverse_accel_mps2, config.halt_decel_mps2,
-                                 config.align_speed_radps, config.align_accel_radps2),
+                                 config.align_speed_radps, config.align_accel_radps2,
+                                 config.motion_mode, config.look_ahead_cells,
+                                 config.curve_lateral_accel_mps2, config.curve_max_turn_rad,
+                                 config.curve_turn_distance_m),
         kick=kicking.KickConfig(standoff_m=config.kick_standoff_m),
         keeper=goalkeeper.KeeperConfig())
 

@@ -18,6 +18,18 @@ rest. Switching schemas keeps the set-points (v, w) where they are and only chan
 head, so a switch never makes them jump. The channel a schema does not own (w for Traverse, v for
 Align, both for Halt) decays to zero at that channel's deceleration limit.
 
+Curve (beyond the paper, section 4.3: "a new schema ... that allows translational and rotational
+velocity to be blended, so that the robot's momentum may be carried through turns"): the forward
+channel runs the same length profile, the rotational channel a profile over the turn, both from the
+encoders. The forward target is further capped so that the lateral acceleration stays bounded and
+the rest of the turn fits into turn_distance_m of travel:
+
+    |v| <= a_lat / w_peak,   |v| <= d_turn * w_peak / (2 |theta_r|),   |v| * |w| <= a_lat,
+
+w_peak = min(w_max, sqrt(a_w |theta_r|)) the peak of the rotational profile for the remaining turn
+theta_r (a triangle of duration 2 theta_r / w_peak). The forward target may only rise while
+(v + a dt) |w| <= a_lat and w is capped at a_lat / |v|, so v*w never exceeds a_lat once it holds.
+
 Units: forward velocity v (m/s), rotational velocity w (rad/s, counter-clockwise), lengths m/rad.
 """
 import enum
@@ -31,6 +43,22 @@ class SchemaKind(enum.IntEnum):
     HALT = 0
     TRAVERSE = 1
     ALIGN = 2
+    CURVE = 3
+
+
+@dataclass(frozen=True)
+class CurveLimits:
+    """The rotational half of a Curve: turn (rad, counter-clockwise positive) and its limits.
+
+    rotation_speed_radps, rotation_accel_radps2 (> 0); lateral_accel_mps2: bound on v*w (> 0);
+    turn_distance_m: travel in which the rest of the turn should fit (> 0).
+    """
+
+    turn_rad: float
+    rotation_speed_radps: float
+    rotation_accel_radps2: float
+    lateral_accel_mps2: float = 3.0
+    turn_distance_m: float = 0.15
 
 
 @dataclass(frozen=True)
@@ -42,6 +70,7 @@ class Schema:
     max_speed: m/s or rad/s (> 0). max_accel: m/s^2 or rad/s^2 (> 0); for Halt, the forward
         deceleration (the rotational one comes from the runner's limits).
     tag: free text for status and tests (e.g. 'kick').
+    curve: the turn of a Curve (length is then its forward length, m); None otherwise.
     """
 
     kind: SchemaKind
@@ -49,6 +78,7 @@ class Schema:
     max_speed: float = 1.0
     max_accel: float = 1.0
     tag: str = ''
+    curve: CurveLimits | None = None
 
 
 def halt(decel_mps2: float, tag: str = '') -> Schema:
@@ -61,6 +91,15 @@ def traverse(length_m: float, speed_mps: float, accel_mps2: float, tag: str = ''
 
 def align(angle_rad: float, speed_radps: float, accel_radps2: float, tag: str = '') -> Schema:
     return Schema(SchemaKind.ALIGN, angle_rad, speed_radps, accel_radps2, tag)
+
+
+def curve(length_m: float, turn_rad: float, speed_mps: float, accel_mps2: float,
+          rotation_speed_radps: float, rotation_accel_radps2: float,
+          lateral_accel_mps2: float = 3.0, turn_distance_m: float = 0.15,
+          tag: str = '') -> Schema:
+    return Schema(SchemaKind.CURVE, length_m, speed_mps, accel_mps2, tag,
+                  CurveLimits(turn_rad, rotation_speed_radps, rotation_accel_radps2,
+                              lateral_accel_mps2, turn_distance_m))
 
 
 @dataclass(frozen=True)
@@ -157,6 +196,12 @@ class SchemaRunner:
                              f'max_accel {schema.max_accel} must be > 0')
         if not math.isfinite(schema.length):
             raise ValueError(f'schema {schema.kind.name}: length {schema.length} is not finite')
+        if schema.kind == SchemaKind.CURVE:
+            limits = schema.curve
+            if limits is None or not math.isfinite(limits.turn_rad) or min(
+                    limits.rotation_speed_radps, limits.rotation_accel_radps2,
+                    limits.lateral_accel_mps2, limits.turn_distance_m) <= 0.0:
+                raise ValueError(f'schema CURVE: limits {limits} must be finite and > 0')
         self._schema = schema
         self._start = odometry
         self._progress = 0.0
@@ -179,12 +224,49 @@ class SchemaRunner:
                                                  schema.max_speed, schema.max_accel, dt_s)
             self._forward_mps = approach(self._forward_mps, 0.0,
                                          limits.forward_decel_mps2 * dt_s)
+        elif schema.kind == SchemaKind.CURVE:
+            self._progress = odometry.forward_m - self._start.forward_m
+            turned = odometry.rotation_rad - self._start.rotation_rad
+            self._forward_mps, self._rotation_radps = curve_speeds(
+                self._forward_mps, self._rotation_radps,
+                _remaining(schema.length, self._progress),
+                _remaining(schema.curve.turn_rad, turned), schema, dt_s)
         else:
             self._progress = 0.0
             self._forward_mps = approach(self._forward_mps, 0.0, schema.max_accel * dt_s)
             self._rotation_radps = approach(self._rotation_radps, 0.0,
                                             limits.rotation_decel_radps2 * dt_s)
         return SetPoint(self._forward_mps, self._rotation_radps)
+
+
+def curve_speeds(forward_mps: float, rotation_radps: float, remaining_m: float,
+                 remaining_rad: float, schema: Schema, dt_s: float) -> tuple[float, float]:
+    """Next (v, w) set-points of a Curve (module docstring: the caps and why v*w stays bounded).
+
+    Args:
+        forward_mps, rotation_radps: present set-points.
+        remaining_m, remaining_rad: forward length and turn still to go (signed; 0 = done).
+        schema: the Curve (max_speed/max_accel forward, schema.curve rotational).
+        dt_s: measured tick length (s).
+    """
+    limits = schema.curve
+    lateral = limits.lateral_accel_mps2
+    cap_mps = schema.max_speed
+    turn = abs(remaining_rad)
+    if turn > 0.0:
+        peak_radps = min(limits.rotation_speed_radps,
+                         math.sqrt(limits.rotation_accel_radps2 * turn))
+        cap_mps = min(cap_mps, lateral / peak_radps,
+                      limits.turn_distance_m * peak_radps / (2.0 * turn))
+    if rotation_radps != 0.0:
+        cap_mps = min(cap_mps, lateral / abs(rotation_radps))
+    forward = profile_speed(forward_mps, remaining_m, cap_mps, schema.max_accel, dt_s)
+    cap_radps = limits.rotation_speed_radps
+    if forward != 0.0:
+        cap_radps = min(cap_radps, lateral / abs(forward))
+    rotation = profile_speed(rotation_radps, remaining_rad, cap_radps,
+                             limits.rotation_accel_radps2, dt_s)
+    return forward, rotation
 
 
 def _remaining(length: float, progress: float) -> float:
