@@ -29,13 +29,16 @@ def test_overrides_reach_the_nodes_they_concern():
     settings, nodes = load_config(default_config_path())
     settings = settings_with(settings, {'half_length_s': 20, 'opponents': 'static',
                                         'rf_delay_mean_s': 0.15, 'path_integration': False,
-                                        'lighting': 'low', 'seed': None})
+                                        'lighting': 'low', 'seed': None,
+                                        'motion_mode': 'curve', 'look_ahead_cells': 3})
     by_key = {s.key: s for s in build_node_specs(settings, nodes, run_id='x')}
     assert by_key['referee'].params['half_length_s'] == 20.0
     assert by_key['opponents'].params['strategy'] == 'static'
     assert by_key['rf'].params['delay_mean_s'] == 0.15
     assert by_key['camera'].params['lighting_profile'] == 'low'
     assert by_key['robot_3'].params['path_integration'] is False
+    assert by_key['robot_1'].params['motion_mode'] == 'curve'
+    assert by_key['robot_1'].params['look_ahead_cells'] == 3
     assert 'strategy' not in by_key['sim'].params
 
 
@@ -44,6 +47,8 @@ def test_overrides_reach_the_nodes_they_concern():
     ({'half_length_s': 0}, 'half_length_s must be > 0'),
     ({'rf_receiver_loss_ratio': 1.5}, 'rf_receiver_loss_ratio must be in'),
     ({'lighting': 'dark'}, 'lighting must be one of'),
+    ({'motion_mode': 'spline'}, 'motion_mode must be one of'),
+    ({'look_ahead_cells': 11}, 'look_ahead_cells must be in'),
     ({'halftime': 3}, "unknown match setting 'halftime'"),
     ({'halves': 'two'}, 'match setting halves'),
 ])

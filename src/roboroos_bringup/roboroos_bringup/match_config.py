@@ -15,6 +15,7 @@ from roboroos_common.field import GOALKEEPER_ID
 
 OPPONENT_STRATEGIES = ('static', 'wander', 'chaser')
 LIGHTING_PROFILES = ('nominal', 'low', 'bright', 'gradient', 'flicker')
+MOTION_MODES = ('paper', 'curve')
 GRID_ROBOT_ID = 1   # the robot whose occupancy grid a match records (the Figure 4 plot)
 
 
@@ -34,6 +35,8 @@ class MatchSettings:
     rf_receiver_loss_ratio: float = 0.02
     lighting: str = 'nominal'
     path_integration: bool = True
+    motion_mode: str = 'paper'       # robots: 'paper' (Traverse/Align) or 'curve'
+    look_ahead_cells: int = 0        # robots: 0 = the paper's next-cell steering
     startup_timeout_s: float = 60.0
     record_images: bool = False
     video_rate_hz: float = 5.0
@@ -53,6 +56,10 @@ class MatchSettings:
         for name in ('rf_broadcast_loss_ratio', 'rf_receiver_loss_ratio'):
             if not 0.0 <= getattr(self, name) < 1.0:
                 errors.append(f'{name} must be in [0, 1), got {getattr(self, name)}')
+        if self.motion_mode not in MOTION_MODES:
+            errors.append(f'motion_mode must be one of {MOTION_MODES}, got {self.motion_mode!r}')
+        if not 0 <= self.look_ahead_cells <= 10:
+            errors.append(f'look_ahead_cells must be in 0..10, got {self.look_ahead_cells}')
         if not self.startup_timeout_s > 0 or not self.video_rate_hz > 0:
             errors.append('startup_timeout_s and video_rate_hz must be > 0')
         return errors
@@ -114,7 +121,9 @@ def _settings_params(key: str, settings: MatchSettings) -> dict:
                'delay_jitter_s': settings.rf_delay_jitter_s,
                'broadcast_loss_ratio': settings.rf_broadcast_loss_ratio,
                'receiver_loss_ratio': settings.rf_receiver_loss_ratio},
-        'robot': {'path_integration': settings.path_integration},
+        'robot': {'path_integration': settings.path_integration,
+                  'motion_mode': settings.motion_mode,
+                  'look_ahead_cells': settings.look_ahead_cells},
     }
     return dict(by_node.get(key, {}))
 
