@@ -59,17 +59,19 @@ def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
     states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
-                           until=lambda m: m.stage == RefereeState.STAGE_PLAY)
-    stages = [m.stage for m in states]
-    assert RefereeState.STAGE_KICKOFF in stages, stages
-    kickoff = states[stages.index(RefereeState.STAGE_KICKOFF)]
-    assert kickoff.kickoff_side == RefereeState.SIDE_THEIRS
-    # their kicker (placed behind the ball by the referee) kicked well before the timeout
-    assert states[-1].last_event == 'kickoff taken'
+                           until=lambda m: m.stage == RefereeState.STAGE_KICKOFF)
+    assert states[-1].kickoff_side == RefereeState.SIDE_THEIRS
+    # at the kickoff, before anything has been kicked into them, ours (no robot nodes: they stand
+    # still) are where the referee's placement put them
     frame = graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
-                          timeout_s=5.0, until=lambda m: m.ball.x < -0.1)[-1]
-    # ours (no robot nodes: they stand still) are where the referee's placement put them
+                          timeout_s=5.0)[-1]
     placed = {p.robot_id: p for p in kickoff_formation(Side.THEIRS) if p.team == TEAM_OURS}
     ours = {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_OURS}
     for robot_id, pose in placed.items():
         assert math.hypot(ours[robot_id].x - pose.x_m, ours[robot_id].y - pose.y_m) < 0.03
+    states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
+                           until=lambda m: m.stage == RefereeState.STAGE_PLAY)
+    # their kicker (placed behind the ball by the referee) kicked well before the timeout
+    assert states[-1].last_event == 'kickoff taken'
+    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                  timeout_s=5.0, until=lambda m: m.ball.x < -0.1)
