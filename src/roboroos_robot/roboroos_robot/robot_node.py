@@ -41,11 +41,6 @@ from . import (
 from .path_integration import PathIntegrator, Pose
 from .schema_loop import SchemaLoop
 
-# CPython's GIL switch interval is left at its default 5 ms on purpose: the cognitive step takes
-# ~0.3 ms, so the 1 kHz thread waits at most that long, while a shorter interval lets the GIL be
-# taken from the 1 kHz thread between the three stores of a seqlocked PWM write, leaving the
-# block's sequence odd for a whole cognitive step (docs/robot.md, "Threads").
-
 
 @dataclass(frozen=True)
 class RobotConfig:
