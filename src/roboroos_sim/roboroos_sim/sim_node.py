@@ -34,6 +34,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
+from roboroos_common.deadline import DeadlinePacer
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import conversions, hardware_server, scenario, world
@@ -229,22 +230,19 @@ class SimNode(Node):
 
     def _run_physics(self) -> None:
         config = self._config
-        period_ns = int(1e9 / config.physics_rate_hz)
+        period_s = 1.0 / config.physics_rate_hz
+        # far behind (a stall of more than ten steps): re-anchor instead of bursting; the lost
+        # time is still simulated, by sub-steps below
+        pacer = DeadlinePacer(period_s, max_catch_up_s=10 * period_s)
         last_ns = time.monotonic_ns()
-        deadline_ns = last_ns + period_ns
         next_truth_ns = next_joints_ns = last_ns
         next_status_ns = last_ns + int(config.status_period_s * 1e9)
         stats = _LoopStats(last_ns)
         frame_number = 0
         pending_s = 0.0
         while not self._stop.is_set():
-            wait_ns = deadline_ns - time.monotonic_ns()
-            if wait_ns > 0:
-                time.sleep(wait_ns / 1e9)
+            pacer.wait()
             now_ns = time.monotonic_ns()
-            deadline_ns += period_ns
-            if now_ns - deadline_ns > 10 * period_ns:   # far behind: re-anchor, do not burst
-                deadline_ns = now_ns + period_ns
             config = self._config
             elapsed_s = (now_ns - last_ns) / 1e9
             last_ns = now_ns
