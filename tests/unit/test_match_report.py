@@ -3,7 +3,7 @@ import math
 
 from rclpy.serialization import serialize_message
 
-from roboroos_bringup.recorder import McapRecorder
+from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_bringup.report import format_table, read_recording, summarise
 from roboroos_msgs.msg import (
     CommandList,
@@ -34,9 +34,7 @@ def through_mcap(recording: dict, tmp_path) -> dict:
     """Write the synthetic topics to MCAP and read them back, as a match report does."""
     recorder = McapRecorder(tmp_path / 'synthetic.mcap')
     for topic, messages in recording.items():
-        msg_class = type(messages[0][1])
-        module = msg_class.__module__.split('.')
-        recorder.add_topic(topic, f'{module[0]}/{module[1]}/{msg_class.__name__}')
+        recorder.add_topic(topic, message_type_name(type(messages[0][1])))
         for log_time, msg in messages:
             recorder.write(topic, serialize_message(msg), log_time, log_time)
     recorder.close()

@@ -21,7 +21,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Image
 
 from roboroos_bringup.match_config import GRID_ROBOT_ID
-from roboroos_bringup.recorder import McapRecorder
+from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_common import field as geometry
 from roboroos_common import topics
 from roboroos_common.camera_model import CameraModel
@@ -62,11 +62,6 @@ def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[ty
     return table
 
 
-def _type_name(msg_class: type) -> str:
-    module = msg_class.__module__.split('.')
-    return f'{module[0]}/{module[1]}/{msg_class.__name__}'
-
-
 @dataclass
 class MatchView:
     """What the match knows right now (updated from the executor thread)."""
@@ -93,7 +88,7 @@ class MatchMonitor(Node):
         self._camera = CameraModel()
         self._lock = threading.Lock()
         for topic, (msg_class, qos) in recorded_topics(robot_count, record_images).items():
-            recorder.add_topic(topic, _type_name(msg_class))
+            recorder.add_topic(topic, message_type_name(msg_class))
             self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
                                      qos, raw=True)
         # raw: only the frames kept for the video are worth turning into Python objects

@@ -45,6 +45,12 @@ def _field_types(text: str, package: str) -> list[tuple[str, str]]:
     return found
 
 
+def message_type_name(msg_class: type) -> str:
+    """'pkg/msg/Type' of a generated message class."""
+    package, interface_kind = msg_class.__module__.split('.')[:2]
+    return f'{package}/{interface_kind}/{msg_class.__name__}'
+
+
 def ros2msg_schema(type_name: str) -> str:
     """The rosbag2-style concatenated definition of 'pkg/msg/Type'."""
     package, _, name = type_name.split('/')
