@@ -154,3 +154,29 @@ def test_sequence_gate_rejects_stale_and_duplicates_then_adopts_a_restart():
     assert gate.check(1) is None                 # third stale in a row: a restarted PC
     gate.accept(1)
     assert gate.check(2) is None
+
+
+def test_align_tally_counts_aligns_and_the_ones_toward_the_same_cell():
+    """Twitching (section 3.3) is an Align toward the cell already being driven to; an Align
+    toward a new cell is a planned turn."""
+    brain = make_cognition()
+    tally = cognition.AlignTally()
+    goal_col, goal_row = _cell(0.6, 0.0)
+    here = (-0.5, 0.0)
+    driving = brain.step(make_packet(me=(*here, 0.0), command=goto(goal_col, goal_row)), 0, False)
+    assert driving.schema.kind == SchemaKind.TRAVERSE
+    tally.observe(driving)
+    # the same packet with the heading 40 degrees off: Align toward the same next cell
+    twitch = brain.step(make_packet(me=(*here, math.radians(40.0))), 0, False)
+    assert twitch.schema.kind == SchemaKind.ALIGN and twitch.next_cell == driving.next_cell
+    tally.observe(twitch)
+    tally.observe(twitch)                                   # an Align in progress is not new
+    assert (tally.started, tally.same_target) == (1, 1)
+    tally.observe(driving)
+    # a goal behind the robot: an Align toward a different cell is a turn, not a twitch
+    turn = brain.step(make_packet(me=(*here, 0.0), command=goto(3, goal_row)), 0, False)
+    assert turn.schema.kind == SchemaKind.ALIGN and turn.next_cell != driving.next_cell
+    tally.observe(turn)
+    assert (tally.started, tally.same_target) == (2, 1)
+    tally.observe(cognition.Decision(cognition.MODE_KICK, None, turn.pose))   # kick running
+    assert (tally.started, tally.same_target) == (2, 1)

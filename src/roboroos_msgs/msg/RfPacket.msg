@@ -2,6 +2,8 @@
 # header.stamp: transmission time at the PC (wall clock).
 std_msgs/Header header
 uint32 sequence                       # increments by one per transmitted packet
+uint32 frame_number                   # camera frame counter of the vision data: counts every
+                                      # capture, skipped and dropped frames included
 builtin_interfaces/Duration frame_age # the PC's estimate of (transmission time - capture time)
 RobotObservation[] robots             # all 10 robots, ours first (ids 0-4), then theirs
 BallObservation ball

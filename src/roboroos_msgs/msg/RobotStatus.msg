@@ -21,9 +21,13 @@ int16 next_cell_x            # cell chosen by the flood fill, -1 if none
 int16 next_cell_y
 uint8 kick_case              # 0 none, 1-4 the paper's four kicking cases
 geometry_msgs/Pose2D compensated_pose   # vision pose + path integration since capture (m, rad)
-float32 frame_age            # s, age of the packet's vision data when used
+builtin_interfaces/Time pose_stamp      # wall-clock time compensated_pose is for (packet use)
+float32 frame_age            # s, age of the packet's vision data when used (the one applied)
+float32 packet_frame_age     # s, the frame age the packet carried (the PC's estimate)
 float32 cognitive_rate_hz    # measured
 float32 schema_rate_hz       # measured
 float32 bare_loop_rate_hz    # a bare deadline loop measured alongside, for the ratio
 uint32 packets_received
 uint32 packets_rejected
+uint32 aligns_started        # Align schemas chosen after a non-Align one, since start
+uint32 aligns_same_target    # of them, toward the next cell already being driven to (twitching)

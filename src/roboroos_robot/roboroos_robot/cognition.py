@@ -169,3 +169,29 @@ class Cognition:
             return Decision(mode, schemas.halt(self.config.nav.halt_decel_mps2, 'no-path'), pose,
                             kick_case=case, obstacles=obstacles, problem='no free cell')
         return self._navigate(mode, pose, goal, obstacles, case)
+
+
+class AlignTally:
+    """Counts Align decisions (section 3.3's twitching): every Align chosen after a non-Align
+    decision, and of those the ones toward the next cell the robot was already driving to, which
+    only a drifting pose estimate (latency, heading noise) can cause."""
+
+    def __init__(self):
+        self.started = 0
+        self.same_target = 0
+        self._last_kind: schemas.SchemaKind | None = None
+        self._last_next_cell: field.Cell | None = None
+
+    def observe(self, decision: Decision) -> None:
+        """One cognitive decision; decisions that leave the running schema alone are skipped."""
+        if decision.schema is None:
+            return
+        kind = decision.schema.kind
+        if kind == schemas.SchemaKind.ALIGN and self._last_kind != schemas.SchemaKind.ALIGN:
+            self.started += 1
+            driving = self._last_kind in (schemas.SchemaKind.TRAVERSE, schemas.SchemaKind.CURVE)
+            if driving and decision.next_cell is not None \
+                    and decision.next_cell == self._last_next_cell:
+                self.same_target += 1
+        self._last_kind = kind
+        self._last_next_cell = decision.next_cell

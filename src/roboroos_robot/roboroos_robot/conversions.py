@@ -63,8 +63,10 @@ def grid_to_msg(values: np.ndarray | None, obstacles: np.ndarray, stamp) -> Occu
 
 
 def status_to_msg(robot_id: int, mode: int, schema: int, goal_cell, next_cell, kick_case: int,
-                  pose, frame_age_s: float, cognitive_rate_hz: float, schema_rate_hz: float,
-                  received: int, rejected: int, stamp) -> RobotStatus:
+                  pose, pose_time_ns: int, frame_age_s: float, packet_frame_age_s: float,
+                  cognitive_rate_hz: float, schema_rate_hz: float, received: int, rejected: int,
+                  aligns, stamp) -> RobotStatus:
+    """aligns: a cognition.AlignTally (started, same_target)."""
     msg = RobotStatus()
     msg.header.stamp = stamp
     msg.header.frame_id = 'field'
@@ -76,10 +78,14 @@ def status_to_msg(robot_id: int, mode: int, schema: int, goal_cell, next_cell, k
     msg.kick_case = kick_case
     msg.compensated_pose = Pose2D(x=float(pose.x_m), y=float(pose.y_m),
                                   theta=float(pose.heading_rad))
+    msg.pose_stamp.sec, msg.pose_stamp.nanosec = divmod(max(int(pose_time_ns), 0), 10**9)
     msg.frame_age = float(frame_age_s) if math.isfinite(frame_age_s) else 0.0
+    msg.packet_frame_age = float(packet_frame_age_s) if math.isfinite(packet_frame_age_s) else 0.0
     msg.cognitive_rate_hz = float(cognitive_rate_hz)
     msg.schema_rate_hz = float(schema_rate_hz)
     msg.bare_loop_rate_hz = 0.0
     msg.packets_received = received
     msg.packets_rejected = rejected
+    msg.aligns_started = aligns.started
+    msg.aligns_same_target = aligns.same_target
     return msg

@@ -165,6 +165,9 @@ class RobotNode(Node):
         self._kick_started_s = -math.inf
         self._decision = self._cognition.no_link()
         self._frame_age_s = 0.0
+        self._packet_frame_age_s = 0.0
+        self._pose_time_ns = 0
+        self._aligns = cognition.AlignTally()
         self._next_grid_s = 0.0
         self._status_pub = self.create_publisher(RobotStatus, topics.ROBOT_STATUS, 10)
         self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 1)
@@ -207,10 +210,13 @@ class RobotNode(Node):
         self._watchdog.feed(now_s)
         self._accepted_times.append(now_s)
         self._frame_age_s = packet.frame_age_s
+        self._packet_frame_age_s = packet.frame_age_s
         state = self._loop.state
         kick_running = (state.schema.tag == 'kick' and not state.finished
                         and now_s - self._kick_started_s < self._config.kick_timeout_s)
-        decision = self._cognition.step(packet, time.time_ns(), kick_running)
+        self._pose_time_ns = time.time_ns()
+        decision = self._cognition.step(packet, self._pose_time_ns, kick_running)
+        self._aligns.observe(decision)
         if decision.problem:
             self.get_logger().warning(f'no path: {decision.problem}', throttle_duration_sec=1.0)
         if decision.schema is not None:
@@ -241,9 +247,9 @@ class RobotNode(Node):
         pose = decision.pose if isinstance(decision.pose, Pose) else Pose(0.0, 0.0, 0.0)
         self._status_pub.publish(conversions.status_to_msg(
             self._config.robot_id, decision.mode, int(state.schema.kind), decision.goal_cell,
-            decision.next_cell, decision.kick_case, pose, self._frame_age_s,
-            float(len(self._accepted_times)), state.tick_rate_hz, self._received,
-            self._rejected, stamp))
+            decision.next_cell, decision.kick_case, pose, self._pose_time_ns, self._frame_age_s,
+            self._packet_frame_age_s, float(len(self._accepted_times)), state.tick_rate_hz,
+            self._received, self._rejected, self._aligns, stamp))
         if decision.obstacles is not None and now_s >= self._next_grid_s:
             self._next_grid_s = now_s + 1.0 / self._config.grid_rate_hz
             self._grid_pub.publish(conversions.grid_to_msg(decision.values, decision.obstacles,
