@@ -54,7 +54,8 @@ def place_request(*robots, ball=None):
                       for t, i, x, y, h in robots]
     if ball is not None:
         request.place_ball = True
-        request.ball.x, request.ball.y = ball
+        request.ball.x, request.ball.y = ball[:2]
+        request.ball.vx, request.ball.vy = ball[2:] or (0.0, 0.0)
     return request
 
 
@@ -63,8 +64,10 @@ def test_placement_accepts_a_good_request():
         (RobotObservation.TEAM_OURS, 1, 0.1, 0.2, 0.3),
         (RobotObservation.TEAM_THEIRS, 4, -0.1, -0.2, -0.3), ball=(0.5, 0.0)))
     assert [(r.team, r.robot_id) for r in placement.robots] == [('ours', 1), ('theirs', 4)]
-    assert placement.ball_xy_m == (0.5, 0.0)
+    assert placement.ball_xy_m == (0.5, 0.0) and placement.ball_velocity_mps == (0.0, 0.0)
     assert conversions.placement_from_request(place_request()).ball_xy_m is None
+    rolling = conversions.placement_from_request(place_request(ball=(0.5, 0.0, -1.0, 0.5)))
+    assert rolling.ball_velocity_mps == (-1.0, 0.5)
 
 
 @pytest.mark.parametrize('robots, ball, fragment', [
@@ -75,6 +78,8 @@ def test_placement_accepts_a_good_request():
     ([(0, 1, 0.0, 0.0, 0.0), (0, 1, 0.2, 0.0, 0.0)], None, 'twice'),
     ([], (math.nan, 0.0), 'ball'),
     ([], (0.0, 0.9), 'ball'),
+    ([], (0.0, 0.0, math.inf, 0.0), 'velocity'),
+    ([], (0.0, 0.0, 6.0, 0.0), 'velocity'),
 ])
 def test_placement_rejects_bad_requests_naming_the_field(robots, ball, fragment):
     with pytest.raises(conversions.BadPlacement, match=fragment):

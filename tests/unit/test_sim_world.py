@@ -207,6 +207,11 @@ def test_place_moves_several_robots_and_the_ball():
              scenario.PlacedRobot('theirs', 0, 1.2, 0.0, 3.0)], (-0.3, -0.1))
     assert (w.robot_state('ours', 4).x_m, w.robot_state('theirs', 0).x_m) == (0.2, 1.2)
     assert (w.ball_state().x_m, w.ball_state().y_m) == (-0.3, -0.1)
+    w.place(ball_xy_m=(0.0, 0.0), ball_velocity_mps=(-0.8, 0.2))   # rolling, as asked
+    assert (w.ball_state().vx_mps, w.ball_state().vy_mps) == (-0.8, 0.2)
+    for _ in range(100):
+        w.step(0.001)
+    assert w.ball_state().x_m < -0.07
 
 
 def test_goalkeepers_are_id_zero_of_each_team():

@@ -18,6 +18,7 @@ TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM
 TEAM_NAME = {code: name for name, code in TEAM_CODE.items()}
 WHEEL_JOINTS = ['left_wheel', 'right_wheel']
 PLACE_MARGIN_M = field.BALL_RADIUS_M   # placements must be this far inside the table edges
+MAX_BALL_SPEED_MPS = 5.0               # a ball placed rolling (a kick is about 3 m/s)
 
 
 class BadPlacement(ValueError):
@@ -30,6 +31,7 @@ class Placement:
 
     robots: tuple[scenario.PlacedRobot, ...]
     ball_xy_m: tuple[float, float] | None
+    ball_velocity_mps: tuple[float, float] = (0.0, 0.0)
 
 
 def stamp_of(time_ns: int) -> Time:
@@ -99,12 +101,19 @@ def placement_from_request(request) -> Placement:
         robots.append(scenario.PlacedRobot(team, int(robot.id), float(robot.x), float(robot.y),
                                            float(robot.heading)))
     ball_xy = None
+    velocity = (0.0, 0.0)
     if request.place_ball:
         x, y = request.ball.x, request.ball.y
         if not field.in_field(x, y, PLACE_MARGIN_M):
             raise BadPlacement(f'ball: ({x} m, {y} m) is not finite and on the table')
         ball_xy = (float(x), float(y))
-    return Placement(tuple(robots), ball_xy)
+        vx, vy = request.ball.vx, request.ball.vy
+        if not (math.isfinite(vx) and math.isfinite(vy)
+                and math.hypot(vx, vy) <= MAX_BALL_SPEED_MPS):
+            raise BadPlacement(f'ball: velocity ({vx}, {vy}) m/s is not finite and at most '
+                               f'{MAX_BALL_SPEED_MPS} m/s')
+        velocity = (float(vx), float(vy))
+    return Placement(tuple(robots), ball_xy, velocity if ball_xy else (0.0, 0.0))
 
 
 def render_inputs(frame: VisionFrame) -> tuple[list[camera_render.RobotPose],

@@ -214,7 +214,8 @@ class SimNode(Node):
             except queue.Empty:
                 return
             try:
-                self._world.place(placement.robots, placement.ball_xy_m)
+                self._world.place(placement.robots, placement.ball_xy_m,
+                                  placement.ball_velocity_mps)
             except world.WorldError as error:
                 outcome['error'] = str(error)
             done.set()

@@ -219,8 +219,9 @@ class World:
         self.space.reindex_shapes_for_body(robot.body)
 
     def place(self, robots: tuple[scenario.PlacedRobot, ...] | list = (),
-              ball_xy_m: tuple[float, float] | None = None) -> None:
-        """Move any robots and, if given, the ball by hand (all at rest).
+              ball_xy_m: tuple[float, float] | None = None,
+              ball_velocity_mps: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Move any robots (at rest) and, if given, the ball (rolling at ball_velocity_mps).
 
         Raises:
             WorldError: unknown robot or non-finite value (nothing after it is moved).
@@ -228,7 +229,8 @@ class World:
         for robot in robots:
             self.place_robot(robot.team, robot.robot_id, robot.x_m, robot.y_m, robot.heading_rad)
         if ball_xy_m is not None:
-            self.place_ball(float(ball_xy_m[0]), float(ball_xy_m[1]))
+            self.place_ball(float(ball_xy_m[0]), float(ball_xy_m[1]),
+                            float(ball_velocity_mps[0]), float(ball_velocity_mps[1]))
 
     def place_far(self, team: str, robot_id: int) -> None:
         """Park a robot far from everything (for open-plane tests)."""

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Navigation study (issue 8, item 1; paper section 4.1) on the real graph.
+
+For each variant (paper: Traverse/Align toward the next cell; improved: Curve schema with
+look-ahead, docs/robot.md) it starts the graph (sim, camera, vision, RF at the match's latency,
+one robot node; opponents_node for the moving suite), runs the seeded crossings of
+eval_scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
+collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (time-optimal
+lower bound / achieved, eval_metrics). Figure 5's trails (one static, one moving crossing, paper
+next to improved) go to <out>/figure5_navigation.png.
+
+    .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1] [--suites static moving]
+        [--variants paper improved] [--out out/eval_navigation]
+"""
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from roboroos_bringup import eval_report
+from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
+from roboroos_bringup.eval_runs import ME, run_navigation
+from roboroos_bringup.eval_scenarios import navigation_suite
+
+REPO = Path(__file__).resolve().parents[1]
+HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'shortest m',
+           'collisions', 'ours drove in', 'boundary events', 'aligns', 'twitches']
+
+
+def run_variant(variant: str, suite: str, trials, out: Path) -> tuple[list, dict]:
+    options = GraphOptions(robot_params=eval_report.VARIANTS[variant],
+                           opponents='wander' if suite == 'moving' else None)
+    results, trails = [], {}
+    with EvalGraph(options, out / 'logs' / f'{variant}_{suite}') as graph:
+        for trial in trials:
+            result, recording = run_navigation(graph, trial)
+            results.append(result)
+            print(f'  {variant:8s} {result.name}: reached {result.reached}, '
+                  f'{result.time_s:.2f} s vs bound {result.bound_s:.2f} s, efficiency '
+                  f'{result.efficiency:.2f}, collisions {result.collisions} '
+                  f'({result.collisions_ours} ours), boundary events '
+                  f'{result.boundary_events}, aligns {result.aligns}', flush=True)
+            trails[trial.name] = {
+                'trail': [(s.x_m, s.y_m) for s in recording.robots.get(ME, [])],
+                'obstacles': [[(s.x_m, s.y_m) for s in samples]
+                              for key, samples in recording.robots.items()
+                              if key != ME and key[0] == 'theirs' and key[1] != 0],
+                'goal': [trial.goal.col, trial.goal.row]}
+    return results, trails
+
+
+def summary_row(variant: str, suite: str, results) -> list:
+    efficiencies = [r.efficiency for r in results]
+    times = [r.time_s for r in results]
+    return [variant, suite, len(results), sum(r.reached for r in results),
+            eval_report.quantile(efficiencies, 50), eval_report.quantile(efficiencies, 5),
+            eval_report.quantile(times, 50), eval_report.quantile(times, 95),
+            sum(r.collisions for r in results), sum(r.collisions_ours for r in results),
+            sum(r.boundary_events for r in results) / max(len(results), 1),
+            sum(r.aligns for r in results) / max(len(results), 1),
+            sum(r.twitches for r in results) / max(len(results), 1)]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--trials', type=int, default=10, help='crossings per suite')
+    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--suites', nargs='+', default=['static', 'moving'],
+                        choices=['static', 'moving'])
+    parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
+                        choices=list(eval_report.VARIANTS))
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation')
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows, per_run, figure = [], [], {}
+    try:
+        for suite in args.suites:
+            trials = navigation_suite(args.seed, args.trials, moving=suite == 'moving')
+            for variant in args.variants:
+                print(f'{variant} / {suite}: {len(trials)} crossings, seed {args.seed}',
+                      flush=True)
+                results, trails = run_variant(variant, suite, trials, args.out)
+                rows.append(summary_row(variant, suite, results))
+                per_run += [dict(r.row(), variant=variant, suite=suite) for r in results]
+                figure[(variant, suite)] = trails[trials[0].name]
+    except EvalError as error:
+        print(f'evaluation failed: {error}', file=sys.stderr)
+        return 1
+    print()
+    print(eval_report.markdown_table(
+        ['variant', 'suite', 'runs', 'reached', 'efficiency median', 'efficiency p5',
+         'time median s', 'time p95 s', 'collisions', 'ours drove in', 'boundary events/run',
+         'aligns/run',
+         'twitches/run'], rows))
+    print()
+    print(eval_report.markdown_table(HEADERS + ['variant', 'suite'], [
+        [r[k] for k in ('name', 'reached', 'time_s', 'bound_s', 'efficiency', 'path_m',
+                        'shortest_m', 'collisions', 'collisions_ours', 'boundary_events',
+                        'aligns', 'twitches',
+                        'variant', 'suite')] for r in per_run]))
+    (args.out / 'results.json').write_text(json.dumps(
+        {'seed': args.seed, 'trials': args.trials, 'runs': per_run},
+        default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
+    panels = []
+    for (variant, suite), trail in figure.items():
+        from roboroos_common.field import Cell
+        panels.append({'title': f'{variant}, {suite} obstacles', 'trail': trail['trail'],
+                       'obstacles': trail['obstacles'] if suite == 'moving'
+                       else [o[0] for o in trail['obstacles'] if o],
+                       'goal': Cell(*trail['goal'])})
+    if panels:
+        eval_report.plot_trails(args.out / 'figure5_navigation.png', panels,
+                                'Figure 5 (paper 4.1): crossings, paper robot and ours')
+        print(f'\ntrails: {args.out / "figure5_navigation.png"}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

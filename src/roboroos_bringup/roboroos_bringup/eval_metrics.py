@@ -1,0 +1,384 @@
+"""What the navigation, kicking and latency studies measure, from ground-truth trails (no ROS).
+
+Issue 8 asks for, per run: time to goal, path length, collisions, boundary-effect events and
+navigation efficiency (the time-optimal lower bound over the achieved time); per kick: success
+and kick-direction error; per latency run: pose error at the moment of use. The definitions:
+
+- Lower bound: the shortest path for the robot's centre that keeps every obstacle centre at
+  least OBSTACLE_CLEARANCE_M away (the closest two of our 150 x 120 mm robots can be: side by
+  side), into the goal cell, driven from rest at 3.6 m/s^2 up to the 1 m/s playing speed, after
+  turning on the spot to the path's first direction with the wheels at the same limits. Both
+  approximations make it shorter (obstacles as inscribed polygons, no turn time at the path's
+  corners and no need to stop), so the bound stays a bound.
+- Collision: our robot's rectangle within CONTACT_GAP_M of another robot's rectangle; one per
+  contact episode, split by who drove into whom (the larger closing speed just before).
+- Boundary-effect event (section 4.1: "abrupt changes of heading direction"): an abrupt heading
+  change of the robot (a turning episode, |turn rate| > ABRUPT_TURN_RATE_RADPS, of at least
+  ABRUPT_TURN_RAD) followed within ZIGZAG_WINDOW_S by one the other way: the zig-zag that
+  wandering into a neighbouring cell and back produces.
+- Kick direction: the ball's direction of travel over KICK_DIRECTION_WINDOW_S, starting
+  KICK_SETTLE_S after the robot's front, driving forward, first comes within KICK_TOUCH_GAP_M
+  of it, against the direction from the ball (at that touch) to the target.
+Units: metres, seconds, radians; field frame.
+"""
+import heapq
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import field, robot_hardware
+
+OBSTACLE_CLEARANCE_M = 2.0 * (field.ROBOT_WIDTH_M / 2.0)
+CONTACT_GAP_M = 0.004
+ABRUPT_TURN_RATE_RADPS = 2.0
+ABRUPT_TURN_RAD = math.radians(20.0)
+ZIGZAG_WINDOW_S = 0.6
+KICK_DIRECTION_WINDOW_S = 0.12
+KICK_MIN_ROBOT_SPEED_MPS = 0.4
+KICK_TOUCH_GAP_M = 0.04         # front-to-ball gap counted as a touch (a 100 Hz step at 3 m/s)
+KICK_SETTLE_S = 0.03            # the ball's direction is taken from this long after the touch
+POLYGON_SIDES = 24
+WALL_MARGIN_M = field.ROBOT_WIDTH_M / 2.0
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One ground-truth pose of one robot."""
+
+    t_s: float
+    x_m: float
+    y_m: float
+    heading_rad: float
+
+
+# --- geometry ------------------------------------------------------------------------------
+
+def robot_corners(x_m: float, y_m: float, heading_rad: float) -> np.ndarray:
+    """The four corners (4 x 2) of a robot's footprint, length along its heading."""
+    c, s = math.cos(heading_rad), math.sin(heading_rad)
+    half_l, half_w = field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0
+    local = np.array([[half_l, half_w], [-half_l, half_w], [-half_l, -half_w], [half_l, -half_w]])
+    return local @ np.array([[c, s], [-s, c]]) + np.array([x_m, y_m])
+
+
+def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-18), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test of two convex quadrilaterals."""
+    for poly in (a, b):
+        for i in range(4):
+            edge = poly[(i + 1) % 4] - poly[i]
+            axis = np.array([-edge[1], edge[0]])
+            pa, pb = a @ axis, b @ axis
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return False
+    return True
+
+
+def footprint_gap_m(a: Sample, b: Sample) -> float:
+    """Distance between two robots' footprints (0 when they touch or overlap)."""
+    if math.hypot(a.x_m - b.x_m, a.y_m - b.y_m) > field.ROBOT_LENGTH_M * 1.5:
+        return math.hypot(a.x_m - b.x_m, a.y_m - b.y_m) - field.ROBOT_LENGTH_M * math.sqrt(2.0)
+    pa = robot_corners(a.x_m, a.y_m, a.heading_rad)
+    pb = robot_corners(b.x_m, b.y_m, b.heading_rad)
+    if _overlap(pa, pb):
+        return 0.0
+    gaps = [_point_segment_distance(p, q[i], q[(i + 1) % 4])
+            for p_set, q in ((pa, pb), (pb, pa)) for p in p_set for i in range(4)]
+    return min(gaps)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One contact episode; closing speeds (m/s) of each robot toward the other just before,
+    along the line between their centres: the faster one drove into the other."""
+
+    t_s: float
+    other: str
+    ours_closing_mps: float
+    theirs_closing_mps: float
+
+    @property
+    def ours_drove_in(self) -> bool:
+        return self.ours_closing_mps > self.theirs_closing_mps
+
+
+def _closing_mps(before: Sample, now: Sample, toward: Sample) -> float:
+    dt = now.t_s - before.t_s
+    if dt <= 0.0:
+        return 0.0
+    dx, dy = toward.x_m - now.x_m, toward.y_m - now.y_m
+    distance = math.hypot(dx, dy) or 1.0
+    return ((now.x_m - before.x_m) * dx + (now.y_m - before.y_m) * dy) / (distance * dt)
+
+
+def contact_episodes(me: list[Sample], others: dict[str, list[Sample]],
+                     gap_m: float = CONTACT_GAP_M) -> list[Contact]:
+    """Each episode of contact, in time order; others sampled at me's times."""
+    episodes = []
+    for name, trail in others.items():
+        touching = False
+        for index, (mine, theirs) in enumerate(zip(me, trail, strict=False)):
+            now = footprint_gap_m(mine, theirs) <= gap_m
+            if now and not touching:
+                before = max(index - 2, 0)
+                episodes.append(Contact(
+                    mine.t_s, name, _closing_mps(me[before], mine, theirs),
+                    _closing_mps(trail[before], theirs, mine)))
+            touching = now
+    return sorted(episodes, key=lambda c: c.t_s)
+
+
+# --- the time-optimal lower bound ------------------------------------------------------------
+
+def _segment_clear(a, b, discs) -> bool:
+    ax, ay = a
+    bx, by = b
+    for cx, cy, radius in discs:
+        dx, dy = bx - ax, by - ay
+        length2 = dx * dx + dy * dy
+        t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy)
+                                                   / length2))
+        if math.hypot(ax + t * dx - cx, ay + t * dy - cy) < radius - 1e-9:
+            return False
+    return True
+
+
+def _nearest_in_box(point, box) -> tuple[float, float]:
+    x0, y0, x1, y1 = box
+    return (min(max(point[0], x0), x1), min(max(point[1], y0), y1))
+
+
+def shortest_path(start: tuple[float, float], goal_box: tuple[float, float, float, float],
+                  obstacles: list[tuple[float, float]],
+                  clearance_m: float = OBSTACLE_CLEARANCE_M) -> tuple[float, list]:
+    """Length and waypoints of the shortest path from start into goal_box (x0, y0, x1, y1)
+    keeping clearance_m from each obstacle centre (visibility graph over inscribed polygons,
+    so never longer than the true shortest path). Raises ValueError when there is none."""
+    inner = clearance_m * math.cos(math.pi / POLYGON_SIDES)
+    discs = [(x, y, inner) for x, y in obstacles]
+    half_x = field.FIELD_LENGTH_M / 2.0 - WALL_MARGIN_M
+    half_y = field.FIELD_WIDTH_M / 2.0 - WALL_MARGIN_M
+    nodes = [tuple(start)]
+    for x, y in obstacles:
+        for k in range(POLYGON_SIDES):
+            angle = 2.0 * math.pi * k / POLYGON_SIDES
+            vx, vy = x + clearance_m * math.cos(angle), y + clearance_m * math.sin(angle)
+            if abs(vx) <= half_x and abs(vy) <= half_y and all(
+                    math.hypot(vx - ox, vy - oy) >= inner - 1e-9 for ox, oy, _ in discs):
+                nodes.append((vx, vy))
+    best = {0: 0.0}
+    previous: dict[int, int] = {}
+    done = set()
+    queue = [(0.0, 0)]
+    result = (math.inf, None)
+    while queue:
+        cost, index = heapq.heappop(queue)
+        if index in done:
+            continue
+        done.add(index)
+        if cost >= result[0]:
+            break
+        here = nodes[index]
+        entry = _nearest_in_box(here, goal_box)
+        if _segment_clear(here, entry, discs):
+            total = cost + math.hypot(entry[0] - here[0], entry[1] - here[1])
+            if total < result[0]:
+                result = (total, (index, entry))
+        for other in range(len(nodes)):
+            if other in done:
+                continue
+            there = nodes[other]
+            step = cost + math.hypot(there[0] - here[0], there[1] - here[1])
+            if step < best.get(other, math.inf) and _segment_clear(here, there, discs):
+                best[other] = step
+                previous[other] = index
+                heapq.heappush(queue, (step, other))
+    if result[1] is None:
+        raise ValueError(f'no path from {start} into {goal_box}')
+    index, entry = result[1]
+    waypoints = [entry]
+    while index != 0:
+        waypoints.append(nodes[index])
+        index = previous[index]
+    waypoints.append(nodes[0])
+    return result[0], waypoints[::-1]
+
+
+def drive_time_s(length_m: float, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
+                 speed_mps: float = robot_hardware.PLAYING_SPEED_MPS) -> float:
+    """Fastest time over length_m from rest (no need to stop at the end)."""
+    ramp_m = speed_mps ** 2 / (2.0 * accel_mps2)
+    if length_m <= ramp_m:
+        return math.sqrt(2.0 * length_m / accel_mps2)
+    return speed_mps / accel_mps2 + (length_m - ramp_m) / speed_mps
+
+
+def turn_time_s(angle_rad: float, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
+                speed_mps: float = robot_hardware.PLAYING_SPEED_MPS,
+                track_m: float = robot_hardware.WHEEL_TRACK_M) -> float:
+    """Fastest turn on the spot by angle_rad, rest to rest, wheels at +-accel and +-speed."""
+    alpha = 2.0 * accel_mps2 / track_m
+    omega = 2.0 * speed_mps / track_m
+    angle = abs(angle_rad)
+    if angle <= omega ** 2 / alpha:
+        return 2.0 * math.sqrt(angle / alpha)
+    return omega / alpha + angle / omega
+
+
+def cell_box(cell: field.Cell) -> tuple[float, float, float, float]:
+    x, y = field.cell_centre(cell)
+    half_x, half_y = field.CELL_LENGTH_M / 2.0, field.CELL_WIDTH_M / 2.0
+    return (x - half_x, y - half_y, x + half_x, y + half_y)
+
+
+def time_bound_s(start: Sample, goal: field.Cell, obstacles: list[tuple[float, float]]
+                 ) -> tuple[float, float]:
+    """(lower-bound time, shortest path length) from start into the goal cell."""
+    length_m, waypoints = shortest_path((start.x_m, start.y_m), cell_box(goal), obstacles)
+    turn_rad = 0.0
+    if length_m > 0.0:
+        (x0, y0), (x1, y1) = waypoints[0], waypoints[1]
+        turn_rad = field.wrap_angle(math.atan2(y1 - y0, x1 - x0) - start.heading_rad)
+    return turn_time_s(turn_rad) + drive_time_s(length_m), length_m
+
+
+# --- trails --------------------------------------------------------------------------------
+
+def path_length_m(trail: list[Sample]) -> float:
+    pairs = itertools.pairwise(trail)
+    return float(sum(math.hypot(b.x_m - a.x_m, b.y_m - a.y_m) for a, b in pairs))
+
+
+def abrupt_turns(trail: list[Sample], rate_radps: float = ABRUPT_TURN_RATE_RADPS,
+                 min_turn_rad: float = ABRUPT_TURN_RAD) -> list[tuple[float, float]]:
+    """(time, signed heading change) of each turning episode faster than rate_radps that turns
+    by at least min_turn_rad; one sign per episode (a reversal starts a new one)."""
+    turns = []
+    current = None   # [start time, accumulated change, sign]
+    for a, b in itertools.pairwise(trail):
+        dt = b.t_s - a.t_s
+        if dt <= 0.0:
+            continue
+        change = field.wrap_angle(b.heading_rad - a.heading_rad)
+        fast = abs(change) / dt > rate_radps
+        sign = math.copysign(1.0, change)
+        if fast and current is not None and current[2] == sign:
+            current[1] += change
+            continue
+        if current is not None and abs(current[1]) >= min_turn_rad:
+            turns.append((current[0], current[1]))
+        current = [a.t_s, change, sign] if fast else None
+    if current is not None and abs(current[1]) >= min_turn_rad:
+        turns.append((current[0], current[1]))
+    return turns
+
+
+def boundary_events(trail: list[Sample], window_s: float = ZIGZAG_WINDOW_S) -> list[float]:
+    """Times of zig-zags: an abrupt turn answered within window_s by one the other way."""
+    turns = abrupt_turns(trail)
+    events = []
+    index = 0
+    while index + 1 < len(turns):
+        (t0, d0), (t1, d1) = turns[index], turns[index + 1]
+        if t1 - t0 <= window_s and d0 * d1 < 0.0:
+            events.append(t0)
+            index += 2
+        else:
+            index += 1
+    return events
+
+
+def first_time_in_cell(trail: list[Sample], goal: field.Cell) -> float | None:
+    for sample in trail:
+        if field.in_field(sample.x_m, sample.y_m) and \
+                field.world_to_cell(sample.x_m, sample.y_m) == goal:
+            return sample.t_s
+    return None
+
+
+def percentile(values: list[float], q: float) -> float:
+    return float(np.percentile(values, q)) if values else math.nan
+
+
+# --- kicks ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class BallSample:
+    t_s: float
+    x_m: float
+    y_m: float
+
+
+@dataclass(frozen=True)
+class Kick:
+    """The first kick of a trail: when, where the ball was, its direction (rad) after."""
+
+    t_s: float
+    ball_xy_m: tuple[float, float]
+    direction_rad: float
+    speed_mps: float
+
+
+def _ball_touches_front(robot: Sample, ball: BallSample,
+                        gap_m: float = KICK_TOUCH_GAP_M) -> bool:
+    c, s = math.cos(robot.heading_rad), math.sin(robot.heading_rad)
+    dx, dy = ball.x_m - robot.x_m, ball.y_m - robot.y_m
+    along, across = dx * c + dy * s, -dx * s + dy * c
+    return (0.0 < along <= field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M + gap_m
+            and abs(across) <= field.ROBOT_WIDTH_M / 2.0 + field.BALL_RADIUS_M)
+
+
+def find_kick(robot: list[Sample], ball: list[BallSample],
+              window_s: float = KICK_DIRECTION_WINDOW_S) -> Kick | None:
+    """The first time the robot's front meets the ball while driving forward faster than
+    KICK_MIN_ROBOT_SPEED_MPS, and the ball's direction over window_s after (robot and ball
+    sampled at the same times)."""
+    for i in range(1, len(robot)):
+        a, b = robot[i - 1], robot[i]
+        dt = b.t_s - a.t_s
+        if dt <= 0.0:
+            continue
+        forward = ((b.x_m - a.x_m) * math.cos(b.heading_rad)
+                   + (b.y_m - a.y_m) * math.sin(b.heading_rad)) / dt
+        if forward < KICK_MIN_ROBOT_SPEED_MPS or not _ball_touches_front(b, ball[i]):
+            continue
+        contact = ball[i]
+        after = [s for s in ball[i:] if s.t_s >= contact.t_s + KICK_SETTLE_S]
+        if not after:
+            return None
+        start = after[0]
+        end = [s for s in after if s.t_s - start.t_s <= window_s][-1]
+        if end.t_s - start.t_s < 0.5 * window_s:
+            return None
+        dx, dy = end.x_m - start.x_m, end.y_m - start.y_m
+        return Kick(contact.t_s, (contact.x_m, contact.y_m), math.atan2(dy, dx),
+                    math.hypot(dx, dy) / (end.t_s - start.t_s))
+    return None
+
+
+def kick_error_rad(kick: Kick, target_xy_m: tuple[float, float]) -> float:
+    """Signed angle from the ball-to-target direction to the kick's direction."""
+    aim = math.atan2(target_xy_m[1] - kick.ball_xy_m[1], target_xy_m[0] - kick.ball_xy_m[0])
+    return field.wrap_angle(kick.direction_rad - aim)
+
+
+def interpolate_pose(trail: list[Sample], t_s: float) -> Sample | None:
+    """The pose at t_s by linear interpolation (heading unwrapped), None outside the trail."""
+    if not trail or t_s < trail[0].t_s or t_s > trail[-1].t_s:
+        return None
+    times = [s.t_s for s in trail]
+    j = int(np.searchsorted(times, t_s))
+    if j == 0:
+        return trail[0]
+    a, b = trail[j - 1], trail[j]
+    w = 0.0 if b.t_s == a.t_s else (t_s - a.t_s) / (b.t_s - a.t_s)
+    heading = a.heading_rad + w * field.wrap_angle(b.heading_rad - a.heading_rad)
+    return Sample(t_s, a.x_m + w * (b.x_m - a.x_m), a.y_m + w * (b.y_m - a.y_m),
+                  field.wrap_angle(heading))

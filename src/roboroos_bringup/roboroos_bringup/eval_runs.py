@@ -1,0 +1,175 @@
+"""One trial of each study on a running EvalGraph, measured with eval_metrics (issue 8).
+
+A trial: HALT, place everything by hand, wait until vision sees the robot where it was put and
+it stands still, record, command, wait for the outcome, HALT. Times are the ground truth's
+(wall clock, the sim's state stamps); a trial starts when the first packet with its command
+reaches the robot (the packet's delivery stamp), so the RF delay counts against the robot.
+"""
+import math
+import time
+from dataclasses import asdict, dataclass
+
+from roboroos_common import field
+from roboroos_msgs.msg import PlannerCommand
+
+from . import eval_metrics as em
+from .eval_graph import EvalGraph, Recording
+from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, NavigationTrial
+
+ME = ('ours', EVAL_ROBOT_ID)
+SETTLE_S = 0.3
+
+
+def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
+    """Put everything in place. Our robots look alike, so vision can only keep their names
+    across a placement when one of them moves at a time: each is moved alone and seen at its
+    new place before the next; theirs (anonymous obstacles here) and the ball move together."""
+    graph.command(PlannerCommand.HALT)
+    time.sleep(SETTLE_S)                     # HALT packets reach the robot
+    ours = [pose for pose in placement if pose[0] == 'ours']
+    for team, robot_id, x, y, heading in ours:
+        now = graph.truth_pose(team, robot_id)
+        if now is None or math.hypot(now.x_m - x, now.y_m - y) > 0.01 \
+                or abs(field.wrap_angle(now.heading_rad - heading)) > 0.02:
+            graph.place([(team, robot_id, x, y, heading)])
+            graph.wait_seen_at(team, robot_id, x, y)
+    graph.place([pose for pose in placement if pose[0] != 'ours'], ball)
+    start = placement[0]
+    graph.wait_seen_at(start[0], start[1], start[2], start[3])
+    graph.wait_stopped()
+
+
+def _first_delivery_s(recording: Recording, command: int, x: float, y: float) -> float | None:
+    for delivered_s, packet in recording.packets:
+        for c in packet.commands:
+            if c.robot_id == EVAL_ROBOT_ID and c.command == command \
+                    and abs(c.x - x) < 1e-3 and abs(c.y - y) < 1e-3:
+                return delivered_s
+    return None
+
+
+def _window(trail: list[em.Sample], t0: float, t1: float) -> list[em.Sample]:
+    return [s for s in trail if t0 <= s.t_s <= t1]
+
+
+def _status_delta(recording: Recording, t0: float, t1: float, name: str) -> int:
+    inside = [s for s in recording.statuses
+              if t0 <= s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 <= t1 + 0.1]
+    if len(inside) < 2:
+        return 0
+    return int(getattr(inside[-1], name)) - int(getattr(inside[0], name))
+
+
+@dataclass
+class NavigationResult:
+    name: str
+    reached: bool
+    time_s: float            # first packet of the GOTO -> centre inside the goal cell
+    bound_s: float           # time-optimal lower bound
+    efficiency: float        # bound_s / time_s, 0 when not reached
+    path_m: float
+    shortest_m: float
+    collisions: int          # contact episodes with another robot
+    collisions_ours: int     # of them, ours driving into the other
+    boundary_events: int
+    aligns: int
+    twitches: int
+
+    def row(self) -> dict:
+        return asdict(self)
+
+
+def run_navigation(graph: EvalGraph, trial: NavigationTrial, timeout_s: float = 12.0
+                   ) -> tuple[NavigationResult, Recording]:
+    _prepare(graph, trial.placement(), BALL_OUT_OF_THE_WAY)
+    graph.node.start_recording()
+    graph.command(PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    deadline = time.monotonic() + timeout_s
+
+    def arrived():
+        pose = graph.truth_pose(*ME)
+        return (pose is not None and field.in_field(pose.x_m, pose.y_m)
+                and field.world_to_cell(pose.x_m, pose.y_m) == trial.goal)
+    while not arrived() and time.monotonic() < deadline:
+        graph.check_alive()
+        time.sleep(0.02)
+    time.sleep(0.1)
+    graph.command(PlannerCommand.HALT)
+    recording = graph.node.stop_recording()
+    return measure_navigation(trial, recording), recording
+
+
+def measure_navigation(trial: NavigationTrial, recording: Recording) -> NavigationResult:
+    t0 = _first_delivery_s(recording, PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    me = recording.robots.get(ME, [])
+    if t0 is None or not me:
+        return NavigationResult(trial.name, False, math.nan, math.nan, 0.0, math.nan,
+                                math.nan, 0, 0, 0, 0, 0)
+    start = em.interpolate_pose(me, t0) or me[0]
+    arrival = em.first_time_in_cell([s for s in me if s.t_s >= t0], trial.goal)
+    t1 = arrival if arrival is not None else me[-1].t_s
+    obstacles = [] if trial.moving else [
+        (trail[0].x_m, trail[0].y_m) for key, trail in recording.robots.items() if key != ME]
+    bound_s, shortest_m = em.time_bound_s(start, trial.goal, obstacles)
+    trail = _window(me, t0, t1)
+    others = {f'{team} {robot_id}': _window(samples, t0, t1)
+              for (team, robot_id), samples in recording.robots.items() if (team, robot_id) != ME}
+    contacts = em.contact_episodes(trail, others)
+    reached = arrival is not None
+    time_s = t1 - t0
+    return NavigationResult(
+        trial.name, reached, time_s if reached else math.nan, bound_s,
+        bound_s / time_s if reached and time_s > 0 else 0.0, em.path_length_m(trail), shortest_m,
+        len(contacts), sum(c.ours_drove_in for c in contacts), len(em.boundary_events(trail)),
+        _status_delta(recording, t0, t1, 'aligns_started'),
+        _status_delta(recording, t0, t1, 'aligns_same_target'))
+
+
+@dataclass
+class KickResult:
+    name: str
+    ball_motion: str
+    first_case: int          # the kick case the robot reported first (paper section 3.2.2)
+    kicked: bool
+    time_s: float            # command -> kick
+    error_deg: float         # signed kick-direction error, nan when no kick
+    ball_speed_mps: float
+
+    def row(self) -> dict:
+        return asdict(self)
+
+
+def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
+             ) -> tuple[KickResult, Recording]:
+    _prepare(graph, trial.placement(), trial.ball[:2])
+    graph.node.start_recording()
+    if trial.ball[2] or trial.ball[3]:
+        graph.place([], trial.ball)                # set it rolling only now
+    graph.command(PlannerCommand.KICK, *trial.target)
+    deadline = time.monotonic() + timeout_s
+    start_ball = trial.ball[:2]
+
+    def kicked():
+        frame = graph.node.latest_truth
+        return frame is not None and math.hypot(frame.ball.x - start_ball[0],
+                                                frame.ball.y - start_ball[1]) > 0.8
+    while not kicked() and time.monotonic() < deadline:
+        graph.check_alive()
+        time.sleep(0.02)
+    time.sleep(0.3)
+    graph.command(PlannerCommand.HALT)
+    recording = graph.node.stop_recording()
+    return measure_kick(trial, recording), recording
+
+
+def measure_kick(trial: KickTrial, recording: Recording) -> KickResult:
+    t0 = _first_delivery_s(recording, PlannerCommand.KICK, *trial.target)
+    me = recording.robots.get(ME, [])
+    cases = [s.kick_case for s in recording.statuses if s.kick_case]
+    first_case = cases[0] if cases else 0
+    kick = em.find_kick(me, recording.ball) if me else None
+    if kick is None or t0 is None:
+        return KickResult(trial.name, trial.ball_motion, first_case, False, math.nan, math.nan,
+                          math.nan)
+    return KickResult(trial.name, trial.ball_motion, first_case, True, kick.t_s - t0,
+                      math.degrees(em.kick_error_rad(kick, trial.target)), kick.speed_mps)

@@ -1,0 +1,143 @@
+"""Seeded scenario suites of the evaluation studies (issue 8), plain Python.
+
+Every suite is a pure function of its seed, so a failing run can be replayed. Our other robots
+stand parked at PARKED_OURS (the goalkeeper in its defence area, three along the lower wall) and
+their goalkeeper in its own area; the ball waits in a corner unless a study needs it. Poses are
+(team, id, x_m, y_m, heading_rad) in the field frame.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_common import field
+
+EVAL_ROBOT_ID = 1   # the robot under test; the others stand where they are put
+PARKED_OURS = (('ours', 0, -1.25, 0.0, 0.0), ('ours', 2, -0.6, -0.66, 0.0),
+               ('ours', 3, 0.0, -0.66, 0.0), ('ours', 4, 0.6, -0.66, 0.0))
+THEIR_KEEPER = ('theirs', 0, 1.25, 0.0, math.pi)
+PARKED_THEIRS = tuple(('theirs', robot_id, -0.9 + 0.45 * robot_id, 0.66, 0.0)
+                      for robot_id in range(1, field.TEAM_SIZE))   # along the upper wall
+BALL_OUT_OF_THE_WAY = (-0.95, 0.64)
+OBSTACLE_SPACING_M = 0.30     # between obstacle centres
+ENDPOINT_CLEARANCE_M = 0.35   # obstacle centre to start or goal
+
+
+@dataclass(frozen=True)
+class NavigationTrial:
+    """Robot EVAL_ROBOT_ID from start to the goal cell among obstacles."""
+
+    name: str
+    start: tuple[float, float, float]
+    goal: field.Cell
+    obstacles: tuple[tuple, ...]      # their robots 1-4 (moving ones start here)
+    moving: bool
+
+    def placement(self) -> list[tuple]:
+        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
+                *self.obstacles]
+
+
+def _spread_points(rng, count: int, box, keep_away: list[tuple[float, float]]):
+    points = []
+    while len(points) < count:
+        x, y = rng.uniform(box[0], box[2]), rng.uniform(box[1], box[3])
+        if all(math.hypot(x - px, y - py) >= OBSTACLE_SPACING_M for px, py in points) and all(
+                math.hypot(x - px, y - py) >= ENDPOINT_CLEARANCE_M for px, py in keep_away):
+            points.append((float(x), float(y)))
+    return points
+
+
+def navigation_suite(seed: int, trials: int, moving: bool) -> list[NavigationTrial]:
+    """Crossings from our half into theirs with four of their robots in between."""
+    rng = np.random.default_rng([seed, 1 if moving else 0])
+    suite = []
+    for index in range(trials):
+        start = (float(rng.uniform(-1.0, -0.85)), float(rng.uniform(-0.45, 0.45)),
+                 float(rng.uniform(-math.pi, math.pi)))
+        goal_xy = (float(rng.uniform(0.85, 1.0)), float(rng.uniform(-0.45, 0.45)))
+        points = _spread_points(rng, 4, (-0.55, -0.5, 0.55, 0.5), [start[:2], goal_xy])
+        obstacles = tuple(('theirs', robot_id, x, y, float(rng.uniform(-math.pi, math.pi)))
+                          for robot_id, (x, y) in enumerate(points, start=1))
+        kind = 'moving' if moving else 'static'
+        suite.append(NavigationTrial(f'{kind}-{index:02d}', start,
+                                     field.world_to_cell(*goal_xy), obstacles, moving))
+    return suite
+
+
+KICK_CASES = ('stationary', 'toward', 'across')
+
+
+@dataclass(frozen=True)
+class KickTrial:
+    """Robot EVAL_ROBOT_ID kicks the ball toward target; ball = (x, y, vx, vy)."""
+
+    name: str
+    ball_motion: str            # one of KICK_CASES
+    start: tuple[float, float, float]
+    ball: tuple[float, float, float, float]
+    target: tuple[float, float]
+
+    def placement(self) -> list[tuple]:
+        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
+                *PARKED_THEIRS]
+
+
+def kicking_suite(seed: int, trials_per_motion: int) -> list[KickTrial]:
+    """Kicks at their goal's centre from seeded start poses 0.3-0.7 m from the ball.
+
+    stationary: ball at rest. toward: the ball rolls at 0.3-0.6 m/s toward the robot's side of
+    it (against the kick direction). across: it rolls at 0.3-0.6 m/s across the kick line.
+    """
+    rng = np.random.default_rng([seed, 2])
+    target = (field.FIELD_LENGTH_M / 2.0, 0.0)
+    suite = []
+    for motion in KICK_CASES:
+        for index in range(trials_per_motion):
+            bx, by = float(rng.uniform(-0.3, 0.4)), float(rng.uniform(-0.35, 0.35))
+            aim = math.atan2(target[1] - by, target[0] - bx)
+            bearing = aim + math.pi + float(rng.uniform(-1.6, 1.6))     # from the ball
+            distance = float(rng.uniform(0.3, 0.7))
+            rx, ry = bx + distance * math.cos(bearing), by + distance * math.sin(bearing)
+            rx = max(-1.0, min(1.0, rx))
+            ry = max(-0.55, min(0.55, ry))
+            heading = float(rng.uniform(-math.pi, math.pi))
+            speed = float(rng.uniform(0.3, 0.6)) if motion != 'stationary' else 0.0
+            if motion == 'toward':
+                direction = aim + math.pi
+            else:
+                direction = aim + math.copysign(math.pi / 2.0, float(rng.uniform(-1, 1)))
+            ball = (bx, by, speed * math.cos(direction), speed * math.sin(direction))
+            suite.append(KickTrial(f'{motion}-{index:02d}', motion, (rx, ry, heading), ball,
+                                   target))
+    return suite
+
+
+@dataclass(frozen=True)
+class LatencyTrial:
+    """A crossing with few obstacles, where every Align toward the same cell is a twitch."""
+
+    name: str
+    start: tuple[float, float, float]
+    goal: field.Cell
+    obstacles: tuple[tuple, ...]
+
+    def placement(self) -> list[tuple]:
+        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
+                *self.obstacles]
+
+
+def latency_suite(seed: int, trials: int) -> list[LatencyTrial]:
+    """Back-and-forth crossings along and diagonally over the field, one obstacle each."""
+    rng = np.random.default_rng([seed, 3])
+    suite = []
+    for index in range(trials):
+        left = index % 2 == 0
+        sx = -1.0 if left else 1.0
+        start = (sx, float(rng.uniform(-0.4, 0.4)), 0.0 if left else math.pi)
+        goal_xy = (-sx, float(rng.uniform(-0.4, 0.4)))
+        mid = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-0.3, 0.3)))
+        obstacles = (('theirs', 1, *mid, 0.0),) + PARKED_THEIRS[1:]
+        suite.append(LatencyTrial(f'latency-{index:02d}', start,
+                                  field.world_to_cell(*goal_xy), obstacles))
+    return suite
