@@ -39,11 +39,16 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     graph.wait_stopped()
 
 
+# The packet carries a KICK target in 21.6 x 12.0 mm steps (rf_codec): match within a step.
+_ARGUMENT_TOLERANCE = {PlannerCommand.GOTO: 1e-3, PlannerCommand.KICK: 0.025}
+
+
 def _first_delivery_s(recording: Recording, command: int, x: float, y: float) -> float | None:
+    tolerance = _ARGUMENT_TOLERANCE[command]
     for delivered_s, packet in recording.packets:
         for c in packet.commands:
             if c.robot_id == EVAL_ROBOT_ID and c.command == command \
-                    and abs(c.x - x) < 1e-3 and abs(c.y - y) < 1e-3:
+                    and abs(c.x - x) < tolerance and abs(c.y - y) < tolerance:
                 return delivered_s
     return None
 
