@@ -4,9 +4,11 @@
 Starts the graph (sim with 100 Hz ground truth so the touch is seen, camera, vision, RF at the
 match's latency, one robot node) per variant and runs eval_scenarios.kicking_suite: kicks at
 their goal's centre from seeded start poses with the ball at rest, rolling toward the robot and
-rolling across the kick line. Prints success rate and kick-direction error (median, p95 of the
-absolute error, degrees) per ball motion and per the first kicking case the robot reported (the
-paper's four), and Figure 6's trail (robot and ball through the cases) to
+rolling across the kick line, the robot starting far off, at the kick point aligned or
+misaligned, or on the line of a ball rolling at it. Prints success rate and kick-direction
+error (median, p95 of the absolute error, degrees) per ball motion and per the first kicking
+case the robot reported (the paper's four), and Figure 6's trail (robot and ball through the
+cases) to
 <out>/figure6_kick.png.
 
     .venv/bin/python scripts/eval_kicking.py [--trials 10] [--seed 1]
@@ -39,7 +41,8 @@ def summarise(label: str, variant: str, results) -> list:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--trials', type=int, default=10, help='kicks per ball motion')
+    parser.add_argument('--trials', type=int, default=5,
+                        help='kicks per start (ball motion x start pose, six starts)')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
                         choices=list(eval_report.VARIANTS))
@@ -86,9 +89,9 @@ def main() -> int:
     print(eval_report.markdown_table([h.format('first case') for h in headers], by_case))
     print()
     print(eval_report.markdown_table(
-        ['run', 'ball', 'first case', 'kicked', 'time s', 'error deg', 'ball speed m/s',
-         'variant'],
-        [[r['name'], r['ball_motion'], r['first_case'], r['kicked'], r['time_s'],
+        ['run', 'ball', 'start', 'first case', 'kicked', 'time s', 'error deg',
+         'ball speed m/s', 'variant'],
+        [[r['name'], r['ball_motion'], r['start_kind'], r['first_case'], r['kicked'], r['time_s'],
           r['error_deg'], r['ball_speed_mps'], r['variant']] for r in per_run]))
     (args.out / 'results.json').write_text(json.dumps(
         {'seed': args.seed, 'trials': args.trials, 'runs': per_run},

@@ -18,6 +18,7 @@ from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, Navig
 
 ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
+BALL_PARKED = (-1.3, -0.7)   # a corner no scenario puts a robot in, while robots are placed
 
 
 def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
@@ -26,6 +27,7 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     new place before the next; theirs (anonymous obstacles here) and the ball move together."""
     graph.command(PlannerCommand.HALT)
     time.sleep(SETTLE_S)                     # HALT packets reach the robot
+    graph.place([], BALL_PARKED)             # out of every robot's new place
     ours = [pose for pose in placement if pose[0] == 'ours']
     for team, robot_id, x, y, heading in ours:
         now = graph.truth_pose(team, robot_id)
@@ -134,6 +136,7 @@ def measure_navigation(trial: NavigationTrial, recording: Recording) -> Navigati
 class KickResult:
     name: str
     ball_motion: str
+    start_kind: str
     first_case: int          # the kick case the robot reported first (paper section 3.2.2)
     kicked: bool
     time_s: float            # command -> kick
@@ -174,7 +177,8 @@ def measure_kick(trial: KickTrial, recording: Recording) -> KickResult:
     first_case = cases[0] if cases else 0
     kick = em.find_kick(me, recording.ball) if me else None
     if kick is None or t0 is None:
-        return KickResult(trial.name, trial.ball_motion, first_case, False, math.nan, math.nan,
-                          math.nan)
-    return KickResult(trial.name, trial.ball_motion, first_case, True, kick.t_s - t0,
+        return KickResult(trial.name, trial.ball_motion, trial.start_kind, first_case, False,
+                          math.nan, math.nan, math.nan)
+    return KickResult(trial.name, trial.ball_motion, trial.start_kind, first_case, True,
+                      kick.t_s - t0,
                       math.degrees(em.kick_error_rad(kick, trial.target)), kick.speed_mps)

@@ -66,6 +66,12 @@ def navigation_suite(seed: int, trials: int, moving: bool) -> list[NavigationTri
 
 
 KICK_CASES = ('stationary', 'toward', 'across')
+# (ball motion, where the robot starts): far away (the routine starts in case 4, navigate), at
+# the kick point aligned (case 1) or misaligned (case 2), on the line of a ball rolling at it
+# (case 3, wait); section 3.2.2's four cases, so each is measured from its own start.
+KICK_STARTS = (('stationary', 'far'), ('stationary', 'aligned'), ('stationary', 'misaligned'),
+               ('toward', 'far'), ('toward', 'waiting'), ('across', 'far'))
+KICK_STANDOFF_M = 0.17        # robot_node kick_standoff_m: the kick point behind the ball
 
 
 @dataclass(frozen=True)
@@ -74,6 +80,7 @@ class KickTrial:
 
     name: str
     ball_motion: str            # one of KICK_CASES
+    start_kind: str             # far | aligned | misaligned | waiting
     start: tuple[float, float, float]
     ball: tuple[float, float, float, float]
     target: tuple[float, float]
@@ -83,8 +90,30 @@ class KickTrial:
                 *PARKED_THEIRS]
 
 
-def kicking_suite(seed: int, trials_per_motion: int) -> list[KickTrial]:
-    """Kicks at their goal's centre from seeded start poses 0.3-0.7 m from the ball.
+def _kick_start(rng, kind: str, bx: float, by: float, aim: float, speed: float):
+    """The robot's start pose for one start kind (see KICK_STARTS)."""
+    if kind == 'far':
+        bearing = aim + math.pi + float(rng.uniform(-1.6, 1.6))     # from the ball
+        distance = float(rng.uniform(0.3, 0.7))
+        rx = max(-1.0, min(1.0, bx + distance * math.cos(bearing)))
+        ry = max(-0.55, min(0.55, by + distance * math.sin(bearing)))
+        return rx, ry, float(rng.uniform(-math.pi, math.pi))
+    behind = KICK_STANDOFF_M + float(rng.uniform(-0.01, 0.01))
+    if kind == 'waiting':
+        behind += speed * float(rng.uniform(0.6, 1.0))     # where the ball will be then
+    across = float(rng.uniform(-0.01, 0.01))
+    rx = bx - behind * math.cos(aim) - across * math.sin(aim)
+    ry = by - behind * math.sin(aim) + across * math.cos(aim)
+    if kind == 'misaligned':
+        off = math.copysign(float(rng.uniform(math.radians(20.0), math.radians(50.0))),
+                            float(rng.uniform(-1.0, 1.0)))
+    else:
+        off = float(rng.uniform(math.radians(-3.0), math.radians(3.0)))
+    return rx, ry, field.wrap_angle(aim + off)
+
+
+def kicking_suite(seed: int, trials_per_start: int) -> list[KickTrial]:
+    """Kicks at their goal's centre, trials_per_start for each of KICK_STARTS.
 
     stationary: ball at rest. toward: the ball rolls at 0.3-0.6 m/s toward the robot's side of
     it (against the kick direction). across: it rolls at 0.3-0.6 m/s across the kick line.
@@ -92,24 +121,18 @@ def kicking_suite(seed: int, trials_per_motion: int) -> list[KickTrial]:
     rng = np.random.default_rng([seed, 2])
     target = (field.FIELD_LENGTH_M / 2.0, 0.0)
     suite = []
-    for motion in KICK_CASES:
-        for index in range(trials_per_motion):
+    for motion, kind in KICK_STARTS:
+        for index in range(trials_per_start):
             bx, by = float(rng.uniform(-0.3, 0.4)), float(rng.uniform(-0.35, 0.35))
             aim = math.atan2(target[1] - by, target[0] - bx)
-            bearing = aim + math.pi + float(rng.uniform(-1.6, 1.6))     # from the ball
-            distance = float(rng.uniform(0.3, 0.7))
-            rx, ry = bx + distance * math.cos(bearing), by + distance * math.sin(bearing)
-            rx = max(-1.0, min(1.0, rx))
-            ry = max(-0.55, min(0.55, ry))
-            heading = float(rng.uniform(-math.pi, math.pi))
             speed = float(rng.uniform(0.3, 0.6)) if motion != 'stationary' else 0.0
             if motion == 'toward':
                 direction = aim + math.pi
             else:
                 direction = aim + math.copysign(math.pi / 2.0, float(rng.uniform(-1, 1)))
             ball = (bx, by, speed * math.cos(direction), speed * math.sin(direction))
-            suite.append(KickTrial(f'{motion}-{index:02d}', motion, (rx, ry, heading), ball,
-                                   target))
+            suite.append(KickTrial(f'{motion}-{kind}-{index:02d}', motion, kind,
+                                   _kick_start(rng, kind, bx, by, aim, speed), ball, target))
     return suite
 
 
