@@ -13,6 +13,7 @@ match:
   path_integration: true
   motion_mode: paper            # robots: paper (Traverse/Align) | curve (issue 8)
   look_ahead_cells: 0          # robots: 0 = the paper's next-cell steering
+  frame_age_mode: packet       # robots: packet (the packet's frame_age, paper) | estimated
   startup_timeout_s: 60.0      # the graph must be up by then, or the match exits non-zero
   record_images: false         # camera images in the MCAP file (6 MB/s)
   video_rate_hz: 5.0           # camera frames kept for the GIF

@@ -19,25 +19,41 @@ from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, Navig
 ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
 BALL_PARKED = (-1.3, -0.7)   # a corner no scenario puts a robot in, while robots are placed
+HOLDING_SPOT = (-1.0, 0.66, 0.0)   # where the robot under test waits while the others move
+
+
+def _moved(graph: EvalGraph, team: str, robot_id: int, x: float, y: float,
+           heading: float) -> bool:
+    now = graph.truth_pose(team, robot_id)
+    return now is None or math.hypot(now.x_m - x, now.y_m - y) > 0.01 \
+        or abs(field.wrap_angle(now.heading_rad - heading)) > 0.02
 
 
 def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
-    """Put everything in place. Our robots look alike, so vision can only keep their names
-    across a placement when one of them moves at a time: each is moved alone and seen at its
-    new place before the next; theirs (anonymous obstacles here) and the ball move together."""
+    """Put everything in place without dropping a robot onto another.
+
+    Our robots look alike, so vision can only keep their names across a placement when one of
+    them moves at a time: each is moved alone and seen at its new place before the next. The
+    robot under test waits at HOLDING_SPOT (free in every suite) while the others move; theirs
+    (anonymous obstacles here) move together; the ball waits in a corner until the end.
+    """
     graph.command(PlannerCommand.HALT)
     time.sleep(SETTLE_S)                     # HALT packets reach the robot
-    graph.place([], BALL_PARKED)             # out of every robot's new place
-    ours = [pose for pose in placement if pose[0] == 'ours']
-    for team, robot_id, x, y, heading in ours:
-        now = graph.truth_pose(team, robot_id)
-        if now is None or math.hypot(now.x_m - x, now.y_m - y) > 0.01 \
-                or abs(field.wrap_angle(now.heading_rad - heading)) > 0.02:
-            graph.place([(team, robot_id, x, y, heading)])
-            graph.wait_seen_at(team, robot_id, x, y)
-    graph.place([pose for pose in placement if pose[0] != 'ours'], ball)
-    start = placement[0]
-    graph.wait_seen_at(start[0], start[1], start[2], start[3])
+    graph.place([], BALL_PARKED)
+    me = placement[0]
+    assert me[:2] == ME, 'the robot under test comes first'
+    if _moved(graph, *me):
+        graph.place([(*ME, *HOLDING_SPOT)])
+        graph.wait_seen_at(*ME, *HOLDING_SPOT[:2])
+    for pose in placement[1:]:
+        if pose[0] == 'ours' and _moved(graph, *pose):
+            graph.place([pose])
+            graph.wait_seen_at(*pose[:4])
+    graph.place([pose for pose in placement if pose[0] == 'theirs'])
+    if _moved(graph, *me):
+        graph.place([me])
+    graph.place([], ball)
+    graph.wait_seen_at(*me[:4])
     graph.wait_stopped()
 
 

@@ -18,7 +18,7 @@ PARKED_OURS = (('ours', 0, -1.25, 0.0, 0.0), ('ours', 2, -0.6, -0.66, 0.0),
 THEIR_KEEPER = ('theirs', 0, 1.25, 0.0, math.pi)
 PARKED_THEIRS = tuple(('theirs', robot_id, -0.9 + 0.45 * robot_id, 0.66, 0.0)
                       for robot_id in range(1, field.TEAM_SIZE))   # along the upper wall
-BALL_OUT_OF_THE_WAY = (-0.95, 0.64)
+BALL_OUT_OF_THE_WAY = (-1.3, -0.7)   # a corner, in nobody's way
 OBSTACLE_SPACING_M = 0.30     # between obstacle centres
 ENDPOINT_CLEARANCE_M = 0.35   # obstacle centre to start or goal
 
@@ -96,7 +96,7 @@ def _kick_start(rng, kind: str, bx: float, by: float, aim: float, speed: float):
         bearing = aim + math.pi + float(rng.uniform(-1.6, 1.6))     # from the ball
         distance = float(rng.uniform(0.3, 0.7))
         rx = max(-1.0, min(1.0, bx + distance * math.cos(bearing)))
-        ry = max(-0.55, min(0.55, by + distance * math.sin(bearing)))
+        ry = max(-0.45, min(0.45, by + distance * math.sin(bearing)))
         return rx, ry, float(rng.uniform(-math.pi, math.pi))
     behind = KICK_STANDOFF_M + float(rng.uniform(-0.01, 0.01))
     if kind == 'waiting':

@@ -16,6 +16,7 @@ from roboroos_common.field import GOALKEEPER_ID
 OPPONENT_STRATEGIES = ('static', 'wander', 'chaser')
 LIGHTING_PROFILES = ('nominal', 'low', 'bright', 'gradient', 'flicker')
 MOTION_MODES = ('paper', 'curve')
+FRAME_AGE_MODES = ('packet', 'estimated')
 GRID_ROBOT_ID = 1   # the robot whose occupancy grid a match records (the Figure 4 plot)
 
 
@@ -37,6 +38,7 @@ class MatchSettings:
     path_integration: bool = True
     motion_mode: str = 'paper'       # robots: 'paper' (Traverse/Align) or 'curve'
     look_ahead_cells: int = 0        # robots: 0 = the paper's next-cell steering
+    frame_age_mode: str = 'packet'   # robots: 'packet' (the paper) or 'estimated' on board
     startup_timeout_s: float = 60.0
     record_images: bool = False
     video_rate_hz: float = 5.0
@@ -58,6 +60,9 @@ class MatchSettings:
                 errors.append(f'{name} must be in [0, 1), got {getattr(self, name)}')
         if self.motion_mode not in MOTION_MODES:
             errors.append(f'motion_mode must be one of {MOTION_MODES}, got {self.motion_mode!r}')
+        if self.frame_age_mode not in FRAME_AGE_MODES:
+            errors.append(f'frame_age_mode must be one of {FRAME_AGE_MODES}, '
+                          f'got {self.frame_age_mode!r}')
         if not 0 <= self.look_ahead_cells <= 10:
             errors.append(f'look_ahead_cells must be in 0..10, got {self.look_ahead_cells}')
         if not self.startup_timeout_s > 0 or not self.video_rate_hz > 0:
@@ -123,7 +128,8 @@ def _settings_params(key: str, settings: MatchSettings) -> dict:
                'receiver_loss_ratio': settings.rf_receiver_loss_ratio},
         'robot': {'path_integration': settings.path_integration,
                   'motion_mode': settings.motion_mode,
-                  'look_ahead_cells': settings.look_ahead_cells},
+                  'look_ahead_cells': settings.look_ahead_cells,
+                  'frame_age_mode': settings.frame_age_mode},
     }
     return dict(by_node.get(key, {}))
 
