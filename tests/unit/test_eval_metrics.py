@@ -118,3 +118,27 @@ def test_interpolate_pose_between_samples_and_across_the_wrap():
     assert (mid.x_m, mid.y_m) == (0.5, 1.0)
     assert abs(field.wrap_angle(mid.heading_rad - math.pi)) < 1e-9
     assert em.interpolate_pose(trail, 1.5) is None
+
+
+def test_find_kick_of_a_rolling_ball_takes_the_direction_after_the_hit():
+    """The ball rolls at the robot (-x, 0.5 m/s) and is hit at t = 0.3 s to 2 m/s, 5 deg left:
+    the measured direction is the one after the hit, not the roll before it."""
+    robot, ball = [], []
+    contact_gap = field.ROBOT_LENGTH_M / 2 + field.BALL_RADIUS_M
+    for k in range(80):
+        t = k * 0.01
+        rx = -0.3 + 0.8 * t
+        robot.append(em.Sample(t, rx, 0.0, 0.0))
+        if t < 0.3:
+            ball.append(em.BallSample(t, -0.3 + 0.8 * 0.3 + contact_gap + 0.5 * (0.3 - t), 0.0))
+        else:
+            d = 2.0 * (t - 0.3)
+            ball.append(em.BallSample(t, -0.06 + contact_gap + d * math.cos(0.0873),
+                                      d * math.sin(0.0873)))
+    kick = em.find_kick(robot, ball)
+    assert kick is not None
+    assert math.degrees(kick.direction_rad) == pytest.approx(5.0, abs=0.01)
+    assert kick.speed_mps == pytest.approx(2.0, rel=0.01)
+    # a ball the robot only pushes along at its own speed is no kick
+    pushed = [em.BallSample(s.t_s, s.x_m + contact_gap, 0.0) for s in robot]
+    assert em.find_kick(robot, pushed) is None

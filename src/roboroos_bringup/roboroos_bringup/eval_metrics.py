@@ -16,9 +16,10 @@ and kick-direction error; per latency run: pose error at the moment of use. The 
   change of the robot (a turning episode, |turn rate| > ABRUPT_TURN_RATE_RADPS, of at least
   ABRUPT_TURN_RAD) followed within ZIGZAG_WINDOW_S by one the other way: the zig-zag that
   wandering into a neighbouring cell and back produces.
-- Kick direction: the ball's direction of travel over KICK_DIRECTION_WINDOW_S, starting
-  KICK_SETTLE_S after the robot's front, driving forward, first comes within KICK_TOUCH_GAP_M
-  of it, against the direction from the ball (at that touch) to the target.
+- Kick direction: the ball's direction of travel over KICK_DIRECTION_WINDOW_S from the hit
+  (its velocity changing by KICK_VELOCITY_CHANGE_MPS) after the robot's front, driving forward,
+  first comes within KICK_TOUCH_GAP_M of it, against the direction from the ball (at that
+  touch) to the target.
 Units: metres, seconds, radians; field frame.
 """
 import heapq
@@ -38,7 +39,8 @@ ZIGZAG_WINDOW_S = 0.6
 KICK_DIRECTION_WINDOW_S = 0.12
 KICK_MIN_ROBOT_SPEED_MPS = 0.4
 KICK_TOUCH_GAP_M = 0.04         # front-to-ball gap counted as a touch (a 100 Hz step at 3 m/s)
-KICK_SETTLE_S = 0.03            # the ball's direction is taken from this long after the touch
+KICK_VELOCITY_CHANGE_MPS = 0.3  # the hit: the ball's velocity changes by this much
+KICK_HIT_WITHIN_S = 0.3         # after the touch, or it was no kick
 POLYGON_SIDES = 24
 WALL_MARGIN_M = field.ROBOT_WIDTH_M / 2.0
 
@@ -350,16 +352,34 @@ def find_kick(robot: list[Sample], ball: list[BallSample],
         if forward < KICK_MIN_ROBOT_SPEED_MPS or not _ball_touches_front(b, ball[i]):
             continue
         contact = ball[i]
-        after = [s for s in ball[i:] if s.t_s >= contact.t_s + KICK_SETTLE_S]
-        if not after:
+        start = _hit_index(ball, i)
+        if start is None:
             return None
-        start = after[0]
-        end = [s for s in after if s.t_s - start.t_s <= window_s][-1]
-        if end.t_s - start.t_s < 0.5 * window_s:
+        first = ball[start]
+        end = [s for s in ball[start:] if s.t_s - first.t_s <= window_s][-1]
+        if end.t_s - first.t_s < 0.5 * window_s:
             return None
-        dx, dy = end.x_m - start.x_m, end.y_m - start.y_m
+        dx, dy = end.x_m - first.x_m, end.y_m - first.y_m
         return Kick(contact.t_s, (contact.x_m, contact.y_m), math.atan2(dy, dx),
-                    math.hypot(dx, dy) / (end.t_s - start.t_s))
+                    math.hypot(dx, dy) / (end.t_s - first.t_s))
+    return None
+
+
+def _velocity(a: BallSample, b: BallSample) -> tuple[float, float]:
+    dt = max(b.t_s - a.t_s, 1e-6)
+    return (b.x_m - a.x_m) / dt, (b.y_m - a.y_m) / dt
+
+
+def _hit_index(ball: list[BallSample], touch: int) -> int | None:
+    """The first sample after the ball's velocity changed by KICK_VELOCITY_CHANGE_MPS from
+    its velocity before the touch (within KICK_HIT_WITHIN_S), one sample on (the impact)."""
+    before = _velocity(ball[max(touch - 3, 0)], ball[touch]) if touch > 0 else (0.0, 0.0)
+    for j in range(touch, len(ball) - 2):
+        if ball[j].t_s - ball[touch].t_s > KICK_HIT_WITHIN_S:
+            return None
+        vx, vy = _velocity(ball[j], ball[j + 1])
+        if math.hypot(vx - before[0], vy - before[1]) > KICK_VELOCITY_CHANGE_MPS:
+            return j + 2
     return None
 
 

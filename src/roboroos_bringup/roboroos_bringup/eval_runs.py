@@ -198,3 +198,39 @@ def measure_kick(trial: KickTrial, recording: Recording) -> KickResult:
     return KickResult(trial.name, trial.ball_motion, trial.start_kind, first_case, True,
                       kick.t_s - t0,
                       math.degrees(em.kick_error_rad(kick, trial.target)), kick.speed_mps)
+
+
+@dataclass
+class PoseErrors:
+    """Compensated pose at its use against the ground truth then (section 3.3)."""
+
+    position_m: list[float]
+    heading_deg: list[float]
+    frame_age_s: list[float]     # the age each pose was compensated for
+
+
+def measure_pose_errors(trial: NavigationTrial, recording: Recording) -> PoseErrors:
+    """Every status of the run (while navigating, from the first GOTO packet to the goal):
+    its compensated_pose against the ground truth at its pose_stamp."""
+    t0 = _first_delivery_s(recording, PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    me = recording.robots.get(ME, [])
+    errors = PoseErrors([], [], [])
+    if t0 is None or not me:
+        return errors
+    arrival = em.first_time_in_cell([s for s in me if s.t_s >= t0], trial.goal)
+    t1 = arrival if arrival is not None else me[-1].t_s
+    seen = set()
+    for status in recording.statuses:
+        used_s = status.pose_stamp.sec + status.pose_stamp.nanosec * 1e-9
+        if not t0 < used_s <= t1 or used_s in seen:
+            continue
+        seen.add(used_s)                          # one status per packet use
+        truth = em.interpolate_pose(me, used_s)
+        if truth is None:
+            continue
+        pose = status.compensated_pose
+        errors.position_m.append(math.hypot(pose.x - truth.x_m, pose.y - truth.y_m))
+        errors.heading_deg.append(abs(math.degrees(field.wrap_angle(pose.theta
+                                                                    - truth.heading_rad))))
+        errors.frame_age_s.append(float(status.frame_age))
+    return errors

@@ -136,31 +136,18 @@ def kicking_suite(seed: int, trials_per_start: int) -> list[KickTrial]:
     return suite
 
 
-@dataclass(frozen=True)
-class LatencyTrial:
-    """A crossing with few obstacles, where every Align toward the same cell is a twitch."""
-
-    name: str
-    start: tuple[float, float, float]
-    goal: field.Cell
-    obstacles: tuple[tuple, ...]
-
-    def placement(self) -> list[tuple]:
-        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
-                *self.obstacles]
-
-
-def latency_suite(seed: int, trials: int) -> list[LatencyTrial]:
-    """Back-and-forth crossings along and diagonally over the field, one obstacle each."""
+def latency_suite(seed: int, trials: int) -> list[NavigationTrial]:
+    """Back-and-forth crossings of the field with one obstacle near the middle: long runs
+    where every Align toward the cell already being driven to is a twitch (section 3.3)."""
     rng = np.random.default_rng([seed, 3])
     suite = []
     for index in range(trials):
         left = index % 2 == 0
         sx = -1.0 if left else 1.0
         start = (sx, float(rng.uniform(-0.4, 0.4)), 0.0 if left else math.pi)
-        goal_xy = (-sx, float(rng.uniform(-0.4, 0.4)))
+        goal_xy = (-0.95 * sx, float(rng.uniform(-0.4, 0.4)))
         mid = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-0.3, 0.3)))
         obstacles = (('theirs', 1, *mid, 0.0),) + PARKED_THEIRS[1:]
-        suite.append(LatencyTrial(f'latency-{index:02d}', start,
-                                  field.world_to_cell(*goal_xy), obstacles))
+        suite.append(NavigationTrial(f'latency-{index:02d}', start,
+                                     field.world_to_cell(*goal_xy), obstacles, False))
     return suite

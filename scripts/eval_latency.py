@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Latency study (issue 8, item 3; paper section 3.3) on the real graph.
+
+For each variant, path integration off and on, and each RF delay (frame ages from the ~50 ms
+that camera, vision and planning take alone up to 200 ms), it starts the graph and drives the
+seeded crossings of eval_scenarios.latency_suite, then prints: the frame age the robot applied
+(median), the pose error at the moment of use (compensated pose against the ground truth at
+that instant: position and heading, median and p95), Aligns per run, and twitches (Aligns
+toward the cell already being driven to, RobotStatus.aligns_same_target) per run.
+
+    .venv/bin/python scripts/eval_latency.py [--trials 4] [--seed 1]
+        [--delays-ms 0 30 70 110 150] [--variants paper improved] [--out out/eval_latency]
+"""
+import argparse
+import json
+import math
+import statistics
+import sys
+from pathlib import Path
+
+from roboroos_bringup import eval_report
+from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
+from roboroos_bringup.eval_runs import measure_pose_errors, run_navigation
+from roboroos_bringup.eval_scenarios import latency_suite
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
+    options = GraphOptions(
+        robot_params=dict(eval_report.VARIANTS[variant], path_integration=path_integration),
+        rf_params={'delay_mean_s': delay_s})
+    label = f'{variant}_pi{int(path_integration)}_d{round(delay_s * 1000)}'
+    position, heading, ages, results = [], [], [], []
+    with EvalGraph(options, out / 'logs' / label) as graph:
+        for trial in trials:
+            result, recording = run_navigation(graph, trial)
+            errors = measure_pose_errors(trial, recording)
+            position += errors.position_m
+            heading += errors.heading_deg
+            ages += errors.frame_age_s
+            results.append(result)
+    row = [variant, 'on' if path_integration else 'off', round(delay_s * 1000),
+           1000 * statistics.median(ages) if ages else math.nan,
+           1000 * eval_report.quantile(position, 50), 1000 * eval_report.quantile(position, 95),
+           eval_report.quantile(heading, 50), eval_report.quantile(heading, 95),
+           sum(r.reached for r in results), sum(r.aligns for r in results) / len(results),
+           sum(r.twitches for r in results) / len(results),
+           eval_report.quantile([r.efficiency for r in results], 50)]
+    print('  ' + ', '.join(str(v) if not isinstance(v, float) else f'{v:.3g}' for v in row),
+          flush=True)
+    return row
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--trials', type=int, default=4, help='crossings per setting')
+    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--delays-ms', type=float, nargs='+', default=[0, 30, 70, 110, 150],
+                        help='RF delays (ms); the match default is 70')
+    parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
+                        choices=list(eval_report.VARIANTS))
+    parser.add_argument('--path-integration', nargs='+', default=['off', 'on'],
+                        choices=['off', 'on'])
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_latency')
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    trials = latency_suite(args.seed, args.trials)
+    rows = []
+    try:
+        for variant in args.variants:
+            for pi in args.path_integration:
+                for delay_ms in args.delays_ms:
+                    print(f'{variant}, path integration {pi}, RF delay {delay_ms:.0f} ms: '
+                          f'{len(trials)} crossings, seed {args.seed}', flush=True)
+                    rows.append(run_setting(variant, pi == 'on', delay_ms / 1000.0, trials,
+                                            args.out))
+    except EvalError as error:
+        print(f'evaluation failed: {error}', file=sys.stderr)
+        return 1
+    headers = ['variant', 'path integration', 'RF delay ms', 'frame age median ms',
+               'position error median mm', 'position error p95 mm', 'heading error median deg',
+               'heading error p95 deg', 'reached', 'aligns/run', 'twitches/run',
+               'efficiency median']
+    print()
+    print(eval_report.markdown_table(headers, rows))
+    (args.out / 'results.json').write_text(json.dumps(
+        {'seed': args.seed, 'trials': args.trials, 'headers': headers, 'rows': rows},
+        default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
