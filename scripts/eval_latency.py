@@ -9,7 +9,7 @@ that instant: position and heading, median and p95), Aligns per run, and twitche
 toward the cell already being driven to, RobotStatus.aligns_same_target) per run.
 
     .venv/bin/python scripts/eval_latency.py [--trials 4] [--seed 1]
-        [--delays-ms 0 30 70 110 150] [--variants paper improved] [--out out/eval_latency]
+        [--delays-ms 5 30 70 110 150] [--variants paper improved] [--out out/eval_latency]
 """
 import argparse
 import json
@@ -24,12 +24,13 @@ from roboroos_bringup.eval_runs import measure_pose_errors, run_navigation
 from roboroos_bringup.eval_scenarios import latency_suite
 
 REPO = Path(__file__).resolve().parents[1]
+MATCH_JITTER_S = 0.02    # config/match.yaml; short delays get half their mean (gamma needs > 0)
 
 
 def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
     options = GraphOptions(
         robot_params=dict(eval_report.VARIANTS[variant], path_integration=path_integration),
-        rf_params={'delay_mean_s': delay_s})
+        rf_params={'delay_mean_s': delay_s, 'delay_jitter_s': min(MATCH_JITTER_S, delay_s / 2)})
     label = f'{variant}_pi{int(path_integration)}_d{round(delay_s * 1000)}'
     position, heading, ages, results = [], [], [], []
     with EvalGraph(options, out / 'logs' / label) as graph:
@@ -56,7 +57,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trials', type=int, default=4, help='crossings per setting')
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--delays-ms', type=float, nargs='+', default=[0, 30, 70, 110, 150],
+    parser.add_argument('--delays-ms', type=float, nargs='+', default=[5, 30, 70, 110, 150],
                         help='RF delays (ms); the match default is 70')
     parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
                         choices=list(eval_report.VARIANTS))
