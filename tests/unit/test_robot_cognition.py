@@ -157,8 +157,8 @@ def test_sequence_gate_rejects_stale_and_duplicates_then_adopts_a_restart():
 
 
 def test_align_tally_counts_aligns_and_the_ones_toward_the_same_cell():
-    """Twitching (section 3.3) is an Align toward the cell already being driven to; an Align
-    toward a new cell is a planned turn."""
+    """Twitching (section 3.3) is an Align while the direction to drive in (the grid step to
+    the next cell) is the one already being driven; an Align toward a new direction is a turn."""
     brain = make_cognition()
     tally = cognition.AlignTally()
     goal_col, goal_row = _cell(0.6, 0.0)

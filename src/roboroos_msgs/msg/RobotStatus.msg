@@ -30,4 +30,4 @@ float32 bare_loop_rate_hz    # a bare deadline loop measured alongside, for the 
 uint32 packets_received
 uint32 packets_rejected
 uint32 aligns_started        # Align schemas chosen after a non-Align one, since start
-uint32 aligns_same_target    # of them, toward the next cell already being driven to (twitching)
+uint32 aligns_same_target    # of them, with the grid step to drive unchanged (twitching)

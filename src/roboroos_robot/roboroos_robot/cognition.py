@@ -173,25 +173,33 @@ class Cognition:
 
 class AlignTally:
     """Counts Align decisions (section 3.3's twitching): every Align chosen after a non-Align
-    decision, and of those the ones toward the next cell the robot was already driving to, which
-    only a drifting pose estimate (latency, heading noise) can cause."""
+    decision, and of those the ones while the direction to drive in was unchanged (the same
+    grid step from the robot's cell to the next cell as the decision before), which only a
+    pose estimate drifting away from the truth (latency, heading noise) can cause."""
 
     def __init__(self):
         self.started = 0
         self.same_target = 0
         self._last_kind: schemas.SchemaKind | None = None
-        self._last_next_cell: field.Cell | None = None
+        self._last_step: tuple[int, int] | None = None
+
+    @staticmethod
+    def _step(decision: Decision) -> tuple[int, int] | None:
+        if decision.next_cell is None:
+            return None
+        here = navigation.clamped_cell(decision.pose.x_m, decision.pose.y_m)
+        return decision.next_cell.col - here.col, decision.next_cell.row - here.row
 
     def observe(self, decision: Decision) -> None:
         """One cognitive decision; decisions that leave the running schema alone are skipped."""
         if decision.schema is None:
             return
         kind = decision.schema.kind
+        step = self._step(decision)
         if kind == schemas.SchemaKind.ALIGN and self._last_kind != schemas.SchemaKind.ALIGN:
             self.started += 1
             driving = self._last_kind in (schemas.SchemaKind.TRAVERSE, schemas.SchemaKind.CURVE)
-            if driving and decision.next_cell is not None \
-                    and decision.next_cell == self._last_next_cell:
+            if driving and step is not None and step == self._last_step:
                 self.same_target += 1
         self._last_kind = kind
-        self._last_next_cell = decision.next_cell
+        self._last_step = step

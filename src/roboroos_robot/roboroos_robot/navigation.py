@@ -58,7 +58,8 @@ class NavDecision:
     start_blocked: bool = False
 
 
-def _clamped_cell(x_m: float, y_m: float) -> field.Cell:
+def clamped_cell(x_m: float, y_m: float) -> field.Cell:
+    """The cell of (x, y), a pose just off the table counting as the edge cell."""
     half_x = field.FIELD_LENGTH_M / 2.0 - 1e-6
     half_y = field.FIELD_WIDTH_M / 2.0 - 1e-6
     return field.world_to_cell(max(-half_x, min(half_x, x_m)), max(-half_y, min(half_y, y_m)))
@@ -73,7 +74,7 @@ def navigate(x_m: float, y_m: float, heading_rad: float, goal: field.Cell,
             and reports it.
     """
     values = flood_fill.flood_fill(obstacles, goal)
-    here = _clamped_cell(x_m, y_m)
+    here = clamped_cell(x_m, y_m)
     choice = flood_fill.choose_next_cell(values, obstacles, here, heading_rad)
     if choice is None:
         return NavDecision(schemas.halt(config.halt_decel_mps2, 'goal'), None, values)
@@ -120,7 +121,7 @@ def segment_clear(x_m: float, y_m: float, cell: field.Cell, obstacles: np.ndarra
     checked (it may be inside a team-mate's inflation).
     """
     end_x, end_y = field.cell_centre(cell)
-    here = _clamped_cell(x_m, y_m)
+    here = clamped_cell(x_m, y_m)
     for row in range(min(here.row, cell.row), max(here.row, cell.row) + 1):
         for col in range(min(here.col, cell.col), max(here.col, cell.col) + 1):
             if (col, row) == (start.col, start.row) or not obstacles[row, col]:
