@@ -142,3 +142,36 @@ def test_keeper_off_its_line_goes_back():
     decision = goalkeeper.decide(make_robot(-0.9, 0.3, 0.0), (0.5, 0.0), (0.0, 0.0), KEEPER, NAV)
     assert not decision.clearing
     assert decision.schema.kind == SchemaKind.ALIGN      # turn toward the guard point first
+
+
+def test_aim_for_ball_motion_turns_the_kick_line_against_the_roll_across():
+    """A ball rolling across the kick line keeps that motion through a head-butt: the aimed
+    line is turned so that roll plus kick head for the target; straight without the option."""
+    aiming = kicking.KickConfig(aim_for_ball_motion=True)
+    ball, across = (0.3, 0.0), (0.0, 0.45)
+    straight = kicking.kick_direction(ball, TARGET)
+    assert kicking.aimed_direction(ball, across, TARGET, CONFIG) == straight
+    line = kicking.aimed_direction(ball, across, TARGET, aiming)
+    assert line < straight - math.radians(10.0)
+    ux, uy = math.cos(line), math.sin(line)
+    along = across[0] * ux + across[1] * uy
+    result = (aiming.kicked_ball_speed_mps * ux + across[0] - along * ux,
+              aiming.kicked_ball_speed_mps * uy + across[1] - along * uy)
+    assert math.atan2(result[1], result[0]) == pytest.approx(straight, abs=1e-6)
+    # a ball rolling along the line, or too slowly to count as moving, is kicked straight
+    assert kicking.aimed_direction(ball, (-0.45, 0.0), TARGET, aiming) == pytest.approx(straight)
+    assert kicking.aimed_direction(ball, (0.0, 0.05), TARGET, aiming) == straight
+
+
+def test_aim_for_ball_motion_realigns_a_robot_aimed_straight_at_the_target():
+    """At the aimed line's kick point but heading straight at the target, ours turns right onto
+    the aimed line before it kicks."""
+    aiming = kicking.KickConfig(aim_for_ball_motion=True)
+    ball, across = (0.3, 0.0), (0.0, 0.45)
+    line = kicking.aimed_direction(ball, across, TARGET, aiming)
+    x, y = kicking.kick_point(ball, line, aiming)
+    robot = make_robot(x, y, kicking.kick_direction(ball, TARGET))
+    decision = kicking.decide(robot, ball, across, TARGET, False, aiming, NAV)
+    assert decision.case == KickCase.ALIGN
+    assert decision.schema.length == pytest.approx(line - robot.heading_rad)   # a right turn
+    assert decision.schema.length < 0.0

@@ -55,6 +55,8 @@ class KickConfig:
     kick_length_m: float = robot_hardware.KICK_TRAVERSE_M
     kick_accel_mps2: float = robot_hardware.KICK_ACCEL_MPS2
     kick_speed_mps: float = robot_hardware.KICK_SPEED_MPS
+    aim_for_ball_motion: bool = False       # ours, beyond the paper: see aimed_direction()
+    kicked_ball_speed_mps: float = 0.9      # what a kick gives a ball at rest, along the kick
 
 
 @dataclass(frozen=True)
@@ -90,6 +92,29 @@ class BallVelocity:
 def kick_direction(ball_xy: tuple[float, float], target_xy: tuple[float, float]) -> float:
     """Heading (rad) of the kick line from the ball toward the target."""
     return math.atan2(target_xy[1] - ball_xy[1], target_xy[0] - ball_xy[0])
+
+
+def aimed_direction(ball_xy: tuple[float, float], velocity: tuple[float, float],
+                    target_xy: tuple[float, float], config: KickConfig) -> float:
+    """The kick line's heading (rad): toward the target, or, with aim_for_ball_motion, turned so
+    that the ball's motion across the kick line, which a head-butt leaves it (only the
+    component along the line changes, to about kicked_ball_speed_mps), plus the kick sends it
+    at the target. The paper kicks straight at the target, so a ball rolling across leaves
+    the robot bent by atan(across speed / kick speed).
+    """
+    wanted = kick_direction(ball_xy, target_xy)
+    speed = config.kicked_ball_speed_mps
+    vx, vy = velocity
+    if not config.aim_for_ball_motion or math.hypot(vx, vy) < config.moving_ball_speed_mps:
+        return wanted
+    line = wanted
+    for _ in range(8):
+        ux, uy = math.cos(line), math.sin(line)
+        along = vx * ux + vy * uy
+        result = (speed * ux + vx - along * ux, speed * uy + vy - along * uy)
+        line = field.wrap_angle(line - field.wrap_angle(math.atan2(result[1], result[0])
+                                                        - wanted))
+    return line
 
 
 def kick_point(ball_xy: tuple[float, float], direction_rad: float,
@@ -149,7 +174,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     """
     if kick_running:
         return KickDecision(KickCase.KICK, None)
-    direction = kick_direction(ball_xy, target_xy)
+    direction = aimed_direction(ball_xy, ball_velocity, target_xy, config)
     if in_kick_zone(robot, ball_xy, direction, config):
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= config.aligned_tolerance_rad:
@@ -164,7 +189,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         for index in range(1, steps + 1):
             t_s = config.horizon_s * index / steps
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            future_direction = kick_direction(future, target_xy)
+            future_direction = aimed_direction(future, ball_velocity, target_xy, config)
             if in_kick_zone(robot, future, future_direction, config):
                 error = field.wrap_angle(future_direction - robot.heading_rad)
                 if abs(error) <= config.aligned_tolerance_rad:
@@ -177,7 +202,8 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     if speed >= config.moving_ball_speed_mps:
         for _ in range(6):
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            goal = kick_point(future, kick_direction(future, target_xy), config)
+            goal = kick_point(future, aimed_direction(future, ball_velocity, target_xy, config),
+                              config)
             t_s = min(config.horizon_s,
                       math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
                       / config.approach_speed_mps)
