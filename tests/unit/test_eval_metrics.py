@@ -67,6 +67,11 @@ def test_contact_episodes_count_each_touch_once():
     coming = [em.Sample(s.t_s, max(0.3 - 0.05 * k, 0.0), 0.0, 0.0) for k, s in enumerate(me)]
     hit = em.contact_episodes(standing, {'theirs 1': coming})
     assert len(hit) == 1 and not hit[0].ours_drove_in and hit[0].theirs_closing_mps > 0.4
+    # jostling (touch, 1 cm apart, touch again) is one episode; 5 cm apart ends it
+    jostle = [em.Sample(s.t_s, g, 0.0, 0.0)
+              for s, g in zip(me, [0.0, 0.01, 0.0, 0.01, 0.05, 0.0] * 2, strict=False)]
+    mine = [em.Sample(s.t_s, -field.ROBOT_LENGTH_M, 0.0, 0.0) for s in jostle]
+    assert len(em.contact_episodes(mine, {'theirs 1': jostle})) == 3   # two 5 cm breaks
 
 
 def _turning_trail(profile):

@@ -180,3 +180,28 @@ def test_align_tally_counts_aligns_and_the_ones_toward_the_same_cell():
     assert (tally.started, tally.same_target) == (2, 1)
     tally.observe(cognition.Decision(cognition.MODE_KICK, None, turn.pose))   # kick running
     assert (tally.started, tally.same_target) == (2, 1)
+
+
+def test_obstacle_prediction_blocks_the_path_of_a_moving_robot_only():
+    """Beyond the paper: with obstacle_prediction_s a robot seen moving blocks the cells it is
+    about to cross; a standing one, or any robot without the option, only its own."""
+    def grids(prediction_s, second_x):
+        brain = Cognition(CognitionConfig(robot_id=ROBOT_ID, obstacle_prediction_s=prediction_s),
+                          PathIntegrator())
+        command = goto(*_cell(0.9, 0.0))
+        first = make_packet(others=[(0.0, 0.4)], command=command, frame_age_s=0.1,
+                            stamp_ns=1_000_000_000)
+        second = make_packet(others=[(second_x, 0.4)], command=command, frame_age_s=0.1,
+                             stamp_ns=1_040_000_000)
+        brain.step(first, 1_000_000_000, False)
+        return brain.step(second, 1_040_000_000, False).obstacles
+
+    ahead = _cell(0.02 + 0.5 * (0.1 + 0.5), 0.4)        # where it will be in 0.6 s (0.5 m/s)
+    behind = _cell(-0.35, 0.4)
+    moving = grids(0.5, 0.02)
+    assert moving[ahead[1], ahead[0]] and not moving[behind[1], behind[0]]
+    assert not grids(0.0, 0.02)[ahead[1], ahead[0]]           # the paper's grid
+    assert not grids(0.5, 0.0)[ahead[1], ahead[0]]            # standing still
+    jumped = grids(0.5, 0.5)                                   # 12.5 m/s: moved by hand
+    beyond = _cell(0.85, 0.4)
+    assert jumped[_cell(0.5, 0.4)[1], _cell(0.5, 0.4)[0]] and not jumped[beyond[1], beyond[0]]

@@ -147,9 +147,8 @@ class EvalGraph:
     def __init__(self, options: GraphOptions, log_dir: Path, domain_id: int | None = None):
         self.options = options
         self.log_dir = Path(log_dir)
-        self.domain_id = domain_id if domain_id is not None else 100 + os.getpid() % 100
-        os.environ['ROS_DOMAIN_ID'] = str(self.domain_id)
-        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        self.domain_id = domain_id if domain_id is not None else 1 + os.getpid() % 100
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'   # this process's rclpy
         self.processes: list[launching.NodeProcess] = []
         self.context = None
         self.node: EvalNode | None = None

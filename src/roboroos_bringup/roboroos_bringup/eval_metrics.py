@@ -11,7 +11,9 @@ and kick-direction error; per latency run: pose error at the moment of use. The 
   approximations make it shorter (obstacles as inscribed polygons, no turn time at the path's
   corners and no need to stop), so the bound stays a bound.
 - Collision: our robot's rectangle within CONTACT_GAP_M of another robot's rectangle; one per
-  contact episode, split by who drove into whom (the larger closing speed just before).
+  contact episode (it ends once they are CONTACT_RELEASE_M further apart, so a robot
+  jostling against another counts once), split by who drove into whom (the larger closing
+  speed just before).
 - Boundary-effect event (section 4.1: "abrupt changes of heading direction"): an abrupt heading
   change of the robot (a turning episode, |turn rate| > ABRUPT_TURN_RATE_RADPS, of at least
   ABRUPT_TURN_RAD) followed within ZIGZAG_WINDOW_S by one the other way: the zig-zag that
@@ -33,6 +35,7 @@ from roboroos_common import field, robot_hardware
 
 OBSTACLE_CLEARANCE_M = 2.0 * (field.ROBOT_WIDTH_M / 2.0)
 CONTACT_GAP_M = 0.004
+CONTACT_RELEASE_M = 0.02     # an episode ends when they are this much further apart
 ABRUPT_TURN_RATE_RADPS = 2.0
 ABRUPT_TURN_RAD = math.radians(20.0)
 ZIGZAG_WINDOW_S = 0.6
@@ -127,7 +130,8 @@ def contact_episodes(me: list[Sample], others: dict[str, list[Sample]],
     for name, trail in others.items():
         touching = False
         for index, (mine, theirs) in enumerate(zip(me, trail, strict=False)):
-            now = footprint_gap_m(mine, theirs) <= gap_m
+            gap = footprint_gap_m(mine, theirs)
+            now = gap <= gap_m or (touching and gap <= gap_m + CONTACT_RELEASE_M)
             if now and not touching:
                 before = max(index - 2, 0)
                 episodes.append(Contact(

@@ -24,6 +24,9 @@ from .path_integration import PathIntegrator, Pose
 
 MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
 KICKOFF_TARGET_DISTANCE_M = 1.0
+MIN_PREDICTED_SPEED_MPS = 0.1     # slower robots are standing (vision noise is ~7 mm/s)
+MAX_PREDICTED_SPEED_MPS = 3.5     # faster is a robot moved by hand, not driving
+PREDICTION_STEP_M = 0.04          # spacing of the discs a predicted path is blocked with
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,7 @@ class CognitionConfig:
     nav: navigation.NavConfig = navigation.NavConfig()
     kick: kicking.KickConfig = kicking.KickConfig()
     keeper: goalkeeper.KeeperConfig = goalkeeper.KeeperConfig()
+    obstacle_prediction_s: float = 0.0   # ours: see Cognition._obstacles (0: the paper's grid)
 
 
 @dataclass(frozen=True)
@@ -67,6 +71,7 @@ class Cognition:
         self._ball_velocity = kicking.BallVelocity()
         self._last_pose: Pose | None = None
         self._last_capture_ns = 0
+        self._robot_velocity: dict[tuple[int, int], kicking.BallVelocity] = {}
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
@@ -98,7 +103,7 @@ class Cognition:
         if command is not None:
             self._command = command
         command = self._command
-        obstacles = self._obstacles(packet)
+        obstacles = self._obstacles(packet, capture_ns, now_ns)
         nav = config.nav
         if command is None or command.command == HALT:
             return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
@@ -134,11 +139,32 @@ class Cognition:
         self._last_pose = vision
         return pose
 
-    def _obstacles(self, packet: Packet) -> np.ndarray:
+    def _obstacles(self, packet: Packet, capture_ns: int, now_ns: int) -> np.ndarray:
+        """The grid of section 3.2.1. With obstacle_prediction_s > 0 (ours, beyond the paper)
+        a moving robot blocks the cells along its path from where it is now (its reported
+        position moved on by its velocity over the frame age) to where it will be
+        obstacle_prediction_s later: path integration for the others, whose reported
+        positions are as old as ours."""
         grid = self._grid_config
-        items = [occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m)
-                 for r in packet.robots
-                 if r.valid and not (r.team == TEAM_OURS and r.id == self.config.robot_id)]
+        horizon_s = self.config.obstacle_prediction_s
+        age_s = max(now_ns - capture_ns, 0) * 1e-9
+        items = []
+        for r in packet.robots:
+            if not r.valid or (r.team == TEAM_OURS and r.id == self.config.robot_id):
+                continue
+            items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
+            if horizon_s <= 0.0:
+                continue
+            tracker = self._robot_velocity.setdefault((r.team, r.id), kicking.BallVelocity())
+            vx, vy = tracker.update(r.x_m, r.y_m, capture_ns)
+            speed = math.hypot(vx, vy)
+            if not MIN_PREDICTED_SPEED_MPS <= speed <= MAX_PREDICTED_SPEED_MPS:
+                continue          # standing (vision noise) or a jump (moved by hand)
+            sweep_m = speed * (age_s + horizon_s)
+            steps = max(1, int(sweep_m / PREDICTION_STEP_M))
+            items += [occupancy_grid.Obstacle(r.x_m + vx * t, r.y_m + vy * t,
+                                              grid.robot_clearance_m)
+                      for t in np.linspace(0.0, age_s + horizon_s, steps + 1)[1:]]
         if packet.ball.valid:
             items.append(occupancy_grid.Obstacle(packet.ball.x_m, packet.ball.y_m,
                                                  grid.ball_clearance_m))
