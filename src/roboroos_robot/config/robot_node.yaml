@@ -30,3 +30,6 @@ robot_node:
     curve_lateral_accel_mps2: 3.0    # Curve: bound on v * w
     curve_max_turn_rad: 1.7453292519943295     # 100 deg: larger turns still Align
     curve_turn_distance_m: 0.15      # Curve: the rest of a turn fits into this much travel
+    obstacle_prediction_s: 0.0       # 0: the paper's grid; s: block where moving robots go
+    kick_aim_for_ball_motion: false  # true: aim off so a ball rolling across still hits the target
+    kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this

@@ -76,6 +76,13 @@ class RobotConfig:
     curve_max_turn_rad: float = param(math.radians(100.0),
                                       'Curve: larger turns still Align (rad)')
     curve_turn_distance_m: float = param(0.15, 'Curve: travel the rest of a turn must fit in (m)')
+    obstacle_prediction_s: float = param(0.0, 'Block the cells a moving robot will cross in the '
+                                              'next (s), from its age-compensated position '
+                                              '(0: the paper)')
+    kick_aim_for_ball_motion: bool = param(False, 'Turn the kick line so a ball rolling across '
+                                                  'it still goes to the target (False: paper)')
+    kick_aligned_tolerance_rad: float = param(math.radians(8.0),
+                                              'Kick when aimed within this (rad)')
 
     def validate(self) -> list[str]:
         errors = []
@@ -95,7 +102,7 @@ class RobotConfig:
             if not (math.isfinite(value) and value > 0.0):
                 errors.append(f'{name} {value} must be > 0')
         for name in ('align_threshold_rad', 'pose_margin_m', 'kp_gain', 'ki_gain',
-                     'accel_ff_gain'):
+                     'accel_ff_gain', 'obstacle_prediction_s', 'kick_aligned_tolerance_rad'):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 errors.append(f'{name} {value} must be >= 0')
@@ -116,8 +123,11 @@ def _cognition_config(config: RobotConfig) -> cognition.CognitionConfig:
                                  config.motion_mode, config.look_ahead_cells,
                                  config.curve_lateral_accel_mps2, config.curve_max_turn_rad,
                                  config.curve_turn_distance_m),
-        kick=kicking.KickConfig(standoff_m=config.kick_standoff_m),
-        keeper=goalkeeper.KeeperConfig())
+        kick=kicking.KickConfig(standoff_m=config.kick_standoff_m,
+                                aligned_tolerance_rad=config.kick_aligned_tolerance_rad,
+                                aim_for_ball_motion=config.kick_aim_for_ball_motion),
+        keeper=goalkeeper.KeeperConfig(),
+        obstacle_prediction_s=config.obstacle_prediction_s)
 
 
 class RobotNode(Node):
