@@ -6,10 +6,12 @@ import numpy as np
 
 from roboroos_common import field
 
-# The paper's robot next to ours: the two navigation variants every study compares.
+# The paper's robot next to ours (robot_node parameters): every study compares the two.
 VARIANTS = {
-    'paper': {'motion_mode': 'paper', 'look_ahead_cells': 0},
-    'improved': {'motion_mode': 'curve', 'look_ahead_cells': 3},
+    'paper': {'motion_mode': 'paper', 'look_ahead_cells': 0, 'obstacle_prediction_s': 0.0,
+              'kick_aim_for_ball_motion': False},
+    'improved': {'motion_mode': 'curve', 'look_ahead_cells': 3, 'obstacle_prediction_s': 0.4,
+                 'kick_aim_for_ball_motion': True},
 }
 
 
