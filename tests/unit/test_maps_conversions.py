@@ -91,8 +91,9 @@ def test_rf_packet_msg_has_ten_robots_ball_commands_and_frame_age():
     world = make_world(ours=[(0.1 * i, 0.0, 0.0) for i in range(5)],
                        theirs=[(-0.1 * i, 0.2, 1.0) for i in range(5)], ball=(0.3, 0.1))
     packet = assembler.stamp(assembler.assemble(world, [Command(2, CommandKind.KICK, 1.37, 0.0)],
-                                                10.0), 10.1)
+                                                10.0, frame_number=250), 10.1)
     msg = conversions.rf_packet_msg(packet, conversions.s_to_time(10.1))
+    assert msg.frame_number == 250 and msg.sequence == 0
     assert len(msg.robots) == 10 and len(msg.commands) == 5
     assert msg.robots[7].team == 1 and msg.robots[7].id == 2 and msg.robots[7].x == pytest.approx(
         -0.2)

@@ -30,7 +30,8 @@ def test_overrides_reach_the_nodes_they_concern():
     settings = settings_with(settings, {'half_length_s': 20, 'opponents': 'static',
                                         'rf_delay_mean_s': 0.15, 'path_integration': False,
                                         'lighting': 'low', 'seed': None,
-                                        'motion_mode': 'curve', 'look_ahead_cells': 3})
+                                        'motion_mode': 'curve', 'look_ahead_cells': 3,
+                                        'frame_age_mode': 'estimated'})
     by_key = {s.key: s for s in build_node_specs(settings, nodes, run_id='x')}
     assert by_key['referee'].params['half_length_s'] == 20.0
     assert by_key['opponents'].params['strategy'] == 'static'
@@ -39,6 +40,7 @@ def test_overrides_reach_the_nodes_they_concern():
     assert by_key['robot_3'].params['path_integration'] is False
     assert by_key['robot_1'].params['motion_mode'] == 'curve'
     assert by_key['robot_1'].params['look_ahead_cells'] == 3
+    assert by_key['robot_4'].params['frame_age_mode'] == 'estimated'
     assert 'strategy' not in by_key['sim'].params
 
 
@@ -49,6 +51,7 @@ def test_overrides_reach_the_nodes_they_concern():
     ({'lighting': 'dark'}, 'lighting must be one of'),
     ({'motion_mode': 'spline'}, 'motion_mode must be one of'),
     ({'look_ahead_cells': 11}, 'look_ahead_cells must be in'),
+    ({'frame_age_mode': 'guess'}, 'frame_age_mode must be one of'),
     ({'halftime': 3}, "unknown match setting 'halftime'"),
     ({'halves': 'two'}, 'match setting halves'),
 ])

@@ -118,9 +118,10 @@ def sample_commands():
 
 def test_assembly_orders_robots_ours_first_fills_missing_and_counts():
     assembler = PacketAssembler()
-    first = assembler.assemble(sample_world(), sample_commands(), 100.0)
-    second = assembler.assemble(sample_world(), sample_commands(), 100.04)
+    first = assembler.assemble(sample_world(), sample_commands(), 100.0, frame_number=41)
+    second = assembler.assemble(sample_world(), sample_commands(), 100.08, frame_number=43)
     assert (first.sequence, second.sequence) == (0, 1)
+    assert (first.frame_number, second.frame_number) == (41, 43)   # camera frames: gaps kept
     assert [(r.team, r.robot_id) for r in first.robots] == [(t, i) for t in (0, 1)
                                                             for i in range(5)]
     assert [r.valid for r in first.robots] == [True, True, False, True, True,

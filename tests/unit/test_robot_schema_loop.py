@@ -1,6 +1,8 @@
-"""SchemaLoop (the 1 kHz thread's body) with fake hardware: hand-over, start-up, bad reads."""
+"""SchemaLoop (the 1 kHz thread's body) with fake hardware: hand-over, start-up, bad reads,
+the motion observer."""
 import pytest
 
+from roboroos_common import robot_hardware
 from roboroos_common.hardware_interface import EncoderSample, HardwareInterfaceError
 from roboroos_robot import schemas, servo
 from roboroos_robot.path_integration import PathIntegrator
@@ -82,3 +84,21 @@ def test_failed_reads_and_missing_hardware_are_survived():
     hardware.sample = EncoderSample(0, 0, 303_000_000)
     loop.tick(303_000_000)
     assert hardware.writes                         # carries on after the failures
+
+
+def test_motion_observer_gets_encoder_time_and_cumulative_rotation():
+    hardware = FakeHardware()
+    loop = make_loop(hardware)
+    seen = []
+    loop.tick(1_000_000)                             # no encoder sample yet: nothing to see
+    loop.on_motion = lambda time_s, rotation_rad: seen.append((time_s, rotation_rad))
+    counts = int(0.1 / robot_hardware.METRES_PER_COUNT)     # right wheel 0.1 m, left still
+    for tick in range(2, 6):
+        hardware.sample = EncoderSample(0, counts * (tick - 1), 5_000_000_000 + tick * 1_000_000)
+        loop.tick(tick * 1_000_000)
+    assert [t for t, _ in seen] == pytest.approx([5.002, 5.003, 5.004, 5.005])
+    track_m = robot_hardware.WHEEL_TRACK_M
+    assert seen[-1][1] == pytest.approx(0.3 / track_m, rel=0.01)
+    loop.on_motion = None
+    loop.tick(7_000_000)
+    assert len(seen) == 4

@@ -16,6 +16,7 @@ from roboroos_vision.tracker import (
     Tracker,
     TrackerConfig,
     _best_assignment,
+    camera_frame_index,
 )
 
 CAMERA = CameraModel()
@@ -233,3 +234,21 @@ def test_placement_restarts_every_track_from_the_formation():
     assert estimate(result, 0).x_m == pytest.approx(0.6, abs=0.002)
     assert estimate(result, 1).x_m == pytest.approx(-0.6, abs=0.002)
     assert sum(e.kind == NEW_TRACK for e in result.events) == 2
+
+
+def test_camera_frame_index_counts_camera_periods_from_stamps():
+    assert camera_frame_index(7, 10.0, 10.04, 0.04) == 8
+    assert camera_frame_index(7, 10.0, 10.121, 0.04) == 10      # two frames dropped, 1 ms jitter
+    assert camera_frame_index(7, 10.0, 10.015, 0.04) == 8       # never repeats a number
+    assert camera_frame_index(7, 10.0, float('nan'), 0.04) == 8
+
+
+def test_frame_number_is_the_camera_index_with_gaps_for_dropped_frames():
+    tracker = Tracker(TrackerConfig(team_size=1, track_opponents=False,
+                                    nominal_frame_interval_s=DT_S))
+    image = render([ours(0, 0.0, 0.0, 0.0)])
+    rng = np.random.default_rng(4)
+    captured = [0, 1, 2, 5, 6, 9, 30]          # camera frames vision processed (others dropped)
+    numbers = [tracker.process(image, 100.0 + k * DT_S + rng.uniform(-0.003, 0.003)).frame_number
+               for k in captured]
+    assert numbers == [k + 1 for k in captured]

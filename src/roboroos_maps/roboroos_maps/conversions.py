@@ -140,6 +140,7 @@ def rf_packet_msg(packet: Packet, stamp: Time) -> RfPacket:
     msg.header.stamp = stamp
     msg.header.frame_id = 'field'
     msg.sequence = int(packet.sequence)
+    msg.frame_number = int(packet.frame_number)
     msg.frame_age = s_to_duration(packet.frame_age_s or 0.0)
     msg.robots = [RobotObservation(team=int(r.team), id=int(r.robot_id), x=float(r.x_m),
                                    y=float(r.y_m), heading=float(r.heading_rad),

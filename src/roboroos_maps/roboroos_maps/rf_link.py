@@ -61,7 +61,11 @@ class PacketBall:
 
 @dataclass(frozen=True)
 class Packet:
-    """One broadcast packet. frame_age_s is None until the packet is stamped for transmission."""
+    """One broadcast packet. frame_age_s is None until the packet is stamped for transmission.
+
+    sequence counts transmitted packets; frame_number is the camera frame index of the vision
+    frame the packet was planned from (VisionFrame.frame_number: every capture counts, so frames
+    vision or the link lost leave gaps), what the robot's frame-age estimator needs."""
 
     sequence: int
     capture_stamp_s: float
@@ -70,6 +74,7 @@ class Packet:
     commands: tuple[Command, ...]       # robots 0..4 of ours
     frame_age_s: float | None = None
     transmit_stamp_s: float | None = None
+    frame_number: int = 0
 
 
 class PacketAssembler:
@@ -90,13 +95,15 @@ class PacketAssembler:
         self.fixed_frame_age_s = fixed_frame_age_s
         self._next_sequence = 0
 
-    def assemble(self, world: WorldState, commands, capture_stamp_s: float) -> Packet:
+    def assemble(self, world: WorldState, commands, capture_stamp_s: float,
+                 frame_number: int = 0) -> Packet:
         """A packet from the world after one frame and that frame's commands; numbers it.
 
         Args:
             world: last good poses; an object counts as valid when it was seen in this frame.
             commands: Commands for robots 0..4 (missing ids are sent as HALT).
             capture_stamp_s: capture time of the frame the commands were planned from (s).
+            frame_number: camera frame index of that frame (copied into the packet).
         """
         robots = []
         for team, tracked in ((OURS, world.ours), (THEIRS, world.theirs)):
@@ -117,7 +124,8 @@ class PacketAssembler:
                               world.ball.vy_mps, fresh, world.ball.confidence if fresh else 0.0)
         by_id = {c.robot_id: c for c in commands}
         ordered = tuple(by_id.get(i, Command(i, CommandKind.HALT)) for i in range(field.TEAM_SIZE))
-        packet = Packet(self._next_sequence, capture_stamp_s, tuple(robots), ball, ordered)
+        packet = Packet(self._next_sequence, capture_stamp_s, tuple(robots), ball, ordered,
+                        frame_number=int(frame_number) & 0xFFFFFFFF)
         self._next_sequence = (self._next_sequence + 1) % (1 << 32)
         return packet
 

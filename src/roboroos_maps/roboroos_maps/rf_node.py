@@ -4,7 +4,8 @@ Subscribes /vision/frame and /maps/commands. Each command list (one per frame) b
 built from the vision frame it was planned from (matched by frame_number; the latest frame when
 that one is gone) and the commands. The channel (rf_link.RfChannel) draws its delay and its
 losses; after the delay the packet is published to each receiver that got it on
-/robot_<id>/rf/packet (RfPacket, header.stamp = transmission time, frame_age = the PC's estimate).
+/robot_<id>/rf/packet (RfPacket, header.stamp = transmission time, frame_age = the PC's estimate,
+frame_number = the camera frame index of the command list's vision frame).
 
 Timing: the injected delay is measured from the moment the command list arrives here (the PC
 hands it to its serial port). Deliveries wait in a heap served by one plain thread sleeping to
@@ -170,8 +171,11 @@ class RfNode(Node):
 
     def _transmit(self, msg: CommandList, commands, send_mono_s: float,
                   world: WorldState) -> None:
+        # the command list's frame number and stamp, like its capture time: the frame it was
+        # planned from (world is that frame, or the newest before it when it is gone)
         packet = self.assembler.assemble(world, commands,
-                                         conversions.time_to_s(msg.header.stamp))
+                                         conversions.time_to_s(msg.header.stamp),
+                                         msg.frame_number)
         transmission = self.channel.transmit(send_mono_s)
         self.sent += 1
         if transmission.broadcast_lost:

@@ -2,8 +2,9 @@
 # header.stamp: transmission time at the PC (wall clock).
 std_msgs/Header header
 uint32 sequence                       # increments by one per transmitted packet
-uint32 frame_number                   # camera frame counter of the vision data: counts every
-                                      # capture, skipped and dropped frames included
+uint32 frame_number                   # camera frame index of the vision frame the packet was
+                                      # planned from (VisionFrame.frame_number): counts every
+                                      # capture, so frames vision dropped leave gaps
 builtin_interfaces/Duration frame_age # the PC's estimate of (transmission time - capture time)
 RobotObservation[] robots             # all 10 robots, ours first (ids 0-4), then theirs
 BallObservation ball

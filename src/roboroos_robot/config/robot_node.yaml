@@ -26,6 +26,7 @@ robot_node:
     ki_gain: 20.0                    # wheel PI, PWM per m
     accel_ff_gain: 1.0               # 1: the datasheet's a_max per full PWM
     motion_mode: paper               # paper (Align, then Traverse) | curve (docs/robot.md)
+    frame_age_mode: packet           # packet (the packet's frame_age, paper) | estimated (on board)
     look_ahead_cells: 0              # 0: steer at the next cell (paper); k: farthest clear of k
     curve_lateral_accel_mps2: 3.0    # Curve: bound on v * w
     curve_max_turn_rad: 1.7453292519943295     # 100 deg: larger turns still Align

@@ -25,6 +25,11 @@ def duration_to_s(duration) -> float:
     return int(duration.sec) + int(duration.nanosec) * 1e-9
 
 
+def frame_number_from_msg(msg: RfPacket) -> int:
+    """The packet's camera frame number (RfPacket.frame_number; the frame-age estimator's k)."""
+    return int(msg.frame_number)
+
+
 def packet_from_msg(msg: RfPacket) -> Packet:
     robots = tuple(RobotReport(int(r.team), int(r.id), float(r.x), float(r.y), float(r.heading),
                                bool(r.valid)) for r in msg.robots)

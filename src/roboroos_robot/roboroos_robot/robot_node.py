@@ -9,6 +9,12 @@ Two threads as on the real robot:
 Publishes `status` (RobotStatus) at status_rate_hz and `grid` (OccupancyGrid, for people to look
 at) at grid_rate_hz; no packet for packet_timeout_s halts the robot (mode NO_LINK). Namespace
 /robot_<id> from --ros-args.
+
+Frame age (frame_age_mode): 'packet' counts the vision data back from the packet's stamp by the
+packet's frame_age (the paper); 'estimated' feeds each packet's camera frame number, arrival time
+(robot wall clock, the encoders' clock), frame_age and our vision heading, and the 1 kHz thread's
+encoder heading, to frame_age.FrameAgeEstimator, and once it is ready counts back from the arrival
+by its per-packet age. status.frame_age is the age applied, status.packet_frame_age the packet's.
 """
 import collections
 import dataclasses
@@ -30,6 +36,7 @@ from roboroos_msgs.msg import RfPacket, RobotStatus
 from . import (
     cognition,
     conversions,
+    frame_age,
     goalkeeper,
     kicking,
     navigation,
@@ -70,6 +77,9 @@ class RobotConfig:
     ki_gain: float = param(20.0, 'Wheel PI integral gain (PWM per m)')
     accel_ff_gain: float = param(1.0, 'Acceleration feed-forward gain (1: datasheet)')
     motion_mode: str = param('paper', "Turns: 'paper' (Align, then Traverse) or 'curve'")
+    frame_age_mode: str = param('packet', "Frame age applied: 'packet' (the packet's, as in the "
+                                          "paper) or 'estimated' (estimated on board from packet "
+                                          'timing and encoder heading, once ready)')
     look_ahead_cells: int = param(0, 'Steer at the farthest clear of this many descent cells '
                                      '(0: the next cell, as in the paper)')
     curve_lateral_accel_mps2: float = param(3.0, 'Curve: bound on speed times turn rate (m/s^2)')
@@ -108,6 +118,9 @@ class RobotConfig:
                 errors.append(f'{name} {value} must be >= 0')
         if self.motion_mode not in navigation.MOTION_MODES:
             errors.append(f"motion_mode {self.motion_mode!r} is not 'paper' or 'curve'")
+        if self.frame_age_mode not in frame_age.FRAME_AGE_MODES:
+            errors.append(f"frame_age_mode {self.frame_age_mode!r} is not 'packet' or "
+                          "'estimated'")
         if not 0 <= self.look_ahead_cells <= 10:
             errors.append(f'look_ahead_cells {self.look_ahead_cells} is not 0..10')
         return errors
@@ -149,6 +162,11 @@ class RobotNode(Node):
         self._cognition = cognition.Cognition(_cognition_config(config), self._integrator)
         self._checks = packet_checks.CheckConfig(pose_margin_m=config.pose_margin_m)
         self._gate = packet_checks.SequenceGate(self._checks.restart_after_rejects)
+        # the four-wheel goalkeeper is skid-steered: its wheels overstate its turns (1.21x in the
+        # simulator), so its estimator fits the encoder heading's scale too (docs/robot.md)
+        self._ages = frame_age.FrameAgeSource(
+            config.frame_age_mode, frame_age.FrameAgeConfig(fit_scale=keeper),
+            max_applied_age_s=self._checks.max_frame_age_s)
         namespace = self.get_namespace()
 
         if config.hw_backend == 'shm':
@@ -166,7 +184,8 @@ class RobotNode(Node):
             forward_decel_mps2=config.halt_decel_mps2,
             rotation_decel_radps2=config.align_accel_radps2))
         self._loop = SchemaLoop(connect, runner, self._servo_config, self._integrator,
-                                rate_hz=config.schema_rate_hz, on_error=self._loop_error)
+                                rate_hz=config.schema_rate_hz, on_error=self._loop_error,
+                                on_motion=self._ages.observe_motion)
 
         self._received = 0
         self._rejected = 0
@@ -188,19 +207,25 @@ class RobotNode(Node):
         self._loop.start()
         self.get_logger().info(
             f'robot {config.robot_id} ({config.role}) in {namespace}, hardware '
-            f'{config.hw_backend} run id {run_id!r}, schema loop {config.schema_rate_hz:.0f} Hz')
+            f'{config.hw_backend} run id {run_id!r}, schema loop {config.schema_rate_hz:.0f} Hz, '
+            f'frame age {config.frame_age_mode}')
 
     def _on_config(self, config: RobotConfig) -> None:
         """Runtime updates: cognition parameters only (loops and hardware stay as started)."""
         self._config = config
         self._integrator.enabled = config.path_integration
         self._cognition.config = _cognition_config(config)
+        if config.frame_age_mode != self._ages.mode:
+            self._ages.set_mode(config.frame_age_mode)
+            self._loop.on_motion = self._ages.observe_motion
+            self.get_logger().info(f'frame age mode {config.frame_age_mode}')
 
     def _loop_error(self, message: str) -> None:
         self.get_logger().warning(message, throttle_duration_sec=2.0)
 
     def _on_packet(self, msg: RfPacket) -> None:
         now_s = time.monotonic()
+        arrival_ns = time.time_ns()           # the robot's clock: that of its encoder samples
         self._received += 1
         try:
             packet = conversions.packet_from_msg(msg)
@@ -219,8 +244,18 @@ class RobotNode(Node):
         self._gate.accept(packet.sequence)
         self._watchdog.feed(now_s)
         self._accepted_times.append(now_s)
-        self._frame_age_s = packet.frame_age_s
+        own = packet.robot(packet_checks.TEAM_OURS, self._config.robot_id)
+        applied = self._ages.apply(conversions.frame_number_from_msg(msg), arrival_ns,
+                                   packet.stamp_ns, packet.frame_age_s,
+                                   own.heading_rad if own is not None and own.valid else None)
+        if applied.problem:
+            self.get_logger().warning(applied.problem, throttle_duration_sec=5.0)
+        self._frame_age_s = applied.age_s
         self._packet_frame_age_s = packet.frame_age_s
+        if applied.source != 'packet':
+            # cognition counts the capture back from stamp_ns: from the arrival, on our clock
+            packet = dataclasses.replace(packet, stamp_ns=applied.stamp_ns,
+                                         frame_age_s=applied.age_s)
         state = self._loop.state
         kick_running = (state.schema.tag == 'kick' and not state.finished
                         and now_s - self._kick_started_s < self._config.kick_timeout_s)

@@ -11,6 +11,11 @@ The hardware is anything with read_encoders() -> EncoderSample and write_pwm(lef
 write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock or
 roboroos_common.hardware_topics.TopicRobotSide. connect() returns one, or raises while the
 simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
+
+on_motion(sample_time_s, rotation_rad), if set (constructor or the attribute, at any time), gets
+each tick's encoder sample time (s, the encoders' clock) and cumulative encoder rotation (rad),
+e.g. frame_age.FrameAgeEstimator.observe_motion; it must be cheap (it runs in the 1 kHz thread)
+and must not block.
 """
 import collections
 import threading
@@ -62,7 +67,8 @@ class SchemaLoop:
     def __init__(self, connect: Callable[[], object], runner: schemas.SchemaRunner,
                  servo_config: servo.ServoConfig, integrator: PathIntegrator,
                  rate_hz: float = 1000.0, max_dt_s: float = 0.05, retry_s: float = 0.2,
-                 on_error: Callable[[str], None] | None = None):
+                 on_error: Callable[[str], None] | None = None,
+                 on_motion: Callable[[float, float], None] | None = None):
         self._connect = connect
         self._hardware = None
         self._runner = runner
@@ -73,6 +79,7 @@ class SchemaLoop:
         self._max_dt_s = max_dt_s
         self._retry_ns = int(retry_s * 1e9)
         self._on_error = on_error or (lambda message: None)
+        self.on_motion = on_motion
         self.slot = SchemaSlot()
         self._state_lock = threading.Lock()
         self._tick_times: collections.deque[int] = collections.deque()
@@ -163,6 +170,9 @@ class SchemaLoop:
             self._hardware.write_pwm(left, right, time.time_ns())
             self._integrator.record(sample.sample_time_ns, odometry.forward_m,
                                     odometry.rotation_rad)
+            on_motion = self.on_motion        # one read: another thread may replace it
+            if on_motion is not None:
+                on_motion(sample.sample_time_ns * 1e-9, odometry.rotation_rad)
         self._ticks += 1
         times = self._tick_times
         times.append(now_ns)

@@ -8,4 +8,5 @@ camera_node:
     flicker_ratio: -1.0
     noise_std: -1.0
     seed: 0
-    max_state_age_s: 0.5
+    max_gap_s: 0.1               # s: deadlines in a longer ground-truth gap are lost frames
+    stats_period_s: 10.0         # s between capture-count log lines

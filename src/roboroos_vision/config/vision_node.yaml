@@ -22,5 +22,6 @@ vision_node:
     use_odometry: true
     odometry_timeout_s: 0.2
     use_kickoff_formation: true     # name tracks by roboroos_common.kickoff; restart at kickoffs
+    camera_rate_hz: 25.0            # frame_number = camera periods counted from the capture stamps
     buffer_slots: 2
     stats_period_s: 10.0

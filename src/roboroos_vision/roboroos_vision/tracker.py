@@ -24,6 +24,11 @@ Each frame (image + capture stamp):
 6. opponents are tracked the same way (heading modulo pi, resolved by continuity), the ball by
    its colour in a window around its prediction (whole image when lost).
 
+Frame numbers: FrameResult.frame_number is the camera's frame index, not a count of processed
+frames. The camera captures on a regular grid of period T = nominal_frame_interval_s, so
+consecutive processed frames are k' = k + round((stamp' - stamp) / T) (at least k + 1): a frame
+the buffer dropped, or one the camera lost, leaves a gap (camera_frame_index). The first is 1.
+
 Field frame (REP 103), metres, radians, seconds. No ROS in here.
 """
 import math
@@ -81,7 +86,7 @@ class TrackerConfig:
     swap_evidence_ratio: float = 0.5     # exchanged labelling's error below ratio * kept: swap
     min_swap_evidence_m: float = 0.05    # kept labelling's error must exceed this to swap
     min_evidence_frames: int = 3         # odometry frames an encounter needs to decide
-    nominal_frame_interval_s: float = 0.04
+    nominal_frame_interval_s: float = 0.04   # the camera's frame period (s): numbers frames
     max_frame_interval_s: float = 0.5
     ball_search_radius_px: float = 30.0
     max_ball_misses: int = 3
@@ -225,6 +230,17 @@ def _best_assignment(costs: list[list[float]], miss_cost: float) -> list[int]:
     return best[1]
 
 
+def camera_frame_index(previous_index: int, previous_stamp_s: float, stamp_s: float,
+                       period_s: float) -> int:
+    """The camera frame index of a capture at stamp_s, from the previous processed one.
+
+    Captures sit on a regular grid of period_s (s), so the index advances by the number of
+    periods between the stamps, rounded (at least 1: the frame is a newer one).
+    """
+    periods = round((stamp_s - previous_stamp_s) / period_s) if math.isfinite(stamp_s) else 1
+    return previous_index + max(1, int(periods))
+
+
 class Tracker:
     """The whole vision pipeline: image + capture stamp in, poses of 10 robots and ball out."""
 
@@ -301,8 +317,12 @@ class Tracker:
             interval = stamp_s - self._last_stamp_s
             if 0.0 < interval <= config.max_frame_interval_s:
                 dt_s = interval
+        if self._last_stamp_s is None:
+            self._frame_number = 1
+        else:
+            self._frame_number = camera_frame_index(self._frame_number, self._last_stamp_s,
+                                                    stamp_s, config.nominal_frame_interval_s)
         self._last_stamp_s = stamp_s
-        self._frame_number += 1
         events: list[TrackEvent] = []
 
         detections = self._detect_ours(frame, dt_s)

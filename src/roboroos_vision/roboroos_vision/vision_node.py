@@ -3,9 +3,11 @@
 A thin shell over tracker.Tracker (paper section 2.2). The image callback only validates the
 stamp and stores the image in a rotating buffer (frame_buffer.py); a worker thread takes the
 newest frame, runs the tracker and publishes the VisionFrame with header.stamp = the image's
-capture stamp, frame_id 'field', the frame number, the processing time (image received -> frame
-published) and all ten robots (valid=false for those not seen) and the ball. Every TrackEvent
-(new or lost track, suspected swap, recovery) goes on the frame and into the log.
+capture stamp, frame_id 'field', the camera frame number (counted from the capture stamps on the
+camera's camera_rate_hz grid, so dropped frames leave gaps: tracker.camera_frame_index), the
+processing time (image received -> frame published) and all ten robots (valid=false for those
+not seen) and the ball. Every TrackEvent (new or lost track, suspected swap, recovery) goes on the
+frame and into the log.
 
 Optional identity evidence: with use_odometry, each of our robots' /robot_<id>/joint_states
 (wheel speeds, the robot's own encoders, not vision) gives its forward speed and yaw rate, which
@@ -68,6 +70,8 @@ class VisionNodeConfig:
     use_kickoff_formation: bool = param(True, 'Name new tracks by the kickoff formation '
                                               '(roboroos_common.kickoff) and restart them when '
                                               'the referee starts a kickoff')
+    camera_rate_hz: float = param(25.0, 'Camera frame rate: the frame number counts camera '
+                                        'periods between capture stamps (Hz)')
     buffer_slots: int = param(2, 'Slots of the rotating frame buffer')
     stats_period_s: float = param(10.0, 'Period of the throughput log line (s)')
 
@@ -90,10 +94,13 @@ class VisionNodeConfig:
             max_speed_mps=float(self.max_speed_mps),
             lost_after_frames=int(self.lost_after_frames),
             ambiguity_distance_m=float(self.ambiguity_distance_m),
-            release_distance_m=float(self.release_distance_m))
+            release_distance_m=float(self.release_distance_m),
+            nominal_frame_interval_s=1.0 / float(self.camera_rate_hz))
 
     def validate(self) -> list[str]:
         errors = []
+        if not (math.isfinite(self.camera_rate_hz) and 0.0 < self.camera_rate_hz <= 200.0):
+            return [f'camera_rate_hz {self.camera_rate_hz} must be in (0, 200]']
         try:
             errors += self.to_core().validate()
         except (TypeError, ValueError) as error:
