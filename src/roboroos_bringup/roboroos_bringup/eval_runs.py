@@ -13,7 +13,7 @@ from roboroos_common import field
 from roboroos_msgs.msg import PlannerCommand
 
 from . import eval_metrics as em
-from .eval_graph import EvalGraph, Recording
+from .eval_graph import EvalError, EvalGraph, Recording
 from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, NavigationTrial
 
 ME = ('ours', EVAL_ROBOT_ID)
@@ -27,6 +27,19 @@ def _moved(graph: EvalGraph, team: str, robot_id: int, x: float, y: float,
     now = graph.truth_pose(team, robot_id)
     return now is None or math.hypot(now.x_m - x, now.y_m - y) > 0.01 \
         or abs(field.wrap_angle(now.heading_rad - heading)) > 0.02
+
+
+def _place_and_see(graph: EvalGraph, pose: tuple, attempts: int = 3) -> None:
+    """Place one robot and wait until vision sees it there; again if a wandering robot
+    pushed it off its place meanwhile."""
+    for attempt in range(attempts):
+        graph.place([pose])
+        try:
+            graph.wait_seen_at(*pose[:4], timeout_s=2.0)
+            return
+        except EvalError:
+            if attempt == attempts - 1:
+                raise
 
 
 def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
@@ -43,12 +56,10 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     me = placement[0]
     assert me[:2] == ME, 'the robot under test comes first'
     if _moved(graph, *me):
-        graph.place([(*ME, *HOLDING_SPOT)])
-        graph.wait_seen_at(*ME, *HOLDING_SPOT[:2])
+        _place_and_see(graph, (*ME, *HOLDING_SPOT))
     for pose in placement[1:]:
         if pose[0] == 'ours' and _moved(graph, *pose):
-            graph.place([pose])
-            graph.wait_seen_at(*pose[:4])
+            _place_and_see(graph, pose)
     graph.place([pose for pose in placement if pose[0] == 'theirs'])
     if _moved(graph, *me):
         graph.place([me])
