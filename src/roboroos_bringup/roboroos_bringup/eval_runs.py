@@ -62,9 +62,8 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
             _place_and_see(graph, pose)
     graph.place([pose for pose in placement if pose[0] == 'theirs'])
     if _moved(graph, *me):
-        graph.place([me])
+        _place_and_see(graph, me)
     graph.place([], ball)
-    graph.wait_seen_at(*me[:4])
     graph.wait_stopped()
 
 
