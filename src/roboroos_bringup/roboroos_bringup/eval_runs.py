@@ -20,6 +20,7 @@ ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
 BALL_PARKED = (-1.3, -0.7)   # a corner no scenario puts a robot in, while robots are placed
 HOLDING_SPOT = (-1.0, 0.66, 0.0)   # where the robot under test waits while the others move
+ROLL_SEEN_S = 0.2   # a rolling ball is set off this long before the KICK (two frames + RF)
 
 
 def _moved(graph: EvalGraph, team: str, robot_id: int, x: float, y: float,
@@ -176,9 +177,10 @@ class KickResult:
 def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
              ) -> tuple[KickResult, Recording]:
     _prepare(graph, trial.placement(), trial.ball[:2])
-    graph.node.start_recording()
     if trial.ball[2] or trial.ball[3]:
-        graph.place([], trial.ball)                # set it rolling only now
+        graph.place([], trial.ball)                # set it rolling only now, and let the
+        time.sleep(ROLL_SEEN_S)                    # robot's packets show it rolling
+    graph.node.start_recording()
     graph.command(PlannerCommand.KICK, *trial.target)
     deadline = time.monotonic() + timeout_s
     start_ball = trial.ball[:2]

@@ -100,7 +100,7 @@ def _kick_start(rng, kind: str, bx: float, by: float, aim: float, speed: float):
         return rx, ry, float(rng.uniform(-math.pi, math.pi))
     behind = KICK_STANDOFF_M + float(rng.uniform(-0.01, 0.01))
     if kind == 'waiting':
-        behind += speed * float(rng.uniform(0.6, 1.0))     # where the ball will be then
+        behind += speed * float(rng.uniform(0.8, 1.2))     # where the ball will be then
     across = float(rng.uniform(-0.01, 0.01))
     rx = bx - behind * math.cos(aim) - across * math.sin(aim)
     ry = by - behind * math.sin(aim) + across * math.cos(aim)
