@@ -22,6 +22,7 @@ from roboroos_bringup import eval_report
 from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
 from roboroos_bringup.eval_runs import ME, run_navigation
 from roboroos_bringup.eval_scenarios import navigation_suite
+from roboroos_common.field import Cell
 
 REPO = Path(__file__).resolve().parents[1]
 HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'shortest m',
@@ -104,11 +105,12 @@ def main() -> int:
         default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
     panels = []
     for (variant, suite), trail in figure.items():
-        from roboroos_common.field import Cell
         panels.append({'title': f'{variant}, {suite} obstacles', 'trail': trail['trail'],
                        'obstacles': trail['obstacles'] if suite == 'moving'
                        else [o[0] for o in trail['obstacles'] if o],
                        'goal': Cell(*trail['goal'])})
+    (args.out / 'figure5_trails.json').write_text(json.dumps(
+        [dict(p, goal=list(p['goal'])) for p in panels]))
     if panels:
         eval_report.plot_trails(args.out / 'figure5_navigation.png', panels,
                                 'Figure 5 (paper 4.1): crossings, paper robot and ours')

@@ -39,9 +39,13 @@ def plot_trails(path: Path, panels: list[dict], title: str) -> None:
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 3.9), squeeze=False)
+    cols = min(2, len(panels))
+    rows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(6.2 * cols, 3.9 * rows), squeeze=False)
     half_x, half_y = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
-    for ax, panel in zip(axes[0], panels, strict=True):
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, panel in zip(axes.flat, panels, strict=False):
         ax.add_patch(Rectangle((-half_x, -half_y), 2 * half_x, 2 * half_y, fill=False, lw=1.5))
         for col in range(field.GRID_COLS + 1):
             x = -half_x + col * field.CELL_LENGTH_M
