@@ -296,6 +296,15 @@ class EvalGraph:
             return pose is not None and math.hypot(pose.x_m - x_m, pose.y_m - y_m) < tolerance_m
         self.wait_for(seen, timeout_s, f'vision of {team} {robot_id} at ({x_m:.2f}, {y_m:.2f})')
 
+    def wait_ball_seen_at(self, x_m: float, y_m: float, tolerance_m: float = 0.03,
+                          timeout_s: float = 5.0) -> None:
+        """Until vision reports the ball within tolerance_m of (x, y)."""
+        def seen():
+            frame = self.node.latest_vision
+            return frame is not None and frame.ball.valid and math.hypot(
+                frame.ball.x - x_m, frame.ball.y - y_m) < tolerance_m
+        self.wait_for(seen, timeout_s, f'vision of the ball at ({x_m:.2f}, {y_m:.2f})')
+
     def wait_stopped(self, timeout_s: float = 3.0, speed_mps: float = 0.02) -> None:
         """Until the robot under test stands still in the ground truth."""
         last = [None]

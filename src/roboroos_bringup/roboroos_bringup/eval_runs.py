@@ -65,6 +65,7 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     if _moved(graph, *me):
         _place_and_see(graph, me)
     graph.place([], ball)
+    graph.wait_ball_seen_at(*ball[:2])   # the first command's packet must not show the old ball
     graph.wait_stopped()
 
 
