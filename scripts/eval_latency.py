@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Latency study (issue 8, item 3; paper section 3.3) on the real graph.
 
-For each variant, path integration off and on, and each RF delay (frame ages from the ~50 ms
-that camera, vision and planning take alone up to 200 ms), it starts the graph and drives the
+For each variant, path integration off and on, and each RF delay (frame ages from the ~30 ms
+that camera, vision and planning take alone up to ~200 ms), it starts the graph and drives the
 seeded crossings of eval_scenarios.latency_suite, then prints: the frame age the robot applied
 (median), the pose error at the moment of use (compensated pose against the ground truth at
 that instant: position and heading, median and p95), Aligns per run, and twitches (Aligns
 toward the cell already being driven to, RobotStatus.aligns_same_target) per run.
 
     .venv/bin/python scripts/eval_latency.py [--trials 4] [--seed 1]
-        [--delays-ms 5 30 70 110 150] [--variants paper improved] [--out out/eval_latency]
+        [--delays-ms 5 30 70 110 150 175] [--variants paper improved] [--out out/eval_latency]
 """
 import argparse
 import json
@@ -57,7 +57,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--trials', type=int, default=4, help='crossings per setting')
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--delays-ms', type=float, nargs='+', default=[5, 30, 70, 110, 150],
+    parser.add_argument('--delays-ms', type=float, nargs='+', default=[5, 30, 70, 110, 150, 175],
                         help='RF delays (ms); the match default is 70')
     parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
                         choices=list(eval_report.VARIANTS))
