@@ -110,7 +110,7 @@ def main() -> int:
                        else [o[0] for o in trail['obstacles'] if o],
                        'goal': Cell(*trail['goal'])})
     (args.out / 'figure5_trails.json').write_text(json.dumps(
-        [dict(p, goal=list(p['goal'])) for p in panels]))
+        [dict(p, goal=[p['goal'].col, p['goal'].row]) for p in panels]))
     if panels:
         eval_report.plot_trails(args.out / 'figure5_navigation.png', panels,
                                 'Figure 5 (paper 4.1): crossings, paper robot and ours')
