@@ -5,8 +5,9 @@ measures what a match plays): sim_node, camera_node, vision_node, rf_node, one r
 EVAL_ROBOT_ID) and, for moving obstacles, opponents_node. MAPS is replaced by this process: for
 every /vision/frame it publishes the CommandList a planner would, with the evaluation's command
 for the robot under test and HALT for the others, so the robot gets its commands through the
-same RF channel (delay, jitter, losses) as in a match. It also places objects with
-/sim/place_objects and records the ground truth (the only subscriber besides the sim's own
+same RF channel (delay, jitter, losses) as in a match. It also plays referee (PLACEMENT while it
+places objects with /sim/place_objects, which stops the opponents; PLAY for the trial) and
+records the ground truth (the only subscriber besides the sim's own
 consumers) and the robot's status, for eval_metrics.
 """
 import math
@@ -19,7 +20,7 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match import default_config_path
@@ -29,6 +30,7 @@ from roboroos_msgs.msg import (
     BallObservation,
     CommandList,
     PlannerCommand,
+    RefereeState,
     RfPacket,
     RobotObservation,
     RobotStatus,
@@ -41,6 +43,8 @@ from .eval_scenarios import EVAL_ROBOT_ID
 
 TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
 _RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+_LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class EvalError(RuntimeError):
@@ -75,6 +79,7 @@ class EvalNode(Node):
         self.latest_status: RobotStatus | None = None
         namespace = topics.robot_namespace(EVAL_ROBOT_ID)
         self._commands = self.create_publisher(CommandList, topics.MAPS_COMMANDS, 10)
+        self._referee = self.create_publisher(RefereeState, topics.REFEREE_STATE, _LATCHED)
         self.create_subscription(VisionFrame, topics.VISION_FRAME, self._on_vision, 10)
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_truth, _RELIABLE)
         self.create_subscription(RobotStatus, f'{namespace}/{topics.ROBOT_STATUS}',
@@ -118,6 +123,12 @@ class EvalNode(Node):
         with self._lock:
             if self.recording is not None:
                 self.recording.packets.append((_stamp_s(packet.header.stamp), packet))
+
+    def announce(self, stage: int) -> None:
+        """Play referee: PLACEMENT stops the opponents while robots are moved by hand."""
+        msg = RefereeState(stage=stage, half=1)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self._referee.publish(msg)
 
     def start_recording(self) -> None:
         with self._lock:
@@ -172,8 +183,7 @@ class EvalGraph:
             if spec.key.startswith('robot_') and spec.key != f'robot_{EVAL_ROBOT_ID}':
                 continue
             extra = {'sim': self.options.sim_params, 'rf': self.options.rf_params,
-                     f'robot_{EVAL_ROBOT_ID}': self.options.robot_params,
-                     'opponents': {'follow_referee': False}}.get(spec.key, {})
+                     f'robot_{EVAL_ROBOT_ID}': self.options.robot_params}.get(spec.key, {})
             specs.append(match_config.NodeSpec(spec.key, spec.package, spec.executable,
                                                spec.name, spec.namespace,
                                                dict(spec.params, **extra)))

@@ -10,7 +10,7 @@ import time
 from dataclasses import asdict, dataclass
 
 from roboroos_common import field
-from roboroos_msgs.msg import PlannerCommand
+from roboroos_msgs.msg import PlannerCommand, RefereeState
 
 from . import eval_metrics as em
 from .eval_graph import EvalError, EvalGraph, Recording
@@ -52,6 +52,7 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     (anonymous obstacles here) move together; the ball waits in a corner until the end.
     """
     graph.command(PlannerCommand.HALT)
+    graph.node.announce(RefereeState.STAGE_PLACEMENT)   # the opponents stop
     time.sleep(SETTLE_S)                     # HALT packets reach the robot
     graph.place([], BALL_PARKED)
     me = placement[0]
@@ -67,6 +68,7 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     graph.place([], ball)
     graph.wait_ball_seen_at(*ball[:2])   # the first command's packet must not show the old ball
     graph.wait_stopped()
+    graph.node.announce(RefereeState.STAGE_PLAY)
 
 
 # The packet carries a KICK target in 21.6 x 12.0 mm steps (rf_codec): match within a step.
