@@ -309,10 +309,6 @@ def first_time_in_cell(trail: list[Sample], goal: field.Cell) -> float | None:
     return None
 
 
-def percentile(values: list[float], q: float) -> float:
-    return float(np.percentile(values, q)) if values else math.nan
-
-
 # --- kicks ---------------------------------------------------------------------------------
 
 @dataclass(frozen=True)

@@ -56,7 +56,8 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     time.sleep(SETTLE_S)                     # HALT packets reach the robot
     graph.place([], BALL_PARKED)
     me = placement[0]
-    assert me[:2] == ME, 'the robot under test comes first'
+    if me[:2] != ME:
+        raise ValueError(f'placement must start with the robot under test {ME}, not {me[:2]}')
     if _moved(graph, *me):
         _place_and_see(graph, (*ME, *HOLDING_SPOT))
     for pose in placement[1:]:
