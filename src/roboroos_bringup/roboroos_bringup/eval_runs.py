@@ -48,8 +48,9 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
 
     Our robots look alike, so vision can only keep their names across a placement when one of
     them moves at a time: each is moved alone and seen at its new place before the next. The
-    robot under test waits at HOLDING_SPOT (free in every suite) while the others move; theirs
-    (anonymous obstacles here) move together; the ball waits in a corner until the end.
+    robot under test waits at HOLDING_SPOT (free in every suite) while the others move. Theirs
+    (anonymous obstacles here) move together and first, off any place of ours a wanderer stopped
+    on; the ball waits in a corner until the end.
     """
     graph.command(PlannerCommand.HALT)
     graph.node.announce(RefereeState.STAGE_PLACEMENT)   # the opponents stop
@@ -58,12 +59,15 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     me = placement[0]
     if me[:2] != ME:
         raise ValueError(f'placement must start with the robot under test {ME}, not {me[:2]}')
+    # theirs first: a wanderer stopped by PLACEMENT may stand where one of ours goes
+    theirs = [pose for pose in placement if pose[0] == 'theirs' and _moved(graph, *pose)]
+    if theirs:
+        graph.place(theirs)
     if _moved(graph, *me):
         _place_and_see(graph, (*ME, *HOLDING_SPOT))
     for pose in placement[1:]:
         if pose[0] == 'ours' and _moved(graph, *pose):
             _place_and_see(graph, pose)
-    graph.place([pose for pose in placement if pose[0] == 'theirs'])
     if _moved(graph, *me):
         _place_and_see(graph, me)
     graph.place([], ball)
