@@ -19,7 +19,9 @@ from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, Navig
 ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
 BALL_PARKED = (-1.3, -0.7)   # a corner no scenario puts a robot in, while robots are placed
-HOLDING_SPOT = (-1.0, 0.66, 0.0)   # where the robot under test waits while the others move
+# where the robot under test waits while the others move: in our defence area beside our
+# goalkeeper, where no suite puts a robot and wanderers do not go
+HOLDING_SPOT = (-1.25, 0.3, math.pi / 2.0)
 ROLL_SEEN_S = 0.2   # a rolling ball is set off this long before the KICK (two frames + RF)
 
 
@@ -49,8 +51,8 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     Our robots look alike, so vision can only keep their names across a placement when one of
     them moves at a time: each is moved alone and seen at its new place before the next. The
     robot under test waits at HOLDING_SPOT (free in every suite) while the others move. Theirs
-    (anonymous obstacles here) move together and first, off any place of ours a wanderer stopped
-    on; the ball waits in a corner until the end.
+    (anonymous obstacles here) move together before ours, off any place of ours a wanderer
+    stopped on; the ball waits in a corner until the end.
     """
     graph.command(PlannerCommand.HALT)
     graph.node.announce(RefereeState.STAGE_PLACEMENT)   # the opponents stop
@@ -59,12 +61,12 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     me = placement[0]
     if me[:2] != ME:
         raise ValueError(f'placement must start with the robot under test {ME}, not {me[:2]}')
-    # theirs first: a wanderer stopped by PLACEMENT may stand where one of ours goes
+    if _moved(graph, *me):
+        _place_and_see(graph, (*ME, *HOLDING_SPOT))
+    # theirs before ours: a wanderer stopped by PLACEMENT may stand where one of ours goes
     theirs = [pose for pose in placement if pose[0] == 'theirs' and _moved(graph, *pose)]
     if theirs:
         graph.place(theirs)
-    if _moved(graph, *me):
-        _place_and_see(graph, (*ME, *HOLDING_SPOT))
     for pose in placement[1:]:
         if pose[0] == 'ours' and _moved(graph, *pose):
             _place_and_see(graph, pose)
