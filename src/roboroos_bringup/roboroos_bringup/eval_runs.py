@@ -14,7 +14,13 @@ from roboroos_msgs.msg import PlannerCommand, RefereeState
 
 from . import eval_metrics as em
 from .eval_graph import EvalError, EvalGraph, Recording
-from .eval_scenarios import BALL_OUT_OF_THE_WAY, EVAL_ROBOT_ID, KickTrial, NavigationTrial
+from .eval_scenarios import (
+    BALL_OUT_OF_THE_WAY,
+    EVAL_ROBOT_ID,
+    PARKED_THEIRS,
+    KickTrial,
+    NavigationTrial,
+)
 
 ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
@@ -51,8 +57,9 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     Our robots look alike, so vision can only keep their names across a placement when one of
     them moves at a time: each is moved alone and seen at its new place before the next. The
     robot under test waits at HOLDING_SPOT (free in every suite) while the others move. Theirs
-    (anonymous obstacles here) move together before ours, off any place of ours a wanderer
-    stopped on; the ball waits in a corner until the end.
+    (anonymous obstacles here) wait on their bench (PARKED_THEIRS) while ours move, so that no
+    wanderer stopped by PLACEMENT stands on a place of ours, then move together to their places;
+    the ball waits in a corner until the end.
     """
     graph.command(PlannerCommand.HALT)
     graph.node.announce(RefereeState.STAGE_PLACEMENT)   # the opponents stop
@@ -63,13 +70,17 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
         raise ValueError(f'placement must start with the robot under test {ME}, not {me[:2]}')
     if _moved(graph, *me):
         _place_and_see(graph, (*ME, *HOLDING_SPOT))
-    # theirs before ours: a wanderer stopped by PLACEMENT may stand where one of ours goes
-    theirs = [pose for pose in placement if pose[0] == 'theirs' and _moved(graph, *pose)]
-    if theirs:
-        graph.place(theirs)
+    # a wanderer stopped by PLACEMENT may stand where one of ours goes: theirs wait on their
+    # bench along the upper wall while ours move, then go to their places
+    bench = [pose for pose in PARKED_THEIRS if _moved(graph, *pose)]
+    if bench:
+        graph.place(bench)
     for pose in placement[1:]:
         if pose[0] == 'ours' and _moved(graph, *pose):
             _place_and_see(graph, pose)
+    theirs = [pose for pose in placement if pose[0] == 'theirs' and _moved(graph, *pose)]
+    if theirs:
+        graph.place(theirs)
     if _moved(graph, *me):
         _place_and_see(graph, me)
     graph.place([], ball)
