@@ -14,7 +14,7 @@ import math
 import os
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import rclpy
@@ -24,6 +24,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match import default_config_path
+from roboroos_bringup.report import stamp_s
 from roboroos_common import field as geometry
 from roboroos_common import kickoff, launching, topics
 from roboroos_msgs.msg import (
@@ -57,13 +58,8 @@ class Recording:
 
     robots: dict[tuple[str, int], list[Sample]] = field(default_factory=dict)
     ball: list[BallSample] = field(default_factory=list)
-    times: list[float] = field(default_factory=list)
     statuses: list[RobotStatus] = field(default_factory=list)
     packets: list[tuple[float, RfPacket]] = field(default_factory=list)  # (delivery s, msg)
-
-
-def _stamp_s(stamp) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 class EvalNode(Node):
@@ -104,8 +100,7 @@ class EvalNode(Node):
             recording = self.recording
             if recording is None:
                 return
-            t_s = _stamp_s(frame.header.stamp)
-            recording.times.append(t_s)
+            t_s = stamp_s(frame.header.stamp)
             for robot in frame.robots:
                 key = ('ours' if robot.team == RobotObservation.TEAM_OURS else 'theirs',
                        int(robot.id))
@@ -122,7 +117,7 @@ class EvalNode(Node):
     def _on_packet(self, packet: RfPacket) -> None:
         with self._lock:
             if self.recording is not None:
-                self.recording.packets.append((_stamp_s(packet.header.stamp), packet))
+                self.recording.packets.append((stamp_s(packet.header.stamp), packet))
 
     def announce(self, stage: int) -> None:
         """Play referee: PLACEMENT stops the opponents while robots are moved by hand."""
@@ -168,7 +163,7 @@ class EvalGraph:
 
     # --- life cycle ---------------------------------------------------------------------------
 
-    def _specs(self) -> list[match_config.NodeSpec]:
+    def _specs(self, scenario: Path) -> list[match_config.NodeSpec]:
         path = self.options.config_path or default_config_path()
         settings, nodes = match_config.load_config(path)
         settings = match_config.settings_with(settings, {'seed': self.options.seed})
@@ -182,11 +177,10 @@ class EvalGraph:
         for spec in match_config.build_node_specs(settings, nodes, run_id):
             if spec.key.startswith('robot_') and spec.key != f'robot_{EVAL_ROBOT_ID}':
                 continue
-            extra = {'sim': self.options.sim_params, 'rf': self.options.rf_params,
+            extra = {'sim': dict(self.options.sim_params, scenario=str(scenario)),
+                     'rf': self.options.rf_params,
                      f'robot_{EVAL_ROBOT_ID}': self.options.robot_params}.get(spec.key, {})
-            specs.append(match_config.NodeSpec(spec.key, spec.package, spec.executable,
-                                               spec.name, spec.namespace,
-                                               dict(spec.params, **extra)))
+            specs.append(replace(spec, params=dict(spec.params, **extra)))
         return specs
 
     def __enter__(self) -> 'EvalGraph':
@@ -215,11 +209,7 @@ class EvalGraph:
         return path
 
     def start(self, timeout_s: float = 60.0) -> None:
-        scenario = str(self._write_start_scenario())
-        for spec in self._specs():
-            if spec.key == 'sim':
-                spec = match_config.NodeSpec(spec.key, spec.package, spec.executable, spec.name,
-                                             spec.namespace, dict(spec.params, scenario=scenario))
+        for spec in self._specs(self._write_start_scenario()):
             self.processes.append(launching.start_node(
                 spec.package, spec.executable, self.domain_id, self.log_dir, name=spec.name,
                 namespace=spec.namespace, params=spec.params))
@@ -334,5 +324,5 @@ def _find(frame: VisionFrame, team: str, robot_id: int) -> Sample | None:
     for robot in frame.robots:
         if robot.team == TEAM_CODE[team] and robot.id == robot_id and robot.valid \
                 and math.isfinite(robot.x):
-            return Sample(_stamp_s(frame.header.stamp), robot.x, robot.y, robot.heading)
+            return Sample(stamp_s(frame.header.stamp), robot.x, robot.y, robot.heading)
     return None

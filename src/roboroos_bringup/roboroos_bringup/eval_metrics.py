@@ -68,10 +68,14 @@ def robot_corners(x_m: float, y_m: float, heading_rad: float) -> np.ndarray:
     return local @ np.array([[c, s], [-s, c]]) + np.array([x_m, y_m])
 
 
-def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    ab = b - a
-    t = float(np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-18), 0.0, 1.0))
-    return float(np.linalg.norm(p - (a + t * ab)))
+def _point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float,
+                            by: float) -> float:
+    """Distance from (px, py) to the segment (ax, ay)-(bx, by)."""
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy)
+                                               / length2))
+    return math.hypot(ax + t * dx - px, ay + t * dy - py)
 
 
 def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
@@ -88,13 +92,14 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
 
 def footprint_gap_m(a: Sample, b: Sample) -> float:
     """Distance between two robots' footprints (0 when they touch or overlap)."""
-    if math.hypot(a.x_m - b.x_m, a.y_m - b.y_m) > field.ROBOT_LENGTH_M * 1.5:
-        return math.hypot(a.x_m - b.x_m, a.y_m - b.y_m) - field.ROBOT_LENGTH_M * math.sqrt(2.0)
+    centres_m = math.hypot(a.x_m - b.x_m, a.y_m - b.y_m)
+    if centres_m > field.ROBOT_LENGTH_M * 1.5:
+        return centres_m - field.ROBOT_LENGTH_M * math.sqrt(2.0)
     pa = robot_corners(a.x_m, a.y_m, a.heading_rad)
     pb = robot_corners(b.x_m, b.y_m, b.heading_rad)
     if _overlap(pa, pb):
         return 0.0
-    gaps = [_point_segment_distance(p, q[i], q[(i + 1) % 4])
+    gaps = [_point_segment_distance(*p, *q[i], *q[(i + 1) % 4])
             for p_set, q in ((pa, pb), (pb, pa)) for p in p_set for i in range(4)]
     return min(gaps)
 
@@ -144,16 +149,8 @@ def contact_episodes(me: list[Sample], others: dict[str, list[Sample]],
 # --- the time-optimal lower bound ------------------------------------------------------------
 
 def _segment_clear(a, b, discs) -> bool:
-    ax, ay = a
-    bx, by = b
-    for cx, cy, radius in discs:
-        dx, dy = bx - ax, by - ay
-        length2 = dx * dx + dy * dy
-        t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((cx - ax) * dx + (cy - ay) * dy)
-                                                   / length2))
-        if math.hypot(ax + t * dx - cx, ay + t * dy - cy) < radius - 1e-9:
-            return False
-    return True
+    return all(_point_segment_distance(cx, cy, *a, *b) >= radius - 1e-9
+               for cx, cy, radius in discs)
 
 
 def _nearest_in_box(point, box) -> tuple[float, float]:

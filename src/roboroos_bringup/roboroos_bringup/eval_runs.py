@@ -21,6 +21,7 @@ from .eval_scenarios import (
     KickTrial,
     NavigationTrial,
 )
+from .report import stamp_s
 
 ME = ('ours', EVAL_ROBOT_ID)
 SETTLE_S = 0.3
@@ -89,6 +90,18 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     graph.node.announce(RefereeState.STAGE_PLAY)
 
 
+def _record_until(graph: EvalGraph, done, timeout_s: float, linger_s: float) -> Recording:
+    """Wait for done() or timeout_s, record linger_s longer, HALT and hand back the recording
+    (start_recording and the command come first)."""
+    deadline = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < deadline:
+        graph.check_alive()
+        time.sleep(0.02)
+    time.sleep(linger_s)
+    graph.command(PlannerCommand.HALT)
+    return graph.node.stop_recording()
+
+
 # The packet carries a KICK target in 21.6 x 12.0 mm steps (rf_codec): match within a step.
 _ARGUMENT_TOLERANCE = {PlannerCommand.GOTO: 1e-3, PlannerCommand.KICK: 0.025}
 
@@ -109,7 +122,7 @@ def _window(trail: list[em.Sample], t0: float, t1: float) -> list[em.Sample]:
 
 def _status_delta(recording: Recording, t0: float, t1: float, name: str) -> int:
     inside = [s for s in recording.statuses
-              if t0 <= s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 <= t1 + 0.1]
+              if t0 <= stamp_s(s.header.stamp) <= t1 + 0.1]
     if len(inside) < 2:
         return 0
     return int(getattr(inside[-1], name)) - int(getattr(inside[0], name))
@@ -139,18 +152,12 @@ def run_navigation(graph: EvalGraph, trial: NavigationTrial, timeout_s: float = 
     _prepare(graph, trial.placement(), BALL_OUT_OF_THE_WAY)
     graph.node.start_recording()
     graph.command(PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
-    deadline = time.monotonic() + timeout_s
 
     def arrived():
         pose = graph.truth_pose(*ME)
         return (pose is not None and field.in_field(pose.x_m, pose.y_m)
                 and field.world_to_cell(pose.x_m, pose.y_m) == trial.goal)
-    while not arrived() and time.monotonic() < deadline:
-        graph.check_alive()
-        time.sleep(0.02)
-    time.sleep(0.1)
-    graph.command(PlannerCommand.HALT)
-    recording = graph.node.stop_recording()
+    recording = _record_until(graph, arrived, timeout_s, linger_s=0.1)
     return measure_navigation(trial, recording), recording
 
 
@@ -203,19 +210,13 @@ def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
         time.sleep(ROLL_SEEN_S)                    # robot's packets show it rolling
     graph.node.start_recording()
     graph.command(PlannerCommand.KICK, *trial.target)
-    deadline = time.monotonic() + timeout_s
     start_ball = trial.ball[:2]
 
     def kicked():
         frame = graph.node.latest_truth
         return frame is not None and math.hypot(frame.ball.x - start_ball[0],
                                                 frame.ball.y - start_ball[1]) > 0.8
-    while not kicked() and time.monotonic() < deadline:
-        graph.check_alive()
-        time.sleep(0.02)
-    time.sleep(0.3)
-    graph.command(PlannerCommand.HALT)
-    recording = graph.node.stop_recording()
+    recording = _record_until(graph, kicked, timeout_s, linger_s=0.3)
     return measure_kick(trial, recording), recording
 
 
@@ -254,7 +255,7 @@ def measure_pose_errors(trial: NavigationTrial, recording: Recording) -> PoseErr
     t1 = arrival if arrival is not None else me[-1].t_s
     seen = set()
     for status in recording.statuses:
-        used_s = status.pose_stamp.sec + status.pose_stamp.nanosec * 1e-9
+        used_s = stamp_s(status.pose_stamp)
         if not t0 < used_s <= t1 or used_s in seen:
             continue
         seen.add(used_s)                          # one status per packet use

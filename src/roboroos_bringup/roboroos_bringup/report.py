@@ -71,8 +71,9 @@ def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
     return by_topic
 
 
-def _stamp_s(header) -> float:
-    return header.stamp.sec + header.stamp.nanosec * 1e-9
+def stamp_s(stamp) -> float:
+    """builtin_interfaces/Time in seconds."""
+    return stamp.sec + stamp.nanosec * 1e-9
 
 
 def _percentile(values, q) -> float | None:
@@ -152,9 +153,9 @@ def _kick_errors_deg(recording: dict, truth: list, robot_count: int) -> list[flo
     """Per kick: angle between the ball's direction after the kick and the commanded target."""
     if not truth:
         return []
-    truth_times = np.array([_stamp_s(m.header) for m in truth])
+    truth_times = np.array([stamp_s(m.header.stamp) for m in truth])
     commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
-    command_times = np.array([_stamp_s(m.header) for m in commands])
+    command_times = np.array([stamp_s(m.header.stamp) for m in commands])
     errors = []
     for robot_id in range(robot_count):
         statuses = [m for _, m in recording.get(
@@ -162,7 +163,7 @@ def _kick_errors_deg(recording: dict, truth: list, robot_count: int) -> list[flo
         previous_case = 0
         for status in statuses:
             if status.kick_case == KICK_CASE_TRAVERSE and previous_case != KICK_CASE_TRAVERSE:
-                error = _one_kick_error(_stamp_s(status.header), robot_id, truth, truth_times,
+                error = _one_kick_error(stamp_s(status.header.stamp), robot_id, truth, truth_times,
                                         commands, command_times)
                 if error is not None:
                     errors.append(error)
