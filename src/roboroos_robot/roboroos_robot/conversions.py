@@ -25,11 +25,6 @@ def duration_to_s(duration) -> float:
     return int(duration.sec) + int(duration.nanosec) * 1e-9
 
 
-def frame_number_from_msg(msg: RfPacket) -> int:
-    """The packet's camera frame number (RfPacket.frame_number; the frame-age estimator's k)."""
-    return int(msg.frame_number)
-
-
 def packet_from_msg(msg: RfPacket) -> Packet:
     robots = tuple(RobotReport(int(r.team), int(r.id), float(r.x), float(r.y), float(r.heading),
                                bool(r.valid)) for r in msg.robots)
@@ -37,7 +32,7 @@ def packet_from_msg(msg: RfPacket) -> Packet:
     commands = tuple(CommandReport(int(c.robot_id), int(c.command), float(c.x), float(c.y))
                      for c in msg.commands)
     return Packet(int(msg.sequence), stamp_to_ns(msg.header.stamp),
-                  duration_to_s(msg.frame_age), robots, ball, commands)
+                  duration_to_s(msg.frame_age), robots, ball, commands, int(msg.frame_number))
 
 
 def grid_to_msg(values: np.ndarray | None, obstacles: np.ndarray, stamp) -> OccupancyGrid:

@@ -47,7 +47,8 @@ class CommandReport:
 @dataclass(frozen=True)
 class Packet:
     """sequence; stamp_ns: transmission time (wall clock, 0 if unset); frame_age_s: the PC's
-    estimate of transmission - capture time."""
+    estimate of transmission - capture time; frame_number: the camera frame index of the vision
+    data (the frame-age estimator's k)."""
 
     sequence: int
     stamp_ns: int
@@ -55,6 +56,7 @@ class Packet:
     robots: tuple[RobotReport, ...]
     ball: BallReport
     commands: tuple[CommandReport, ...]
+    frame_number: int = 0
 
     def robot(self, team: int, robot_id: int) -> RobotReport | None:
         for report in self.robots:

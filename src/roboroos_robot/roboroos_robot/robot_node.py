@@ -245,7 +245,7 @@ class RobotNode(Node):
         self._watchdog.feed(now_s)
         self._accepted_times.append(now_s)
         own = packet.robot(packet_checks.TEAM_OURS, self._config.robot_id)
-        applied = self._ages.apply(conversions.frame_number_from_msg(msg), arrival_ns,
+        applied = self._ages.apply(packet.frame_number, arrival_ns,
                                    packet.stamp_ns, packet.frame_age_s,
                                    own.heading_rad if own is not None and own.valid else None)
         if applied.problem:
