@@ -15,7 +15,6 @@ cases) to
         [--variants paper improved] [--out out/eval_kicking]
 """
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -93,9 +92,8 @@ def main() -> int:
          'ball speed m/s', 'variant'],
         [[r['name'], r['ball_motion'], r['start_kind'], r['first_case'], r['kicked'], r['time_s'],
           r['error_deg'], r['ball_speed_mps'], r['variant']] for r in per_run]))
-    (args.out / 'results.json').write_text(json.dumps(
-        {'seed': args.seed, 'trials': args.trials, 'runs': per_run},
-        default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
+    eval_report.write_results(args.out / 'results.json',
+                              {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
     if panels:
         eval_report.plot_trails(args.out / 'figure6_kick.png', panels,
                                 'Figure 6 (paper 4.2): a kick, robot and ball, cases labelled')

@@ -12,7 +12,6 @@ toward the cell already being driven to, RobotStatus.aligns_same_target) per run
         [--delays-ms 5 30 70 110 150 175] [--variants paper improved] [--out out/eval_latency]
 """
 import argparse
-import json
 import math
 import statistics
 import sys
@@ -85,9 +84,8 @@ def main() -> int:
                'efficiency median']
     print()
     print(eval_report.markdown_table(headers, rows))
-    (args.out / 'results.json').write_text(json.dumps(
-        {'seed': args.seed, 'trials': args.trials, 'headers': headers, 'rows': rows},
-        default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
+    eval_report.write_results(args.out / 'results.json', {'seed': args.seed, 'trials': args.trials,
+                                                          'headers': headers, 'rows': rows})
     return 0
 
 

@@ -14,7 +14,6 @@ next to improved) go to <out>/figure5_navigation.png.
 """
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -100,9 +99,8 @@ def main() -> int:
                         'shortest_m', 'collisions', 'collisions_ours', 'boundary_events',
                         'aligns', 'twitches',
                         'variant', 'suite')] for r in per_run]))
-    (args.out / 'results.json').write_text(json.dumps(
-        {'seed': args.seed, 'trials': args.trials, 'runs': per_run},
-        default=lambda v: None if isinstance(v, float) and math.isnan(v) else v, indent=1))
+    eval_report.write_results(args.out / 'results.json',
+                              {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
     panels = []
     for (variant, suite), trail in figure.items():
         panels.append({'title': f'{variant}, {suite} obstacles', 'trail': trail['trail'],

@@ -1,4 +1,5 @@
 """Evaluation tables and trail plots (issue 8)."""
+import json
 import math
 
 from roboroos_bringup import eval_report
@@ -31,3 +32,13 @@ def test_plot_trails_writes_a_png_with_two_panels_a_row(tmp_path):
     path = tmp_path / 'figure.png'
     eval_report.plot_trails(path, [panel, moving, panel], 'three panels')
     assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and path.stat().st_size > 10_000
+
+
+def test_write_results_writes_missing_values_as_null(tmp_path):
+    path = tmp_path / 'results.json'
+    eval_report.write_results(path, {'runs': [{'time_s': math.nan, 'reached': False},
+                                              {'time_s': 2.5, 'reached': True}],
+                                     'row': (1, math.nan)})
+    assert json.loads(path.read_text()) == {
+        'runs': [{'time_s': None, 'reached': False}, {'time_s': 2.5, 'reached': True}],
+        'row': [1, None]}

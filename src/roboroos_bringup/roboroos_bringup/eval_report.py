@@ -1,4 +1,5 @@
 """Tables, variants and trail plots shared by the scripts/eval_*.py studies (no ROS)."""
+import json
 import math
 from pathlib import Path
 
@@ -25,6 +26,20 @@ def markdown_table(headers: list[str], rows: list[list]) -> str:
     lines = ['| ' + ' | '.join(headers) + ' |', '|' + '---|' * len(headers)]
     lines += ['| ' + ' | '.join(cell(v) for v in row) + ' |' for row in rows]
     return '\n'.join(lines)
+
+
+def write_results(path: Path, results: dict) -> None:
+    """results as JSON, a missing value (nan: a run that never reached its goal, a kick that
+    never happened) written as null: json would write the non-standard NaN."""
+    def clean(value):
+        if isinstance(value, float) and math.isnan(value):
+            return None
+        if isinstance(value, dict):
+            return {key: clean(item) for key, item in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [clean(item) for item in value]
+        return value
+    path.write_text(json.dumps(clean(results), indent=1, allow_nan=False))
 
 
 def quantile(values, q: float) -> float:
