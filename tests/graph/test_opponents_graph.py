@@ -16,6 +16,10 @@ from roboroos_sim.referee import TEAM_OURS, Side, kickoff_formation
 pytestmark = pytest.mark.graph
 
 
+def stamp_ns(stamp) -> int:
+    return stamp.sec * 10**9 + stamp.nanosec
+
+
 def theirs(frame):
     return {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_THEIRS and r.valid}
 
@@ -52,19 +56,28 @@ def test_static_opponents_drive_to_their_poses_and_hold(graph):
 
 def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
+    truth: list[VisionFrame] = []          # from the start: the kickoff may come before we ask
+    graph.node.create_subscription(VisionFrame, topics.GROUND_TRUTH, truth.append,
+                                   qos_profile_sensor_data)
+    graph.wait_for_topic(topics.GROUND_TRUTH, timeout_s=20.0)
     graph.start('roboroos_sim', 'opponents_node', params={'strategy': 'chaser'})
     graph.start('roboroos_sim', 'referee_node',
                 params={'half_length_s': 30.0, 'kickoff_first': 'theirs', 'placement_s': 2.0,
                         'kickoff_timeout_s': 20.0})
-    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+    # depth 10: the short KICKOFF stage must not be overwritten in our queue by the next state
+    # while this process is busy with the ground truth
+    latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
     states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
                            until=lambda m: m.stage == RefereeState.STAGE_KICKOFF)
     assert states[-1].kickoff_side == RefereeState.SIDE_THEIRS
     # at the kickoff, before anything has been kicked into them, ours (no robot nodes: they stand
-    # still) are where the referee's placement put them
-    frame = graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
-                          timeout_s=5.0)[-1]
+    # still) are where the referee's placement put them: the world as it was when the referee
+    # announced the kickoff (a frame received later may already show the kick, on a busy machine)
+    announced_ns = stamp_ns(states[-1].header.stamp)
+    before = [f for f in list(truth) if stamp_ns(f.header.stamp) <= announced_ns]
+    assert before, f'no ground truth before the kickoff ({len(truth)} frames received)'
+    frame = before[-1]
     placed = {p.robot_id: p for p in kickoff_formation(Side.THEIRS) if p.team == TEAM_OURS}
     ours = {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_OURS}
     for robot_id, pose in placed.items():
