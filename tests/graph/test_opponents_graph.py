@@ -4,6 +4,7 @@ sim_node runs the physics (motor model, traction, collisions); opponents_node re
 truth and writes PWM. The checks are on the ground truth that sim_node publishes.
 """
 import math
+import time
 
 import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -56,25 +57,32 @@ def test_static_opponents_drive_to_their_poses_and_hold(graph):
 
 def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
-    truth: list[VisionFrame] = []          # from the start: the kickoff may come before we ask
+    # both recorded from the start: the KICKOFF stage lasts about half a second, and a
+    # subscription made after the referee starts can match (discovery) after it has passed
+    truth: list[VisionFrame] = []
     graph.node.create_subscription(VisionFrame, topics.GROUND_TRUTH, truth.append,
                                    qos_profile_sensor_data)
+    latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    referee: list[RefereeState] = []
+    graph.node.create_subscription(RefereeState, topics.REFEREE_STATE, referee.append, latched)
     graph.wait_for_topic(topics.GROUND_TRUTH, timeout_s=20.0)
     graph.start('roboroos_sim', 'opponents_node', params={'strategy': 'chaser'})
     graph.start('roboroos_sim', 'referee_node',
                 params={'half_length_s': 30.0, 'kickoff_first': 'theirs', 'placement_s': 2.0,
                         'kickoff_timeout_s': 20.0})
-    # depth 10: the short KICKOFF stage must not be overwritten in our queue by the next state
-    # while this process is busy with the ground truth
-    latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
-                           until=lambda m: m.stage == RefereeState.STAGE_KICKOFF)
-    assert states[-1].kickoff_side == RefereeState.SIDE_THEIRS
+    deadline = time.monotonic() + 30.0
+    while not any(m.stage == RefereeState.STAGE_KICKOFF for m in list(referee)):
+        graph.check_alive()
+        assert time.monotonic() < deadline, \
+            f'no KICKOFF in 30 s; stages {[m.stage for m in referee][-20:]}' + graph._logs()
+        time.sleep(0.05)
+    kickoff = next(m for m in list(referee) if m.stage == RefereeState.STAGE_KICKOFF)
+    assert kickoff.kickoff_side == RefereeState.SIDE_THEIRS
     # at the kickoff, before anything has been kicked into them, ours (no robot nodes: they stand
     # still) are where the referee's placement put them: the world as it was when the referee
     # announced the kickoff (a frame received later may already show the kick, on a busy machine)
-    announced_ns = stamp_ns(states[-1].header.stamp)
+    announced_ns = stamp_ns(kickoff.header.stamp)
     before = [f for f in list(truth) if stamp_ns(f.header.stamp) <= announced_ns]
     assert before, f'no ground truth before the kickoff ({len(truth)} frames received)'
     frame = before[-1]
