@@ -14,8 +14,11 @@ from pathlib import Path
 
 import pytest
 import rclpy
+from rcl_interfaces.srv import SetParameters
 from rclpy.context import Context
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, qos_profile_system_default
 
 from roboroos_common.launching import NodeProcess, start_node
@@ -57,6 +60,10 @@ class Graph:
         while self.context.ok():
             try:
                 self.executor.spin_once(timeout_sec=0.05)
+            except InvalidHandle:
+                # collect() destroyed its subscription while this wait was using it: the next
+                # spin builds the wait set without it (dying here would stop every later callback)
+                continue
             except Exception:  # context shut down under us at teardown
                 if self.context.ok():
                     raise
@@ -129,6 +136,28 @@ class Graph:
         finally:
             self.node.destroy_subscription(subscription)
         return list(received)
+
+    def set_parameters(self, node_name: str, values: dict, timeout_s: float = 15.0) -> None:
+        """Set parameters of a running node through its set_parameters service, or fail."""
+        client = self.node.create_client(SetParameters, f'{node_name}/set_parameters')
+        try:
+            if not client.wait_for_service(timeout_sec=timeout_s):
+                raise WaitTimeout(f'{node_name}/set_parameters not up in {timeout_s} s'
+                                  + self._logs())
+            request = SetParameters.Request(parameters=[
+                Parameter(name, value=value).to_parameter_msg() for name, value in values.items()])
+            future = client.call_async(request)
+            deadline = time.monotonic() + timeout_s
+            while not future.done():
+                self.check_alive()
+                if time.monotonic() > deadline:
+                    raise WaitTimeout(f'setting {values} on {node_name}: no answer in '
+                                      f'{timeout_s} s' + self._logs())
+                time.sleep(0.05)
+            refused = [r.reason for r in future.result().results if not r.successful]
+            assert not refused, f'{node_name} refused {values}: {refused}'
+        finally:
+            self.node.destroy_client(client)
 
     def publisher(self, topic: str, msg_type, qos: QoSProfile = qos_profile_system_default):
         return self.node.create_publisher(msg_type, topic, qos)

@@ -57,8 +57,7 @@ def test_static_opponents_drive_to_their_poses_and_hold(graph):
 
 def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
-    # both recorded from the start: the KICKOFF stage lasts about half a second, and a
-    # subscription made after the referee starts can match (discovery) after it has passed
+    # both recorded from the start: the KICKOFF stage lasts about half a second
     truth: list[VisionFrame] = []
     graph.node.create_subscription(VisionFrame, topics.GROUND_TRUTH, truth.append,
                                    qos_profile_sensor_data)
@@ -68,16 +67,18 @@ def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     graph.node.create_subscription(RefereeState, topics.REFEREE_STATE, referee.append, latched)
     graph.wait_for_topic(topics.GROUND_TRUTH, timeout_s=20.0)
     graph.start('roboroos_sim', 'opponents_node', params={'strategy': 'chaser'})
+    # The referee waits in PRE_GAME until this probe has heard it, then starts the match:
+    # discovery of a new participant can take seconds here (3 s announcement period), longer
+    # than the placement and kickoff stages the test must see.
     graph.start('roboroos_sim', 'referee_node',
                 params={'half_length_s': 30.0, 'kickoff_first': 'theirs', 'placement_s': 2.0,
-                        'kickoff_timeout_s': 20.0})
-    deadline = time.monotonic() + 30.0
-    while not any(m.stage == RefereeState.STAGE_KICKOFF for m in list(referee)):
-        graph.check_alive()
-        assert time.monotonic() < deadline, \
-            f'no KICKOFF in 30 s; stages {[m.stage for m in referee][-20:]}' + graph._logs()
-        time.sleep(0.05)
-    kickoff = next(m for m in list(referee) if m.stage == RefereeState.STAGE_KICKOFF)
+                        'kickoff_timeout_s': 20.0, 'auto_start': False})
+    wait_until(graph, lambda: referee, 30.0, 'a /referee/state')
+    assert referee[0].stage == RefereeState.STAGE_PRE_GAME
+    graph.set_parameters('/referee_node', {'auto_start': True})
+    kickoff = wait_until(graph, lambda: next(
+        (m for m in list(referee) if m.stage == RefereeState.STAGE_KICKOFF), None), 30.0,
+        'KICKOFF', lambda: f'stages {[m.stage for m in referee][-20:]}')
     assert kickoff.kickoff_side == RefereeState.SIDE_THEIRS
     # at the kickoff, before anything has been kicked into them, ours (no robot nodes: they stand
     # still) are where the referee's placement put them: the world as it was when the referee
@@ -90,9 +91,21 @@ def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     ours = {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_OURS}
     for robot_id, pose in placed.items():
         assert math.hypot(ours[robot_id].x - pose.x_m, ours[robot_id].y - pose.y_m) < 0.03
-    states = graph.collect(topics.REFEREE_STATE, RefereeState, qos=latched, timeout_s=30.0,
-                           until=lambda m: m.stage == RefereeState.STAGE_PLAY)
+    play = wait_until(graph, lambda: next(
+        (m for m in list(referee) if m.stage == RefereeState.STAGE_PLAY), None), 30.0, 'PLAY')
     # their kicker (placed behind the ball by the referee) kicked well before the timeout
-    assert states[-1].last_event == 'kickoff taken'
-    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
-                  timeout_s=5.0, until=lambda m: m.ball.x < -0.1)
+    assert play.last_event == 'kickoff taken'
+    wait_until(graph, lambda: any(f.ball.x < -0.1 for f in list(truth)
+                                         if stamp_ns(f.header.stamp) > announced_ns), 5.0,
+               'the ball kicked toward our goal (x < -0.1 m)')
+
+
+def wait_until(graph, condition, timeout_s, what, detail=lambda: ''):
+    """condition()'s first truthy value within timeout_s, or fail naming what was awaited."""
+    deadline = time.monotonic() + timeout_s
+    while not (value := condition()):
+        graph.check_alive()
+        assert time.monotonic() < deadline, \
+            f'no {what} in {timeout_s} s; {detail()}' + graph._logs()
+        time.sleep(0.05)
+    return value

@@ -6,7 +6,8 @@ roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute
 (roboroos_common.hardware_interface, block_name(hw_run_id, 'theirs', id), created by sim_node).
 Blocks are attached lazily (and again when the simulator recreates them), so the node may
 start before the simulator or outlive a restart of it. The robots stop when
-ground truth is older than ground_truth_timeout_s, and in HALT/PLACEMENT/HALF_TIME/FULL_TIME.
+ground truth is older than ground_truth_timeout_s, in HALT/PLACEMENT/HALF_TIME/FULL_TIME, and, with
+follow_referee, until the first /referee/state has arrived.
 """
 import dataclasses
 import math
@@ -228,8 +229,16 @@ class OpponentsNode(Node):
     def _tick(self, now: float, dt_s: float) -> None:
         with self._lock:
             world, received = self._world, self._world_received_s
-            referee = self._referee if self.config.follow_referee else None
+            follow_referee = self.config.follow_referee
+            referee = self._referee if follow_referee else None
             team, timeout = self._team, self.config.ground_truth_timeout_s
+        if follow_referee and referee is None:
+            # Not heard yet is not "no referee": discovery of a referee started after us can take
+            # seconds on a busy machine, and playing meanwhile moves the ball before a kickoff.
+            self._write_all_zero()
+            self.get_logger().info('waiting for /referee/state (follow_referee): opponents stopped',
+                                   throttle_duration_sec=5.0)
+            return
         if world is None or now - received > timeout:
             self._write_all_zero()
             for controller in team.controllers.values():
