@@ -34,6 +34,16 @@ def test_team_and_side_name_each_other_and_their_opponents():
     assert Side.NONE.other == Side.NONE and Side.NONE.team is None
 
 
+def test_team_labels_round_trip_and_other_words_are_refused():
+    for team in Team:
+        assert Team.from_label(team.label) == team
+        assert team.side.label == team.label
+    assert (Team.OURS.label, Team.THEIRS.label, Side.NONE.label) == ('ours', 'theirs', 'none')
+    for bad in ('OURS', 'none', 0, None):
+        with pytest.raises(ValueError):
+            Team.from_label(bad)
+
+
 def test_ball_speed_is_the_norm_of_its_velocity():
     assert BallState(0.0, 0.0, 3.0, -4.0).speed_mps == pytest.approx(5.0)
 

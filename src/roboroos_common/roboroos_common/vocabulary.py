@@ -19,6 +19,23 @@ class Team(IntEnum):
     THEIRS = 1
 
     @property
+    def label(self) -> str:
+        """'ours' or 'theirs': the word in scenario files, parameters, block names and logs."""
+        return self.name.lower()
+
+    @classmethod
+    def from_label(cls, label: object) -> 'Team':
+        """The team a label names.
+
+        Raises:
+            ValueError: label is neither 'ours' nor 'theirs'.
+        """
+        for team in cls:
+            if label == team.label:
+                return team
+        raise ValueError(f"team {label!r} must be 'ours' or 'theirs'")
+
+    @property
     def other(self) -> 'Team':
         return Team.THEIRS if self == Team.OURS else Team.OURS
 
@@ -34,6 +51,11 @@ class Side(IntEnum):
     NONE = 0
     OURS = 1
     THEIRS = 2
+
+    @property
+    def label(self) -> str:
+        """'none', 'ours' or 'theirs' (parameters and logs)."""
+        return self.name.lower()
 
     @property
     def other(self) -> 'Side':
