@@ -24,10 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from roboroos_common import field
+from roboroos_common.vocabulary import Stage, Team
 from roboroos_maps import rf_codec
-from roboroos_maps.planner import Planner, RefereeView, Stage
+from roboroos_maps.planner import Planner, RefereeView
 from roboroos_maps.rf_link import PacketAssembler
-from roboroos_maps.world import OURS, THEIRS, BallObs, FrameObs, RobotObs, WorldTracker, make_world
+from roboroos_maps.world import BallObs, FrameObs, RobotObs, WorldTracker, make_world
 
 REPO = Path(__file__).resolve().parents[1]
 HALF_L = field.FIELD_LENGTH_M / 2.0
@@ -70,7 +71,7 @@ def bench_cores(frames: int) -> None:
     tracker = WorldTracker()
     frame_obs = [FrameObs(i * 0.04, i, tuple(
         RobotObs(team, r.robot_id, r.x_m, r.y_m, r.heading_rad)
-        for team, robots in ((OURS, w.ours), (THEIRS, w.theirs)) for r in robots),
+        for team, robots in ((Team.OURS, w.ours), (Team.THEIRS, w.theirs)) for r in robots),
         BallObs(w.ball.x_m, w.ball.y_m)) for i, w in enumerate(worlds)]
     assembler = PacketAssembler()
     packet = assembler.stamp(assembler.assemble(worlds[0], planner.plan(worlds[0], play).commands,
@@ -107,7 +108,7 @@ def bench_nodes(seconds: float) -> None:
     import rclpy
 
     from roboroos_common.launching import start_node
-    from roboroos_maps.conversions import s_to_time, time_to_s
+    from roboroos_common.stamps import time_msg_s, to_s
     from roboroos_msgs.msg import (
         BallObservation,
         RefereeState,
@@ -129,7 +130,7 @@ def bench_nodes(seconds: float) -> None:
 
     def on_packet(msg):
         ages.append(msg.frame_age.sec + msg.frame_age.nanosec * 1e-9)
-        transit.append(time.time() - time_to_s(msg.header.stamp))
+        transit.append(time.time() - to_s(msg.header.stamp))
 
     node.create_subscription(RfPacket, '/robot_1/rf/packet', on_packet, 10)
     frames = node.create_publisher(VisionFrame, '/vision/frame', 10)
@@ -150,7 +151,7 @@ def bench_nodes(seconds: float) -> None:
         index = 0
         while time.monotonic() - start < seconds:
             msg = VisionFrame()
-            msg.header.stamp = s_to_time(time.time())
+            msg.header.stamp = time_msg_s(time.time())
             msg.header.frame_id = 'field'
             msg.frame_number = index
             for team in (0, 1):

@@ -11,7 +11,7 @@ import time
 import pytest
 from nav_msgs.msg import OccupancyGrid
 
-from roboroos_maps.conversions import s_to_time, time_to_s
+from roboroos_common.stamps import time_msg_s, to_s
 from roboroos_msgs.msg import (
     BallObservation,
     CommandList,
@@ -36,7 +36,7 @@ def ball_x(index: int) -> float:
 
 def make_frame(index: int, stamp_s: float, poison: str = '') -> VisionFrame:
     msg = VisionFrame()
-    msg.header.stamp = s_to_time(stamp_s)
+    msg.header.stamp = time_msg_s(stamp_s)
     msg.header.frame_id = 'field'
     msg.frame_number = index
     for team, poses in ((RobotObservation.TEAM_OURS, OURS), (RobotObservation.TEAM_THEIRS,
@@ -70,7 +70,7 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
         index = 0
         while not stop.is_set():
             state = RefereeState(stage=RefereeState.STAGE_PLAY, half=1)
-            state.header.stamp = s_to_time(time.time())
+            state.header.stamp = time_msg_s(time.time())
             referee.publish(state)
             # Every 10th frame is bad: NaN, a missing half, or an out-of-order stamp.
             poison = {3: 'nan', 6: 'missing'}.get(index % 10, '')
@@ -103,7 +103,7 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
     assert len(command.commands) == 5
     assert sum(c.command in (PlannerCommand.KICK, PlannerCommand.KICKOFF)
                for c in command.commands) == 1
-    assert time_to_s(command.header.stamp) == pytest.approx(captures[command.frame_number],
+    assert to_s(command.header.stamp) == pytest.approx(captures[command.frame_number],
                                                             abs=1e-6)
     grid = grids[0]
     assert grid.header.frame_id == 'field' and grid.info.width * grid.info.height == len(grid.data)
@@ -122,7 +122,7 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
         capture = [s for i, s in captures.items() if i % 900 == index]
         assert capture, f'packet ball x {packet.ball.x} matches no published frame'
         frame_age = packet.frame_age.sec + packet.frame_age.nanosec * 1e-9
-        stamp_s = time_to_s(packet.header.stamp)
+        stamp_s = to_s(packet.header.stamp)
         # 'measured': frame age = transmission stamp - capture stamp of the frame it came from.
         assert frame_age == pytest.approx(stamp_s - capture[-1], abs=0.002), (
             index, packet.sequence, sorted(captures)[-5:])
@@ -151,7 +151,7 @@ def test_broadcast_loss_hits_every_receiver_alike(graph):
     def keep(robot_id):
         def on_packet(msg):
             with lock:
-                got[robot_id][msg.sequence] = time_to_s(msg.header.stamp)
+                got[robot_id][msg.sequence] = to_s(msg.header.stamp)
         return on_packet
 
     subscriptions = [graph.node.create_subscription(RfPacket, f'/robot_{i}/rf/packet', keep(i),
@@ -165,7 +165,7 @@ def test_broadcast_loss_hits_every_receiver_alike(graph):
         stamp_s = time.time()
         frames.publish(make_frame(index, stamp_s))
         msg = CommandList(frame_number=index)
-        msg.header.stamp = s_to_time(stamp_s)
+        msg.header.stamp = time_msg_s(stamp_s)
         msg.commands = [PlannerCommand(robot_id=i, command=PlannerCommand.HALT) for i in range(5)]
         commands.publish(msg)
         time.sleep(0.04)

@@ -5,14 +5,12 @@ import numpy as np
 import pytest
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind, Side, Stage
 from roboroos_maps import potential_field
 from roboroos_maps.planner import (
-    CommandKind,
     Planner,
     PlannerConfig,
     RefereeView,
-    Side,
-    Stage,
     keeper_point,
     time_to_kick_zone,
 )

@@ -1,10 +1,11 @@
 """WorldTracker: bad frames (NaN, missing, off-field, out of order) keep the last good data."""
 import math
 
-from roboroos_maps.world import OURS, THEIRS, BallObs, FrameObs, RobotObs, WorldTracker
+from roboroos_common.vocabulary import Team
+from roboroos_maps.world import BallObs, FrameObs, RobotObs, WorldTracker
 
 
-def make_robot(team=OURS, robot_id=1, x_m=0.0, y_m=0.0, heading_rad=0.0, valid=True):
+def make_robot(team=Team.OURS, robot_id=1, x_m=0.0, y_m=0.0, heading_rad=0.0, valid=True):
     return RobotObs(team, robot_id, x_m, y_m, heading_rad, valid)
 
 
@@ -14,7 +15,7 @@ def make_frame(stamp_s, robots=(), ball=None, frame_number=0):
 
 def full_team(x_m=0.0):
     return [make_robot(team, i, x_m=x_m + 0.1 * i, y_m=0.05 * i)
-            for team in (OURS, THEIRS) for i in range(5)]
+            for team in (Team.OURS, Team.THEIRS) for i in range(5)]
 
 
 def test_good_frame_gives_fresh_poses():
@@ -30,7 +31,7 @@ def test_nan_pose_keeps_last_good_with_growing_age_and_names_the_field():
     tracker = WorldTracker()
     tracker.update(make_frame(10.0, full_team()))
     robots = full_team(x_m=0.3)
-    robots[2] = make_robot(OURS, 2, x_m=math.nan)
+    robots[2] = make_robot(Team.OURS, 2, x_m=math.nan)
     result = tracker.update(make_frame(10.04, robots))
     assert any('robots[2] (ours 2).x=nan' in p for p in result.problems)
     assert result.world.ours[2].x_m == 0.2
@@ -42,7 +43,7 @@ def test_missing_robot_and_ball_keep_last_good_and_are_reported_missing():
     tracker = WorldTracker()
     tracker.update(make_frame(10.0, full_team()))
     robots = full_team(x_m=0.3)
-    robots[7] = make_robot(THEIRS, 2, valid=False)
+    robots[7] = make_robot(Team.THEIRS, 2, valid=False)
     result = tracker.update(make_frame(10.08, robots[:9], ball=BallObs(0.5, 0.0, valid=False)))
     assert result.problems == ()
     assert 'robots[7] (theirs 2)' in result.missing
@@ -80,7 +81,7 @@ def test_out_of_order_frame_is_ignored_and_ages_stay_honest():
     assert 'out of order' in late.problems[0] and 'header.stamp=10.040' in late.problems[0]
     assert tracker.last_stamp_s == 10.08
     robots = full_team(x_m=0.4)
-    robots[0] = make_robot(OURS, 0, valid=False)
+    robots[0] = make_robot(Team.OURS, 0, valid=False)
     after = tracker.update(make_frame(10.12, robots, frame_number=4))
     assert after.world.ours[0].x_m == 0.2       # from frame 3, not the late frame 2
     assert math.isclose(after.world.ours[0].age_s, 0.04)

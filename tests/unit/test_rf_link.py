@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind
 from roboroos_maps import rf_codec
-from roboroos_maps.planner import Command, CommandKind
+from roboroos_maps.planner import Command
 from roboroos_maps.rf_link import ChannelConfig, PacketAssembler, RfChannel
 from roboroos_maps.world import make_world
 

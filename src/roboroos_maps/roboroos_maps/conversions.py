@@ -1,17 +1,19 @@
 """roboroos_msgs <-> roboroos_maps core types; the one module of the package that imports both.
 
-Stamps become float seconds (builtin_interfaces/Time sec + nanosec * 1e-9); the field frame and
-its units pass through unchanged.
+Stamps become float seconds through roboroos_common.stamps; the field frame and its units pass
+through unchanged.
 """
 import math
 
 import numpy as np
-from builtin_interfaces.msg import Duration, Time
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Pose
 from nav_msgs.msg import OccupancyGrid
 
-from roboroos_common import field
-from roboroos_maps.planner import Command, CommandKind, Plan, RefereeView, Side, Stage
+from roboroos_common import field, stamps
+from roboroos_common.vocabulary import CommandKind, Side, Stage
+from roboroos_maps.frame_matcher import CommandListIn
+from roboroos_maps.planner import Command, Plan, RefereeView
 from roboroos_maps.rf_link import Packet
 from roboroos_maps.world import BallObs, FrameObs, RobotObs
 from roboroos_msgs.msg import (
@@ -23,29 +25,12 @@ from roboroos_msgs.msg import (
 )
 
 
-def time_to_s(stamp: Time) -> float:
-    """builtin_interfaces/Time -> seconds."""
-    return stamp.sec + stamp.nanosec * 1e-9
-
-
-def s_to_time(seconds: float) -> Time:
-    """Seconds -> builtin_interfaces/Time (rounded to the nanosecond)."""
-    total_ns = int(round(seconds * 1e9))
-    return Time(sec=total_ns // 1_000_000_000, nanosec=total_ns % 1_000_000_000)
-
-
-def s_to_duration(seconds: float) -> Duration:
-    """Seconds (>= 0) -> builtin_interfaces/Duration."""
-    total_ns = max(0, int(round(seconds * 1e9)))
-    return Duration(sec=total_ns // 1_000_000_000, nanosec=total_ns % 1_000_000_000)
-
-
 def frame_from_msg(msg) -> FrameObs:
     """roboroos_msgs/VisionFrame -> FrameObs (no checking: WorldTracker does that)."""
     robots = tuple(RobotObs(int(r.team), int(r.id), float(r.x), float(r.y), float(r.heading),
                             bool(r.valid), float(r.confidence)) for r in msg.robots)
     ball = msg.ball
-    return FrameObs(time_to_s(msg.header.stamp), int(msg.frame_number), robots,
+    return FrameObs(stamps.to_s(msg.header.stamp), int(msg.frame_number), robots,
                     BallObs(float(ball.x), float(ball.y), float(ball.vx), float(ball.vy),
                             bool(ball.valid), float(ball.confidence)))
 
@@ -56,7 +41,7 @@ def referee_from_msg(msg) -> tuple[RefereeView | None, str]:
         return None, f'stage={msg.stage} is not a RefereeState.STAGE_* value'
     if msg.kickoff_side not in {int(s) for s in Side}:
         return None, f'kickoff_side={msg.kickoff_side} is not a RefereeState.SIDE_* value'
-    return RefereeView(int(msg.stage), int(msg.kickoff_side)), ''
+    return RefereeView(Stage(msg.stage), Side(msg.kickoff_side)), ''
 
 
 def command_to_msg(command: Command) -> PlannerCommand:
@@ -100,6 +85,17 @@ def commands_from_msg(msg) -> tuple[tuple[Command, ...], list[str]]:
     return tuple(commands.values()), problems
 
 
+def command_list_from_msg(msg, received_s: float) -> tuple[CommandListIn, list[str]]:
+    """CommandList -> CommandListIn (commands as commands_from_msg), plus its problems.
+
+    Args:
+        received_s: arrival time on the receiver's clock (s).
+    """
+    commands, problems = commands_from_msg(msg)
+    return CommandListIn(int(msg.frame_number), stamps.to_s(msg.header.stamp), commands,
+                         received_s), problems
+
+
 def _command_problem(command: Command) -> str:
     if command.kind == CommandKind.HALT:
         return ''
@@ -141,7 +137,7 @@ def rf_packet_msg(packet: Packet, stamp: Time) -> RfPacket:
     msg.header.frame_id = 'field'
     msg.sequence = int(packet.sequence)
     msg.frame_number = int(packet.frame_number)
-    msg.frame_age = s_to_duration(packet.frame_age_s or 0.0)
+    msg.frame_age = stamps.duration_msg(packet.frame_age_s or 0.0)
     msg.robots = [RobotObservation(team=int(r.team), id=int(r.robot_id), x=float(r.x_m),
                                    y=float(r.y_m), heading=float(r.heading_rad),
                                    confidence=float(r.confidence), valid=bool(r.valid))

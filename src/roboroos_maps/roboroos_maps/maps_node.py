@@ -21,7 +21,7 @@ from roboroos_common.params import declare_config, param, watch_config
 from roboroos_maps import conversions, potential_field
 from roboroos_maps.planner import Planner, PlannerConfig
 from roboroos_maps.potential_field import FieldConfig
-from roboroos_maps.world import WorldTracker
+from roboroos_maps.world import TrackerConfig, WorldTracker
 from roboroos_msgs.msg import CommandList, RefereeState, VisionFrame
 
 _DESCRIPTIONS = {
@@ -69,8 +69,7 @@ def _validate(self) -> list[str]:
     if not (0.01 <= self.field_resolution_m <= field.CELL_LENGTH_M):
         errors.append(f'field_resolution_m={self.field_resolution_m} m must be in '
                       f'[0.01, {field.CELL_LENGTH_M:.4f}]')
-    if not (math.isfinite(self.position_tolerance_m) and self.position_tolerance_m >= 0.0):
-        errors.append(f'position_tolerance_m={self.position_tolerance_m} m must be >= 0')
+    errors += TrackerConfig(self.position_tolerance_m).validate()
     if not self.log_throttle_s > 0.0:
         errors.append(f'log_throttle_s={self.log_throttle_s} s must be > 0')
     return errors
@@ -86,8 +85,9 @@ MapsNodeConfig = dataclasses.make_dataclass(
         ('field_rate_hz', float, param(5.0, 'Rate of /maps/potential_field (Hz)')),
         ('field_resolution_m', float, param(field.CELL_LENGTH_M / 2.0,
                                             'Cell size of /maps/potential_field (m)')),
-        ('position_tolerance_m', float, param(0.05, 'Poses this far off the table are '
-                                                    'accepted as on its edge (m)')),
+        ('position_tolerance_m', float, param(TrackerConfig.position_tolerance_m,
+                                              'Poses this far off the table are accepted as on '
+                                              'its edge (m)')),
         ('log_throttle_s', float, param(2.0, 'Minimum interval of repeated warnings (s)')),
     ],
     frozen=True,
@@ -95,7 +95,8 @@ MapsNodeConfig = dataclasses.make_dataclass(
                'planner_config': lambda self: _pick(self, PlannerConfig),
                'field_config': lambda self: _pick(self, FieldConfig)},
 )
-MapsNodeConfig.__doc__ = 'maps_node parameters: the planner, the field and the node itself.'
+MapsNodeConfig.__doc__ = ('maps_node parameters: the planner, the field and the node itself; the '
+                          'cores\' config dataclasses give the defaults.')
 
 
 class MapsNode(Node):

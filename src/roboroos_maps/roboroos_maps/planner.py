@@ -32,44 +32,14 @@ Decisions, in order, for one frame (all deterministic, no randomness):
 """
 import math
 from dataclasses import dataclass, fields
-from enum import IntEnum
 
 import numpy as np
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind, Side, Stage, Team
 from roboroos_maps import potential_field
 from roboroos_maps.potential_field import FieldConfig
-from roboroos_maps.world import OURS, TrackedRobot, WorldState
-
-
-class CommandKind(IntEnum):
-    """PlannerCommand.command values."""
-
-    HALT = 0
-    KICK = 1
-    GOTO = 2
-    KICKOFF = 3
-
-
-class Stage(IntEnum):
-    """RefereeState.stage values."""
-
-    PRE_GAME = 0
-    HALT = 1
-    PLACEMENT = 2
-    KICKOFF = 3
-    PLAY = 4
-    HALF_TIME = 5
-    FULL_TIME = 6
-
-
-class Side(IntEnum):
-    """RefereeState.kickoff_side values."""
-
-    NONE = 0
-    OURS = 1
-    THEIRS = 2
-
+from roboroos_maps.world import TrackedRobot, WorldState
 
 HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME,
                             Stage.FULL_TIME})
@@ -79,8 +49,8 @@ HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.H
 class RefereeView:
     """What the planner needs of the referee."""
 
-    stage: int
-    kickoff_side: int = Side.NONE
+    stage: Stage
+    kickoff_side: Side = Side.NONE
 
 
 @dataclass(frozen=True)
@@ -212,11 +182,6 @@ class Planner:
         y = self._centres[..., 1]
         return ((x + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M + margin_m)
                 & (np.abs(y) <= field.DEFENCE_AREA_WIDTH_M / 2.0 + margin_m))
-
-    @property
-    def defence_mask(self) -> np.ndarray:
-        """Cells field robots may not be sent to, shape (rows, cols)."""
-        return self._defence.copy()
 
     # ---------------------------------------------------------------- the frame
 
@@ -437,7 +402,7 @@ class Planner:
         """Cell of keeper_point(); if another robot is in it, the nearest free defence cell."""
         x, y = keeper_point(ball_xy, self.config)
         cell = field.world_to_cell(x, y)
-        me = (OURS, field.GOALKEEPER_ID)
+        me = (Team.OURS, field.GOALKEEPER_ID)
         if not (occupied.get((cell.col, cell.row), set()) - {me}):
             return cell.col, cell.row
         distance = np.linalg.norm(self._centres - np.array([x, y]), axis=-1)

@@ -27,11 +27,12 @@ Quantisation: 1 mm in position (+-0.5 mm error), 1.41 deg in heading (+-0.7 deg,
 """
 import math
 import struct
+from dataclasses import replace
 
 from roboroos_common import field
-from roboroos_maps.planner import Command, CommandKind
+from roboroos_common.vocabulary import CommandKind, Team
+from roboroos_maps.planner import Command
 from roboroos_maps.rf_link import Packet, PacketBall, PacketRobot
-from roboroos_maps.world import OURS, THEIRS
 
 SYNC_BYTE = 0xA5
 _HEADER = struct.Struct('<BBBH')
@@ -138,7 +139,7 @@ def decode(data: bytes, capture_stamp_s: float = 0.0) -> Packet:
         x_mm, y_mm, heading = _ROBOT.unpack_from(data, offset)
         offset += _ROBOT.size
         valid = bool(valid_bits >> index & 1)
-        team = OURS if index < field.TEAM_SIZE else THEIRS
+        team = Team.OURS if index < field.TEAM_SIZE else Team.THEIRS
         robots.append(PacketRobot(team, index % field.TEAM_SIZE, x_mm / 1000.0, y_mm / 1000.0,
                                   _heading_rad(heading), valid, 1.0 if valid else 0.0))
     x_mm, y_mm, vx, vy = _BALL.unpack_from(data, offset)
@@ -153,6 +154,16 @@ def decode(data: bytes, capture_stamp_s: float = 0.0) -> Packet:
         commands.append(decode_command(robot_id, code))
     return Packet(sequence, capture_stamp_s, tuple(robots), ball, tuple(commands),
                   frame_age_s=age_ms / 1000.0)
+
+
+def quantize(packet: Packet) -> Packet:
+    """The packet with its poses, ball and commands as this encoding carries them.
+
+    Sequence, frame number, stamps and frame age keep their full precision (the RfPacket topic
+    carries them whole; docs/maps_rf.md, quantize_packet).
+    """
+    decoded = decode(encode(packet))
+    return replace(packet, robots=decoded.robots, ball=decoded.ball, commands=decoded.commands)
 
 
 def link_utilisation(packet_bytes: int, rate_hz: float, bit_rate_bps: float,

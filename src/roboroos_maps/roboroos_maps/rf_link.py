@@ -27,8 +27,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from roboroos_common import field
-from roboroos_maps.planner import Command, CommandKind
-from roboroos_maps.world import OURS, THEIRS, WorldState
+from roboroos_common.vocabulary import CommandKind, Team
+from roboroos_maps.planner import Command
+from roboroos_maps.world import WorldState
 
 FRAME_AGE_MODES = ('measured', 'fixed')
 JITTER_DISTRIBUTIONS = ('gamma', 'normal')
@@ -38,7 +39,7 @@ JITTER_DISTRIBUTIONS = ('gamma', 'normal')
 class PacketRobot:
     """One robot in a packet: field pose (m, rad); valid=False when not seen in this frame."""
 
-    team: int
+    team: Team
     robot_id: int
     x_m: float
     y_m: float
@@ -77,6 +78,23 @@ class Packet:
     frame_number: int = 0
 
 
+@dataclass(frozen=True)
+class FrameAgeConfig:
+    """How the PC estimates the frame age it sends (see PacketAssembler)."""
+
+    frame_age_estimate_mode: str = 'measured'
+    fixed_frame_age_s: float = 0.12
+
+    def validate(self) -> list[str]:
+        errors = []
+        if self.frame_age_estimate_mode not in FRAME_AGE_MODES:
+            errors.append(f'frame_age_estimate_mode={self.frame_age_estimate_mode!r} is not one '
+                          f'of {FRAME_AGE_MODES}')
+        if not (math.isfinite(self.fixed_frame_age_s) and self.fixed_frame_age_s >= 0.0):
+            errors.append(f'fixed_frame_age_s={self.fixed_frame_age_s} s must be finite and >= 0')
+        return errors
+
+
 class PacketAssembler:
     """Numbers packets and fills the PC's frame-age estimate.
 
@@ -85,12 +103,11 @@ class PacketAssembler:
     compute); 'fixed': fixed_frame_age_s whatever happened (the paper's "estimate" as a constant).
     """
 
-    def __init__(self, frame_age_estimate_mode: str = 'measured', fixed_frame_age_s: float = 0.12):
-        if frame_age_estimate_mode not in FRAME_AGE_MODES:
-            raise ValueError(f'frame_age_estimate_mode={frame_age_estimate_mode!r} is not one of '
-                             f'{FRAME_AGE_MODES}')
-        if not (math.isfinite(fixed_frame_age_s) and fixed_frame_age_s >= 0.0):
-            raise ValueError(f'fixed_frame_age_s={fixed_frame_age_s} s must be finite and >= 0')
+    def __init__(self, frame_age_estimate_mode: str = FrameAgeConfig.frame_age_estimate_mode,
+                 fixed_frame_age_s: float = FrameAgeConfig.fixed_frame_age_s):
+        errors = FrameAgeConfig(frame_age_estimate_mode, fixed_frame_age_s).validate()
+        if errors:
+            raise ValueError('; '.join(errors))
         self.mode = frame_age_estimate_mode
         self.fixed_frame_age_s = fixed_frame_age_s
         self._next_sequence = 0
@@ -106,7 +123,7 @@ class PacketAssembler:
             frame_number: camera frame index of that frame (copied into the packet).
         """
         robots = []
-        for team, tracked in ((OURS, world.ours), (THEIRS, world.theirs)):
+        for team, tracked in ((Team.OURS, world.ours), (Team.THEIRS, world.theirs)):
             for robot_id in range(field.TEAM_SIZE):
                 robot = tracked[robot_id] if robot_id < len(tracked) else None
                 if robot is None:

@@ -1,21 +1,25 @@
 """rf_node: the PC's FM transmitter and the five robot receivers (paper section 2.4).
 
 Subscribes /vision/frame and /maps/commands. Each command list (one per frame) becomes one packet
-built from the vision frame it was planned from (matched by frame_number; the latest frame when
-that one is gone) and the commands. The channel (rf_link.RfChannel) draws its delay and its
-losses; after the delay the packet is published to each receiver that got it on
-/robot_<id>/rf/packet (RfPacket, header.stamp = transmission time, frame_age = the PC's estimate,
-frame_number = the camera frame index of the command list's vision frame).
+built from the vision frame it was planned from and the commands; frame_matcher.FrameMatcher
+pairs them (by frame_number; the latest frame when that one is gone). The channel
+(rf_link.RfChannel) draws its delay and its losses; after the delay the packet is published to
+each receiver that got it on /robot_<id>/rf/packet (RfPacket, header.stamp = transmission time,
+frame_age = the PC's estimate, frame_number = the camera frame index of the command list's vision
+frame).
+
+The vision frames go through this node's own world.WorldTracker: rf_node and maps_node are
+separate processes and a CommandList carries no poses, so each tracks /vision/frame itself (the
+same input and the same rules give both the same world; a single-process driver can feed one
+tracker's worlds to the planner and the matcher alike).
 
 Timing: the injected delay is measured from the moment the command list arrives here (the PC
 hands it to its serial port). Deliveries wait in a heap served by one plain thread sleeping to
 absolute time.monotonic() deadlines (no fast rclpy timer); its lateness (actual - due) is
 measured for every delivery and logged every accuracy_report_s.
 """
-import collections
 import dataclasses
 import heapq
-import math
 import sys
 import threading
 import time
@@ -23,36 +27,47 @@ import time
 import numpy as np
 from rclpy.node import Node
 
-from roboroos_common import field, topics
+from roboroos_common import field, stamps, topics
 from roboroos_common.node_main import run_node
 from roboroos_common.params import declare_config, param
 from roboroos_maps import conversions, rf_codec
-from roboroos_maps.rf_link import FRAME_AGE_MODES, ChannelConfig, PacketAssembler, RfChannel
-from roboroos_maps.world import WorldState, WorldTracker
+from roboroos_maps.frame_matcher import FrameMatcher, Match, MatcherConfig
+from roboroos_maps.rf_link import ChannelConfig, FrameAgeConfig, PacketAssembler, RfChannel
+from roboroos_maps.world import TrackerConfig, WorldTracker
 from roboroos_msgs.msg import CommandList, RfPacket, VisionFrame
+
+_CHANNEL = ChannelConfig()
+_FRAME_AGE = FrameAgeConfig()
 
 
 @dataclasses.dataclass(frozen=True)
 class RfNodeConfig:
-    """rf_node parameters."""
+    """rf_node parameters; the cores' config dataclasses give the defaults."""
 
-    delay_mean_s: float = param(0.08, 'Mean injected link delay, command list in to packet '
-                                      'out (s)')
-    delay_jitter_s: float = param(0.01, 'Standard deviation of the link delay (s)')
-    jitter_distribution: str = param('gamma', "Delay distribution: 'gamma' or 'normal' "
-                                              '(truncated at 0)')
-    broadcast_loss_ratio: float = param(0.0, 'Probability a packet is lost for every receiver')
-    receiver_loss_ratio: float = param(0.0, 'Probability one receiver misses a packet, '
-                                            'independently of the others')
-    in_order: bool = param(True, 'A packet never arrives before the previous one')
-    seed: int = param(0, 'Seed of the channel random generator')
-    frame_age_estimate_mode: str = param('measured', "'measured': transmission - capture stamp;"
-                                                     " 'fixed': fixed_frame_age_s")
-    fixed_frame_age_s: float = param(0.12, "Frame age sent in 'fixed' mode (s)")
+    delay_mean_s: float = param(_CHANNEL.delay_mean_s, 'Mean injected link delay, command list '
+                                                       'in to packet out (s)')
+    delay_jitter_s: float = param(_CHANNEL.delay_jitter_s,
+                                  'Standard deviation of the link delay (s)')
+    jitter_distribution: str = param(_CHANNEL.jitter_distribution,
+                                     "Delay distribution: 'gamma' or 'normal' (truncated at 0)")
+    broadcast_loss_ratio: float = param(_CHANNEL.broadcast_loss_ratio,
+                                        'Probability a packet is lost for every receiver')
+    receiver_loss_ratio: float = param(_CHANNEL.receiver_loss_ratio,
+                                       'Probability one receiver misses a packet, '
+                                       'independently of the others')
+    in_order: bool = param(_CHANNEL.in_order, 'A packet never arrives before the previous one')
+    seed: int = param(_CHANNEL.seed, 'Seed of the channel random generator')
+    frame_age_estimate_mode: str = param(_FRAME_AGE.frame_age_estimate_mode,
+                                         "'measured': transmission - capture stamp; "
+                                         "'fixed': fixed_frame_age_s")
+    fixed_frame_age_s: float = param(_FRAME_AGE.fixed_frame_age_s,
+                                     "Frame age sent in 'fixed' mode (s)")
     quantize_packet: bool = param(True, 'Send poses and commands as the 74-byte binary '
                                         'encoding carries them (1 mm, 1.4 deg)')
-    position_tolerance_m: float = param(0.05, 'Poses this far off the table are accepted (m)')
-    frame_buffer: int = param(16, 'Vision frames kept to match command lists by frame_number')
+    position_tolerance_m: float = param(TrackerConfig.position_tolerance_m,
+                                        'Poses this far off the table are accepted (m)')
+    frame_buffer: int = param(MatcherConfig.frame_buffer,
+                              'Vision frames kept to match command lists by frame_number')
     accuracy_report_s: float = param(10.0, 'Interval of the delivery timing report (s)')
     log_throttle_s: float = param(2.0, 'Minimum interval of repeated warnings (s)')
 
@@ -62,14 +77,11 @@ class RfNodeConfig:
                              field.TEAM_SIZE, self.in_order, self.seed)
 
     def validate(self) -> list[str]:
-        errors = self.channel_config().validate()
-        if self.frame_age_estimate_mode not in FRAME_AGE_MODES:
-            errors.append(f'frame_age_estimate_mode={self.frame_age_estimate_mode!r} is not one '
-                          f'of {FRAME_AGE_MODES}')
-        if not (math.isfinite(self.fixed_frame_age_s) and self.fixed_frame_age_s >= 0.0):
-            errors.append(f'fixed_frame_age_s={self.fixed_frame_age_s} s must be >= 0')
-        if self.frame_buffer < 1:
-            errors.append(f'frame_buffer={self.frame_buffer} must be >= 1')
+        errors = (self.channel_config().validate()
+                  + FrameAgeConfig(self.frame_age_estimate_mode,
+                                   self.fixed_frame_age_s).validate()
+                  + TrackerConfig(self.position_tolerance_m).validate()
+                  + MatcherConfig(self.frame_buffer).validate())
         for name in ('accuracy_report_s', 'log_throttle_s'):
             if not getattr(self, name) > 0.0:
                 errors.append(f'{name}={getattr(self, name)} s must be > 0')
@@ -86,10 +98,7 @@ class RfNode(Node):
         self.assembler = PacketAssembler(self.config.frame_age_estimate_mode,
                                          self.config.fixed_frame_age_s)
         self.tracker = WorldTracker(self.config.position_tolerance_m)
-        self._frames: collections.OrderedDict[int, WorldState] = collections.OrderedDict()
-        self._parked: dict[int, tuple] = {}
-        self._empty_world = WorldState(0.0, 0, (None,) * field.TEAM_SIZE,
-                                       (None,) * field.TEAM_SIZE, None)
+        self.matcher = FrameMatcher(self.config.frame_buffer)
         self.receiver_pubs = [
             self.create_publisher(RfPacket,
                                   topics.robot_namespace(i) + '/' + topics.RF_PACKET, 10)
@@ -117,66 +126,34 @@ class RfNode(Node):
                 f'/vision/frame {msg.frame_number}: ' + '; '.join(result.problems),
                 throttle_duration_sec=self.config.log_throttle_s)
         if result.world is not None:
-            self._frames[result.world.frame_number] = result.world
-            self._frames.move_to_end(result.world.frame_number)
-            while len(self._frames) > self.config.frame_buffer:
-                self._frames.popitem(last=False)
-        # Command lists that overtook their own vision frame (two DDS paths) wait for it; any
-        # later frame releases them with the newest frame not after theirs.
-        for frame_number in sorted(self._parked):
-            if result.world is None or frame_number > result.world.frame_number:
-                continue
-            parked_msg, commands, send_mono_s = self._parked.pop(frame_number)
-            self._transmit(parked_msg, commands, send_mono_s, self._frame_for(frame_number))
+            for match in self.matcher.add_world(result.world):
+                self._transmit(match)
 
     def on_commands(self, msg: CommandList) -> None:
-        send_mono_s = time.monotonic()
-        commands, problems = conversions.commands_from_msg(msg)
+        command_list, problems = conversions.command_list_from_msg(msg, time.monotonic())
         if problems:
             self.get_logger().warning(f'/maps/commands frame {msg.frame_number}: '
                                       + '; '.join(problems),
                                       throttle_duration_sec=self.config.log_throttle_s)
-        world = self._frames.get(msg.frame_number)
-        newest = next(reversed(self._frames), None)
-        if world is None and newest is not None and msg.frame_number > newest:
-            self._parked[msg.frame_number] = (msg, commands, send_mono_s)
-            while len(self._parked) > self.config.frame_buffer:
-                stale = min(self._parked)
-                old_msg, old_commands, old_send = self._parked.pop(stale)
-                self._transmit(old_msg, old_commands, old_send, self._frame_for(stale))
-            return
-        if world is None:
-            world = self._frame_for(msg.frame_number)
-        self._transmit(msg, commands, send_mono_s, world)
+        for match in self.matcher.add_commands(command_list):
+            self._transmit(match)
 
-    def _frame_for(self, frame_number: int) -> WorldState:
-        """The buffered world of that frame, else the newest one before it, else an empty one."""
-        world = self._frames.get(frame_number)
-        if world is not None:
-            return world
-        earlier = [n for n in self._frames if n <= frame_number]
-        if earlier:
-            chosen = max(earlier)
-        elif self._frames:
-            chosen = next(reversed(self._frames))
-        else:
+    def _transmit(self, match: Match) -> None:
+        command_list = match.command_list
+        if match.world_frame_number is None:
             self.get_logger().warning(
-                f'/maps/commands frame {frame_number}: no vision frame yet, poses sent invalid',
+                f'/maps/commands frame {command_list.frame_number}: no vision frame yet, poses '
+                'sent invalid', throttle_duration_sec=self.config.log_throttle_s)
+        elif not match.exact:
+            self.get_logger().warning(
+                f'/maps/commands frame {command_list.frame_number}: that vision frame is not '
+                f'here; using frame {match.world_frame_number}',
                 throttle_duration_sec=self.config.log_throttle_s)
-            return self._empty_world
-        self.get_logger().warning(
-            f'/maps/commands frame {frame_number}: that vision frame is not here; using frame '
-            f'{chosen}', throttle_duration_sec=self.config.log_throttle_s)
-        return self._frames[chosen]
-
-    def _transmit(self, msg: CommandList, commands, send_mono_s: float,
-                  world: WorldState) -> None:
         # the command list's frame number and stamp, like its capture time: the frame it was
-        # planned from (world is that frame, or the newest before it when it is gone)
-        packet = self.assembler.assemble(world, commands,
-                                         conversions.time_to_s(msg.header.stamp),
-                                         msg.frame_number)
-        transmission = self.channel.transmit(send_mono_s)
+        # planned from (the world is that frame, or the newest before it when it is gone)
+        packet = self.assembler.assemble(match.world, command_list.commands,
+                                         command_list.capture_stamp_s, command_list.frame_number)
+        transmission = self.channel.transmit(command_list.received_s)
         self.sent += 1
         if transmission.broadcast_lost:
             self.lost_broadcast += 1
@@ -214,14 +191,11 @@ class RfNode(Node):
                                         throttle_duration_sec=self.config.log_throttle_s)
 
     def _publish(self, packet, receivers) -> None:
-        now = self.get_clock().now()
-        now_s = now.nanoseconds * 1e-9
-        stamped = self.assembler.stamp(packet, now_s)
+        now_ns = self.get_clock().now().nanoseconds
+        stamped = self.assembler.stamp(packet, now_ns * 1e-9)
         if self.config.quantize_packet:
-            decoded = rf_codec.decode(rf_codec.encode(stamped))
-            stamped = dataclasses.replace(stamped, robots=decoded.robots, ball=decoded.ball,
-                                          commands=decoded.commands)
-        msg = conversions.rf_packet_msg(stamped, now.to_msg())
+            stamped = rf_codec.quantize(stamped)
+        msg = conversions.rf_packet_msg(stamped, stamps.time_msg(now_ns))
         for receiver in receivers:
             self.receiver_pubs[receiver].publish(msg)
             self.delivered[receiver] += 1

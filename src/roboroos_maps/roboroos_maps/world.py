@@ -14,14 +14,14 @@ import math
 from dataclasses import dataclass
 
 from roboroos_common import field
+from roboroos_common.vocabulary import Team
 
-OURS = 0     # RobotObservation.TEAM_OURS
-THEIRS = 1   # RobotObservation.TEAM_THEIRS
+_TEAM_VALUES = frozenset(int(team) for team in Team)
 
 
 @dataclass(frozen=True)
 class RobotObs:
-    """One robot as a vision frame reports it (not yet checked)."""
+    """One robot as a vision frame reports it (not yet checked: team may be no Team value)."""
 
     team: int
     robot_id: int
@@ -58,7 +58,7 @@ class FrameObs:
 class TrackedRobot:
     """Last good pose of one robot; age_s = newest frame stamp - stamp of this pose (s)."""
 
-    team: int
+    team: Team
     robot_id: int
     x_m: float
     y_m: float
@@ -120,7 +120,8 @@ def make_world(ours=(), theirs=(), ball=None, stamp_s: float = 0.0,
     if ball is not None:
         vx, vy = (ball[2], ball[3]) if len(ball) >= 4 else (0.0, 0.0)
         tracked_ball = TrackedBall(float(ball[0]), float(ball[1]), float(vx), float(vy), 0.0)
-    return WorldState(stamp_s, frame_number, team(ours, OURS), team(theirs, THEIRS), tracked_ball)
+    return WorldState(stamp_s, frame_number, team(ours, Team.OURS), team(theirs, Team.THEIRS),
+                      tracked_ball)
 
 
 def robot_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
@@ -140,10 +141,22 @@ def ball_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
             and abs(x_m) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M)
 
 
+@dataclass(frozen=True)
+class TrackerConfig:
+    """WorldTracker settings: the default of every node that tracks /vision/frame."""
+
+    position_tolerance_m: float = 0.05   # poses this far off the table are accepted (m)
+
+    def validate(self) -> list[str]:
+        if not (math.isfinite(self.position_tolerance_m) and self.position_tolerance_m >= 0.0):
+            return [f'position_tolerance_m={self.position_tolerance_m} m must be >= 0']
+        return []
+
+
 class WorldTracker:
     """Keeps the last good observation of the 10 robots and the ball across vision frames."""
 
-    def __init__(self, position_tolerance_m: float = 0.05):
+    def __init__(self, position_tolerance_m: float = TrackerConfig.position_tolerance_m):
         self._tolerance_m = position_tolerance_m
         self._last_stamp_s: float | None = None
         # (team, id) -> (RobotObs, stamp_s of that observation)
@@ -169,14 +182,14 @@ class WorldTracker:
         seen: set[tuple[int, int]] = set()
         for index, robot in enumerate(frame.robots):
             label = f'robots[{index}]'
-            if robot.team not in (OURS, THEIRS):
+            if robot.team not in _TEAM_VALUES:
                 problems.append(f'{label}.team={robot.team} is not 0 (ours) or 1 (theirs)')
                 continue
             if not 0 <= robot.robot_id < field.TEAM_SIZE:
                 problems.append(f'{label}.id={robot.robot_id} is outside 0..{field.TEAM_SIZE - 1}')
                 continue
-            key = (robot.team, robot.robot_id)
-            name = f'{label} ({_team_name(robot.team)} {robot.robot_id})'
+            key = (Team(robot.team), robot.robot_id)
+            name = f'{label} ({_team_name(key[0])} {robot.robot_id})'
             if key in seen:
                 problems.append(f'{name}: duplicate of an earlier entry, ignored')
                 continue
@@ -189,7 +202,7 @@ class WorldTracker:
                 problems.append(f'{name}.{bad}')
                 continue
             self._robots[key] = (robot, frame.stamp_s)
-        for team in (OURS, THEIRS):
+        for team in Team:
             for robot_id in range(field.TEAM_SIZE):
                 if (team, robot_id) not in seen:
                     missing.append(f'{_team_name(team)} {robot_id} (not listed)')
@@ -207,7 +220,7 @@ class WorldTracker:
 
     def _snapshot(self, frame: FrameObs) -> WorldState:
         teams = []
-        for team in (OURS, THEIRS):
+        for team in Team:
             robots = []
             for robot_id in range(field.TEAM_SIZE):
                 entry = self._robots.get((team, robot_id))
@@ -227,8 +240,8 @@ class WorldTracker:
         return WorldState(frame.stamp_s, frame.frame_number, teams[0], teams[1], tracked_ball)
 
 
-def _team_name(team: int) -> str:
-    return 'ours' if team == OURS else 'theirs'
+def _team_name(team: Team) -> str:
+    return team.name.lower()
 
 
 def _robot_problem(robot: RobotObs, tolerance_m: float) -> str:
