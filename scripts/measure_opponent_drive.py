@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Measure how PWM maps to settled speed and turn rate in roboroos_sim.world (no ROS).
 
-The numbers behind roboroos_sim.opponents.FIELD_DRIVE / KEEPER_DRIVE (the controller's
-feed-forward). Each row holds one PWM on an open plane for SETTLE_S and prints the body's
+The numbers behind roboroos_sim.drive_model.FIELD_ROBOT_RESPONSE / GOALKEEPER_RESPONSE (the
+opponents' feed-forward). Each row holds one PWM on an open plane for SETTLE_S and prints the body's
 speed (both wheels at +pwm) and turn rate (left -pwm, right +pwm), for a field robot (their 1)
-and the goalkeeper (their 0), next to what the DriveModel predicts.
+and the goalkeeper (their 0), next to what the SettledResponse predicts.
 
 Run from anywhere: .venv/bin/python scripts/measure_opponent_drive.py
 """
@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from roboroos_sim import world
-from roboroos_sim.opponents import drive_model
+from roboroos_sim.opponents import settled_response
 
 SETTLE_S = 4.0      # the field robot's speed time constant is ~0.6 s
 STEP_S = 0.001
@@ -48,7 +48,7 @@ def main() -> int:
     for pwm in PWMS:
         cells = []
         for robot_id in (1, 0):
-            model = drive_model(robot_id)
+            model = settled_response(robot_id)
             speed, _ = settle(sim, robot_id, pwm, pwm)
             _, turn = settle(sim, robot_id, -pwm, pwm)
             cells.append(f'{speed:.3f} ({model.settled_speed_mps(pwm):.3f})')

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_sim.opponents import (
     ChaserStrategy,
     ControllerConfig,
@@ -21,20 +22,10 @@ from roboroos_sim.opponents import (
     Target,
     UnknownStrategyError,
     WanderStrategy,
-    WheelPwm,
-    drive_model,
     make_strategy,
+    settled_response,
 )
-from roboroos_sim.referee import (
-    TEAM_OURS,
-    TEAM_THEIRS,
-    BallState,
-    RefereeState,
-    RobotPose,
-    Side,
-    Stage,
-    WorldState,
-)
+from roboroos_sim.referee import RefereeState, WorldState
 
 DT_S = 0.01
 LAG_S = 0.05
@@ -42,12 +33,12 @@ HALF_L = field.FIELD_LENGTH_M / 2.0
 HALF_W = field.FIELD_WIDTH_M / 2.0
 
 
-def make_pose(robot_id, x_m, y_m, heading_rad=math.pi, team=TEAM_THEIRS):
+def make_pose(robot_id, x_m, y_m, heading_rad=math.pi, team=Team.THEIRS):
     return RobotPose(team, robot_id, x_m, y_m, heading_rad)
 
 
 def settled_speed_mps(robot_id, pwm):
-    return drive_model(robot_id).settled_speed_mps(pwm)
+    return settled_response(robot_id).settled_speed_mps(pwm)
 
 
 class KinematicField:
@@ -66,7 +57,7 @@ class KinematicField:
     def apply(self, commands, dt_s=DT_S):
         gain = dt_s / (LAG_S + dt_s)
         for robot_id, pwm in commands.items():
-            model = drive_model(robot_id)
+            model = settled_response(robot_id)
             v_now, omega_now = self.wheels[robot_id]
             v_settled = model.settled_speed_mps((pwm.left + pwm.right) / 2.0)
             omega_settled = model.settled_turn_radps((pwm.right - pwm.left) / 2.0, v_now)
@@ -115,7 +106,7 @@ def make_team(name, **changes):
 @pytest.mark.parametrize('goal', [(0.5, 0.3, 0.0), (-0.4, -0.2, math.pi / 2.0),
                                   (0.0, 0.0, -math.pi)])
 def test_controller_reaches_pose_and_stops(goal):
-    controller = DiffDriveController(ControllerConfig(), drive_model(1))
+    controller = DiffDriveController(ControllerConfig(), settled_response(1))
     sim = KinematicField([make_pose(1, 0.0, 0.0, 0.0)])
     sim.poses[1] = make_pose(1, 0.0, -0.3, 0.3)
     target = Target(*goal, speed_mps=1.0)
@@ -128,35 +119,21 @@ def test_controller_reaches_pose_and_stops(goal):
 
 
 def test_controller_feed_forward_pwm_matches_cruise_speed():
-    controller = DiffDriveController(ControllerConfig(), drive_model(2))
+    controller = DiffDriveController(ControllerConfig(), settled_response(2))
     pose = make_pose(2, 0.0, 0.0, 0.0)
     target = Target(10.0, 0.0, None, 1.0)   # far ahead, straight
     for _ in range(200):
         pwm = controller.step(pose, target, DT_S)
     assert settled_speed_mps(2, pwm.left) == pytest.approx(1.0)
-    deadband = drive_model(2).deadband_ratio
+    deadband = settled_response(2).deadband_ratio
     assert pwm.left == pytest.approx(
         deadband + (1.0 - deadband) / robot_hardware.FIELD_TOP_SPEED_MPS)
     assert pwm.right == pytest.approx(pwm.left)
 
 
-@pytest.mark.parametrize('robot_id', [0, 1])
-def test_feed_forward_inverts_the_drive_model(robot_id):
-    model = drive_model(robot_id)
-    for speed in (-1.5, -0.4, 0.05, 0.5, 2.0):
-        pwm = model.pwm_for(speed, 0.0)
-        assert pwm.left == pwm.right
-        assert model.settled_speed_mps(pwm.left) == pytest.approx(speed)
-    for turn in (-6.0, -1.0, 0.5, 4.0):
-        pwm = model.pwm_for(0.0, turn)
-        differential = (pwm.right - pwm.left) / 2.0
-        assert model.settled_turn_radps(differential) == pytest.approx(turn)
-    assert model.pwm_for(0.0, 0.0) == WheelPwm(0.0, 0.0)
-
-
 def test_controller_ramps_no_faster_than_accel_limit():
     config = ControllerConfig(accel_mps2=3.0)
-    controller = DiffDriveController(config, drive_model(2))
+    controller = DiffDriveController(config, settled_response(2))
     pose = make_pose(2, 0.0, 0.0, 0.0)
     speeds = []
     for _ in range(5):
@@ -166,7 +143,7 @@ def test_controller_ramps_no_faster_than_accel_limit():
 
 
 def test_controller_drives_backwards_to_a_point_behind():
-    controller = DiffDriveController(ControllerConfig(), drive_model(0))
+    controller = DiffDriveController(ControllerConfig(), settled_response(0))
     pose = make_pose(0, 1.2, 0.0, math.pi / 2.0)
     for _ in range(20):
         pwm = controller.step(pose, Target(1.2, -0.2, math.pi / 2.0, 1.0), DT_S)
@@ -383,7 +360,7 @@ def test_no_referee_plays():
 
 def test_our_robots_are_ignored_and_missing_robots_stop():
     team = make_team('chaser')
-    ours = tuple(make_pose(i, -0.5, 0.1 * i, 0.0, team=TEAM_OURS) for i in range(5))
+    ours = tuple(make_pose(i, -0.5, 0.1 * i, 0.0, team=Team.OURS) for i in range(5))
     poses = [p for p in spread_poses() if p.robot_id != 3]
     world = WorldState(0.0, tuple(poses) + ours, BallState(0.0, 0.0))
     commands = team.step(world, None, DT_S)

@@ -27,6 +27,10 @@ wheels, is traction-limited at 8.1 m/s^2: mu = 8.1 / g. A field robot's wheel lo
 makes it traction-limited at 3.6 m/s^2 net of skid drag: mu g f - mu_s g (1 - f) = 3.6. Motors stall
 at STALL_MARGIN_RATIO times the traction limit (so a robot pushing a wall spins its wheels), and
 their free speed is chosen so that PWM 1.0 settles at the top speed (motor force = skid drag).
+
+The same model read backwards (SettledResponse): the speed and turn rate a PWM settles at, and the
+PWM for a wanted speed and turn rate, the feed-forward of the opponents' controller
+(roboroos_sim.opponents).
 """
 import math
 from dataclasses import dataclass
@@ -155,14 +159,6 @@ def _clamp_pwm(pwm: float) -> float:
     return -1.0 if pwm < -1.0 else (1.0 if pwm > 1.0 else pwm)
 
 
-def motor_torque_nm(spec: RobotSpec, pwm: float, wheel_radps: float) -> float:
-    """Torque of one wheel's motors at the wheel (N m) for a PWM duty and wheel speed."""
-    k, gear = spec.motor_constant_nm_per_a, spec.gear_ratio
-    current_a = (_clamp_pwm(pwm) * spec.supply_v - k * gear * wheel_radps) \
-        / spec.winding_resistance_ohm
-    return spec.motors_per_wheel * gear * k * current_a
-
-
 class DriveModel:
     """drive_forces() for one spec with its constants worked out once (the 1 kHz hot path)."""
 
@@ -240,3 +236,70 @@ def drive_forces(spec: RobotSpec, vx_mps: float, vy_mps: float, wz_radps: float,
     """
     return DriveForces(*DriveModel(spec).step(vx_mps, vy_mps, wz_radps, left_radps, right_radps,
                                               left_pwm, right_pwm, dt_s))
+
+
+@dataclass(frozen=True)
+class SettledResponse:
+    """How one robot kind's PWM maps to settled motion, and back (a controller's feed-forward).
+
+    From the motor law above, a common PWM p (both wheels alike) settles where the motors' force
+    2 F_stall (p - v / v_free) balances the skids' constant drag F_drag:
+        v = v_top (p - d) / (1 - d),  d = F_drag / (2 F_stall),  v_top = v_free (1 - d);
+    a differential PWM q (right +q, left -q) likewise settles at
+        omega = omega_top (q - d_t) / (1 - d_t),
+    d_t the skids' (and the goalkeeper's scrub) torque over the motors' at stall. Driving, the
+    skids' friction points mostly along the path, so a field robot's d_t fades out with speed.
+    The constants of FIELD_ROBOT_RESPONSE and GOALKEEPER_RESPONSE are measured on
+    roboroos_sim.world (scripts/measure_opponent_drive.py, docs/referee_opponents.md);
+    tests/unit/test_drive_model.py checks them against DriveModel's settled motion.
+    """
+
+    top_speed_mps: float
+    deadband_ratio: float
+    top_turn_radps: float
+    turn_deadband_ratio: float
+    turn_deadband_fade_mps: float   # the turn deadband fades out as the robot drives this fast
+
+    def settled_speed_mps(self, pwm: float) -> float:
+        """Linear speed at which a common PWM settles."""
+        if abs(pwm) <= self.deadband_ratio:
+            return 0.0
+        return math.copysign(self.top_speed_mps * (abs(pwm) - self.deadband_ratio)
+                             / (1.0 - self.deadband_ratio), pwm)
+
+    def settled_turn_radps(self, pwm: float, speed_mps: float = 0.0) -> float:
+        """Turn rate at which a differential PWM settles, driving at speed_mps."""
+        deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
+        if abs(pwm) <= deadband:
+            return 0.0
+        return math.copysign(self.top_turn_radps * (abs(pwm) - deadband) / (1.0 - deadband),
+                             pwm)
+
+    def _turn_fade(self, speed_mps: float) -> float:
+        return max(0.0, 1.0 - abs(speed_mps) / self.turn_deadband_fade_mps)
+
+    def pwm_for(self, speed_mps: float, turn_radps: float) -> tuple[float, float]:
+        """(left, right) PWM at which the robot settles at speed_mps and turn_radps.
+
+        The deadbands are faded in over the first 1 cm/s (0.2 rad/s), where the skids' friction
+        is regularised (SKID_SLIP_MPS), so that a zero command is a zero PWM.
+        """
+        common = (self.deadband_ratio * max(-1.0, min(1.0, speed_mps / 0.01))
+                  + (1.0 - self.deadband_ratio) * speed_mps / self.top_speed_mps)
+        turn_deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
+        differential = (turn_deadband * max(-1.0, min(1.0, turn_radps / 0.2))
+                        + (1.0 - turn_deadband) * turn_radps / self.top_turn_radps)
+        return (max(-1.0, min(1.0, common - differential)),
+                max(-1.0, min(1.0, common + differential)))
+
+
+# Measured with scripts/measure_opponent_drive.py on roboroos_sim.world (4 s settles): field
+# robot 0.444 m/s at PWM 0.2, 0.813 at 0.3, 3.392 at 1.0; turning 7.68 rad/s at 0.2, 15.02 at 0.3,
+# 66.4 at 1.0. Goalkeeper 2.5 m/s per PWM, no deadband; turning needs PWM 0.5 (the scrub of its
+# extra wheel pair): 4.90 rad/s at 0.6, 9.90 at 0.7, 24.9 at 1.0.
+FIELD_ROBOT_RESPONSE = SettledResponse(
+    top_speed_mps=robot_hardware.FIELD_TOP_SPEED_MPS, deadband_ratio=0.08, top_turn_radps=66.4,
+    turn_deadband_ratio=0.095, turn_deadband_fade_mps=0.3)
+GOALKEEPER_RESPONSE = SettledResponse(
+    top_speed_mps=robot_hardware.GOALKEEPER_TOP_SPEED_MPS, deadband_ratio=0.0,
+    top_turn_radps=24.9, turn_deadband_ratio=0.50, turn_deadband_fade_mps=math.inf)

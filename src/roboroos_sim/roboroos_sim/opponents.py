@@ -22,10 +22,11 @@ the target point and distance d,
 driving backwards when the target is behind (|alpha| > pi/2, with hysteresis), then turning in
 place to the target heading. Wheel speeds v -+ omega b/2 (track b) are scaled to the robot's
 speed limit, rate-limited to accel_mps2 with the measured time step, and converted to PWM by
-feed-forward (DriveModel): with back-EMF a motor settles at a speed linear in PWM above a
-deadband d that balances the constant drag, PWM 1.0 settling at the top speed, so the common
-PWM is d + (1 - d) v / v_top and the differential PWM (turning) likewise with its own measured
-deadband and top turn rate (the keeper's extra wheels scrub: it needs PWM 0.5 to turn at all).
+feed-forward: the simulator's motor model read backwards (roboroos_sim.drive_model.SettledResponse).
+With back-EMF a motor settles at a speed linear in PWM above a deadband d that balances the
+constant drag, PWM 1.0 settling at the top speed, so the common PWM is d + (1 - d) v / v_top and
+the differential PWM (turning) likewise with its own deadband and top turn rate (the keeper's
+extra wheels scrub: it needs PWM 0.5 to turn at all).
 """
 import itertools
 import math
@@ -34,7 +35,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field, robot_hardware
-from roboroos_sim.referee import TEAM_THEIRS, RefereeState, RobotPose, Side, Stage, WorldState
+from roboroos_common.vocabulary import RobotPose, Side, Stage, Team
+from roboroos_sim import drive_model
+from roboroos_sim.referee import RefereeState, WorldState
 
 STRATEGIES = ('static', 'wander', 'chaser')
 STOP_STAGES = (Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME, Stage.FULL_TIME)
@@ -96,76 +99,16 @@ class ControllerConfig:
         return errors
 
 
-@dataclass(frozen=True)
-class DriveModel:
-    """How one robot kind's PWM maps to settled motion (the feed-forward's inverse model).
-
-    Common PWM p (both wheels alike) settles at v = v_top (p - d) / (1 - d) above the deadband d
-    that balances the constant drag; differential PWM q (right = +q, left = -q) settles at
-    omega = omega_top (q - d_turn) / (1 - d_turn). Measured on roboroos_sim.world
-    (scripts/measure_opponent_drive.py, docs/referee_opponents.md).
-    """
-
-    top_speed_mps: float
-    deadband_ratio: float
-    top_turn_radps: float
-    turn_deadband_ratio: float
-    turn_deadband_fade_mps: float   # the turn deadband fades out as the robot drives this fast
-
-    def settled_speed_mps(self, pwm: float) -> float:
-        """Linear speed at which a common PWM settles (the model the feed-forward inverts)."""
-        if abs(pwm) <= self.deadband_ratio:
-            return 0.0
-        return math.copysign(self.top_speed_mps * (abs(pwm) - self.deadband_ratio)
-                             / (1.0 - self.deadband_ratio), pwm)
-
-    def settled_turn_radps(self, pwm: float, speed_mps: float = 0.0) -> float:
-        """Turn rate at which a differential PWM settles, driving at speed_mps."""
-        deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
-        if abs(pwm) <= deadband:
-            return 0.0
-        return math.copysign(self.top_turn_radps * (abs(pwm) - deadband) / (1.0 - deadband),
-                             pwm)
-
-    def _turn_fade(self, speed_mps: float) -> float:
-        return max(0.0, 1.0 - abs(speed_mps) / self.turn_deadband_fade_mps)
-
-    def pwm_for(self, speed_mps: float, turn_radps: float) -> WheelPwm:
-        """PWM at which the robot settles at speed_mps and turn_radps (the inverse model).
-
-        The deadbands are faded in over the first 1 cm/s (0.2 rad/s), where the simulator's
-        friction is regularised, so that a zero command is a zero PWM.
-        """
-        common = (self.deadband_ratio * max(-1.0, min(1.0, speed_mps / 0.01))
-                  + (1.0 - self.deadband_ratio) * speed_mps / self.top_speed_mps)
-        turn_deadband = self.turn_deadband_ratio * self._turn_fade(speed_mps)
-        differential = (turn_deadband * max(-1.0, min(1.0, turn_radps / 0.2))
-                        + (1.0 - turn_deadband) * turn_radps / self.top_turn_radps)
-        return WheelPwm(max(-1.0, min(1.0, common - differential)),
-                        max(-1.0, min(1.0, common + differential)))
-
-
-# Measured with scripts/measure_opponent_drive.py on roboroos_sim.world (4 s settles): field
-# robot 0.444 m/s at PWM 0.2, 0.813 at 0.3, 3.392 at 1.0; turning 7.68 rad/s at 0.2, 15.02 at 0.3,
-# 66.4 at 1.0. Keeper 2.5 m/s per PWM, no deadband; turning needs PWM 0.5 (the scrub of its
-# extra wheel pair): 4.90 rad/s at 0.6, 9.90 at 0.7, 24.9 at 1.0.
-FIELD_DRIVE = DriveModel(top_speed_mps=robot_hardware.FIELD_TOP_SPEED_MPS, deadband_ratio=0.08,
-                         top_turn_radps=66.4, turn_deadband_ratio=0.095,
-                         turn_deadband_fade_mps=0.3)
-KEEPER_DRIVE = DriveModel(top_speed_mps=robot_hardware.GOALKEEPER_TOP_SPEED_MPS,
-                          deadband_ratio=0.0, top_turn_radps=24.9, turn_deadband_ratio=0.50,
-                          turn_deadband_fade_mps=math.inf)
-
-
-def drive_model(robot_id: int) -> DriveModel:
-    """The drive model of one of their robots (0 is the four-motor goalkeeper)."""
-    return KEEPER_DRIVE if robot_id == field.GOALKEEPER_ID else FIELD_DRIVE
+def settled_response(robot_id: int) -> drive_model.SettledResponse:
+    """The motor model's settled response of one of their robots (0 is the goalkeeper)."""
+    return (drive_model.GOALKEEPER_RESPONSE if robot_id == field.GOALKEEPER_ID
+            else drive_model.FIELD_ROBOT_RESPONSE)
 
 
 class DiffDriveController:
     """Pose error -> wheel PWM for one robot; keeps its last wheel speeds for the rate limit."""
 
-    def __init__(self, config: ControllerConfig, model: DriveModel,
+    def __init__(self, config: ControllerConfig, model: drive_model.SettledResponse,
                  track_m: float = robot_hardware.WHEEL_TRACK_M):
         self.config = config
         self.model = model
@@ -232,7 +175,7 @@ class DiffDriveController:
                        for last, want in zip(self._wheels_mps, wanted, strict=True))
         self._wheels_mps = ramped
         left, right = ramped
-        return self.model.pwm_for((left + right) / 2.0, (right - left) / self.track_m)
+        return WheelPwm(*self.model.pwm_for((left + right) / 2.0, (right - left) / self.track_m))
 
 
 def avoid_point(pose: RobotPose, target: Target, point_xy: tuple[float, float],
@@ -374,7 +317,7 @@ class WanderStrategy(Strategy):
     def decide(self, world: WorldState) -> dict[int, Target | None]:
         targets = {}
         for robot_id in range(field.TEAM_SIZE):
-            pose = world.robot(TEAM_THEIRS, robot_id)
+            pose = world.robot(Team.THEIRS, robot_id)
             if pose is None:
                 targets[robot_id] = None
                 continue
@@ -410,7 +353,7 @@ class ChaserStrategy(Strategy):
     def _choose_attacker(self, world: WorldState, ball_xy) -> int | None:
         distances = {}
         for robot_id in range(field.TEAM_SIZE):
-            pose = world.robot(TEAM_THEIRS, robot_id)
+            pose = world.robot(Team.THEIRS, robot_id)
             if robot_id != field.GOALKEEPER_ID and pose is not None:
                 distances[robot_id] = math.hypot(pose.x_m - ball_xy[0], pose.y_m - ball_xy[1])
         if not distances:
@@ -526,12 +469,12 @@ class ChaserStrategy(Strategy):
         self.attacker_id = self._choose_attacker(world, ball_xy)
         targets: dict[int, Target | None] = {field.GOALKEEPER_ID: self.keeper_target(world)}
         if self.attacker_id is not None:
-            pose = world.robot(TEAM_THEIRS, self.attacker_id)
+            pose = world.robot(Team.THEIRS, self.attacker_id)
             obstacles = tuple((r.x_m, r.y_m) for r in world.robots
-                              if (r.team, r.robot_id) != (TEAM_THEIRS, self.attacker_id))
+                              if (r.team, r.robot_id) != (Team.THEIRS, self.attacker_id))
             targets[self.attacker_id] = self.attack_target(pose, ball_xy, obstacles)
         others = [i for i in range(field.TEAM_SIZE)
-                  if i not in targets and world.robot(TEAM_THEIRS, i) is not None]
+                  if i not in targets and world.robot(Team.THEIRS, i) is not None]
         # defender: on the line from their goal centre to the ball, outside the defence area
         gx = HALF_LENGTH_M
         norm = math.hypot(ball_xy[0] - gx, ball_xy[1]) or 1.0
@@ -541,8 +484,8 @@ class ChaserStrategy(Strategy):
         spot = (min(spot[0], HALF_LENGTH_M - field.DEFENCE_AREA_DEPTH_M - 0.1), spot[1])
         if others:
             defender = min(others, key=lambda i: (math.hypot(
-                world.robot(TEAM_THEIRS, i).x_m - spot[0],
-                world.robot(TEAM_THEIRS, i).y_m - spot[1]), i))
+                world.robot(Team.THEIRS, i).x_m - spot[0],
+                world.robot(Team.THEIRS, i).y_m - spot[1]), i))
             facing = math.atan2(ball_xy[1] - spot[1], ball_xy[0] - spot[0])
             targets[defender] = Target(spot[0], spot[1], facing, cfg.support_speed_mps)
             others.remove(defender)
@@ -553,7 +496,7 @@ class ChaserStrategy(Strategy):
             targets[robot_id] = Target(x, y, math.pi, cfg.support_speed_mps)
         for robot_id, target in targets.items():
             if robot_id != self.attacker_id and target is not None:
-                targets[robot_id] = avoid_point(world.robot(TEAM_THEIRS, robot_id), target,
+                targets[robot_id] = avoid_point(world.robot(Team.THEIRS, robot_id), target,
                                                 ball_xy, cfg.ball_clearance_m)
         return targets
 
@@ -566,7 +509,7 @@ class ChaserStrategy(Strategy):
         for order in itertools.permutations(range(len(homes)), count):
             cost = 0.0
             for robot_id, home in zip(robot_ids, order, strict=False):
-                pose = world.robot(TEAM_THEIRS, robot_id)
+                pose = world.robot(Team.THEIRS, robot_id)
                 cost += math.hypot(pose.x_m - homes[home][0], pose.y_m - homes[home][1])
             if cost < best_cost - 1e-9:
                 best_cost = cost
@@ -622,7 +565,7 @@ class OpponentTeam:
         self.robot_clearance_m = robot_clearance_m
         self.strategy = strategy
         self.controllers = {
-            i: DiffDriveController(controller_config, drive_model(i))
+            i: DiffDriveController(controller_config, settled_response(i))
             for i in range(field.TEAM_SIZE)}
         self.last_targets: dict[int, Target | None] = {}
 
@@ -643,7 +586,7 @@ class OpponentTeam:
         self.last_targets = targets
         commands = {}
         for robot_id, controller in self.controllers.items():
-            pose = world.robot(TEAM_THEIRS, robot_id)
+            pose = world.robot(Team.THEIRS, robot_id)
             target = targets.get(robot_id)
             if pose is not None and target is not None:
                 target = avoid_robots(world, pose, target, self.robot_clearance_m)
