@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Kicking study (issue 8, item 2; paper sections 3.2.2 and 4.2) on the real graph.
+"""Kicking study (paper sections 3.2.2 and 4.2; docs/results.md) on the real graph.
 
 Starts the graph (sim with 100 Hz ground truth so the touch is seen, camera, vision, RF at the
-match's latency, one robot node) per variant and runs eval_scenarios.kicking_suite: kicks at
+match's latency, one robot node) per variant and runs scenarios.kicking_suite: kicks at
 their goal's centre from seeded start poses with the ball at rest, rolling toward the robot and
 rolling across the kick line, the robot starting far off, at the kick point aligned or
 misaligned, or on the line of a ball rolling at it. Prints success rate and kick-direction
@@ -19,10 +19,11 @@ import math
 import sys
 from pathlib import Path
 
-from roboroos_bringup import eval_report
-from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
-from roboroos_bringup.eval_runs import ME, run_kick
-from roboroos_bringup.eval_scenarios import KICK_CASES, kicking_suite
+from roboroos_eval import plots, tables
+from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.runs import ME, run_kick
+from roboroos_eval.scenarios import KICK_CASES, kicking_suite
+from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 CASE_NAMES = {0: 'none', 1: '1 kick', 2: '2 align', 3: '3 wait', 4: '4 navigate'}
@@ -33,9 +34,9 @@ def summarise(label: str, variant: str, results) -> list:
     errors = [abs(r.error_deg) for r in results if r.kicked]
     within = sum(e <= 10.0 for e in errors)
     return [variant, label, len(results), sum(r.kicked for r in results) / max(len(results), 1),
-            eval_report.quantile(errors, 50), eval_report.quantile(errors, 95),
+            tables.quantile(errors, 50), tables.quantile(errors, 95),
             max(errors) if errors else math.nan, within / max(len(errors), 1),
-            eval_report.quantile([r.time_s for r in results if r.kicked], 50)]
+            tables.quantile([r.time_s for r in results if r.kicked], 50)]
 
 
 def main() -> int:
@@ -43,8 +44,8 @@ def main() -> int:
     parser.add_argument('--trials', type=int, default=5,
                         help='kicks per start (ball motion x start pose, six starts)')
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
-                        choices=list(eval_report.VARIANTS))
+    parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
+                        choices=list(VARIANTS))
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_kicking')
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -53,7 +54,7 @@ def main() -> int:
     try:
         for variant in args.variants:
             print(f'{variant}: {len(trials)} kicks, seed {args.seed}', flush=True)
-            options = GraphOptions(robot_params=eval_report.VARIANTS[variant],
+            options = GraphOptions(robot_params=VARIANTS[variant],
                                    sim_params={'ground_truth_rate_hz': TRUTH_RATE_HZ})
             results = []
             with EvalGraph(options, args.out / 'logs' / variant) as graph:
@@ -83,19 +84,19 @@ def main() -> int:
     headers = ['variant', '{}', 'kicks', 'success', '|error| median deg', '|error| p95 deg',
                '|error| max deg', 'within 10 deg', 'time median s']
     print()
-    print(eval_report.markdown_table([h.format('ball') for h in headers], by_motion))
+    print(tables.markdown_table([h.format('ball') for h in headers], by_motion))
     print()
-    print(eval_report.markdown_table([h.format('first case') for h in headers], by_case))
+    print(tables.markdown_table([h.format('first case') for h in headers], by_case))
     print()
-    print(eval_report.markdown_table(
+    print(tables.markdown_table(
         ['run', 'ball', 'start', 'first case', 'kicked', 'time s', 'error deg',
          'ball speed m/s', 'variant'],
         [[r['name'], r['ball_motion'], r['start_kind'], r['first_case'], r['kicked'], r['time_s'],
           r['error_deg'], r['ball_speed_mps'], r['variant']] for r in per_run]))
-    eval_report.write_results(args.out / 'results.json',
+    tables.write_results(args.out / 'results.json',
                               {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
     if panels:
-        eval_report.plot_trails(args.out / 'figure6_kick.png', panels,
+        plots.plot_trails(args.out / 'figure6_kick.png', panels,
                                 'Figure 6 (paper 4.2): a kick, robot and ball, cases labelled')
         print(f'\ntrail: {args.out / "figure6_kick.png"}')
     return 0

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Latency study (issue 8, item 3; paper section 3.3) on the real graph.
+"""Latency study (paper section 3.3; docs/results.md) on the real graph.
 
 For each variant, path integration off and on, and each RF delay (frame ages from the ~30 ms
 that camera, vision and planning take alone up to ~200 ms), it starts the graph and drives the
-seeded crossings of eval_scenarios.latency_suite, then prints: the frame age the robot applied
+seeded crossings of scenarios.latency_suite, then prints: the frame age the robot applied
 (median), the pose error at the moment of use (compensated pose against the ground truth at
 that instant: position and heading, median and p95), Aligns per run, and twitches (Aligns
 toward the cell already being driven to, RobotStatus.aligns_same_target) per run.
@@ -17,10 +17,11 @@ import statistics
 import sys
 from pathlib import Path
 
-from roboroos_bringup import eval_report
-from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
-from roboroos_bringup.eval_runs import measure_pose_errors, run_navigation
-from roboroos_bringup.eval_scenarios import latency_suite
+from roboroos_eval import tables
+from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.runs import measure_pose_errors, run_navigation
+from roboroos_eval.scenarios import latency_suite
+from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 MATCH_JITTER_S = 0.02    # config/match.yaml; short delays get half their mean (gamma needs > 0)
@@ -28,7 +29,7 @@ MATCH_JITTER_S = 0.02    # config/match.yaml; short delays get half their mean (
 
 def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
     options = GraphOptions(
-        robot_params=dict(eval_report.VARIANTS[variant], path_integration=path_integration),
+        robot_params=dict(VARIANTS[variant], path_integration=path_integration),
         rf_params={'delay_mean_s': delay_s, 'delay_jitter_s': min(MATCH_JITTER_S, delay_s / 2)})
     label = f'{variant}_pi{int(path_integration)}_d{round(delay_s * 1000)}'
     position, heading, ages, results = [], [], [], []
@@ -42,11 +43,11 @@ def run_setting(variant: str, path_integration: bool, delay_s: float, trials, ou
             results.append(result)
     row = [variant, 'on' if path_integration else 'off', round(delay_s * 1000),
            1000 * statistics.median(ages) if ages else math.nan,
-           1000 * eval_report.quantile(position, 50), 1000 * eval_report.quantile(position, 95),
-           eval_report.quantile(heading, 50), eval_report.quantile(heading, 95),
+           1000 * tables.quantile(position, 50), 1000 * tables.quantile(position, 95),
+           tables.quantile(heading, 50), tables.quantile(heading, 95),
            sum(r.reached for r in results), sum(r.aligns for r in results) / len(results),
            sum(r.twitches for r in results) / len(results),
-           eval_report.quantile([r.efficiency for r in results], 50)]
+           tables.quantile([r.efficiency for r in results], 50)]
     print('  ' + ', '.join(str(v) if not isinstance(v, float) else f'{v:.3g}' for v in row),
           flush=True)
     return row
@@ -58,8 +59,8 @@ def main() -> int:
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--delays-ms', type=float, nargs='+', default=[5, 30, 70, 110, 150, 175],
                         help='RF delays (ms); the match default is 70')
-    parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
-                        choices=list(eval_report.VARIANTS))
+    parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
+                        choices=list(VARIANTS))
     parser.add_argument('--path-integration', nargs='+', default=['off', 'on'],
                         choices=['off', 'on'])
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_latency')
@@ -83,8 +84,8 @@ def main() -> int:
                'heading error p95 deg', 'reached', 'aligns/run', 'twitches/run',
                'efficiency median']
     print()
-    print(eval_report.markdown_table(headers, rows))
-    eval_report.write_results(args.out / 'results.json', {'seed': args.seed, 'trials': args.trials,
+    print(tables.markdown_table(headers, rows))
+    tables.write_results(args.out / 'results.json', {'seed': args.seed, 'trials': args.trials,
                                                           'headers': headers, 'rows': rows})
     return 0
 

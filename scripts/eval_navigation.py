@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
-"""Navigation study (issue 8, item 1; paper section 4.1) on the real graph.
+"""Navigation study (paper section 4.1; docs/results.md) on the real graph.
 
 For each variant (paper: Traverse/Align toward the next cell; improved: Curve schema with
 look-ahead, docs/robot.md) it starts the graph (sim, camera, vision, RF at the match's latency,
 one robot node; opponents_node for the moving suite), runs the seeded crossings of
-eval_scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
+scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
 collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (time-optimal
-lower bound / achieved, eval_metrics). Figure 5's trails (one static, one moving crossing, paper
-next to improved) go to <out>/figure5_navigation.png.
+lower bound / achieved, roboroos_eval.metrics). Figure 5's trails (one static, one moving
+crossing, paper next to improved) go to <out>/figure5_navigation.png.
 
     .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1] [--suites static moving]
         [--variants paper improved] [--out out/eval_navigation]
@@ -17,11 +17,13 @@ import json
 import sys
 from pathlib import Path
 
-from roboroos_bringup import eval_report
-from roboroos_bringup.eval_graph import EvalError, EvalGraph, GraphOptions
-from roboroos_bringup.eval_runs import ME, run_navigation
-from roboroos_bringup.eval_scenarios import navigation_suite
 from roboroos_common.field import Cell
+from roboroos_common.vocabulary import Team
+from roboroos_eval import plots, tables
+from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.runs import ME, run_navigation
+from roboroos_eval.scenarios import navigation_suite
+from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'shortest m',
@@ -29,7 +31,7 @@ HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'short
 
 
 def run_variant(variant: str, suite: str, trials, out: Path) -> tuple[list, dict]:
-    options = GraphOptions(robot_params=eval_report.VARIANTS[variant],
+    options = GraphOptions(robot_params=VARIANTS[variant],
                            opponents='wander' if suite == 'moving' else None)
     results, trails = [], {}
     with EvalGraph(options, out / 'logs' / f'{variant}_{suite}') as graph:
@@ -45,7 +47,7 @@ def run_variant(variant: str, suite: str, trials, out: Path) -> tuple[list, dict
                 'trail': [(s.x_m, s.y_m) for s in recording.robots.get(ME, [])],
                 'obstacles': [[(s.x_m, s.y_m) for s in samples]
                               for key, samples in recording.robots.items()
-                              if key != ME and key[0] == 'theirs' and key[1] != 0],
+                              if key != ME and key[0] == Team.THEIRS and key[1] != 0],
                 'goal': [trial.goal.col, trial.goal.row]}
     return results, trails
 
@@ -54,8 +56,8 @@ def summary_row(variant: str, suite: str, results) -> list:
     efficiencies = [r.efficiency for r in results]
     times = [r.time_s for r in results]
     return [variant, suite, len(results), sum(r.reached for r in results),
-            eval_report.quantile(efficiencies, 50), eval_report.quantile(efficiencies, 5),
-            eval_report.quantile(times, 50), eval_report.quantile(times, 95),
+            tables.quantile(efficiencies, 50), tables.quantile(efficiencies, 5),
+            tables.quantile(times, 50), tables.quantile(times, 95),
             sum(r.collisions for r in results), sum(r.collisions_ours for r in results),
             sum(r.boundary_events for r in results) / max(len(results), 1),
             sum(r.aligns for r in results) / max(len(results), 1),
@@ -68,8 +70,8 @@ def main() -> int:
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--suites', nargs='+', default=['static', 'moving'],
                         choices=['static', 'moving'])
-    parser.add_argument('--variants', nargs='+', default=list(eval_report.VARIANTS),
-                        choices=list(eval_report.VARIANTS))
+    parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
+                        choices=list(VARIANTS))
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation')
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -88,18 +90,18 @@ def main() -> int:
         print(f'evaluation failed: {error}', file=sys.stderr)
         return 1
     print()
-    print(eval_report.markdown_table(
+    print(tables.markdown_table(
         ['variant', 'suite', 'runs', 'reached', 'efficiency median', 'efficiency p5',
          'time median s', 'time p95 s', 'collisions', 'ours drove in', 'boundary events/run',
          'aligns/run',
          'twitches/run'], rows))
     print()
-    print(eval_report.markdown_table(HEADERS + ['variant', 'suite'], [
+    print(tables.markdown_table(HEADERS + ['variant', 'suite'], [
         [r[k] for k in ('name', 'reached', 'time_s', 'bound_s', 'efficiency', 'path_m',
                         'shortest_m', 'collisions', 'collisions_ours', 'boundary_events',
                         'aligns', 'twitches',
                         'variant', 'suite')] for r in per_run]))
-    eval_report.write_results(args.out / 'results.json',
+    tables.write_results(args.out / 'results.json',
                               {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
     panels = []
     for (variant, suite), trail in figure.items():
@@ -110,7 +112,7 @@ def main() -> int:
     (args.out / 'figure5_trails.json').write_text(json.dumps(
         [dict(p, goal=[p['goal'].col, p['goal'].row]) for p in panels]))
     if panels:
-        eval_report.plot_trails(args.out / 'figure5_navigation.png', panels,
+        plots.plot_trails(args.out / 'figure5_navigation.png', panels,
                                 'Figure 5 (paper 4.1): crossings, paper robot and ours')
         print(f'\ntrails: {args.out / "figure5_navigation.png"}')
     return 0

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Accuracy, identity keeping and speed of the vision tracker on rendered scenes (issue 4).
+"""Accuracy, identity keeping and speed of the vision tracker on rendered scenes (docs/vision.md).
 
 Runs the real camera renderer (roboroos_sim.camera_render) and the real tracker
 (roboroos_vision.tracker) on seeded scenes of moving robots, under each lighting profile, and prints

@@ -1,12 +1,12 @@
 """The evaluation graph (sim, camera, vision, RF, robot node) on one seeded crossing: the Curve
 schema with look-ahead reaches the goal without touching anyone, faster than the paper's
-Traverse/Align robot on the same crossing (issue 8, item 6)."""
+Traverse/Align robot on the same crossing (docs/results.md, navigation)."""
 import pytest
 
-from roboroos_bringup.eval_graph import EvalGraph, GraphOptions
-from roboroos_bringup.eval_report import VARIANTS
-from roboroos_bringup.eval_runs import run_navigation
-from roboroos_bringup.eval_scenarios import navigation_suite
+from roboroos_eval.graph import EvalGraph, GraphOptions
+from roboroos_eval.runs import run_navigation
+from roboroos_eval.scenarios import navigation_suite
+from roboroos_eval.variants import VARIANTS
 from roboroos_msgs.msg import RobotStatus
 
 pytestmark = pytest.mark.graph

@@ -1,10 +1,10 @@
-"""The evaluation measures: bound, collisions, boundary events, kicks (issue 8)."""
+"""The evaluation measures: bound, collisions, boundary events, kicks (roboroos_eval.metrics)."""
 import math
 
 import pytest
 
-from roboroos_bringup import eval_metrics as em
 from roboroos_common import field
+from roboroos_eval import metrics as em
 
 
 def test_straight_path_time_is_ramp_plus_cruise():

@@ -1,24 +1,25 @@
-"""Evaluation tables and trail plots (issue 8)."""
+"""Evaluation tables, variants and trail plots (roboroos_eval)."""
 import json
 import math
 
-from roboroos_bringup import eval_report
 from roboroos_common.field import Cell
+from roboroos_eval import plots, tables
+from roboroos_eval.variants import VARIANTS
 
 
 def test_markdown_table_formats_numbers_and_nan():
-    table = eval_report.markdown_table(['a', 'b'], [['x', 0.12345], ['y', math.nan], ['z', 1234.5]])
+    table = tables.markdown_table(['a', 'b'], [['x', 0.12345], ['y', math.nan], ['z', 1234.5]])
     assert table.splitlines() == ['| a | b |', '|---|---|', '| x | 0.123 |', '| y | nan |',
                                   '| z | 1234 |']
 
 
 def test_quantile_ignores_runs_without_a_value():
-    assert eval_report.quantile([1.0, math.nan, 3.0], 50) == 2.0
-    assert math.isnan(eval_report.quantile([math.nan], 50))
+    assert tables.quantile([1.0, math.nan, 3.0], 50) == 2.0
+    assert math.isnan(tables.quantile([math.nan], 50))
 
 
 def test_paper_variant_is_the_paper_robot_and_both_set_the_same_parameters():
-    paper, improved = eval_report.VARIANTS['paper'], eval_report.VARIANTS['improved']
+    paper, improved = VARIANTS['paper'], VARIANTS['improved']
     assert paper.keys() == improved.keys()
     assert paper['motion_mode'] == 'paper' and paper['look_ahead_cells'] == 0
     assert paper['obstacle_prediction_s'] == 0.0 and not paper['kick_aim_for_ball_motion']
@@ -30,13 +31,13 @@ def test_plot_trails_writes_a_png_with_two_panels_a_row(tmp_path):
              'notes': [(0.0, 0.2, 'case 4')]}
     moving = dict(panel, obstacles=[[(0.2, 0.2), (0.3, 0.25)]])
     path = tmp_path / 'figure.png'
-    eval_report.plot_trails(path, [panel, moving, panel], 'three panels')
+    plots.plot_trails(path, [panel, moving, panel], 'three panels')
     assert path.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and path.stat().st_size > 10_000
 
 
 def test_write_results_writes_missing_values_as_null(tmp_path):
     path = tmp_path / 'results.json'
-    eval_report.write_results(path, {'runs': [{'time_s': math.nan, 'reached': False},
+    tables.write_results(path, {'runs': [{'time_s': math.nan, 'reached': False},
                                               {'time_s': 2.5, 'reached': True}],
                                      'row': (1, math.nan)})
     assert json.loads(path.read_text()) == {

@@ -1,4 +1,4 @@
-"""The real graph an evaluation runs on, and this process's part in it (issue 8).
+"""The real graph an evaluation runs on, and this process's part in it (docs/results.md).
 
 Nodes, each its own process with the match's parameters (config/match.yaml, so an evaluation
 measures what a match plays): sim_node, camera_node, vision_node, rf_node, one robot node (robot
@@ -8,7 +8,7 @@ for the robot under test and HALT for the others, so the robot gets its commands
 same RF channel (delay, jitter, losses) as in a match. It also plays referee (PLACEMENT while it
 places objects with /sim/place_objects, which stops the opponents; PLAY for the trial) and
 records the ground truth (the only subscriber besides the sim's own
-consumers) and the robot's status, for eval_metrics.
+consumers) and the robot's status, for metrics.py.
 """
 import math
 import os
@@ -24,9 +24,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match import default_config_path
-from roboroos_bringup.report import stamp_s
 from roboroos_common import field as geometry
-from roboroos_common import kickoff, launching, topics
+from roboroos_common import kickoff, launching, stamps, topics
+from roboroos_common.vocabulary import RobotPose, Stage, Team
 from roboroos_msgs.msg import (
     BallObservation,
     CommandList,
@@ -39,10 +39,9 @@ from roboroos_msgs.msg import (
 )
 from roboroos_msgs.srv import PlaceObjects
 
-from .eval_metrics import BallSample, Sample
-from .eval_scenarios import EVAL_ROBOT_ID
+from .metrics import BallSample, Sample
+from .scenarios import EVAL_ROBOT_ID
 
-TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
 _RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 _LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -56,7 +55,7 @@ class EvalError(RuntimeError):
 class Recording:
     """What one trial saw: ground-truth trails, the robot's statuses, command packets."""
 
-    robots: dict[tuple[str, int], list[Sample]] = field(default_factory=dict)
+    robots: dict[tuple[Team, int], list[Sample]] = field(default_factory=dict)
     ball: list[BallSample] = field(default_factory=list)
     statuses: list[RobotStatus] = field(default_factory=list)
     packets: list[tuple[float, RfPacket]] = field(default_factory=list)  # (delivery s, msg)
@@ -100,10 +99,9 @@ class EvalNode(Node):
             recording = self.recording
             if recording is None:
                 return
-            t_s = stamp_s(frame.header.stamp)
+            t_s = stamps.to_s(frame.header.stamp)
             for robot in frame.robots:
-                key = ('ours' if robot.team == RobotObservation.TEAM_OURS else 'theirs',
-                       int(robot.id))
+                key = (Team(robot.team), int(robot.id))
                 recording.robots.setdefault(key, []).append(
                     Sample(t_s, robot.x, robot.y, robot.heading))
             recording.ball.append(BallSample(t_s, frame.ball.x, frame.ball.y))
@@ -117,9 +115,9 @@ class EvalNode(Node):
     def _on_packet(self, packet: RfPacket) -> None:
         with self._lock:
             if self.recording is not None:
-                self.recording.packets.append((stamp_s(packet.header.stamp), packet))
+                self.recording.packets.append((stamps.to_s(packet.header.stamp), packet))
 
-    def announce(self, stage: int) -> None:
+    def announce(self, stage: Stage) -> None:
         """Play referee: PLACEMENT stops the opponents while robots are moved by hand."""
         msg = RefereeState(stage=stage, half=1)
         msg.header.stamp = self.get_clock().now().to_msg()
@@ -197,10 +195,9 @@ class EvalGraph:
     def _write_start_scenario(self) -> Path:
         """The sim starts with everyone where vision expects them before any kickoff (the
         kickoff formation with nobody kicking), so vision names our identical robots right."""
-        names = {kickoff.TEAM_OURS: 'ours', kickoff.TEAM_THEIRS: 'theirs'}
         lines = ['name: evaluation_start', 'description: kickoff formation, nobody kicking',
                  'ball: {x_m: 0.0, y_m: 0.0}', 'robots:']
-        lines += [f'  - {{team: {names[p.team]}, id: {p.robot_id}, x_m: {p.x_m}, '
+        lines += [f'  - {{team: {Team(p.team).name.lower()}, id: {p.robot_id}, x_m: {p.x_m}, '
                   f'y_m: {p.y_m}, heading_rad: {p.heading_rad}}}'
                   for p in kickoff.kickoff_formation(None)]
         self.log_dir.mkdir(parents=True, exist_ok=True)
@@ -266,13 +263,13 @@ class EvalGraph:
         self.node.command = PlannerCommand(robot_id=EVAL_ROBOT_ID, command=command,
                                            x=float(x), y=float(y))
 
-    def place(self, robots: list[tuple[str, int, float, float, float]],
-              ball: tuple[float, ...] | None = None, timeout_s: float = 5.0) -> None:
-        """Move robots (team, id, x, y, heading) and the ball (x, y[, vx, vy]) by hand."""
+    def place(self, robots: list[RobotPose], ball: tuple[float, ...] | None = None,
+              timeout_s: float = 5.0) -> None:
+        """Move robots and the ball (x, y[, vx, vy]) by hand."""
         request = PlaceObjects.Request()
-        request.robots = [RobotObservation(team=TEAM_CODE[team], id=robot_id, x=x, y=y,
-                                           heading=heading)
-                          for team, robot_id, x, y, heading in robots]
+        request.robots = [RobotObservation(team=pose.team, id=pose.robot_id, x=pose.x_m,
+                                           y=pose.y_m, heading=pose.heading_rad)
+                          for pose in robots]
         if ball is not None:
             request.place_ball = True
             vx, vy = ball[2:] or (0.0, 0.0)
@@ -283,18 +280,19 @@ class EvalGraph:
         if not response.success:
             raise EvalError(f'place_objects refused: {response.message}')
 
-    def truth_pose(self, team: str, robot_id: int) -> Sample | None:
+    def truth_pose(self, team: Team, robot_id: int) -> Sample | None:
         frame = self.node.latest_truth
         return _find(frame, team, robot_id) if frame is not None else None
 
-    def wait_seen_at(self, team: str, robot_id: int, x_m: float, y_m: float,
+    def wait_seen_at(self, team: Team, robot_id: int, x_m: float, y_m: float,
                      tolerance_m: float = 0.03, timeout_s: float = 5.0) -> None:
         """Until vision reports the robot within tolerance_m of (x, y)."""
         def seen():
             frame = self.node.latest_vision
             pose = _find(frame, team, robot_id) if frame is not None else None
             return pose is not None and math.hypot(pose.x_m - x_m, pose.y_m - y_m) < tolerance_m
-        self.wait_for(seen, timeout_s, f'vision of {team} {robot_id} at ({x_m:.2f}, {y_m:.2f})')
+        self.wait_for(seen, timeout_s,
+                      f'vision of {team.name.lower()} {robot_id} at ({x_m:.2f}, {y_m:.2f})')
 
     def wait_ball_seen_at(self, x_m: float, y_m: float, tolerance_m: float = 0.03,
                           timeout_s: float = 5.0) -> None:
@@ -310,7 +308,7 @@ class EvalGraph:
         last = [None]
 
         def still():
-            pose = self.truth_pose('ours', EVAL_ROBOT_ID)
+            pose = self.truth_pose(Team.OURS, EVAL_ROBOT_ID)
             previous, last[0] = last[0], (time.monotonic(), pose)
             if previous is None or pose is None or previous[1] is None:
                 return False
@@ -320,9 +318,9 @@ class EvalGraph:
         self.wait_for(still, timeout_s, 'robot at rest', period_s=0.1)
 
 
-def _find(frame: VisionFrame, team: str, robot_id: int) -> Sample | None:
+def _find(frame: VisionFrame, team: Team, robot_id: int) -> Sample | None:
     for robot in frame.robots:
-        if robot.team == TEAM_CODE[team] and robot.id == robot_id and robot.valid \
+        if robot.team == team and robot.id == robot_id and robot.valid \
                 and math.isfinite(robot.x):
-            return Sample(stamp_s(frame.header.stamp), robot.x, robot.y, robot.heading)
+            return Sample(stamps.to_s(frame.header.stamp), robot.x, robot.y, robot.heading)
     return None

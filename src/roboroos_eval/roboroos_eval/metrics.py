@@ -1,8 +1,9 @@
 """What the navigation, kicking and latency studies measure, from ground-truth trails (no ROS).
 
-Issue 8 asks for, per run: time to goal, path length, collisions, boundary-effect events and
-navigation efficiency (the time-optimal lower bound over the achieved time); per kick: success
-and kick-direction error; per latency run: pose error at the moment of use. The definitions:
+The studies (docs/results.md) measure, per run: time to goal, path length, collisions,
+boundary-effect events and navigation efficiency (the time-optimal lower bound over the achieved
+time); per kick: success and kick-direction error; per latency run: pose error at the moment of
+use. The definitions:
 
 - Lower bound: the shortest path for the robot's centre that keeps every obstacle centre at
   least OBSTACLE_CLEARANCE_M away (the closest two of our 150 x 120 mm robots can be: side by

@@ -1,4 +1,4 @@
-"""One trial of each study on a running EvalGraph, measured with eval_metrics (issue 8).
+"""One trial of each study on a running EvalGraph, measured with metrics.py (docs/results.md).
 
 A trial: HALT, place everything by hand, wait until vision sees the robot where it was put and
 it stands still, record, command, wait for the outcome, HALT. Times are the ground truth's
@@ -9,21 +9,20 @@ import math
 import time
 from dataclasses import asdict, dataclass
 
-from roboroos_common import field
-from roboroos_msgs.msg import PlannerCommand, RefereeState
+from roboroos_common import field, stamps
+from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
 
-from . import eval_metrics as em
-from .eval_graph import EvalError, EvalGraph, Recording
-from .eval_scenarios import (
+from . import metrics as em
+from .graph import EvalError, EvalGraph, Recording
+from .scenarios import (
     BALL_OUT_OF_THE_WAY,
     EVAL_ROBOT_ID,
     PARKED_THEIRS,
     KickTrial,
     NavigationTrial,
 )
-from .report import stamp_s
 
-ME = ('ours', EVAL_ROBOT_ID)
+ME = (Team.OURS, EVAL_ROBOT_ID)   # the robot under test: its key in Recording.robots
 SETTLE_S = 0.3
 BALL_PARKED = (-1.3, -0.7)   # a corner no scenario puts a robot in, while robots are placed
 # where the robot under test waits while the others move: in our defence area beside our
@@ -32,27 +31,27 @@ HOLDING_SPOT = (-1.25, 0.3, math.pi / 2.0)
 ROLL_SEEN_S = 0.2   # a rolling ball is set off this long before the KICK (two frames + RF)
 
 
-def _moved(graph: EvalGraph, team: str, robot_id: int, x: float, y: float,
-           heading: float) -> bool:
-    now = graph.truth_pose(team, robot_id)
-    return now is None or math.hypot(now.x_m - x, now.y_m - y) > 0.01 \
-        or abs(field.wrap_angle(now.heading_rad - heading)) > 0.02
+def _moved(graph: EvalGraph, pose: RobotPose) -> bool:
+    """Whether the ground truth has the robot away from pose (or not at all)."""
+    now = graph.truth_pose(pose.team, pose.robot_id)
+    return now is None or math.hypot(now.x_m - pose.x_m, now.y_m - pose.y_m) > 0.01 \
+        or abs(field.wrap_angle(now.heading_rad - pose.heading_rad)) > 0.02
 
 
-def _place_and_see(graph: EvalGraph, pose: tuple, attempts: int = 3) -> None:
+def _place_and_see(graph: EvalGraph, pose: RobotPose, attempts: int = 3) -> None:
     """Place one robot and wait until vision sees it there; again if a wandering robot
     pushed it off its place meanwhile."""
     for attempt in range(attempts):
         graph.place([pose])
         try:
-            graph.wait_seen_at(*pose[:4], timeout_s=2.0)
+            graph.wait_seen_at(pose.team, pose.robot_id, pose.x_m, pose.y_m, timeout_s=2.0)
             return
         except EvalError:
             if attempt == attempts - 1:
                 raise
 
 
-def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
+def _prepare(graph: EvalGraph, placement: list[RobotPose], ball: tuple) -> None:
     """Put everything in place without dropping a robot onto another.
 
     Our robots look alike, so vision can only keep their names across a placement when one of
@@ -62,32 +61,33 @@ def _prepare(graph: EvalGraph, placement: list[tuple], ball: tuple) -> None:
     wanderer stopped by PLACEMENT stands on a place of ours, then move together to their places;
     the ball waits in a corner until the end.
     """
-    graph.command(PlannerCommand.HALT)
-    graph.node.announce(RefereeState.STAGE_PLACEMENT)   # the opponents stop
+    graph.command(CommandKind.HALT)
+    graph.node.announce(Stage.PLACEMENT)   # the opponents stop
     time.sleep(SETTLE_S)                     # HALT packets reach the robot
     graph.place([], BALL_PARKED)
     me = placement[0]
-    if me[:2] != ME:
-        raise ValueError(f'placement must start with the robot under test {ME}, not {me[:2]}')
-    if _moved(graph, *me):
-        _place_and_see(graph, (*ME, *HOLDING_SPOT))
+    if (me.team, me.robot_id) != ME:
+        raise ValueError(f'placement must start with the robot under test {ME}, '
+                         f'not {(me.team, me.robot_id)}')
+    if _moved(graph, me):
+        _place_and_see(graph, RobotPose(*ME, *HOLDING_SPOT))
     # a wanderer stopped by PLACEMENT may stand where one of ours goes: theirs wait on their
     # bench along the upper wall while ours move, then go to their places
-    bench = [pose for pose in PARKED_THEIRS if _moved(graph, *pose)]
+    bench = [pose for pose in PARKED_THEIRS if _moved(graph, pose)]
     if bench:
         graph.place(bench)
     for pose in placement[1:]:
-        if pose[0] == 'ours' and _moved(graph, *pose):
+        if pose.team == Team.OURS and _moved(graph, pose):
             _place_and_see(graph, pose)
-    theirs = [pose for pose in placement if pose[0] == 'theirs' and _moved(graph, *pose)]
+    theirs = [pose for pose in placement if pose.team == Team.THEIRS and _moved(graph, pose)]
     if theirs:
         graph.place(theirs)
-    if _moved(graph, *me):
+    if _moved(graph, me):
         _place_and_see(graph, me)
     graph.place([], ball)
     graph.wait_ball_seen_at(*ball[:2])   # the first command's packet must not show the old ball
     graph.wait_stopped()
-    graph.node.announce(RefereeState.STAGE_PLAY)
+    graph.node.announce(Stage.PLAY)
 
 
 def _record_until(graph: EvalGraph, done, timeout_s: float, linger_s: float) -> Recording:
@@ -98,12 +98,12 @@ def _record_until(graph: EvalGraph, done, timeout_s: float, linger_s: float) -> 
         graph.check_alive()
         time.sleep(0.02)
     time.sleep(linger_s)
-    graph.command(PlannerCommand.HALT)
+    graph.command(CommandKind.HALT)
     return graph.node.stop_recording()
 
 
 # The packet carries a KICK target in 21.6 x 12.0 mm steps (rf_codec): match within a step.
-_ARGUMENT_TOLERANCE = {PlannerCommand.GOTO: 1e-3, PlannerCommand.KICK: 0.025}
+_ARGUMENT_TOLERANCE = {CommandKind.GOTO: 1e-3, CommandKind.KICK: 0.025}
 
 
 def _first_delivery_s(recording: Recording, command: int, x: float, y: float) -> float | None:
@@ -122,7 +122,7 @@ def _window(trail: list[em.Sample], t0: float, t1: float) -> list[em.Sample]:
 
 def _status_delta(recording: Recording, t0: float, t1: float, name: str) -> int:
     inside = [s for s in recording.statuses
-              if t0 <= stamp_s(s.header.stamp) <= t1 + 0.1]
+              if t0 <= stamps.to_s(s.header.stamp) <= t1 + 0.1]
     if len(inside) < 2:
         return 0
     return int(getattr(inside[-1], name)) - int(getattr(inside[0], name))
@@ -151,7 +151,7 @@ def run_navigation(graph: EvalGraph, trial: NavigationTrial, timeout_s: float = 
                    ) -> tuple[NavigationResult, Recording]:
     _prepare(graph, trial.placement(), BALL_OUT_OF_THE_WAY)
     graph.node.start_recording()
-    graph.command(PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    graph.command(CommandKind.GOTO, trial.goal.col, trial.goal.row)
 
     def arrived():
         pose = graph.truth_pose(*ME)
@@ -162,7 +162,7 @@ def run_navigation(graph: EvalGraph, trial: NavigationTrial, timeout_s: float = 
 
 
 def measure_navigation(trial: NavigationTrial, recording: Recording) -> NavigationResult:
-    t0 = _first_delivery_s(recording, PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    t0 = _first_delivery_s(recording, CommandKind.GOTO, trial.goal.col, trial.goal.row)
     me = recording.robots.get(ME, [])
     if t0 is None or not me:
         return NavigationResult(trial.name, False, math.nan, math.nan, 0.0, math.nan,
@@ -174,7 +174,7 @@ def measure_navigation(trial: NavigationTrial, recording: Recording) -> Navigati
         (trail[0].x_m, trail[0].y_m) for key, trail in recording.robots.items() if key != ME]
     bound_s, shortest_m = em.time_bound_s(start, trial.goal, obstacles)
     trail = _window(me, t0, t1)
-    others = {f'{team} {robot_id}': _window(samples, t0, t1)
+    others = {f'{team.name.lower()} {robot_id}': _window(samples, t0, t1)
               for (team, robot_id), samples in recording.robots.items() if (team, robot_id) != ME}
     contacts = em.contact_episodes(trail, others)
     reached = arrival is not None
@@ -209,7 +209,7 @@ def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
         graph.place([], trial.ball)                # set it rolling only now, and let the
         time.sleep(ROLL_SEEN_S)                    # robot's packets show it rolling
     graph.node.start_recording()
-    graph.command(PlannerCommand.KICK, *trial.target)
+    graph.command(CommandKind.KICK, *trial.target)
     start_ball = trial.ball[:2]
 
     def kicked():
@@ -221,7 +221,7 @@ def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
 
 
 def measure_kick(trial: KickTrial, recording: Recording) -> KickResult:
-    t0 = _first_delivery_s(recording, PlannerCommand.KICK, *trial.target)
+    t0 = _first_delivery_s(recording, CommandKind.KICK, *trial.target)
     me = recording.robots.get(ME, [])
     cases = [s.kick_case for s in recording.statuses if s.kick_case]
     first_case = cases[0] if cases else 0
@@ -246,7 +246,7 @@ class PoseErrors:
 def measure_pose_errors(trial: NavigationTrial, recording: Recording) -> PoseErrors:
     """Every status of the run (while navigating, from the first GOTO packet to the goal):
     its compensated_pose against the ground truth at its pose_stamp."""
-    t0 = _first_delivery_s(recording, PlannerCommand.GOTO, trial.goal.col, trial.goal.row)
+    t0 = _first_delivery_s(recording, CommandKind.GOTO, trial.goal.col, trial.goal.row)
     me = recording.robots.get(ME, [])
     errors = PoseErrors([], [], [])
     if t0 is None or not me:
@@ -255,7 +255,7 @@ def measure_pose_errors(trial: NavigationTrial, recording: Recording) -> PoseErr
     t1 = arrival if arrival is not None else me[-1].t_s
     seen = set()
     for status in recording.statuses:
-        used_s = stamp_s(status.pose_stamp)
+        used_s = stamps.to_s(status.pose_stamp)
         if not t0 < used_s <= t1 or used_s in seen:
             continue
         seen.add(used_s)                          # one status per packet use

@@ -1,9 +1,9 @@
-"""Seeded scenario suites of the evaluation studies (issue 8), plain Python.
+"""Seeded scenario suites of the evaluation studies (docs/results.md), plain Python.
 
 Every suite is a pure function of its seed, so a failing run can be replayed. Our other robots
 stand parked at PARKED_OURS (the goalkeeper in its defence area, three along the lower wall) and
 their goalkeeper in its own area; the ball waits in a corner unless a study needs it. Poses are
-(team, id, x_m, y_m, heading_rad) in the field frame.
+roboroos_common.vocabulary.RobotPose in the field frame; a start is (x_m, y_m, heading_rad).
 """
 import math
 from dataclasses import dataclass
@@ -11,12 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field
+from roboroos_common.vocabulary import RobotPose, Team
 
 EVAL_ROBOT_ID = 1   # the robot under test; the others stand where they are put
-PARKED_OURS = (('ours', 0, -1.25, 0.0, 0.0), ('ours', 2, -0.6, -0.66, 0.0),
-               ('ours', 3, 0.0, -0.66, 0.0), ('ours', 4, 0.6, -0.66, 0.0))
-THEIR_KEEPER = ('theirs', 0, 1.25, 0.0, math.pi)
-PARKED_THEIRS = tuple(('theirs', robot_id, -0.9 + 0.45 * robot_id, 0.66, 0.0)
+PARKED_OURS = (RobotPose(Team.OURS, 0, -1.25, 0.0, 0.0), RobotPose(Team.OURS, 2, -0.6, -0.66, 0.0),
+               RobotPose(Team.OURS, 3, 0.0, -0.66, 0.0), RobotPose(Team.OURS, 4, 0.6, -0.66, 0.0))
+THEIR_KEEPER = RobotPose(Team.THEIRS, 0, 1.25, 0.0, math.pi)
+PARKED_THEIRS = tuple(RobotPose(Team.THEIRS, robot_id, -0.9 + 0.45 * robot_id, 0.66, 0.0)
                       for robot_id in range(1, field.TEAM_SIZE))   # along the upper wall
 BALL_OUT_OF_THE_WAY = (-1.3, -0.7)   # a corner, in nobody's way
 OBSTACLE_SPACING_M = 0.30     # between obstacle centres
@@ -30,11 +31,11 @@ class NavigationTrial:
     name: str
     start: tuple[float, float, float]
     goal: field.Cell
-    obstacles: tuple[tuple, ...]      # their robots 1-4 (moving ones start here)
+    obstacles: tuple[RobotPose, ...]      # their robots 1-4 (moving ones start here)
     moving: bool
 
-    def placement(self) -> list[tuple]:
-        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
+    def placement(self) -> list[RobotPose]:
+        return [RobotPose(Team.OURS, EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
                 *self.obstacles]
 
 
@@ -57,7 +58,8 @@ def navigation_suite(seed: int, trials: int, moving: bool) -> list[NavigationTri
                  float(rng.uniform(-math.pi, math.pi)))
         goal_xy = (float(rng.uniform(0.85, 1.0)), float(rng.uniform(-0.45, 0.45)))
         points = _spread_points(rng, 4, (-0.55, -0.5, 0.55, 0.5), [start[:2], goal_xy])
-        obstacles = tuple(('theirs', robot_id, x, y, float(rng.uniform(-math.pi, math.pi)))
+        obstacles = tuple(RobotPose(Team.THEIRS, robot_id, x, y,
+                                    float(rng.uniform(-math.pi, math.pi)))
                           for robot_id, (x, y) in enumerate(points, start=1))
         kind = 'moving' if moving else 'static'
         suite.append(NavigationTrial(f'{kind}-{index:02d}', start,
@@ -85,8 +87,8 @@ class KickTrial:
     ball: tuple[float, float, float, float]
     target: tuple[float, float]
 
-    def placement(self) -> list[tuple]:
-        return [('ours', EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
+    def placement(self) -> list[RobotPose]:
+        return [RobotPose(Team.OURS, EVAL_ROBOT_ID, *self.start), *PARKED_OURS, THEIR_KEEPER,
                 *PARKED_THEIRS]
 
 
@@ -147,7 +149,7 @@ def latency_suite(seed: int, trials: int) -> list[NavigationTrial]:
         start = (sx, float(rng.uniform(-0.4, 0.4)), 0.0 if left else math.pi)
         goal_xy = (-0.95 * sx, float(rng.uniform(-0.4, 0.4)))
         mid = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-0.3, 0.3)))
-        obstacles = (('theirs', 1, *mid, 0.0),) + PARKED_THEIRS[1:]
+        obstacles = (RobotPose(Team.THEIRS, 1, *mid, 0.0),) + PARKED_THEIRS[1:]
         suite.append(NavigationTrial(f'latency-{index:02d}', start,
                                      field.world_to_cell(*goal_xy), obstacles, False))
     return suite

@@ -1,0 +1,1 @@
+"""The evaluation studies on the real graph: graph runner, scenarios, metrics, tables, plots."""
