@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CPU budget of a whole match on this machine (issue 7): prints a table against the targets.
+"""CPU budget of a whole match on this machine (docs/results.md): a table against the targets.
 
 Runs scripts/match.py (one half, default 60 s of play) with a bare 1 kHz deadline loop running
 alongside as a separate process, samples every node's CPU over a window of play with psutil, and
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import psutil
 
-from roboroos_bringup.report import read_recording
+from roboroos_bringup.recording import read_recording
 from roboroos_common.deadline import DeadlinePacer
 
 REPO = Path(__file__).resolve().parents[1]

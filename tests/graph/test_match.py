@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import rclpy
 
-from roboroos_bringup.report import read_recording
+from roboroos_bringup.recording import read_recording
 from roboroos_common import field
 from roboroos_msgs.msg import RefereeState, RobotStatus
 
@@ -174,7 +174,7 @@ def test_the_recording_holds_every_main_topic(match):
 
 
 def test_no_team_node_reads_the_ground_truth(match):
-    """Vision, MAPS, RF and the robots must not cheat (issue 3): only the camera, the referee,
-    the opponents and the match recorder may subscribe to /sim/ground_truth."""
+    """Vision, MAPS, RF and the robots must not cheat (docs/architecture.md): only the camera,
+    the referee, the opponents and the match recorder may subscribe to /sim/ground_truth."""
     assert EXPECTED_TRUTH_READERS <= match.truth_subscribers
     assert match.truth_subscribers <= ALLOWED_TRUTH_READERS

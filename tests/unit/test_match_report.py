@@ -1,10 +1,12 @@
-"""Match summary from a recording (roboroos_bringup.report), on synthetic topic data."""
+"""Match summary from a recording (roboroos_bringup.match_metrics, .summary), synthetic data."""
 import math
 
 from rclpy.serialization import serialize_message
 
+from roboroos_bringup.match_metrics import summarise
 from roboroos_bringup.recorder import McapRecorder, message_type_name
-from roboroos_bringup.report import format_table, read_recording, summarise
+from roboroos_bringup.recording import read_recording
+from roboroos_bringup.summary import format_table
 from roboroos_msgs.msg import (
     CommandList,
     PlannerCommand,

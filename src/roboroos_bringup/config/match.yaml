@@ -11,7 +11,7 @@ match:
   rf_receiver_loss_ratio: 0.02
   lighting: nominal            # camera lighting profile: nominal | low | bright | gradient | flicker
   path_integration: true
-  motion_mode: paper            # robots: paper (Traverse/Align) | curve (issue 8)
+  motion_mode: paper            # robots: paper (Traverse/Align) | curve (docs/robot.md)
   look_ahead_cells: 0          # robots: 0 = the paper's next-cell steering
   frame_age_mode: packet       # robots: packet (the packet's frame_age, paper) | estimated
   startup_timeout_s: 60.0      # the graph must be up by then, or the match exits non-zero

@@ -27,12 +27,12 @@ from roboroos_bringup.match_config import (
 )
 from roboroos_bringup.monitor import MonitorThread
 from roboroos_bringup.recorder import McapRecorder
-from roboroos_bringup.report import format_table, write_report
+from roboroos_bringup.report import write_report
+from roboroos_bringup.summary import format_table
 from roboroos_bringup.supervisor import Supervisor
+from roboroos_common.vocabulary import Stage
 
 LOG = logging.getLogger('roboroos.match')
-STAGE_NAMES = ('PRE_GAME', 'HALT', 'PLACEMENT', 'KICKOFF', 'PLAY', 'HALF_TIME', 'FULL_TIME')
-STAGE_FULL_TIME = 6
 MIN_COGNITIVE_RATE_HZ = 20.0   # 25 Hz packets less the injected losses and dropped frames
 MIN_SCHEMA_RATE_HZ = 950.0
 MIN_VISION_RATE_HZ = 22.0
@@ -147,11 +147,20 @@ def _play(monitor, supervisor, wall_limit_s: float) -> None:
         if now >= next_progress:
             next_progress = now + 1.0
             _print_progress(now - started, view)
-        if view.referee is not None and view.referee.stage == STAGE_FULL_TIME:
+        if view.referee is not None and view.referee.stage == Stage.FULL_TIME:
             LOG.info('full time')
             return
         time.sleep(0.2)
     LOG.warning('wall-clock limit of %.0f s reached before full time', wall_limit_s)
+
+
+def stage_name(stage: int) -> str:
+    """The Stage's name, or the number itself for a value that is no Stage (a referee we do not
+    know must not stop the match)."""
+    try:
+        return Stage(stage).name
+    except ValueError:
+        return str(stage)
 
 
 def _print_progress(elapsed_s: float, view) -> None:
@@ -160,7 +169,7 @@ def _print_progress(elapsed_s: float, view) -> None:
         LOG.info('[%6.1f s] waiting for the referee', elapsed_s)
     else:
         LOG.info('[%6.1f s] half %d  %3d s left  %-9s ours %d : %d theirs', elapsed_s,
-                 referee.half, referee.time_left.sec, STAGE_NAMES[referee.stage],
+                 referee.half, referee.time_left.sec, stage_name(referee.stage),
                  referee.score_ours, referee.score_theirs)
     problems = []
     now = time.monotonic()

@@ -200,7 +200,7 @@ class MonitorThread:
     """Spins a MatchMonitor on its own context and thread.
 
     The monitor takes ~400 messages a second; rclpy's EventsExecutor handles them for about a
-    third of the CPU of the SingleThreadedExecutor (../shared/notes/ros-on-pypi.md). It ignores
+    third of the CPU of the SingleThreadedExecutor (docs/results.md, CPU budget). It ignores
     signals, which is fine here: it is spun with timeouts in a daemon thread and the main thread
     handles Ctrl-C and SIGTERM.
     """

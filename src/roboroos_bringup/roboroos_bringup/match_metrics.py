@@ -1,0 +1,163 @@
+"""What a match did, from its recording: score and goals, shots and kick errors, contacts, the RF
+link (packets, losses, frame ages) and the loop rates (field frame, metres, seconds).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from roboroos_common import field as geometry
+from roboroos_common import stamps, topics
+from roboroos_common.vocabulary import CommandKind, Team
+
+KICK_CASE_TRAVERSE = 1          # RobotStatus.kick_case of the paper's first case: the kick itself
+CONTACT_DISTANCE_M = geometry.ROBOT_WIDTH_M + 0.01
+KICK_DIRECTION_DELAY_S = 0.3    # ball direction is taken this long after a kick starts
+
+
+@dataclass
+class MatchSummary:
+    """One match in numbers (the table of summary.py, summary.json)."""
+
+    score_ours: int = 0
+    score_theirs: int = 0
+    goals: list[str] = field(default_factory=list)
+    final_stage: int = 0
+    shots: int = 0
+    kick_error_deg_median: float | None = None
+    kick_error_deg_p95: float | None = None
+    collisions_with_opponents: int = 0
+    packets_transmitted: int = 0
+    packets_received: dict[str, int] = field(default_factory=dict)
+    packet_loss_ratio: dict[str, float] = field(default_factory=dict)
+    frame_age_ms_median: float | None = None
+    frame_age_ms_p95: float | None = None
+    cognitive_rate_hz_median: dict[str, float] = field(default_factory=dict)
+    schema_rate_hz_median: dict[str, float] = field(default_factory=dict)
+    node_cpu_percent: dict[str, float] = field(default_factory=dict)
+    total_cpu_percent: float = 0.0
+    restarts: dict[str, int] = field(default_factory=dict)
+    supervisor_events: list[str] = field(default_factory=list)
+    recorded_messages: int = 0
+    ball_path_m: float = 0.0
+    camera_images: int = 0
+    vision_frames: int = 0
+    vision_processed_ratio: float | None = None
+    sim_real_time_factor_median: float | None = None
+
+
+def _percentile(values, q) -> float | None:
+    return float(np.percentile(values, q)) if len(values) else None
+
+
+def summarise(recording: dict, robot_count: int) -> MatchSummary:
+    """Everything a recording (recording.read_recording) tells about the match."""
+    summary = MatchSummary()
+    summary.recorded_messages = sum(len(v) for v in recording.values())
+    referee = [m for _, m in recording.get(topics.REFEREE_STATE, [])]
+    if referee:
+        last = referee[-1]
+        summary.score_ours, summary.score_theirs = last.score_ours, last.score_theirs
+        summary.final_stage = last.stage
+        previous = (0, 0)
+        for state in referee:
+            if (state.score_ours, state.score_theirs) != previous:
+                previous = (state.score_ours, state.score_theirs)
+                summary.goals.append(f'half {state.half}, {state.time_left.sec} s left: '
+                                     f'{state.last_event} ({previous[0]}:{previous[1]})')
+
+    summary.vision_frames = len(recording.get(topics.VISION_FRAME, []))
+    factors = [float(value.value) for _, array in recording.get(topics.DIAGNOSTICS, [])
+               for status in array.status for value in status.values
+               if value.key == 'real_time_factor']
+    summary.sim_real_time_factor_median = _percentile(factors, 50)
+
+    truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
+    summary.collisions_with_opponents = _count_contacts(truth)
+    balls = np.array([(m.ball.x, m.ball.y) for m in truth]) if truth else np.zeros((0, 2))
+    if len(balls) > 1:
+        summary.ball_path_m = float(np.sum(np.linalg.norm(np.diff(balls, axis=0), axis=1)))
+
+    sequences = set()
+    ages_ms = []
+    for robot_id in range(robot_count):
+        namespace = topics.robot_namespace(robot_id)
+        packets = [m for _, m in recording.get(f'{namespace}/{topics.RF_PACKET}', [])]
+        summary.packets_received[namespace] = len(packets)
+        sequences.update(p.sequence for p in packets)
+        ages_ms.extend(stamps.to_ns(p.frame_age) * 1e-6 for p in packets)
+        statuses = [m for _, m in recording.get(f'{namespace}/{topics.ROBOT_STATUS}', [])]
+        if statuses:
+            summary.cognitive_rate_hz_median[namespace] = float(
+                np.median([s.cognitive_rate_hz for s in statuses]))
+            summary.schema_rate_hz_median[namespace] = float(
+                np.median([s.schema_rate_hz for s in statuses]))
+    if sequences:
+        summary.packets_transmitted = max(sequences) - min(sequences) + 1
+        for namespace, count in summary.packets_received.items():
+            summary.packet_loss_ratio[namespace] = 1.0 - count / summary.packets_transmitted
+    summary.frame_age_ms_median = _percentile(ages_ms, 50)
+    summary.frame_age_ms_p95 = _percentile(ages_ms, 95)
+
+    errors = _kick_errors_deg(recording, truth, robot_count)
+    summary.shots = len(errors)
+    summary.kick_error_deg_median = _percentile(errors, 50)
+    summary.kick_error_deg_p95 = _percentile(errors, 95)
+    return summary
+
+
+def _count_contacts(truth: list) -> int:
+    """Onsets of contact between one of ours and one of theirs (centre distance)."""
+    touching = set()
+    onsets = 0
+    for frame in truth:
+        ours = [r for r in frame.robots if r.team == Team.OURS]
+        theirs = [r for r in frame.robots if r.team == Team.THEIRS]
+        now = {(a.id, b.id) for a in ours for b in theirs
+               if math.hypot(a.x - b.x, a.y - b.y) < CONTACT_DISTANCE_M}
+        onsets += len(now - touching)
+        touching = now
+    return onsets
+
+
+def _kick_errors_deg(recording: dict, truth: list, robot_count: int) -> list[float]:
+    """Per kick: angle between the ball's direction after the kick and the commanded target."""
+    if not truth:
+        return []
+    truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
+    commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
+    command_times = np.array([stamps.to_s(m.header.stamp) for m in commands])
+    errors = []
+    for robot_id in range(robot_count):
+        statuses = [m for _, m in recording.get(
+            f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', [])]
+        previous_case = 0
+        for status in statuses:
+            if status.kick_case == KICK_CASE_TRAVERSE and previous_case != KICK_CASE_TRAVERSE:
+                error = _one_kick_error(stamps.to_s(status.header.stamp), robot_id, truth,
+                                        truth_times, commands, command_times)
+                if error is not None:
+                    errors.append(error)
+            previous_case = status.kick_case
+    return errors
+
+
+def _one_kick_error(kick_s, robot_id, truth, truth_times, commands, command_times):
+    if not len(command_times):
+        return None
+    command_list = commands[int(np.clip(np.searchsorted(command_times, kick_s), 0,
+                                        len(commands) - 1))]
+    target = next(((c.x, c.y) for c in command_list.commands
+                   if c.robot_id == robot_id and c.command == CommandKind.KICK), None)
+    start = int(np.searchsorted(truth_times, kick_s))
+    end = int(np.searchsorted(truth_times, kick_s + KICK_DIRECTION_DELAY_S))
+    if target is None or end >= len(truth) or start >= end:
+        return None
+    before, after = truth[start].ball, truth[end].ball
+    moved = math.hypot(after.x - before.x, after.y - before.y)
+    if moved < 0.05:
+        return None   # the ball was not hit
+    ball_direction = math.atan2(after.y - before.y, after.x - before.x)
+    target_direction = math.atan2(target[1] - before.y, target[0] - before.x)
+    return abs(math.degrees(geometry.wrap_angle(ball_direction - target_direction)))
+
