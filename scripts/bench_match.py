@@ -18,6 +18,7 @@ from pathlib import Path
 import psutil
 
 from roboroos_bringup.recording import read_recording
+from roboroos_common import stamps
 from roboroos_common.deadline import DeadlinePacer
 
 REPO = Path(__file__).resolve().parents[1]
@@ -81,8 +82,7 @@ def main() -> int:
     recording = read_recording(args.out / 'match.mcap')
 
     def in_window(msg) -> bool:
-        t = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-        return window_start_wall <= t <= window_end_wall
+        return window_start_wall <= stamps.to_s(msg.header.stamp) <= window_end_wall
 
     schema, cognitive, age_ms = {}, {}, []
     for robot_id in range(5):

@@ -14,7 +14,8 @@ import pytest
 import rclpy
 
 from roboroos_bringup.recording import read_recording
-from roboroos_common import field
+from roboroos_common import field, stamps
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import RefereeState, RobotStatus
 
 pytestmark = pytest.mark.graph
@@ -102,10 +103,6 @@ def truth_frames(run: MatchRun):
     return [m for _, m in run.recording['/sim/ground_truth']]
 
 
-def stamp_s(header) -> float:
-    return header.stamp.sec + header.stamp.nanosec * 1e-9
-
-
 def test_match_runs_to_full_time_and_leaves_its_files(match):
     assert match.result.returncode == 0, match.result.stdout[-3000:]
     assert 'full time' in match.result.stdout
@@ -135,14 +132,15 @@ def test_the_ball_moves(match):
 def test_robots_reach_their_goto_targets(match):
     """Some robot stands in the cell MAPS told it to go to, as the ground truth shows it."""
     truth = truth_frames(match)
-    times = [stamp_s(f.header) for f in truth]
+    times = [stamps.to_s(f.header.stamp) for f in truth]
     reached = set()
     for robot_id in range(1, 5):
         for _, status in match.recording.get(f'/robot_{robot_id}/status', []):
             if status.mode != RobotStatus.MODE_NAVIGATE or status.target_cell_x < 0:
                 continue
-            index = min(range(len(times)), key=lambda i: abs(times[i] - stamp_s(status.header)))
-            robot = next(r for r in truth[index].robots if r.team == 0 and r.id == robot_id)
+            status_s = stamps.to_s(status.header.stamp)
+            index = min(range(len(times)), key=lambda i: abs(times[i] - status_s))
+            robot = next(r for r in truth[index].robots if r.team == Team.OURS and r.id == robot_id)
             if not field.in_field(robot.x, robot.y):
                 continue
             cell = field.world_to_cell(robot.x, robot.y)
@@ -158,10 +156,10 @@ def test_a_killed_robot_node_is_restarted_and_moves_again(match):
     processes = json.loads((match.out / 'processes.json').read_text())
     assert processes[KILLED]['restarts'] == 1
     statuses = [s for _, s in match.recording[f'/robot_{KILLED_ID}/status']]
-    assert any(stamp_s(s.header) > match.killed_at_s + 1.0 for s in statuses), \
+    assert any(stamps.to_s(s.header.stamp) > match.killed_at_s + 1.0 for s in statuses), \
         'the restarted robot never published its status'
-    after = [(f.header, next(r for r in f.robots if r.team == 0 and r.id == KILLED_ID))
-             for f in truth_frames(match) if stamp_s(f.header) > match.killed_at_s + 3.0]
+    after = [(f.header, next(r for r in f.robots if r.team == Team.OURS and r.id == KILLED_ID))
+             for f in truth_frames(match) if stamps.to_s(f.header.stamp) > match.killed_at_s + 3.0]
     positions = [(r.x, r.y) for _, r in after]
     moved = max(math.dist(positions[0], p) for p in positions)
     assert moved > 0.05, f'robot {KILLED_ID} moved only {moved:.3f} m after its restart'

@@ -7,6 +7,7 @@ from roboroos_bringup.match_metrics import summarise
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_bringup.recording import read_recording
 from roboroos_bringup.summary import format_table
+from roboroos_common import stamps
 from roboroos_msgs.msg import (
     CommandList,
     PlannerCommand,
@@ -19,8 +20,7 @@ from roboroos_msgs.msg import (
 
 
 def stamp(msg, t_s):
-    msg.header.stamp.sec = int(t_s)
-    msg.header.stamp.nanosec = int(round((t_s - int(t_s)) * 1e9))
+    msg.header.stamp = stamps.time_msg_s(t_s)
     return msg
 
 
