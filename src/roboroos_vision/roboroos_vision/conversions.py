@@ -5,14 +5,13 @@ The only module of roboroos_vision that imports both the core and the messages.
 import math
 
 import numpy as np
-from builtin_interfaces.msg import Duration
 from sensor_msgs.msg import Image
 
-from roboroos_common import robot_hardware
+from roboroos_common import robot_hardware, stamps
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import BallObservation, RobotObservation, TrackEvent, VisionFrame
 from roboroos_vision import tracker
 
-TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
 EVENT_CODE = {
     tracker.NEW_TRACK: TrackEvent.NEW_TRACK,
     tracker.LOST_TRACK: TrackEvent.LOST_TRACK,
@@ -42,8 +41,9 @@ def image_to_array(msg: Image, width_px: int, height_px: int) -> np.ndarray:
     return np.ascontiguousarray(rows[:, :width_px * 3].reshape(height_px, width_px, 3))
 
 
-def stamp_seconds(stamp) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9
+def team_code(team_name: str) -> int:
+    """The message team code of the tracker's 'ours'/'theirs' (vocabulary.Team)."""
+    return int(Team[team_name.upper()])
 
 
 def odometry_from_joint_state(msg) -> tracker.Odometry:
@@ -77,16 +77,15 @@ def frame_to_msg(result: tracker.FrameResult, stamp, processing_time_s: float) -
     msg.header.stamp = stamp
     msg.header.frame_id = 'field'
     msg.frame_number = result.frame_number & 0xFFFFFFFF
-    seconds = max(0.0, processing_time_s)
-    msg.processing_time = Duration(sec=int(seconds), nanosec=int((seconds % 1.0) * 1e9))
+    msg.processing_time = stamps.duration_msg(processing_time_s)
     for robot in result.robots:
         msg.robots.append(RobotObservation(
-            team=TEAM_CODE[robot.team], id=robot.robot_id, x=robot.x_m, y=robot.y_m,
+            team=team_code(robot.team), id=robot.robot_id, x=robot.x_m, y=robot.y_m,
             heading=robot.heading_rad, confidence=float(robot.confidence), valid=robot.valid))
     ball = result.ball
     msg.ball = BallObservation(x=ball.x_m, y=ball.y_m, vx=ball.vx_mps, vy=ball.vy_mps,
                                confidence=float(ball.confidence), valid=ball.valid)
     for event in result.events:
-        msg.events.append(TrackEvent(kind=EVENT_CODE[event.kind], team=TEAM_CODE[event.team],
+        msg.events.append(TrackEvent(kind=EVENT_CODE[event.kind], team=team_code(event.team),
                                      ids=list(event.ids), detail=event.detail))
     return msg

@@ -261,14 +261,6 @@ class Tracker:
         self._formation: dict[str, dict[int, tuple]] = {}   # team -> {id: (x_m, y_m)}
 
     # ------------------------------------------------------------------ set-up
-    def seed_tracks(self, poses: dict) -> None:
-        """Start our tracks at known poses {id: (x_m, y_m, heading_rad)} (e.g. kick-off)."""
-        for robot_id, (x_m, y_m, heading_rad) in poses.items():
-            track = self._ours[robot_id]
-            track.x_m, track.y_m, track.heading_rad = x_m, y_m, heading_rad
-            track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
-            track.state, track.misses = _COASTING, 0
-
     def set_formation(self, poses: dict) -> None:
         """Where robots are expected when first seen: {(team, id): (x_m, y_m)}.
 

@@ -26,7 +26,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
-from roboroos_common import appearance, field, kickoff, node_main, params, topics
+from roboroos_common import appearance, field, kickoff, node_main, params, stamps, topics
 from roboroos_common.camera_model import CameraModel
 from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_vision import conversions
@@ -170,7 +170,7 @@ class VisionNode(Node):
             self.get_logger().warning(f'image rejected ({self._rejected} so far): {error}',
                                       throttle_duration_sec=2.0)
             return
-        stamp_s = conversions.stamp_seconds(msg.header.stamp)
+        stamp_s = stamps.to_s(msg.header.stamp)
         if not self._buffer.put((pixels, msg.header.stamp), stamp_s, received_s):
             self.get_logger().warning(
                 f'late image (capture {stamp_s:.3f} s is not newer than the last one): dropped',
