@@ -1,11 +1,14 @@
-"""The shared-memory hardware block when its writer is descheduled in the middle of a write."""
+"""The shared-memory hardware block: a writer descheduled mid-write, a simulator restarted."""
 import struct
 
 import pytest
 
 from roboroos_common.hardware_interface import (
+    Attachment,
     EncoderSample,
     HardwareInterfaceError,
+    PwmCommand,
+    ReattachingBlock,
     SharedHardwareBlock,
 )
 
@@ -81,4 +84,48 @@ def test_a_writer_killed_mid_write_does_not_wedge_the_block(blocks, tmp_path):
         restarted.write_pwm(0.5, -0.5, 2)
         assert sim.read_pwm().write_time_ns == 2
     finally:
+        restarted.close()
+
+
+def test_replaced_notices_a_removed_or_recreated_file(tmp_path):
+    sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    robot = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
+    try:
+        assert not robot.replaced()
+        sim.close()                                   # the simulator stops: file removed
+        assert robot.replaced()
+        sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+        assert robot.replaced()                       # restarted: a new file of the same name
+    finally:
+        robot.close()
+        sim.close()
+
+
+SECOND_NS = 1_000_000_000
+
+
+def test_reattaching_block_waits_for_the_simulator_and_follows_its_restart(tmp_path):
+    robot = ReattachingBlock('robot', check_s=1.0, directory=str(tmp_path))
+    with pytest.raises(HardwareInterfaceError, match='is the simulator running'):
+        robot.refresh(0)
+    robot.write_pwm(0.5, 0.5, 1)                      # detached: nowhere to write, no error
+    with pytest.raises(HardwareInterfaceError, match='not attached'):
+        robot.read_encoders()
+    sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    assert robot.refresh(SECOND_NS // 2) is None      # the next look is a second after the last
+    assert robot.refresh(SECOND_NS) == Attachment.ATTACHED and robot.attached
+    robot.write_pwm(0.25, -0.25, 2)
+    assert sim.read_pwm() == PwmCommand(0.25, -0.25, 2)
+    assert robot.refresh(2 * SECOND_NS) is None       # same file: nothing to do
+    sim.close()
+    restarted = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    try:
+        assert robot.refresh(3 * SECOND_NS) == Attachment.DETACHED and not robot.attached
+        assert robot.refresh(3 * SECOND_NS + 1) == Attachment.ATTACHED   # at once, not 1 s later
+        restarted.write_encoders(EncoderSample(7, 8, 9))
+        assert robot.read_encoders() == EncoderSample(7, 8, 9)
+        robot.write_pwm(0.1, 0.2, 3)
+        assert restarted.read_pwm() == PwmCommand(0.1, 0.2, 3)
+    finally:
+        robot.close()
         restarted.close()

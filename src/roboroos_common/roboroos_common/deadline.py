@@ -1,12 +1,12 @@
 """Pacing a fast loop by absolute deadlines on the monotonic clock (no ROS).
 
 A plain thread that sleeps to absolute deadlines holds 1 kHz at a few % of a core where an rclpy
-timer costs a quarter of one (../shared/notes/ros-on-pypi.md). Ticks the OS made late are caught
+timer costs a quarter of one (measured: docs/robot.md, "Threads"). Ticks the OS made late are caught
 up back to back, so the loop keeps its rate through the short delays a loaded machine causes
 every few milliseconds; after a real stall (behind by more than max_catch_up_s) it gives the lost
 time up instead of bursting. Callers integrate with the measured time step either way.
-The same pacer runs the robots' schema loops and the bare reference loop of the benchmarks, so
-their tick rates compare like for like.
+The same pacer runs the robots' schema loops, the simulator's physics, the opponents' control loop
+and the bare reference loop of the benchmarks, so their tick rates compare like for like.
 """
 import time
 from collections.abc import Callable

@@ -2,7 +2,8 @@
 
 What a robot's on-board computer sees (paper 2.5): cumulative encoder counts of its two wheels with
 the time they were sampled, and a PWM duty per wheel that it sets. The simulator serves it; the
-robot node's 1 kHz servo loop reads and writes it every millisecond.
+robot node's 1 kHz servo loop reads and writes it every millisecond, the opponents node writes
+their robots' PWM.
 
 On one host the two sides share a small memory-mapped file in /dev/shm per robot (one page), so a
 read or write costs a few microseconds instead of a DDS message. Each direction has its own
@@ -10,8 +11,10 @@ sequence lock: the writer makes the counter odd, writes, makes it even; a reader
 the counter is odd or changed under it. The writer can be descheduled mid-write for tens of
 milliseconds on a loaded machine, so a reader never waits for it: after a short spin it returns
 the last consistent record it read (a stale sample, whose time stamp says how old it is), and
-raises only if it has never read one. The other backend (robot nodes on another host) carries
-the same data over ROS topics: see roboroos_common.hardware_topics.
+raises only if it has never read one. ReattachingBlock is the robot side that attaches once the
+simulator has made the block and again after the simulator restarted (new files). The other
+backend (robot nodes on another host) carries the same data over ROS topics: see
+roboroos_common.hardware_topics.
 
 Layout (little-endian), offsets in bytes:
     0  u64 encoder sequence         32 u64 pwm sequence
@@ -20,6 +23,7 @@ Layout (little-endian), offsets in bytes:
    24  i64 sample time (ns, wall)   56 i64 pwm write time (ns, wall)
    64  u32 layout version
 """
+import enum
 import mmap
 import os
 import struct
@@ -92,6 +96,7 @@ class SharedHardwareBlock:
             elif os.fstat(fd).st_size < _SIZE_BYTES:
                 raise HardwareInterfaceError(f'hardware block {self.path} is too small')
             self._map = mmap.mmap(fd, _SIZE_BYTES)
+            self._inode = os.fstat(fd).st_ino
         finally:
             os.close(fd)
         self._last_good: dict[int, tuple] = {}
@@ -135,6 +140,16 @@ class SharedHardwareBlock:
     def read_pwm(self) -> PwmCommand:
         return PwmCommand(*self._read(_PWM, _PWM_OFFSET))
 
+    def replaced(self) -> bool:
+        """True when the file at path is gone or is another file (a restarted simulator's).
+
+        The mapping keeps this block's file alive, so a new file cannot reuse its inode number.
+        """
+        try:
+            return os.stat(self.path).st_ino != self._inode
+        except FileNotFoundError:
+            return True
+
     def close(self) -> None:
         """Unmap; the creating side also removes the file."""
         self._map.close()
@@ -143,3 +158,82 @@ class SharedHardwareBlock:
                 os.unlink(self.path)
             except FileNotFoundError:
                 pass
+
+
+class Attachment(enum.Enum):
+    """What ReattachingBlock.refresh() changed."""
+
+    ATTACHED = 'attached'
+    DETACHED = 'detached'
+
+
+class ReattachingBlock:
+    """The robot side of one robot's block, attached when it exists and again after a restart.
+
+    A simulator that restarts removes its blocks and creates new files of the same names; a robot
+    still mapping the old file would read counts that never change and write PWM nobody reads.
+    refresh(now_ns), called from the robot's loop on its monotonic clock, looks at most once per
+    check_s: it detaches from a file that was removed or recreated (SharedHardwareBlock.replaced)
+    and attaches when detached (the next call after a detach tries at once). While detached,
+    read_encoders() raises HardwareInterfaceError and write_pwm() does nothing (no simulator
+    reads it). So a robot may start before the simulator and outlive restarts of it.
+
+    Args:
+        name: the block's name (block_name()).
+        check_s: time between looks at the file (s).
+        directory: where the simulator creates its blocks.
+    """
+
+    def __init__(self, name: str, check_s: float = 1.0, directory: str = '/dev/shm'):
+        if not check_s > 0.0:
+            raise ValueError(f'check_s {check_s} s must be > 0')
+        self.name = name
+        self._directory = directory
+        self._check_ns = int(check_s * 1e9)
+        self._next_check_ns: int | None = None
+        self._block: SharedHardwareBlock | None = None
+
+    @property
+    def attached(self) -> bool:
+        return self._block is not None
+
+    def refresh(self, now_ns: int) -> Attachment | None:
+        """Detach from a replaced file or attach to the block, when a look is due.
+
+        Args:
+            now_ns: the caller's monotonic clock (ns).
+
+        Returns:
+            What changed, or None (nothing did, or no look was due).
+
+        Raises:
+            HardwareInterfaceError: the block could not be attached (no simulator with this run
+                id yet, or another layout); the next look is check_s later.
+        """
+        if self._next_check_ns is not None and now_ns < self._next_check_ns:
+            return None
+        self._next_check_ns = now_ns + self._check_ns
+        if self._block is not None:
+            if not self._block.replaced():
+                return None
+            self._block.close()
+            self._block = None
+            self._next_check_ns = now_ns          # attach to the new file on the next call
+            return Attachment.DETACHED
+        self._block = SharedHardwareBlock(self.name, create=False, directory=self._directory)
+        return Attachment.ATTACHED
+
+    def read_encoders(self) -> EncoderSample:
+        if self._block is None:
+            raise HardwareInterfaceError(f'hardware block {self.name} is not attached')
+        return self._block.read_encoders()
+
+    def write_pwm(self, left_pwm: float, right_pwm: float, write_time_ns: int) -> None:
+        if self._block is not None:
+            self._block.write_pwm(left_pwm, right_pwm, write_time_ns)
+
+    def close(self) -> None:
+        """Detach (the simulator owns the file)."""
+        if self._block is not None:
+            self._block.close()
+            self._block = None
