@@ -189,7 +189,7 @@ class WorldTracker:
                 problems.append(f'{label}.id={robot.robot_id} is outside 0..{field.TEAM_SIZE - 1}')
                 continue
             key = (Team(robot.team), robot.robot_id)
-            name = f'{label} ({_team_name(key[0])} {robot.robot_id})'
+            name = f'{label} ({key[0].label} {robot.robot_id})'
             if key in seen:
                 problems.append(f'{name}: duplicate of an earlier entry, ignored')
                 continue
@@ -205,7 +205,7 @@ class WorldTracker:
         for team in Team:
             for robot_id in range(field.TEAM_SIZE):
                 if (team, robot_id) not in seen:
-                    missing.append(f'{_team_name(team)} {robot_id} (not listed)')
+                    missing.append(f'{team.label} {robot_id} (not listed)')
         ball = frame.ball
         if not ball.valid:
             missing.append('ball')
@@ -238,10 +238,6 @@ class WorldTracker:
             tracked_ball = TrackedBall(obs.x_m, obs.y_m, obs.vx_mps, obs.vy_mps,
                                        frame.stamp_s - stamp_s, obs.confidence)
         return WorldState(frame.stamp_s, frame.frame_number, teams[0], teams[1], tracked_ball)
-
-
-def _team_name(team: Team) -> str:
-    return team.name.lower()
 
 
 def _robot_problem(robot: RobotObs, tolerance_m: float) -> str:

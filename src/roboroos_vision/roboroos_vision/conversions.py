@@ -43,7 +43,7 @@ def image_to_array(msg: Image, width_px: int, height_px: int) -> np.ndarray:
 
 def team_code(team_name: str) -> int:
     """The message team code of the tracker's 'ours'/'theirs' (vocabulary.Team)."""
-    return int(Team[team_name.upper()])
+    return int(Team.from_label(team_name))
 
 
 def odometry_from_joint_state(msg) -> tracker.Odometry:
