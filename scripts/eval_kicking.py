@@ -54,8 +54,8 @@ def main() -> int:
     try:
         for variant in args.variants:
             print(f'{variant}: {len(trials)} kicks, seed {args.seed}', flush=True)
-            options = GraphOptions(robot_params=VARIANTS[variant],
-                                   sim_params={'ground_truth_rate_hz': TRUTH_RATE_HZ})
+            options = GraphOptions(params=dict(
+                VARIANTS[variant], sim={'ground_truth_rate_hz': TRUTH_RATE_HZ}))
             results = []
             with EvalGraph(options, args.out / 'logs' / variant) as graph:
                 for trial in trials:

@@ -17,6 +17,8 @@ import statistics
 import sys
 from pathlib import Path
 
+from roboroos_bringup.match import default_config_path
+from roboroos_bringup.match_config import load_config
 from roboroos_eval import tables
 from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
 from roboroos_eval.runs import measure_pose_errors, run_navigation
@@ -24,13 +26,14 @@ from roboroos_eval.scenarios import latency_suite
 from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
-MATCH_JITTER_S = 0.02    # config/match.yaml; short delays get half their mean (gamma needs > 0)
 
 
 def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
-    options = GraphOptions(
-        robot_params=dict(VARIANTS[variant], path_integration=path_integration),
-        rf_params={'delay_mean_s': delay_s, 'delay_jitter_s': min(MATCH_JITTER_S, delay_s / 2)})
+    # the match's jitter (config/match.yaml); short delays get half their mean (gamma needs > 0)
+    match_jitter_s = load_config(default_config_path())[0].rf_delay_jitter_s
+    options = GraphOptions(params={
+        'robot': dict(VARIANTS[variant]['robot'], path_integration=path_integration),
+        'rf': {'delay_mean_s': delay_s, 'delay_jitter_s': min(match_jitter_s, delay_s / 2)}})
     label = f'{variant}_pi{int(path_integration)}_d{round(delay_s * 1000)}'
     position, heading, ages, results = [], [], [], []
     with EvalGraph(options, out / 'logs' / label) as graph:

@@ -31,7 +31,7 @@ HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'short
 
 
 def run_variant(variant: str, suite: str, trials, out: Path) -> tuple[list, dict]:
-    options = GraphOptions(robot_params=VARIANTS[variant],
+    options = GraphOptions(params=VARIANTS[variant],
                            opponents='wander' if suite == 'moving' else None)
     results, trails = [], {}
     with EvalGraph(options, out / 'logs' / f'{variant}_{suite}') as graph:

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.graph
 
 def cross(variant, tmp_path, domain_id):
     trial = navigation_suite(seed=1, trials=1, moving=False)[0]
-    options = GraphOptions(robot_params=VARIANTS[variant])
+    options = GraphOptions(params=VARIANTS[variant])
     with EvalGraph(options, tmp_path / variant, domain_id=domain_id) as graph:
         result, recording = run_navigation(graph, trial)
     schemas = {status.schema for status in recording.statuses}

@@ -19,7 +19,8 @@ def test_quantile_ignores_runs_without_a_value():
 
 
 def test_paper_variant_is_the_paper_robot_and_both_set_the_same_parameters():
-    paper, improved = VARIANTS['paper'], VARIANTS['improved']
+    paper, improved = VARIANTS['paper']['robot'], VARIANTS['improved']['robot']
+    assert VARIANTS['paper'].keys() == VARIANTS['improved'].keys() == {'robot'}
     assert paper.keys() == improved.keys()
     assert paper['motion_mode'] == 'paper' and paper['look_ahead_cells'] == 0
     assert paper['obstacle_prediction_s'] == 0.0 and not paper['kick_aim_for_ball_motion']

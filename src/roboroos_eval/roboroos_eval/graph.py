@@ -137,9 +137,9 @@ class EvalNode(Node):
 class GraphOptions:
     """Which nodes and parameters: the match config's, with these changes."""
 
-    robot_params: dict = field(default_factory=dict)    # e.g. motion_mode, look_ahead_cells
-    rf_params: dict = field(default_factory=dict)       # e.g. delay_mean_s
-    sim_params: dict = field(default_factory=dict)      # e.g. ground_truth_rate_hz
+    # node key of config/match.yaml ('robot' is the robot under test) -> parameters under the
+    # node's names, e.g. {'robot': {'look_ahead_cells': 3}, 'rf': {'delay_mean_s': 0.07}}
+    params: dict[str, dict] = field(default_factory=dict)
     opponents: str | None = None                        # None: no opponents node (they stand)
     seed: int = 1
     config_path: Path | None = None
@@ -175,9 +175,10 @@ class EvalGraph:
         for spec in match_config.build_node_specs(settings, nodes, run_id):
             if spec.key.startswith('robot_') and spec.key != f'robot_{EVAL_ROBOT_ID}':
                 continue
-            extra = {'sim': dict(self.options.sim_params, scenario=str(scenario)),
-                     'rf': self.options.rf_params,
-                     f'robot_{EVAL_ROBOT_ID}': self.options.robot_params}.get(spec.key, {})
+            node = 'robot' if spec.key == f'robot_{EVAL_ROBOT_ID}' else spec.key
+            extra = dict(self.options.params.get(node, {}))
+            if node == 'sim':
+                extra['scenario'] = str(scenario)
             specs.append(replace(spec, params=dict(spec.params, **extra)))
         return specs
 
