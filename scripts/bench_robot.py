@@ -144,6 +144,7 @@ def servo_against_world(ticks: int = 1500) -> None:
     """The PI servo driving robot 1 in roboroos_sim's World (open plane), 1 ms steps."""
     import numpy as np
 
+    from roboroos_common.vocabulary import Team
     from roboroos_sim.world import World
 
     def response(forward, rotation):
@@ -155,9 +156,9 @@ def servo_against_world(ticks: int = 1500) -> None:
         odometry = servo.WheelOdometry(config.speed_window_s)
         measured = []
         for tick, (v, w) in enumerate(zip(forward, rotation, strict=True)):
-            odometry.update(*world.encoder_counts('ours', 1), tick * 1_000_000)
-            world.set_pwm('ours', 1, *controller.step(v, w, odometry.left_mps,
-                                                     odometry.right_mps, 0.001))
+            odometry.update(*world.encoder_counts(Team.OURS, 1), tick * 1_000_000)
+            world.set_pwm(Team.OURS, 1, *controller.step(v, w, odometry.left_mps,
+                                                        odometry.right_mps, 0.001))
             world.step(0.001)
             measured.append((odometry.forward_mps, odometry.rotation_radps))
         return np.array(measured)

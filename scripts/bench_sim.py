@@ -18,6 +18,7 @@ import numpy as np
 import psutil
 
 from roboroos_common import hardware_interface, launching
+from roboroos_common.vocabulary import Team
 from roboroos_sim import camera_render, world
 
 REPO = Path(__file__).resolve().parents[1]
@@ -28,12 +29,12 @@ def drive_run(robot_id: int, left_pwm: float, right_pwm: float, seconds: float):
     w = world.World(field_walls=False)
     for key in w.robot_keys():
         w.place_far(*key)
-    w.place_robot('ours', robot_id, 0.0, 0.0, 0.0)
-    w.set_pwm('ours', robot_id, left_pwm, right_pwm)
+    w.place_robot(Team.OURS, robot_id, 0.0, 0.0, 0.0)
+    w.set_pwm(Team.OURS, robot_id, left_pwm, right_pwm)
     speeds, rates = [], []
     for _ in range(round(seconds * 1000)):
         w.step(0.001)
-        state = w.robot_state('ours', robot_id)
+        state = w.robot_state(Team.OURS, robot_id)
         speeds.append(math.hypot(state.vx_mps, state.vy_mps))
         rates.append(abs(state.omega_radps))
 
@@ -46,7 +47,7 @@ def ball_run() -> tuple[float, float]:
     """Ball deceleration (m/s^2) from 1 m/s, and the wall restitution at 1 m/s."""
     w = world.World()
     for key in w.robot_keys():
-        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == 'ours' else 0.6, 0.0)
+        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == Team.OURS else 0.6, 0.0)
     w.place_ball(-1.0, 0.3, 1.0, 0.0)
     speeds = []
     for _ in range(1000):

@@ -13,6 +13,7 @@ import os
 import sys
 from pathlib import Path
 
+from roboroos_common.vocabulary import Team
 from roboroos_sim import world
 from roboroos_sim.opponents import settled_response
 
@@ -22,16 +23,16 @@ PWMS = (0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.6, 0.7, 0.8, 1.0)
 
 
 def settle(sim: world.World, robot_id: int, left: float, right: float):
-    sim.place_far('theirs', robot_id)
-    state = sim.robot_state('theirs', robot_id)
+    sim.place_far(Team.THEIRS, robot_id)
+    state = sim.robot_state(Team.THEIRS, robot_id)
     # face +y: every robot is parked on one line along x, so nothing is in the way
-    sim.place_robot('theirs', robot_id, state.x_m, state.y_m, math.pi / 2.0)
-    sim.set_pwm('theirs', robot_id, left, right)
+    sim.place_robot(Team.THEIRS, robot_id, state.x_m, state.y_m, math.pi / 2.0)
+    sim.set_pwm(Team.THEIRS, robot_id, left, right)
     for _ in range(round(SETTLE_S / STEP_S)):
         sim.step(STEP_S)
-    state = sim.robot_state('theirs', robot_id)
-    sim.set_pwm('theirs', robot_id, 0.0, 0.0)
-    sim.place_far('theirs', robot_id)
+    state = sim.robot_state(Team.THEIRS, robot_id)
+    sim.set_pwm(Team.THEIRS, robot_id, 0.0, 0.0)
+    sim.place_far(Team.THEIRS, robot_id)
     return math.hypot(state.vx_mps, state.vy_mps), state.omega_radps
 
 

@@ -1,5 +1,6 @@
 """The simulator's hardware server: fresh PWM drives, stale or missing PWM stops, counts go out."""
 from roboroos_common import hardware_interface
+from roboroos_common.vocabulary import Team
 from roboroos_sim import hardware_server, world
 
 TIMEOUT_S = 0.1
@@ -23,31 +24,32 @@ class FakeTopicSide:
 
 def make_blocks(tmp_path, keys):
     return {key: hardware_interface.SharedHardwareBlock(
-        hardware_interface.block_name('srv', *key), create=True, directory=str(tmp_path))
+        hardware_interface.block_name('srv', key[0].label, key[1]), create=True,
+        directory=str(tmp_path))
         for key in keys}
 
 
 def test_fresh_commands_drive_and_stale_or_missing_ones_stop(tmp_path):
-    keys = [('ours', 1), ('ours', 2), ('theirs', 3)]
+    keys = [(Team.OURS, 1), (Team.OURS, 2), (Team.THEIRS, 3)]
     blocks = make_blocks(tmp_path, keys)
     try:
         w = world.World()
         server = hardware_server.HardwareServer(w, blocks, TIMEOUT_S)
-        blocks[('ours', 1)].write_pwm(0.5, 0.4, NOW_NS - 50_000_000)      # 50 ms old: fresh
-        blocks[('ours', 2)].write_pwm(0.5, 0.4, NOW_NS - 150_000_000)     # 150 ms old: stale
+        blocks[(Team.OURS, 1)].write_pwm(0.5, 0.4, NOW_NS - 50_000_000)      # 50 ms old: fresh
+        blocks[(Team.OURS, 2)].write_pwm(0.5, 0.4, NOW_NS - 150_000_000)     # 150 ms old: stale
         server.read_commands(NOW_NS, 0)                                    # theirs 3: never
         states = {key: w.robot_state(*key) for key in keys}
-        assert (states[('ours', 1)].left_pwm, states[('ours', 1)].right_pwm) == (0.5, 0.4)
-        assert (states[('ours', 2)].left_pwm, states[('ours', 2)].right_pwm) == (0.0, 0.0)
-        assert (states[('theirs', 3)].left_pwm, states[('theirs', 3)].right_pwm) == (0.0, 0.0)
-        assert set(server.stale_robots) == {('ours', 2), ('theirs', 3)}
+        assert (states[(Team.OURS, 1)].left_pwm, states[(Team.OURS, 1)].right_pwm) == (0.5, 0.4)
+        assert (states[(Team.OURS, 2)].left_pwm, states[(Team.OURS, 2)].right_pwm) == (0.0, 0.0)
+        assert (states[(Team.THEIRS, 3)].left_pwm, states[(Team.THEIRS, 3)].right_pwm) == (0.0, 0.0)
+        assert set(server.stale_robots) == {(Team.OURS, 2), (Team.THEIRS, 3)}
     finally:
         for block in blocks.values():
             block.close()
 
 
 def test_encoder_counts_go_out_with_the_sample_time(tmp_path):
-    keys = [('ours', 3)]
+    keys = [(Team.OURS, 3)]
     blocks = make_blocks(tmp_path, keys)
     robot = hardware_interface.SharedHardwareBlock(
         hardware_interface.block_name('srv', 'ours', 3), create=False, directory=str(tmp_path))
@@ -61,7 +63,7 @@ def test_encoder_counts_go_out_with_the_sample_time(tmp_path):
             server.write_encoders(NOW_NS + (step + 1) * 1_000_000)
         sample = robot.read_encoders()
         assert sample.sample_time_ns == NOW_NS + 200 * 1_000_000
-        assert (sample.left_counts, sample.right_counts) == w.encoder_counts('ours', 3)
+        assert (sample.left_counts, sample.right_counts) == w.encoder_counts(Team.OURS, 3)
         assert sample.left_counts > sample.right_counts > 0
     finally:
         robot.close()
@@ -74,12 +76,12 @@ def test_topic_commands_age_by_receive_time_not_the_remote_clock():
     remote_clock_far_off = hardware_interface.PwmCommand(0.7, 0.7, 5)
     fresh = FakeTopicSide(remote_clock_far_off, last_receive_ns=10_000_000_000)
     never = FakeTopicSide(hardware_interface.PwmCommand(0.7, 0.7, 5), last_receive_ns=0)
-    server = hardware_server.HardwareServer(w, {('ours', 1): fresh, ('ours', 2): never},
+    server = hardware_server.HardwareServer(w, {(Team.OURS, 1): fresh, (Team.OURS, 2): never},
                                             TIMEOUT_S)
     server.read_commands(NOW_NS, 10_050_000_000)
-    assert w.robot_state('ours', 1).left_pwm == 0.7
-    assert w.robot_state('ours', 2).left_pwm == 0.0
+    assert w.robot_state(Team.OURS, 1).left_pwm == 0.7
+    assert w.robot_state(Team.OURS, 2).left_pwm == 0.0
     server.read_commands(NOW_NS, 10_200_000_000)           # 200 ms since it arrived
-    assert w.robot_state('ours', 1).left_pwm == 0.0
+    assert w.robot_state(Team.OURS, 1).left_pwm == 0.0
     server.write_encoders(123)
     assert fresh.samples[-1] == hardware_interface.EncoderSample(0, 0, 123)

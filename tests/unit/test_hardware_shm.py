@@ -5,6 +5,7 @@ import time
 import pytest
 
 from roboroos_common import hardware_interface
+from roboroos_common.vocabulary import Team
 from roboroos_sim import world
 
 
@@ -63,14 +64,14 @@ def test_world_counts_go_through_the_block(tmp_path):
         robot_side.write_pwm(0.5, 0.5, 1)
         for step in range(300):
             command = sim_side.read_pwm()
-            w.set_pwm('theirs', 2, command.left_pwm, command.right_pwm)
+            w.set_pwm(Team.THEIRS, 2, command.left_pwm, command.right_pwm)
             w.step(0.001)
-            left, right = w.encoder_counts('theirs', 2)
+            left, right = w.encoder_counts(Team.THEIRS, 2)
             sim_side.write_encoders(hardware_interface.EncoderSample(left, right, step))
         sample = robot_side.read_encoders()
         assert sample.sample_time_ns == 299
         assert sample.left_counts > 1000 and sample.right_counts > 1000
-        assert (sample.left_counts, sample.right_counts) == w.encoder_counts('theirs', 2)
+        assert (sample.left_counts, sample.right_counts) == w.encoder_counts(Team.THEIRS, 2)
     finally:
         robot_side.close()
         sim_side.close()

@@ -5,15 +5,10 @@ import numpy as np
 import pytest
 
 from roboroos_common import field
+from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_sim.referee import (
-    TEAM_OURS,
-    TEAM_THEIRS,
-    BallState,
     Referee,
     RefereeConfig,
-    RobotPose,
-    Side,
-    Stage,
     WorldState,
     drop_ball_placement,
     goal_side,
@@ -161,7 +156,7 @@ def test_restart_sequence_after_goal_kickoff_to_side_that_conceded():
     assert state.kickoff_side == Side.OURS   # we conceded, we kick off
     placement = match.placements()[-1]
     assert placement.ball_xy_m == (0.0, 0.0)
-    ours = {p.robot_id: p for p in placement.robots if p.team == TEAM_OURS}
+    ours = {p.robot_id: p for p in placement.robots if p.team == Team.OURS}
     assert ours[1].x_m < 0.0 and abs(ours[1].x_m) < 0.15 and abs(ours[1].y_m) < 0.01
     # the sim puts the ball back at the centre; the ball leaving the goal re-arms the detector
     match.ball = BallState(0.0, 0.0)
@@ -255,13 +250,13 @@ def test_kickoff_formation_own_half_keepers_in_goal_and_clear_of_ball():
         assert len({(p.team, p.robot_id) for p in poses}) == 10
         for pose in poses:
             assert field.in_field(pose.x_m, pose.y_m, margin_m=0.05)
-            own_half = pose.x_m < 0.0 if pose.team == TEAM_OURS else pose.x_m > 0.0
+            own_half = pose.x_m < 0.0 if pose.team == Team.OURS else pose.x_m > 0.0
             assert own_half, pose
             if pose.robot_id == field.GOALKEEPER_ID:
-                assert field.in_defence_area(pose.x_m, pose.y_m, ours=pose.team == TEAM_OURS)
+                assert field.in_defence_area(pose.x_m, pose.y_m, ours=pose.team == Team.OURS)
                 assert field.in_goal_mouth_y(pose.y_m)
             distance = math.hypot(pose.x_m, pose.y_m)
-            kicker = (pose.team == TEAM_OURS) == (kicking == Side.OURS) and pose.robot_id == 1
+            kicker = (pose.team == Team.OURS) == (kicking == Side.OURS) and pose.robot_id == 1
             if not kicker:
                 assert distance >= 0.25, pose
             assert distance > field.BALL_RADIUS_M + field.ROBOT_LENGTH_M / 2.0
@@ -280,7 +275,7 @@ def test_drop_ball_placement_clears_robots():
         ball = BallState(rng.uniform(-1.3, 1.3), rng.uniform(-0.7, 0.7))
         robots = tuple(RobotPose(team, i, float(ball.x_m + rng.normal(0, 0.1)),
                                  float(ball.y_m + rng.normal(0, 0.1)), 0.0)
-                       for team in (TEAM_OURS, TEAM_THEIRS) for i in range(5))
+                       for team in (Team.OURS, Team.THEIRS) for i in range(5))
         placement = drop_ball_placement(make_world(0.0, ball.x_m, ball.y_m, robots=robots), 0.2)
         spot = nearest_neutral_spot(ball.x_m, ball.y_m)
         assert placement.ball_xy_m == spot

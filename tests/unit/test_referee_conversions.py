@@ -5,9 +5,11 @@ import pytest
 from builtin_interfaces.msg import Time
 
 from roboroos_common import field
+from roboroos_common.vocabulary import RobotPose, Side, Stage
 from roboroos_msgs.msg import RobotObservation, VisionFrame
 from roboroos_sim import opponent_conversions as conversions
-from roboroos_sim.referee import Placement, RefereeState, RobotPose, Side, Stage
+from roboroos_sim.placements import Placement
+from roboroos_sim.referee import RefereeState
 
 
 def make_frame(ball=(0.1, -0.2, 0.5, 0.0), robots=None, stamp_s=12.5):

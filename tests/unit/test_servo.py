@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from roboroos_common import robot_hardware
+from roboroos_common.vocabulary import Team
 from roboroos_robot import servo
 
 
@@ -130,10 +131,10 @@ def _world_response(forward_targets, rotation_targets, config=None):
     measured = []
     for tick, (forward, rotation) in enumerate(zip(forward_targets, rotation_targets,
                                                    strict=True)):
-        left, right = world.encoder_counts('ours', 1)
+        left, right = world.encoder_counts(Team.OURS, 1)
         odometry.update(left, right, tick * 1_000_000)
         duties = controller.step(forward, rotation, odometry.left_mps, odometry.right_mps, 0.001)
-        world.set_pwm('ours', 1, *duties)
+        world.set_pwm(Team.OURS, 1, *duties)
         world.step(0.001)
         measured.append((odometry.forward_mps, odometry.rotation_radps))
     return np.array(measured)

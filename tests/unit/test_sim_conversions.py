@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import RobotObservation
 from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import conversions, world
@@ -17,7 +18,7 @@ def test_ground_truth_frame_carries_every_robot_and_the_ball():
     assert frame.header.frame_id == 'field' and frame.frame_number == 42
     assert len(frame.robots) == 10 and all(r.valid for r in frame.robots)
     keeper = next(r for r in frame.robots if r.team == RobotObservation.TEAM_THEIRS and r.id == 0)
-    state = w.robot_state('theirs', 0)
+    state = w.robot_state(Team.THEIRS, 0)
     assert (keeper.x, keeper.y, keeper.heading) == (state.x_m, state.y_m, state.heading_rad)
     assert (frame.ball.x, frame.ball.y, frame.ball.vx, frame.ball.vy) == (0.3, -0.2, 0.5, 0.1)
     robots, ball = conversions.render_inputs(frame)
@@ -36,10 +37,10 @@ def test_render_inputs_skip_invalid_and_non_finite():
 
 def test_joint_state_has_wheel_angles_speeds_and_pwm():
     w = world.World()
-    w.set_pwm('ours', 2, 0.5, -0.25)
+    w.set_pwm(Team.OURS, 2, 0.5, -0.25)
     for _ in range(100):
         w.step(0.001)
-    state = w.robot_state('ours', 2)
+    state = w.robot_state(Team.OURS, 2)
     msg = conversions.joint_state(state, 5_000_000_001)
     assert list(msg.name) == ['left_wheel', 'right_wheel']
     assert list(msg.position) == [state.left_wheel_rad, state.right_wheel_rad]
@@ -63,7 +64,7 @@ def test_placement_accepts_a_good_request():
     placement = conversions.placement_from_request(place_request(
         (RobotObservation.TEAM_OURS, 1, 0.1, 0.2, 0.3),
         (RobotObservation.TEAM_THEIRS, 4, -0.1, -0.2, -0.3), ball=(0.5, 0.0)))
-    assert [(r.team, r.robot_id) for r in placement.robots] == [('ours', 1), ('theirs', 4)]
+    assert [(r.team, r.robot_id) for r in placement.robots] == [(Team.OURS, 1), (Team.THEIRS, 4)]
     assert placement.ball_xy_m == (0.5, 0.0) and placement.ball_velocity_mps == (0.0, 0.0)
     assert conversions.placement_from_request(place_request()).ball_xy_m is None
     rolling = conversions.placement_from_request(place_request(ball=(0.5, 0.0, -1.0, 0.5)))

@@ -3,6 +3,7 @@ import math
 
 import pytest
 
+from roboroos_common.vocabulary import Team
 from roboroos_sim import scenario, world
 
 
@@ -29,9 +30,9 @@ def test_robots_left_out_take_default_poses_and_ball_velocity_is_read():
         'robots': [{'team': 'ours', 'id': 2, 'x_m': 0.5, 'y_m': 0.1}],
         'ball': {'x_m': 0.2, 'y_m': 0.0, 'vx_mps': 1.5}})
     poses = {(r.team, r.robot_id): r for r in loaded.robots}
-    assert poses[('ours', 2)].x_m == 0.5
-    assert poses[('ours', 2)].heading_rad == 0.0
-    assert poses[('theirs', 4)] == scenario.DEFAULT_POSES[('theirs', 4)]
+    assert poses[(Team.OURS, 2)].x_m == 0.5
+    assert poses[(Team.OURS, 2)].heading_rad == 0.0
+    assert poses[(Team.THEIRS, 4)] == scenario.DEFAULT_POSES[(Team.THEIRS, 4)]
     assert loaded.ball_vx_mps == 1.5
 
 
@@ -74,4 +75,4 @@ def test_random_scenario_is_seeded_and_spread_out():
             for q in points[i + 1:]]
     assert min(gaps) >= scenario.RANDOM_MIN_GAP_M
     for robot in a.robots:
-        assert (robot.x_m < 0) == (robot.team == 'ours')
+        assert (robot.x_m < 0) == (robot.team == Team.OURS)

@@ -4,7 +4,8 @@ import math
 import pytest
 
 from roboroos_common import field, robot_hardware
-from roboroos_sim import drive_model, scenario, world
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_sim import drive_model, world
 
 DT_S = 0.001
 
@@ -40,7 +41,7 @@ def peak_rate(samples, window_steps=20):
     (0, robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2, robot_hardware.GOALKEEPER_TOP_SPEED_MPS),
 ])
 def test_full_pwm_from_rest_meets_the_limits(robot_id, accel_mps2, top_mps):
-    speeds, _ = drive_from_rest(open_world(), 'ours', robot_id, 1.0, 1.0, 4.0)
+    speeds, _ = drive_from_rest(open_world(), Team.OURS, robot_id, 1.0, 1.0, 4.0)
     assert peak_rate(speeds) == pytest.approx(accel_mps2, rel=0.05)
     assert max(speeds) <= top_mps * 1.05
     assert speeds[-1] == pytest.approx(top_mps, rel=0.05)
@@ -49,30 +50,30 @@ def test_full_pwm_from_rest_meets_the_limits(robot_id, accel_mps2, top_mps):
 
 
 def test_theirs_are_the_same_machines():
-    speeds, _ = drive_from_rest(open_world(), 'theirs', 3, 1.0, 1.0, 1.0)
+    speeds, _ = drive_from_rest(open_world(), Team.THEIRS, 3, 1.0, 1.0, 1.0)
     assert peak_rate(speeds) == pytest.approx(robot_hardware.FIELD_MAX_ACCEL_MPS2, rel=0.05)
 
 
 def test_goalkeeper_turns_weaker_than_field_robot():
     w = open_world()
-    _, keeper = drive_from_rest(w, 'ours', 0, 1.0, -1.0, 1.0)
-    _, fielder = drive_from_rest(w, 'ours', 2, 1.0, -1.0, 1.0)
+    _, keeper = drive_from_rest(w, Team.OURS, 0, 1.0, -1.0, 1.0)
+    _, fielder = drive_from_rest(w, Team.OURS, 2, 1.0, -1.0, 1.0)
     assert peak_rate(keeper) < 0.7 * peak_rate(fielder)
     assert keeper[-1] < 0.7 * fielder[-1]
 
 
 def test_reverse_pwm_drives_backwards_and_encoders_count_back():
     w = open_world()
-    drive_from_rest(w, 'ours', 1, -0.5, -0.5, 0.5)
-    state = w.robot_state('ours', 1)
+    drive_from_rest(w, Team.OURS, 1, -0.5, -0.5, 0.5)
+    state = w.robot_state(Team.OURS, 1)
     assert state.x_m < -0.2
     assert state.left_counts < 0 and state.right_counts < 0
 
 
 def test_encoders_count_wheel_turns_when_rolling():
     w = open_world()
-    drive_from_rest(w, 'ours', 2, 0.3, 0.3, 1.0)   # gentle: the tyres do not slip
-    state = w.robot_state('ours', 2)
+    drive_from_rest(w, Team.OURS, 2, 0.3, 0.3, 1.0)   # gentle: the tyres do not slip
+    state = w.robot_state(Team.OURS, 2)
     rolled_counts = state.x_m / robot_hardware.METRES_PER_COUNT
     assert state.left_counts == pytest.approx(rolled_counts, rel=0.01)
     assert state.right_counts == pytest.approx(rolled_counts, rel=0.01)
@@ -83,14 +84,14 @@ def test_wheels_slip_when_pushing_a_wall():
     w = world.World()
     w.place_ball(0.0, -0.5)
     wall_y = field.FIELD_WIDTH_M / 2.0
-    w.place_robot('ours', 2, 0.0, wall_y - 0.1, math.pi / 2.0)
-    w.set_pwm('ours', 2, 1.0, 1.0)
+    w.place_robot(Team.OURS, 2, 0.0, wall_y - 0.1, math.pi / 2.0)
+    w.set_pwm(Team.OURS, 2, 1.0, 1.0)
     for _ in range(500):
         w.step(DT_S)
-    before = w.robot_state('ours', 2)
+    before = w.robot_state(Team.OURS, 2)
     for _ in range(1000):
         w.step(DT_S)
-    after = w.robot_state('ours', 2)
+    after = w.robot_state(Team.OURS, 2)
     assert after.y_m == pytest.approx(wall_y - field.ROBOT_LENGTH_M / 2.0, abs=0.005)
     assert abs(after.y_m - before.y_m) < 0.002                 # the body does not move
     turned_m = (after.left_counts - before.left_counts) * robot_hardware.METRES_PER_COUNT
@@ -100,8 +101,8 @@ def test_wheels_slip_when_pushing_a_wall():
 
 def test_robot_curves_with_unequal_pwm_without_side_slip():
     w = open_world()
-    drive_from_rest(w, 'ours', 3, 0.15, 0.25, 1.5)   # centripetal 2.7 m/s^2: within traction
-    state = w.robot_state('ours', 3)
+    drive_from_rest(w, Team.OURS, 3, 0.15, 0.25, 1.5)   # centripetal 2.7 m/s^2: within traction
+    state = w.robot_state(Team.OURS, 3)
     assert state.omega_radps > 1.0                       # right wheel faster: turns left
     heading = state.heading_rad
     lateral = -math.sin(heading) * state.vx_mps + math.cos(heading) * state.vy_mps
@@ -111,7 +112,7 @@ def test_robot_curves_with_unequal_pwm_without_side_slip():
 def test_ball_decelerates_at_the_rolling_rate():
     w = world.World()
     for key in w.robot_keys():
-        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == 'ours' else 0.6, 0.0)
+        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == Team.OURS else 0.6, 0.0)
     w.place_ball(-1.0, 0.3, 1.0, 0.0)
     speeds = []
     for _ in range(1000):
@@ -146,7 +147,7 @@ BALL_WALL_RESTITUTION = world.BALL_ELASTICITY * world.WALL_ELASTICITY
 def test_ball_enters_the_goal_and_stays_in_the_box():
     w = world.World()
     for key in w.robot_keys():
-        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == 'ours' else 0.6, 0.0)
+        w.place_robot(*key, -1.0 + 0.2 * key[1], -0.6 if key[0] == Team.OURS else 0.6, 0.0)
     w.place_ball(1.0, 0.0, 2.0, 0.3)
     deepest_x_m, back_speed_mps = 0.0, 0.0
     for _ in range(1500):
@@ -171,8 +172,8 @@ def test_ball_beside_the_goal_bounces_off_the_end_wall():
 def test_robot_pushes_the_ball():
     w = world.World()
     w.place_ball(0.2, -0.5)
-    w.place_robot('ours', 2, 0.0, -0.5, 0.0)
-    w.set_pwm('ours', 2, 0.6, 0.6)
+    w.place_robot(Team.OURS, 2, 0.0, -0.5, 0.0)
+    w.set_pwm(Team.OURS, 2, 0.6, 0.6)
     for _ in range(1000):
         w.step(DT_S)
     assert w.ball_state().x_m > 0.5
@@ -180,21 +181,21 @@ def test_robot_pushes_the_ball():
 
 def test_place_zeroes_velocities_and_snapshot_is_plain_data():
     w = world.World()
-    w.set_pwm('theirs', 2, 1.0, 1.0)
+    w.set_pwm(Team.THEIRS, 2, 1.0, 1.0)
     for _ in range(200):
         w.step(DT_S)
-    assert w.robot_state('theirs', 2).left_wheel_radps > 1.0
-    w.place_robot('theirs', 2, 0.5, 0.5, 1.0)
-    state = w.robot_state('theirs', 2)
+    assert w.robot_state(Team.THEIRS, 2).left_wheel_radps > 1.0
+    w.place_robot(Team.THEIRS, 2, 0.5, 0.5, 1.0)
+    state = w.robot_state(Team.THEIRS, 2)
     assert (state.x_m, state.y_m, state.heading_rad) == pytest.approx((0.5, 0.5, 1.0))
     assert state.vx_mps == state.vy_mps == state.omega_radps == 0.0
     assert state.left_wheel_radps == state.right_wheel_radps == 0.0
     snap = w.snapshot()
     assert len(snap.robots) == 10
-    assert [(r.team, r.robot_id) for r in snap.robots][:2] == [('ours', 0), ('ours', 1)]
+    assert [(r.team, r.robot_id) for r in snap.robots][:2] == [(Team.OURS, 0), (Team.OURS, 1)]
     assert snap.time_s == pytest.approx(0.2)
     with pytest.raises(world.WorldError):
-        w.place_robot('ours', 7, 0.0, 0.0, 0.0)
+        w.place_robot(Team.OURS, 7, 0.0, 0.0, 0.0)
     with pytest.raises(world.WorldError):
         w.place_ball(float('nan'), 0.0)
     with pytest.raises(world.WorldError):
@@ -203,9 +204,9 @@ def test_place_zeroes_velocities_and_snapshot_is_plain_data():
 
 def test_place_moves_several_robots_and_the_ball():
     w = world.World()
-    w.place([scenario.PlacedRobot('ours', 4, 0.2, 0.3, 0.5),
-             scenario.PlacedRobot('theirs', 0, 1.2, 0.0, 3.0)], (-0.3, -0.1))
-    assert (w.robot_state('ours', 4).x_m, w.robot_state('theirs', 0).x_m) == (0.2, 1.2)
+    w.place([RobotPose(Team.OURS, 4, 0.2, 0.3, 0.5),
+             RobotPose(Team.THEIRS, 0, 1.2, 0.0, 3.0)], (-0.3, -0.1))
+    assert (w.robot_state(Team.OURS, 4).x_m, w.robot_state(Team.THEIRS, 0).x_m) == (0.2, 1.2)
     assert (w.ball_state().x_m, w.ball_state().y_m) == (-0.3, -0.1)
     w.place(ball_xy_m=(0.0, 0.0), ball_velocity_mps=(-0.8, 0.2))   # rolling, as asked
     assert (w.ball_state().vx_mps, w.ball_state().vy_mps) == (-0.8, 0.2)
@@ -217,25 +218,25 @@ def test_place_moves_several_robots_and_the_ball():
 def test_goalkeepers_are_id_zero_of_each_team():
     w = world.World()
     kinds = {key: w.robot_spec(*key).kind for key in w.robot_keys()}
-    assert kinds[('ours', 0)] == kinds[('theirs', 0)] == 'goalkeeper'
+    assert kinds[(Team.OURS, 0)] == kinds[(Team.THEIRS, 0)] == 'goalkeeper'
     assert {kinds[key] for key in kinds if key[1] != 0} == {'field'}
 
 
 def test_nan_pwm_stops_the_motor():
     w = open_world()
-    w.place_robot('ours', 1, 0.0, 0.0, 0.0)
-    w.set_pwm('ours', 1, float('nan'), float('nan'))
+    w.place_robot(Team.OURS, 1, 0.0, 0.0, 0.0)
+    w.set_pwm(Team.OURS, 1, float('nan'), float('nan'))
     for _ in range(100):
         w.step(DT_S)
-    assert w.robot_state('ours', 1).left_counts == 0
+    assert w.robot_state(Team.OURS, 1).left_counts == 0
 
 
 def test_same_inputs_same_trajectory():
     runs = []
     for _ in range(2):
         w = world.World()
-        w.set_pwm('ours', 3, 1.0, 0.8)
-        w.set_pwm('theirs', 1, 0.9, 1.0)
+        w.set_pwm(Team.OURS, 3, 1.0, 0.8)
+        w.set_pwm(Team.THEIRS, 1, 0.9, 1.0)
         w.place_ball(0.1, 0.05, 0.5, 0.2)
         for _ in range(1500):
             w.step(DT_S)

@@ -22,6 +22,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from roboroos_common import hardware_interface, robot_hardware, topics
+from roboroos_common.stamps import time_msg, to_ns
 from roboroos_msgs.msg import EncoderState, WheelCommand
 
 EncoderSample = hardware_interface.EncoderSample
@@ -35,15 +36,6 @@ HARDWARE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 
 def _topic(namespace: str, name: str) -> str:
     return namespace.rstrip('/') + '/' + name
-
-
-def _stamp_ns(stamp) -> int:
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
-
-def _set_stamp(stamp, time_ns: int) -> None:
-    time_ns = max(0, int(time_ns))
-    stamp.sec, stamp.nanosec = divmod(time_ns, 1_000_000_000)
 
 
 class _RateLimiter:
@@ -85,7 +77,7 @@ class TopicRobotSide:
 
     def _on_encoders(self, msg: EncoderState) -> None:
         self._latest = EncoderSample(int(msg.left_counts), int(msg.right_counts),
-                                     _stamp_ns(msg.header.stamp))
+                                     to_ns(msg.header.stamp))
 
     def read_encoders(self) -> EncoderSample:
         """The newest encoder counts and their sample time (zeros, time 0 before any)."""
@@ -99,7 +91,7 @@ class TopicRobotSide:
             return
         self._last_sent_stop = stop
         msg = WheelCommand()
-        _set_stamp(msg.header.stamp, write_time_ns)
+        msg.header.stamp = time_msg(write_time_ns)
         msg.left_pwm, msg.right_pwm = left, right
         self._publisher.publish(msg)
 
@@ -129,7 +121,7 @@ class TopicSimSide:
         self.last_receive_ns = time.monotonic_ns()
         self._latest = PwmCommand(_clamp_pwm(msg.left_pwm),
                                   _clamp_pwm(msg.right_pwm),
-                                  _stamp_ns(msg.header.stamp))
+                                  to_ns(msg.header.stamp))
 
     def read_pwm(self) -> PwmCommand:
         """The newest PWM command and its write time (zeros, time 0 before any)."""
@@ -140,7 +132,7 @@ class TopicSimSide:
         if not self._limiter.due():
             return
         msg = EncoderState()
-        _set_stamp(msg.header.stamp, sample.sample_time_ns)
+        msg.header.stamp = time_msg(sample.sample_time_ns)
         msg.left_counts = int(sample.left_counts)
         msg.right_counts = int(sample.right_counts)
         msg.counts_per_rev = robot_hardware.COUNTS_PER_WHEEL_REV

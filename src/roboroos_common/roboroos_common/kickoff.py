@@ -2,28 +2,17 @@
 
 A rule of the game, so both the referee (which places them) and the team's vision (which then
 knows which of its identical robots stands where) read it from here. Field frame, metres,
-radians; TEAM_OURS = 0 attacks +x, TEAM_THEIRS = 1 attacks -x; the ball is at the centre.
+radians; Team.OURS attacks +x, Team.THEIRS attacks -x; the ball is at the centre.
 """
 import math
-from dataclasses import dataclass
 
 from roboroos_common import field
+from roboroos_common.vocabulary import RobotPose, Team
 
-TEAM_OURS = 0
-TEAM_THEIRS = 1
 KICKOFF_CLEARANCE_M = 0.25   # the defending side keeps this far from the ball at a kickoff
 
 
-@dataclass(frozen=True)
-class FormationPose:
-    team: int
-    robot_id: int
-    x_m: float
-    y_m: float
-    heading_rad: float
-
-
-def kickoff_formation(kicking_team: int | None) -> tuple[FormationPose, ...]:
+def kickoff_formation(kicking_team: Team | None) -> tuple[RobotPose, ...]:
     """Both teams' poses for a kickoff taken by kicking_team (None: nobody kicks).
 
     Every robot is in its own half; each goalkeeper (id 0) stands in front of its goal facing
@@ -35,15 +24,15 @@ def kickoff_formation(kicking_team: int | None) -> tuple[FormationPose, ...]:
     kicker_x = field.BALL_RADIUS_M + field.ROBOT_LENGTH_M / 2.0 + 0.02
     clear_x = KICKOFF_CLEARANCE_M + field.ROBOT_LENGTH_M / 2.0
     poses = []
-    for team in (TEAM_OURS, TEAM_THEIRS):
+    for team in Team:
         # Formation written for a team in the -x half attacking +x, mirrored for theirs.
         first = (kicker_x if kicking_team == team else clear_x, 0.0)
         layout = [(keeper_x, 0.0), first, (0.45, 0.40), (0.45, -0.40), (0.85, 0.0)]
-        sign = -1.0 if team == TEAM_OURS else 1.0
+        sign = -1.0 if team == Team.OURS else 1.0
         for robot_id, (depth_m, y_m) in enumerate(layout):
             if robot_id == field.GOALKEEPER_ID:
                 heading = math.pi / 2.0
             else:
-                heading = 0.0 if team == TEAM_OURS else math.pi
-            poses.append(FormationPose(team, robot_id, sign * depth_m, y_m, heading))
+                heading = 0.0 if team == Team.OURS else math.pi
+            poses.append(RobotPose(team, robot_id, sign * depth_m, y_m, heading))
     return tuple(poses)

@@ -3,10 +3,11 @@
 A node's configuration is a frozen dataclass whose fields are made with param(default, description)
 and which has validate() -> list[str]. declare_config() declares every field as a ROS parameter
 (the description carries the unit), reads them back and refuses to start on errors;
-watch_config() rejects a runtime update that would fail validate() and hands good ones to the node.
+watch_config() rejects a runtime update that would fail validate() or change a parameter fixed at
+start-up, and hands good ones to the node.
 """
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from typing import Any, TypeVar
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
@@ -46,12 +47,26 @@ def declare_config(node: Node, config_type: type[ConfigT]) -> ConfigT:
 
 
 def watch_config(node: Node, current: Callable[[], ConfigT],
-                 apply: Callable[[ConfigT], None]) -> None:
-    """Accept runtime parameter updates that keep the configuration valid; reject the rest."""
+                 apply: Callable[[ConfigT], None], fixed_at_start: Collection[str] = ()) -> None:
+    """Accept runtime parameter updates that keep the configuration valid; reject the rest.
+
+    Args:
+        node: the node whose parameters are watched.
+        current: returns the configuration now in force.
+        apply: takes an accepted configuration (called in the executor's thread).
+        fixed_at_start: names that may not change after start-up (setting the value they
+            already have is accepted).
+    """
     def on_set(parameters) -> SetParametersResult:
         changes = {p.name: p.value for p in parameters}
+        config = current()
+        fixed = [name for name in changes if name in fixed_at_start
+                 and changes[name] != getattr(config, name)]
+        if fixed:
+            return SetParametersResult(successful=False,
+                                       reason=f'{", ".join(fixed)} can only be set at start-up')
         try:
-            candidate = dataclasses.replace(current(), **changes)
+            candidate = dataclasses.replace(config, **changes)
         except TypeError as error:
             return SetParametersResult(successful=False, reason=str(error))
         errors = candidate.validate()

@@ -18,7 +18,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image
 
-from roboroos_common import node_main, params, topics
+from roboroos_common import node_main, params, stamps, topics
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import camera_render, conversions
 from roboroos_sim.capture_grid import CaptureGrid, Scene
@@ -96,8 +96,7 @@ class CameraNode(Node):
 
     def _on_truth(self, frame: VisionFrame) -> None:
         robots, ball_xy = conversions.render_inputs(frame)
-        scene = Scene(conversions.nanoseconds_of(frame.header.stamp) * 1e-9, tuple(robots),
-                      ball_xy)
+        scene = Scene(stamps.to_s(frame.header.stamp), tuple(robots), ball_xy)
         for capture in self._grid.offer(scene):
             self._publish(capture)
 
@@ -109,7 +108,7 @@ class CameraNode(Node):
             self.get_logger().warning(f'cannot render: {error}', throttle_duration_sec=5.0)
             return
         image = Image()
-        image.header.stamp = conversions.stamp_of(round(capture.stamp_s * 1e9))
+        image.header.stamp = stamps.time_msg_s(capture.stamp_s)
         image.header.frame_id = 'camera'
         image.height, image.width = pixels.shape[0], pixels.shape[1]
         image.encoding = 'rgb8'

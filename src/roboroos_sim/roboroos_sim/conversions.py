@@ -2,20 +2,20 @@
 
 World snapshots become /sim/ground_truth VisionFrames (field frame, stamp = the state's wall-clock
 time) and per-robot JointStates; PlaceObjects requests become validated placements; ground-truth
-VisionFrames become what the camera renderer draws.
+VisionFrames become what the camera renderer draws. Teams are vocabulary.Team, whose values are
+the RobotObservation.TEAM_* codes.
 """
 import math
-from dataclasses import dataclass
 
-from builtin_interfaces.msg import Time
 from sensor_msgs.msg import JointState
 
 from roboroos_common import field
+from roboroos_common.stamps import time_msg
+from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_msgs.msg import BallObservation, RobotObservation, VisionFrame
-from roboroos_sim import camera_render, scenario, world
+from roboroos_sim import camera_render, world
+from roboroos_sim.placements import Placement
 
-TEAM_CODE = {'ours': RobotObservation.TEAM_OURS, 'theirs': RobotObservation.TEAM_THEIRS}
-TEAM_NAME = {code: name for name, code in TEAM_CODE.items()}
 WHEEL_JOINTS = ['left_wheel', 'right_wheel']
 PLACE_MARGIN_M = field.BALL_RADIUS_M   # placements must be this far inside the table edges
 MAX_BALL_SPEED_MPS = 5.0               # a ball placed rolling (a kick is about 3 m/s)
@@ -25,36 +25,16 @@ class BadPlacement(ValueError):
     """A PlaceObjects request that names an unknown robot or puts something off the table."""
 
 
-@dataclass(frozen=True)
-class Placement:
-    """A validated PlaceObjects request."""
-
-    robots: tuple[scenario.PlacedRobot, ...]
-    ball_xy_m: tuple[float, float] | None
-    ball_velocity_mps: tuple[float, float] = (0.0, 0.0)
-
-
-def stamp_of(time_ns: int) -> Time:
-    """builtin_interfaces/Time from nanoseconds."""
-    sec, nanosec = divmod(max(0, int(time_ns)), 1_000_000_000)
-    return Time(sec=sec, nanosec=nanosec)
-
-
-def nanoseconds_of(stamp: Time) -> int:
-    """Nanoseconds from builtin_interfaces/Time."""
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
-
 def ground_truth_frame(snapshot: world.WorldSnapshot, state_time_ns: int,
                        frame_number: int) -> VisionFrame:
     """The whole world as a VisionFrame: every robot and the ball valid, confidence 1."""
     msg = VisionFrame()
-    msg.header.stamp = stamp_of(state_time_ns)
+    msg.header.stamp = time_msg(state_time_ns)
     msg.header.frame_id = 'field'
     msg.frame_number = frame_number & 0xFFFFFFFF
     for state in snapshot.robots:
         robot = RobotObservation()
-        robot.team = TEAM_CODE[state.team]
+        robot.team = int(state.team)
         robot.id = state.robot_id
         robot.x, robot.y, robot.heading = state.x_m, state.y_m, state.heading_rad
         robot.confidence = 1.0
@@ -69,12 +49,19 @@ def ground_truth_frame(snapshot: world.WorldSnapshot, state_time_ns: int,
 def joint_state(state: world.RobotState, state_time_ns: int) -> JointState:
     """Wheel angles (rad), speeds (rad/s) and PWM (as effort) of one robot."""
     msg = JointState()
-    msg.header.stamp = stamp_of(state_time_ns)
+    msg.header.stamp = time_msg(state_time_ns)
     msg.name = list(WHEEL_JOINTS)
     msg.position = [state.left_wheel_rad, state.right_wheel_rad]
     msg.velocity = [state.left_wheel_radps, state.right_wheel_radps]
     msg.effort = [state.left_pwm, state.right_pwm]
     return msg
+
+
+def _team_of(code: int) -> Team | None:
+    try:
+        return Team(code)
+    except ValueError:
+        return None
 
 
 def placement_from_request(request) -> Placement:
@@ -86,20 +73,20 @@ def placement_from_request(request) -> Placement:
     robots, seen = [], set()
     for index, robot in enumerate(request.robots):
         where = f'robots[{index}]'
-        if robot.team not in TEAM_NAME:
+        team = _team_of(robot.team)
+        if team is None:
             raise BadPlacement(f'{where}.team={robot.team} is neither TEAM_OURS nor TEAM_THEIRS')
-        team = TEAM_NAME[robot.team]
         if not 0 <= robot.id < field.TEAM_SIZE:
             raise BadPlacement(f'{where}.id={robot.id} must be 0..{field.TEAM_SIZE - 1}')
         if (team, robot.id) in seen:
-            raise BadPlacement(f'{where}: {team} {robot.id} placed twice')
+            raise BadPlacement(f'{where}: {team.label} {robot.id} placed twice')
         seen.add((team, robot.id))
         if not all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading)):
             raise BadPlacement(f'{where}: non-finite pose ({robot.x}, {robot.y}, {robot.heading})')
         if not field.in_field(robot.x, robot.y, PLACE_MARGIN_M):
             raise BadPlacement(f'{where}: ({robot.x:.3f} m, {robot.y:.3f} m) is off the table')
-        robots.append(scenario.PlacedRobot(team, int(robot.id), float(robot.x), float(robot.y),
-                                           float(robot.heading)))
+        robots.append(RobotPose(team, int(robot.id), float(robot.x), float(robot.y),
+                                float(robot.heading)))
     ball_xy = None
     velocity = (0.0, 0.0)
     if request.place_ball:
@@ -121,9 +108,10 @@ def render_inputs(frame: VisionFrame) -> tuple[list[camera_render.RobotPose],
     """What the camera draws from a ground-truth frame (invalid or non-finite entries skipped)."""
     robots = []
     for robot in frame.robots:
-        if (robot.valid and robot.team in TEAM_NAME
+        team = _team_of(robot.team)
+        if (robot.valid and team is not None
                 and all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading))):
-            robots.append(camera_render.RobotPose(TEAM_NAME[robot.team], int(robot.id),
+            robots.append(camera_render.RobotPose(team.label, int(robot.id),
                                                   robot.x, robot.y, robot.heading))
     ball = frame.ball
     ball_xy = (ball.x, ball.y) if ball.valid and math.isfinite(ball.x) \

@@ -1,26 +1,18 @@
 """Messages <-> core dataclasses for the referee and opponents nodes (the one module with both).
 
 Ground truth (roboroos_msgs/VisionFrame) -> referee.WorldState, after checks that name the bad
-field; referee.RefereeState <-> roboroos_msgs/RefereeState; referee.Placement ->
+field; referee.RefereeState <-> roboroos_msgs/RefereeState; placements.Placement ->
 PlaceObjects.Request. Field frame, metres, radians, seconds throughout.
 """
 import math
 
-from builtin_interfaces.msg import Duration
-
-from roboroos_common import field
+from roboroos_common import field, stamps
+from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_msgs.msg import BallObservation, RobotObservation
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.srv import PlaceObjects
-from roboroos_sim.referee import (
-    BallState,
-    Placement,
-    RefereeState,
-    RobotPose,
-    Side,
-    Stage,
-    WorldState,
-)
+from roboroos_sim.placements import Placement
+from roboroos_sim.referee import RefereeState, WorldState
 
 # Ground truth may put the ball in a goal box and a robot partly in one: allow that much.
 _X_LIMIT_M = field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M + 0.05
@@ -38,11 +30,6 @@ def _check_xy(name: str, x_m: float, y_m: float) -> None:
         raise BadGroundTruthError(f'{name} position ({x_m:.3f}, {y_m:.3f}) m is off the field')
 
 
-def stamp_to_s(stamp) -> float:
-    """A builtin_interfaces/Time as seconds."""
-    return stamp.sec + stamp.nanosec * 1e-9
-
-
 def world_from_frame(msg, time_s: float | None = None) -> WorldState:
     """The ground truth as a WorldState (time_s defaults to header.stamp); invalid robots left out.
 
@@ -55,12 +42,12 @@ def world_from_frame(msg, time_s: float | None = None) -> WorldState:
         if not robot.valid:
             continue
         name = f'robots[team={robot.team}, id={robot.id}]'
-        if robot.team not in (RobotObservation.TEAM_OURS, RobotObservation.TEAM_THEIRS):
+        if robot.team not in (Team.OURS, Team.THEIRS):
             raise BadGroundTruthError(f'{name}.team {robot.team} is not 0 or 1')
         _check_xy(name, robot.x, robot.y)
         if not math.isfinite(robot.heading):
             raise BadGroundTruthError(f'{name}.heading {robot.heading} rad is not finite')
-        robots.append(RobotPose(int(robot.team), int(robot.id), robot.x, robot.y,
+        robots.append(RobotPose(Team(robot.team), int(robot.id), robot.x, robot.y,
                                 field.wrap_angle(robot.heading)))
     ball = msg.ball
     if not ball.valid:
@@ -68,7 +55,7 @@ def world_from_frame(msg, time_s: float | None = None) -> WorldState:
     _check_xy('ball', ball.x, ball.y)
     if not (math.isfinite(ball.vx) and math.isfinite(ball.vy)):
         raise BadGroundTruthError(f'ball velocity ({ball.vx}, {ball.vy}) m/s is not finite')
-    return WorldState(stamp_to_s(msg.header.stamp) if time_s is None else time_s,
+    return WorldState(stamps.to_s(msg.header.stamp) if time_s is None else time_s,
                       tuple(robots), BallState(ball.x, ball.y, ball.vx, ball.vy))
 
 
@@ -81,9 +68,7 @@ def referee_to_msg(state: RefereeState, stamp) -> RefereeStateMsg:
     msg.half = state.half
     msg.score_ours = state.score_ours
     msg.score_theirs = state.score_theirs
-    nanoseconds = max(0, round(state.time_left_s * 1e9))
-    msg.time_left = Duration(sec=nanoseconds // 1_000_000_000,
-                             nanosec=nanoseconds % 1_000_000_000)
+    msg.time_left = stamps.duration_msg(state.time_left_s)
     msg.kickoff_side = int(state.kickoff_side)
     msg.last_event = state.last_event
     return msg
@@ -101,7 +86,7 @@ def referee_from_msg(msg) -> RefereeState:
         side = Side.NONE
     return RefereeState(stage=stage, half=msg.half, score_ours=msg.score_ours,
                         score_theirs=msg.score_theirs,
-                        time_left_s=msg.time_left.sec + msg.time_left.nanosec * 1e-9,
+                        time_left_s=stamps.to_s(msg.time_left),
                         kickoff_side=side, last_event=msg.last_event)
 
 
@@ -110,7 +95,7 @@ def placement_to_request(placement: Placement) -> PlaceObjects.Request:
     request = PlaceObjects.Request()
     for pose in placement.robots:
         robot = RobotObservation()
-        robot.team = pose.team
+        robot.team = int(pose.team)
         robot.id = pose.robot_id
         robot.x, robot.y, robot.heading = pose.x_m, pose.y_m, pose.heading_rad
         robot.confidence = 1.0
@@ -118,6 +103,7 @@ def placement_to_request(placement: Placement) -> PlaceObjects.Request:
         request.robots.append(robot)
     request.place_ball = placement.ball_xy_m is not None
     if placement.ball_xy_m is not None:
+        vx_mps, vy_mps = placement.ball_velocity_mps
         request.ball = BallObservation(x=placement.ball_xy_m[0], y=placement.ball_xy_m[1],
-                                       confidence=1.0, valid=True)
+                                       vx=vx_mps, vy=vy_mps, confidence=1.0, valid=True)
     return request

@@ -22,14 +22,17 @@ kick-offs; here the simulator's place-objects service is the hand):
 - Drop ball: ball speed below stuck_speed_mps for stuck_timeout_s; the ball goes to the nearest
   neutral spot and robots within drop_clearance_m of it are moved out to that distance.
 """
-import enum
 import math
 from dataclasses import dataclass, replace
 
 from roboroos_common import field, kickoff
+from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
+from roboroos_sim.placements import Placement
 
-TEAM_OURS = kickoff.TEAM_OURS       # RobotObservation.TEAM_OURS
-TEAM_THEIRS = kickoff.TEAM_THEIRS   # RobotObservation.TEAM_THEIRS
+# Transitional, for importers not yet on roboroos_common.vocabulary.Team (opponents.py and its
+# graph test); to be removed once they are.
+TEAM_OURS = Team.OURS
+TEAM_THEIRS = Team.THEIRS
 
 # Neutral spots for drop balls: the centre and the four quarter points of the field.
 NEUTRAL_SPOTS_M = ((0.0, 0.0),
@@ -37,58 +40,6 @@ NEUTRAL_SPOTS_M = ((0.0, 0.0),
                    (field.FIELD_LENGTH_M / 4.0, -field.FIELD_WIDTH_M / 4.0),
                    (-field.FIELD_LENGTH_M / 4.0, field.FIELD_WIDTH_M / 4.0),
                    (-field.FIELD_LENGTH_M / 4.0, -field.FIELD_WIDTH_M / 4.0))
-
-KICKOFF_CLEARANCE_M = kickoff.KICKOFF_CLEARANCE_M
-
-
-class Stage(enum.IntEnum):
-    """Match stages; values equal roboroos_msgs/RefereeState.STAGE_*."""
-
-    PRE_GAME = 0
-    HALT = 1
-    PLACEMENT = 2
-    KICKOFF = 3
-    PLAY = 4
-    HALF_TIME = 5
-    FULL_TIME = 6
-
-
-class Side(enum.IntEnum):
-    """A team as the referee names it; values equal roboroos_msgs/RefereeState.SIDE_*."""
-
-    NONE = 0
-    OURS = 1
-    THEIRS = 2
-
-
-def other_side(side: Side) -> Side:
-    """The opposing side (NONE stays NONE)."""
-    return {Side.OURS: Side.THEIRS, Side.THEIRS: Side.OURS}.get(side, Side.NONE)
-
-
-@dataclass(frozen=True)
-class RobotPose:
-    """One robot's pose in the field frame (team: TEAM_OURS or TEAM_THEIRS, robot_id 0-4)."""
-
-    team: int
-    robot_id: int
-    x_m: float
-    y_m: float
-    heading_rad: float
-
-
-@dataclass(frozen=True)
-class BallState:
-    """The ball's position (m) and velocity (m/s) in the field frame."""
-
-    x_m: float
-    y_m: float
-    vx_mps: float = 0.0
-    vy_mps: float = 0.0
-
-    @property
-    def speed_mps(self) -> float:
-        return math.hypot(self.vx_mps, self.vy_mps)
 
 
 @dataclass(frozen=True)
@@ -99,7 +50,7 @@ class WorldState:
     robots: tuple[RobotPose, ...]
     ball: BallState
 
-    def robot(self, team: int, robot_id: int) -> RobotPose | None:
+    def robot(self, team: Team, robot_id: int) -> RobotPose | None:
         """The pose of one robot, or None when it is not in the state."""
         for pose in self.robots:
             if pose.team == team and pose.robot_id == robot_id:
@@ -166,14 +117,6 @@ class RefereeState:
 
 
 @dataclass(frozen=True)
-class Placement:
-    """Objects to move by hand: robot poses and (optionally) the ball, velocities zeroed."""
-
-    robots: tuple[RobotPose, ...] = ()
-    ball_xy_m: tuple[float, float] | None = None
-
-
-@dataclass(frozen=True)
 class RefereeOutput:
     """Result of one update: the state, a placement to apply now (or None), the events."""
 
@@ -184,9 +127,7 @@ class RefereeOutput:
 
 def kickoff_formation(kickoff_side: Side) -> tuple[RobotPose, ...]:
     """Both teams' poses for a kickoff by kickoff_side (roboroos_common.kickoff has the rule)."""
-    kicking_team = {Side.OURS: TEAM_OURS, Side.THEIRS: TEAM_THEIRS}.get(kickoff_side)
-    return tuple(RobotPose(p.team, p.robot_id, p.x_m, p.y_m, p.heading_rad)
-                 for p in kickoff.kickoff_formation(kicking_team))
+    return kickoff.kickoff_formation(kickoff_side.team)
 
 
 def nearest_neutral_spot(x_m: float, y_m: float) -> tuple[float, float]:
@@ -204,7 +145,7 @@ def drop_ball_placement(world: WorldState, clearance_m: float) -> Placement:
         if distance >= clearance_m:
             continue
         if distance < 1e-6:   # on the spot: step back toward its own goal
-            dx, dy, distance = (-1.0 if pose.team == TEAM_OURS else 1.0), 0.0, 1.0
+            dx, dy, distance = (-1.0 if pose.team == Team.OURS else 1.0), 0.0, 1.0
         moved.append(replace(pose, x_m=spot[0] + dx / distance * clearance_m,
                              y_m=spot[1] + dy / distance * clearance_m))
     return Placement(robots=tuple(moved), ball_xy_m=spot)
@@ -305,7 +246,7 @@ class Referee:
             if elapsed >= self.config.half_time_s:
                 self._state = replace(self._state, half=self._state.half + 1,
                                       time_left_s=self.config.half_length_s)
-                self._begin_kickoff(now, other_side(self.config.kickoff_first),
+                self._begin_kickoff(now, self.config.kickoff_first.other,
                                     f'half {self._state.half} start')
         output = RefereeOutput(self._state, self._pending_placement, tuple(self._pending_events))
         self._pending_placement = None
@@ -351,8 +292,8 @@ class Referee:
             self._enter(now, Stage.PLACEMENT, kickoff_side=Side.NONE,
                         event='drop ball at ({:.2f}, {:.2f}) m'.format(*placement.ball_xy_m))
         else:
-            self._begin_kickoff(now, self._state.kickoff_side, 'kickoff ' + (
-                'ours' if self._state.kickoff_side == Side.OURS else 'theirs'))
+            self._begin_kickoff(now, self._state.kickoff_side,
+                                'kickoff ' + self._state.kickoff_side.label)
 
     def _judge_play(self, now: float, world: WorldState) -> None:
         scorer = self._detect_goal(now, world.ball)
@@ -363,9 +304,9 @@ class Referee:
                 self._state = replace(self._state, score_theirs=self._state.score_theirs + 1)
             self._timers.goal_armed = False
             self._timers.halt_s, self._timers.halt_reason = self.config.goal_pause_s, 'goal'
-            name = 'ours' if scorer == Side.OURS else 'theirs'
-            self._enter(now, Stage.HALT, kickoff_side=other_side(scorer),
-                        event=f'goal {name} ({self._state.score_ours}:{self._state.score_theirs})')
+            score = f'{self._state.score_ours}:{self._state.score_theirs}'
+            self._enter(now, Stage.HALT, kickoff_side=scorer.other,
+                        event=f'goal {scorer.label} ({score})')
             return
         if self._state.time_left_s <= 0.0:
             if self._state.half < self.config.halves:

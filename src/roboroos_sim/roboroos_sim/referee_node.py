@@ -16,15 +16,24 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from roboroos_common import topics
 from roboroos_common.node_main import run_node
 from roboroos_common.params import declare_config, param, watch_config
+from roboroos_common.vocabulary import Side, Stage, Team
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import opponent_conversions as conversions
-from roboroos_sim.referee import Placement, Referee, RefereeConfig, Side, Stage
+from roboroos_sim.placements import Placement
+from roboroos_sim.referee import Referee, RefereeConfig
 
 STATE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
-_SIDES = {'ours': Side.OURS, 'theirs': Side.THEIRS}
+
+
+def _side_named(label: str) -> Side:
+    """The side 'ours' or 'theirs' names (NONE for any other word)."""
+    try:
+        return Team.from_label(label).side
+    except ValueError:
+        return Side.NONE
 
 
 @dataclass(frozen=True)
@@ -50,12 +59,12 @@ class RefereeNodeConfig:
 
     def core(self) -> RefereeConfig:
         names = {f.name for f in dataclasses.fields(RefereeConfig)} - {'kickoff_first'}
-        return RefereeConfig(kickoff_first=_SIDES.get(self.kickoff_first, Side.NONE),
+        return RefereeConfig(kickoff_first=_side_named(self.kickoff_first),
                              **{name: getattr(self, name) for name in names})
 
     def validate(self) -> list[str]:
         errors = []
-        if self.kickoff_first not in _SIDES:
+        if _side_named(self.kickoff_first) == Side.NONE:
             errors.append(f"kickoff_first {self.kickoff_first!r} must be 'ours' or 'theirs'")
             return errors
         errors += self.core().validate()

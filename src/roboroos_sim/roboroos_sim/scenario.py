@@ -1,9 +1,10 @@
 """Scenario files: where the robots and the ball start (YAML, no ROS).
 
-A scenario names its robots by team ('ours' | 'theirs') and id (0-4; 0 is each team's goalkeeper)
-and gives each a field-frame pose (m, rad); the ball gets a position and optionally a velocity.
-Robots a scenario leaves out start at their DEFAULT_POSES (a kickoff line-up). Shipped scenarios
-live in roboroos_sim/scenarios/*.yaml and are loaded by name; any other file by path. The name
+A scenario names its robots by team ('ours' | 'theirs': Team.label) and id (0-4; 0 is each team's
+goalkeeper) and gives each a field-frame pose (m, rad; a vocabulary.RobotPose once loaded); the
+ball gets a position and optionally a velocity. Robots a scenario leaves out start at their
+DEFAULT_POSES (a kickoff line-up). Shipped scenarios live in roboroos_sim/scenarios/*.yaml and are
+loaded by name; any other file by path. The name
 'random' gives random_scenario(seed): every robot somewhere in its own half, seeded.
 
     name: kickoff
@@ -21,23 +22,11 @@ import numpy as np
 import yaml
 
 from roboroos_common import field
-
-TEAMS = ('ours', 'theirs')
+from roboroos_common.vocabulary import RobotPose, Team
 
 
 class ScenarioError(ValueError):
     """A scenario file that is missing, malformed or places something off the field."""
-
-
-@dataclass(frozen=True)
-class PlacedRobot:
-    """A robot's start pose in the field frame (m, rad)."""
-
-    team: str
-    robot_id: int
-    x_m: float
-    y_m: float
-    heading_rad: float
 
 
 @dataclass(frozen=True)
@@ -46,19 +35,19 @@ class Scenario:
 
     name: str
     description: str
-    robots: tuple[PlacedRobot, ...]
+    robots: tuple[RobotPose, ...]
     ball_x_m: float
     ball_y_m: float
     ball_vx_mps: float = 0.0
     ball_vy_mps: float = 0.0
 
 
-def _default_poses() -> dict[tuple[str, int], PlacedRobot]:
+def _default_poses() -> dict[tuple[Team, int], RobotPose]:
     ours = [(-1.25, 0.0), (-0.6, 0.35), (-0.6, -0.35), (-0.25, 0.15), (-0.25, -0.45)]
     poses = {}
     for robot_id, (x, y) in enumerate(ours):
-        poses[('ours', robot_id)] = PlacedRobot('ours', robot_id, x, y, 0.0)
-        poses[('theirs', robot_id)] = PlacedRobot('theirs', robot_id, -x, -y, math.pi)
+        poses[(Team.OURS, robot_id)] = RobotPose(Team.OURS, robot_id, x, y, 0.0)
+        poses[(Team.THEIRS, robot_id)] = RobotPose(Team.THEIRS, robot_id, -x, -y, math.pi)
     return poses
 
 
@@ -92,20 +81,22 @@ def parse_scenario(data: object, source: str = '<memory>') -> Scenario:
         where = f'{source}: robots[{index}]'
         if not isinstance(entry, dict):
             raise ScenarioError(f'{where}: expected a mapping')
-        team = entry.get('team')
-        if team not in TEAMS:
-            raise ScenarioError(f"{where}: team={team!r} must be 'ours' or 'theirs'")
+        try:
+            team = Team.from_label(entry.get('team'))
+        except ValueError:
+            raise ScenarioError(f"{where}: team={entry.get('team')!r} must be 'ours' or "
+                                "'theirs'") from None
         robot_id = entry.get('id')
         if not isinstance(robot_id, int) or not 0 <= robot_id < field.TEAM_SIZE:
             raise ScenarioError(f'{where}: id={robot_id!r} must be 0..{field.TEAM_SIZE - 1}')
         if (team, robot_id) in seen:
-            raise ScenarioError(f'{where}: {team} {robot_id} placed twice')
+            raise ScenarioError(f'{where}: {team.label} {robot_id} placed twice')
         seen.add((team, robot_id))
         x_m, y_m = _number(entry, 'x_m', where), _number(entry, 'y_m', where)
         if not field.in_field(x_m, y_m):
             raise ScenarioError(f'{where}: ({x_m} m, {y_m} m) is off the table')
-        poses[(team, robot_id)] = PlacedRobot(team, robot_id, x_m, y_m,
-                                              _number(entry, 'heading_rad', where, 0.0))
+        poses[(team, robot_id)] = RobotPose(team, robot_id, x_m, y_m,
+                                            _number(entry, 'heading_rad', where, 0.0))
     ball = data.get('ball') or {}
     if not isinstance(ball, dict):
         raise ScenarioError(f'{source}: ball: expected a mapping')
@@ -135,8 +126,8 @@ def random_scenario(seed: int) -> Scenario:
     ball = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-half_w, half_w)))
     taken = [ball]
     robots = []
-    for team in TEAMS:
-        sign = -1.0 if team == 'ours' else 1.0
+    for team in Team:
+        sign = -1.0 if team == Team.OURS else 1.0
         for robot_id in range(field.TEAM_SIZE):
             for _ in range(1000):
                 x = sign * float(rng.uniform(0.1, half_l))
@@ -144,8 +135,8 @@ def random_scenario(seed: int) -> Scenario:
                 if all(math.hypot(x - a, y - b) >= RANDOM_MIN_GAP_M for a, b in taken):
                     break
             taken.append((x, y))
-            robots.append(PlacedRobot(team, robot_id, x, y,
-                                      float(rng.uniform(-math.pi, math.pi))))
+            robots.append(RobotPose(team, robot_id, x, y,
+                                    float(rng.uniform(-math.pi, math.pi))))
     return Scenario(name=f'{RANDOM_NAME}_{seed}', description=f'random poses, seed {seed}',
                     robots=tuple(robots), ball_x_m=ball[0], ball_y_m=ball[1])
 

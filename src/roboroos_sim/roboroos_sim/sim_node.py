@@ -1,12 +1,13 @@
 """sim_node: the simulated field stepped at 1 kHz, serving the robots' hardware and ground truth.
 
-One plain thread (not an rclpy timer: ../shared/notes/ros-on-pypi.md) owns the World and is the
-only one to touch its pymunk Space. It wakes at absolute deadlines of 1 / physics_rate_hz, measures
-the time since its last wake-up and simulates it in fixed steps of max_substep_s (an
+One plain thread (not an rclpy timer: docs/architecture.md, "Timing model") owns the World and is
+the only one to touch its pymunk Space. It wakes at absolute deadlines of 1 / physics_rate_hz,
+measures the time since its last wake-up and simulates it in fixed steps of max_substep_s (an
 accumulator: the remainder below one step is carried to the next wake-up and the state is stamped
 that much before the wall clock; after a stall at most max_catchup_s is simulated, the rest is
 dropped and shows as a real-time factor below 1). Each iteration it
-  1. applies queued /sim/place_objects requests (the service callback never touches the Space),
+  1. applies queued /sim/place_objects requests (placements.PlacementQueue: the service callback
+     only submits and waits, it never touches the Space),
   2. reads every robot's PWM from its hardware backend (a command older than pwm_timeout_s, or
      none at all, counts as 0: a dead robot node stops its robot),
   3. steps the world, takes the wall clock as the state's time,
@@ -14,30 +15,29 @@ dropped and shows as a real-time factor below 1). Each iteration it
   5. publishes /sim/ground_truth (VisionFrame, stamp = state time, frame_id 'field') and the
      JointStates (/robot_<id>/joint_states, /opponent_<id>/joint_states) when due.
 Hardware backends (hw_backend): 'shm' creates the SharedHardwareBlock of each of the ten robots
-(block_name(hw_run_id, team, id)); 'topic' serves <ns>/hw/wheel_cmd and <ns>/hw/encoders through
-roboroos_common.hardware_topics. The real-time factor, loop rate, step cost and worst stall are
-logged every status_period_s and published on /diagnostics.
+(block_name(hw_run_id, Team.label, id)); 'topic' serves <ns>/hw/wheel_cmd and <ns>/hw/encoders
+through roboroos_common.hardware_topics. The real-time factor, loop rate, step cost and worst
+stall are logged every status_period_s and published on /diagnostics.
 """
-import dataclasses
 import math
 import os
-import queue
 import sys
 import threading
 import time
 from dataclasses import dataclass
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
 from roboroos_common.deadline import DeadlinePacer
+from roboroos_common.stamps import time_msg
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
-from roboroos_sim import conversions, hardware_server, scenario, world
+from roboroos_sim import conversions, hardware_server, placements, scenario, world
 
 param = params.param
 BACKENDS = ('shm', 'topic')
@@ -104,7 +104,7 @@ class SimNode(Node):
     def __init__(self):
         super().__init__('sim_node')
         self._config: SimConfig = params.declare_config(self, SimConfig)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        params.watch_config(self, lambda: self._config, self._apply_config, FIXED_AT_START)
         config = self._config
         try:
             start = scenario.load_scenario(config.scenario, config.seed)
@@ -122,11 +122,11 @@ class SimNode(Node):
         self._joint_pubs = {
             key: self.create_publisher(
                 JointState,
-                topics.robot_namespace(key[1], key[0] == 'ours') + '/' + topics.JOINT_STATES,
+                topics.robot_namespace(key[1], key[0] == Team.OURS) + '/' + topics.JOINT_STATES,
                 JOINT_STATE_QOS)
             for key in self._keys}
         self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, 10)
-        self._requests: queue.SimpleQueue = queue.SimpleQueue()
+        self._placements = placements.PlacementQueue()
         self.create_service(PlaceObjects, topics.PLACE_OBJECTS, self._on_place_objects)
         self.real_time_factor = 0.0
         self._stop = threading.Event()
@@ -140,7 +140,7 @@ class SimNode(Node):
     def _open_backend(self, config: SimConfig) -> None:
         for team, robot_id in self._keys:
             if config.hw_backend == 'shm':
-                name = hardware_interface.block_name(config.run_id(), team, robot_id)
+                name = hardware_interface.block_name(config.run_id(), team.label, robot_id)
                 try:
                     block = hardware_interface.SharedHardwareBlock(name, create=True)
                 except (OSError, hardware_interface.HardwareInterfaceError) as error:
@@ -151,7 +151,7 @@ class SimNode(Node):
                 self._shm_blocks[(team, robot_id)] = block
             else:
                 self._topic_sides[(team, robot_id)] = hardware_topics.TopicSimSide(
-                    self, topics.robot_namespace(robot_id, team == 'ours'),
+                    self, topics.robot_namespace(robot_id, team == Team.OURS),
                     config.hw_topic_rate_hz)
 
     def _close_backend(self) -> None:
@@ -166,23 +166,8 @@ class SimNode(Node):
             self._thread.join(timeout=2.0)
         self._close_backend()
 
-    def _on_set_parameters(self, parameters) -> SetParametersResult:
-        changes = {p.name: p.value for p in parameters}
-        fixed = [name for name in changes if name in FIXED_AT_START
-                 and changes[name] != getattr(self._config, name)]
-        if fixed:
-            return SetParametersResult(successful=False,
-                                       reason=f'{", ".join(fixed)} can only be set at start-up')
-        try:
-            candidate = dataclasses.replace(self._config, **changes)
-        except TypeError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        errors = candidate.validate()
-        if errors:
-            self.get_logger().warning('rejected parameter update: ' + '; '.join(errors))
-            return SetParametersResult(successful=False, reason='; '.join(errors))
-        self._config = candidate   # read by the physics thread at its next wake-up
-        return SetParametersResult(successful=True)
+    def _apply_config(self, config: SimConfig) -> None:
+        self._config = config   # read by the physics thread at its next wake-up
 
     # --- the service (executor thread) --------------------------------------------------------
     def _on_place_objects(self, request, response):
@@ -193,33 +178,15 @@ class SimNode(Node):
                                       throttle_duration_sec=1.0)
             response.success, response.message = False, str(error)
             return response
-        done = threading.Event()
-        outcome = {}
-        self._requests.put((placement, done, outcome))
-        if not done.wait(PLACE_WAIT_S):
+        pending = self._placements.submit(placement)
+        if not pending.wait(PLACE_WAIT_S):
             response.success = False
             response.message = f'physics thread did not answer in {PLACE_WAIT_S} s'
             return response
-        response.success = outcome.get('error') is None
-        response.message = outcome.get('error') or (
-            f'placed {len(placement.robots)} robots'
-            + (' and the ball' if placement.ball_xy_m else ''))
+        response.success, response.message = pending.succeeded(), pending.message()
         return response
 
     # --- the physics thread -------------------------------------------------------------------
-    def _apply_requests(self) -> None:
-        while True:
-            try:
-                placement, done, outcome = self._requests.get_nowait()
-            except queue.Empty:
-                return
-            try:
-                self._world.place(placement.robots, placement.ball_xy_m,
-                                  placement.ball_velocity_mps)
-            except world.WorldError as error:
-                outcome['error'] = str(error)
-            done.set()
-
     def _physics_loop(self) -> None:
         try:
             self._run_physics()
@@ -247,7 +214,7 @@ class SimNode(Node):
             config = self._config
             elapsed_s = (now_ns - last_ns) / 1e9
             last_ns = now_ns
-            self._apply_requests()
+            self._placements.apply_pending(self._world)
             wall_ns = time.time_ns()
             self._hardware.timeout_s = config.pwm_timeout_s
             self._hardware.read_commands(wall_ns, now_ns)
@@ -294,7 +261,7 @@ class SimNode(Node):
                 f'(budget {self._config.physics_rate_hz:.0f}), {stats.steps} steps, '
                 f'{step_us:.0f} us/step, worst gap {stats.worst_gap_s * 1e3:.0f} ms, '
                 f'dropped {stats.dropped_s:.3f} s; robots without a fresh PWM command: '
-                + (', '.join(f'{team} {rid}' for team, rid in self._hardware.stale_robots)
+                + (', '.join(f'{team.label} {rid}' for team, rid in self._hardware.stale_robots)
                    or 'none'))
         if rtf < 0.95:
             self.get_logger().warning(text)
@@ -309,7 +276,7 @@ class SimNode(Node):
                     KeyValue(key='worst_gap_ms', value=f'{stats.worst_gap_s * 1e3:.1f}'),
                     KeyValue(key='dropped_s', value=f'{stats.dropped_s:.4f}')])
         array = DiagnosticArray(status=[status])
-        array.header.stamp = conversions.stamp_of(time.time_ns())
+        array.header.stamp = time_msg(time.time_ns())
         self._diagnostics_pub.publish(array)
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import pymunk
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.vocabulary import BallState, RobotPose, Team
 from roboroos_sim import drive_model, scenario
 
 BALL_ROLLING_DECEL_MPS2 = 0.20      # rolling resistance coefficient ~0.02 on a painted table
@@ -43,7 +44,7 @@ class WorldError(ValueError):
 class RobotState:
     """One robot: pose and velocity (field frame), wheels and their commands."""
 
-    team: str
+    team: Team
     robot_id: int
     x_m: float
     y_m: float
@@ -59,16 +60,6 @@ class RobotState:
     right_pwm: float
     left_counts: int
     right_counts: int
-
-
-@dataclass(frozen=True)
-class BallState:
-    """The ball's centre and velocity (field frame)."""
-
-    x_m: float
-    y_m: float
-    vx_mps: float
-    vy_mps: float
 
 
 @dataclass(frozen=True)
@@ -106,7 +97,7 @@ def plan_substeps(pending_s: float, step_s: float, max_substeps: int) -> tuple[i
 class _Robot:
     """Body, shape, drive spec and wheel state of one robot."""
 
-    def __init__(self, team: str, robot_id: int, spec: drive_model.RobotSpec):
+    def __init__(self, team: Team, robot_id: int, spec: drive_model.RobotSpec):
         self.team = team
         self.robot_id = robot_id
         self.spec = spec
@@ -138,7 +129,7 @@ class World:
         self.space.gravity = (0.0, 0.0)
         self.space.damping = 1.0
         self._time_s = 0.0
-        self._robots: dict[tuple[str, int], _Robot] = {}
+        self._robots: dict[tuple[Team, int], _Robot] = {}
         if field_walls:
             self._add_walls()
         self.ball = pymunk.Body(field.BALL_MASS_KG,
@@ -148,7 +139,7 @@ class World:
         ball_shape.elasticity = BALL_ELASTICITY
         ball_shape.friction = BALL_FRICTION
         self.space.add(self.ball, ball_shape)
-        for team in scenario.TEAMS:
+        for team in Team:
             for robot_id in range(field.TEAM_SIZE):
                 spec = (drive_model.GOALKEEPER if robot_id == field.GOALKEEPER_ID
                         else drive_model.FIELD_ROBOT)
@@ -195,13 +186,13 @@ class World:
                              placed.heading_rad)
         self.place_ball(start.ball_x_m, start.ball_y_m, start.ball_vx_mps, start.ball_vy_mps)
 
-    def _robot(self, team: str, robot_id: int) -> _Robot:
+    def _robot(self, team: Team, robot_id: int) -> _Robot:
         try:
             return self._robots[(team, int(robot_id))]
         except (KeyError, ValueError, TypeError) as error:
             raise WorldError(f'no robot {team!r} {robot_id!r}') from error
 
-    def place_robot(self, team: str, robot_id: int, x_m: float, y_m: float,
+    def place_robot(self, team: Team, robot_id: int, x_m: float, y_m: float,
                     heading_rad: float) -> None:
         """Move a robot by hand: new pose, body and wheels at rest (encoder counts kept).
 
@@ -210,7 +201,8 @@ class World:
         """
         robot = self._robot(team, robot_id)
         if not all(math.isfinite(v) for v in (x_m, y_m, heading_rad)):
-            raise WorldError(f'{team} {robot_id}: non-finite pose ({x_m}, {y_m}, {heading_rad})')
+            raise WorldError(f'{robot.team.label} {robot_id}: non-finite pose '
+                             f'({x_m}, {y_m}, {heading_rad})')
         robot.body.position = (x_m, y_m)
         robot.body.angle = heading_rad
         robot.body.velocity = (0.0, 0.0)
@@ -218,7 +210,7 @@ class World:
         robot.left_radps = robot.right_radps = 0.0
         self.space.reindex_shapes_for_body(robot.body)
 
-    def place(self, robots: tuple[scenario.PlacedRobot, ...] | list = (),
+    def place(self, robots: tuple[RobotPose, ...] | list = (),
               ball_xy_m: tuple[float, float] | None = None,
               ball_velocity_mps: tuple[float, float] = (0.0, 0.0)) -> None:
         """Move any robots (at rest) and, if given, the ball (rolling at ball_velocity_mps).
@@ -232,9 +224,9 @@ class World:
             self.place_ball(float(ball_xy_m[0]), float(ball_xy_m[1]),
                             float(ball_velocity_mps[0]), float(ball_velocity_mps[1]))
 
-    def place_far(self, team: str, robot_id: int) -> None:
+    def place_far(self, team: Team, robot_id: int) -> None:
         """Park a robot far from everything (for open-plane tests)."""
-        index = scenario.TEAMS.index(team) * field.TEAM_SIZE + int(robot_id)
+        index = int(self._robot(team, robot_id).team) * field.TEAM_SIZE + int(robot_id)
         self.place_robot(team, robot_id, 2.0 * index, OPEN_FIELD_PARK_Y_M, 0.0)
 
     def place_ball(self, x_m: float, y_m: float, vx_mps: float = 0.0, vy_mps: float = 0.0) -> None:
@@ -251,22 +243,22 @@ class World:
         self.space.reindex_shapes_for_body(self.ball)
 
     # --- the hardware -------------------------------------------------------------------------
-    def set_pwm(self, team: str, robot_id: int, left_pwm: float, right_pwm: float) -> None:
+    def set_pwm(self, team: Team, robot_id: int, left_pwm: float, right_pwm: float) -> None:
         """PWM duties (-1..1, NaN counts as 0) held until the next call."""
         robot = self._robot(team, robot_id)
         robot.left_pwm = drive_model._clamp_pwm(float(left_pwm))
         robot.right_pwm = drive_model._clamp_pwm(float(right_pwm))
 
-    def encoder_counts(self, team: str, robot_id: int) -> tuple[int, int]:
+    def encoder_counts(self, team: Team, robot_id: int) -> tuple[int, int]:
         """Cumulative (left, right) encoder counts."""
         robot = self._robot(team, robot_id)
         return counts_of(robot.left_rad), counts_of(robot.right_rad)
 
-    def robot_spec(self, team: str, robot_id: int) -> drive_model.RobotSpec:
+    def robot_spec(self, team: Team, robot_id: int) -> drive_model.RobotSpec:
         """The drive spec of one robot (goalkeepers: id 0 of each team)."""
         return self._robot(team, robot_id).spec
 
-    def robot_keys(self) -> list[tuple[str, int]]:
+    def robot_keys(self) -> list[tuple[Team, int]]:
         """(team, id) of every robot, ours first."""
         return list(self._robots)
 
@@ -315,7 +307,7 @@ class World:
         robot.slipping = (slip_l, slip_r)
 
     # --- reading ------------------------------------------------------------------------------
-    def robot_state(self, team: str, robot_id: int) -> RobotState:
+    def robot_state(self, team: Team, robot_id: int) -> RobotState:
         """The current state of one robot."""
         robot = self._robot(team, robot_id)
         body = robot.body

@@ -28,6 +28,7 @@ from sensor_msgs.msg import Image, JointState
 
 from roboroos_common import appearance, field, kickoff, node_main, params, stamps, topics
 from roboroos_common.camera_model import CameraModel
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_vision import conversions
 from roboroos_vision.frame_buffer import FrameBuffer
@@ -178,7 +179,7 @@ class VisionNode(Node):
 
     @staticmethod
     def _formation(kicking_team) -> dict:
-        names = {kickoff.TEAM_OURS: 'ours', kickoff.TEAM_THEIRS: 'theirs'}
+        names = {Team.OURS: 'ours', Team.THEIRS: 'theirs'}
         return {(names[p.team], p.robot_id): (p.x_m, p.y_m)
                 for p in kickoff.kickoff_formation(kicking_team)}
 
@@ -189,8 +190,8 @@ class VisionNode(Node):
         self._referee_stage = msg.stage
         if not entering:
             return
-        kicking = {RefereeState.SIDE_OURS: kickoff.TEAM_OURS,
-                   RefereeState.SIDE_THEIRS: kickoff.TEAM_THEIRS}.get(msg.kickoff_side)
+        kicking = {RefereeState.SIDE_OURS: Team.OURS,
+                   RefereeState.SIDE_THEIRS: Team.THEIRS}.get(msg.kickoff_side)
         with self._tracker_lock:
             self._tracker.place(self._formation(kicking))
         self.get_logger().info('kickoff: every track restarts from the kickoff formation')
