@@ -3,10 +3,11 @@
 Field frame (REP 103): origin at the field centre, +x toward the opponent goal, +y to the left
 seen from our goal, metres, radians counter-clockwise from +x. Our goal is at x = -FIELD_LENGTH_M/2.
 
-Sources: ../shared/notes/robocup-98-small-size.md (table-tennis table 2.74 x 1.525 m, 10 cm walls,
-50 cm x 18 cm goals, 3 cm corner panels, robots <= 180 cm^2 and <= 18 cm long, 42.7 mm golf ball)
-and the paper (section 3.2.1: a 30x15 grid, each robot covering at least one cell). The defence
-area is not confirmed by the notes; DEFENCE_AREA_* are our choice (docs/simulator.md says why).
+Sources: the RoboCup-98 small-size rules (table-tennis table 2.74 x 1.525 m, 10 cm walls,
+50 cm x 18 cm goals, 3 cm corner panels, robots <= 180 cm^2 and <= 18 cm long, 42.7 mm golf ball;
+docs/simulator.md, "Dimensions and their source") and the paper (section 3.2.1: a 30x15 grid, each
+robot covering at least one cell). The rules of the day do not confirm the defence area's size;
+DEFENCE_AREA_* are our choice (docs/simulator.md says why).
 """
 import math
 from dataclasses import dataclass
