@@ -19,7 +19,8 @@ from pathlib import Path
 
 from roboroos_common import field
 from roboroos_common.hardware_interface import EncoderSample
-from roboroos_robot import occupancy_grid, packet_checks, schemas, servo
+from roboroos_common.vocabulary import CommandKind
+from roboroos_robot import occupancy_grid, schemas, servo
 from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.flood_fill import flood_fill
 from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
@@ -71,7 +72,7 @@ def make_packet(sequence):
     theirs = [RobotReport(1, i, 0.2 + 0.25 * i, -0.4 + 0.2 * i, math.pi, True) for i in range(5)]
     goal = field.world_to_cell(1.0, -0.5)
     return Packet(sequence, time.time_ns(), 0.12, tuple(ours + theirs), BallReport(0.4, 0.1, True),
-                  (CommandReport(2, packet_checks.GOTO, goal.col, goal.row),))
+                  (CommandReport(2, CommandKind.GOTO, goal.col, goal.row),))
 
 
 def main() -> int:

@@ -23,7 +23,7 @@ def decide(robot, ball=(0.3, 0.0), velocity=(0.0, 0.0), running=False):
 
 
 def test_case1_behind_and_aligned_kicks_with_the_paper_numbers():
-    decision = decide(make_robot(0.3 - CONFIG.standoff_m, 0.01, math.radians(3)))
+    decision = decide(make_robot(0.3 - CONFIG.kick_standoff_m, 0.01, math.radians(3)))
     assert decision.case == KickCase.KICK
     assert decision.schema.kind == SchemaKind.TRAVERSE
     assert decision.schema.length == pytest.approx(0.36)
@@ -37,7 +37,7 @@ def test_case1_running_kick_is_left_to_finish():
 
 
 def test_case2_in_zone_misaligned_aligns_by_the_error():
-    decision = decide(make_robot(0.3 - CONFIG.standoff_m, 0.0, math.radians(40)))
+    decision = decide(make_robot(0.3 - CONFIG.kick_standoff_m, 0.0, math.radians(40)))
     assert decision.case == KickCase.ALIGN
     assert decision.schema.kind == SchemaKind.ALIGN
     assert decision.schema.length == pytest.approx(-math.radians(40))
@@ -46,7 +46,7 @@ def test_case2_in_zone_misaligned_aligns_by_the_error():
 def test_case3_ball_rolling_into_the_zone_waits_and_aims():
     # ball 0.5 m to the robot's right-front rolling toward the robot's kick point
     robot = make_robot(0.0, 0.0, math.radians(30))
-    ball = (CONFIG.standoff_m, -0.5)
+    ball = (CONFIG.kick_standoff_m, -0.5)
     decision = decide(robot, ball=ball, velocity=(0.0, 0.8))
     assert decision.case == KickCase.WAIT
     assert decision.schema.kind == SchemaKind.ALIGN
@@ -55,7 +55,7 @@ def test_case3_ball_rolling_into_the_zone_waits_and_aims():
 
 
 def test_case3_already_aimed_waits_with_halt():
-    decision = decide(make_robot(0.0, 0.0, 0.0), ball=(CONFIG.standoff_m, -0.5),
+    decision = decide(make_robot(0.0, 0.0, 0.0), ball=(CONFIG.kick_standoff_m, -0.5),
                       velocity=(0.0, 0.8))
     assert decision.case == KickCase.WAIT and decision.schema.kind == SchemaKind.HALT
 
@@ -73,7 +73,7 @@ def test_case4_stationary_ball_navigates_to_the_kick_point():
 def test_case4_robot_in_front_of_the_ball_navigates_behind_it():
     decision = decide(make_robot(0.5, 0.0, math.pi), ball=(0.3, 0.0))
     assert decision.case == KickCase.NAVIGATE
-    assert decision.goal_xy_m[0] == pytest.approx(0.3 - CONFIG.standoff_m)
+    assert decision.goal_xy_m[0] == pytest.approx(0.3 - CONFIG.kick_standoff_m)
 
 
 def test_case4_moving_ball_aims_at_the_predicted_kick_point():
@@ -84,7 +84,7 @@ def test_case4_moving_ball_aims_at_the_predicted_kick_point():
 
 
 def test_case4_close_to_the_kick_point_approaches_directly():
-    decision = decide(make_robot(0.3 - CONFIG.standoff_m - 0.1, 0.0, 0.0))
+    decision = decide(make_robot(0.3 - CONFIG.kick_standoff_m - 0.1, 0.0, 0.0))
     assert decision.case == KickCase.NAVIGATE
     assert decision.schema.kind == SchemaKind.TRAVERSE
     assert decision.schema.length == pytest.approx(0.1 - 0.0, abs=0.01)
@@ -147,7 +147,7 @@ def test_keeper_off_its_line_goes_back():
 def test_aim_for_ball_motion_turns_the_kick_line_against_the_roll_across():
     """A ball rolling across the kick line keeps that motion through a head-butt: the aimed
     line is turned so that roll plus kick head for the target; straight without the option."""
-    aiming = kicking.KickConfig(aim_for_ball_motion=True)
+    aiming = kicking.KickConfig(kick_aim_for_ball_motion=True)
     ball, across = (0.3, 0.0), (0.0, 0.45)
     straight = kicking.kick_direction(ball, TARGET)
     assert kicking.aimed_direction(ball, across, TARGET, CONFIG) == straight
@@ -166,7 +166,7 @@ def test_aim_for_ball_motion_turns_the_kick_line_against_the_roll_across():
 def test_aim_for_ball_motion_realigns_a_robot_aimed_straight_at_the_target():
     """At the aimed line's kick point but heading straight at the target, ours turns right onto
     the aimed line before it kicks."""
-    aiming = kicking.KickConfig(aim_for_ball_motion=True)
+    aiming = kicking.KickConfig(kick_aim_for_ball_motion=True)
     ball, across = (0.3, 0.0), (0.0, 0.45)
     line = kicking.aimed_direction(ball, across, TARGET, aiming)
     x, y = kicking.kick_point(ball, line, aiming)

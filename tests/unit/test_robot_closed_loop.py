@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.vocabulary import CommandKind
 from roboroos_robot import cognition, packet_checks, schemas, servo
 from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
@@ -76,7 +77,7 @@ def run_match(start, goal_cell, parked, seconds, latency_s=0.12, integrate=True)
                             (RobotReport(0, ROBOT_ID, old[1], old[2], old[3], True),
                              RobotReport(1, 0, parked[0], parked[1], 0.0, True)),
                             BallReport(1.2, 0.6, True),
-                            (CommandReport(ROBOT_ID, packet_checks.GOTO, goal_cell.col,
+                            (CommandReport(ROBOT_ID, CommandKind.GOTO, goal_cell.col,
                                            goal_cell.row),))
             assert packet_checks.packet_problems(packet, packet_checks.CheckConfig()) == []
             decision = brain.step(packet, now_ns, False)
@@ -134,7 +135,7 @@ def test_packet_loss_halts_the_robot_smoothly():
             packet = Packet(tick + 1, robot.time_ns, 0.0,
                             (RobotReport(0, ROBOT_ID, robot.x, robot.y, robot.heading, True),),
                             BallReport(1.2, 0.6, True),
-                            (CommandReport(ROBOT_ID, packet_checks.GOTO, goal.col, goal.row),))
+                            (CommandReport(ROBOT_ID, CommandKind.GOTO, goal.col, goal.row),))
             loop.slot.put(brain.step(packet, robot.time_ns, False).schema)
             watchdog.feed(now_s)
         if watchdog.expired(now_s) and loop.state.schema.tag != 'no-link':
@@ -182,7 +183,7 @@ def test_goalkeeper_follows_the_ball_along_its_line_and_stays_in_the_area():
             packet = Packet(tick + 1, keeper.time_ns, 0.0,
                             (RobotReport(0, 0, keeper.x, keeper.y, keeper.heading, True),),
                             BallReport(-0.3, ball_y[tick], True),
-                            (CommandReport(0, packet_checks.GOTO, 1, 7),))
+                            (CommandReport(0, CommandKind.GOTO, 1, 7),))
             decision = brain.step(packet, keeper.time_ns, False)
             assert decision.mode == cognition.MODE_GOALKEEPER
             loop.slot.put(decision.schema)

@@ -4,6 +4,7 @@ import math
 import pytest
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind
 from roboroos_robot import cognition, packet_checks
 from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.packet_checks import (
@@ -30,7 +31,7 @@ def make_packet(sequence=1, me=(-0.5, 0.0, 0.0), others=(), ball=(0.5, 0.3), com
 
 
 def goto(col, row):
-    return CommandReport(ROBOT_ID, packet_checks.GOTO, col, row)
+    return CommandReport(ROBOT_ID, CommandKind.GOTO, col, row)
 
 
 def make_cognition(role='field'):
@@ -71,7 +72,7 @@ def _cell(x, y):
 
 def test_halt_command_and_kept_command():
     brain = make_cognition()
-    halted = brain.step(make_packet(command=CommandReport(ROBOT_ID, packet_checks.HALT, 0, 0)),
+    halted = brain.step(make_packet(command=CommandReport(ROBOT_ID, CommandKind.HALT, 0, 0)),
                         10**9, False)
     assert halted.mode == cognition.MODE_HALTED and halted.schema.kind == SchemaKind.HALT
     brain.step(make_packet(sequence=2, command=goto(20, 7)), 10**9, False)
@@ -87,7 +88,7 @@ def test_no_link_halts():
 def test_kick_command_navigates_behind_the_ball():
     brain = make_cognition()
     decision = brain.step(make_packet(me=(-0.5, 0.4, 0.0), ball=(0.3, 0.0),
-                                      command=CommandReport(ROBOT_ID, packet_checks.KICK,
+                                      command=CommandReport(ROBOT_ID, CommandKind.KICK,
                                                             1.37, 0.0)), 10**9, False)
     assert decision.mode == cognition.MODE_KICK
     assert decision.kick_case == 4
@@ -97,7 +98,7 @@ def test_kick_command_navigates_behind_the_ball():
 def test_kickoff_kicks_in_the_commanded_direction():
     brain = make_cognition()
     decision = brain.step(make_packet(me=(0.3 - 0.17, 0.0, 0.0), ball=(0.3, 0.0),
-                                      command=CommandReport(ROBOT_ID, packet_checks.KICKOFF,
+                                      command=CommandReport(ROBOT_ID, CommandKind.KICKOFF,
                                                             0.0, 0.0)), 10**9, False)
     assert decision.mode == cognition.MODE_KICKOFF and decision.kick_case == 1
     assert decision.schema.tag == 'kick'
@@ -106,7 +107,7 @@ def test_kickoff_kicks_in_the_commanded_direction():
 def test_goalkeeper_role_guards():
     brain = Cognition(CognitionConfig(robot_id=0, role='goalkeeper'), PathIntegrator())
     packet = Packet(1, 10**9, 0.1, (RobotReport(0, 0, -1.27, 0.0, math.pi / 2, True),),
-                    BallReport(0.0, 0.2, True), (CommandReport(0, packet_checks.GOTO, 1, 7),))
+                    BallReport(0.0, 0.2, True), (CommandReport(0, CommandKind.GOTO, 1, 7),))
     decision = brain.step(packet, 10**9, False)
     assert decision.mode == cognition.MODE_GOALKEEPER
     assert decision.schema.kind == SchemaKind.TRAVERSE and decision.schema.length > 0

@@ -8,7 +8,8 @@ import pytest
 from test_robot_closed_loop import ROBOT_ID, SimRobot
 
 from roboroos_common import field
-from roboroos_robot import flood_fill, navigation, occupancy_grid, packet_checks, schemas, servo
+from roboroos_common.vocabulary import CommandKind
+from roboroos_robot import flood_fill, navigation, occupancy_grid, schemas, servo
 from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
 from roboroos_robot.path_integration import PathIntegrator
@@ -127,7 +128,7 @@ def run_goto(start, goal_cell, parked, seconds, nav, latency_s=0.12):
             packet = Packet(sequence, now_ns, latency_s,
                             (RobotReport(0, ROBOT_ID, old[1], old[2], old[3], True),) + others,
                             BallReport(1.2, 0.6, True),
-                            (CommandReport(ROBOT_ID, packet_checks.GOTO, goal_cell.col,
+                            (CommandReport(ROBOT_ID, CommandKind.GOTO, goal_cell.col,
                                            goal_cell.row),))
             decision = brain.step(packet, now_ns, False)
             assert not decision.problem, decision.problem

@@ -17,12 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind, Team
 
 from . import flood_fill, goalkeeper, kicking, navigation, occupancy_grid, schemas
-from .packet_checks import GOTO, HALT, KICK, KICKOFF, TEAM_OURS, Packet
+from .packet_checks import Packet
 from .path_integration import PathIntegrator, Pose
+from .validation import field_errors
 
 MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
+ROLES = ('field', 'goalkeeper')
 KICKOFF_TARGET_DISTANCE_M = 1.0
 MIN_PREDICTED_SPEED_MPS = 0.1     # slower robots are standing (vision noise is ~7 mm/s)
 MAX_PREDICTED_SPEED_MPS = 3.5     # faster is a robot moved by hand, not driving
@@ -38,6 +41,15 @@ class CognitionConfig:
     kick: kicking.KickConfig = kicking.KickConfig()
     keeper: goalkeeper.KeeperConfig = goalkeeper.KeeperConfig()
     obstacle_prediction_s: float = 0.0   # ours: see Cognition._obstacles (0: the paper's grid)
+
+    def validate(self) -> list[str]:
+        errors = []
+        if not 0 <= self.robot_id < field.TEAM_SIZE:
+            errors.append(f'robot_id {self.robot_id} is not 0..{field.TEAM_SIZE - 1}')
+        if self.role not in ROLES:
+            errors.append(f"role {self.role!r} is not 'field' or 'goalkeeper'")
+        errors += field_errors(self, non_negative=('obstacle_prediction_s',))
+        return errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
 
 
 @dataclass(frozen=True)
@@ -88,11 +100,20 @@ class Cognition:
         return Decision(MODE_NO_LINK, schemas.halt(self.config.nav.halt_decel_mps2, 'no-link'),
                         pose)
 
-    def step(self, packet: Packet, now_ns: int, kick_running: bool) -> Decision:
-        """Decide on an accepted packet (packet_checks passed). now_ns: wall clock."""
+    def step(self, packet: Packet, now_ns: int, kick_running: bool,
+             capture_ns: int | None = None) -> Decision:
+        """Decide on an accepted packet (packet_checks passed).
+
+        Args:
+            now_ns: the robot's clock (that of its encoder samples), when the decision is used.
+            kick_running: a kick Traverse started earlier is still running (left alone).
+            capture_ns: when the packet's vision data was captured, on the robot's clock
+                (robot_core.RobotCore passes the frame age it applied); None: by the packet's
+                own fields, stamp_ns - frame_age_s.
+        """
         config = self.config
-        stamp_ns = packet.stamp_ns if packet.stamp_ns > 0 else now_ns
-        capture_ns = stamp_ns - int(packet.frame_age_s * 1e9)
+        if capture_ns is None:
+            capture_ns = packet.capture_ns(now_ns)
         pose = self._own_pose(packet, capture_ns)
         ball = (packet.ball.x_m, packet.ball.y_m)
         if packet.ball.valid:
@@ -105,10 +126,10 @@ class Cognition:
         command = self._command
         obstacles = self._obstacles(packet, capture_ns, now_ns)
         nav = config.nav
-        if command is None or command.command == HALT:
+        if command is None or command.command == CommandKind.HALT:
             return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
                             obstacles=obstacles)
-        if command.command == KICKOFF:
+        if command.command == CommandKind.KICKOFF:
             target = (ball[0] + KICKOFF_TARGET_DISTANCE_M * math.cos(command.x),
                       ball[1] + KICKOFF_TARGET_DISTANCE_M * math.sin(command.x))
             return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
@@ -118,16 +139,16 @@ class Cognition:
             return Decision(MODE_GOALKEEPER, decision.schema, pose,
                             kick_case=int(kicking.KickCase.KICK) if decision.clearing else 0,
                             obstacles=obstacles)
-        if command.command == KICK:
+        if command.command == CommandKind.KICK:
             return self._kick(MODE_KICK, pose, ball, velocity, (command.x, command.y),
                               kick_running, obstacles)
-        if command.command == GOTO:
+        if command.command == CommandKind.GOTO:
             return self._navigate(MODE_NAVIGATE, pose, field.Cell(int(command.x), int(command.y)),
                                   obstacles)
         raise ValueError(f'command {command.command} is unknown')  # packet_checks stops these
 
     def _own_pose(self, packet: Packet, capture_ns: int) -> Pose:
-        report = packet.robot(TEAM_OURS, self.config.robot_id)
+        report = packet.robot(Team.OURS, self.config.robot_id)
         if report is not None and math.isfinite(report.x_m) and math.isfinite(report.heading_rad):
             vision = Pose(report.x_m, report.y_m, report.heading_rad)
             self._last_capture_ns = capture_ns
@@ -150,7 +171,7 @@ class Cognition:
         age_s = max(now_ns - capture_ns, 0) * 1e-9
         items = []
         for r in packet.robots:
-            if not r.valid or (r.team == TEAM_OURS and r.id == self.config.robot_id):
+            if not r.valid or (r.team == Team.OURS and r.id == self.config.robot_id):
                 continue
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
             if horizon_s <= 0.0:

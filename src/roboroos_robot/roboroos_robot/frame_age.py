@@ -1,8 +1,9 @@
 """Online estimate of the true frame age from what the robot sees (no ROS).
 
 Section 3.3: "Given a reasonably accurate estimate of the frame age, the system works
-effectively." The PC's packet carries its own estimate (issue 8, item 4c): in 'fixed' mode a
-configured constant that may be wrong by tens of milliseconds, and it never includes the RF leg.
+effectively." The PC's packet carries its own estimate (docs/maps_rf.md, "Frame age"): in 'fixed'
+mode a configured constant that may be wrong by tens of milliseconds, and it never includes the
+RF leg.
 This estimator does not trust it. It uses the packets' camera frame numbers, the arrival times on
 the robot's clock, and (for the absolute value) the robot's own encoder heading against the vision
 heading.
@@ -46,9 +47,9 @@ timing alone can never separate phi from the age. Two parts therefore:
    adapt_gain of the difference, at most max_step_s (bounded adaptation: one bad fit cannot
    throw the estimate, a changed phi is tracked at max_step_s per fit).
 
-FrameAgeSource (at the end) is robot_node's use of it: per packet, the packet's own frame_age
-('packet' mode, the paper's) or the estimator's per-packet age once ready ('estimated'),
-counted back from the arrival on the robot's clock.
+FrameAgeSource (at the end) is the robot core's use of it (robot_core.py): per packet, the
+packet's own frame_age ('packet' mode, the paper's) or the estimator's per-packet age once ready
+('estimated'), counted back from the arrival on the robot's clock.
 
 Units: seconds on the robot's clock (the clock of the encoder samples), radians. The 1 kHz
 thread calls observe_motion() while the packet callback calls observe_packet(): the encoder
@@ -227,14 +228,6 @@ class FrameAgeEstimator:
         current = self.estimate()
         return current.age_s, current.ready
 
-    def capture_time_s(self, frame_number: int) -> float | None:
-        """Capture time of the last packet with this (raw) frame number on the robot's clock, if
-        it is the last one observed; None otherwise."""
-        with self._lock:
-            if self._last_raw is None or int(frame_number) != self._last_raw:
-                return None
-            return self._phase() + self._last_k * self.config.frame_period_s
-
     # --- internals ----------------------------------------------------------------------------
 
     def _phase(self) -> float:
@@ -354,7 +347,7 @@ class FrameAgeEstimator:
         self._phi += max(-config.max_step_s, min(config.max_step_s, step))
 
 
-# --- which age the robot applies (robot_node's frame_age_mode) -------------------------------
+# --- which age the robot applies (frame_age_mode, robot_core.py) ----------------------------
 
 FRAME_AGE_MODES = ('packet', 'estimated')
 

@@ -9,12 +9,12 @@ Section 3.2.2, four cases:
   4. otherwise: navigate to the predicted kick zone (general navigation does the path).
 
 Kick zone geometry (ours; the paper gives none). With ball B, target T and kick direction
-u = (T - B) / |T - B|, the kick point is K = B - standoff_m * u, the robot's centre one
+u = (T - B) / |T - B|, the kick point is K = B - kick_standoff_m * u, the robot's centre one
 robot-half-length plus a ball radius plus a gap behind the ball. A robot at R is in the zone when
-its distance behind the ball along u, b = (B - R) . u, lies in [contact_m, standoff_m +
-along_tolerance_m] and its offset across the line |(R - B) x u| <= lateral_tolerance_m (the
+its distance behind the ball along u, b = (B - R) . u, lies in [contact_m, kick_standoff_m
++ along_tolerance_m] and its offset across the line |(R - B) x u| <= lateral_tolerance_m (the
 ball then meets the middle third of its 120 mm front). Aligned: |heading - angle(u)| <=
-aligned_tolerance_rad (the paper observes kicks within +-10 deg).
+kick_aligned_tolerance_rad (the paper observes kicks within +-10 deg).
 
 Prediction (cases 3 and 4): the ball rolls on at its estimated velocity (no friction, clamped to
 the field); K(t) follows it. Case 3 when the robot is in the zone of B(t) for some t in
@@ -29,6 +29,7 @@ from roboroos_common import field, robot_hardware
 
 from . import navigation, schemas
 from .path_integration import Pose
+from .validation import field_errors
 
 
 class KickCase(enum.IntEnum):
@@ -43,11 +44,11 @@ class KickCase(enum.IntEnum):
 
 @dataclass(frozen=True)
 class KickConfig:
-    standoff_m: float = 0.17
+    kick_standoff_m: float = 0.17
     contact_m: float = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
     along_tolerance_m: float = 0.06
     lateral_tolerance_m: float = 0.035
-    aligned_tolerance_rad: float = math.radians(8.0)
+    kick_aligned_tolerance_rad: float = math.radians(8.0)
     moving_ball_speed_mps: float = 0.15
     horizon_s: float = 1.5
     approach_speed_mps: float = 0.8
@@ -55,8 +56,12 @@ class KickConfig:
     kick_length_m: float = robot_hardware.KICK_TRAVERSE_M
     kick_accel_mps2: float = robot_hardware.KICK_ACCEL_MPS2
     kick_speed_mps: float = robot_hardware.KICK_SPEED_MPS
-    aim_for_ball_motion: bool = False       # ours, beyond the paper: see aimed_direction()
+    kick_aim_for_ball_motion: bool = False  # ours, beyond the paper: see aimed_direction()
     kicked_ball_speed_mps: float = 0.9      # what a kick gives a ball at rest, along the kick
+
+    def validate(self) -> list[str]:
+        return field_errors(self, positive=('kick_standoff_m',),
+                            non_negative=('kick_aligned_tolerance_rad',))
 
 
 @dataclass(frozen=True)
@@ -96,16 +101,17 @@ def kick_direction(ball_xy: tuple[float, float], target_xy: tuple[float, float])
 
 def aimed_direction(ball_xy: tuple[float, float], velocity: tuple[float, float],
                     target_xy: tuple[float, float], config: KickConfig) -> float:
-    """The kick line's heading (rad): toward the target, or, with aim_for_ball_motion, turned so
-    that the ball's motion across the kick line, which a head-butt leaves it (only the
-    component along the line changes, to about kicked_ball_speed_mps), plus the kick sends it
-    at the target. The paper kicks straight at the target, so a ball rolling across leaves
+    """The kick line's heading (rad): toward the target, or, with kick_aim_for_ball_motion,
+    turned so that the ball's motion across the kick line, which a head-butt leaves it (only
+    the component along the line changes, to about kicked_ball_speed_mps), plus the kick sends
+    it at the target. The paper kicks straight at the target, so a ball rolling across leaves
     the robot bent by atan(across speed / kick speed).
     """
     wanted = kick_direction(ball_xy, target_xy)
     speed = config.kicked_ball_speed_mps
     vx, vy = velocity
-    if not config.aim_for_ball_motion or math.hypot(vx, vy) < config.moving_ball_speed_mps:
+    if (not config.kick_aim_for_ball_motion
+            or math.hypot(vx, vy) < config.moving_ball_speed_mps):
         return wanted
     line = wanted
     for _ in range(8):
@@ -119,9 +125,9 @@ def aimed_direction(ball_xy: tuple[float, float], velocity: tuple[float, float],
 
 def kick_point(ball_xy: tuple[float, float], direction_rad: float,
                config: KickConfig) -> tuple[float, float]:
-    """K = B - standoff * u (m)."""
-    return (ball_xy[0] - config.standoff_m * math.cos(direction_rad),
-            ball_xy[1] - config.standoff_m * math.sin(direction_rad))
+    """K = B - kick_standoff_m * u (m)."""
+    return (ball_xy[0] - config.kick_standoff_m * math.cos(direction_rad),
+            ball_xy[1] - config.kick_standoff_m * math.sin(direction_rad))
 
 
 def zone_offsets(robot: Pose, ball_xy: tuple[float, float],
@@ -135,7 +141,7 @@ def zone_offsets(robot: Pose, ball_xy: tuple[float, float],
 def in_kick_zone(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,
                  config: KickConfig) -> bool:
     behind, lateral = zone_offsets(robot, ball_xy, direction_rad)
-    return (config.contact_m <= behind <= config.standoff_m + config.along_tolerance_m
+    return (config.contact_m <= behind <= config.kick_standoff_m + config.along_tolerance_m
             and abs(lateral) <= config.lateral_tolerance_m)
 
 
@@ -177,7 +183,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     direction = aimed_direction(ball_xy, ball_velocity, target_xy, config)
     if in_kick_zone(robot, ball_xy, direction, config):
         error = field.wrap_angle(direction - robot.heading_rad)
-        if abs(error) <= config.aligned_tolerance_rad:
+        if abs(error) <= config.kick_aligned_tolerance_rad:
             return KickDecision(KickCase.KICK, schemas.traverse(
                 config.kick_length_m, config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
         return KickDecision(KickCase.ALIGN, schemas.align(
@@ -192,7 +198,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
             future_direction = aimed_direction(future, ball_velocity, target_xy, config)
             if in_kick_zone(robot, future, future_direction, config):
                 error = field.wrap_angle(future_direction - robot.heading_rad)
-                if abs(error) <= config.aligned_tolerance_rad:
+                if abs(error) <= config.kick_aligned_tolerance_rad:
                     return KickDecision(KickCase.WAIT, schemas.halt(nav.halt_decel_mps2, 'wait'))
                 return KickDecision(KickCase.WAIT, schemas.align(
                     error, nav.align_speed_radps, nav.align_accel_radps2, 'wait-align'))

@@ -23,9 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from roboroos_common import field
+from roboroos_common import field, robot_hardware
 
 from . import flood_fill, schemas
+from .validation import field_errors
+
+MOTION_MODES = ('paper', 'curve')
+MAX_LOOK_AHEAD_CELLS = 10
 
 
 @dataclass(frozen=True)
@@ -33,7 +37,7 @@ class NavConfig:
     """Navigation limits (paper 4.3: ~1 m/s playing speed)."""
 
     align_threshold_rad: float = math.radians(10.0)
-    traverse_speed_mps: float = 1.0
+    traverse_speed_mps: float = robot_hardware.PLAYING_SPEED_MPS
     traverse_accel_mps2: float = 2.0
     halt_decel_mps2: float = 3.0
     align_speed_radps: float = 8.0
@@ -44,8 +48,18 @@ class NavConfig:
     curve_max_turn_rad: float = math.radians(100.0)
     curve_turn_distance_m: float = 0.15
 
-
-MOTION_MODES = ('paper', 'curve')
+    def validate(self) -> list[str]:
+        errors = field_errors(
+            self, positive=('traverse_speed_mps', 'traverse_accel_mps2', 'halt_decel_mps2',
+                            'align_speed_radps', 'align_accel_radps2', 'curve_lateral_accel_mps2',
+                            'curve_max_turn_rad', 'curve_turn_distance_m'),
+            non_negative=('align_threshold_rad',))
+        if self.motion_mode not in MOTION_MODES:
+            errors.append(f"motion_mode {self.motion_mode!r} is not 'paper' or 'curve'")
+        if not 0 <= self.look_ahead_cells <= MAX_LOOK_AHEAD_CELLS:
+            errors.append(f'look_ahead_cells {self.look_ahead_cells} is not '
+                          f'0..{MAX_LOOK_AHEAD_CELLS}')
+        return errors
 
 
 @dataclass(frozen=True)

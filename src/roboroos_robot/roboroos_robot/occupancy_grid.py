@@ -15,6 +15,8 @@ import numpy as np
 
 from roboroos_common import field
 
+from .validation import field_errors
+
 ROWS = field.GRID_ROWS
 COLS = field.GRID_COLS
 
@@ -51,6 +53,9 @@ class GridConfig:
     block_defence_area: bool = True
     block_wall_cells: bool = True
 
+    def validate(self) -> list[str]:
+        return field_errors(self, positive=('robot_clearance_m', 'ball_clearance_m'))
+
 
 def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray:
     mask = np.zeros((ROWS, COLS), dtype=bool)
@@ -85,7 +90,3 @@ def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.nda
         mask |= distance_sq < obstacle.clearance_m ** 2
     return mask
 
-
-def cell_centres() -> tuple[np.ndarray, np.ndarray]:
-    """(x, y) of every cell centre, [row, col] arrays in metres (copies)."""
-    return _CENTRE_X_M.copy(), _CENTRE_Y_M.copy()

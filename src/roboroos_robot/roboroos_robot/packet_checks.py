@@ -13,14 +13,24 @@ import math
 from dataclasses import dataclass
 
 from roboroos_common import field
+from roboroos_common.vocabulary import CommandKind, Team
 
-HALT, KICK, GOTO, KICKOFF = 0, 1, 2, 3
-COMMAND_NAMES = {HALT: 'HALT', KICK: 'KICK', GOTO: 'GOTO', KICKOFF: 'KICKOFF'}
-TEAM_OURS, TEAM_THEIRS = 0, 1
+from .validation import field_errors
+
+_TEAMS = frozenset(int(team) for team in Team)
+_COMMANDS = frozenset(int(kind) for kind in CommandKind)
+
+
+def capture_time_ns(stamp_ns: int, age_s: float, now_ns: int) -> int:
+    """When vision data age_s old at stamp_ns was captured (ns); an unset stamp (0) counts as
+    now_ns."""
+    return (stamp_ns if stamp_ns > 0 else now_ns) - int(age_s * 1e9)
 
 
 @dataclass(frozen=True)
 class RobotReport:
+    """team: the raw wire value (a Team when the checks pass); id 0-4; pose in the field frame."""
+
     team: int
     id: int
     x_m: float
@@ -58,6 +68,10 @@ class Packet:
     commands: tuple[CommandReport, ...]
     frame_number: int = 0
 
+    def capture_ns(self, now_ns: int) -> int:
+        """Capture time of the vision data by the packet's own fields: stamp_ns - frame_age_s."""
+        return capture_time_ns(self.stamp_ns, self.frame_age_s, now_ns)
+
     def robot(self, team: int, robot_id: int) -> RobotReport | None:
         for report in self.robots:
             if report.team == team and report.id == robot_id:
@@ -77,6 +91,13 @@ class CheckConfig:
     max_frame_age_s: float = 1.0
     restart_after_rejects: int = 25
 
+    def validate(self) -> list[str]:
+        errors = field_errors(self, positive=('max_frame_age_s',),
+                              non_negative=('pose_margin_m',))
+        if self.restart_after_rejects < 1:
+            errors.append(f'restart_after_rejects {self.restart_after_rejects} must be >= 1')
+        return errors
+
 
 def _finite(*values: float) -> bool:
     return all(math.isfinite(v) for v in values)
@@ -84,7 +105,7 @@ def _finite(*values: float) -> bool:
 
 def _robot_problems(index: int, report: RobotReport, margin_m: float) -> list[str]:
     name = f'robots[{index}] (team {report.team} id {report.id})'
-    if report.team not in (TEAM_OURS, TEAM_THEIRS):
+    if report.team not in _TEAMS:
         return [f'{name}.team {report.team} is not 0 or 1']
     if not report.valid:
         return []                      # not seen this frame: not used, so not checked
@@ -109,17 +130,17 @@ def _ball_problems(ball: BallReport, margin_m: float) -> list[str]:
 
 def _command_problems(index: int, command: CommandReport) -> list[str]:
     name = f'commands[{index}] (robot {command.robot_id})'
-    if command.command not in COMMAND_NAMES:
+    if command.command not in _COMMANDS:
         return [f'{name}.command {command.command} is unknown']
     if not _finite(command.x, command.y):
         return [f'{name} x, y ({command.x}, {command.y}) are not finite']
-    if command.command == GOTO:
+    if command.command == CommandKind.GOTO:
         col, row = command.x, command.y
         if (col != int(col) or row != int(row) or not 0 <= col < field.GRID_COLS
                 or not 0 <= row < field.GRID_ROWS):
             return [f'{name} GOTO cell ({col}, {row}) is not a cell of the '
                     f'{field.GRID_COLS}x{field.GRID_ROWS} grid']
-    if command.command == KICK and not (
+    if command.command == CommandKind.KICK and not (
             abs(command.x) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M
             and abs(command.y) <= field.FIELD_WIDTH_M / 2.0):
         return [f'{name} KICK target ({command.x:.3f} m, {command.y:.3f} m) is off the field']

@@ -12,6 +12,10 @@ write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock or
 roboroos_common.hardware_topics.TopicRobotSide. connect() returns one, or raises while the
 simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
 
+on_tick(), if set, runs first in every tick, attached or not (robot_node: the robot core's link
+watchdog, robot_core.RobotCore.on_tick, whose Halt it puts into the slot for the same tick); it
+must be cheap and must not block.
+
 on_motion(sample_time_s, rotation_rad), if set (constructor or the attribute, at any time), gets
 each tick's encoder sample time (s, the encoders' clock) and cumulative encoder rotation (rad),
 e.g. frame_age.FrameAgeEstimator.observe_motion; it must be cheap (it runs in the 1 kHz thread)
@@ -68,7 +72,8 @@ class SchemaLoop:
                  servo_config: servo.ServoConfig, integrator: PathIntegrator,
                  rate_hz: float = 1000.0, max_dt_s: float = 0.05, retry_s: float = 0.2,
                  on_error: Callable[[str], None] | None = None,
-                 on_motion: Callable[[float, float], None] | None = None):
+                 on_motion: Callable[[float, float], None] | None = None,
+                 on_tick: Callable[[], None] | None = None):
         self._connect = connect
         self._hardware = None
         self._runner = runner
@@ -80,6 +85,7 @@ class SchemaLoop:
         self._retry_ns = int(retry_s * 1e9)
         self._on_error = on_error or (lambda message: None)
         self.on_motion = on_motion
+        self._on_tick = on_tick
         self.slot = SchemaSlot()
         self._state_lock = threading.Lock()
         self._tick_times: collections.deque[int] = collections.deque()
@@ -139,6 +145,8 @@ class SchemaLoop:
 
     def tick(self, now_ns: int) -> None:
         """One servo step at monotonic time now_ns (public for tests)."""
+        if self._on_tick is not None:
+            self._on_tick()
         if not self._attach(now_ns):
             return
         dt_s = 0.0 if self._last_tick_ns is None else (now_ns - self._last_tick_ns) * 1e-9

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from roboroos_common import robot_hardware
 
 from .schemas import Odometry
+from .validation import field_errors
 
 
 @dataclass(frozen=True)
@@ -37,14 +38,8 @@ class ServoConfig:
     speed_window_s: float = 0.004
 
     def validate(self) -> list[str]:
-        errors = []
-        for name in ('kp_gain', 'ki_gain', 'accel_ff_gain'):
-            if not getattr(self, name) >= 0.0:
-                errors.append(f'{name} {getattr(self, name)} must be >= 0')
-        for name in ('top_speed_mps', 'max_accel_mps2', 'speed_window_s'):
-            if not getattr(self, name) > 0.0:
-                errors.append(f'{name} {getattr(self, name)} must be > 0')
-        return errors
+        return field_errors(self, positive=('top_speed_mps', 'max_accel_mps2', 'speed_window_s'),
+                            non_negative=('kp_gain', 'ki_gain', 'accel_ff_gain'))
 
 
 class WheelPi:
