@@ -113,7 +113,6 @@ class _Robot:
         self.right_rad = 0.0
         self.left_pwm = 0.0
         self.right_pwm = 0.0
-        self.slipping = (False, False)
 
 
 class World:
@@ -294,7 +293,7 @@ class World:
         angle = body.angle
         c, s = math.cos(angle), math.sin(angle)
         wx, wy = body.velocity
-        fx, fy, torque, left_radps, right_radps, slip_l, slip_r = robot.model.step(
+        fx, fy, torque, left_radps, right_radps, _, _ = robot.model.step(
             c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
             robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
         body.force = (c * fx - s * fy, s * fx + c * fy)
@@ -304,7 +303,6 @@ class World:
         robot.right_rad += 0.5 * (robot.right_radps + right_radps) * dt_s
         robot.left_radps = left_radps
         robot.right_radps = right_radps
-        robot.slipping = (slip_l, slip_r)
 
     # --- reading ------------------------------------------------------------------------------
     def robot_state(self, team: Team, robot_id: int) -> RobotState:
