@@ -1,7 +1,8 @@
-"""opponents_node drives the simulator's 'theirs' robots through their shared hardware blocks.
+"""opponents_node drives the simulator's 'theirs' robots through the robot hardware interface.
 
 sim_node runs the physics (motor model, traction, collisions); opponents_node reads the ground
-truth and writes PWM. The checks are on the ground truth that sim_node publishes.
+truth and writes PWM, into the shared-memory blocks or over /opponent_<id>/hw/wheel_cmd
+(hw_backend). The checks are on the ground truth that sim_node publishes.
 """
 import math
 import time
@@ -32,27 +33,57 @@ def pose_errors(frame, poses):
             for i in range(field.TEAM_SIZE) if i in robots}
 
 
-def test_static_opponents_drive_to_their_poses_and_hold(graph):
-    poses = StrategyConfig().static_poses
-    graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff'})
+STATIC_POSES = StrategyConfig().static_poses
+
+
+def arrived(frame):
+    """All five static opponents at their poses (6 cm, 0.2 rad)."""
+    errors = pose_errors(frame, STATIC_POSES)
+    return len(errors) == field.TEAM_SIZE and all(
+        distance < 0.06 and heading < 0.2 for distance, heading in errors.values())
+
+
+def start_sim(graph, params=None):
+    """sim_node from the kickoff scenario (their robots > 0.2 m from STATIC_POSES), publishing."""
+    sim = graph.start('roboroos_sim', 'sim_node', params={'scenario': 'kickoff', **(params or {})})
     graph.wait_for_topic(topics.GROUND_TRUTH, timeout_s=20.0)
+    return sim
+
+
+@pytest.mark.parametrize('backend', ['shm', 'topic'])
+def test_static_opponents_drive_to_their_poses_and_hold(graph, backend):
+    start_sim(graph, {'hw_backend': backend})
     start = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=1,
                           qos=qos_profile_sensor_data)[0]
-    assert max(e for e, _ in pose_errors(start, poses).values()) > 0.2   # not there yet
+    assert max(e for e, _ in pose_errors(start, STATIC_POSES).values()) > 0.2   # not there yet
     graph.start('roboroos_sim', 'opponents_node',
-                params={'strategy': 'static', 'follow_referee': False})
-
-    def arrived(frame):
-        errors = pose_errors(frame, poses)
-        return len(errors) == field.TEAM_SIZE and all(
-            distance < 0.06 and heading < 0.2 for distance, heading in errors.values())
-
+                params={'strategy': 'static', 'follow_referee': False, 'hw_backend': backend})
     graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
                   timeout_s=30.0, until=arrived)
     # holding: a second later they are still there
     later = graph.collect(topics.GROUND_TRUTH, VisionFrame, count=100,
                           qos=qos_profile_sensor_data, timeout_s=10.0)
-    assert arrived(later[-1]), pose_errors(later[-1], poses)
+    assert arrived(later[-1]), pose_errors(later[-1], STATIC_POSES)
+
+
+def test_opponents_started_first_drive_on_through_a_simulator_restart(graph):
+    """The blocks do not exist yet when the opponents start; a new simulator makes new ones.
+
+    Each simulator starts from the kickoff line-up, away from the poses (checked in the test
+    above), so their robots at the poses in a frame of the second one were driven through its
+    new blocks.
+    """
+    graph.start('roboroos_sim', 'opponents_node',
+                params={'strategy': 'static', 'follow_referee': False})
+    graph.wait_for_node('/opponents_node', timeout_s=20.0)
+    sim = start_sim(graph)
+    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                  timeout_s=30.0, until=arrived)
+    graph.processes.remove(sim)          # stopped on purpose: not a death check_alive reports
+    assert sim.stop() == 0, sim.log_tail()
+    start_sim(graph)                     # the kickoff line-up again, in new blocks
+    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                  timeout_s=30.0, until=arrived)
 
 
 def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):

@@ -3,7 +3,8 @@ opponents_node:
   ros__parameters:
     strategy: 'chaser'   # Team behaviour: 'static', 'wander' or 'chaser'
     seed: 0   # Seed of every random choice (wander waypoints)
-    control_rate_hz: 100.0   # Control loop rate (Hz), plain deadline thread
+    control_rate_hz: 100.0   # Control loop rate (Hz), shared deadline pacer
+    hw_backend: 'shm'   # Robot hardware backend: 'shm' (same host) or 'topic'
     hw_run_id: ''   # Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')
     follow_referee: true   # Obey /referee/state (stop in HALT, PLACEMENT, ...)
     ground_truth_timeout_s: 0.3   # Stop the robots when ground truth is older (s)

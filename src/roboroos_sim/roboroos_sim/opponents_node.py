@@ -1,12 +1,14 @@
 """Opponents node: drives the five 'theirs' robots through the simulator's motor model.
 
 Reads /sim/ground_truth (their own poses, ours and the ball) and /referee/state, runs
-roboroos_sim.opponents in a plain thread at control_rate_hz sleeping to absolute deadlines
-(time.monotonic, measured time step), and writes PWM into each robot's shared hardware block
-(roboroos_common.hardware_interface, block_name(hw_run_id, 'theirs', id), created by sim_node).
-Blocks are attached lazily (and again when the simulator recreates them), so the node may
-start before the simulator or outlive a restart of it. The robots stop when
-ground truth is older than ground_truth_timeout_s, in HALT/PLACEMENT/HALF_TIME/FULL_TIME, and, with
+roboroos_sim.opponents in a plain thread at control_rate_hz paced by the shared DeadlinePacer
+(roboroos_common.deadline, as the robots' schema loops; measured time step), and writes PWM
+through the robot hardware interface the simulator serves, like our robot nodes (hw_backend):
+'shm', each robot's shared block (roboroos_common.hardware_interface.ReattachingBlock,
+block_name(hw_run_id, 'theirs', id)), attached once sim_node has made it and again after sim_node
+restarted, so the node may start before the simulator or outlive a restart of it; or 'topic',
+/opponent_<id>/hw/wheel_cmd (roboroos_common.hardware_topics). The robots stop when ground truth
+is older than ground_truth_timeout_s, in HALT/PLACEMENT/HALF_TIME/FULL_TIME, and, with
 follow_referee, until the first /referee/state has arrived.
 """
 import dataclasses
@@ -20,10 +22,12 @@ from dataclasses import dataclass
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
-from roboroos_common import field, topics
+from roboroos_common import field, hardware_topics, topics
+from roboroos_common.deadline import DeadlinePacer
 from roboroos_common.hardware_interface import (
+    Attachment,
     HardwareInterfaceError,
-    SharedHardwareBlock,
+    ReattachingBlock,
     block_name,
 )
 from roboroos_common.node_main import run_node
@@ -41,6 +45,8 @@ from roboroos_sim.opponents import (
 
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+BACKENDS = ('shm', 'topic')
+FIXED_AT_START = ('hw_backend', 'hw_run_id')
 _DEFAULT_STRATEGY = StrategyConfig()
 
 
@@ -48,7 +54,8 @@ _DEFAULT_STRATEGY = StrategyConfig()
 class OpponentsNodeConfig:
     strategy: str = param('chaser', "Team behaviour: 'static', 'wander' or 'chaser'")
     seed: int = param(0, 'Seed of every random choice (wander waypoints)')
-    control_rate_hz: float = param(100.0, 'Control loop rate (Hz), plain deadline thread')
+    control_rate_hz: float = param(100.0, 'Control loop rate (Hz), shared deadline pacer')
+    hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
     hw_run_id: str = param('', "Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')")
     follow_referee: bool = param(True, 'Obey /referee/state (stop in HALT, PLACEMENT, ...)')
     ground_truth_timeout_s: float = param(0.3, 'Stop the robots when ground truth is older (s)')
@@ -93,6 +100,8 @@ class OpponentsNodeConfig:
         errors = []
         if self.strategy not in STRATEGIES:
             errors.append(f'strategy {self.strategy!r} is not one of {", ".join(STRATEGIES)}')
+        if self.hw_backend not in BACKENDS:
+            errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
         if not 10.0 <= self.control_rate_hz <= 1000.0:
             errors.append(f'control_rate_hz {self.control_rate_hz} must be in [10, 1000] Hz')
         if not self.status_period_s > 0.0:
@@ -109,27 +118,41 @@ class OpponentsNode(Node):
     def __init__(self):
         super().__init__('opponents_node')
         self.config = declare_config(self, OpponentsNodeConfig)
+        config = self.config
         self._lock = threading.Lock()
-        self._team = self._make_team(self.config)
+        self._team = self._make_team(config)
         self._world = None
         self._world_received_s = -math.inf
         self._referee = None
-        self._blocks: dict[int, SharedHardwareBlock] = {}
-        self._inodes: dict[int, int] = {}
         self._stop = threading.Event()
         self._ticks = 0
-        self._late = 0
+        self._stalls = 0
         self._worst_step_s = 0.0
         self._status_since = (time.monotonic(), 0, 0)
-        self.create_timer(self.config.status_period_s, self._log_status)
+        self._blocks, self._hardware = self._open_hardware(config)
+        self.create_timer(config.status_period_s, self._log_status)
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
                                  qos_profile_sensor_data)
         self.create_subscription(RefereeStateMsg, topics.REFEREE_STATE, self._on_referee,
                                  REFEREE_QOS)
-        watch_config(self, lambda: self.config, self._apply_config)
+        watch_config(self, lambda: self.config, self._apply_config, FIXED_AT_START)
+        self.get_logger().info(
+            f'hardware backend {config.hw_backend}'
+            + (f" (run id '{config.run_id()}')" if config.hw_backend == 'shm' else ''))
         self._thread = threading.Thread(target=self._control_loop, name='opponents_control',
                                         daemon=True)
         self._thread.start()
+
+    def _open_hardware(self, config: OpponentsNodeConfig) -> tuple[dict, dict]:
+        """({id: ReattachingBlock} for shm, else {}), and {id: the hardware of each robot}."""
+        ids = range(field.TEAM_SIZE)
+        if config.hw_backend == 'shm':
+            blocks = {i: ReattachingBlock(block_name(config.run_id(), 'theirs', i)) for i in ids}
+            return blocks, dict(blocks)
+        # twice the loop rate: a tick that comes a little early is sent, not dropped
+        return {}, {i: hardware_topics.TopicRobotSide(
+            self, topics.robot_namespace(i, ours=False), 2.0 * config.control_rate_hz)
+            for i in ids}
 
     @staticmethod
     def _make_team(config: OpponentsNodeConfig) -> OpponentTeam:
@@ -161,70 +184,51 @@ class OpponentsNode(Node):
             self.get_logger().info(f'referee: {state.stage.name}, kickoff '
                                    f'{state.kickoff_side.name}', throttle_duration_sec=0.5)
 
-    def _drop_replaced_blocks(self) -> None:
-        """Detach blocks whose file is gone or was recreated (a restarted simulator)."""
-        for robot_id, block in list(self._blocks.items()):
+    def _refresh_blocks(self, now_ns: int) -> None:
+        """Attach the shm blocks sim_node has made; re-attach after it restarted."""
+        for robot_id, block in self._blocks.items():
             try:
-                current = os.stat(block.path).st_ino
-            except FileNotFoundError:
-                current = None
-            if current != self._inodes.get(robot_id):
-                self.get_logger().warning(
-                    f'hardware block of opponent {robot_id} was removed or recreated: '
-                    f'attaching again')
-                block.close()
-                del self._blocks[robot_id]
-
-    def _attach_blocks(self, run_id: str) -> None:
-        for robot_id in range(field.TEAM_SIZE):
-            if robot_id in self._blocks:
-                continue
-            try:
-                block = SharedHardwareBlock(block_name(run_id, 'theirs', robot_id), create=False)
+                change = block.refresh(now_ns)
             except HardwareInterfaceError as error:
                 self.get_logger().warning(f'{error}', throttle_duration_sec=5.0)
                 continue
-            try:
-                self._inodes[robot_id] = os.stat(block.path).st_ino
-            except FileNotFoundError:   # removed again at once: try next time
-                block.close()
-                continue
-            self._blocks[robot_id] = block
-            self.get_logger().info(f'attached hardware block of opponent {robot_id}')
+            if change == Attachment.DETACHED:
+                self.get_logger().warning(
+                    f'hardware block of opponent {robot_id} was removed or recreated: '
+                    f'attaching again')
+            elif change == Attachment.ATTACHED:
+                self.get_logger().info(f'attached hardware block of opponent {robot_id}')
 
     def _control_loop(self) -> None:
-        period_s = 1.0 / self.config.control_rate_hz
-        next_deadline = time.monotonic()
-        last_tick = next_deadline
-        next_attach = next_deadline
+        rate_hz, pacer, stalls_before = None, None, 0
+        last_tick_ns = time.monotonic_ns()
         while not self._stop.is_set():
-            now = time.monotonic()
-            if now >= next_attach:
-                self._drop_replaced_blocks()
-                if len(self._blocks) < field.TEAM_SIZE:
-                    self._attach_blocks(self.config.run_id())
-                next_attach = now + 1.0
-            dt_s, last_tick = now - last_tick, now
+            if self.config.control_rate_hz != rate_hz:      # at start and after an update
+                if pacer is not None:
+                    stalls_before += pacer.resyncs
+                rate_hz = self.config.control_rate_hz
+                pacer = DeadlinePacer(1.0 / rate_hz, sleep=self._stop.wait)
+            now_ns = time.monotonic_ns()
+            self._refresh_blocks(now_ns)
+            dt_s, last_tick_ns = (now_ns - last_tick_ns) * 1e-9, now_ns
             self._worst_step_s = max(self._worst_step_s, dt_s)
-            self._tick(now, dt_s)
-            period_s = 1.0 / self.config.control_rate_hz
-            next_deadline += period_s
-            if next_deadline < time.monotonic():   # a stall: skip the missed ticks
-                self._late += 1
-                next_deadline = time.monotonic() + period_s
-            self._stop.wait(max(0.0, next_deadline - time.monotonic()))
+            self._tick(now_ns * 1e-9, dt_s)
             self._ticks += 1
+            self._stalls = stalls_before + pacer.resyncs
+            pacer.wait()
 
     def _log_status(self) -> None:
         now = time.monotonic()
-        since, ticks, late = self._status_since
-        self._status_since = (now, self._ticks, self._late)
+        since, ticks, stalls = self._status_since
+        self._status_since = (now, self._ticks, self._stalls)
         worst, self._worst_step_s = self._worst_step_s, 0.0
         rate_hz = (self._ticks - ticks) / max(1e-9, now - since)
+        attached = (f'{sum(b.attached for b in self._blocks.values())}/{field.TEAM_SIZE} blocks '
+                    f'attached' if self._blocks else 'topic backend')
         self.get_logger().info(
             f'control loop {rate_hz:.1f} Hz (budget {self.config.control_rate_hz:.0f} Hz), '
-            f'{self._late - late} late, worst step {worst * 1e3:.1f} ms, '
-            f'{len(self._blocks)}/{field.TEAM_SIZE} blocks attached')
+            f'{self._stalls - stalls} stalls given up, worst step {worst * 1e3:.1f} ms, '
+            f'{attached}')
 
     def _tick(self, now: float, dt_s: float) -> None:
         with self._lock:
@@ -251,26 +255,25 @@ class OpponentsNode(Node):
         commands = team.step(world, referee, dt_s)
         stamp_ns = time.time_ns()
         for robot_id, pwm in commands.items():
-            block = self._blocks.get(robot_id)
-            if block is not None:
-                block.write_pwm(pwm.left, pwm.right, stamp_ns)
+            self._hardware[robot_id].write_pwm(pwm.left, pwm.right, stamp_ns)
 
     def _write_all_zero(self) -> None:
         stamp_ns = time.time_ns()
-        for block in self._blocks.values():
-            block.write_pwm(0.0, 0.0, stamp_ns)
+        for hardware in self._hardware.values():
+            hardware.write_pwm(0.0, 0.0, stamp_ns)
 
     def close(self) -> None:
         """Stop the loop, leave the motors at zero and detach (run_node calls this)."""
         self._stop.set()
         self._thread.join(timeout=2.0)
+        if self._thread.is_alive():
+            return                    # never two writers on one seqlocked block
         try:
             self._write_all_zero()
-        except (ValueError, HardwareInterfaceError):
-            pass   # the simulator already removed a block
-        for block in self._blocks.values():
-            block.close()
-        self._blocks.clear()
+        except Exception:  # noqa: BLE001 - shutting down: a signal may have ended the context
+            pass
+        for hardware in self._hardware.values():
+            hardware.close()
 
 
 def main(args=None):
