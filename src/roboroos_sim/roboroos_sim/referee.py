@@ -29,10 +29,8 @@ from roboroos_common import field, kickoff
 from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_sim.placements import Placement
 
-# Transitional, for importers not yet on roboroos_common.vocabulary.Team (opponents.py and its
-# graph test); to be removed once they are.
+# Transitional, for tests/graph/test_opponents_graph.py until it imports vocabulary.Team itself.
 TEAM_OURS = Team.OURS
-TEAM_THEIRS = Team.THEIRS
 
 # Neutral spots for drop balls: the centre and the four quarter points of the field.
 NEUTRAL_SPOTS_M = ((0.0, 0.0),
