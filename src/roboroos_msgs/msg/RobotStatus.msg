@@ -26,7 +26,6 @@ float32 frame_age            # s, age of the packet's vision data when used (the
 float32 packet_frame_age     # s, the frame age the packet carried (the PC's estimate)
 float32 cognitive_rate_hz    # measured
 float32 schema_rate_hz       # measured
-float32 bare_loop_rate_hz    # a bare deadline loop measured alongside, for the ratio
 uint32 packets_received
 uint32 packets_rejected
 uint32 aligns_started        # Align schemas chosen after a non-Align one, since start
