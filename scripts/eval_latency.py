@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
     # the match's jitter (config/match.yaml); short delays get half their mean (gamma needs > 0)
-    match_jitter_s = load_config(default_config_path())[0].rf_delay_jitter_s
+    match_jitter_s = load_config(default_config_path()).param('rf', 'delay_jitter_s')
     options = GraphOptions(params={
         'robot': dict(VARIANTS[variant]['robot'], path_integration=path_integration),
         'rf': {'delay_mean_s': delay_s, 'delay_jitter_s': min(match_jitter_s, delay_s / 2)}})

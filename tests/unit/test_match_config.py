@@ -1,19 +1,28 @@
 """Match settings and the node list they give (roboroos_bringup.match_config)."""
 import pytest
 
-from roboroos_bringup.match import default_config_path
+from roboroos_bringup.match import default_config_path, parse_args
 from roboroos_bringup.match_config import (
+    FLAGS,
+    MatchConfig,
     MatchConfigError,
     MatchSettings,
     build_node_specs,
+    config_type,
     load_config,
-    settings_with,
+    validate_nodes,
+    with_overrides,
 )
 
 
+def specs_of(overrides=None):
+    config = with_overrides(load_config(default_config_path()), overrides or {})
+    return {s.key: s for s in validate_nodes(build_node_specs(config, run_id='x'))}
+
+
 def test_default_config_starts_the_whole_graph():
-    settings, nodes = load_config(default_config_path())
-    specs = build_node_specs(settings, nodes, run_id='m7')
+    config = load_config(default_config_path())
+    specs = validate_nodes(build_node_specs(config, run_id='m7'))
     keys = [s.key for s in specs]
     assert keys == ['sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf',
                     'robot_0', 'robot_1', 'robot_2', 'robot_3', 'robot_4']
@@ -21,19 +30,30 @@ def test_default_config_starts_the_whole_graph():
     assert [s.fully_qualified_name for s in robots] == [f'/robot_{i}/robot' for i in range(5)]
     assert [s.params['role'] for s in robots] == ['goalkeeper'] + ['field'] * 4
     assert [s.params['robot_id'] for s in robots] == list(range(5))
-    assert all(s.params['hw_run_id'] == 'm7' and s.params['seed'] == settings.seed
-               for s in specs)
+    # seed and run id reach exactly the nodes that declare them
+    by_key = {s.key: s for s in specs}
+    assert by_key['rf'].params['seed'] == config.settings.seed
+    assert by_key['sim'].params['hw_run_id'] == 'm7' and by_key['robot_2'].params['hw_run_id']
+    assert 'hw_run_id' not in by_key['referee'].params and 'seed' not in by_key['maps'].params
 
 
-def test_overrides_reach_the_nodes_they_concern():
-    settings, nodes = load_config(default_config_path())
-    settings = settings_with(settings, {'half_length_s': 20, 'opponents': 'static',
-                                        'rf_delay_mean_s': 0.15, 'path_integration': False,
-                                        'lighting': 'low', 'seed': None,
-                                        'motion_mode': 'curve', 'look_ahead_cells': 3,
-                                        'frame_age_mode': 'estimated'})
-    by_key = {s.key: s for s in build_node_specs(settings, nodes, run_id='x')}
+def test_the_match_plays_with_the_documented_settings():
+    config = load_config(default_config_path())
+    assert config.param('rf', 'delay_mean_s') == 0.07
+    assert config.param('referee', 'half_length_s') == 60.0
+    assert config.param('opponents', 'strategy') == 'chaser'
+    # a parameter the file does not set is the node's own default
+    assert config.param('maps', 'field_rate_hz') == config_type('roboroos_maps',
+                                                               'maps_node')().field_rate_hz
+
+
+def test_overrides_reach_the_nodes_they_concern_under_the_nodes_names():
+    by_key = specs_of({'half_length_s': 20, 'opponents': 'static', 'rf_delay_mean_s': 0.15,
+                       'path_integration': False, 'lighting': 'low', 'seed': None,
+                       'motion_mode': 'curve', 'look_ahead_cells': 3,
+                       'frame_age_mode': 'estimated'})
     assert by_key['referee'].params['half_length_s'] == 20.0
+    assert isinstance(by_key['referee'].params['half_length_s'], float)
     assert by_key['opponents'].params['strategy'] == 'static'
     assert by_key['rf'].params['delay_mean_s'] == 0.15
     assert by_key['camera'].params['lighting_profile'] == 'low'
@@ -45,21 +65,45 @@ def test_overrides_reach_the_nodes_they_concern():
 
 
 @pytest.mark.parametrize('overrides, message', [
-    ({'opponents': 'tiger'}, 'opponents must be one of'),
-    ({'half_length_s': 0}, 'half_length_s must be > 0'),
-    ({'rf_receiver_loss_ratio': 1.5}, 'rf_receiver_loss_ratio must be in'),
-    ({'lighting': 'dark'}, 'lighting must be one of'),
-    ({'motion_mode': 'spline'}, 'motion_mode must be one of'),
-    ({'look_ahead_cells': 11}, 'look_ahead_cells must be in'),
-    ({'frame_age_mode': 'guess'}, 'frame_age_mode must be one of'),
+    ({'opponents': 'tiger'}, "opponents: strategy 'tiger'"),
+    ({'half_length_s': 0}, 'referee: half_length_s 0.0 must be > 0'),
+    ({'rf_receiver_loss_ratio': 1.5}, 'rf: .*receiver_loss_ratio'),
+    ({'rf_delay_mean_s': float('inf')}, 'rf: .*delay_mean_s'),
+    ({'rf_delay_mean_s': float('nan')}, 'rf: .*delay_mean_s'),
+    ({'lighting': 'dark'}, "camera: lighting_profile 'dark'"),
+    ({'motion_mode': 'spline'}, 'robot_0: .*motion_mode'),
+    ({'look_ahead_cells': 11}, 'robot_0: .*look_ahead_cells'),
+    ({'frame_age_mode': 'guess'}, 'robot_0: .*frame_age_mode'),
+    ({'seed': -1}, 'seed must be >= 0'),
     ({'halftime': 3}, "unknown match setting 'halftime'"),
     ({'halves': 'two'}, 'match setting halves'),
+    ({'look_ahead_cells': 2.5}, 'match setting look_ahead_cells: 2.5 is not a whole number'),
+    ({'path_integration': 'yes'}, 'match setting path_integration'),
 ])
-def test_bad_settings_are_rejected_naming_the_key(overrides, message):
+def test_bad_settings_are_refused_naming_the_node_and_field(overrides, message):
     with pytest.raises(MatchConfigError, match=message):
-        settings_with(MatchSettings(), overrides)
+        specs_of(overrides)
+
+
+def test_a_parameter_no_node_declares_is_an_error():
+    config = load_config(default_config_path())
+    nodes = dict(config.nodes, rf=dict(config.nodes['rf'], params={'delay_mean': 0.1}))
+    with pytest.raises(MatchConfigError, match='rf: unknown parameter.*delay_mean'):
+        validate_nodes(build_node_specs(MatchConfig(config.settings, nodes), run_id='x'))
 
 
 def test_a_node_entry_without_an_executable_is_an_error():
+    config = MatchConfig(MatchSettings(), {'sim': {'package': 'roboroos_sim'}})
     with pytest.raises(MatchConfigError, match='nodes.sim'):
-        build_node_specs(MatchSettings(), {'sim': {'package': 'roboroos_sim'}}, run_id='x')
+        build_node_specs(config, run_id='x')
+
+
+def test_every_flag_has_help_and_sets_a_parameter_its_node_declares():
+    nodes = load_config(default_config_path()).nodes
+    for flag in FLAGS:
+        assert flag.help
+        if flag.node is not None:
+            entry = nodes[flag.node]
+            assert hasattr(config_type(entry['package'], entry['executable'])(), flag.param)
+    args = parse_args(['--rf-delay-mean-s', '0.1', '--no-path-integration'])
+    assert args.rf_delay_mean_s == 0.1 and args.path_integration is False

@@ -1,19 +1,9 @@
-# The default match of `make match` / scripts/match.py. Every `match:` key can be overridden on the
-# command line (scripts/match.py --help); node parameters not listed take the node's defaults.
+# The default match of `make match` / scripts/match.py. `match:` holds the run's own settings;
+# `nodes:` each node's parameters in its own names (a parameter not listed takes the node's
+# default, from its config dataclass). scripts/match.py --help lists the flags that override
+# them (roboroos_bringup/match_config.py, FLAGS).
 match:
-  half_length_s: 60.0          # playing time per half
-  halves: 2
   seed: 1                      # given to every node that has a `seed` parameter
-  opponents: chaser            # static | wander | chaser
-  rf_delay_mean_s: 0.07        # RF delay; with camera, vision and planning ~120 ms capture-to-use
-  rf_delay_jitter_s: 0.02
-  rf_broadcast_loss_ratio: 0.02
-  rf_receiver_loss_ratio: 0.02
-  lighting: nominal            # camera lighting profile: nominal | low | bright | gradient | flicker
-  path_integration: true
-  motion_mode: paper            # robots: paper (Traverse/Align) | curve (docs/robot.md)
-  look_ahead_cells: 0          # robots: 0 = the paper's next-cell steering
-  frame_age_mode: packet       # robots: packet (the packet's frame_age, paper) | estimated
   startup_timeout_s: 60.0      # the graph must be up by then, or the match exits non-zero
   record_images: false         # camera images in the MCAP file (6 MB/s)
   video_rate_hz: 5.0           # camera frames kept for the GIF
@@ -24,10 +14,19 @@ nodes:
   # (docs/results.md, CPU budget)
   sim:       {package: roboroos_sim, executable: sim_node,
               params: {scenario: kickoff, ground_truth_rate_hz: 50.0, joint_state_rate_hz: 25.0}}
-  camera:    {package: roboroos_sim, executable: camera_node}
-  referee:   {package: roboroos_sim, executable: referee_node}
-  opponents: {package: roboroos_sim, executable: opponents_node}
+  camera:    {package: roboroos_sim, executable: camera_node,
+              params: {lighting_profile: nominal}}
+  referee:   {package: roboroos_sim, executable: referee_node,
+              params: {half_length_s: 60.0, halves: 2}}
+  opponents: {package: roboroos_sim, executable: opponents_node,
+              params: {strategy: chaser}}
   vision:    {package: roboroos_vision, executable: vision_node}
   maps:      {package: roboroos_maps, executable: maps_node}
-  rf:        {package: roboroos_maps, executable: rf_node}
-  robot:     {package: roboroos_robot, executable: robot_node, count: 5}
+  # RF delay 70 ms: with camera, vision and planning ~120 ms from capture to use (paper 3.3)
+  rf:        {package: roboroos_maps, executable: rf_node,
+              params: {delay_mean_s: 0.07, delay_jitter_s: 0.02, broadcast_loss_ratio: 0.02,
+                       receiver_loss_ratio: 0.02}}
+  # robots as in the paper: Traverse/Align toward the next cell, the packet's frame age
+  robot:     {package: roboroos_robot, executable: robot_node, count: 5,
+              params: {path_integration: true, motion_mode: paper, look_ahead_cells: 0,
+                       frame_age_mode: packet}}

@@ -19,11 +19,12 @@ from importlib import resources
 from pathlib import Path
 
 from roboroos_bringup.match_config import (
+    FLAGS,
     MatchConfigError,
-    MatchSettings,
     build_node_specs,
     load_config,
-    settings_with,
+    validate_nodes,
+    with_overrides,
 )
 from roboroos_bringup.monitor import MonitorThread
 from roboroos_bringup.recorder import McapRecorder
@@ -51,13 +52,16 @@ def parse_args(argv):
     parser.add_argument('--domain-id', type=int, help='ROS domain (default: from the pid)')
     parser.add_argument('--wall-limit-s', type=float,
                         help='stop after this long whatever the referee says')
-    for field_name, default in vars(MatchSettings()).items():
-        flag = '--' + field_name.replace('_', '-')
-        if isinstance(default, bool):
-            parser.add_argument(flag, dest=field_name, action=argparse.BooleanOptionalAction,
-                                default=None)
+    settings = parser.add_argument_group(
+        'settings', 'each overrides the config file; unset, the file (or the node default) holds')
+    for flag in FLAGS:
+        option = '--' + flag.name.replace('_', '-')
+        if flag.kind is bool:
+            settings.add_argument(option, dest=flag.name, action=argparse.BooleanOptionalAction,
+                                  default=None, help=flag.help)
         else:
-            parser.add_argument(flag, dest=field_name, type=type(default), default=None)
+            settings.add_argument(option, dest=flag.name, type=flag.kind, default=None,
+                                  help=flag.help)
     return parser.parse_args(argv)
 
 
@@ -72,8 +76,10 @@ def _raise_stop(signum, frame):
 def main(argv=None) -> int:
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
-        settings, nodes = load_config(args.config)
-        settings = settings_with(settings, {k: getattr(args, k) for k in vars(MatchSettings())})
+        config = with_overrides(load_config(args.config),
+                                {flag.name: getattr(args, flag.name)
+                                 for flag in FLAGS})
+        specs = validate_nodes(build_node_specs(config, run_id='m'))
     except MatchConfigError as error:
         print(f'match: {error}', file=sys.stderr)
         return 2
@@ -85,11 +91,15 @@ def main(argv=None) -> int:
                                   logging.FileHandler(out_dir / 'match.log')])
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    specs = build_node_specs(settings, nodes, run_id=f'm{domain_id}')
+    specs = validate_nodes(build_node_specs(config, run_id=f'm{domain_id}'))
+    settings = config.settings
     robot_count = sum(1 for s in specs if s.package == 'roboroos_robot')
-    wall_limit_s = args.wall_limit_s or (settings.half_length_s * settings.halves * 3 + 120)
+    playing_s = config.param('referee', 'half_length_s') * config.param('referee', 'halves')
+    wall_limit_s = args.wall_limit_s or (playing_s * 3 + 120)
     LOG.info('match on ROS domain %d, %d nodes, output %s', domain_id, len(specs), out_dir)
     LOG.info('settings: %s', settings)
+    for spec in specs:
+        LOG.info('%s: %s', spec.key, spec.params)
 
     signal.signal(signal.SIGTERM, _raise_stop)
     supervisor = Supervisor(specs, domain_id, out_dir)
@@ -116,7 +126,8 @@ def main(argv=None) -> int:
         recorder.close()
     summary = write_report(out_dir, recorder.path, robot_count, cpu, supervisor.restarts(),
                            supervisor.events, frames, settings.video_rate_hz, camera_images,
-                           f'roboroos match, seed {settings.seed}, opponents {settings.opponents}')
+                           f'roboroos match, seed {settings.seed}, opponents '
+                           f'{config.param("opponents", "strategy")}')
     print(format_table(summary))
     LOG.info('report in %s', out_dir)
     return code

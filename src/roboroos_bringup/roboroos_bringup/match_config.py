@@ -1,11 +1,16 @@
 """Match configuration: the YAML file, command-line overrides, and the node list they give.
 
-Plain Python. A match config has `match:` settings (half length, opponents, RF channel, lighting,
-seed, path integration, ...) and `nodes:` (package, executable, optional params, and `count` for
-the robot nodes). build_node_specs() turns the settings into each node's parameters, so that one
-command-line flag reaches every node it concerns.
+A match config has `match:` settings of the run itself (seed, start-up timeout, what to record) and
+`nodes:` (package, executable, `params` in the node's own parameter names, and `count` for the
+robot nodes). Each node's parameter dataclass is the one source of its defaults and of what a
+valid value is: validate_nodes() builds that dataclass from the defaults and the match's
+parameters and calls its validate(), so a bad value is refused, naming the node and the field,
+before any process starts. FLAGS maps each command-line setting of scripts/match.py to the node
+parameter it sets, so one flag reaches every node it concerns under the node's own name.
 """
 import dataclasses
+import importlib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -13,61 +18,105 @@ import yaml
 
 from roboroos_common.field import GOALKEEPER_ID
 
-OPPONENT_STRATEGIES = ('static', 'wander', 'chaser')
-LIGHTING_PROFILES = ('nominal', 'low', 'bright', 'gradient', 'flicker')
-MOTION_MODES = ('paper', 'curve')
-FRAME_AGE_MODES = ('packet', 'estimated')
 GRID_ROBOT_ID = 1   # the robot whose occupancy grid a match records (the Figure 4 plot)
+COMMON_PARAMS = ('seed', 'hw_run_id')   # given to every node that declares them
 
 
 class MatchConfigError(ValueError):
     """The match config or an override is invalid; the message names the key."""
 
 
+def _setting(default, help_text: str):
+    return field(default=default, metadata={'help': help_text})
+
+
 @dataclass(frozen=True)
 class MatchSettings:
-    half_length_s: float = 60.0
-    halves: int = 2
-    seed: int = 1
-    opponents: str = 'chaser'
-    rf_delay_mean_s: float = 0.07
-    rf_delay_jitter_s: float = 0.02
-    rf_broadcast_loss_ratio: float = 0.02
-    rf_receiver_loss_ratio: float = 0.02
-    lighting: str = 'nominal'
-    path_integration: bool = True
-    motion_mode: str = 'paper'       # robots: 'paper' (Traverse/Align) or 'curve'
-    look_ahead_cells: int = 0        # robots: 0 = the paper's next-cell steering
-    frame_age_mode: str = 'packet'   # robots: 'packet' (the paper) or 'estimated' on board
-    startup_timeout_s: float = 60.0
-    record_images: bool = False
-    video_rate_hz: float = 5.0
+    """Settings of the run itself, not of any node."""
+
+    seed: int = _setting(1, 'given to every node that has a seed parameter (>= 0)')
+    startup_timeout_s: float = _setting(60.0, 'the graph must be up by then, or the match exits '
+                                              '2 (s)')
+    record_images: bool = _setting(False, 'camera images in the MCAP file (6 MB/s)')
+    video_rate_hz: float = _setting(5.0, 'camera frames kept for the GIF (Hz)')
 
     def validate(self) -> list[str]:
         errors = []
-        if not self.half_length_s > 0:
-            errors.append(f'half_length_s must be > 0 s, got {self.half_length_s}')
-        if self.halves not in (1, 2):
-            errors.append(f'halves must be 1 or 2, got {self.halves}')
-        if self.opponents not in OPPONENT_STRATEGIES:
-            errors.append(f'opponents must be one of {OPPONENT_STRATEGIES}, got {self.opponents!r}')
-        if self.lighting not in LIGHTING_PROFILES:
-            errors.append(f'lighting must be one of {LIGHTING_PROFILES}, got {self.lighting!r}')
-        if self.rf_delay_mean_s < 0 or self.rf_delay_jitter_s < 0:
-            errors.append('rf_delay_mean_s and rf_delay_jitter_s must be >= 0 s')
-        for name in ('rf_broadcast_loss_ratio', 'rf_receiver_loss_ratio'):
-            if not 0.0 <= getattr(self, name) < 1.0:
-                errors.append(f'{name} must be in [0, 1), got {getattr(self, name)}')
-        if self.motion_mode not in MOTION_MODES:
-            errors.append(f'motion_mode must be one of {MOTION_MODES}, got {self.motion_mode!r}')
-        if self.frame_age_mode not in FRAME_AGE_MODES:
-            errors.append(f'frame_age_mode must be one of {FRAME_AGE_MODES}, '
-                          f'got {self.frame_age_mode!r}')
-        if not 0 <= self.look_ahead_cells <= 10:
-            errors.append(f'look_ahead_cells must be in 0..10, got {self.look_ahead_cells}')
-        if not self.startup_timeout_s > 0 or not self.video_rate_hz > 0:
-            errors.append('startup_timeout_s and video_rate_hz must be > 0')
+        if self.seed < 0:
+            errors.append(f'seed must be >= 0, got {self.seed}')
+        for name in ('startup_timeout_s', 'video_rate_hz'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                errors.append(f'{name} must be finite and > 0, got {value}')
         return errors
+
+
+@dataclass(frozen=True)
+class Flag:
+    """A command-line setting of scripts/match.py and the node parameter it sets."""
+
+    name: str            # --half-length-s is 'half_length_s'
+    node: str | None     # key under `nodes:`; None for a MatchSettings field
+    param: str | None    # that node's parameter
+    kind: type
+    help: str
+
+
+FLAGS = tuple(Flag(f.name, None, None, type(f.default), f.metadata['help'])
+              for f in dataclasses.fields(MatchSettings)) + (
+    Flag('half_length_s', 'referee', 'half_length_s', float, 'playing time per half (s)'),
+    Flag('halves', 'referee', 'halves', int, 'number of halves'),
+    Flag('opponents', 'opponents', 'strategy', str, "their strategy: 'static', 'wander' or "
+         "'chaser'"),
+    Flag('rf_delay_mean_s', 'rf', 'delay_mean_s', float,
+         'mean RF delay, command list in to packet out (s)'),
+    Flag('rf_delay_jitter_s', 'rf', 'delay_jitter_s', float,
+         'standard deviation of the RF delay (s)'),
+    Flag('rf_broadcast_loss_ratio', 'rf', 'broadcast_loss_ratio', float,
+         'share of packets no robot receives'),
+    Flag('rf_receiver_loss_ratio', 'rf', 'receiver_loss_ratio', float,
+         'share of packets each robot misses on its own'),
+    Flag('lighting', 'camera', 'lighting_profile', str,
+         "camera lighting: 'nominal', 'low', 'bright', 'gradient' or 'flicker'"),
+    Flag('path_integration', 'robot', 'path_integration', bool,
+         'robots move the vision pose forward over the frame age (paper 3.3)'),
+    Flag('motion_mode', 'robot', 'motion_mode', str,
+         "robots: 'paper' (Traverse/Align) or 'curve' (docs/robot.md)"),
+    Flag('look_ahead_cells', 'robot', 'look_ahead_cells', int,
+         "robots steer at the farthest clear of this many descent cells (0: the paper's next "
+         "cell)"),
+    Flag('frame_age_mode', 'robot', 'frame_age_mode', str,
+         "robots: 'packet' (the packet's frame age, paper) or 'estimated' on board"),
+)
+FLAGS_BY_NAME = {flag.name: flag for flag in FLAGS}
+
+# Each node executable's parameter dataclass (imported only to validate: it brings in rclpy).
+_CONFIG_TYPES = {
+    ('roboroos_sim', 'sim_node'): 'roboroos_sim.sim_node:SimConfig',
+    ('roboroos_sim', 'camera_node'): 'roboroos_sim.camera_node:CameraConfig',
+    ('roboroos_sim', 'referee_node'): 'roboroos_sim.referee_node:RefereeNodeConfig',
+    ('roboroos_sim', 'opponents_node'): 'roboroos_sim.opponents_node:OpponentsNodeConfig',
+    ('roboroos_vision', 'vision_node'): 'roboroos_vision.vision_node:VisionNodeConfig',
+    ('roboroos_maps', 'maps_node'): 'roboroos_maps.maps_node:MapsNodeConfig',
+    ('roboroos_maps', 'rf_node'): 'roboroos_maps.rf_node:RfNodeConfig',
+    ('roboroos_robot', 'robot_node'): 'roboroos_robot.robot_node:RobotConfig',
+}
+
+
+@dataclass(frozen=True)
+class MatchConfig:
+    """The run's settings and the node table (key -> package, executable, params, count)."""
+
+    settings: MatchSettings
+    nodes: dict
+
+    def param(self, node: str, name: str):
+        """A node parameter as the match sets it, else the node's own default."""
+        params = self.nodes.get(node, {}).get('params') or {}
+        if name in params:
+            return params[name]
+        entry = self.nodes.get(node, {})
+        return getattr(config_type(entry['package'], entry['executable'])(), name)
 
 
 @dataclass(frozen=True)
@@ -86,64 +135,78 @@ class NodeSpec:
         return (self.namespace or '') + '/' + self.name
 
 
-def load_config(path: Path) -> tuple[MatchSettings, dict]:
-    """Settings and the raw node table from a match YAML file."""
+def config_type(package: str, executable: str) -> type:
+    """The parameter dataclass of a node executable.
+
+    Raises:
+        MatchConfigError: the executable is not one of the project's nodes.
+    """
+    try:
+        module_name, class_name = _CONFIG_TYPES[(package, executable)].split(':')
+    except KeyError as error:
+        raise MatchConfigError(f'{package}/{executable} is not a roboroos node') from error
+    return getattr(importlib.import_module(module_name), class_name)
+
+
+def load_config(path: Path) -> MatchConfig:
+    """The config of a match YAML file (not yet validated against the nodes)."""
     try:
         document = yaml.safe_load(Path(path).read_text()) or {}
     except (OSError, yaml.YAMLError) as error:
         raise MatchConfigError(f'{path}: {error}') from error
-    return settings_with(MatchSettings(), document.get('match', {})), document.get('nodes', {})
+    nodes = document.get('nodes', {})
+    if not isinstance(nodes, dict):
+        raise MatchConfigError(f'{path}: nodes must be a mapping of node keys')
+    return with_overrides(MatchConfig(MatchSettings(), nodes), document.get('match', {}))
 
 
-def settings_with(settings: MatchSettings, overrides: dict) -> MatchSettings:
-    """settings with the given keys replaced, type-checked and validated."""
-    known = {f.name: f.type for f in dataclasses.fields(MatchSettings)}
-    changes = {}
+def with_overrides(config: MatchConfig, overrides: dict) -> MatchConfig:
+    """config with match settings and FLAGS set by name (None values are skipped)."""
+    changes, nodes = {}, {key: dict(entry) for key, entry in config.nodes.items()}
     for key, value in overrides.items():
         if value is None:
             continue
-        if key not in known:
-            raise MatchConfigError(f'unknown match setting {key!r} (known: {", ".join(known)})')
-        default = getattr(MatchSettings(), key)
+        if key not in FLAGS_BY_NAME:
+            raise MatchConfigError(f'unknown match setting {key!r} (known: '
+                                   f'{", ".join(FLAGS_BY_NAME)})')
+        flag = FLAGS_BY_NAME[key]
         try:
-            changes[key] = type(default)(value)
+            value = _coerce(flag.kind, value)
         except (TypeError, ValueError) as error:
             raise MatchConfigError(f'match setting {key}: {error}') from error
-    result = dataclasses.replace(settings, **changes)
-    errors = result.validate()
+        if flag.node is None:
+            changes[key] = value
+            continue
+        if flag.node not in nodes:
+            raise MatchConfigError(f'match setting {key}: the match has no {flag.node!r} node')
+        nodes[flag.node]['params'] = dict(nodes[flag.node].get('params') or {},
+                                          **{flag.param: value})
+    settings = dataclasses.replace(config.settings, **changes)
+    errors = settings.validate()
     if errors:
         raise MatchConfigError('; '.join(errors))
-    return result
+    return MatchConfig(settings, nodes)
 
 
-def _settings_params(key: str, settings: MatchSettings) -> dict:
-    """The node parameters that each match setting becomes."""
-    by_node = {
-        'referee': {'half_length_s': settings.half_length_s, 'halves': settings.halves},
-        'opponents': {'strategy': settings.opponents},
-        'camera': {'lighting_profile': settings.lighting},
-        'rf': {'delay_mean_s': settings.rf_delay_mean_s,
-               'delay_jitter_s': settings.rf_delay_jitter_s,
-               'broadcast_loss_ratio': settings.rf_broadcast_loss_ratio,
-               'receiver_loss_ratio': settings.rf_receiver_loss_ratio},
-        'robot': {'path_integration': settings.path_integration,
-                  'motion_mode': settings.motion_mode,
-                  'look_ahead_cells': settings.look_ahead_cells,
-                  'frame_age_mode': settings.frame_age_mode},
-    }
-    return dict(by_node.get(key, {}))
+def _coerce(kind: type, value):
+    if kind is bool and not isinstance(value, bool):
+        raise TypeError(f'{value!r} is not true or false')
+    if kind in (int, float) and isinstance(value, bool):
+        raise TypeError(f'{value!r} is not a number')
+    if kind is int and isinstance(value, float) and not value.is_integer():
+        raise ValueError(f'{value!r} is not a whole number')
+    return kind(value)
 
 
-def build_node_specs(settings: MatchSettings, nodes: dict, run_id: str) -> list[NodeSpec]:
-    """Every node process of the match, with its parameters."""
+def build_node_specs(config: MatchConfig, run_id: str) -> list[NodeSpec]:
+    """Every node process of the match, with its parameters (validated by validate_nodes)."""
     specs = []
-    for key, entry in nodes.items():
+    for key, entry in config.nodes.items():
         try:
             package, executable = entry['package'], entry['executable']
         except (KeyError, TypeError) as error:
             raise MatchConfigError(f'nodes.{key}: needs package and executable') from error
-        params = {'seed': settings.seed, 'hw_run_id': run_id}
-        params.update(_settings_params(key, settings))
+        params = {'seed': config.settings.seed, 'hw_run_id': run_id}
         params.update(entry.get('params') or {})
         count = int(entry.get('count', 1))
         if count == 1 and key != 'robot':
@@ -155,3 +218,37 @@ def build_node_specs(settings: MatchSettings, nodes: dict, run_id: str) -> list[
             specs.append(NodeSpec(f'{key}_{robot_id}', package, executable, key,
                                   f'/{key}_{robot_id}', robot_params))
     return specs
+
+
+def validate_nodes(specs: list[NodeSpec]) -> list[NodeSpec]:
+    """The specs with the parameters each node declares, after its own validate() accepted them.
+
+    Every node gets COMMON_PARAMS only if it declares them; any other name it does not declare,
+    a value of the wrong type, or a value its validate() refuses is an error naming the node.
+
+    Raises:
+        MatchConfigError: every error found, one per node and field.
+    """
+    errors, checked = [], []
+    for spec in specs:
+        config_class = config_type(spec.package, spec.executable)
+        fields = {f.name: f for f in dataclasses.fields(config_class)}
+        unknown = sorted(set(spec.params) - set(fields) - set(COMMON_PARAMS))
+        if unknown:
+            errors.append(f'{spec.key}: unknown parameter(s) {", ".join(unknown)}')
+            continue
+        params, defaults = {}, config_class()
+        try:
+            for name, value in spec.params.items():
+                if name in fields:
+                    default = getattr(defaults, name)
+                    params[name] = (_coerce(type(default), value)
+                                    if isinstance(default, bool | int | float | str) else value)
+        except (TypeError, ValueError) as error:
+            errors.append(f'{spec.key}: {name}: {error}')
+            continue
+        errors += [f'{spec.key}: {error}' for error in config_class(**params).validate()]
+        checked.append(dataclasses.replace(spec, params=params))
+    if errors:
+        raise MatchConfigError('; '.join(errors))
+    return checked

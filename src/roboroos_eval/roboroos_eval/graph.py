@@ -163,16 +163,17 @@ class EvalGraph:
 
     def _specs(self, scenario: Path) -> list[match_config.NodeSpec]:
         path = self.options.config_path or default_config_path()
-        settings, nodes = match_config.load_config(path)
-        settings = match_config.settings_with(settings, {'seed': self.options.seed})
+        config = match_config.with_overrides(match_config.load_config(path),
+                                             {'seed': self.options.seed,
+                                              'opponents': self.options.opponents})
         wanted = {'sim', 'camera', 'vision', 'rf', 'robot'}
         if self.options.opponents:
             wanted.add('opponents')
-            settings = match_config.settings_with(settings, {'opponents': self.options.opponents})
-        nodes = {key: entry for key, entry in nodes.items() if key in wanted}
+        config = replace(config, nodes={key: entry for key, entry in config.nodes.items()
+                                        if key in wanted})
         run_id = f'eval{self.domain_id}_{os.getpid()}'
         specs = []
-        for spec in match_config.build_node_specs(settings, nodes, run_id):
+        for spec in match_config.build_node_specs(config, run_id):
             if spec.key.startswith('robot_') and spec.key != f'robot_{EVAL_ROBOT_ID}':
                 continue
             node = 'robot' if spec.key == f'robot_{EVAL_ROBOT_ID}' else spec.key
@@ -180,7 +181,7 @@ class EvalGraph:
             if node == 'sim':
                 extra['scenario'] = str(scenario)
             specs.append(replace(spec, params=dict(spec.params, **extra)))
-        return specs
+        return match_config.validate_nodes(specs)
 
     def __enter__(self) -> 'EvalGraph':
         try:
