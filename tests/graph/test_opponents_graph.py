@@ -11,9 +11,10 @@ import pytest
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
 from roboroos_common import field, topics
-from roboroos_msgs.msg import RefereeState, RobotObservation, VisionFrame
+from roboroos_common.vocabulary import Side, Team
+from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_sim.opponents import StrategyConfig
-from roboroos_sim.referee import TEAM_OURS, Side, kickoff_formation
+from roboroos_sim.referee import kickoff_formation
 
 pytestmark = pytest.mark.graph
 
@@ -23,7 +24,7 @@ def stamp_ns(stamp) -> int:
 
 
 def theirs(frame):
-    return {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_THEIRS and r.valid}
+    return {r.id: r for r in frame.robots if r.team == Team.THEIRS and r.valid}
 
 
 def pose_errors(frame, poses):
@@ -118,8 +119,8 @@ def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):
     before = [f for f in list(truth) if stamp_ns(f.header.stamp) <= announced_ns]
     assert before, f'no ground truth before the kickoff ({len(truth)} frames received)'
     frame = before[-1]
-    placed = {p.robot_id: p for p in kickoff_formation(Side.THEIRS) if p.team == TEAM_OURS}
-    ours = {r.id: r for r in frame.robots if r.team == RobotObservation.TEAM_OURS}
+    placed = {p.robot_id: p for p in kickoff_formation(Side.THEIRS) if p.team == Team.OURS}
+    ours = {r.id: r for r in frame.robots if r.team == Team.OURS}
     for robot_id, pose in placed.items():
         assert math.hypot(ours[robot_id].x - pose.x_m, ours[robot_id].y - pose.y_m) < 0.03
     play = wait_until(graph, lambda: next(

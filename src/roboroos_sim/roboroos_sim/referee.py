@@ -29,9 +29,6 @@ from roboroos_common import field, kickoff
 from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_sim.placements import Placement
 
-# Transitional, for tests/graph/test_opponents_graph.py until it imports vocabulary.Team itself.
-TEAM_OURS = Team.OURS
-
 # Neutral spots for drop balls: the centre and the four quarter points of the field.
 NEUTRAL_SPOTS_M = ((0.0, 0.0),
                    (field.FIELD_LENGTH_M / 4.0, field.FIELD_WIDTH_M / 4.0),
