@@ -6,7 +6,8 @@
 Rows: occupancy grid build, flood fill, one cognitive step (packet -> schema, GOTO with ten
 robots), one schema+servo tick (encoders -> PWM on a fake block), path-integration compensation
 of a 120 ms old pose; then the 1 kHz SchemaLoop thread's achieved tick rate next to a bare
-deadline loop run at the same time in another process (the ratio is what issue 5 asks about).
+deadline loop run at the same time in another process (the ratio is the loop's measure:
+docs/architecture.md, timing model).
 """
 import argparse
 import math
