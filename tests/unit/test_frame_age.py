@@ -1,4 +1,6 @@
-"""FrameAgeEstimator on synthetic packet timing and synthetic motion (docs/robot.md, "Frame-age estimation").
+"""FrameAgeEstimator on synthetic packet timing and synthetic motion.
+
+docs/robot.md, "Frame-age estimation", says what it estimates and why.
 
 The synthetic robot turns with a varying rate; the camera captures on a 25 Hz grid; each packet
 arrives after the true delay plus exponential jitter, 5 % are dropped, and the packet's own
