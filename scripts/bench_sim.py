@@ -18,7 +18,7 @@ import numpy as np
 import psutil
 
 from roboroos_common import hardware_interface, launching
-from roboroos_common.vocabulary import Team
+from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_sim import camera_render, world
 
 REPO = Path(__file__).resolve().parents[1]
@@ -77,8 +77,8 @@ def physics_step_us(steps: int) -> float:
 
 
 def camera_ms(frames: int) -> float:
-    robots = [camera_render.RobotPose('ours' if i < 5 else 'theirs', i % 5, -1.0 + 0.2 * i,
-                                      0.3 * (i % 3 - 1), 0.4 * i) for i in range(10)]
+    robots = [RobotPose(Team.OURS if i < 5 else Team.THEIRS, i % 5, -1.0 + 0.2 * i,
+                        0.3 * (i % 3 - 1), 0.4 * i) for i in range(10)]
     rng = np.random.default_rng(0)
     lighting = camera_render.LIGHTING_PROFILES['nominal']
     camera_render.render_frame(robots, (0.1, 0.1), lighting, rng)

@@ -36,7 +36,8 @@ import cv2
 import numpy as np
 
 from roboroos_common import field
-from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_sim.camera_render import LIGHTING_PROFILES, render_frame
 from roboroos_vision.regions import RegionConfig
 from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Odometry, Tracker, TrackerConfig
 
@@ -62,14 +63,14 @@ class Scene:
         self.vel = {}
         xs = np.linspace(-1.0, 1.0, 5)
         for i in range(5):
-            self.poses[('ours', i)] = [xs[i], -0.35, rng.uniform(-math.pi, math.pi)]
-            self.poses[('theirs', i)] = [xs[i] + 0.1, 0.35, rng.uniform(-math.pi, math.pi)]
+            self.poses[(Team.OURS, i)] = [xs[i], -0.35, rng.uniform(-math.pi, math.pi)]
+            self.poses[(Team.THEIRS, i)] = [xs[i] + 0.1, 0.35, rng.uniform(-math.pi, math.pi)]
         for key in self.poses:
             self.vel[key] = np.zeros(2)
         self.ball = np.array([0.0, 0.0])
         self.ball_vel = np.zeros(2)
         self.script = []
-        self.scripted = {('ours', 1), ('ours', 2)}
+        self.scripted = {(Team.OURS, 1), (Team.OURS, 2)}
 
     # -- scripted encounters of our robots 1 and 2 --------------------------------------
     def _plan_episode(self) -> list:
@@ -137,11 +138,11 @@ class Scene:
         if not self.script:
             self._plan_inside()
         kind, pa, pb, ha, hb, _ = self.script[0]
-        a, b = self.poses[('ours', 1)], self.poses[('ours', 2)]
+        a, b = self.poses[(Team.OURS, 1)], self.poses[(Team.OURS, 2)]
         if kind == 'transit':
             step = self.max_speed * 0.8 * FRAME_INTERVAL_S
             done = True
-            for key, target, heading in ((('ours', 1), pa, ha), (('ours', 2), pb, hb)):
+            for key, target, heading in (((Team.OURS, 1), pa, ha), ((Team.OURS, 2), pb, hb)):
                 pose = self.poses[key]
                 delta = np.subtract(target, pose[:2])
                 dist = float(np.hypot(*delta))
@@ -299,8 +300,8 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
     tracker = Tracker(config or TrackerConfig())
     lighting = LIGHTING_PROFILES[profile]
     times, cpu_times, pos_err, head_err, opp_err = [], [], [], [], []
-    detected = {'ours': 0, 'theirs': 0}
-    total = {'ours': 0, 'theirs': 0}
+    detected = {Team.OURS: 0, Team.THEIRS: 0}
+    total = {Team.OURS: 0, Team.THEIRS: 0}
     mapping: dict = {}
     wrong_run = {}
     swaps, recover = 0, []
@@ -316,7 +317,7 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
             # which are the tracker's ids (they are assigned in order of x, as the robots start)
             odometry = {}
             for (team, i), (v, w) in scene.odometry.items():
-                if team == 'ours':
+                if team == Team.OURS:
                     odometry[i] = Odometry(v + odometry_rng.normal(0.0, 0.02),
                                            w + odometry_rng.normal(0.0, 0.05))
         start, start_cpu = time.perf_counter(), time.thread_time()
@@ -353,7 +354,7 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
             if best is None:
                 continue
             detected[team] += 1
-            if team == 'theirs':
+            if team == Team.THEIRS:
                 opp_err.append(best_d)
                 continue
             pos_err.append(best_d)
@@ -373,8 +374,8 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
     cpu_ms = np.array(cpu_times) * 1000.0
     return {
         'profile': profile,
-        'det_ours': detected['ours'] / max(1, total['ours']),
-        'det_theirs': detected['theirs'] / max(1, total['theirs']),
+        'det_ours': detected[Team.OURS] / max(1, total[Team.OURS]),
+        'det_theirs': detected[Team.THEIRS] / max(1, total[Team.THEIRS]),
         'pos_rms_mm': 1000.0 * math.sqrt(np.mean(np.square(pos_err))) if pos_err else math.nan,
         'head_rms_deg': math.degrees(math.sqrt(np.mean(np.square(head_err))))
         if head_err else math.nan,

@@ -9,13 +9,14 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image
 
 from roboroos_common import topics
-from roboroos_msgs.msg import RobotObservation, VisionFrame
-from roboroos_sim.camera_render import LIGHTING_PROFILES, RobotPose, render_frame
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_msgs.msg import VisionFrame
+from roboroos_sim.camera_render import LIGHTING_PROFILES, render_frame
 
 pytestmark = pytest.mark.graph
 
-TRUTH = [RobotPose('ours', 0, -0.9, 0.1, 0.3), RobotPose('ours', 1, 0.2, -0.3, -2.5),
-         RobotPose('theirs', 0, 0.6, 0.4, 1.0)]
+TRUTH = [RobotPose(Team.OURS, 0, -0.9, 0.1, 0.3), RobotPose(Team.OURS, 1, 0.2, -0.3, -2.5),
+         RobotPose(Team.THEIRS, 0, 0.6, 0.4, 1.0)]
 BALL = (0.1, 0.2)
 IMAGE_QOS = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE)
 
@@ -86,11 +87,10 @@ def test_rendered_image_becomes_a_frame_with_the_truth_and_the_capture_stamp(gra
     assert 0 < frame.processing_time.sec * 1e9 + frame.processing_time.nanosec < 1e9
     assert len(frame.robots) == 10
     for truth in TRUTH:
-        team = RobotObservation.TEAM_OURS if truth.team == 'ours' else RobotObservation.TEAM_THEIRS
-        seen = [r for r in frame.robots if r.valid and r.team == team
+        seen = [r for r in frame.robots if r.valid and r.team == truth.team
                 and math.hypot(r.x - truth.x_m, r.y - truth.y_m) < 0.002]
         assert len(seen) == 1, f'{truth} not in the frame'
-        if truth.team == 'ours':
+        if truth.team == Team.OURS:
             assert abs(math.remainder(seen[0].heading - truth.heading_rad, 2 * math.pi)) < 0.02
     assert frame.ball.valid and math.hypot(frame.ball.x - BALL[0], frame.ball.y - BALL[1]) < 0.002
     assert not graph.node.get_publishers_info_by_topic(topics.GROUND_TRUTH)

@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 from roboroos_common import appearance, field
+from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_sim import camera_render
 
 LIGHTING_PROFILES = camera_render.LIGHTING_PROFILES
 Lighting = camera_render.Lighting
 RenderError = camera_render.RenderError
-RobotPose = camera_render.RobotPose
 draw_scene = camera_render.draw_scene
 render_frame = camera_render.render_frame
 
@@ -18,7 +18,7 @@ CAMERA = camera_render.DEFAULT_CAMERA
 NOISELESS = Lighting(noise_std=0.0)
 
 
-def make_robot(team='ours', robot_id=1, x_m=0.3, y_m=-0.2, heading_rad=0.7):
+def make_robot(team=Team.OURS, robot_id=1, x_m=0.3, y_m=-0.2, heading_rad=0.7):
     return RobotPose(team, robot_id, x_m, y_m, heading_rad)
 
 
@@ -39,7 +39,7 @@ def test_shape_and_dtype():
 
 
 def test_same_seed_gives_identical_frames_and_other_seeds_differ():
-    robots = [make_robot(), make_robot('theirs', 2, -0.5, 0.4, -1.0)]
+    robots = [make_robot(), make_robot(Team.THEIRS, 2, -0.5, 0.4, -1.0)]
     lighting = LIGHTING_PROFILES['flicker']
     a = [render_frame(robots, (0.1, 0.1), lighting, np.random.default_rng(7)) for _ in range(2)]
     assert np.array_equal(a[0], a[1])
@@ -65,7 +65,7 @@ def test_markers_where_the_truth_says(heading_rad):
 
 
 def test_opponent_cover_and_marker_and_ball():
-    robot = make_robot('theirs', 3, -0.8, 0.5, 0.4)
+    robot = make_robot(Team.THEIRS, 3, -0.8, 0.5, 0.4)
     image = draw_scene([robot], (0.9, -0.3))
     assert colour_distance(image, *pixel_of(-0.8, 0.5), appearance.THEIR_MARKER_RGB) < 8
     corner_x = -0.8 + 0.06 * math.cos(0.4) - 0.0 * math.sin(0.4)

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from roboroos_sim.camera_render import RobotPose
+from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_sim.capture_grid import CaptureGrid, Scene, interpolate
 
 PERIOD_S = 0.04
@@ -13,8 +13,8 @@ PERIOD_S = 0.04
 def moving_scene(stamp_s):
     """Robot 1 drives along x at 1 m/s turning at 2 rad/s; the ball rolls along y at 0.5 m/s."""
     t = stamp_s - 100.0
-    robots = (RobotPose('ours', 1, -0.5 + t, 0.1, math.remainder(2.0 * t, 2 * math.pi)),
-              RobotPose('theirs', 0, 0.3, -0.2, 1.0))
+    robots = (RobotPose(Team.OURS, 1, -0.5 + t, 0.1, math.remainder(2.0 * t, 2 * math.pi)),
+              RobotPose(Team.THEIRS, 0, 0.3, -0.2, 1.0))
     return Scene(stamp_s, robots, (0.2, -0.3 + 0.5 * t))
 
 
@@ -59,8 +59,8 @@ def test_slow_and_fast_ground_truth_keep_the_camera_rate():
 
 
 def test_a_teleported_robot_is_drawn_where_it_is_not_half_way():
-    before = Scene(10.0, (RobotPose('ours', 2, -1.0, 0.0, 0.0),), (0.0, 0.0))
-    after = Scene(10.02, (RobotPose('ours', 2, 1.0, 0.0, 3.0),), (0.01, 0.0))
+    before = Scene(10.0, (RobotPose(Team.OURS, 2, -1.0, 0.0, 0.0),), (0.0, 0.0))
+    after = Scene(10.02, (RobotPose(Team.OURS, 2, 1.0, 0.0, 3.0),), (0.01, 0.0))
     early = interpolate(before, after, 10.005, max_speed_mps=10.0)
     late = interpolate(before, after, 10.015, max_speed_mps=10.0)
     assert early.robots[0].x_m == -1.0 and late.robots[0].x_m == 1.0
@@ -68,8 +68,8 @@ def test_a_teleported_robot_is_drawn_where_it_is_not_half_way():
 
 
 def test_heading_interpolates_the_short_way_round():
-    before = Scene(10.0, (RobotPose('ours', 2, 0.0, 0.0, 3.1),), None)
-    after = Scene(10.02, (RobotPose('ours', 2, 0.0, 0.0, -3.1),), None)
+    before = Scene(10.0, (RobotPose(Team.OURS, 2, 0.0, 0.0, 3.1),), None)
+    after = Scene(10.02, (RobotPose(Team.OURS, 2, 0.0, 0.0, -3.1),), None)
     mid = interpolate(before, after, 10.01, max_speed_mps=10.0)
     assert abs(mid.robots[0].heading_rad) == pytest.approx(math.pi, abs=1e-9)
     assert mid.ball_xy_m is None

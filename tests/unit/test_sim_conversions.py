@@ -23,7 +23,7 @@ def test_ground_truth_frame_carries_every_robot_and_the_ball():
     assert (frame.ball.x, frame.ball.y, frame.ball.vx, frame.ball.vy) == (0.3, -0.2, 0.5, 0.1)
     robots, ball = conversions.render_inputs(frame)
     assert len(robots) == 10 and ball == (0.3, -0.2)
-    assert {r.team for r in robots} == {'ours', 'theirs'}
+    assert {r.team for r in robots} == {Team.OURS, Team.THEIRS}
 
 
 def test_render_inputs_skip_invalid_and_non_finite():

@@ -1,20 +1,19 @@
-"""Vision message conversions: team codes through vocabulary.Team, stamps through stamps."""
+"""Vision message conversions: teams as vocabulary.Team (the message codes), stamps via stamps."""
 from roboroos_common import stamps
+from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import RobotObservation, TrackEvent
 from roboroos_vision import conversions, tracker
 
 
 def make_result() -> tracker.FrameResult:
-    robots = (tracker.RobotEstimate('ours', 2, 0.1, 0.2, 0.3, 0.9, True),
-              tracker.RobotEstimate('theirs', 4, -0.5, 0.4, 3.0, 0.0, False))
+    robots = (tracker.RobotEstimate(Team.OURS, 2, 0.1, 0.2, 0.3, 0.9, True),
+              tracker.RobotEstimate(Team.THEIRS, 4, -0.5, 0.4, 3.0, 0.0, False))
     ball = tracker.BallEstimate(0.05, -0.1, 0.2, 0.0, 0.8, True)
-    events = (tracker.TrackEvent(tracker.LOST_TRACK, 'theirs', (4,), 'not seen'),)
+    events = (tracker.TrackEvent(tracker.LOST_TRACK, Team.THEIRS, (4,), 'not seen'),)
     return tracker.FrameResult(17, 3.5, robots, ball, events, 1.0)
 
 
-def test_tracker_team_names_become_the_message_team_codes():
-    assert conversions.team_code('ours') == RobotObservation.TEAM_OURS
-    assert conversions.team_code('theirs') == RobotObservation.TEAM_THEIRS
+def test_tracker_teams_become_the_message_team_codes():
     msg = conversions.frame_to_msg(make_result(), stamps.time_msg_s(3.5), 0.0125)
     assert [(r.team, r.id, r.valid) for r in msg.robots] == [
         (RobotObservation.TEAM_OURS, 2, True), (RobotObservation.TEAM_THEIRS, 4, False)]

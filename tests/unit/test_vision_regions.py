@@ -6,7 +6,8 @@ import pytest
 
 from roboroos_common import appearance
 from roboroos_common.camera_model import CameraModel
-from roboroos_sim.camera_render import Lighting, RobotPose, render_frame
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_sim.camera_render import Lighting, render_frame
 from roboroos_vision.lighting import estimate_light, nominal_light
 from roboroos_vision.regions import (
     RegionConfig,
@@ -70,7 +71,7 @@ def test_stage_one_grows_a_cover_but_not_a_streak():
 
 
 def test_markers_found_and_front_told_from_back():
-    image = render([RobotPose('ours', 0, 0.3, 0.2, 0.0)])
+    image = render([RobotPose(Team.OURS, 0, 0.3, 0.2, 0.0)])
     frame = prepared(image)
     region = grow_region(frame, CAMERA.field_to_pixel(0.3, 0.2), 20.0, CONFIG)
     markers = sorted(find_markers(frame, region, CONFIG, CAMERA), key=lambda m: m.u)
@@ -84,7 +85,7 @@ def test_markers_found_and_front_told_from_back():
 def test_swapped_prototypes_swap_front_and_back():
     config = RegionConfig(front_prototype_rgb=appearance.OUR_BACK_MARKER_RGB,
                           back_prototype_rgb=appearance.OUR_FRONT_MARKER_RGB)
-    image = render([RobotPose('ours', 0, 0.0, 0.0, 0.0)])
+    image = render([RobotPose(Team.OURS, 0, 0.0, 0.0, 0.0)])
     detection = detect_one(image, 0.0, 0.0, config=config)
     assert abs(abs(detection.heading_rad) - math.pi) < math.radians(1.0)
 
@@ -92,7 +93,7 @@ def test_swapped_prototypes_swap_front_and_back():
 @pytest.mark.parametrize('heading_deg', [30.0, 120.0, -150.0, -60.0, 0.0, 90.0, 180.0, -90.0])
 def test_heading_right_in_all_four_quadrants(heading_deg):
     heading = math.radians(heading_deg)
-    image = render([RobotPose('ours', 0, -0.4, 0.25, heading)])
+    image = render([RobotPose(Team.OURS, 0, -0.4, 0.25, heading)])
     detection = detect_one(image, -0.4, 0.25)
     assert abs(math.remainder(detection.heading_rad - heading, 2 * math.pi)) < math.radians(1.0)
     assert math.hypot(detection.x_m + 0.4, detection.y_m - 0.25) < 0.001
@@ -100,26 +101,26 @@ def test_heading_right_in_all_four_quadrants(heading_deg):
 
 def test_subpixel_centroid_follows_a_third_of_a_pixel_shift():
     shift_m = CAMERA.metres_per_pixel / 3.0
-    base = detect_one(render([RobotPose('ours', 0, 0.1, 0.0, 0.4)]), 0.1, 0.0)
-    moved = detect_one(render([RobotPose('ours', 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
+    base = detect_one(render([RobotPose(Team.OURS, 0, 0.1, 0.0, 0.4)]), 0.1, 0.0)
+    moved = detect_one(render([RobotPose(Team.OURS, 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
                        0.0)
     assert moved.x_m - base.x_m == pytest.approx(shift_m, abs=0.05 * CAMERA.metres_per_pixel)
     plain = RegionConfig(subpixel=False)
-    coarse = detect_one(render([RobotPose('ours', 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
+    coarse = detect_one(render([RobotPose(Team.OURS, 0, 0.1 + shift_m, 0.0, 0.4)]), 0.1 + shift_m,
                         0.0, config=plain)
     assert abs(moved.x_m - 0.1 - shift_m) < abs(coarse.x_m - 0.1 - shift_m) + 1e-4
 
 
 @pytest.mark.parametrize('level', [0.4, 0.7, 1.0, 1.3])
 def test_adaptive_thresholds_work_from_40_to_130_percent_light(level):
-    image = render([RobotPose('ours', 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=level))
+    image = render([RobotPose(Team.OURS, 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=level))
     detection = detect_one(image, 0.5, -0.3)
     assert math.hypot(detection.x_m - 0.5, detection.y_m + 0.3) < 0.002
     assert abs(math.remainder(detection.heading_rad - 2.0, 2 * math.pi)) < math.radians(2.0)
 
 
 def test_fixed_threshold_fails_in_low_light_where_adaptive_succeeds():
-    image = render([RobotPose('ours', 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=0.4))
+    image = render([RobotPose(Team.OURS, 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=0.4))
     frame = prepared(image, adaptive=False)
     region = grow_region(frame, CAMERA.field_to_pixel(0.5, -0.3), 20.0, CONFIG)
     found = [] if region is None else detect_ours_in_region(frame, region, CONFIG, CAMERA)
@@ -135,8 +136,8 @@ def test_light_estimate_follows_a_gradient():
 
 
 def test_touching_robots_in_one_region_are_both_found():
-    a = RobotPose('ours', 0, 0.0, 0.0, 0.0)
-    b = RobotPose('ours', 1, 0.0, 0.125, 0.0)        # side by side, 5 mm between covers
+    a = RobotPose(Team.OURS, 0, 0.0, 0.0, 0.0)
+    b = RobotPose(Team.OURS, 1, 0.0, 0.125, 0.0)        # side by side, 5 mm between covers
     image = render([a, b])
     frame = prepared(image)
     region = grow_region(frame, CAMERA.field_to_pixel(0.0, 0.06), 25.0, CONFIG)
@@ -146,7 +147,8 @@ def test_touching_robots_in_one_region_are_both_found():
 
 
 def test_opponent_found_by_its_markings():
-    image = render([RobotPose('theirs', 0, -0.7, 0.4, 0.5), RobotPose('ours', 0, 0.7, 0.0, 0.0)])
+    image = render([RobotPose(Team.THEIRS, 0, -0.7, 0.4, 0.5),
+                    RobotPose(Team.OURS, 0, 0.7, 0.0, 0.0)])
     opponents = find_opponents(prepared(image), CONFIG, CAMERA)
     assert len(opponents) == 1
     assert math.hypot(opponents[0].x_m + 0.7, opponents[0].y_m - 0.4) < 0.001
@@ -155,7 +157,7 @@ def test_opponent_found_by_its_markings():
 
 
 def test_ball_found_by_its_colour():
-    image = render([RobotPose('ours', 0, 0.0, 0.0, 0.0)], ball=(0.31, -0.22))
+    image = render([RobotPose(Team.OURS, 0, 0.0, 0.0, 0.0)], ball=(0.31, -0.22))
     ball = find_ball(prepared(image), CONFIG, camera=CAMERA)
     assert ball is not None
     assert math.hypot(ball.x_m - 0.31, ball.y_m + 0.22) < 0.001

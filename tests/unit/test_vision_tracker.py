@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from roboroos_common.camera_model import CameraModel
-from roboroos_sim.camera_render import LIGHTING_PROFILES, Lighting, RobotPose, render_frame
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_sim.camera_render import LIGHTING_PROFILES, Lighting, render_frame
 from roboroos_vision.tracker import (
     LOST_TRACK,
     NEW_TRACK,
@@ -30,10 +31,10 @@ def render(robots, ball=None, lighting=QUIET, rng=None):
 
 
 def ours(robot_id, x_m, y_m, heading_rad):
-    return RobotPose('ours', robot_id, x_m, y_m, heading_rad)
+    return RobotPose(Team.OURS, robot_id, x_m, y_m, heading_rad)
 
 
-def estimate(result, robot_id, team='ours'):
+def estimate(result, robot_id, team=Team.OURS):
     return next(r for r in result.robots if r.team == team and r.robot_id == robot_id)
 
 
@@ -167,9 +168,9 @@ def test_opponents_and_ball_are_tracked():
     rng = np.random.default_rng(6)
     for k in range(10):
         x = -0.5 + 0.04 * k
-        robots = [ours(0, 0.0, -0.4, 0.0), RobotPose('theirs', 0, x, 0.3, 0.3)]
+        robots = [ours(0, 0.0, -0.4, 0.0), RobotPose(Team.THEIRS, 0, x, 0.3, 0.3)]
         result = tracker.process(render(robots, ball=(0.5, 0.1 - 0.02 * k), rng=rng), k * DT_S)
-    theirs = estimate(result, 0, 'theirs')
+    theirs = estimate(result, 0, Team.THEIRS)
     assert theirs.valid and math.hypot(theirs.x_m - x, theirs.y_m - 0.3) < 0.002
     assert abs(math.remainder(theirs.heading_rad - 0.3, 2 * math.pi)) < math.radians(3.0)
     assert result.ball.valid

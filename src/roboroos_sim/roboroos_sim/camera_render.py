@@ -3,7 +3,8 @@
 render_frame() draws what a camera straight above the field centre sees: the green table, the
 white walls (a band WALL_THICKNESS_M wide around the table, seen from above), the corner panels,
 the goal boxes (GOAL_DEPTH_M deep, GOAL_WIDTH_M wide, walled) behind each goal line, the robots'
-covers with their markers (roboroos_common.appearance) and the orange ball. Geometry comes from
+covers with their markers (roboroos_common.appearance; robots are vocabulary.RobotPose, the team a
+vocabulary.Team) and the orange ball. Geometry comes from
 roboroos_common.field; field metres map to pixels with roboroos_common.camera_model.
 
 Anti-aliasing: the scene is drawn SUPERSAMPLE times larger with sub-pixel vertex coordinates
@@ -31,6 +32,7 @@ import cv2
 import numpy as np
 
 from roboroos_common import appearance, camera_model, field
+from roboroos_common.vocabulary import RobotPose, Team
 
 CameraModel = camera_model.CameraModel
 DEFAULT_CAMERA = CameraModel()
@@ -88,17 +90,6 @@ def _gaussian_noise(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndar
     count = int(np.prod(shape))
     indices = np.frombuffer(rng.bytes(2 * count), dtype='<u2')
     return _normal_quantiles().take(indices).reshape(shape)
-
-
-@dataclass(frozen=True)
-class RobotPose:
-    """One robot as the camera sees it: team 'ours' or 'theirs', field frame (m, rad)."""
-
-    team: str
-    robot_id: int
-    x_m: float
-    y_m: float
-    heading_rad: float
 
 
 def _to_fixed(camera: CameraModel, points_m: np.ndarray) -> np.ndarray:
@@ -175,23 +166,25 @@ def _cover_corners(robot: RobotPose) -> np.ndarray:
 
 
 def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> None:
+    try:
+        team = Team(robot.team)
+    except ValueError:
+        raise RenderError(f'robot team {robot.team!r} must be Team.OURS or Team.THEIRS') from None
     values = (robot.x_m, robot.y_m, robot.heading_rad)
     if not all(np.isfinite(v) for v in values):
-        raise RenderError(f'robot {robot.team} {robot.robot_id}: non-finite pose {values}')
+        raise RenderError(f'robot {team.label} {robot.robot_id}: non-finite pose {values}')
     c, s = np.cos(robot.heading_rad), np.sin(robot.heading_rad)
-    if robot.team == 'ours':
+    if team == Team.OURS:
         _fill_polygon(canvas, camera, _cover_corners(robot), appearance.OUR_COVER_RGB)
         offset = appearance.MARKER_OFFSET_M
         _fill_disc(canvas, camera, robot.x_m + offset * c, robot.y_m + offset * s,
                    appearance.MARKER_RADIUS_M, appearance.OUR_FRONT_MARKER_RGB)
         _fill_disc(canvas, camera, robot.x_m - offset * c, robot.y_m - offset * s,
                    appearance.MARKER_RADIUS_M, appearance.OUR_BACK_MARKER_RGB)
-    elif robot.team == 'theirs':
+    else:
         _fill_polygon(canvas, camera, _cover_corners(robot), appearance.THEIR_COVER_RGB)
         _fill_disc(canvas, camera, robot.x_m, robot.y_m, appearance.THEIR_MARKER_RADIUS_M,
                    appearance.THEIR_MARKER_RGB)
-    else:
-        raise RenderError(f"robot team {robot.team!r} must be 'ours' or 'theirs'")
 
 
 def draw_scene(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | None,

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 
 from roboroos_common.field import wrap_angle
-from roboroos_sim.camera_render import RobotPose
+from roboroos_common.vocabulary import RobotPose
 
 RESTART_BACKWARD_S = 1.0    # a stamp this far before the last one restarts the grid (s)
 

@@ -13,7 +13,7 @@ from roboroos_common import field
 from roboroos_common.stamps import time_msg
 from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_msgs.msg import BallObservation, RobotObservation, VisionFrame
-from roboroos_sim import camera_render, world
+from roboroos_sim import world
 from roboroos_sim.placements import Placement
 
 WHEEL_JOINTS = ['left_wheel', 'right_wheel']
@@ -103,16 +103,14 @@ def placement_from_request(request) -> Placement:
     return Placement(tuple(robots), ball_xy, velocity if ball_xy else (0.0, 0.0))
 
 
-def render_inputs(frame: VisionFrame) -> tuple[list[camera_render.RobotPose],
-                                               tuple[float, float] | None]:
+def render_inputs(frame: VisionFrame) -> tuple[list[RobotPose], tuple[float, float] | None]:
     """What the camera draws from a ground-truth frame (invalid or non-finite entries skipped)."""
     robots = []
     for robot in frame.robots:
         team = _team_of(robot.team)
         if (robot.valid and team is not None
                 and all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading))):
-            robots.append(camera_render.RobotPose(team.label, int(robot.id),
-                                                  robot.x, robot.y, robot.heading))
+            robots.append(RobotPose(team, int(robot.id), robot.x, robot.y, robot.heading))
     ball = frame.ball
     ball_xy = (ball.x, ball.y) if ball.valid and math.isfinite(ball.x) \
         and math.isfinite(ball.y) else None

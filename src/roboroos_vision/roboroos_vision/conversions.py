@@ -1,6 +1,7 @@
 """Messages <-> vision core types: sensor_msgs/Image in, roboroos_msgs/VisionFrame out.
 
-The only module of roboroos_vision that imports both the core and the messages.
+The only module of roboroos_vision that imports both the core and the messages. Teams are
+vocabulary.Team, whose values are the message team codes.
 """
 import math
 
@@ -8,7 +9,6 @@ import numpy as np
 from sensor_msgs.msg import Image
 
 from roboroos_common import robot_hardware, stamps
-from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import BallObservation, RobotObservation, TrackEvent, VisionFrame
 from roboroos_vision import tracker
 
@@ -39,11 +39,6 @@ def image_to_array(msg: Image, width_px: int, height_px: int) -> np.ndarray:
     rows = np.frombuffer(bytes(msg.data) if not isinstance(msg.data, (bytes, bytearray))
                          else msg.data, dtype=np.uint8).reshape(msg.height, msg.step)
     return np.ascontiguousarray(rows[:, :width_px * 3].reshape(height_px, width_px, 3))
-
-
-def team_code(team_name: str) -> int:
-    """The message team code of the tracker's 'ours'/'theirs' (vocabulary.Team)."""
-    return int(Team.from_label(team_name))
 
 
 def odometry_from_joint_state(msg) -> tracker.Odometry:
@@ -80,12 +75,12 @@ def frame_to_msg(result: tracker.FrameResult, stamp, processing_time_s: float) -
     msg.processing_time = stamps.duration_msg(processing_time_s)
     for robot in result.robots:
         msg.robots.append(RobotObservation(
-            team=team_code(robot.team), id=robot.robot_id, x=robot.x_m, y=robot.y_m,
+            team=int(robot.team), id=robot.robot_id, x=robot.x_m, y=robot.y_m,
             heading=robot.heading_rad, confidence=float(robot.confidence), valid=robot.valid))
     ball = result.ball
     msg.ball = BallObservation(x=ball.x_m, y=ball.y_m, vx=ball.vx_mps, vy=ball.vy_mps,
                                confidence=float(ball.confidence), valid=ball.valid)
     for event in result.events:
-        msg.events.append(TrackEvent(kind=EVENT_CODE[event.kind], team=team_code(event.team),
+        msg.events.append(TrackEvent(kind=EVENT_CODE[event.kind], team=int(event.team),
                                      ids=list(event.ids), detail=event.detail))
     return msg

@@ -39,6 +39,7 @@ import numpy as np
 from roboroos_common import appearance
 from roboroos_common import field as field_geometry
 from roboroos_common.camera_model import CameraModel
+from roboroos_common.vocabulary import Team
 from roboroos_vision.lighting import LightEstimate
 
 DEFAULT_CAMERA = CameraModel()
@@ -132,7 +133,7 @@ class Marker:
 class RobotDetection:
     """A robot found in one image: field pose and the evidence it rests on."""
 
-    team: str                  # 'ours' or 'theirs'
+    team: Team
     x_m: float
     y_m: float
     heading_rad: float         # theirs: known modulo pi only
@@ -423,7 +424,7 @@ def pair_markers(markers: list[Marker], config: RegionConfig,
         x_m, y_m = camera.pixel_to_field(u, v)
         heading = math.atan2(-(f.v - b.v), f.u - b.u)
         confidence = max(0.1, 1.0 - error / config.separation_tolerance_px * 0.5)
-        robots.append(RobotDetection('ours', x_m, y_m, heading, u, v, separation, confidence,
+        robots.append(RobotDetection(Team.OURS, x_m, y_m, heading, u, v, separation, confidence,
                                      (f, b)))
     return robots
 
@@ -474,7 +475,7 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
         angle_image = 0.5 * math.atan2(2.0 * m['mu11'], m['mu20'] - m['mu02'])
         heading = math.atan2(-math.sin(angle_image), math.cos(angle_image))
         x_m, y_m = camera.pixel_to_field(u0 + cu, v0 + cv_)
-        found.append(RobotDetection('theirs', x_m, y_m, heading, u0 + cu, v0 + cv_,
+        found.append(RobotDetection(Team.THEIRS, x_m, y_m, heading, u0 + cu, v0 + cv_,
                                     confidence=confidence))
     return found
 

@@ -40,6 +40,7 @@ from roboroos_common import appearance
 from roboroos_common import field as field_geometry
 from roboroos_common.camera_model import CameraModel
 from roboroos_common.field import wrap_angle
+from roboroos_common.vocabulary import Team
 from roboroos_vision import lighting
 from roboroos_vision.regions import (
     DEFAULT_CAMERA,
@@ -111,7 +112,7 @@ class TrackerConfig:
 
 @dataclass(frozen=True)
 class RobotEstimate:
-    team: str            # 'ours' or 'theirs'
+    team: Team
     robot_id: int
     x_m: float
     y_m: float
@@ -133,7 +134,7 @@ class BallEstimate:
 @dataclass(frozen=True)
 class TrackEvent:
     kind: str            # NEW_TRACK, LOST_TRACK, SUSPECTED_SWAP, SWAP_RECOVERED
-    team: str
+    team: Team
     ids: tuple
     detail: str
 
@@ -158,7 +159,7 @@ class FrameResult:
 
 @dataclass
 class _Track:
-    team: str
+    team: Team | None    # None for the ball
     robot_id: int
     state: str = _NEW
     x_m: float = 0.0
@@ -251,25 +252,25 @@ class Tracker:
             raise ValueError('invalid tracker configuration: ' + '; '.join(errors))
         self.config = config
         self.camera = camera
-        self._ours = [_Track('ours', i) for i in range(config.team_size)]
-        self._theirs = [_Track('theirs', i) for i in range(config.team_size)]
+        self._ours = [_Track(Team.OURS, i) for i in range(config.team_size)]
+        self._theirs = [_Track(Team.THEIRS, i) for i in range(config.team_size)]
         self._ball: _Track | None = None
         self._ball_misses = 0
         self._last_stamp_s: float | None = None
         self._frame_number = 0
         self._encounters: dict[tuple[int, int], _Encounter] = {}
-        self._formation: dict[str, dict[int, tuple]] = {}   # team -> {id: (x_m, y_m)}
+        self._formation: dict[Team, dict[int, tuple]] = {}   # team -> {id: (x_m, y_m)}
 
     # ------------------------------------------------------------------ set-up
     def set_formation(self, poses: dict) -> None:
-        """Where robots are expected when first seen: {(team, id): (x_m, y_m)}.
+        """Where robots are expected when first seen: {(Team, id): (x_m, y_m)}.
 
         New tracks then take the detections nearest their formation places (minimum total
         distance) instead of being numbered in order of x.
         """
-        formation: dict[str, dict[int, tuple]] = {}
+        formation: dict[Team, dict[int, tuple]] = {}
         for (team, robot_id), (x_m, y_m) in poses.items():
-            formation.setdefault(team, {})[int(robot_id)] = (float(x_m), float(y_m))
+            formation.setdefault(Team(team), {})[int(robot_id)] = (float(x_m), float(y_m))
         self._formation = formation
 
     def place(self, poses: dict) -> None:
@@ -442,7 +443,7 @@ class Tracker:
                                      f'not seen for {track.misses} frames, last at '
                                      f'({track.x_m:.3f} m, {track.y_m:.3f} m)'))
             for pair in [p for p in self._encounters if track.robot_id in p]:
-                if track.team == 'ours':
+                if track.team == Team.OURS:
                     del self._encounters[pair]
 
     def _acquire(self, tracks: list, free: list, events: list, modulo_pi: bool) -> None:
@@ -492,7 +493,7 @@ class Tracker:
                         self._encounters[pair] = _Encounter(reckoned={
                             t.robot_id: [t.x_m, t.y_m, t.heading_rad] for t in (a, b)})
                         events.append(TrackEvent(
-                            SUSPECTED_SWAP, 'ours', pair,
+                            SUSPECTED_SWAP, Team.OURS, pair,
                             f'robots {pair[0]} and {pair[1]} {distance:.3f} m apart'))
                     continue
                 encounter.frames += 1
@@ -538,10 +539,10 @@ class Tracker:
                         f'{swap:.3f} m if exchanged')
             if keep > config.min_swap_evidence_m and swap < config.swap_evidence_ratio * keep:
                 self._exchange(a, b)
-                return TrackEvent(SWAP_RECOVERED, 'ours', ids, f're-assigned from {evidence}')
-            return TrackEvent(SWAP_RECOVERED, 'ours', ids,
+                return TrackEvent(SWAP_RECOVERED, Team.OURS, ids, f're-assigned from {evidence}')
+            return TrackEvent(SWAP_RECOVERED, Team.OURS, ids,
                               f'confirmed by {evidence} after {encounter.frames} frames')
-        return TrackEvent(SWAP_RECOVERED, 'ours', ids,
+        return TrackEvent(SWAP_RECOVERED, Team.OURS, ids,
                           f'confirmed by motion continuity after {encounter.frames} frames')
 
     @staticmethod
@@ -573,7 +574,7 @@ class Tracker:
                 self._ball = None
             return estimate
         if ball is None:
-            self._ball = ball = _Track('ball', 0, _COASTING, detection.x_m, detection.y_m)
+            self._ball = ball = _Track(None, 0, _COASTING, detection.x_m, detection.y_m)
         else:
             blend = 0.6
             ball.vx_mps = blend * (detection.x_m - ball.x_m) / dt_s + (1 - blend) * ball.vx_mps

@@ -178,9 +178,8 @@ class VisionNode(Node):
                 throttle_duration_sec=2.0)
 
     @staticmethod
-    def _formation(kicking_team) -> dict:
-        names = {Team.OURS: 'ours', Team.THEIRS: 'theirs'}
-        return {(names[p.team], p.robot_id): (p.x_m, p.y_m)
+    def _formation(kicking_team: Team | None) -> dict:
+        return {(p.team, p.robot_id): (p.x_m, p.y_m)
                 for p in kickoff.kickoff_formation(kicking_team)}
 
     def _on_referee(self, msg: RefereeState) -> None:
@@ -228,7 +227,7 @@ class VisionNode(Node):
                                           throttle_duration_sec=2.0)
                 continue
             for event in result.events:
-                text = f'{event.kind} {event.team} {list(event.ids)}: {event.detail}'
+                text = f'{event.kind} {event.team.label} {list(event.ids)}: {event.detail}'
                 if event.kind in (NEW_TRACK, LOST_TRACK):
                     self.get_logger().info(text)
                 else:
