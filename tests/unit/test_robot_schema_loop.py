@@ -1,5 +1,5 @@
 """SchemaLoop (the 1 kHz thread's body) with fake hardware: hand-over, start-up, bad reads,
-the motion observer."""
+the motion observer, stale encoders."""
 import pytest
 
 from roboroos_common import robot_hardware
@@ -102,3 +102,99 @@ def test_motion_observer_gets_encoder_time_and_cumulative_rotation():
     loop.on_motion = None
     loop.tick(7_000_000)
     assert len(seen) == 4
+
+
+class MotorHardware(FakeHardware):
+    """FakeHardware with first-order wheels (test_servo.MotorWheel's model) and a sample clock
+    that stop() freezes (a stopped simulator) and resume() restarts."""
+
+    def __init__(self):
+        super().__init__()
+        self.tau_s = robot_hardware.FIELD_TOP_SPEED_MPS / robot_hardware.FIELD_MAX_ACCEL_MPS2
+        self.speed_mps = [0.0, 0.0]
+        self.position_m = [0.0, 0.0]
+        self.frozen = False
+
+    def advance(self, now_ns, dt_s=0.001):
+        if self.frozen:
+            return
+        pwm = self.writes[-1] if self.writes else (0.0, 0.0)
+        for wheel in (0, 1):
+            drive = pwm[wheel] * robot_hardware.FIELD_TOP_SPEED_MPS
+            self.speed_mps[wheel] += (drive - self.speed_mps[wheel]) / self.tau_s * dt_s
+            self.position_m[wheel] += self.speed_mps[wheel] * dt_s
+        per = robot_hardware.METRES_PER_COUNT
+        self.sample = EncoderSample(int(self.position_m[0] / per), int(self.position_m[1] / per),
+                                    now_ns)
+
+
+def run_with_frozen_encoders(freeze_ms, thaw_ms, end_ms, timeout_s=0.05):
+    """A 1 m/s Traverse over 1 kHz ticks; the sample clock stands still in [freeze, thaw) ms.
+
+    Returns the loop and [(tick ms, left, right, stale)] per tick.
+    """
+    hardware = MotorHardware()
+    loop = SchemaLoop(lambda: hardware, schemas.SchemaRunner(schemas.RunnerLimits()),
+                      servo.ServoConfig(encoder_timeout_s=timeout_s), PathIntegrator())
+    loop.slot.put(schemas.traverse(10.0, 1.0, 2.0))
+    trace = []
+    for ms in range(1, end_ms):
+        hardware.frozen = freeze_ms <= ms < thaw_ms
+        now_ns = 1_000_000_000 + ms * 1_000_000
+        hardware.advance(now_ns)
+        loop.tick(now_ns)
+        left, right = hardware.writes[-1]
+        trace.append((ms, left, right, loop.state.encoders_stale))
+    return loop, trace
+
+
+def test_stale_encoders_stop_the_wheels_within_the_timeout():
+    """Section 3's servo uses the encoder feedback: without fresh feedback it must not drive."""
+    loop, trace = run_with_frozen_encoders(freeze_ms=500, thaw_ms=3500, end_ms=3600)
+    driving = [(left, right) for ms, left, right, _ in trace if ms < 500]
+    assert driving[-1][0] > 0.1                              # cruising before the stop
+    frozen = [(ms, left, right, stale) for ms, left, right, stale in trace
+              if 500 <= ms < 3500]
+    # zero duty from 50 ms (the timeout) after the last fresh sample until the next one
+    assert all(left == 0.0 and right == 0.0 and stale
+               for ms, left, right, stale in frozen if ms > 499 + 50)
+    assert all(not stale for ms, _, _, stale in frozen if ms <= 499 + 50)
+    # and nothing saturates while blind (before the fix: +/-1.0 for the whole 3 s)
+    assert all(abs(left) < 1.0 and abs(right) < 1.0 for _, left, right, _ in frozen)
+    assert loop.state.stale_ticks == 3499 - 550 + 1
+
+
+def test_driving_resumes_without_a_wound_up_integral_when_fresh_samples_return():
+    loop, trace = run_with_frozen_encoders(freeze_ms=500, thaw_ms=3500, end_ms=4500)
+    after = [(left, right, stale) for ms, left, right, stale in trace if ms >= 3500]
+    assert not any(stale for _, _, stale in after)
+    assert not loop.state.encoders_stale and loop.state.encoder_age_s < 0.002
+    assert after[0][0] > 0.0                                  # drives on the first fresh tick
+    # the stopped simulator kept the wheels at ~1 m/s: the reset PI takes over without a lurch
+    # and cruises at the schema's 1 m/s (duty about 1 / top speed)
+    assert max(max(abs(left), abs(right)) for left, right, _ in after) < 0.5
+    assert after[-1][0] == pytest.approx(1.0 / robot_hardware.FIELD_TOP_SPEED_MPS, abs=0.03)
+    assert loop.state.forward_mps == pytest.approx(1.0, abs=0.02)
+
+
+def test_a_sample_clock_that_keeps_moving_is_never_stale():
+    loop, trace = run_with_frozen_encoders(freeze_ms=10_000, thaw_ms=10_000, end_ms=1000)
+    assert loop.state.stale_ticks == 0 and not any(stale for *_, stale in trace)
+
+
+def test_topic_rate_samples_are_fresh_and_reads_failing_past_the_timeout_stop_the_wheels():
+    """The topic backend refreshes the sample every 10 ms (100 Hz): within the default timeout.
+    Reads that keep failing for longer than the timeout stop the wheels too."""
+    hardware = FakeHardware()
+    loop = make_loop(hardware)
+    loop.slot.put(schemas.traverse(10.0, 1.0, 2.0))
+    for ms in range(1, 300):
+        if ms % 10 == 1:
+            hardware.sample = EncoderSample(0, 0, ms * 1_000_000)
+        loop.tick(ms * 1_000_000)
+        assert not loop.state.encoders_stale
+    assert hardware.writes[-1][0] > 0.0
+    hardware.fail_reads = 1000
+    for ms in range(300, 400):
+        loop.tick(ms * 1_000_000)
+    assert hardware.writes[-1] == (0.0, 0.0)

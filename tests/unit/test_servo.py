@@ -152,3 +152,38 @@ def test_gains_against_the_simulator_motor_model():
     turned = _world_response(np.zeros(ticks), turn)
     assert turned[:, 1].max() <= 8.0 * 1.08
     assert np.abs(turned[-300:, 1] - 8.0).max() < 0.3
+
+
+def test_reset_clears_the_integral_without_a_feed_forward_kick():
+    """After reset() (stale encoders) the next step has no wound-up integral and no dr/dt term."""
+    config = servo.ServoConfig()
+    pi = servo.WheelPi(config)
+    for _ in range(200):
+        pi.step(0.5, 0.3, 0.001)         # a steady error winds the integral up
+    pi.reset()
+    fresh = servo.WheelPi(config)
+    fresh.step(0.5, 0.5, 0.001)           # same target last tick: no ramp term either
+    assert pi.step(0.5, 0.5, 0.001) == pytest.approx(fresh.step(0.5, 0.5, 0.001))
+
+
+def test_encoder_timeout_must_be_positive_and_finite():
+    for bad in (0.0, -0.01, math.inf, math.nan):
+        errors = servo.ServoConfig(encoder_timeout_s=bad).validate()
+        assert len(errors) == 1 and errors[0].startswith('encoder_timeout_s')
+    assert servo.ServoConfig().validate() == []
+
+
+def test_speed_is_not_measured_across_a_gap_after_restart_speed():
+    odometry = servo.WheelOdometry(0.004)
+    per_m = 1.0 / robot_hardware.METRES_PER_COUNT
+    for tick in range(10):                         # 1 m/s on both wheels
+        counts = round(tick * 0.001 * per_m)
+        odometry.update(counts, counts, tick * 1_000_000)
+    forward_m = odometry.odometry.forward_m
+    odometry.restart_speed()
+    # 3 s without samples, then 1 ms more of 1 m/s: not 0.0003 m/s across the gap
+    for tick in range(3009, 3015):
+        counts = round((tick - 3000) * 0.001 * per_m)
+        odometry.update(counts, counts, tick * 1_000_000)
+        assert odometry.left_mps == pytest.approx(1.0, rel=0.1)
+    assert odometry.odometry.forward_m > forward_m           # the odometry carried on

@@ -44,7 +44,7 @@ from . import (
     servo,
 )
 from .robot_core import RobotCore, RobotCoreConfig
-from .schema_loop import SchemaLoop
+from .schema_loop import LoopState, SchemaLoop
 from .validation import field_errors
 
 _CORE = RobotCoreConfig()
@@ -93,6 +93,9 @@ class RobotConfig:
     ki_gain: float = param(_SERVO.ki_gain, 'Wheel PI integral gain (PWM per m)')
     accel_ff_gain: float = param(_SERVO.accel_ff_gain,
                                  'Acceleration feed-forward gain (1: datasheet)')
+    encoder_timeout_s: float = param(_SERVO.encoder_timeout_s,
+                                     'Zero duty while the newest encoder sample is older '
+                                     'than (s)')
     motion_mode: str = param(_NAV.motion_mode, "Turns: 'paper' (Align, then Traverse) or 'curve'")
     frame_age_mode: str = param(_CORE.frame_age_mode,
                                 "Frame age applied: 'packet' (the packet's, as in the "
@@ -185,6 +188,7 @@ class RobotNode(Node):
                                 on_motion=self._core.observe_motion, on_tick=self._on_tick)
 
         self._next_grid_s = 0.0
+        self._encoders_stale = False
         self._status_pub = self.create_publisher(RobotStatus, topics.ROBOT_STATUS, 10)
         self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 1)
         self.create_subscription(RfPacket, topics.RF_PACKET, self._on_packet,
@@ -244,6 +248,7 @@ class RobotNode(Node):
         now_s = time.monotonic()
         snapshot = self._core.status(time.time_ns())
         state = self._loop.state
+        self._log_stale_encoders(state)
         stamp = self.get_clock().now().to_msg()
         self._status_pub.publish(conversions.status_to_msg(
             self._config.robot_id, snapshot, int(state.schema.kind), state.tick_rate_hz, stamp))
@@ -252,6 +257,17 @@ class RobotNode(Node):
             self._next_grid_s = now_s + 1.0 / self._config.grid_rate_hz
             self._grid_pub.publish(conversions.grid_to_msg(decision.values, decision.obstacles,
                                                            stamp))
+
+    def _log_stale_encoders(self, state: LoopState) -> None:
+        """What the 1 kHz loop reports about stale encoders (schema_loop.py stops driving)."""
+        if state.encoders_stale:
+            self.get_logger().warning(
+                f'encoders stale: newest sample {state.encoder_age_s:.2f} s old, timeout '
+                f'{self._config.encoder_timeout_s:.3f} s: zero duty '
+                f'({state.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
+        elif self._encoders_stale:
+            self.get_logger().info('encoders fresh again: driving')
+        self._encoders_stale = state.encoders_stale
 
     def close(self) -> None:
         """Stop the 1 kHz thread and leave the wheels at zero duty (run_node calls this)."""

@@ -12,16 +12,18 @@ write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock or
 roboroos_common.hardware_topics.TopicRobotSide. connect() returns one, or raises while the
 simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
 
-on_tick(), if set, runs first in every tick, attached or not (robot_node: the robot core's link
-watchdog, robot_core.RobotCore.on_tick, whose Halt it puts into the slot for the same tick); it
-must be cheap and must not block.
-
-on_motion(sample_time_s, rotation_rad), if set (constructor or the attribute, at any time), gets
-each tick's encoder sample time (s, the encoders' clock) and cumulative encoder rotation (rad),
-e.g. frame_age.FrameAgeEstimator.observe_motion; it must be cheap (it runs in the 1 kHz thread)
-and must not block.
+Stale encoders: the loop notes, on its own clock (the tick's now_ns), when the encoder sample
+time last changed. Once that is more than servo_config.encoder_timeout_s ago (a stopped or hung
+simulator, a lost topic, reads failing), every tick writes zero duty and resets the PI instead
+of driving blind on the old counts (freshly stamped PWM would pass the simulator's own PWM
+timeout); the schema is not stepped, and wheel speeds are measured afresh from the next sample.
+The first fresh sample resumes normal ticks. Judging by the loop's clock, not the sample's
+stamp, works whether or not the simulator's clock agrees with ours (topic backend on another
+host; hardware_server.command_age_ns does the same on the simulator's side). LoopState reports
+it (encoders_stale, stale_ticks, encoder_age_s); the node logs it.
 """
 import collections
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -63,6 +65,9 @@ class LoopState:
     tick_rate_hz: float
     attached: bool
     ticks: int
+    encoders_stale: bool = False
+    stale_ticks: int = 0            # ticks that wrote zero duty on stale encoders, since start
+    encoder_age_s: float = math.inf  # since the encoder sample time last changed (s, loop clock)
 
 
 class SchemaLoop:
@@ -78,6 +83,10 @@ class SchemaLoop:
         self._hardware = None
         self._runner = runner
         self._servo = servo.Servo(servo_config)
+        self._encoder_timeout_ns = int(servo_config.encoder_timeout_s * 1e9)
+        self._newest_sample_ns = 0        # newest encoder sample time seen (0: none yet)
+        self._newest_seen_ns = 0          # the tick's now_ns when it was first seen
+        self._stale_ticks = 0
         self._odometry = servo.WheelOdometry(servo_config.speed_window_s)
         self._integrator = integrator
         self._period_ns = int(1e9 / rate_hz)
@@ -155,10 +164,17 @@ class SchemaLoop:
         try:
             sample = self._hardware.read_encoders()
         except hardware_interface.HardwareInterfaceError as error:
-            # the writer was descheduled mid-write: keep the last PWM, try again next tick
+            # the writer was descheduled mid-write: keep the last PWM, try again next tick,
+            # unless the reads have failed for longer than the encoder timeout
             self.read_failures += 1
             self._on_error(f'encoder read failed ({self.read_failures} so far): {error}')
+            if self._stale(now_ns):
+                self._stop_driving()
             return
+        if sample.sample_time_ns != self._newest_sample_ns:
+            self._newest_sample_ns = sample.sample_time_ns
+            self._newest_seen_ns = now_ns
+        stale = self._stale(now_ns)
         if sample.sample_time_ns > 0:
             self._odometry.update(sample.left_counts, sample.right_counts, sample.sample_time_ns)
         odometry = self._odometry.odometry
@@ -170,6 +186,8 @@ class SchemaLoop:
                 self._on_error(f'schema refused: {error}')
         if sample.sample_time_ns == 0 or dt_s <= 0.0:
             self._hardware.write_pwm(0.0, 0.0, time.time_ns())  # no encoders yet: do not drive
+        elif stale:
+            self._stop_driving()
         else:
             point = self._runner.step(dt_s, odometry)
             left, right = self._servo.step(point.forward_mps, point.rotation_radps,
@@ -188,8 +206,22 @@ class SchemaLoop:
             times.popleft()
         span_ns = now_ns - times[0]
         rate = (len(times) - 1) * 1e9 / span_ns if span_ns > 500_000_000 else 0.0
+        age_s = (now_ns - self._newest_seen_ns) * 1e-9 if self._newest_sample_ns else math.inf
         state = LoopState(self._runner.schema, self._runner.finished, self._runner.set_point,
                           self._odometry.forward_mps, self._odometry.rotation_radps, rate, True,
-                          self._ticks)
+                          self._ticks, stale, self._stale_ticks, age_s)
         with self._state_lock:
             self._state = state
+
+    def _stale(self, now_ns: int) -> bool:
+        """An encoder sample has been seen, and its time has not changed for the timeout."""
+        return (self._newest_sample_ns != 0
+                and now_ns - self._newest_seen_ns > self._encoder_timeout_ns)
+
+    def _stop_driving(self) -> None:
+        """Zero duty, a fresh PI (no integral wound up while the wheels were not measured) and a
+        fresh speed window (no speed across the gap)."""
+        self._stale_ticks += 1
+        self._servo.reset()
+        self._odometry.restart_speed()
+        self._hardware.write_pwm(0.0, 0.0, time.time_ns())

@@ -14,6 +14,8 @@ Per wheel, with target speed r (m/s) and measured speed y (m/s):
 clamped to -1..1; the first term is the datasheet's "PWM 1.0 settles at the top speed", the
 second (optional) supplies the extra duty a ramp needs. Anti-windup: the integral stops growing
 while the output is saturated in the direction the error pushes, and is bounded to -1..1.
+reset() (schema_loop.py, when the encoders go stale) clears the integral, and the first step
+after it has no dr/dt term (there is no previous target to differentiate).
 Wheel speed is measured over a short window of encoder samples (counts are 77 um each, so a
 single 1 ms difference at 1 m/s would be 13 +/- 1 counts, 8 % quantisation).
 """
@@ -28,7 +30,8 @@ from .validation import field_errors
 
 @dataclass(frozen=True)
 class ServoConfig:
-    """PI gains (duty per m/s, duty per m), feed-forward limits and speed window."""
+    """PI gains (duty per m/s, duty per m), feed-forward limits, speed window, and the age of the
+    newest encoder sample past which the servo stops driving (schema_loop.py)."""
 
     kp_gain: float = 8.0
     ki_gain: float = 20.0
@@ -36,9 +39,13 @@ class ServoConfig:
     max_accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2
     accel_ff_gain: float = 1.0
     speed_window_s: float = 0.004
+    # The simulator writes encoders every 1 ms over shm and 100 times a second over topics
+    # (hardware_topics.TopicSimSide): 50 ms is 5 topic intervals, and 50 of the loop's ticks.
+    encoder_timeout_s: float = 0.05
 
     def validate(self) -> list[str]:
-        return field_errors(self, positive=('top_speed_mps', 'max_accel_mps2', 'speed_window_s'),
+        return field_errors(self, positive=('top_speed_mps', 'max_accel_mps2', 'speed_window_s',
+                                            'encoder_timeout_s'),
                             non_negative=('kp_gain', 'ki_gain', 'accel_ff_gain'))
 
 
@@ -48,16 +55,18 @@ class WheelPi:
     def __init__(self, config: ServoConfig):
         self._config = config
         self._integral = 0.0
-        self._last_target = 0.0
+        self._last_target: float | None = 0.0
 
     def reset(self) -> None:
+        """Forget the integral and the last target (the next step has no dr/dt term)."""
         self._integral = 0.0
-        self._last_target = 0.0
+        self._last_target = None
 
     def step(self, target_mps: float, measured_mps: float, dt_s: float) -> float:
         """PWM duty (-1..1) for this tick (dt_s: measured tick length, s)."""
         config = self._config
-        target_rate = (target_mps - self._last_target) / dt_s if dt_s > 0.0 else 0.0
+        last_target = target_mps if self._last_target is None else self._last_target
+        target_rate = (target_mps - last_target) / dt_s if dt_s > 0.0 else 0.0
         self._last_target = target_mps
         feed_forward = (target_mps / config.top_speed_mps
                         + config.accel_ff_gain * target_rate / config.max_accel_mps2)
@@ -75,7 +84,9 @@ class WheelOdometry:
     """Turns cumulative encoder counts into wheel speeds and robot odometry.
 
     Speeds come from the oldest sample in a window of about speed_window_s, using the encoder
-    sample times (ns), so a sample the simulator has not refreshed yet changes nothing.
+    sample times (ns), so a sample the simulator has not refreshed yet changes nothing. After
+    restart_speed() (stale encoders, schema_loop.py) the next sample starts a new window: a
+    difference across the gap would be a speed of the counts the gap did not record.
     """
 
     def __init__(self, window_s: float = 0.004):
@@ -84,12 +95,20 @@ class WheelOdometry:
         self._origin: tuple[int, int] | None = None
         self.left_mps = 0.0
         self.right_mps = 0.0
+        self._restart = False
+
+    def restart_speed(self) -> None:
+        """Measure speeds from the next sample on (the odometry carries on)."""
+        self._restart = True
 
     def update(self, left_counts: int, right_counts: int, sample_time_ns: int) -> None:
         if self._origin is None:
             self._origin = (left_counts, right_counts)
         if self._samples and sample_time_ns <= self._samples[-1][2]:
             return
+        if self._restart:
+            self._samples.clear()
+            self._restart = False
         self._samples.append((left_counts, right_counts, sample_time_ns))
         while len(self._samples) > 2 and sample_time_ns - self._samples[1][2] >= self._window_ns:
             self._samples.popleft()
