@@ -84,7 +84,7 @@ def bench_cores(frames: int) -> None:
         lambda: planner.team_field(worlds[next(index) % frames], points), frames))
     tracker_index = iter(range(frames))
     row('WorldTracker.update (11 objects)', timed_ms(
-        lambda: tracker.update(frame_obs[next(tracker_index)]), frames))
+        lambda: tracker.update(frame_obs[next(tracker_index)], frames * 0.04), frames))
     row('rf_codec encode + decode', timed_ms(
         lambda: rf_codec.decode(rf_codec.encode(packet)), frames))
     print()

@@ -33,4 +33,5 @@ maps_node:
     field_rate_hz: 5.0  # Rate of /maps/potential_field (Hz)
     field_resolution_m: 0.045667  # Cell size of /maps/potential_field (m)
     position_tolerance_m: 0.05  # Poses this far off the table are accepted as on its edge (m)
+    max_future_stamp_s: 0.25  # Frames whose capture stamp is further ahead of this node's wall clock are refused (s)
     log_throttle_s: 2.0  # Minimum interval of repeated warnings (s)

@@ -12,6 +12,7 @@ rf_node:
     fixed_frame_age_s: 0.12  # Frame age sent in 'fixed' mode (s)
     quantize_packet: true  # Send poses and commands as the 74-byte binary encoding carries them (1 mm, 1.4 deg)
     position_tolerance_m: 0.05  # Poses this far off the table are accepted (m)
+    max_future_stamp_s: 0.25  # Frames whose capture stamp is further ahead of this node's wall clock are refused (s)
     frame_buffer: 16  # Vision frames kept to match command lists by frame_number
     accuracy_report_s: 10.0  # Interval of the delivery timing report (s)
     log_throttle_s: 2.0  # Minimum interval of repeated warnings (s)

@@ -69,7 +69,7 @@ def _validate(self) -> list[str]:
     if not (0.01 <= self.field_resolution_m <= field.CELL_LENGTH_M):
         errors.append(f'field_resolution_m={self.field_resolution_m} m must be in '
                       f'[0.01, {field.CELL_LENGTH_M:.4f}]')
-    errors += TrackerConfig(self.position_tolerance_m).validate()
+    errors += self.tracker_config().validate()
     if not self.log_throttle_s > 0.0:
         errors.append(f'log_throttle_s={self.log_throttle_s} s must be > 0')
     return errors
@@ -88,12 +88,16 @@ MapsNodeConfig = dataclasses.make_dataclass(
         ('position_tolerance_m', float, param(TrackerConfig.position_tolerance_m,
                                               'Poses this far off the table are accepted as on '
                                               'its edge (m)')),
+        ('max_future_stamp_s', float, param(TrackerConfig.max_future_stamp_s,
+                                            'Frames whose capture stamp is further ahead of '
+                                            'this node\'s wall clock are refused (s)')),
         ('log_throttle_s', float, param(2.0, 'Minimum interval of repeated warnings (s)')),
     ],
     frozen=True,
     namespace={'validate': _validate,
                'planner_config': lambda self: _pick(self, PlannerConfig),
-               'field_config': lambda self: _pick(self, FieldConfig)},
+               'field_config': lambda self: _pick(self, FieldConfig),
+               'tracker_config': lambda self: _pick(self, TrackerConfig)},
 )
 MapsNodeConfig.__doc__ = ('maps_node parameters: the planner, the field and the node itself; the '
                           'cores\' config dataclasses give the defaults.')
@@ -106,7 +110,8 @@ class MapsNode(Node):
         super().__init__('maps_node')
         self.config = declare_config(self, MapsNodeConfig)
         self.planner = Planner(self.config.planner_config(), self.config.field_config())
-        self.tracker = WorldTracker(self.config.position_tolerance_m)
+        tracker = self.config.tracker_config()
+        self.tracker = WorldTracker(tracker.position_tolerance_m, tracker.max_future_stamp_s)
         self.referee = None
         self.last_world = None
         self._last_reason = ''
@@ -123,6 +128,7 @@ class MapsNode(Node):
     def _apply_config(self, config) -> None:
         self.config = config
         self.planner.reconfigure(config.planner_config(), config.field_config())
+        self.tracker.configure(config.tracker_config())
         self._make_field_points()
 
     def _make_field_points(self) -> None:
@@ -155,7 +161,8 @@ class MapsNode(Node):
             self.get_logger().warning(f'/vision/frame {msg.frame_number} malformed: {error}',
                                       throttle_duration_sec=self.config.log_throttle_s)
             return
-        result = self.tracker.update(frame)
+        # the wall clock the capture stamps are on (docs/architecture.md, Timing model)
+        result = self.tracker.update(frame, time.time())
         if result.problems:
             self.get_logger().warning(
                 f'/vision/frame {msg.frame_number}: ' + '; '.join(result.problems),

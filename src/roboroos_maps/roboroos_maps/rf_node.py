@@ -66,6 +66,9 @@ class RfNodeConfig:
                                         'encoding carries them (1 mm, 1.4 deg)')
     position_tolerance_m: float = param(TrackerConfig.position_tolerance_m,
                                         'Poses this far off the table are accepted (m)')
+    max_future_stamp_s: float = param(TrackerConfig.max_future_stamp_s,
+                                      'Frames whose capture stamp is further ahead of this '
+                                      "node's wall clock are refused (s)")
     frame_buffer: int = param(MatcherConfig.frame_buffer,
                               'Vision frames kept to match command lists by frame_number')
     accuracy_report_s: float = param(10.0, 'Interval of the delivery timing report (s)')
@@ -80,7 +83,8 @@ class RfNodeConfig:
         errors = (self.channel_config().validate()
                   + FrameAgeConfig(self.frame_age_estimate_mode,
                                    self.fixed_frame_age_s).validate()
-                  + TrackerConfig(self.position_tolerance_m).validate()
+                  + TrackerConfig(self.position_tolerance_m,
+                                  self.max_future_stamp_s).validate()
                   + MatcherConfig(self.frame_buffer).validate())
         for name in ('accuracy_report_s', 'log_throttle_s'):
             if not getattr(self, name) > 0.0:
@@ -97,7 +101,8 @@ class RfNode(Node):
         self.channel = RfChannel(self.config.channel_config())
         self.assembler = PacketAssembler(self.config.frame_age_estimate_mode,
                                          self.config.fixed_frame_age_s)
-        self.tracker = WorldTracker(self.config.position_tolerance_m)
+        self.tracker = WorldTracker(self.config.position_tolerance_m,
+                                    self.config.max_future_stamp_s)
         self.matcher = FrameMatcher(self.config.frame_buffer)
         self.receiver_pubs = [
             self.create_publisher(RfPacket,
@@ -120,7 +125,8 @@ class RfNode(Node):
     # ---------------------------------------------------------------- inputs
 
     def on_frame(self, msg: VisionFrame) -> None:
-        result = self.tracker.update(conversions.frame_from_msg(msg))
+        # the wall clock the capture stamps are on (docs/architecture.md, Timing model)
+        result = self.tracker.update(conversions.frame_from_msg(msg), time.time())
         if result.problems:
             self.get_logger().warning(
                 f'/vision/frame {msg.frame_number}: ' + '; '.join(result.problems),

@@ -9,6 +9,13 @@ observation of each object and reports its age honestly (capture time of the new
 minus capture time of that object's last good observation), so a consumer can decide when data is
 too old. It never raises on input: it returns the problems it found, each naming the field, for
 the node shell to log. Paper section 2.2 (shared vision) and 2.4 (what the packet carries).
+
+Ordering: a frame older than the newest accepted one is out of order and dropped, however old (the
+tracker never resets its reference to follow a stamp from the past). So that no single frame can
+become a reference the real frames never reach, a frame stamped more than max_future_stamp_s
+ahead of the receiver's clock (now_s, the caller's) is refused before it touches any state: the
+camera, vision, MAPS and RF share one wall clock (docs/architecture.md, Timing model), so a
+genuine capture stamp is never ahead of its receiver's time.
 """
 import math
 from dataclasses import dataclass
@@ -146,32 +153,59 @@ class TrackerConfig:
     """WorldTracker settings: the default of every node that tracks /vision/frame."""
 
     position_tolerance_m: float = 0.05   # poses this far off the table are accepted (m)
+    max_future_stamp_s: float = 0.25     # capture stamps this far ahead of now are accepted (s)
 
     def validate(self) -> list[str]:
+        errors = []
         if not (math.isfinite(self.position_tolerance_m) and self.position_tolerance_m >= 0.0):
-            return [f'position_tolerance_m={self.position_tolerance_m} m must be >= 0']
-        return []
+            errors.append(f'position_tolerance_m={self.position_tolerance_m} m must be >= 0')
+        if not (math.isfinite(self.max_future_stamp_s) and self.max_future_stamp_s >= 0.0):
+            errors.append(f'max_future_stamp_s={self.max_future_stamp_s} s must be >= 0')
+        return errors
 
 
 class WorldTracker:
     """Keeps the last good observation of the 10 robots and the ball across vision frames."""
 
-    def __init__(self, position_tolerance_m: float = TrackerConfig.position_tolerance_m):
-        self._tolerance_m = position_tolerance_m
+    def __init__(self, position_tolerance_m: float = TrackerConfig.position_tolerance_m,
+                 max_future_stamp_s: float = TrackerConfig.max_future_stamp_s):
+        self.configure(TrackerConfig(position_tolerance_m, max_future_stamp_s))
         self._last_stamp_s: float | None = None
         # (team, id) -> (RobotObs, stamp_s of that observation)
         self._robots: dict[tuple[int, int], tuple[RobotObs, float]] = {}
         self._ball: tuple[BallObs, float] | None = None
+
+    def configure(self, config: TrackerConfig) -> None:
+        """A runtime update of the settings; the tracked objects are kept.
+
+        Raises:
+            ValueError: config.validate() found problems (each names its field).
+        """
+        errors = config.validate()
+        if errors:
+            raise ValueError('; '.join(errors))
+        self._tolerance_m = config.position_tolerance_m
+        self._max_future_s = config.max_future_stamp_s
 
     @property
     def last_stamp_s(self) -> float | None:
         """Capture stamp of the newest accepted frame (s), None before the first."""
         return self._last_stamp_s
 
-    def update(self, frame: FrameObs) -> UpdateResult:
-        """Take in one frame; returns the world after it, or world=None if it was rejected."""
+    def update(self, frame: FrameObs, now_s: float) -> UpdateResult:
+        """Take in one frame; returns the world after it, or world=None if it was rejected.
+
+        Args:
+            frame: as received.
+            now_s: the receiver's time on the capture stamps' clock (the wall clock, s).
+        """
         if not math.isfinite(frame.stamp_s):
             return UpdateResult(None, (f'header.stamp={frame.stamp_s} is not finite',), ())
+        if frame.stamp_s - now_s > self._max_future_s:
+            return UpdateResult(None, (
+                f'header.stamp={frame.stamp_s:.3f} s is {frame.stamp_s - now_s:.3f} s ahead of '
+                f'the receiver clock ({now_s:.3f} s; max_future_stamp_s={self._max_future_s} s): '
+                f'frame {frame.frame_number} ignored',), ())
         if self._last_stamp_s is not None and frame.stamp_s < self._last_stamp_s:
             return UpdateResult(None, (
                 f'header.stamp={frame.stamp_s:.3f} s is older than the last frame '
