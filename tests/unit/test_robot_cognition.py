@@ -150,11 +150,13 @@ def test_sequence_gate_rejects_stale_and_duplicates_then_adopts_a_restart():
     gate.accept(10)
     assert 'duplicate' in gate.check(10)
     assert 'stale' in gate.check(4)
-    gate.reject()
-    gate.reject()
-    assert gate.check(1) is None                 # third stale in a row: a restarted PC
-    gate.accept(1)
-    assert gate.check(2) is None
+    gate.reject(4)
+    for sequence in (0, 1):                      # a restarted PC counts again from 0
+        assert 'stale' in gate.check(sequence)
+        gate.reject(sequence)
+    assert gate.check(2) is None                 # third counting up in a row: adopted
+    gate.accept(2)
+    assert gate.check(3) is None
 
 
 def test_align_tally_counts_aligns_and_the_ones_toward_the_same_cell():
@@ -206,3 +208,113 @@ def test_obstacle_prediction_blocks_the_path_of_a_moving_robot_only():
     jumped = grids(0.5, 0.5)                                   # 12.5 m/s: moved by hand
     beyond = _cell(0.85, 0.4)
     assert jumped[_cell(0.5, 0.4)[1], _cell(0.5, 0.4)[0]] and not jumped[beyond[1], beyond[0]]
+
+
+# --- hostile sequence numbers (RfPacket.sequence is a uint32) -----------------------------------
+
+def test_sequence_gate_refuses_a_far_jump_and_takes_the_genuine_next_packet():
+    gate = SequenceGate(restart_after_rejects=25, max_sequence_jump=250)
+    gate.accept(1000)
+    for hostile in (2**32 - 1, 2**32 - 1, 1000 + 251, 1000 + 2**31):
+        problem = gate.check(hostile)
+        assert problem and f'sequence {hostile}' in problem
+        gate.reject(hostile)
+    assert 'stale' in gate.check(2**32 - 1)       # 1001 behind 1000 modulo 2**32
+    assert 'max_sequence_jump 250' in gate.check(1251)
+    assert gate.check(1001) is None               # the genuine sender's next packet
+    gate.accept(1001)
+    assert gate.check(1001 + 250) is None         # 249 lost packets are still a gap
+
+
+def test_sequence_gate_counts_across_the_uint32_wrap_around():
+    gate = SequenceGate(restart_after_rejects=25)
+    gate.accept(2**32 - 2)
+    for sequence in (2**32 - 1, 0, 1, 3):         # 2 lost
+        assert gate.check(sequence) is None, sequence
+        gate.accept(sequence)
+    assert 'stale' in gate.check(2**32 - 1)
+    assert 'not a uint32' in gate.check(2**32) and 'not a uint32' in gate.check(-1)
+
+
+def test_sequence_gate_adopts_a_restart_but_never_a_repeated_or_random_number():
+    gate = SequenceGate(restart_after_rejects=25)
+    gate.accept(3_000_000_000)                    # a long run: a restart to 0 looks far ahead
+    for _ in range(100):                          # the same hostile number again and again
+        assert gate.check(2**32 - 1) is not None
+        gate.reject(2**32 - 1)
+    for index in range(100):                      # numbers that do not count up
+        hostile = (index * 2_654_435_761) % 2**32
+        assert gate.check(hostile) is not None
+        gate.reject(hostile)
+    for sequence in range(24):                    # the restarted PC, counting from 0
+        assert gate.check(sequence) is not None
+        gate.reject(sequence)
+    assert gate.check(24) is None                 # the 25th counting up in a row
+    gate.accept(24)
+    assert gate.last == 24 and gate.check(25) is None
+
+
+def test_max_sequence_jump_is_checked():
+    assert CheckConfig(max_sequence_jump=0).validate()[0].startswith('max_sequence_jump 0')
+    assert CheckConfig(max_sequence_jump=2**31).validate()
+    assert CheckConfig().validate() == []
+
+
+# --- a ball flagged invalid is not used ---------------------------------------------------------
+
+def with_ball(packet, x_m, y_m, valid):
+    return Packet(packet.sequence, packet.stamp_ns, packet.frame_age_s, packet.robots,
+                  BallReport(x_m, y_m, valid), packet.commands)
+
+
+def same_decision(a, b):
+    return (a.mode == b.mode and a.schema == b.schema and a.kick_case == b.kick_case
+            and a.goal_cell == b.goal_cell and a.next_cell == b.next_cell
+            and (a.obstacles == b.obstacles).all())
+
+
+KICK = CommandReport(ROBOT_ID, CommandKind.KICK, 1.37, 0.0)
+
+
+def test_an_invalid_ball_at_inf_is_checked_only_if_valid():
+    hostile = with_ball(make_packet(command=KICK), math.inf, 123456.0, False)
+    assert packet_checks.packet_problems(hostile, CHECKS) == []
+    valid = with_ball(hostile, math.inf, 123456.0, True)
+    assert 'ball position (inf, 123456.0) is not finite' in packet_checks.packet_problems(
+        valid, CHECKS)
+    off = with_ball(hostile, 0.2, 123456.0, True)
+    assert 'ball position' in packet_checks.packet_problems(off, CHECKS)[0]
+
+
+@pytest.mark.parametrize('role, robot_id, command', [
+    ('field', ROBOT_ID, KICK),
+    ('field', ROBOT_ID, CommandReport(ROBOT_ID, CommandKind.KICKOFF, 0.5, 0.0)),
+    ('goalkeeper', 0, CommandReport(0, CommandKind.GOTO, 1, 7)),
+])
+def test_an_invalid_ball_at_inf_is_played_like_a_ball_never_seen(role, robot_id, command):
+    """Before any valid ball: as the PC's packet for a ball it never saw (centre, invalid)."""
+    def brain():
+        return Cognition(CognitionConfig(robot_id=robot_id, role=role), PathIntegrator())
+    me = (-1.27, 0.0, 0.0) if role == 'goalkeeper' else (-0.5, 0.2, 0.0)
+    packet = Packet(1, 10**9, 0.1, (RobotReport(0, robot_id, *me, True),),
+                    BallReport(0.0, 0.0, False), (command,))
+    never_seen = brain().step(packet, 10**9, False)
+    hostile = brain().step(with_ball(packet, math.inf, 123456.0, False), 10**9, False)
+    assert same_decision(hostile, never_seen)
+    assert not never_seen.obstacles[field.world_to_cell(0.0, 0.0).row,
+                                    field.world_to_cell(0.0, 0.0).col]
+
+
+def test_an_invalid_ball_after_a_valid_one_is_the_ball_where_it_was_last_seen():
+    seen, hostile = make_cognition(), make_cognition()
+    first = make_packet(command=KICK, ball=(0.5, 0.3))
+    for brain in (seen, hostile):
+        brain.step(first, 10**9, False)
+    stamp_ns = 1_040_000_000
+    later = Packet(2, stamp_ns, 0.12, first.robots, BallReport(0.5, 0.3, False), ())
+    expected = seen.step(later, stamp_ns, False)
+    got = hostile.step(with_ball(later, math.inf, 123456.0, False), stamp_ns, False)
+    assert got.mode == cognition.MODE_KICK and same_decision(got, expected)
+    for x_m, y_m in ((math.nan, math.nan), (-math.inf, 0.0), (123456.0, -123456.0)):
+        again = hostile.step(with_ball(later, x_m, y_m, False), stamp_ns, False)
+        assert same_decision(again, expected)

@@ -88,6 +88,45 @@ def test_a_stale_or_duplicate_sequence_is_refused():
     assert core.on_packet(make_packet(sequence=6), T0_NS + 120 * MS_NS).accepted
 
 
+def test_two_packets_numbered_2_to_the_32_minus_1_do_not_take_over_the_gate():
+    core = make_core()
+    for sequence in range(10, 15):
+        assert core.on_packet(make_packet(sequence=sequence),
+                              T0_NS + sequence * 40 * MS_NS).accepted
+    for index in range(2):
+        hostile = core.on_packet(make_packet(sequence=2**32 - 1), T0_NS + (15 + index) * MS_NS)
+        assert not hostile.accepted and 'sequence 4294967295' in hostile.problem
+    genuine = core.on_packet(make_packet(sequence=15), T0_NS + 15 * 40 * MS_NS)
+    assert genuine.accepted and genuine.decision.mode == cognition.MODE_NAVIGATE
+
+
+def test_the_sequence_wraps_around_2_to_the_32():
+    core = make_core()
+    for index, sequence in enumerate((2**32 - 2, 2**32 - 1, 0, 1)):
+        assert core.on_packet(make_packet(sequence=sequence), T0_NS + index * 40 * MS_NS).accepted
+
+
+def test_an_invalid_ball_at_inf_is_accepted_and_played_as_unseen():
+    core, reference = make_core(), make_core()
+    kick = CommandReport(ROBOT_ID, CommandKind.KICK, 1.37, 0.0)
+    good = make_packet(sequence=1, ball=(0.5, 0.3), command=kick)
+    for robot in (core, reference):
+        robot.on_packet(good, T0_NS)
+    unseen = dataclasses.replace(make_packet(sequence=2, stamp_ns=T0_NS + 40 * MS_NS,
+                                             command=kick), ball=BallReport(0.5, 0.3, False))
+    hostile = dataclasses.replace(unseen, ball=BallReport(math.inf, 123456.0, False))
+    expected = reference.on_packet(unseen, T0_NS + 40 * MS_NS)
+    outcome = core.on_packet(hostile, T0_NS + 40 * MS_NS)
+    assert outcome.accepted and outcome.decision.mode == cognition.MODE_KICK
+    assert outcome.schema == expected.schema
+    assert outcome.decision.goal_cell == expected.decision.goal_cell
+    assert outcome.decision.kick_case == expected.decision.kick_case
+    refused = core.on_packet(dataclasses.replace(hostile, sequence=3,
+                                                 ball=BallReport(math.inf, 123456.0, True)),
+                             T0_NS + 80 * MS_NS)
+    assert not refused.accepted and 'ball position (inf, 123456.0)' in refused.problem
+
+
 def test_a_malformed_packet_is_counted_as_received_and_rejected():
     core = make_core()
     outcome = core.on_malformed('malformed packet: bad value')

@@ -10,6 +10,12 @@ Commands: HALT -> Halt; GOTO (col, row) -> navigation to that cell; KICK (x, y) 
 direction. A goalkeeper runs its own rule (goalkeeper.py) for GOTO and KICK, and obeys HALT and
 KICKOFF like a field robot. A packet without a command for us keeps the previous command.
 Modes are the numbers of roboroos_msgs/RobotStatus MODE_*.
+
+The ball played is the last valid one reported (packet_checks passed it: finite, on the table or
+in a goal). The coordinates of a ball flagged invalid (not seen in that frame) are never used,
+whatever they hold: the ball is then where it was last seen, moving at the last velocity
+estimate, and is no obstacle; before any valid report it is at the field centre, where the PC
+puts a ball it never saw (rf_link.PacketAssembler in src/roboroos_maps).
 """
 import math
 from dataclasses import dataclass
@@ -81,6 +87,7 @@ class Cognition:
         self._integrator = integrator
         self._command = None
         self._ball_velocity = kicking.BallVelocity()
+        self._ball_xy = (0.0, 0.0)            # the last valid ball (m); see the module docstring
         self._last_pose: Pose | None = None
         self._last_capture_ns = 0
         self._robot_velocity: dict[tuple[int, int], kicking.BallVelocity] = {}
@@ -115,11 +122,12 @@ class Cognition:
         if capture_ns is None:
             capture_ns = packet.capture_ns(now_ns)
         pose = self._own_pose(packet, capture_ns)
-        ball = (packet.ball.x_m, packet.ball.y_m)
         if packet.ball.valid:
-            velocity = self._ball_velocity.update(ball[0], ball[1], capture_ns)
+            self._ball_xy = (packet.ball.x_m, packet.ball.y_m)
+            velocity = self._ball_velocity.update(*self._ball_xy, capture_ns)
         else:
             velocity = (self._ball_velocity.vx_mps, self._ball_velocity.vy_mps)
+        ball = self._ball_xy
         command = packet.command_for(config.robot_id)
         if command is not None:
             self._command = command
@@ -149,7 +157,8 @@ class Cognition:
 
     def _own_pose(self, packet: Packet, capture_ns: int) -> Pose:
         report = packet.robot(Team.OURS, self.config.robot_id)
-        if report is not None and math.isfinite(report.x_m) and math.isfinite(report.heading_rad):
+        if report is not None and all(math.isfinite(v) for v in (report.x_m, report.y_m,
+                                                                  report.heading_rad)):
             vision = Pose(report.x_m, report.y_m, report.heading_rad)
             self._last_capture_ns = capture_ns
         elif self._last_pose is not None:

@@ -5,9 +5,16 @@ command per robot of ours. A packet with a NaN, an off-table pose, an unknown co
 sequence number that is not newer than the last accepted one is rejected whole; the robot keeps
 going on what it had. Each problem names the field it is about.
 
-Sequence numbers: a packet is stale (or a duplicate) when sequence <= the last accepted one. A PC
-that restarted starts again from a low number; after restart_after_rejects consecutive stale
-packets the gate accepts the new numbering (the alternative is a robot that never listens again).
+Sequence numbers (RfPacket.sequence, uint32: the PC counts modulo 2**32, rf_link.PacketAssembler)
+are compared as serial numbers: the forward distance d = (sequence - last accepted) mod 2**32.
+A packet is next when 1 <= d <= max_sequence_jump (lost packets leave gaps; 250 packets are 10 s
+at 25 Hz), so the count wrapping from 2**32 - 1 to 0 is just the next packet. d = 0 is a
+duplicate; a larger d is stale (behind) or a jump no sender makes, and a packet carrying it never
+becomes the last accepted one, so one hostile number cannot lock the real sender out. A PC that
+restarted counts again from 0: after restart_after_rejects rejected packets in a row that count
+up among themselves (each 1..max_sequence_jump past the one before) the gate adopts the new
+numbering (the alternative is a robot that never listens again); rejected numbers that do not
+count up (a repeated or random hostile sequence) never add up to an adoption.
 """
 import math
 from dataclasses import dataclass
@@ -18,6 +25,7 @@ from roboroos_common.vocabulary import CommandKind, Team
 from .validation import field_errors
 
 _TEAMS = frozenset(int(team) for team in Team)
+SEQUENCE_MODULUS = 1 << 32        # RfPacket.sequence is a uint32
 _COMMANDS = frozenset(int(kind) for kind in CommandKind)
 
 
@@ -90,12 +98,16 @@ class CheckConfig:
     pose_margin_m: float = 0.05        # vision may put a robot this far beyond the table edge
     max_frame_age_s: float = 1.0
     restart_after_rejects: int = 25
+    max_sequence_jump: int = 250       # packets: a sequence further ahead is refused (10 s, 25 Hz)
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('max_frame_age_s',),
                               non_negative=('pose_margin_m',))
         if self.restart_after_rejects < 1:
             errors.append(f'restart_after_rejects {self.restart_after_rejects} must be >= 1')
+        if not 1 <= self.max_sequence_jump < SEQUENCE_MODULUS // 2:
+            errors.append(f'max_sequence_jump {self.max_sequence_jump} packets must be in '
+                          f'1..{SEQUENCE_MODULUS // 2 - 1}')
         return errors
 
 
@@ -162,28 +174,52 @@ def packet_problems(packet: Packet, config: CheckConfig) -> list[str]:
 
 
 class SequenceGate:
-    """Accepts strictly increasing sequence numbers; adopts a new numbering after a restart."""
+    """Accepts the next sequence numbers (serial arithmetic modulo 2**32, within
+    max_sequence_jump); adopts a new numbering after a restart (see the module docstring)."""
 
-    def __init__(self, restart_after_rejects: int):
+    def __init__(self, restart_after_rejects: int,
+                 max_sequence_jump: int = CheckConfig.max_sequence_jump):
         self._restart_after = restart_after_rejects
+        self._max_jump = max_sequence_jump
         self.last: int | None = None
-        self._stale_in_a_row = 0
+        self._rejected_last: int | None = None    # the newest rejected sequence ...
+        self._rejected_run = 0                    # ... and how many rejected ones counted up to it
+
+    def _follows(self, sequence: int, previous: int) -> bool:
+        return 1 <= (sequence - previous) % SEQUENCE_MODULUS <= self._max_jump
+
+    def _run_with(self, sequence: int) -> int:
+        """Length of the counting-up run of rejected packets if sequence were rejected now."""
+        if self._rejected_last is not None and self._follows(sequence, self._rejected_last):
+            return self._rejected_run + 1
+        return 1
 
     def check(self, sequence: int) -> str | None:
         """None if the sequence is acceptable (does not record it), else the problem."""
-        if self.last is None or sequence > self.last:
+        if not 0 <= sequence < SEQUENCE_MODULUS:
+            return f'sequence {sequence} is not a uint32'
+        if self.last is None or self._follows(sequence, self.last):
             return None
-        if self._stale_in_a_row + 1 >= self._restart_after:
+        if self._run_with(sequence) >= self._restart_after:
             return None
-        kind = 'a duplicate' if sequence == self.last else 'stale'
-        return f'sequence {sequence} is {kind} (last accepted {self.last})'
+        ahead = (sequence - self.last) % SEQUENCE_MODULUS
+        if ahead == 0:
+            return f'sequence {sequence} is a duplicate (last accepted {self.last})'
+        if ahead >= SEQUENCE_MODULUS // 2:
+            return f'sequence {sequence} is stale (last accepted {self.last})'
+        return (f'sequence {sequence} is {ahead} packets ahead of the last accepted {self.last} '
+                f'(more than max_sequence_jump {self._max_jump})')
 
     def accept(self, sequence: int) -> None:
         self.last = sequence
-        self._stale_in_a_row = 0
+        self._rejected_last = None
+        self._rejected_run = 0
 
-    def reject(self) -> None:
-        self._stale_in_a_row += 1
+    def reject(self, sequence: int) -> None:
+        """The packet with this sequence was refused by check()."""
+        if 0 <= sequence < SEQUENCE_MODULUS:
+            self._rejected_run = self._run_with(sequence)
+            self._rejected_last = sequence
 
 
 class LinkWatchdog:

@@ -128,7 +128,8 @@ class RobotCore:
         self._config = config
         self.integrator = PathIntegrator(config.history_s, config.path_integration)
         self._cognition = cognition.Cognition(config.cognition, self.integrator)
-        self._gate = packet_checks.SequenceGate(config.checks.restart_after_rejects)
+        self._gate = packet_checks.SequenceGate(config.checks.restart_after_rejects,
+                                                config.checks.max_sequence_jump)
         # the four-wheel goalkeeper is skid-steered: its wheels overstate its turns (1.21x in the
         # simulator), so its estimator fits the encoder heading's scale too (docs/robot.md)
         self._ages = frame_age.FrameAgeSource(
@@ -190,7 +191,7 @@ class RobotCore:
         config = self._config
         problem = self._gate.check(packet.sequence)
         if problem:
-            self._gate.reject()
+            self._gate.reject(packet.sequence)
             return self._refuse(problem)
         problems = packet_checks.packet_problems(packet, config.checks)
         if problems:
