@@ -6,8 +6,11 @@ Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five 
 separate processes on one ROS domain (localhost-only discovery), waits until every node is up
 (exit code 2 if the graph never comes up), prints the match clock and score as it goes and a
 warning line when a robot misses its loop rates, restarts any node that dies, and ends at full
-time, on Ctrl-C or SIGTERM with no process left behind. The output folder gets match.mcap,
-summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
+time, on Ctrl-C or SIGTERM with no process left behind. If the recording stops (the monitor
+thread died or the recorder failed: no clock, no score, a truncated MCAP) the match ends at once
+with exit code 1. A failed match's reason is logged and heads summary.md. The output folder
+gets match.mcap, summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif,
+processes.json and logs/.
 """
 import argparse
 import logging
@@ -106,53 +109,66 @@ def main(argv=None) -> int:
     recorder = McapRecorder(out_dir / 'match.mcap')
     monitor = None
     code = 0
+    failure = None
     try:
         supervisor.start_all()
         monitor = MonitorThread(domain_id, recorder, robot_count, settings.record_images,
                                 settings.video_rate_hz)
-        if not _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s):
+        failure = _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s)
+        if failure is not None:
             code = 2
         else:
-            _play(monitor, supervisor, wall_limit_s)
+            failure = _play(monitor, supervisor, wall_limit_s)
     except (KeyboardInterrupt, _Stop):
         LOG.info('stopping on request')
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        if failure is None and monitor is not None and monitor.failure is not None:
+            failure = f'recording stopped: {monitor.failure}'
         cpu = supervisor.stop_all()
-        frames = monitor.node.video_frames if monitor else []
-        camera_images = monitor.node.camera_images_seen if monitor else 0
+        frames = monitor.node.recording.video_frames if monitor else []
+        camera_images = monitor.node.recording.camera_images_seen if monitor else 0
         if monitor:
             monitor.close()
         recorder.close()
+    if failure is not None:
+        code = code or 1
+        LOG.error('match failed: %s', failure)
     summary = write_report(out_dir, recorder.path, robot_count, cpu, supervisor.restarts(),
                            supervisor.events, frames, settings.video_rate_hz, camera_images,
                            f'roboroos match, seed {settings.seed}, opponents '
-                           f'{config.param("opponents", "strategy")}')
+                           f'{config.param("opponents", "strategy")}', failure)
     print(format_table(summary))
     LOG.info('report in %s', out_dir)
     return code
 
 
-def _wait_for_graph(monitor, supervisor, specs, timeout_s: float) -> bool:
+def _wait_for_graph(monitor, supervisor, specs, timeout_s: float) -> str | None:
+    """None once every node is up; otherwise why the match cannot start."""
     expected = {s.fully_qualified_name for s in specs}
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         supervisor.poll()
+        if monitor.failure is not None:
+            return f'recording stopped during start-up: {monitor.failure}'
         missing = expected - monitor.node_names()
         if not missing:
             LOG.info('all %d nodes are up', len(expected))
-            return True
+            return None
         time.sleep(0.5)
-    LOG.error('graph did not come up in %.0f s; missing nodes: %s', timeout_s,
-              ', '.join(sorted(missing)))
-    return False
+    return (f'graph did not come up in {timeout_s:.0f} s; missing nodes: '
+            + ', '.join(sorted(missing)))
 
 
-def _play(monitor, supervisor, wall_limit_s: float) -> None:
+def _play(monitor, supervisor, wall_limit_s: float) -> str | None:
+    """Supervise until full time or the wall-clock limit; a reason if the match cannot go on
+    (the monitor stopped recording: no clock, no score, a truncated MCAP)."""
     started = time.monotonic()
     next_progress = started
     while time.monotonic() - started < wall_limit_s:
         supervisor.poll()
+        if monitor.failure is not None:
+            return f'recording stopped: {monitor.failure}'
         view = monitor.node.snapshot()
         now = time.monotonic()
         if now >= next_progress:
@@ -160,9 +176,10 @@ def _play(monitor, supervisor, wall_limit_s: float) -> None:
             _print_progress(now - started, view)
         if view.referee is not None and view.referee.stage == Stage.FULL_TIME:
             LOG.info('full time')
-            return
+            return None
         time.sleep(0.2)
     LOG.warning('wall-clock limit of %.0f s reached before full time', wall_limit_s)
+    return None
 
 
 def stage_name(stage: int) -> str:

@@ -2,14 +2,18 @@
 
 It subscribes to what a person watching the match wants to know (referee state, robot status),
 records the main topics to MCAP as raw CDR, and keeps decimated camera frames with the latest vision
-tracks and commands drawn over them for the match video. It never subscribes to anything on behalf
-of the team's nodes.
+tracks and commands drawn over them for the match video (video.py). It never subscribes to anything
+on behalf of the team's nodes. MatchRecording does the work on each message without the node: a
+message it cannot handle (anyone can publish on the graph) is dropped and logged with its topic,
+and recording goes on; a failing recorder, or a monitor thread that dies anyway, is reported by
+MonitorThread.failure, and match.py ends the match on it with a non-zero exit.
 """
+import logging
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import cv2
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -20,14 +24,14 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Image
 
+from roboroos_bringup import video
 from roboroos_bringup.match_config import GRID_ROBOT_ID
 from roboroos_bringup.recorder import McapRecorder, message_type_name
-from roboroos_common import field as geometry
 from roboroos_common import topics
 from roboroos_common.camera_model import CameraModel
+from roboroos_common.vocabulary import CommandKind, RobotPose, Team
 from roboroos_msgs.msg import (
     CommandList,
-    PlannerCommand,
     RefereeState,
     RfPacket,
     RobotStatus,
@@ -38,6 +42,7 @@ _RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 _LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 _MAX_VIDEO_FRAMES = 900
+_VIEWED = (RefereeState, RobotStatus, VisionFrame, CommandList, DiagnosticArray)
 
 
 def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[type, QoSProfile]]:
@@ -75,49 +80,81 @@ class MatchView:
     sim_real_time_factor: float | None = None
 
 
-class MatchMonitor(Node):
-    def __init__(self, recorder: McapRecorder, robot_count: int, record_images: bool,
-                 video_rate_hz: float, context=None):
-        super().__init__('match_monitor', context=context)
+class MatchRecording:
+    """What the monitor does with each message, without the node (tests drive it directly):
+    record it, keep the view up to date, keep decimated camera frames with the overlay.
+
+    A message whose handling raises is dropped and reported through on_error with its topic
+    (anyone can publish on the graph); recording goes on with the next one. Only a failing
+    recorder is fatal: failure says why, and the match ends (match.py).
+    """
+
+    def __init__(self, recorder: McapRecorder, video_rate_hz: float,
+                 on_error: Callable[[str], None]):
         self.view = MatchView()
         self.video_frames: list[np.ndarray] = []
         self.camera_images_seen = 0
+        self.dropped_messages = 0
+        self.failure: str | None = None
+        self._recorder = recorder
+        self._on_error = on_error
         self._video_period_s = 1.0 / video_rate_hz
         self._next_video_s = 0.0
-        self._recorder = recorder
         self._camera = CameraModel()
         self._lock = threading.Lock()
-        for topic, (msg_class, qos) in recorded_topics(robot_count, record_images).items():
-            recorder.add_topic(topic, message_type_name(msg_class))
-            self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
-                                     qos, raw=True)
-        # raw: only the frames kept for the video are worth turning into Python objects
-        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image,
-                                 QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE),
-                                 raw=True)
 
-    def _recording_callback(self, topic: str, msg_class: type):
-        def on_raw(data: bytes) -> None:
-            now_ns = time.time_ns()
+    def on_message(self, topic: str, msg_class: type, data: bytes, now_ns: int,
+                   now_s: float) -> None:
+        """Record one raw (CDR) message at wall time now_ns; update the view (monotonic now_s)."""
+        if self.failure is not None:
+            return
+        try:
             self._recorder.write(topic, data, now_ns, now_ns)
-            if msg_class in (RefereeState, RobotStatus, VisionFrame, CommandList,
-                             DiagnosticArray) and topic != topics.GROUND_TRUTH:
-                self._update_view(topic, deserialize_message(data, msg_class))
-        return on_raw
+        except Exception as error:  # noqa: BLE001 - no recording: the match must end, say why
+            self.failure = f'recorder failed on {topic}: {type(error).__name__}: {error}'
+            self._on_error(self.failure)
+            return
+        if msg_class in _VIEWED and topic != topics.GROUND_TRUTH:
+            self._guarded(topic, lambda: self._update_view(
+                deserialize_message(data, msg_class), now_s))
 
-    def _update_view(self, topic: str, msg) -> None:
+    def on_image(self, data: bytes, now_s: float) -> None:
+        """One raw camera Image (monotonic now_s): kept, overlay drawn, every video period."""
+        self.camera_images_seen += 1
+        if now_s < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
+            return
+        self._next_video_s = now_s + self._video_period_s
+        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(data))
+
+    def _guarded(self, topic: str, handle: Callable[[], None]) -> None:
+        try:
+            handle()
+        except Exception as error:  # noqa: BLE001 - one bad message must not stop the match
+            self.dropped_messages += 1
+            self._on_error(f'{topic}: message dropped ({self.dropped_messages} so far): '
+                           f'{type(error).__name__}: {error}')
+
+    def _keep_frame(self, data: bytes) -> None:
+        image = deserialize_message(data, Image)
+        if image.encoding != 'rgb8' or len(image.data) != image.height * image.width * 3:
+            return
+        frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()
+        robots, ball_xy_m, commands, text = overlay_inputs(self.snapshot())
+        self.video_frames.append(
+            video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text))
+
+    def _update_view(self, msg, now_s: float) -> None:
         with self._lock:
             if isinstance(msg, RefereeState):
                 self.view.referee = msg
             elif isinstance(msg, RobotStatus):
                 self.view.status[msg.robot_id] = msg
-                self.view.status_time[msg.robot_id] = time.monotonic()
+                self.view.status_time[msg.robot_id] = now_s
             elif isinstance(msg, VisionFrame):
                 self.view.vision = msg
-                now = time.monotonic()
                 arrivals = self.view.vision_arrivals
-                arrivals.append(now)
-                while arrivals and now - arrivals[0] > 2.0:
+                arrivals.append(now_s)
+                while arrivals and now_s - arrivals[0] > 2.0:
                     arrivals.pop(0)
             elif isinstance(msg, DiagnosticArray):
                 for status in msg.status:
@@ -133,67 +170,61 @@ class MatchMonitor(Node):
                              dict(self.view.status_time), self.view.vision, self.view.commands,
                              list(self.view.vision_arrivals), self.view.sim_real_time_factor)
 
+
+class MatchMonitor(Node):
+    """The node around a MatchRecording: one raw subscription per recorded topic, the camera."""
+
+    def __init__(self, recorder: McapRecorder, robot_count: int, record_images: bool,
+                 video_rate_hz: float, context=None):
+        super().__init__('match_monitor', context=context)
+        self.recording = MatchRecording(recorder, video_rate_hz, self._log_error)
+        for topic, (msg_class, qos) in recorded_topics(robot_count, record_images).items():
+            recorder.add_topic(topic, message_type_name(msg_class))
+            self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
+                                     qos, raw=True)
+        # raw: only the frames kept for the video are worth turning into Python objects
+        self.create_subscription(Image, topics.CAMERA_IMAGE, self._on_image,
+                                 QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE),
+                                 raw=True)
+
+    def _recording_callback(self, topic: str, msg_class: type):
+        def on_raw(data: bytes) -> None:
+            self.recording.on_message(topic, msg_class, data, time.time_ns(), time.monotonic())
+        return on_raw
+
     def _on_image(self, data: bytes) -> None:
-        self.camera_images_seen += 1
-        now = time.monotonic()
-        if now < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
-            return
-        self._next_video_s = now + self._video_period_s
-        image = deserialize_message(data, Image)
-        if image.encoding != 'rgb8' or len(image.data) != image.height * image.width * 3:
-            return
-        frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()
-        view = self.snapshot()
-        self.video_frames.append(self._draw_overlay(frame, view))
+        self.recording.on_image(data, time.monotonic())
 
-    def _draw_overlay(self, frame: np.ndarray, view: MatchView) -> np.ndarray:
-        scale = 2
-        frame = cv2.resize(frame, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    def _log_error(self, message: str) -> None:
+        self.get_logger().warning(message, throttle_duration_sec=1.0)
 
-        def pixel(x_m: float, y_m: float) -> tuple[int, int]:
-            u, v = self._camera.field_to_pixel(x_m, y_m)
-            return int(u * scale), int(v * scale)
+    def snapshot(self) -> MatchView:
+        return self.recording.snapshot()
 
-        if view.vision is not None:
-            for robot in view.vision.robots:
-                if not robot.valid:
-                    continue
-                colour = (255, 255, 255) if robot.team == robot.TEAM_OURS else (255, 255, 0)
-                centre = pixel(robot.x, robot.y)
-                cv2.circle(frame, centre, 16, colour, 1, cv2.LINE_AA)
-                tip = pixel(robot.x + 0.09 * np.cos(robot.heading),
-                            robot.y + 0.09 * np.sin(robot.heading))
-                cv2.line(frame, centre, tip, colour, 1, cv2.LINE_AA)
-                label = f'{robot.id}' if robot.team == robot.TEAM_OURS else f't{robot.id}'
-                cv2.putText(frame, label, (centre[0] + 12, centre[1] - 12),
-                            cv2.FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv2.LINE_AA)
-            if view.vision.ball.valid:
-                cv2.circle(frame, pixel(view.vision.ball.x, view.vision.ball.y), 8,
-                           (255, 60, 0), 1, cv2.LINE_AA)
-        if view.commands is not None and view.vision is not None:
-            ours = {r.id: r for r in view.vision.robots if r.team == r.TEAM_OURS and r.valid}
-            for command in view.commands.commands:
-                robot = ours.get(command.robot_id)
-                if robot is None:
-                    continue
-                if command.command == PlannerCommand.GOTO:
-                    try:
-                        target = geometry.cell_centre(geometry.Cell(int(command.x),
-                                                                    int(command.y)))
-                    except geometry.OutsideField:
-                        continue
-                    cv2.line(frame, pixel(robot.x, robot.y), pixel(*target), (200, 200, 200),
-                             1, cv2.LINE_AA)
-                elif command.command == PlannerCommand.KICK:
-                    cv2.arrowedLine(frame, pixel(robot.x, robot.y), pixel(command.x, command.y),
-                                    (255, 0, 255), 1, cv2.LINE_AA, tipLength=0.05)
-        referee = view.referee
-        if referee is not None:
-            text = (f'half {referee.half}  {referee.time_left.sec:3d} s  '
-                    f'ours {referee.score_ours} : {referee.score_theirs} theirs')
-            cv2.putText(frame, text, (8, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255),
-                        1, cv2.LINE_AA)
-        return frame
+
+def overlay_inputs(view: MatchView) -> tuple[list[RobotPose], tuple[float, float] | None,
+                                             list[video.OverlayCommand], str | None]:
+    """What video.draw_overlay draws, from the messages in the view (valid tracks only)."""
+    robots, ball_xy_m, commands, text = [], None, [], None
+    if view.vision is not None:
+        robots = [RobotPose(Team.OURS if r.team == r.TEAM_OURS else Team.THEIRS, int(r.id),
+                            float(r.x), float(r.y), float(r.heading))
+                  for r in view.vision.robots if r.valid]
+        if view.vision.ball.valid:
+            ball_xy_m = (float(view.vision.ball.x), float(view.vision.ball.y))
+    if view.commands is not None:
+        for command in view.commands.commands:
+            try:
+                kind = CommandKind(command.command)
+            except ValueError:
+                continue                      # no command we draw
+            commands.append(video.OverlayCommand(int(command.robot_id), kind,
+                                                 float(command.x), float(command.y)))
+    referee = view.referee
+    if referee is not None:
+        text = (f'half {referee.half}  {referee.time_left.sec:3d} s  '
+                f'ours {referee.score_ours} : {referee.score_theirs} theirs')
+    return robots, ball_xy_m, commands, text
 
 
 class MonitorThread:
@@ -213,6 +244,7 @@ class MonitorThread:
         self.node = MatchMonitor(recorder, robot_count, record_images, video_rate_hz,
                                  context=self.context)
         self.executor.add_node(self.node)
+        self._died: str | None = None
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
 
@@ -220,9 +252,22 @@ class MonitorThread:
         while self.context.ok():
             try:
                 self.executor.spin_once(timeout_sec=0.1)
-            except Exception:
+            except Exception as error:  # noqa: BLE001 - say why the recording stopped
                 if self.context.ok():
-                    raise
+                    self._died = f'monitor thread died: {type(error).__name__}: {error}'
+                    logging.getLogger('roboroos.match').error(self._died, exc_info=True)
+                return
+
+    @property
+    def failure(self) -> str | None:
+        """Why recording stopped before close() (the thread died, the recorder failed), or None."""
+        if self._died is not None:
+            return self._died
+        if self.node.recording.failure is not None:
+            return self.node.recording.failure
+        if not self._thread.is_alive() and self.context.ok():
+            return 'monitor thread ended'
+        return None
 
     def node_names(self) -> set[str]:
         return {ns.rstrip('/') + '/' + name

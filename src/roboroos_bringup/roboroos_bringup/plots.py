@@ -1,5 +1,9 @@
 """Match plots from the recording: trails over the field (paper Figures 5 and 6) and one robot's
 flood-fill grid (paper Figure 4). Field frame, metres.
+
+The recording holds whatever was published on the graph: trail points that are not finite or lie
+more than OFF_TABLE_M off the table, and grids whose data does not fill their size, are left out
+instead of raising or overflowing.
 """
 from collections import defaultdict
 from pathlib import Path
@@ -40,6 +44,12 @@ def _draw_field(axes) -> None:
 
 _OUR_COLOURS = ('tab:blue', 'tab:green', 'tab:red', 'tab:purple', 'tab:cyan')
 _PLACEMENT_JUMP_M = 0.15   # farther than anything moves between two ground-truth samples
+OFF_TABLE_M = 1.0          # trail points farther off the table are no place in the plot
+
+
+def _near_table(x_m: float, y_m: float) -> bool:
+    return (abs(x_m) <= geometry.FIELD_LENGTH_M / 2 + OFF_TABLE_M
+            and abs(y_m) <= geometry.FIELD_WIDTH_M / 2 + OFF_TABLE_M)   # False for nan too
 
 
 def _continuous_segments(points: np.ndarray) -> list[np.ndarray]:
@@ -56,8 +66,10 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
     trails = defaultdict(list)
     for frame in truth:
         for robot in frame.robots:
-            trails[(robot.team, robot.id)].append((robot.x, robot.y))
-        trails['ball'].append((frame.ball.x, frame.ball.y))
+            if _near_table(robot.x, robot.y):
+                trails[(robot.team, robot.id)].append((robot.x, robot.y))
+        if _near_table(frame.ball.x, frame.ball.y):
+            trails['ball'].append((frame.ball.x, frame.ball.y))
     figure, axes = plt.subplots(figsize=(10, 6))
     _draw_field(axes)
     for key, points in sorted(trails.items(), key=str):
@@ -81,7 +93,9 @@ def plot_trails(recording: dict, path: Path, title: str) -> None:
 def plot_flood_fill(recording: dict, path: Path, robot_id: int = GRID_ROBOT_ID) -> bool:
     """Contour of one robot's flood-fill grid half way through the match (paper Figure 4)."""
     grids = [m for _, m in recording.get(
-        f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_GRID}', [])]
+        f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_GRID}', [])
+        if m.info.width > 0 and m.info.height > 0
+        and len(m.data) == m.info.width * m.info.height]
     if not grids:
         return False
     grid = grids[len(grids) // 2]

@@ -2,6 +2,9 @@
 
 Decoded messages are plain objects with the fields of their type but without its constants, so
 code reading them compares fields with roboroos_common.vocabulary (values equal the constants).
+The monitor records raw CDR as it arrives, and anyone can publish on the graph: a message that
+does not decode as its topic's type is left out instead of ending the read, and with it the
+match report.
 """
 from collections import defaultdict
 from pathlib import Path
@@ -13,9 +16,14 @@ from mcap_ros2.decoder import DecoderFactory
 def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
     """topic -> [(log time ns, decoded message)] in recording order."""
     by_topic = defaultdict(list)
+    factory = DecoderFactory()
     with open(path, 'rb') as stream:
-        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
-        for _, channel, message, decoded in reader.iter_decoded_messages():
+        reader = make_reader(stream)
+        for schema, channel, message in reader.iter_messages():
+            decoder = factory.decoder_for(channel.message_encoding, schema)
+            try:
+                decoded = decoder(message.data)
+            except Exception:  # noqa: BLE001 - struct.error, IndexError, UnicodeDecodeError...
+                continue
             by_topic[channel.topic].append((message.log_time, decoded))
     return by_topic
-

@@ -16,8 +16,12 @@ from roboroos_bringup.video import write_video
 
 def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dict,
                  restarts: dict, events: list, frames: list, video_rate_hz: float,
-                 camera_images: int, title: str) -> MatchSummary:
-    """Write summary.json/md, score.txt, trails.png, flood_fill.png and camera.gif to out_dir."""
+                 camera_images: int, title: str, failure: str | None = None) -> MatchSummary:
+    """Write summary.json/md, score.txt, trails.png, flood_fill.png and camera.gif to out_dir.
+
+    failure: why the match failed (match.py exits non-zero), None for a match that ran; it
+    heads summary.md and is summary.json's "failure".
+    """
     recording = read_recording(recording_path)
     summary = summarise(recording, robot_count)
     summary.camera_images = camera_images
@@ -27,8 +31,10 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     summary.total_cpu_percent = float(sum(cpu.values()))
     summary.restarts = {k: v for k, v in restarts.items() if v}
     summary.supervisor_events = events
-    (out_dir / 'summary.json').write_text(json.dumps(asdict(summary), indent=2))
-    (out_dir / 'summary.md').write_text(f'# {title}\n\n' + format_table(summary))
+    (out_dir / 'summary.json').write_text(json.dumps(asdict(summary) | {'failure': failure},
+                                                     indent=2))
+    failed = '' if failure is None else f'**Match failed:** {failure}\n\n'
+    (out_dir / 'summary.md').write_text(f'# {title}\n\n{failed}' + format_table(summary))
     (out_dir / 'score.txt').write_text(f'{summary.score_ours} {summary.score_theirs}\n')
     plot_trails(recording, out_dir / 'trails.png', title)
     plot_flood_fill(recording, out_dir / 'flood_fill.png')
