@@ -72,9 +72,10 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
             state = RefereeState(stage=RefereeState.STAGE_PLAY, half=1)
             state.header.stamp = time_msg_s(time.time())
             referee.publish(state)
-            # Every 10th frame is bad: NaN, a missing half, or an out-of-order stamp.
+            # Every 10th frame is bad: NaN, a missing half, or a stamp 1 s out of order or far
+            # in the future (2038, a frame that once stopped every later one).
             poison = {3: 'nan', 6: 'missing'}.get(index % 10, '')
-            stamp_s = time.time() - (1.0 if index % 10 == 9 else 0.0)
+            stamp_s = {9: time.time() - 1.0, 19: 2147483651.0}.get(index % 20, time.time())
             if index % 10 != 9:
                 captures[index] = stamp_s
             frames.publish(make_frame(index, stamp_s, poison))

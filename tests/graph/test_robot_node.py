@@ -73,6 +73,8 @@ def test_status_grid_rejections_and_no_link(graph):
         goal = field.world_to_cell(0.5, 0.0)
         stop = threading.Event()
         bad = threading.Event()
+        hostile = threading.Event()
+        hostile_sent = threading.Event()
 
         def feed():
             sequence = 0
@@ -82,6 +84,14 @@ def test_status_grid_rejections_and_no_link(graph):
                                      (1.0, 0.5), goto(goal))
                 if bad.is_set():
                     packet.robots[1].x = math.nan
+                if hostile.is_set() and not hostile_sent.is_set():
+                    for _ in range(2):      # a far jump: refused, never the gate's last
+                        publisher.publish(make_packet(2**32 - 1, packet.header.stamp, robots,
+                                                      (1.0, 0.5), goto(goal)))
+                        time.sleep(0.015)   # the node keeps the last packet only (system QoS)
+                    # the genuine next packet, its ball flagged invalid at (inf, 123456)
+                    packet.ball = BallObservation(x=math.inf, y=123456.0, valid=False)
+                    hostile_sent.set()
                 publisher.publish(packet)
                 time.sleep(0.04)
 
@@ -102,6 +112,15 @@ def test_status_grid_rejections_and_no_link(graph):
             assert grid.data[parked.row * field.GRID_COLS + parked.col] == 100
             assert grid.data[goal.row * field.GRID_COLS + goal.col] == 0
             assert read_pwm(block).write_time_ns > 0           # the 1 kHz loop drives it
+            hostile.set()
+            assert hostile_sent.wait(timeout=5.0)
+            before = graph.collect(f'/robot_{ROBOT_ID}/status', RobotStatus, timeout_s=10.0,
+                                   until=lambda m: m.packets_rejected >= 2)[-1]
+            after = graph.collect(f'/robot_{ROBOT_ID}/status', RobotStatus, timeout_s=10.0,
+                                  until=lambda m: m.packets_received
+                                  >= before.packets_received + 10)[-1]
+            assert after.packets_rejected == 2                  # the genuine ones all accepted
+            assert after.mode == RobotStatus.MODE_NAVIGATE
             bad.set()
             rejected = graph.collect(f'/robot_{ROBOT_ID}/status', RobotStatus, timeout_s=10.0,
                                      until=lambda m: m.packets_rejected >= 5)
