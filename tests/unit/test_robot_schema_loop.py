@@ -128,14 +128,17 @@ class MotorHardware(FakeHardware):
                                     now_ns)
 
 
-def run_with_frozen_encoders(freeze_ms, thaw_ms, end_ms, timeout_s=0.05):
+TIMEOUT_MS = round(servo.ServoConfig().encoder_timeout_s * 1000)
+
+
+def run_with_frozen_encoders(freeze_ms, thaw_ms, end_ms):
     """A 1 m/s Traverse over 1 kHz ticks; the sample clock stands still in [freeze, thaw) ms.
 
     Returns the loop and [(tick ms, left, right, stale)] per tick.
     """
     hardware = MotorHardware()
     loop = SchemaLoop(lambda: hardware, schemas.SchemaRunner(schemas.RunnerLimits()),
-                      servo.ServoConfig(encoder_timeout_s=timeout_s), PathIntegrator())
+                      servo.ServoConfig(), PathIntegrator())
     loop.slot.put(schemas.traverse(10.0, 1.0, 2.0))
     trace = []
     for ms in range(1, end_ms):
@@ -155,13 +158,13 @@ def test_stale_encoders_stop_the_wheels_within_the_timeout():
     assert driving[-1][0] > 0.1                              # cruising before the stop
     frozen = [(ms, left, right, stale) for ms, left, right, stale in trace
               if 500 <= ms < 3500]
-    # zero duty from 50 ms (the timeout) after the last fresh sample until the next one
+    # zero duty from the timeout after the last fresh sample (at 499 ms) until the next one
     assert all(left == 0.0 and right == 0.0 and stale
-               for ms, left, right, stale in frozen if ms > 499 + 50)
-    assert all(not stale for ms, _, _, stale in frozen if ms <= 499 + 50)
+               for ms, left, right, stale in frozen if ms > 499 + TIMEOUT_MS)
+    assert all(not stale for ms, _, _, stale in frozen if ms <= 499 + TIMEOUT_MS)
     # and nothing saturates while blind (before the fix: +/-1.0 for the whole 3 s)
     assert all(abs(left) < 1.0 and abs(right) < 1.0 for _, left, right, _ in frozen)
-    assert loop.state.stale_ticks == 3499 - 550 + 1
+    assert loop.state.stale_ticks == 3499 - (500 + TIMEOUT_MS) + 1
 
 
 def test_driving_resumes_without_a_wound_up_integral_when_fresh_samples_return():
@@ -195,6 +198,6 @@ def test_topic_rate_samples_are_fresh_and_reads_failing_past_the_timeout_stop_th
         assert not loop.state.encoders_stale
     assert hardware.writes[-1][0] > 0.0
     hardware.fail_reads = 1000
-    for ms in range(300, 400):
+    for ms in range(300, 300 + 2 * TIMEOUT_MS):
         loop.tick(ms * 1_000_000)
     assert hardware.writes[-1] == (0.0, 0.0)

@@ -25,7 +25,7 @@ robot_node:
     kp_gain: 8.0                     # wheel PI, PWM per m/s
     ki_gain: 20.0                    # wheel PI, PWM per m
     accel_ff_gain: 1.0               # 1: the datasheet's a_max per full PWM
-    encoder_timeout_s: 0.05          # zero duty while the newest encoder sample is older (s)
+    encoder_timeout_s: 0.1           # zero duty while the newest encoder sample is older (s)
     motion_mode: paper               # paper (Align, then Traverse) | curve (docs/robot.md)
     frame_age_mode: packet           # packet (the packet's frame_age, paper) | estimated (on board)
     look_ahead_cells: 0              # 0: steer at the next cell (paper); k: farthest clear of k

@@ -40,8 +40,10 @@ class ServoConfig:
     accel_ff_gain: float = 1.0
     speed_window_s: float = 0.004
     # The simulator writes encoders every 1 ms over shm and 100 times a second over topics
-    # (hardware_topics.TopicSimSide): 50 ms is 5 topic intervals, and 50 of the loop's ticks.
-    encoder_timeout_s: float = 0.05
+    # (hardware_topics.TopicSimSide), but on a loaded 2-core machine its physics thread has
+    # gaps of 60-80 ms in a normal match (sim.log "worst gap"), after which it catches up at
+    # most max_catchup_s = 0.1 s: 0.1 s stops a robot only when the simulator really stalls.
+    encoder_timeout_s: float = 0.1
 
     def validate(self) -> list[str]:
         return field_errors(self, positive=('top_speed_mps', 'max_accel_mps2', 'speed_window_s',
