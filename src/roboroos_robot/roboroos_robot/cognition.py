@@ -23,12 +23,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import CommandKind, Team
 
 from . import flood_fill, goalkeeper, kicking, navigation, occupancy_grid, schemas
 from .packet_checks import Packet
 from .path_integration import PathIntegrator, Pose
-from .validation import field_errors
 
 MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
 ROLES = ('field', 'goalkeeper')

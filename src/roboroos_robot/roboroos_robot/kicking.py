@@ -26,10 +26,10 @@ import math
 from dataclasses import dataclass
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.validation import field_errors
 
 from . import navigation, schemas
 from .path_integration import Pose
-from .validation import field_errors
 
 
 class KickCase(enum.IntEnum):

@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.validation import field_errors
 
 from . import flood_fill, schemas
-from .validation import field_errors
 
 MOTION_MODES = ('paper', 'curve')
 MAX_LOOK_AHEAD_CELLS = 10

@@ -14,8 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field
-
-from .validation import field_errors
+from roboroos_common.validation import field_errors
 
 ROWS = field.GRID_ROWS
 COLS = field.GRID_COLS

@@ -20,9 +20,8 @@ import math
 from dataclasses import dataclass
 
 from roboroos_common import field
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import CommandKind, Team
-
-from .validation import field_errors
 
 _TEAMS = frozenset(int(team) for team in Team)
 SEQUENCE_MODULUS = 1 << 32        # RfPacket.sequence is a uint32

@@ -27,13 +27,13 @@ import collections
 import threading
 from dataclasses import dataclass
 
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import Team
 
 from . import cognition, frame_age, packet_checks, schemas
 from .cognition import CognitionConfig, Decision
 from .packet_checks import CheckConfig, Packet
 from .path_integration import PathIntegrator
-from .validation import field_errors
 
 COGNITIVE_RATE_WINDOW_NS = 1_000_000_000     # cognitive rate: accepted packets in the last second
 

@@ -30,6 +30,7 @@ from rclpy.qos import qos_profile_system_default
 from roboroos_common import hardware_interface, robot_hardware, topics
 from roboroos_common.node_main import run_node
 from roboroos_common.params import declare_config, param, watch_config
+from roboroos_common.validation import field_errors
 from roboroos_msgs.msg import RfPacket, RobotStatus
 
 from . import (
@@ -45,7 +46,6 @@ from . import (
 )
 from .robot_core import RobotCore, RobotCoreConfig
 from .schema_loop import LoopState, SchemaLoop
-from .validation import field_errors
 
 _CORE = RobotCoreConfig()
 _COGNITION = _CORE.cognition

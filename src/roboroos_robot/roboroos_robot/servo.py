@@ -23,9 +23,9 @@ import collections
 from dataclasses import dataclass
 
 from roboroos_common import robot_hardware
+from roboroos_common.validation import field_errors
 
 from .schemas import Odometry
-from .validation import field_errors
 
 
 @dataclass(frozen=True)

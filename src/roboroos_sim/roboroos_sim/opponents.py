@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import RobotPose, Side, Stage, Team
 from roboroos_sim import drive_model
 from roboroos_sim.referee import RefereeState, WorldState
@@ -87,12 +88,9 @@ class ControllerConfig:
     reverse_hysteresis_rad: float = 0.3
 
     def validate(self) -> list[str]:
-        errors = []
-        for name in ('position_gain', 'heading_gain', 'max_turn_rate_radps',
-                     'position_tolerance_m', 'heading_tolerance_rad', 'accel_mps2'):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                errors.append(f'{name} {value} must be > 0')
+        errors = field_errors(self, positive=(
+            'position_gain', 'heading_gain', 'max_turn_rate_radps', 'position_tolerance_m',
+            'heading_tolerance_rad', 'accel_mps2'))
         if not self.resume_tolerance_m >= self.position_tolerance_m:
             errors.append(f'resume_tolerance_m {self.resume_tolerance_m} must be >= '
                           f'position_tolerance_m {self.position_tolerance_m}')
@@ -257,12 +255,10 @@ class StrategyConfig:
                                   f'the field 5 cm inside the walls')
         if len(self.support_homes) % 2 or not self.support_homes:
             errors.append('support_homes needs x, y pairs')
-        for name in ('static_speed_mps', 'wander_speed_mps', 'approach_speed_mps',
-                     'push_speed_mps', 'keeper_speed_mps', 'support_speed_mps',
-                     'waypoint_tolerance_m', 'waypoint_timeout_s'):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                errors.append(f'{name} {value} must be > 0')
+        errors += field_errors(self, positive=(
+            'static_speed_mps', 'wander_speed_mps', 'approach_speed_mps', 'push_speed_mps',
+            'keeper_speed_mps', 'support_speed_mps', 'waypoint_tolerance_m',
+            'waypoint_timeout_s'))
         if not 0.05 <= self.wall_margin_m < HALF_WIDTH_M / 2.0:
             errors.append(f'wall_margin_m {self.wall_margin_m} must be in [0.05, '
                           f'{HALF_WIDTH_M / 2.0:.2f}) m')

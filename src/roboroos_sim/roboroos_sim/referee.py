@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass, replace
 
 from roboroos_common import field, kickoff
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
 from roboroos_sim.placements import Placement
 
@@ -79,14 +80,7 @@ class RefereeConfig:
                     'stuck_timeout_s', 'stuck_speed_mps')
         non_negative = ('goal_debounce_s', 'goal_pause_s', 'half_time_s', 'drop_pause_s',
                         'drop_clearance_m')
-        for name in positive:
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                errors.append(f'{name} {value} must be > 0')
-        for name in non_negative:
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                errors.append(f'{name} {value} must be >= 0')
+        errors += field_errors(self, positive=positive, non_negative=non_negative)
         if self.halves < 1:
             errors.append(f'halves {self.halves} must be >= 1')
         if self.kickoff_first not in (Side.OURS, Side.THEIRS):

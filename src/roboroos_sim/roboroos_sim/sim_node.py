@@ -19,7 +19,6 @@ Hardware backends (hw_backend): 'shm' creates the SharedHardwareBlock of each of
 through roboroos_common.hardware_topics. The real-time factor, loop rate, step cost and worst
 stall are logged every status_period_s and published on /diagnostics.
 """
-import math
 import os
 import sys
 import threading
@@ -34,6 +33,7 @@ from sensor_msgs.msg import JointState
 from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
 from roboroos_common.deadline import DeadlinePacer
 from roboroos_common.stamps import time_msg
+from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
@@ -69,12 +69,9 @@ class SimConfig:
         errors = []
         if self.hw_backend not in BACKENDS:
             errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
-        for name in ('hw_topic_rate_hz', 'ground_truth_rate_hz', 'joint_state_rate_hz',
-                     'physics_rate_hz', 'max_substep_s', 'max_catchup_s', 'pwm_timeout_s',
-                     'status_period_s'):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                errors.append(f'{name} {value} must be > 0')
+        errors += field_errors(self, positive=(
+            'hw_topic_rate_hz', 'ground_truth_rate_hz', 'joint_state_rate_hz', 'physics_rate_hz',
+            'max_substep_s', 'max_catchup_s', 'pwm_timeout_s', 'status_period_s'))
         if not errors and self.max_substep_s > world.MAX_STEP_S:
             errors.append(f'max_substep_s {self.max_substep_s} s exceeds {world.MAX_STEP_S} s')
         if not errors and self.max_catchup_s < self.max_substep_s:

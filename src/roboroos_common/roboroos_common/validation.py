@@ -1,7 +1,7 @@
-"""Range checks shared by the robot's config dataclasses (no ROS).
+"""Range checks shared by the config dataclasses of every package (no ROS).
 
 Each config's validate() returns a list of problems, each naming the field by the name it has
-from config/robot_node.yaml to the core, with its value; an empty list means usable.
+from the node's config/*.yaml to the core, with its value; an empty list means usable.
 """
 import math
 
