@@ -28,7 +28,7 @@ from sensor_msgs.msg import Image, JointState
 
 from roboroos_common import appearance, field, kickoff, node_main, params, stamps, topics
 from roboroos_common.camera_model import CameraModel
-from roboroos_common.vocabulary import Team
+from roboroos_common.vocabulary import Side, Stage, Team
 from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_vision import conversions
 from roboroos_vision.frame_buffer import FrameBuffer
@@ -184,13 +184,13 @@ class VisionNode(Node):
 
     def _on_referee(self, msg: RefereeState) -> None:
         """At the start of a kickoff the robots stand in the formation: restart the tracks."""
-        entering = msg.stage == RefereeState.STAGE_KICKOFF and self._referee_stage not in (
-            None, RefereeState.STAGE_KICKOFF)
+        entering = msg.stage == Stage.KICKOFF and self._referee_stage not in (
+            None, Stage.KICKOFF)
         self._referee_stage = msg.stage
         if not entering:
             return
-        kicking = {RefereeState.SIDE_OURS: Team.OURS,
-                   RefereeState.SIDE_THEIRS: Team.THEIRS}.get(msg.kickoff_side)
+        # an unknown side value (a hostile message) places the formation with nobody kicking
+        kicking = Side(msg.kickoff_side).team if msg.kickoff_side in set(Side) else None
         with self._tracker_lock:
             self._tracker.place(self._formation(kicking))
         self.get_logger().info('kickoff: every track restarts from the kickoff formation')
