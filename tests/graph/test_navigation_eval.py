@@ -1,9 +1,11 @@
 """The evaluation graph (sim, camera, vision, RF, robot node) on one seeded crossing: the Curve
 schema with look-ahead reaches the goal without touching anyone, faster than the paper's
 Traverse/Align robot on the same crossing (docs/results.md, navigation)."""
+import time
+
 import pytest
 
-from roboroos_eval.graph import EvalGraph, GraphOptions
+from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
 from roboroos_eval.runs import run_navigation
 from roboroos_eval.scenarios import navigation_suite
 from roboroos_eval.variants import VARIANTS
@@ -12,22 +14,50 @@ from roboroos_msgs.msg import RobotStatus
 pytestmark = pytest.mark.graph
 
 
-def cross(variant, tmp_path, domain_id):
+# A starved run is no trial of navigation. Vision keeps up with the 25 Hz camera on a machine that
+# runs the graph in real time; alongside a whole match on this 2-core machine it fell to 13
+# frames/s, the robot's packets to ~10 Hz, a placement was not seen within its 2 s and a crossing
+# that never touches anyone at 25 Hz brushed a parked robot. Such an attempt is made again.
+MIN_VISION_RATE_HZ = 20.0
+ATTEMPTS = 3
+
+
+def cross(variant, tmp_path, allocate_domain_id):
+    """One seeded crossing run at real-time rates: (result, schemas used, vision rate Hz).
+
+    An attempt during which vision ran below MIN_VISION_RATE_HZ does not count; if no attempt
+    ran at rate the machine could not run the test (skip, with the rates); an error of an
+    attempt that did run at rate fails the test.
+    """
     trial = navigation_suite(seed=1, trials=1, moving=False)[0]
     options = GraphOptions(params=VARIANTS[variant])
-    with EvalGraph(options, tmp_path / variant, domain_id=domain_id) as graph:
-        result, recording = run_navigation(graph, trial)
-    schemas = {status.schema for status in recording.statuses}
-    return result, schemas
+    starved = []
+    for attempt in range(ATTEMPTS):
+        with EvalGraph(options, tmp_path / f'{variant}_{attempt}',
+                       domain_id=allocate_domain_id()) as graph:
+            started_s, frames = time.monotonic(), graph.node.vision_frames
+            try:
+                result, recording = run_navigation(graph, trial)
+                error = None
+            except EvalError as raised:
+                error = raised
+            rate_hz = (graph.node.vision_frames - frames) / (time.monotonic() - started_s)
+        if rate_hz >= MIN_VISION_RATE_HZ:
+            if error is not None:
+                raise error
+            return result, {status.schema for status in recording.statuses}, rate_hz
+        starved.append(f'{rate_hz:.1f} Hz' + (f' ({error})' if error else ''))
+    pytest.skip(f'{variant}: the machine could not run the graph in real time: vision at '
+                f'{"; ".join(starved)} in {ATTEMPTS} attempts, below {MIN_VISION_RATE_HZ} Hz')
 
 
 def test_curve_with_look_ahead_crosses_without_contact_and_beats_the_paper_robot(
         tmp_path, allocate_domain_id):
-    improved, improved_schemas = cross('improved', tmp_path, allocate_domain_id())
-    assert improved.reached, f'improved robot did not reach the goal: {improved}'
-    assert improved.collisions == 0, improved
+    improved, improved_schemas, rate_hz = cross('improved', tmp_path, allocate_domain_id)
+    assert improved.reached, (rate_hz, improved)
+    assert improved.collisions == 0, (rate_hz, improved)
     assert RobotStatus.SCHEMA_CURVE in improved_schemas
-    paper, paper_schemas = cross('paper', tmp_path, allocate_domain_id())
+    paper, paper_schemas, _ = cross('paper', tmp_path, allocate_domain_id)
     assert paper.reached, paper      # it may brush a parked robot (2 in 10 crossings measured)
     assert RobotStatus.SCHEMA_CURVE not in paper_schemas
     assert RobotStatus.SCHEMA_ALIGN in paper_schemas

@@ -72,6 +72,7 @@ class EvalNode(Node):
         self.latest_truth: VisionFrame | None = None
         self.latest_vision: VisionFrame | None = None
         self.latest_status: RobotStatus | None = None
+        self.vision_frames = 0      # received so far: how fast the machine runs the graph
         namespace = topics.robot_namespace(EVAL_ROBOT_ID)
         self._commands = self.create_publisher(CommandList, topics.MAPS_COMMANDS, 10)
         self._referee = self.create_publisher(RefereeState, topics.REFEREE_STATE, _LATCHED)
@@ -85,6 +86,7 @@ class EvalNode(Node):
 
     def _on_vision(self, frame: VisionFrame) -> None:
         self.latest_vision = frame
+        self.vision_frames += 1
         msg = CommandList()
         msg.header = frame.header
         msg.frame_number = frame.frame_number
