@@ -24,10 +24,12 @@ Layout (little-endian), offsets in bytes:
    64  u32 layout version
 """
 import enum
+import glob
 import mmap
 import os
 import struct
 from dataclasses import dataclass
+from pathlib import Path
 
 LAYOUT_VERSION = 1
 _SIZE_BYTES = 4096
@@ -65,6 +67,15 @@ class PwmCommand:
 def block_name(run_id: str, team: str, robot_id: int) -> str:
     """Name of one robot's block, unique per run (run_id: e.g. the ROS domain id)."""
     return f'roboroos_hw_{run_id}_{team}_{robot_id}'
+
+
+def run_blocks(run_id: str, directory: str = '/dev/shm') -> list[Path]:
+    """Every block of the run in directory (block_name() of any team and robot id).
+
+    The simulator removes its blocks when it stops cleanly; one killed with SIGKILL leaves them,
+    and whoever ran it removes these.
+    """
+    return sorted(Path(directory).glob(block_name(glob.escape(run_id), '*', '*')))
 
 
 def _clamp_pwm(value: float) -> float:
