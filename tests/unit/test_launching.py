@@ -83,3 +83,45 @@ def running(pid: int) -> bool:
     except FileNotFoundError:
         return False
     return state != 'Z'
+
+
+def test_a_restart_appends_to_the_log_after_a_separator(tmp_path):
+    log = tmp_path / 'node.log'
+    crash = ['/bin/sh', '-c', 'echo "Traceback: the first crash" >&2; exit 1']
+    first = launching.NodeProcess(crash, dict(os.environ), log, 'node')
+    assert first.popen.wait(5) == 1
+    first.stop()
+    second = launching.NodeProcess(['/bin/sh', '-c', 'echo second run'], dict(os.environ), log,
+                                   'node', restart=1)
+    second.popen.wait(5)
+    second.stop()
+    lines = log.read_text().splitlines()
+    assert lines[0] == 'Traceback: the first crash'
+    separator = lines.index(next(line for line in lines if 'restart #1' in line))
+    assert separator > 0 and 'node' in lines[separator]
+    assert time.strftime('%Y-%m-%d') in lines[separator]
+    assert lines[separator + 1:] == ['second run']
+
+
+def test_a_first_start_begins_a_new_log(tmp_path):
+    log = tmp_path / 'node.log'
+    log.write_text('an earlier run\n')
+    process = launching.NodeProcess(['/bin/sh', '-c', 'echo this run'], dict(os.environ), log,
+                                    'node')
+    process.popen.wait(5)
+    process.stop()
+    assert log.read_text() == 'this run\n'
+
+
+def test_stop_processes_stops_them_all_at_once(tmp_path):
+    # three shells that ignore SIGINT: one after the other they would take 3 x 0.5 s of grace
+    processes = [launching.NodeProcess(['/bin/sh', '-c', 'trap "" INT; sleep 60 & wait'],
+                                       dict(os.environ), tmp_path / f'{i}.log', f'sh{i}')
+                 for i in range(3)]
+    time.sleep(0.2)
+    started = time.monotonic()
+    codes = launching.stop_processes(processes, timeout_s=0.5)
+    assert time.monotonic() - started < 1.2
+    assert all(not p.alive() for p in processes)
+    assert codes == [p.popen.returncode for p in processes]
+    assert all(code is not None for code in codes)

@@ -2,8 +2,10 @@
 
 No ROS here: processes are started with roboroos_common.launching, which gives each its own
 process group so stopping a node stops everything it spawned. Every start, exit and restart is
-logged, and processes.json in the output folder always lists the live pids (tests use it to kill a
-node on purpose).
+logged, a restarted node's output is appended to its log (the crash that caused the restart stays
+readable), and processes.json in the output folder always lists the live pids (tests use it to
+kill a node on purpose). Stopping stops every node at once and then removes the shared hardware
+blocks a killed simulator left in /dev/shm.
 """
 import json
 import logging
@@ -14,7 +16,8 @@ from pathlib import Path
 import psutil
 
 from roboroos_bringup.match_config import NodeSpec
-from roboroos_common.launching import NodeProcess, start_node
+from roboroos_common import hardware_interface
+from roboroos_common.launching import NodeProcess, start_node, stop_processes
 
 LOG = logging.getLogger('roboroos.supervisor')
 CPU_SAMPLE_PERIOD_S = 2.0   # reading /proc for a dozen processes is not free: not every poll
@@ -40,7 +43,7 @@ class Supervisor:
 
     def __init__(self, specs: list[NodeSpec], domain_id: int, out_dir: Path,
                  restart_delay_s: float = 0.5, max_restart_delay_s: float = 10.0,
-                 quick_failure_s: float = 5.0):
+                 quick_failure_s: float = 5.0, shm_dir: str = '/dev/shm'):
         self.specs = specs
         self.domain_id = domain_id
         self.out_dir = out_dir
@@ -48,15 +51,16 @@ class Supervisor:
         self.restart_delay_s = restart_delay_s
         self.max_restart_delay_s = max_restart_delay_s
         self.quick_failure_s = quick_failure_s
+        self.shm_dir = shm_dir
         self.running: dict[str, _Running] = {}
         self.events: list[str] = []
         self._started_at = time.monotonic()
         self._next_cpu_sample_s = 0.0
 
-    def _launch(self, spec: NodeSpec) -> NodeProcess:
-        process = start_node(spec.package, spec.executable, self.domain_id, self.log_dir,
-                             name=spec.name, namespace=spec.namespace, params=spec.params)
-        return process
+    def _launch(self, spec: NodeSpec, restart: int = 0) -> NodeProcess:
+        return start_node(spec.package, spec.executable, self.domain_id, self.log_dir,
+                          name=spec.name, namespace=spec.namespace, params=spec.params,
+                          restart=restart)
 
     def start_all(self) -> None:
         for spec in self.specs:
@@ -83,9 +87,9 @@ class Supervisor:
                 self._schedule_restart(key, entry, now)
             elif now >= entry.restart_at:
                 entry.restart_at = None
-                entry.process = self._launch(entry.spec)
-                entry.psutil_process = _psutil(entry.process.pid)
                 entry.restarts += 1
+                entry.process = self._launch(entry.spec, restart=entry.restarts)
+                entry.psutil_process = _psutil(entry.process.pid)
                 restarted.append(key)
         if restarted:
             self._write_pids()
@@ -117,14 +121,26 @@ class Supervisor:
     def restarts(self) -> dict[str, int]:
         return {key: entry.restarts for key, entry in self.running.items()}
 
-    def stop_all(self) -> dict[str, float]:
-        """Stop every node (SIGINT, then harder); returns the final CPU % per node."""
+    def stop_all(self, timeout_s: float = 5.0) -> dict[str, float]:
+        """Stop every node at once (SIGINT, then harder: launching.stop_processes) and remove the
+        hardware blocks a killed simulator left behind; returns the final CPU % per node."""
         cpu = self.cpu_percent()
-        for key, entry in reversed(list(self.running.items())):
-            code = entry.process.stop()
+        entries = list(self.running.items())
+        codes = stop_processes([entry.process for _, entry in entries], timeout_s)
+        for (key, _), code in zip(entries, codes, strict=True):
             LOG.info('stopped %s (exit code %s)', key, code)
         self._write_pids()
+        for path in self._leftover_blocks():
+            path.unlink(missing_ok=True)
+            LOG.warning('removed %s, left by a simulator that did not stop cleanly', path)
         return cpu
+
+    def _leftover_blocks(self) -> list[Path]:
+        """The /dev/shm blocks of this match's run ids (a node's empty hw_run_id means its ROS
+        domain, as in the nodes themselves)."""
+        run_ids = {str(spec.params.get('hw_run_id') or self.domain_id) for spec in self.specs}
+        return [path for run_id in sorted(run_ids)
+                for path in hardware_interface.run_blocks(run_id, self.shm_dir)]
 
     def _write_pids(self) -> None:
         table = {key: {'pid': entry.process.pid, 'alive': entry.process.alive(),

@@ -83,13 +83,22 @@ def ros_environment(domain_id: int, base: dict | None = None) -> dict:
 
 
 class NodeProcess:
-    """One running node executable, its output going to a log file."""
+    """One running node executable, its output going to a log file.
 
-    def __init__(self, argv: list[str], env: dict, log_path: Path, label: str):
+    restart: 0 for a first start, which begins a new log; n > 0 for the n-th restart of the same
+    node, whose output is appended after a line saying so, so that the log still holds the
+    traceback of the crash that caused the restart.
+    """
+
+    def __init__(self, argv: list[str], env: dict, log_path: Path, label: str, restart: int = 0):
         self.argv = argv
         self.label = label
         self.log_path = log_path
-        self._log = open(log_path, 'wb')
+        self._log = open(log_path, 'ab' if restart else 'wb')
+        if restart:
+            self._log.write(f'\n===== {label}: restart #{restart} at '
+                            f'{time.strftime("%Y-%m-%d %H:%M:%S")} =====\n'.encode())
+            self._log.flush()
         self.started_at = time.monotonic()
         self.popen = subprocess.Popen(argv, env=env, stdout=self._log, stderr=subprocess.STDOUT,
                                       stdin=subprocess.DEVNULL, start_new_session=True)
@@ -104,22 +113,14 @@ class NodeProcess:
 
     def stop(self, timeout_s: float = 5.0) -> int:
         """SIGINT the process group, then SIGTERM, then SIGKILL; returns the exit code."""
-        for sig, wait_s in ((signal.SIGINT, timeout_s), (signal.SIGTERM, 2.0),
-                            (signal.SIGKILL, 2.0)):
-            if self.popen.poll() is not None:
-                break
-            self.killed_hard = sig == signal.SIGKILL
-            try:
-                os.killpg(self.popen.pid, sig)
-            except ProcessLookupError:
-                break
-            try:
-                self.popen.wait(wait_s)
-            except subprocess.TimeoutExpired:
-                continue
-        self._reap_group()
-        self._log.close()
-        return self.popen.returncode
+        return stop_processes([self], timeout_s)[0]
+
+    def _signal_group(self, sig: signal.Signals) -> None:
+        self.killed_hard = self.killed_hard or sig == signal.SIGKILL
+        try:
+            os.killpg(self.popen.pid, sig)
+        except ProcessLookupError:
+            pass
 
     def _reap_group(self) -> None:
         """Kill anything the node left behind in its process group."""
@@ -137,11 +138,42 @@ class NodeProcess:
         return '\n'.join(text.splitlines()[-lines:])
 
 
+def stop_processes(processes: list[NodeProcess], timeout_s: float = 5.0) -> list[int | None]:
+    """Stop every process at once: SIGINT to each process group, SIGTERM to those still running
+    timeout_s later, SIGKILL 2 s after that; then SIGKILL whatever is left in each group.
+
+    All at once, so a dozen nodes take as long to stop as the slowest one, not the sum of them.
+
+    Returns:
+        The exit codes, in the order of processes (None for one that outlived even SIGKILL's 2 s).
+    """
+    for sig, wait_s in ((signal.SIGINT, timeout_s), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
+        running = [p for p in processes if p.alive()]
+        if not running:
+            break
+        for process in running:
+            process._signal_group(sig)
+        deadline = time.monotonic() + wait_s
+        for process in running:
+            try:
+                process.popen.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                continue
+    for process in processes:
+        process._reap_group()
+        process._log.close()
+    return [process.popen.returncode for process in processes]
+
+
 def start_node(package: str, executable: str, domain_id: int, log_dir: Path,
                name: str | None = None, namespace: str | None = None,
                params: dict | None = None, remaps: dict | None = None,
-               params_file: str | None = None, extra_env: dict | None = None) -> NodeProcess:
-    """Start <package> <executable> with the given ROS arguments on domain_id."""
+               params_file: str | None = None, extra_env: dict | None = None,
+               restart: int = 0) -> NodeProcess:
+    """Start <package> <executable> with the given ROS arguments on domain_id.
+
+    Its output goes to <log_dir>/<namespace>_<name>.log, appended to on a restart (NodeProcess).
+    """
     argv = [str(find_executable(package, executable))] + ros_args(
         name, namespace, params, remaps, params_file)
     env = ros_environment(domain_id)
@@ -149,4 +181,4 @@ def start_node(package: str, executable: str, domain_id: int, log_dir: Path,
     label = (namespace or '').strip('/').replace('/', '_') + '_' + (name or executable)
     log_dir.mkdir(parents=True, exist_ok=True)
     log_path = log_dir / f'{label.strip("_")}.log'
-    return NodeProcess(argv, env, log_path, label.strip('_'))
+    return NodeProcess(argv, env, log_path, label.strip('_'), restart)
