@@ -6,11 +6,12 @@ Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five 
 separate processes on one ROS domain (localhost-only discovery), waits until every node is up
 (exit code 2 if the graph never comes up), prints the match clock and score as it goes and a
 warning line when a robot misses its loop rates, restarts any node that dies, and ends at full
-time, on Ctrl-C or SIGTERM with no process left behind. If the recording stops (the monitor
-thread died or the recorder failed: no clock, no score, a truncated MCAP) the match ends at once
-with exit code 1. A failed match's reason is logged and heads summary.md. The output folder
-gets match.mcap, summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif,
-processes.json and logs/.
+time. Ctrl-C or SIGTERM stops it cleanly (every node stopped, the MCAP closed, the report written,
+no process or hardware block left behind) with exit code 130 or 143; signals during that stop are
+ignored. If the recording stops (the monitor thread died or the recorder failed: no clock, no
+score, a truncated MCAP) the match ends at once with exit code 1. A failed or stopped match's
+reason is logged and heads summary.md. The output folder gets match.mcap, summary.md/json,
+score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
 """
 import argparse
 import logging
@@ -68,15 +69,59 @@ def parse_args(argv):
     return parser.parse_args(argv)
 
 
-class _Stop(Exception):
-    """SIGTERM: end the match cleanly."""
+class StopSignals:
+    """SIGINT and SIGTERM only note that the match must stop; the loops poll `requested`.
 
+    No exception is ever raised into whatever the main thread is doing (rclpy, the supervisor
+    stopping nodes, a finally block): a KeyboardInterrupt from a second Ctrl-C in the middle of
+    the stop used to end match.py halfway through it, with nodes left running, the monitor's
+    executor never shut down (Fatal Python error: Aborted at exit) and the MCAP never closed.
+    A signal before the stop begins stops the match; any signal once it has begun (a second
+    Ctrl-C, or a first one after full time) is noted and ignored, the stop under way being bounded
+    by itself (Supervisor.stop_all). The handler only stores numbers: logging or printing from it
+    could re-enter a stream the main thread is writing.
+    """
 
-def _raise_stop(signum, frame):
-    raise _Stop()
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, started_monotonic_s: float):
+        self._started_s = started_monotonic_s
+        self.signum: int | None = None
+        self.at_s: float | None = None            # seconds after started_monotonic_s
+        self.ignored: list[tuple[int, float]] = []
+        self._stopping = False
+        self._previous = {signum: signal.signal(signum, self._on_signal)
+                          for signum in self.SIGNALS}
+
+    def _on_signal(self, signum, frame) -> None:
+        at_s = time.monotonic() - self._started_s
+        if self.signum is None and not self._stopping:
+            self.signum, self.at_s = signum, at_s
+        else:
+            self.ignored.append((signum, at_s))
+
+    @property
+    def requested(self) -> bool:
+        return self.signum is not None
+
+    def begin_stop(self) -> None:
+        """From now on signals are ignored (the stop is under way)."""
+        self._stopping = True
+
+    def exit_code(self) -> int:
+        """The shell's code for a process ended by the signal: 128 + its number (130, 143)."""
+        return 128 + self.signum
+
+    def reason(self, phase: str) -> str:
+        return f'stopped by {signal.Signals(self.signum).name} at {self.at_s:.1f} s ({phase})'
+
+    def restore(self) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
 
 
 def main(argv=None) -> int:
+    started_s = time.monotonic()
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         config = with_overrides(load_config(args.config),
@@ -95,42 +140,60 @@ def main(argv=None) -> int:
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     specs = validate_nodes(build_node_specs(config, run_id=f'm{domain_id}'))
-    settings = config.settings
-    robot_count = sum(1 for s in specs if s.package == 'roboroos_robot')
     playing_s = config.param('referee', 'half_length_s') * config.param('referee', 'halves')
     wall_limit_s = args.wall_limit_s or (playing_s * 3 + 120)
     LOG.info('match on ROS domain %d, %d nodes, output %s', domain_id, len(specs), out_dir)
-    LOG.info('settings: %s', settings)
+    LOG.info('settings: %s', config.settings)
     for spec in specs:
         LOG.info('%s: %s', spec.key, spec.params)
 
-    signal.signal(signal.SIGTERM, _raise_stop)
+    stop = StopSignals(started_s)
+    try:
+        return _run(config, specs, domain_id, out_dir, wall_limit_s, stop)
+    finally:
+        stop.restore()
+
+
+def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
+         stop: StopSignals) -> int:
+    """Start, supervise and stop the match, then write its report; returns the exit code."""
+    settings = config.settings
+    robot_count = sum(1 for s in specs if s.package == 'roboroos_robot')
     supervisor = Supervisor(specs, domain_id, out_dir)
     recorder = McapRecorder(out_dir / 'match.mcap')
     monitor = None
     code = 0
     failure = None
+    phase = 'during start-up'
     try:
         supervisor.start_all()
         monitor = MonitorThread(domain_id, recorder, robot_count, settings.record_images,
                                 settings.video_rate_hz)
-        failure = _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s)
+        failure = _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s, stop)
         if failure is not None:
             code = 2
-        else:
-            failure = _play(monitor, supervisor, wall_limit_s)
-    except (KeyboardInterrupt, _Stop):
-        LOG.info('stopping on request')
+        elif not stop.requested:
+            phase = 'during play'
+            failure = _play(monitor, supervisor, wall_limit_s, stop)
     finally:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        if failure is None and monitor is not None and monitor.failure is not None:
-            failure = f'recording stopped: {monitor.failure}'
+        stop.begin_stop()
+        stopped = failure is None and stop.requested
+        if stopped:
+            failure = stop.reason(phase)
+            code = stop.exit_code()
+            LOG.warning('%s: stopping every node', failure)
+        recording_failure = monitor.failure if monitor is not None else None
+        if recording_failure is not None and (failure is None or stopped):
+            failure = '; '.join(filter(None, (failure, f'recording stopped: {recording_failure}')))
         cpu = supervisor.stop_all()
         frames = monitor.node.recording.video_frames if monitor else []
         camera_images = monitor.node.recording.camera_images_seen if monitor else 0
         if monitor:
             monitor.close()
         recorder.close()
+    for signum, at_s in stop.ignored:
+        LOG.info('%s at %.1f s ignored: the match was already stopping',
+                 signal.Signals(signum).name, at_s)
     if failure is not None:
         code = code or 1
         LOG.error('match failed: %s', failure)
@@ -143,11 +206,15 @@ def main(argv=None) -> int:
     return code
 
 
-def _wait_for_graph(monitor, supervisor, specs, timeout_s: float) -> str | None:
-    """None once every node is up; otherwise why the match cannot start."""
+def _wait_for_graph(monitor, supervisor, specs, timeout_s: float,
+                    stop: StopSignals) -> str | None:
+    """None once every node is up or a stop was asked for; otherwise why the match cannot
+    start."""
     expected = {s.fully_qualified_name for s in specs}
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
+        if stop.requested:
+            return None
         supervisor.poll()
         if monitor.failure is not None:
             return f'recording stopped during start-up: {monitor.failure}'
@@ -160,12 +227,14 @@ def _wait_for_graph(monitor, supervisor, specs, timeout_s: float) -> str | None:
             + ', '.join(sorted(missing)))
 
 
-def _play(monitor, supervisor, wall_limit_s: float) -> str | None:
-    """Supervise until full time or the wall-clock limit; a reason if the match cannot go on
-    (the monitor stopped recording: no clock, no score, a truncated MCAP)."""
+def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | None:
+    """Supervise until full time, the wall-clock limit or a stop signal; a reason if the match
+    cannot go on (the monitor stopped recording: no clock, no score, a truncated MCAP)."""
     started = time.monotonic()
     next_progress = started
     while time.monotonic() - started < wall_limit_s:
+        if stop.requested:
+            return None
         supervisor.poll()
         if monitor.failure is not None:
             return f'recording stopped: {monitor.failure}'
