@@ -36,6 +36,12 @@ def test_world_from_frame_keeps_poses_time_and_ball_velocity():
     assert conversions.world_from_frame(make_frame(), time_s=3.0).time_s == 3.0
 
 
+def test_world_from_frame_keeps_the_frame_number():
+    msg = make_frame()
+    msg.frame_number = 4294967295
+    assert conversions.world_from_frame(msg).frame_number == 4294967295
+
+
 def test_invalid_robots_are_left_out():
     robots = [RobotObservation(team=1, id=2, x=0.0, y=0.0, valid=False),
               RobotObservation(team=1, id=3, x=0.4, y=0.1, valid=True)]

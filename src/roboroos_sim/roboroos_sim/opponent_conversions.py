@@ -31,7 +31,8 @@ def _check_xy(name: str, x_m: float, y_m: float) -> None:
 
 
 def world_from_frame(msg, time_s: float | None = None) -> WorldState:
-    """The ground truth as a WorldState (time_s defaults to header.stamp); invalid robots left out.
+    """The ground truth as a WorldState (time_s defaults to header.stamp, frame_number copied);
+    invalid robots left out.
 
     Raises:
         BadGroundTruthError: the ball or a valid robot has a non-finite or off-field value, or
@@ -56,7 +57,8 @@ def world_from_frame(msg, time_s: float | None = None) -> WorldState:
     if not (math.isfinite(ball.vx) and math.isfinite(ball.vy)):
         raise BadGroundTruthError(f'ball velocity ({ball.vx}, {ball.vy}) m/s is not finite')
     return WorldState(stamps.to_s(msg.header.stamp) if time_s is None else time_s,
-                      tuple(robots), BallState(ball.x, ball.y, ball.vx, ball.vy))
+                      tuple(robots), BallState(ball.x, ball.y, ball.vx, ball.vy),
+                      int(msg.frame_number))
 
 
 def referee_to_msg(state: RefereeState, stamp) -> RefereeStateMsg:

@@ -10,6 +10,8 @@ kick-offs; here the simulator's place-objects service is the hand):
     PRE_GAME -start()-> PLACEMENT -> KICKOFF -> PLAY -goal-> HALT -> PLACEMENT -> KICKOFF -> PLAY
     PLAY -ball stuck-> HALT -> PLACEMENT (drop ball at the nearest neutral spot) -> PLAY
     PLAY -half over-> HALF_TIME -> PLACEMENT -> KICKOFF -> PLAY -> ... -> FULL_TIME
+    PLAY -simulator restarted-> HALT -> PLACEMENT (drop ball) -> PLAY
+    KICKOFF -simulator restarted-> HALT -> PLACEMENT -> KICKOFF (the same side) -> PLAY
 
 - The match clock runs only in PLAY (time_left counts the playing time left in the half).
 - A goal: the whole ball past the goal line (|x| > L/2 + r) and its centre between the posts,
@@ -21,6 +23,12 @@ kick-offs; here the simulator's place-objects service is the hand):
   after kickoff_timeout_s.
 - Drop ball: ball speed below stuck_speed_mps for stuck_timeout_s; the ball goes to the nearest
   neutral spot and robots within drop_clearance_m of it are moved out to that distance.
+- Simulator restart: a restarted simulator numbers its ground truth from 0 again and puts the
+  world back to its start (FrameNumbering tells that from a late or hostile frame). In PLAY or
+  KICKOFF the world jumped under a running game: HALT, then a drop ball (PLAY) or the same
+  kickoff again (KICKOFF). In PLACEMENT the placement was made in the old simulator: it is
+  requested again and the stage's time starts over. Other stages go on unchanged; the score and
+  the half's clock are always kept (docs/referee_opponents.md, "Simulator restart").
 """
 import math
 from dataclasses import dataclass, replace
@@ -40,11 +48,16 @@ NEUTRAL_SPOTS_M = ((0.0, 0.0),
 
 @dataclass(frozen=True)
 class WorldState:
-    """Ground truth at one instant: every robot and the ball; time_s is the state time."""
+    """Ground truth at one instant: every robot and the ball; time_s is the state time.
+
+    frame_number is the simulator's count of its ground-truth frames (0, 1, 2, ... from its
+    start), or None when the source numbers nothing (then no restart can be seen).
+    """
 
     time_s: float
     robots: tuple[RobotPose, ...]
     ball: BallState
+    frame_number: int | None = None
 
     def robot(self, team: Team, robot_id: int) -> RobotPose | None:
         """The pose of one robot, or None when it is not in the state."""
@@ -72,17 +85,21 @@ class RefereeConfig:
     drop_pause_s: float = 0.5
     drop_clearance_m: float = 0.20
     place_robots: bool = True
+    restart_backstep_frames: int = 10
+    restart_confirm_s: float = 0.2
 
     def validate(self) -> list[str]:
         """Errors in the values (empty when usable)."""
         errors = []
         positive = ('half_length_s', 'placement_s', 'kickoff_timeout_s', 'kickoff_move_m',
-                    'stuck_timeout_s', 'stuck_speed_mps')
+                    'stuck_timeout_s', 'stuck_speed_mps', 'restart_confirm_s')
         non_negative = ('goal_debounce_s', 'goal_pause_s', 'half_time_s', 'drop_pause_s',
                         'drop_clearance_m')
         errors += field_errors(self, positive=positive, non_negative=non_negative)
         if self.halves < 1:
             errors.append(f'halves {self.halves} must be >= 1')
+        if self.restart_backstep_frames < 1:
+            errors.append(f'restart_backstep_frames {self.restart_backstep_frames} must be >= 1')
         if self.kickoff_first not in (Side.OURS, Side.THEIRS):
             errors.append(f'kickoff_first {self.kickoff_first!r} must be OURS or THEIRS')
         return errors
@@ -124,9 +141,12 @@ def nearest_neutral_spot(x_m: float, y_m: float) -> tuple[float, float]:
     return min(NEUTRAL_SPOTS_M, key=lambda spot: math.hypot(spot[0] - x_m, spot[1] - y_m))
 
 
-def drop_ball_placement(world: WorldState, clearance_m: float) -> Placement:
-    """Ball to the nearest neutral spot; robots closer than clearance_m pushed out radially."""
-    spot = nearest_neutral_spot(world.ball.x_m, world.ball.y_m)
+def drop_ball_placement(world: WorldState, clearance_m: float,
+                        spot_xy_m: tuple[float, float] | None = None) -> Placement:
+    """Ball to spot_xy_m (m; default: the neutral spot nearest the ball); robots closer than
+    clearance_m (m) to it pushed out radially."""
+    spot = spot_xy_m if spot_xy_m is not None else nearest_neutral_spot(world.ball.x_m,
+                                                                          world.ball.y_m)
     moved = []
     for pose in world.robots:
         dx, dy = pose.x_m - spot[0], pose.y_m - spot[1]
@@ -152,6 +172,47 @@ def goal_side(ball: BallState) -> Side:
     return Side.NONE
 
 
+class FrameNumbering:
+    """Follows the simulator's frame numbering and tells a restart from a late or hostile frame.
+
+    A frame within backstep_frames of the highest number seen continues the numbering followed.
+    Any other frame starts (or continues) a candidate numbering, which replaces the followed one
+    only once it has counted up for confirm_s with no frame of the followed numbering in between:
+    the real simulator's next frame cancels a hostile one-off (a small number, a burst of small
+    numbers, or a huge number that would make the real numbering look like a restart). A
+    replacement below the followed numbering is a restart; one above (frames lost, or this
+    node stalled) is adopted silently. Times in seconds, frame numbers as published.
+    """
+
+    def __init__(self, backstep_frames: int, confirm_s: float):
+        self.backstep_frames = backstep_frames
+        self.confirm_s = confirm_s
+        self._last: int | None = None
+        self._candidate_first = 0
+        self._candidate_last = 0
+        self._candidate_since_s: float | None = None
+
+    def observe(self, frame_number: int, now_s: float) -> bool:
+        """Take one frame's number seen at now_s (s); True once, when a restart is confirmed."""
+        if self._last is None or abs(frame_number - self._last) <= self.backstep_frames:
+            self._last = frame_number if self._last is None else max(self._last, frame_number)
+            self._candidate_since_s = None
+            return False
+        if (self._candidate_since_s is None
+                or abs(frame_number - self._candidate_last) > self.backstep_frames):
+            self._candidate_first = self._candidate_last = frame_number
+            self._candidate_since_s = now_s
+            return False
+        self._candidate_last = max(self._candidate_last, frame_number)
+        if (now_s - self._candidate_since_s < self.confirm_s
+                or self._candidate_last == self._candidate_first):
+            return False
+        restarted = self._candidate_first < self._last
+        self._last = self._candidate_last
+        self._candidate_since_s = None
+        return restarted
+
+
 @dataclass
 class _Timers:
     stage_entered_s: float = 0.0
@@ -163,7 +224,8 @@ class _Timers:
     kickoff_ball_xy_m: tuple[float, float] = (0.0, 0.0)
     after_placement: Stage = Stage.KICKOFF
     halt_s: float = 0.0
-    halt_reason: str = 'goal'   # 'goal' (kickoff follows) or 'drop' (drop ball follows)
+    halt_reason: str = 'kickoff'   # 'kickoff' (a kickoff follows) or 'drop' (a drop ball)
+    drop_spot_xy_m: tuple[float, float] = (0.0, 0.0)
 
 
 class Referee:
@@ -176,6 +238,7 @@ class Referee:
         self.config = config
         self._state = RefereeState(time_left_s=config.half_length_s)
         self._timers = _Timers()
+        self._numbering = FrameNumbering(config.restart_backstep_frames, config.restart_confirm_s)
         self._start_requested = False
         self._pending_placement: Placement | None = None
         self._pending_events: list[str] = []
@@ -198,6 +261,8 @@ class Referee:
         if errors:
             raise ValueError('invalid referee config: ' + '; '.join(errors))
         self.config = config
+        self._numbering.backstep_frames = config.restart_backstep_frames
+        self._numbering.confirm_s = config.restart_confirm_s
         if self._state.time_left_s > config.half_length_s:
             self._state = replace(self._state, time_left_s=config.half_length_s)
 
@@ -205,6 +270,8 @@ class Referee:
         """Advance to world.time_s and judge the state; returns the state and any placement."""
         now = world.time_s
         self._tick_clock(now)
+        if world.frame_number is not None and self._numbering.observe(world.frame_number, now):
+            self._simulator_restarted(now, world)
         stage = self._state.stage
         elapsed = now - self._timers.stage_entered_s
         self._rearm_goal(world.ball)
@@ -265,19 +332,47 @@ class Referee:
         self._timers.slow_since_s = None
         self._timers.goal_candidate = Side.NONE
 
-    def _begin_kickoff(self, now: float, kicking: Side, event: str) -> None:
+    def _kickoff_placement(self, kicking: Side) -> Placement:
         robots = kickoff_formation(kicking) if self.config.place_robots else ()
-        self._pending_placement = Placement(robots=robots, ball_xy_m=(0.0, 0.0))
+        return Placement(robots=robots, ball_xy_m=(0.0, 0.0))
+
+    def _drop_placement(self, world: WorldState, spot_xy_m: tuple[float, float]) -> Placement:
+        placement = drop_ball_placement(world, self.config.drop_clearance_m, spot_xy_m)
+        return placement if self.config.place_robots else replace(placement, robots=())
+
+    def _begin_kickoff(self, now: float, kicking: Side, event: str) -> None:
+        self._pending_placement = self._kickoff_placement(kicking)
         self._timers.after_placement = Stage.KICKOFF
         self._enter(now, Stage.PLACEMENT, kickoff_side=kicking, event=event)
 
+    def _simulator_restarted(self, now: float, world: WorldState) -> None:
+        event = 'simulator restarted'
+        stage = self._state.stage
+        if stage in (Stage.PLAY, Stage.KICKOFF):
+            # PLAY: nobody is owed the ball, so a drop ball; KICKOFF: the kick was not taken yet,
+            # so the same side kicks off again (the side is kept through HALT)
+            self._timers.halt_s = self.config.drop_pause_s
+            self._timers.halt_reason = 'drop' if stage == Stage.PLAY else 'kickoff'
+            self._enter(now, Stage.HALT,
+                        kickoff_side=Side.NONE if stage == Stage.PLAY else None, event=event)
+            return
+        self._pending_events.append(event)
+        if stage == Stage.PLACEMENT:
+            # the placement went to the old simulator: ask the new one, and give it the time
+            if self._timers.after_placement == Stage.KICKOFF:
+                self._pending_placement = self._kickoff_placement(self._state.kickoff_side)
+            else:
+                self._pending_placement = self._drop_placement(world,
+                                                               self._timers.drop_spot_xy_m)
+            self._timers.stage_entered_s = now
+
     def _leave_halt(self, now: float, world: WorldState) -> None:
         if self._timers.halt_reason == 'drop':
-            placement = drop_ball_placement(world, self.config.drop_clearance_m)
-            if not self.config.place_robots:
-                placement = replace(placement, robots=())
+            spot = nearest_neutral_spot(world.ball.x_m, world.ball.y_m)
+            placement = self._drop_placement(world, spot)
             self._pending_placement = placement
             self._timers.after_placement = Stage.PLAY
+            self._timers.drop_spot_xy_m = spot
             self._enter(now, Stage.PLACEMENT, kickoff_side=Side.NONE,
                         event='drop ball at ({:.2f}, {:.2f}) m'.format(*placement.ball_xy_m))
         else:
@@ -292,7 +387,7 @@ class Referee:
             else:
                 self._state = replace(self._state, score_theirs=self._state.score_theirs + 1)
             self._timers.goal_armed = False
-            self._timers.halt_s, self._timers.halt_reason = self.config.goal_pause_s, 'goal'
+            self._timers.halt_s, self._timers.halt_reason = self.config.goal_pause_s, 'kickoff'
             score = f'{self._state.score_ours}:{self._state.score_theirs}'
             self._enter(now, Stage.HALT, kickoff_side=scorer.other,
                         event=f'goal {scorer.label} ({score})')

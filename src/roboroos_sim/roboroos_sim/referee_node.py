@@ -49,9 +49,16 @@ class RefereeNodeConfig:
     kickoff_move_m: float = param(0.05, 'Ball displacement that ends a kickoff (m)')
     stuck_timeout_s: float = param(10.0, 'Ball below stuck_speed_mps this long: drop ball (s)')
     stuck_speed_mps: float = param(0.02, 'Ball speed below which it counts as stuck (m/s)')
-    drop_pause_s: float = param(0.5, 'HALT before a drop ball placement (s)')
+    drop_pause_s: float = param(0.5, 'HALT before a drop ball placement, and after a simulator '
+                                     'restart in PLAY or KICKOFF (s)')
     drop_clearance_m: float = param(0.20, 'Robots are moved this far from a dropped ball (m)')
     place_robots: bool = param(True, 'Place robots in kickoff formation (else only the ball)')
+    restart_backstep_frames: int = param(
+        10, 'Ground-truth frame numbers further than this from the numbering followed start a '
+            'new numbering; one below it is a simulator restart (frames)')
+    restart_confirm_s: float = param(
+        0.2, 'A new frame numbering must count up this long, with no frame of the old one, to '
+             'replace it (s)')
     auto_start: bool = param(True, 'Start the match when ground truth arrives; setting it true '
                                    'later starts a match waiting in PRE_GAME')
     publish_rate_hz: float = param(10.0, 'Periodic /referee/state rate (Hz)')
