@@ -71,20 +71,35 @@ def test_opponents_started_first_drive_on_through_a_simulator_restart(graph):
     """The blocks do not exist yet when the opponents start; a new simulator makes new ones.
 
     Each simulator starts from the kickoff line-up, away from the poses (checked in the test
-    above), so their robots at the poses in a frame of the second one were driven through its
-    new blocks.
+    above), so their robots having closed half their distance to the poses in frames of the
+    second one were driven through its new blocks. (Half, not arrival: the test above judges
+    arrival; alongside a match the last centimetres took longer than 30 s once.)
     """
     graph.start('roboroos_sim', 'opponents_node',
                 params={'strategy': 'static', 'follow_referee': False})
     graph.wait_for_node('/opponents_node', timeout_s=20.0)
-    sim = start_sim(graph)
-    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
-                  timeout_s=30.0, until=arrived)
-    graph.processes.remove(sim)          # stopped on purpose: not a death check_alive reports
-    assert sim.stop() == 0, sim.log_tail()
-    start_sim(graph)                     # the kickoff line-up again, in new blocks
-    graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
-                  timeout_s=30.0, until=arrived)
+    for restart in range(2):
+        sim = start_sim(graph)           # the kickoff line-up, in new blocks
+        frames = graph.collect(topics.GROUND_TRUTH, VisionFrame, qos=qos_profile_sensor_data,
+                               timeout_s=30.0, until=closed_half_the_distance())
+        assert frames, f'simulator {restart}: no ground truth'
+        graph.processes.remove(sim)      # stopped on purpose: not a death check_alive reports
+        assert sim.stop() == 0, sim.log_tail()
+
+
+def closed_half_the_distance():
+    """until= for collect: every opponent has halved its distance to its pose since the first
+    frame seen, or is within the 6 cm of arrival."""
+    first = {}
+
+    def done(frame) -> bool:
+        errors = pose_errors(frame, STATIC_POSES)
+        if not first:
+            first.update(errors)
+            return False
+        return len(errors) == field.TEAM_SIZE and all(
+            errors[i][0] <= max(first[i][0] / 2.0, 0.06) for i in first)
+    return done
 
 
 def test_chaser_takes_their_kickoff_after_the_referee_placed_everyone(graph):

@@ -80,15 +80,20 @@ def test_topic_backend_carries_pwm_and_counts(graph):
         assert time.monotonic() < deadline, 'no encoder message on /robot_2/hw/encoders'
         time.sleep(0.05)
     start = robot_side.read_encoders()
-    end_time = time.monotonic() + 1.0
-    while time.monotonic() < end_time:
+
+    def turned_m() -> float:
+        return ((robot_side.read_encoders().left_counts - start.left_counts)
+                * robot_hardware.METRES_PER_COUNT)
+    # ~1 m/s at PWM 0.3: 0.3 m in ~0.4 s when the machine keeps up; a loaded machine delays the
+    # commands past the sim's PWM timeout now and then, so drive until then (5 s at most)
+    end_time = time.monotonic() + 5.0
+    while turned_m() < 0.3 and time.monotonic() < end_time:
         robot_side.write_pwm(0.3, 0.3, time.time_ns())
         time.sleep(0.002)
     robot_side.write_pwm(0.0, 0.0, time.time_ns())
     moved = robot_side.read_encoders()
     assert moved.sample_time_ns > start.sample_time_ns
-    turned_m = (moved.left_counts - start.left_counts) * robot_hardware.METRES_PER_COUNT
-    assert turned_m > 0.3                     # ~1 m/s for ~1 s, minus start-up
+    assert turned_m() > 0.3
     assert moved.right_counts - start.right_counts > 0
     joints = graph.collect('/robot_2/joint_states', JointState, count=1, qos=RELIABLE)
     assert all(math.isfinite(v) for v in joints[0].position)
