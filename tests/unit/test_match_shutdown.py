@@ -5,9 +5,11 @@ import os
 import signal
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
+from roboroos_bringup import match, monitor
 from roboroos_bringup.match import StopSignals
 from roboroos_bringup.match_config import NodeSpec
 from roboroos_bringup.supervisor import Supervisor
@@ -127,3 +129,22 @@ def test_restore_gives_the_handlers_back():
     assert signal.getsignal(signal.SIGINT) != before[0]
     stop.restore()
     assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
+
+
+def test_play_and_the_wait_for_the_graph_end_on_a_stop_signal(monkeypatch, stop_signals):
+    polls = []
+
+    def poll():
+        polls.append(1)
+        if len(polls) == 3:
+            deliver(signal.SIGINT)
+
+    monkeypatch.setattr(match.time, 'sleep', lambda s: None)
+    supervisor = SimpleNamespace(poll=poll)
+    view = SimpleNamespace(failure=None, node=SimpleNamespace(snapshot=monitor.MatchView),
+                           node_names=set)
+    assert match._play(view, supervisor, wall_limit_s=60.0, stop=stop_signals) is None
+    assert len(polls) == 3 and stop_signals.requested
+    specs = [NodeSpec('sim', 'roboroos_sim', 'sim_node', 'sim', None, {})]
+    assert match._wait_for_graph(view, supervisor, specs, 60.0, stop_signals) is None
+    assert len(polls) == 3
