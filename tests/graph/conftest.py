@@ -185,9 +185,9 @@ def graph(tmp_path):
         instance.close()
 
 
-def _leftover_node_processes() -> list[str]:
-    """Command lines of roboroos node executables (<prefix>/lib/roboroos_*/...) still running on
-    a domain this test session used (other sessions on the machine are not ours to judge)."""
+def node_processes(domains: set[str]) -> list[tuple[int, str, str]]:
+    """(pid, domain, command line) of each live (not zombie) roboroos node executable
+    (<prefix>/lib/roboroos_*/...) whose ROS_DOMAIN_ID is one of domains."""
     found = []
     for proc in Path('/proc').iterdir():
         if not proc.name.isdigit() or int(proc.name) == os.getpid():
@@ -200,9 +200,22 @@ def _leftover_node_processes() -> list[str]:
             continue
         domain = next((e[len(b'ROS_DOMAIN_ID='):].decode() for e in environ
                        if e.startswith(b'ROS_DOMAIN_ID=')), None)
-        if '/lib/roboroos_' in cmdline and state != 'Z' and domain in _used_domains:
-            found.append(f'{proc.name} (domain {domain}): {cmdline.strip()}')
+        if '/lib/roboroos_' in cmdline and state != 'Z' and domain in domains:
+            found.append((int(proc.name), domain, cmdline.strip()))
     return found
+
+
+def _leftover_node_processes() -> list[str]:
+    """Node processes still running on a domain this test session used (other sessions on the
+    machine are not ours to judge)."""
+    return [f'{pid} (domain {domain}): {cmdline}'
+            for pid, domain, cmdline in node_processes(_used_domains)]
+
+
+@pytest.fixture(scope='session')
+def find_node_processes():
+    """node_processes(domains), for tests that run a whole graph themselves."""
+    return node_processes
 
 
 @pytest.fixture(scope='session', autouse=True)

@@ -23,26 +23,6 @@ SECOND_SIGNAL_AFTER_S = 0.5
 STOP_TIMEOUT_S = 60.0
 
 
-def match_node_processes(domain_id: int) -> list[tuple[int, str]]:
-    """Live (not zombie) roboroos node processes on domain_id, as tests/graph/conftest.py finds
-    them: a <prefix>/lib/roboroos_*/ executable with ROS_DOMAIN_ID in its environment; (pid,
-    command line) each."""
-    found = []
-    for proc in Path('/proc').iterdir():
-        if not proc.name.isdigit():
-            continue
-        try:
-            cmdline = (proc / 'cmdline').read_bytes().replace(b'\0', b' ').decode(errors='replace')
-            state = (proc / 'stat').read_text().rsplit(')', 1)[1].split()[0]
-            environ = (proc / 'environ').read_bytes().split(b'\0')
-        except (FileNotFoundError, ProcessLookupError, PermissionError):
-            continue
-        if '/lib/roboroos_' in cmdline and state != 'Z' and \
-                f'ROS_DOMAIN_ID={domain_id}'.encode() in environ:
-            found.append((int(proc.name), cmdline.strip()))
-    return found
-
-
 def log_text(out: Path) -> str:
     path = out / 'match.log'
     return path.read_text() if path.exists() else ''
@@ -52,7 +32,8 @@ def log_text(out: Path) -> str:
     (signal.SIGINT, signal.SIGINT, 130),
     (signal.SIGTERM, signal.SIGINT, 143),
 ], ids=['sigint-sigint', 'sigterm-sigint'])
-def test_a_second_signal_during_the_stop_does_not_abort_it(tmp_path, allocate_domain_id, first,
+def test_a_second_signal_during_the_stop_does_not_abort_it(tmp_path, allocate_domain_id,
+                                                           find_node_processes, first,
                                                            second, expected_code):
     out = tmp_path / 'match'
     domain_id = allocate_domain_id()
@@ -82,9 +63,9 @@ def test_a_second_signal_during_the_stop_does_not_abort_it(tmp_path, allocate_do
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
         deadline = time.monotonic() + 2.0   # a process SIGKILLed a moment ago may still be dying
-        while (leftovers := match_node_processes(domain_id)) and time.monotonic() < deadline:
+        while (leftovers := find_node_processes({str(domain_id)})) and time.monotonic() < deadline:
             time.sleep(0.1)
-        for pid, _ in leftovers:
+        for pid, _, _ in leftovers:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(pid, signal.SIGKILL)   # each node leads its own session
         leftover_blocks = hardware_interface.run_blocks(f'm{domain_id}')
