@@ -2,6 +2,7 @@
 import os
 import signal
 import subprocess
+import threading
 import time
 from pathlib import Path
 
@@ -59,14 +60,23 @@ def test_ros2_run_then_introspect_with_the_cli(graph, tmp_path):
         param = cli(graph, 'param', 'get', '/ref', 'half_length_s')
         assert param.stdout.strip() == 'Double value is: 77.0', param.stderr
 
+        # hz prints a rate once it has a few messages; its start-up and discovery alone took
+        # over 6 s alongside a match, so wait for its second report (30 s at most)
         hz = subprocess.Popen([ROS2, 'topic', 'hz', '/referee/state'], env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(6.0)
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        lines: list[str] = []
+        reader = threading.Thread(target=lambda: lines.extend(hz.stdout), daemon=True)
+        reader.start()
+        deadline = time.monotonic() + 30.0
+        while (sum(line.startswith('average rate:') for line in list(lines)) < 2
+               and time.monotonic() < deadline and hz.poll() is None):
+            time.sleep(0.2)
         hz.send_signal(signal.SIGINT)
-        out, _ = hz.communicate(timeout=10)
-        rates = [float(line.split(':')[1]) for line in out.splitlines()
-                 if line.startswith('average rate:')]
-        assert rates and 5.0 < rates[-1] < 50.0, out
+        hz.wait(timeout=10)
+        reader.join(timeout=5)
+        hz.stdout.close()
+        rates = [float(line.split(':')[1]) for line in lines if line.startswith('average rate:')]
+        assert rates and 5.0 < rates[-1] < 50.0, ''.join(lines)
     finally:
         os.killpg(node.pid, signal.SIGINT)
         try:
