@@ -29,8 +29,7 @@ def test_each_enum_value_equals_its_message_constant(enum, msg, prefix):
 def test_team_and_side_name_each_other_and_their_opponents():
     for team in Team:
         assert team.side.team == team
-        assert team.other != team and team.other.other == team
-        assert team.side.other == team.other.side
+        assert team.side.other.team != team and team.side.other.team.side.other.team == team
     assert Side.NONE.other == Side.NONE and Side.NONE.team is None
 
 

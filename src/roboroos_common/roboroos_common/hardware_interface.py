@@ -42,6 +42,11 @@ _VERSION_OFFSET = 64
 _SPIN_RETRIES = 200
 
 
+# The backends of this interface, the values of every node's hw_backend parameter: shared memory
+# (one host, this module) or topics (hardware_topics.py, robots on another host).
+BACKENDS = ('shm', 'topic')
+
+
 class HardwareInterfaceError(RuntimeError):
     """The shared block is missing, of another layout, or was never readable."""
 

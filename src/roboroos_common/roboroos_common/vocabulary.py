@@ -36,10 +36,6 @@ class Team(IntEnum):
         raise ValueError(f"team {label!r} must be 'ours' or 'theirs'")
 
     @property
-    def other(self) -> 'Team':
-        return Team.THEIRS if self == Team.OURS else Team.OURS
-
-    @property
     def side(self) -> 'Side':
         """The referee's name for this team."""
         return Side.OURS if self == Team.OURS else Side.THEIRS

@@ -54,7 +54,6 @@ _GRID = _COGNITION.grid
 _KICK = _COGNITION.kick
 _CHECKS = _CORE.checks
 _SERVO = servo.ServoConfig()
-HW_BACKENDS = ('shm', 'topic')
 
 
 @dataclass(frozen=True)
@@ -123,7 +122,7 @@ class RobotConfig:
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""
         errors = []
-        if self.hw_backend not in HW_BACKENDS:
+        if self.hw_backend not in hardware_interface.BACKENDS:
             errors.append(f"hw_backend {self.hw_backend!r} is not 'shm' or 'topic'")
         errors += field_errors(self, positive=('schema_rate_hz', 'status_rate_hz',
                                                'grid_rate_hz'))

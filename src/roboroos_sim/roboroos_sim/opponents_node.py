@@ -25,6 +25,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from roboroos_common import field, hardware_topics, topics
 from roboroos_common.deadline import DeadlinePacer
 from roboroos_common.hardware_interface import (
+    BACKENDS,
     Attachment,
     HardwareInterfaceError,
     ReattachingBlock,
@@ -45,7 +46,6 @@ from roboroos_sim.opponents import (
 
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-BACKENDS = ('shm', 'topic')
 FIXED_AT_START = ('hw_backend', 'hw_run_id')
 _DEFAULT_STRATEGY = StrategyConfig()
 

@@ -40,7 +40,6 @@ from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import conversions, hardware_server, placements, scenario, world
 
 param = params.param
-BACKENDS = ('shm', 'topic')
 FIXED_AT_START = ('scenario', 'seed', 'hw_backend', 'hw_run_id', 'physics_rate_hz',
                   'hw_topic_rate_hz')
 PLACE_WAIT_S = 1.0
@@ -67,7 +66,7 @@ class SimConfig:
 
     def validate(self) -> list[str]:
         errors = []
-        if self.hw_backend not in BACKENDS:
+        if self.hw_backend not in hardware_interface.BACKENDS:
             errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
         errors += field_errors(self, positive=(
             'hw_topic_rate_hz', 'ground_truth_rate_hz', 'joint_state_rate_hz', 'physics_rate_hz',
