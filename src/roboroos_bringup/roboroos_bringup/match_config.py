@@ -90,16 +90,16 @@ FLAGS = tuple(Flag(f.name, None, None, type(f.default), f.metadata['help'])
 )
 FLAGS_BY_NAME = {flag.name: flag for flag in FLAGS}
 
-# Each node executable's parameter dataclass (imported only to validate: it brings in rclpy).
+# Each node executable's parameter dataclass (its package's ROS-free parameters module).
 _CONFIG_TYPES = {
-    ('roboroos_sim', 'sim_node'): 'roboroos_sim.sim_node:SimConfig',
-    ('roboroos_sim', 'camera_node'): 'roboroos_sim.camera_node:CameraConfig',
-    ('roboroos_sim', 'referee_node'): 'roboroos_sim.referee_node:RefereeNodeConfig',
-    ('roboroos_sim', 'opponents_node'): 'roboroos_sim.opponents_node:OpponentsNodeConfig',
-    ('roboroos_vision', 'vision_node'): 'roboroos_vision.vision_node:VisionNodeConfig',
-    ('roboroos_maps', 'maps_node'): 'roboroos_maps.maps_node:MapsNodeConfig',
-    ('roboroos_maps', 'rf_node'): 'roboroos_maps.rf_node:RfNodeConfig',
-    ('roboroos_robot', 'robot_node'): 'roboroos_robot.robot_node:RobotConfig',
+    ('roboroos_sim', 'sim_node'): 'roboroos_sim.parameters:SimConfig',
+    ('roboroos_sim', 'camera_node'): 'roboroos_sim.parameters:CameraConfig',
+    ('roboroos_sim', 'referee_node'): 'roboroos_sim.parameters:RefereeNodeConfig',
+    ('roboroos_sim', 'opponents_node'): 'roboroos_sim.parameters:OpponentsNodeConfig',
+    ('roboroos_vision', 'vision_node'): 'roboroos_vision.parameters:VisionNodeConfig',
+    ('roboroos_maps', 'maps_node'): 'roboroos_maps.parameters:MapsNodeConfig',
+    ('roboroos_maps', 'rf_node'): 'roboroos_maps.parameters:RfNodeConfig',
+    ('roboroos_robot', 'robot_node'): 'roboroos_robot.parameters:RobotConfig',
 }
 
 

@@ -8,19 +8,15 @@ start-up, and hands good ones to the node.
 """
 import dataclasses
 from collections.abc import Callable, Collection
-from typing import Any, TypeVar
+from typing import TypeVar
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 
 from roboroos_common.node_main import StartupError
+from roboroos_common.validation import param  # noqa: F401 - the nodes' one import
 
 ConfigT = TypeVar('ConfigT')
-
-
-def param(default: Any, description: str) -> Any:
-    """A dataclass field that is also a ROS parameter; description names the unit."""
-    return dataclasses.field(default=default, metadata={'description': description})
 
 
 def declare_config(node: Node, config_type: type[ConfigT]) -> ConfigT:

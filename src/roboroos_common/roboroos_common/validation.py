@@ -1,9 +1,19 @@
-"""Range checks shared by the config dataclasses of every package (no ROS).
+"""Fields and range checks shared by the config dataclasses of every package (no ROS).
 
-Each config's validate() returns a list of problems, each naming the field by the name it has
-from the node's config/*.yaml to the core, with its value; an empty list means usable.
+A node's parameters are a frozen dataclass whose fields are made with param(default,
+description) (roboroos_common.params declares them on the node); each config's validate() returns
+a list of problems, each naming the field by the name it has from the node's config/*.yaml to the
+core, with its value; an empty list means usable. Both are plain Python, so any driver (a node,
+the arena, scripts/match.py checking a config before it starts anything) can build and check them.
 """
+import dataclasses
 import math
+from typing import Any
+
+
+def param(default: Any, description: str) -> Any:
+    """A dataclass field that is also a ROS parameter; description names the unit."""
+    return dataclasses.field(default=default, metadata={'description': description})
 
 
 def field_errors(config, positive: tuple[str, ...] = (),

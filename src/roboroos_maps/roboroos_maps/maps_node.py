@@ -6,7 +6,6 @@ copied) and, at most field_rate_hz, /maps/potential_field (OccupancyGrid, frame 
 potential scaled 0..100, forbidden cells 100). The planning itself is planner.Planner; bad input
 is filtered by world.WorldTracker (last good data, honest ages) and logged here, throttled.
 """
-import dataclasses
 import math
 import sys
 import time
@@ -17,90 +16,12 @@ from rclpy.node import Node
 
 from roboroos_common import field, topics
 from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param, watch_config
+from roboroos_common.params import declare_config, watch_config
 from roboroos_maps import conversions, potential_field
-from roboroos_maps.planner import Planner, PlannerConfig
-from roboroos_maps.potential_field import FieldConfig
-from roboroos_maps.world import TrackerConfig, WorldTracker
+from roboroos_maps.parameters import MapsNodeConfig
+from roboroos_maps.planner import Planner
+from roboroos_maps.world import WorldTracker
 from roboroos_msgs.msg import CommandList, RefereeState, VisionFrame
-
-_DESCRIPTIONS = {
-    'speed_mps': 'Robot playing speed for the kicker choice (m/s)',
-    'turn_rate_radps': 'Robot turning rate for the kicker choice (rad/s)',
-    'kick_approach_m': 'Kick zone: distance behind the ball on the kick line (m)',
-    'kick_zone_radius_m': 'A robot this close to the kick zone only needs to turn (m)',
-    'kicker_hysteresis_s': 'Another robot must be this much faster to take the kick (s)',
-    'ball_lookahead_s': 'Ball position predicted this far ahead at its velocity (s)',
-    'stale_timeout_s': 'Poses older than this count as unknown (s)',
-    'travel_gain': 'Cost of a target cell per field length from the robot (unitless)',
-    'target_hysteresis_gain': 'Bonus for keeping last frame\'s target cell (unitless)',
-    'defence_margin_m': 'Our defence area grown by this for field robot targets (m)',
-    'centre_circle_radius_m': 'Centre circle kept clear at kick-offs (m)',
-    'kickoff_angle_rad': 'KICKOFF kick direction, field frame (rad)',
-    'keeper_standoff_m': 'Keeper target: distance from our goal centre toward the ball (m)',
-    'shot_margin_m': 'Shots aim this far inside the goal posts (m)',
-    'shot_clearance_m': 'A shot needs opponents this far from the ball path (m)',
-    'pass_clearance_m': 'A pass needs opponents this far from the ball path (m)',
-    'shot_range_m': 'Beyond this distance to goal, pass if a teammate is open (m)',
-    'attack_gain': 'Field: pull toward the opponent goal (unitless)',
-    'support_gain': 'Field: pull toward the ring of support_radius_m around the ball (unitless)',
-    'support_radius_m': 'Field: preferred distance from the ball (m)',
-    'defend_gain': 'Field: pull onto the ball-to-our-goal line (unitless)',
-    'spacing_gain': 'Field: push away from teammates (unitless)',
-    'spacing_sigma_m': 'Field: width of the teammate push (m)',
-    'opponent_gain': 'Field: push away from opponents (unitless)',
-    'opponent_sigma_m': 'Field: width of the opponent push (m)',
-    'open_gain': 'Field: push off opponents\' lines to the ball (unitless)',
-    'open_sigma_m': 'Field: width of the open-for-pass push (m)',
-    'wall_gain': 'Field: push off the walls (unitless)',
-    'wall_sigma_m': 'Field: decay length of the wall push (m)',
-}
-
-
-def _core_fields(core_type) -> list:
-    return [(f.name, f.type, param(f.default, _DESCRIPTIONS[f.name]))
-            for f in dataclasses.fields(core_type)]
-
-
-def _validate(self) -> list[str]:
-    errors = self.planner_config().validate() + self.field_config().validate()
-    if not (math.isfinite(self.field_rate_hz) and self.field_rate_hz > 0.0):
-        errors.append(f'field_rate_hz={self.field_rate_hz} Hz must be > 0')
-    if not (0.01 <= self.field_resolution_m <= field.CELL_LENGTH_M):
-        errors.append(f'field_resolution_m={self.field_resolution_m} m must be in '
-                      f'[0.01, {field.CELL_LENGTH_M:.4f}]')
-    errors += self.tracker_config().validate()
-    if not self.log_throttle_s > 0.0:
-        errors.append(f'log_throttle_s={self.log_throttle_s} s must be > 0')
-    return errors
-
-
-def _pick(self, core_type):
-    return core_type(**{f.name: getattr(self, f.name) for f in dataclasses.fields(core_type)})
-
-
-MapsNodeConfig = dataclasses.make_dataclass(
-    'MapsNodeConfig',
-    _core_fields(PlannerConfig) + _core_fields(FieldConfig) + [
-        ('field_rate_hz', float, param(5.0, 'Rate of /maps/potential_field (Hz)')),
-        ('field_resolution_m', float, param(field.CELL_LENGTH_M / 2.0,
-                                            'Cell size of /maps/potential_field (m)')),
-        ('position_tolerance_m', float, param(TrackerConfig.position_tolerance_m,
-                                              'Poses this far off the table are accepted as on '
-                                              'its edge (m)')),
-        ('max_future_stamp_s', float, param(TrackerConfig.max_future_stamp_s,
-                                            'Frames whose capture stamp is further ahead of '
-                                            'this node\'s wall clock are refused (s)')),
-        ('log_throttle_s', float, param(2.0, 'Minimum interval of repeated warnings (s)')),
-    ],
-    frozen=True,
-    namespace={'validate': _validate,
-               'planner_config': lambda self: _pick(self, PlannerConfig),
-               'field_config': lambda self: _pick(self, FieldConfig),
-               'tracker_config': lambda self: _pick(self, TrackerConfig)},
-)
-MapsNodeConfig.__doc__ = ('maps_node parameters: the planner, the field and the node itself; the '
-                          'cores\' config dataclasses give the defaults.')
 
 
 class MapsNode(Node):

@@ -18,7 +18,6 @@ hands it to its serial port). Deliveries wait in a heap served by one plain thre
 absolute time.monotonic() deadlines (no fast rclpy timer); its lateness (actual - due) is
 measured for every delivery and logged every accuracy_report_s.
 """
-import dataclasses
 import heapq
 import sys
 import threading
@@ -29,67 +28,13 @@ from rclpy.node import Node
 
 from roboroos_common import field, stamps, topics
 from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param
+from roboroos_common.params import declare_config
 from roboroos_maps import conversions, rf_codec
-from roboroos_maps.frame_matcher import FrameMatcher, Match, MatcherConfig
-from roboroos_maps.rf_link import ChannelConfig, FrameAgeConfig, PacketAssembler, RfChannel
-from roboroos_maps.world import TrackerConfig, WorldTracker
+from roboroos_maps.frame_matcher import FrameMatcher, Match
+from roboroos_maps.parameters import RfNodeConfig
+from roboroos_maps.rf_link import PacketAssembler, RfChannel
+from roboroos_maps.world import WorldTracker
 from roboroos_msgs.msg import CommandList, RfPacket, VisionFrame
-
-_CHANNEL = ChannelConfig()
-_FRAME_AGE = FrameAgeConfig()
-
-
-@dataclasses.dataclass(frozen=True)
-class RfNodeConfig:
-    """rf_node parameters; the cores' config dataclasses give the defaults."""
-
-    delay_mean_s: float = param(_CHANNEL.delay_mean_s, 'Mean injected link delay, command list '
-                                                       'in to packet out (s)')
-    delay_jitter_s: float = param(_CHANNEL.delay_jitter_s,
-                                  'Standard deviation of the link delay (s)')
-    jitter_distribution: str = param(_CHANNEL.jitter_distribution,
-                                     "Delay distribution: 'gamma' or 'normal' (truncated at 0)")
-    broadcast_loss_ratio: float = param(_CHANNEL.broadcast_loss_ratio,
-                                        'Probability a packet is lost for every receiver')
-    receiver_loss_ratio: float = param(_CHANNEL.receiver_loss_ratio,
-                                       'Probability one receiver misses a packet, '
-                                       'independently of the others')
-    in_order: bool = param(_CHANNEL.in_order, 'A packet never arrives before the previous one')
-    seed: int = param(_CHANNEL.seed, 'Seed of the channel random generator')
-    frame_age_estimate_mode: str = param(_FRAME_AGE.frame_age_estimate_mode,
-                                         "'measured': transmission - capture stamp; "
-                                         "'fixed': fixed_frame_age_s")
-    fixed_frame_age_s: float = param(_FRAME_AGE.fixed_frame_age_s,
-                                     "Frame age sent in 'fixed' mode (s)")
-    quantize_packet: bool = param(True, 'Send poses and commands as the 74-byte binary '
-                                        'encoding carries them (1 mm, 1.4 deg)')
-    position_tolerance_m: float = param(TrackerConfig.position_tolerance_m,
-                                        'Poses this far off the table are accepted (m)')
-    max_future_stamp_s: float = param(TrackerConfig.max_future_stamp_s,
-                                      'Frames whose capture stamp is further ahead of this '
-                                      "node's wall clock are refused (s)")
-    frame_buffer: int = param(MatcherConfig.frame_buffer,
-                              'Vision frames kept to match command lists by frame_number')
-    accuracy_report_s: float = param(10.0, 'Interval of the delivery timing report (s)')
-    log_throttle_s: float = param(2.0, 'Minimum interval of repeated warnings (s)')
-
-    def channel_config(self) -> ChannelConfig:
-        return ChannelConfig(self.delay_mean_s, self.delay_jitter_s, self.jitter_distribution,
-                             self.broadcast_loss_ratio, self.receiver_loss_ratio,
-                             field.TEAM_SIZE, self.in_order, self.seed)
-
-    def validate(self) -> list[str]:
-        errors = (self.channel_config().validate()
-                  + FrameAgeConfig(self.frame_age_estimate_mode,
-                                   self.fixed_frame_age_s).validate()
-                  + TrackerConfig(self.position_tolerance_m,
-                                  self.max_future_stamp_s).validate()
-                  + MatcherConfig(self.frame_buffer).validate())
-        for name in ('accuracy_report_s', 'log_throttle_s'):
-            if not getattr(self, name) > 0.0:
-                errors.append(f'{name}={getattr(self, name)} s must be > 0')
-        return errors
 
 
 class RfNode(Node):

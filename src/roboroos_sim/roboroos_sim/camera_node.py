@@ -8,10 +8,7 @@ named profile (LIGHTING_PROFILES) with optional overrides (a negative override k
 profile's value); flicker and noise come from a generator seeded by `seed`. Only the camera may
 subscribe to the ground truth among the nodes a robot team would have.
 """
-import dataclasses
-import math
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 from rclpy.node import Node
@@ -22,49 +19,9 @@ from roboroos_common import node_main, params, stamps, topics
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import camera_render, conversions
 from roboroos_sim.capture_grid import CaptureGrid, Scene
+from roboroos_sim.parameters import CameraConfig
 
 param = params.param
-
-
-@dataclass(frozen=True)
-class CameraConfig:
-    """camera_node parameters (config/camera_node.yaml lists the defaults)."""
-
-    rate_hz: float = param(25.0, 'Frame rate (Hz)')
-    lighting_profile: str = param('nominal', 'Lighting profile: nominal, low, bright, ...')
-    level_ratio: float = param(-1.0, 'Override of the overall brightness ratio (<0: profile)')
-    gradient_ratio: float = param(-9.0, 'Override of the left-right brightness change (<-2: '
-                                        'profile)')
-    flicker_ratio: float = param(-1.0, 'Override of the per-frame level amplitude (<0: profile)')
-    noise_std: float = param(-1.0, 'Override of the sensor noise, 0-255 units (<0: profile)')
-    seed: int = param(0, 'Seed of flicker and noise')
-    max_gap_s: float = param(0.1, 'Longer gaps between ground-truth states lose their frames '
-                                  '(s)')
-    stats_period_s: float = param(10.0, 'Period of the capture-count log line (s)')
-
-    def lighting(self) -> camera_render.Lighting:
-        base = camera_render.LIGHTING_PROFILES.get(self.lighting_profile,
-                                                   camera_render.Lighting())
-        changes = {}
-        for name in ('level_ratio', 'flicker_ratio', 'noise_std'):
-            if getattr(self, name) >= 0.0:
-                changes[name] = getattr(self, name)
-        if self.gradient_ratio > -2.0:
-            changes['gradient_ratio'] = self.gradient_ratio
-        return dataclasses.replace(base, **changes)
-
-    def validate(self) -> list[str]:
-        errors = []
-        if not (math.isfinite(self.rate_hz) and 0.0 < self.rate_hz <= 200.0):
-            errors.append(f'rate_hz {self.rate_hz} must be in (0, 200]')
-        if self.lighting_profile not in camera_render.LIGHTING_PROFILES:
-            errors.append(f'lighting_profile {self.lighting_profile!r} is not one of '
-                          + ', '.join(camera_render.LIGHTING_PROFILES))
-        if not (math.isfinite(self.max_gap_s) and self.max_gap_s > 0.0):
-            errors.append(f'max_gap_s {self.max_gap_s} must be > 0')
-        if not (math.isfinite(self.stats_period_s) and self.stats_period_s > 0.0):
-            errors.append(f'stats_period_s {self.stats_period_s} must be > 0')
-        return errors + self.lighting().validate()
 
 
 class CameraNode(Node):

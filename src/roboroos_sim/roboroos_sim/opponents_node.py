@@ -11,13 +11,10 @@ restarted, so the node may start before the simulator or outlive a restart of it
 is older than ground_truth_timeout_s, in HALT/PLACEMENT/HALF_TIME/FULL_TIME, and, with
 follow_referee, until the first /referee/state has arrived.
 """
-import dataclasses
 import math
-import os
 import sys
 import threading
 import time
-from dataclasses import dataclass
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -25,95 +22,25 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profi
 from roboroos_common import field, hardware_topics, topics
 from roboroos_common.deadline import DeadlinePacer
 from roboroos_common.hardware_interface import (
-    BACKENDS,
     Attachment,
     HardwareInterfaceError,
     ReattachingBlock,
     block_name,
 )
 from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param, watch_config
+from roboroos_common.params import declare_config, watch_config
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import opponent_conversions as conversions
 from roboroos_sim.opponents import (
-    STRATEGIES,
-    ControllerConfig,
     OpponentTeam,
-    StrategyConfig,
     make_strategy,
 )
+from roboroos_sim.parameters import OpponentsNodeConfig
 
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 FIXED_AT_START = ('hw_backend', 'hw_run_id')
-_DEFAULT_STRATEGY = StrategyConfig()
-
-
-@dataclass(frozen=True)
-class OpponentsNodeConfig:
-    strategy: str = param('chaser', "Team behaviour: 'static', 'wander' or 'chaser'")
-    seed: int = param(0, 'Seed of every random choice (wander waypoints)')
-    control_rate_hz: float = param(100.0, 'Control loop rate (Hz), shared deadline pacer')
-    hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
-    hw_run_id: str = param('', "Run id of the hardware blocks ('' = ROS_DOMAIN_ID or '0')")
-    follow_referee: bool = param(True, 'Obey /referee/state (stop in HALT, PLACEMENT, ...)')
-    ground_truth_timeout_s: float = param(0.3, 'Stop the robots when ground truth is older (s)')
-    status_period_s: float = param(10.0, 'Control loop rate log period (s)')
-    static_poses: tuple = param(_DEFAULT_STRATEGY.static_poses,
-                                'static: x (m), y (m), heading (rad) of robots 0-4, flattened')
-    static_speed_mps: float = param(_DEFAULT_STRATEGY.static_speed_mps,
-                                    'static: speed driving to the poses (m/s)')
-    wander_speed_mps: float = param(_DEFAULT_STRATEGY.wander_speed_mps,
-                                    'wander: cruise speed (m/s)')
-    wall_margin_m: float = param(_DEFAULT_STRATEGY.wall_margin_m,
-                                 'wander/chaser: keep targets this far inside the walls (m)')
-    waypoint_timeout_s: float = param(_DEFAULT_STRATEGY.waypoint_timeout_s,
-                                      'wander: draw a new waypoint after this long (s)')
-    approach_speed_mps: float = param(_DEFAULT_STRATEGY.approach_speed_mps,
-                                      'chaser: attacker speed getting behind the ball (m/s)')
-    push_speed_mps: float = param(_DEFAULT_STRATEGY.push_speed_mps,
-                                  'chaser: attacker speed pushing the ball (m/s)')
-    keeper_speed_mps: float = param(_DEFAULT_STRATEGY.keeper_speed_mps,
-                                    'chaser: keeper speed along its goal line (m/s)')
-    support_speed_mps: float = param(_DEFAULT_STRATEGY.support_speed_mps,
-                                     'chaser: defender and supporters speed (m/s)')
-    position_gain: float = param(ControllerConfig.position_gain,
-                                 'Controller speed per metre of distance (1/s)')
-    heading_gain: float = param(ControllerConfig.heading_gain,
-                                'Controller turn rate per radian of error (1/s)')
-    accel_mps2: float = param(ControllerConfig.accel_mps2,
-                              'Controller wheel speed rate limit (m/s^2)')
-
-    def strategy_config(self) -> StrategyConfig:
-        names = {f.name for f in dataclasses.fields(StrategyConfig)} & {
-            f.name for f in dataclasses.fields(OpponentsNodeConfig)}
-        values = {name: getattr(self, name) for name in names}
-        values['static_poses'] = tuple(float(v) for v in self.static_poses)
-        return StrategyConfig(**values)
-
-    def controller_config(self) -> ControllerConfig:
-        return ControllerConfig(position_gain=self.position_gain, heading_gain=self.heading_gain,
-                                accel_mps2=self.accel_mps2)
-
-    def validate(self) -> list[str]:
-        errors = []
-        if self.strategy not in STRATEGIES:
-            errors.append(f'strategy {self.strategy!r} is not one of {", ".join(STRATEGIES)}')
-        if self.hw_backend not in BACKENDS:
-            errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
-        if not 10.0 <= self.control_rate_hz <= 1000.0:
-            errors.append(f'control_rate_hz {self.control_rate_hz} must be in [10, 1000] Hz')
-        if not self.status_period_s > 0.0:
-            errors.append(f'status_period_s {self.status_period_s} must be > 0 s')
-        if not self.ground_truth_timeout_s > 0.0:
-            errors.append(f'ground_truth_timeout_s {self.ground_truth_timeout_s} must be > 0 s')
-        return errors + self.strategy_config().validate() + self.controller_config().validate()
-
-    def run_id(self) -> str:
-        return self.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
-
-
 class OpponentsNode(Node):
     def __init__(self):
         super().__init__('opponents_node')

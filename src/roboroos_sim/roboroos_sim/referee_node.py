@@ -8,78 +8,24 @@ kickoff formations and drop balls. Goals, restarts and drop balls are logged.
 import dataclasses
 import sys
 import time
-from dataclasses import dataclass
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
 from roboroos_common import topics
 from roboroos_common.node_main import run_node
-from roboroos_common.params import declare_config, param, watch_config
-from roboroos_common.vocabulary import Side, Stage, Team
+from roboroos_common.params import declare_config, watch_config
+from roboroos_common.vocabulary import Stage
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import opponent_conversions as conversions
+from roboroos_sim.parameters import RefereeNodeConfig
 from roboroos_sim.placements import Placement
-from roboroos_sim.referee import Referee, RefereeConfig
+from roboroos_sim.referee import Referee
 
 STATE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-def _side_named(label: str) -> Side:
-    """The side 'ours' or 'theirs' names (NONE for any other word)."""
-    try:
-        return Team.from_label(label).side
-    except ValueError:
-        return Side.NONE
-
-
-@dataclass(frozen=True)
-class RefereeNodeConfig:
-    half_length_s: float = param(60.0, 'Playing time of one half (s); the clock runs in PLAY only')
-    halves: int = param(2, 'Number of halves')
-    kickoff_first: str = param('ours', "Side kicking off the first half: 'ours' or 'theirs'")
-    goal_debounce_s: float = param(0.05, 'Ball must stay fully in a goal this long to count (s)')
-    goal_pause_s: float = param(1.0, 'HALT after a goal before the placement (s)')
-    placement_s: float = param(1.0, 'PLACEMENT stage length: time for the sim to place (s)')
-    half_time_s: float = param(3.0, 'HALF_TIME pause (s)')
-    kickoff_timeout_s: float = param(10.0, 'KICKOFF turns into PLAY after this long (s)')
-    kickoff_move_m: float = param(0.05, 'Ball displacement that ends a kickoff (m)')
-    stuck_timeout_s: float = param(10.0, 'Ball below stuck_speed_mps this long: drop ball (s)')
-    stuck_speed_mps: float = param(0.02, 'Ball speed below which it counts as stuck (m/s)')
-    drop_pause_s: float = param(0.5, 'HALT before a drop ball placement, and after a simulator '
-                                     'restart in PLAY or KICKOFF (s)')
-    drop_clearance_m: float = param(0.20, 'Robots are moved this far from a dropped ball (m)')
-    place_robots: bool = param(True, 'Place robots in kickoff formation (else only the ball)')
-    restart_backstep_frames: int = param(
-        10, 'Ground-truth frame numbers further than this from the numbering followed start a '
-            'new numbering; one below it is a simulator restart (frames)')
-    restart_confirm_s: float = param(
-        0.2, 'A new frame numbering must count up this long, with no frame of the old one, to '
-             'replace it (s)')
-    auto_start: bool = param(True, 'Start the match when ground truth arrives; setting it true '
-                                   'later starts a match waiting in PRE_GAME')
-    publish_rate_hz: float = param(10.0, 'Periodic /referee/state rate (Hz)')
-    ground_truth_timeout_s: float = param(0.5, 'Ground truth older than this freezes the clock (s)')
-
-    def core(self) -> RefereeConfig:
-        names = {f.name for f in dataclasses.fields(RefereeConfig)} - {'kickoff_first'}
-        return RefereeConfig(kickoff_first=_side_named(self.kickoff_first),
-                             **{name: getattr(self, name) for name in names})
-
-    def validate(self) -> list[str]:
-        errors = []
-        if _side_named(self.kickoff_first) == Side.NONE:
-            errors.append(f"kickoff_first {self.kickoff_first!r} must be 'ours' or 'theirs'")
-            return errors
-        errors += self.core().validate()
-        if not 0.1 <= self.publish_rate_hz <= 100.0:
-            errors.append(f'publish_rate_hz {self.publish_rate_hz} must be in [0.1, 100] Hz')
-        if not self.ground_truth_timeout_s > 0.0:
-            errors.append(f'ground_truth_timeout_s {self.ground_truth_timeout_s} must be > 0 s')
-        return errors
 
 
 class RefereeNode(Node):

@@ -19,11 +19,9 @@ Hardware backends (hw_backend): 'shm' creates the SharedHardwareBlock of each of
 through roboroos_common.hardware_topics. The real-time factor, loop rate, step cost and worst
 stall are logged every status_period_s and published on /diagnostics.
 """
-import os
 import sys
 import threading
 import time
-from dataclasses import dataclass
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
@@ -33,11 +31,11 @@ from sensor_msgs.msg import JointState
 from roboroos_common import hardware_interface, hardware_topics, node_main, params, topics
 from roboroos_common.deadline import DeadlinePacer
 from roboroos_common.stamps import time_msg
-from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import Team
 from roboroos_msgs.msg import VisionFrame
 from roboroos_msgs.srv import PlaceObjects
 from roboroos_sim import conversions, hardware_server, placements, scenario, world
+from roboroos_sim.parameters import SimConfig
 
 param = params.param
 FIXED_AT_START = ('scenario', 'seed', 'hw_backend', 'hw_run_id', 'physics_rate_hz',
@@ -45,40 +43,6 @@ FIXED_AT_START = ('scenario', 'seed', 'hw_backend', 'hw_run_id', 'physics_rate_h
 PLACE_WAIT_S = 1.0
 GROUND_TRUTH_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 JOINT_STATE_QOS = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
-
-
-@dataclass(frozen=True)
-class SimConfig:
-    """sim_node parameters (config/sim_node.yaml lists the defaults)."""
-
-    scenario: str = param('kickoff', "Start scenario: a shipped name, 'random' or a YAML path")
-    seed: int = param(0, "Seed of the 'random' scenario")
-    hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
-    hw_run_id: str = param('', "Run id of the shm hardware blocks ('' = ROS_DOMAIN_ID or '0')")
-    hw_topic_rate_hz: float = param(100.0, 'Encoder messages per robot, topic backend (Hz)')
-    ground_truth_rate_hz: float = param(100.0, '/sim/ground_truth publication rate (Hz)')
-    joint_state_rate_hz: float = param(50.0, 'JointState publication rate per robot (Hz)')
-    physics_rate_hz: float = param(1000.0, 'Physics loop wake-up rate (Hz)')
-    max_substep_s: float = param(0.001, 'Longest single physics step (s)')
-    max_catchup_s: float = param(0.1, 'Most time simulated in one wake-up after a stall (s)')
-    pwm_timeout_s: float = param(0.1, 'A PWM command older than this is treated as 0 (s)')
-    status_period_s: float = param(5.0, 'Real-time factor log and /diagnostics period (s)')
-
-    def validate(self) -> list[str]:
-        errors = []
-        if self.hw_backend not in hardware_interface.BACKENDS:
-            errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
-        errors += field_errors(self, positive=(
-            'hw_topic_rate_hz', 'ground_truth_rate_hz', 'joint_state_rate_hz', 'physics_rate_hz',
-            'max_substep_s', 'max_catchup_s', 'pwm_timeout_s', 'status_period_s'))
-        if not errors and self.max_substep_s > world.MAX_STEP_S:
-            errors.append(f'max_substep_s {self.max_substep_s} s exceeds {world.MAX_STEP_S} s')
-        if not errors and self.max_catchup_s < self.max_substep_s:
-            errors.append(f'max_catchup_s {self.max_catchup_s} s < max_substep_s')
-        return errors
-
-    def run_id(self) -> str:
-        return self.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
 
 
 class _LoopStats:

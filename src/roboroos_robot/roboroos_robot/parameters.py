@@ -1,0 +1,123 @@
+"""robot_node's parameters (RobotConfig, no ROS) and the core configs made from them.
+
+Parameter defaults are the core config dataclasses' (one source), and their validate() checks
+them; the names are the same from config/robot_node.yaml to the core. Plain Python, so the node,
+scripts/match.py and the arena build the same RobotCoreConfig and ServoConfig the same way.
+"""
+import dataclasses
+from dataclasses import dataclass
+
+from roboroos_common import hardware_interface, robot_hardware
+from roboroos_common.validation import field_errors, param
+
+from . import cognition, kicking, navigation, occupancy_grid, packet_checks, servo
+from .robot_core import RobotCoreConfig
+
+_CORE = RobotCoreConfig()
+_COGNITION = _CORE.cognition
+_NAV = _COGNITION.nav
+_GRID = _COGNITION.grid
+_KICK = _COGNITION.kick
+_CHECKS = _CORE.checks
+_SERVO = servo.ServoConfig()
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    robot_id: int = param(_COGNITION.robot_id, 'Our robot id 0-4 (0 is the goalkeeper)')
+    role: str = param(_COGNITION.role, "Role: 'field' or 'goalkeeper'")
+    hw_backend: str = param('shm', "Hardware interface: 'shm' (shared memory) or 'topic'")
+    hw_run_id: str = param('', 'Run id of the shared hardware blocks (empty: ROS_DOMAIN_ID or 0)')
+    path_integration: bool = param(_CORE.path_integration,
+                                   'Compensate vision latency with encoder motion')
+    history_s: float = param(_CORE.history_s, 'Path-integration history kept (s)')
+    align_threshold_rad: float = param(_NAV.align_threshold_rad,
+                                       'Align when off by more than (rad)')
+    packet_timeout_s: float = param(_CORE.packet_timeout_s,
+                                    'Halt (NO_LINK) after no packet for (s)')
+    schema_rate_hz: float = param(1000.0, 'Schema/servo loop rate (Hz)')
+    status_rate_hz: float = param(25.0, 'Status publishing rate (Hz)')
+    grid_rate_hz: float = param(5.0, 'Occupancy-grid publishing rate, at most status_rate_hz (Hz)')
+    traverse_speed_mps: float = param(_NAV.traverse_speed_mps, 'Navigation Traverse speed (m/s)')
+    traverse_accel_mps2: float = param(_NAV.traverse_accel_mps2,
+                                       'Navigation Traverse acceleration (m/s^2)')
+    halt_decel_mps2: float = param(_NAV.halt_decel_mps2, 'Halt deceleration (m/s^2)')
+    align_speed_radps: float = param(_NAV.align_speed_radps, 'Align rotational speed (rad/s)')
+    align_accel_radps2: float = param(_NAV.align_accel_radps2,
+                                      'Align rotational acceleration (rad/s^2)')
+    robot_clearance_m: float = param(_GRID.robot_clearance_m,
+                                     'Cells within this of another robot are blocked (m)')
+    ball_clearance_m: float = param(_GRID.ball_clearance_m,
+                                    'Cells within this of the ball are blocked (m)')
+    kick_standoff_m: float = param(_KICK.kick_standoff_m, 'Kick point distance behind the ball (m)')
+    kick_timeout_s: float = param(_CORE.kick_timeout_s,
+                                  'A kick Traverse is left running at most (s)')
+    pose_margin_m: float = param(_CHECKS.pose_margin_m,
+                                 'Poses this far off the table are still accepted (m)')
+    kp_gain: float = param(_SERVO.kp_gain, 'Wheel PI proportional gain (PWM per m/s)')
+    ki_gain: float = param(_SERVO.ki_gain, 'Wheel PI integral gain (PWM per m)')
+    accel_ff_gain: float = param(_SERVO.accel_ff_gain,
+                                 'Acceleration feed-forward gain (1: datasheet)')
+    encoder_timeout_s: float = param(_SERVO.encoder_timeout_s,
+                                     'Zero duty while the newest encoder sample is older '
+                                     'than (s)')
+    motion_mode: str = param(_NAV.motion_mode, "Turns: 'paper' (Align, then Traverse) or 'curve'")
+    frame_age_mode: str = param(_CORE.frame_age_mode,
+                                "Frame age applied: 'packet' (the packet's, as in the "
+                                "paper) or 'estimated' (estimated on board from packet "
+                                'timing and encoder heading, once ready)')
+    look_ahead_cells: int = param(_NAV.look_ahead_cells,
+                                  'Steer at the farthest clear of this many descent cells '
+                                  '(0: the next cell, as in the paper)')
+    curve_lateral_accel_mps2: float = param(_NAV.curve_lateral_accel_mps2,
+                                            'Curve: bound on speed times turn rate (m/s^2)')
+    curve_max_turn_rad: float = param(_NAV.curve_max_turn_rad,
+                                      'Curve: larger turns still Align (rad)')
+    curve_turn_distance_m: float = param(_NAV.curve_turn_distance_m,
+                                         'Curve: travel the rest of a turn must fit in (m)')
+    obstacle_prediction_s: float = param(_COGNITION.obstacle_prediction_s,
+                                         'Block the cells a moving robot will cross in the '
+                                         'next (s), from its age-compensated position '
+                                         '(0: the paper)')
+    kick_aim_for_ball_motion: bool = param(_KICK.kick_aim_for_ball_motion,
+                                           'Turn the kick line so a ball rolling across '
+                                           'it still goes to the target (False: paper)')
+    kick_aligned_tolerance_rad: float = param(_KICK.kick_aligned_tolerance_rad,
+                                              'Kick when aimed within this (rad)')
+
+    def validate(self) -> list[str]:
+        """The shell's own settings here; every other value by its core config's validate()."""
+        errors = []
+        if self.hw_backend not in hardware_interface.BACKENDS:
+            errors.append(f"hw_backend {self.hw_backend!r} is not 'shm' or 'topic'")
+        errors += field_errors(self, positive=('schema_rate_hz', 'status_rate_hz',
+                                               'grid_rate_hz'))
+        return errors + core_config(self).validate() + servo_config(self).validate()
+
+
+def _pick(config_type, config: RobotConfig, **nested):
+    """config_type built from the parameters of the same names (and the nested configs)."""
+    names = {f.name for f in dataclasses.fields(RobotConfig)}
+    values = {f.name: getattr(config, f.name) for f in dataclasses.fields(config_type)
+              if f.name in names}
+    return config_type(**values, **nested)
+
+
+def core_config(config: RobotConfig) -> RobotCoreConfig:
+    """The robot core's configuration: every field from the parameter of its name."""
+    cognition_config = _pick(cognition.CognitionConfig, config,
+                             grid=_pick(occupancy_grid.GridConfig, config),
+                             nav=_pick(navigation.NavConfig, config),
+                             kick=_pick(kicking.KickConfig, config))
+    return _pick(RobotCoreConfig, config, cognition=cognition_config,
+                 checks=_pick(packet_checks.CheckConfig, config))
+
+
+def servo_config(config: RobotConfig) -> servo.ServoConfig:
+    """The wheel PI's gains from the parameters, its limits from the role's hardware."""
+    keeper = config.role == 'goalkeeper'
+    return _pick(servo.ServoConfig, config,
+                 top_speed_mps=(robot_hardware.GOALKEEPER_TOP_SPEED_MPS if keeper
+                                else robot_hardware.FIELD_TOP_SPEED_MPS),
+                 max_accel_mps2=(robot_hardware.GOALKEEPER_MAX_ACCEL_MPS2 if keeper
+                                 else robot_hardware.FIELD_MAX_ACCEL_MPS2))
