@@ -253,3 +253,27 @@ class ReattachingBlock:
         if self._block is not None:
             self._block.close()
             self._block = None
+
+
+class InProcessBlock:
+    """One robot's hardware when the simulator and the robot share one process (the arena).
+
+    The same four calls as SharedHardwareBlock, on plain attributes: one thread calls both sides
+    in turn, so no lock and no copy. PWM is clamped to -1..1 (NaN: 0) as the shared block does.
+    """
+
+    def __init__(self):
+        self._encoders = EncoderSample(0, 0, 0)
+        self._pwm = PwmCommand(0.0, 0.0, 0)
+
+    def write_encoders(self, sample: EncoderSample) -> None:
+        self._encoders = sample
+
+    def read_encoders(self) -> EncoderSample:
+        return self._encoders
+
+    def write_pwm(self, left_pwm: float, right_pwm: float, write_time_ns: int) -> None:
+        self._pwm = PwmCommand(_clamp_pwm(left_pwm), _clamp_pwm(right_pwm), write_time_ns)
+
+    def read_pwm(self) -> PwmCommand:
+        return self._pwm

@@ -1,9 +1,10 @@
 """robot_node: one of our robots' on-board software, one process per robot (paper section 3).
 
-A shell around robot_core.RobotCore (the packet pipeline, the frame age, the kick timeout, the
-link watchdog and cognition, all ROS-free) and two threads as on the real robot:
+A shell around onboard.Onboard (robot_core.RobotCore: the packet pipeline, the frame age, the
+kick timeout, the link watchdog and cognition; schema_loop.SchemaLoop; all ROS-free, and the
+arena drives the same object) and two threads as on the real robot:
 - cognitive, 25 Hz, driven by the RF packets (`rf/packet`, roboroos_msgs/RfPacket): the packet is
-  converted and handed to RobotCore.on_packet; the chosen schema goes to the schema thread
+  converted and handed to Onboard.receive; the chosen schema goes to the schema thread
   through a locked slot. Runs in the rclpy callback.
 - schema/servo, 1 kHz, a plain thread (schema_loop.py) on the hardware interface the simulator
   serves: shared memory (hw_backend 'shm') or topics ('topic'). Each tick first asks
@@ -33,11 +34,10 @@ from roboroos_msgs.msg import RfPacket, RobotStatus
 from . import (
     conversions,
     robot_core,
-    schemas,
 )
-from .parameters import RobotConfig, core_config, servo_config
-from .robot_core import RobotCore
-from .schema_loop import LoopState, SchemaLoop
+from .onboard import Onboard
+from .parameters import RobotConfig
+from .schema_loop import LoopState
 
 
 class RobotNode(Node):
@@ -48,7 +48,6 @@ class RobotNode(Node):
         self._config = declare_config(self, RobotConfig)
         config = self._config
         run_id = config.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
-        self._core = RobotCore(core_config(config))
         namespace = self.get_namespace()
 
         if config.hw_backend == 'shm':
@@ -62,12 +61,10 @@ class RobotNode(Node):
 
             def connect():
                 return side
-        runner = schemas.SchemaRunner(schemas.RunnerLimits(
-            forward_decel_mps2=config.halt_decel_mps2,
-            rotation_decel_radps2=config.align_accel_radps2))
-        self._loop = SchemaLoop(connect, runner, servo_config(config), self._core.integrator,
-                                rate_hz=config.schema_rate_hz, on_error=self._loop_error,
-                                on_motion=self._core.observe_motion, on_tick=self._on_tick)
+        self._onboard = Onboard(config, connect, time.time_ns, on_error=self._loop_error,
+                                on_link_lost=self._on_link_lost)
+        self._core = self._onboard.core
+        self._loop = self._onboard.loop
 
         self._next_grid_s = 0.0
         self._encoders_stale = False
@@ -86,21 +83,17 @@ class RobotNode(Node):
     def _on_config(self, config: RobotConfig) -> None:
         """Runtime updates: the core's parameters (loops and hardware stay as started)."""
         previous, self._config = self._config, config
-        self._core.configure(core_config(config))
+        self._onboard.configure(config)
         if config.frame_age_mode != previous.frame_age_mode:
-            self._loop.on_motion = self._core.observe_motion
             self.get_logger().info(f'frame age mode {config.frame_age_mode}')
 
     def _loop_error(self, message: str) -> None:
         self.get_logger().warning(message, throttle_duration_sec=2.0)
 
-    def _on_tick(self) -> None:
-        """In the 1 kHz thread, first in every tick: the core's link watchdog."""
-        halt = self._core.on_tick(time.time_ns())
-        if halt is not None:
-            self._loop.slot.put(halt)
-            self.get_logger().warning(
-                f'no packet for {self._core.config.packet_timeout_s:.2f} s: halting (NO_LINK)')
+    def _on_link_lost(self) -> None:
+        """In the 1 kHz thread: the core's link watchdog halted the robot."""
+        self.get_logger().warning(
+            f'no packet for {self._core.config.packet_timeout_s:.2f} s: halting (NO_LINK)')
 
     def _on_packet(self, msg: RfPacket) -> None:
         now_ns = time.time_ns()           # the robot's clock: that of its encoder samples
@@ -109,9 +102,7 @@ class RobotNode(Node):
         except (TypeError, ValueError) as error:
             self._log_refused(self._core.on_malformed(f'malformed packet: {error}'))
             return
-        state = self._loop.state
-        outcome = self._core.on_packet(
-            packet, now_ns, kick_unfinished=state.schema.tag == 'kick' and not state.finished)
+        outcome = self._onboard.receive(packet, now_ns)
         if not outcome.accepted:
             self._log_refused(outcome)
             return
@@ -120,8 +111,6 @@ class RobotNode(Node):
         if outcome.decision.problem:
             self.get_logger().warning(f'no path: {outcome.decision.problem}',
                                       throttle_duration_sec=1.0)
-        if outcome.schema is not None:
-            self._loop.slot.put(outcome.schema)
 
     def _log_refused(self, outcome: robot_core.PacketOutcome) -> None:
         self.get_logger().warning(f'packet rejected: {outcome.problem}', throttle_duration_sec=1.0)

@@ -8,8 +8,10 @@ become a lurch. The cognitive thread hands
 schemas over through SchemaSlot; the loop never waits on it or on ROS.
 
 The hardware is anything with read_encoders() -> EncoderSample and write_pwm(left, right,
-write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock or
-roboroos_common.hardware_topics.TopicRobotSide. connect() returns one, or raises while the
+write_time_ns): roboroos_common.hardware_interface.SharedHardwareBlock, InProcessBlock or
+roboroos_common.hardware_topics.TopicRobotSide; the write time comes from clock_ns (the robot's
+clock: time.time_ns in robot_node; the simulated clock in the arena, which calls tick() itself
+instead of start()). connect() returns one, or raises while the
 simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
 
 Stale encoders: the loop notes, on its own clock (the tick's now_ns), when the encoder sample
@@ -78,8 +80,10 @@ class SchemaLoop:
                  rate_hz: float = 1000.0, max_dt_s: float = 0.05, retry_s: float = 0.2,
                  on_error: Callable[[str], None] | None = None,
                  on_motion: Callable[[float, float], None] | None = None,
-                 on_tick: Callable[[], None] | None = None):
+                 on_tick: Callable[[], None] | None = None,
+                 clock_ns: Callable[[], int] = time.time_ns):
         self._connect = connect
+        self._clock_ns = clock_ns
         self._hardware = None
         self._runner = runner
         self._servo = servo.Servo(servo_config)
@@ -123,7 +127,7 @@ class SchemaLoop:
                 return                    # never two writers on one seqlocked block
         if self._hardware is not None:
             try:
-                self._hardware.write_pwm(0.0, 0.0, time.time_ns())
+                self._hardware.write_pwm(0.0, 0.0, self._clock_ns())
             except Exception:  # noqa: BLE001 - shutting down: the block may be gone already
                 pass
             close = getattr(self._hardware, 'close', None)
@@ -185,7 +189,7 @@ class SchemaLoop:
             except ValueError as error:
                 self._on_error(f'schema refused: {error}')
         if sample.sample_time_ns == 0 or dt_s <= 0.0:
-            self._hardware.write_pwm(0.0, 0.0, time.time_ns())  # no encoders yet: do not drive
+            self._hardware.write_pwm(0.0, 0.0, self._clock_ns())  # no encoders yet: do not drive
         elif stale:
             self._stop_driving()
         else:
@@ -193,7 +197,7 @@ class SchemaLoop:
             left, right = self._servo.step(point.forward_mps, point.rotation_radps,
                                            self._odometry.left_mps, self._odometry.right_mps,
                                            dt_s)
-            self._hardware.write_pwm(left, right, time.time_ns())
+            self._hardware.write_pwm(left, right, self._clock_ns())
             self._integrator.record(sample.sample_time_ns, odometry.forward_m,
                                     odometry.rotation_rad)
             on_motion = self.on_motion        # one read: another thread may replace it
@@ -224,4 +228,4 @@ class SchemaLoop:
         self._stale_ticks += 1
         self._servo.reset()
         self._odometry.restart_speed()
-        self._hardware.write_pwm(0.0, 0.0, time.time_ns())
+        self._hardware.write_pwm(0.0, 0.0, self._clock_ns())

@@ -32,10 +32,7 @@ from roboroos_common.params import declare_config, watch_config
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.msg import VisionFrame
 from roboroos_sim import opponent_conversions as conversions
-from roboroos_sim.opponents import (
-    OpponentTeam,
-    make_strategy,
-)
+from roboroos_sim.opponents_core import STALE_GROUND_TRUTH, WAITING_FOR_REFEREE, OpponentsCore
 from roboroos_sim.parameters import OpponentsNodeConfig
 
 REFEREE_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -47,10 +44,7 @@ class OpponentsNode(Node):
         self.config = declare_config(self, OpponentsNodeConfig)
         config = self.config
         self._lock = threading.Lock()
-        self._team = self._make_team(config)
-        self._world = None
-        self._world_received_s = -math.inf
-        self._referee = None
+        self._core = OpponentsCore(config)
         self._stop = threading.Event()
         self._ticks = 0
         self._stalls = 0
@@ -81,15 +75,10 @@ class OpponentsNode(Node):
             self, topics.robot_namespace(i, ours=False), 2.0 * config.control_rate_hz)
             for i in ids}
 
-    @staticmethod
-    def _make_team(config: OpponentsNodeConfig) -> OpponentTeam:
-        return OpponentTeam(make_strategy(config.strategy, config.strategy_config()),
-                            config.controller_config())
-
     def _apply_config(self, config: OpponentsNodeConfig) -> None:
-        team = self._make_team(config)
         with self._lock:
-            self.config, self._team = config, team
+            self.config = config
+            self._core.configure(config)
         self.get_logger().info(f'strategy {config.strategy}, seed {config.seed}')
 
     def _on_ground_truth(self, msg: VisionFrame) -> None:
@@ -100,13 +89,12 @@ class OpponentsNode(Node):
                                       throttle_duration_sec=2.0)
             return
         with self._lock:
-            self._world, self._world_received_s = world, time.monotonic()
+            self._core.on_world(world, time.monotonic())
 
     def _on_referee(self, msg: RefereeStateMsg) -> None:
         state = conversions.referee_from_msg(msg)
         with self._lock:
-            changed = self._referee is None or not state.same_announcement(self._referee)
-            self._referee = state
+            changed = self._core.on_referee(state)
         if changed:
             self.get_logger().info(f'referee: {state.stage.name}, kickoff '
                                    f'{state.kickoff_side.name}', throttle_duration_sec=0.5)
@@ -159,29 +147,17 @@ class OpponentsNode(Node):
 
     def _tick(self, now: float, dt_s: float) -> None:
         with self._lock:
-            world, received = self._world, self._world_received_s
-            follow_referee = self.config.follow_referee
-            referee = self._referee if follow_referee else None
-            team, timeout = self._team, self.config.ground_truth_timeout_s
-        if follow_referee and referee is None:
-            # Not heard yet is not "no referee": discovery of a referee started after us can take
-            # seconds on a busy machine, and playing meanwhile moves the ball before a kickoff.
-            self._write_all_zero()
+            output = self._core.tick(now, dt_s)
+        if output.stopped_because == WAITING_FOR_REFEREE:
             self.get_logger().info('waiting for /referee/state (follow_referee): opponents stopped',
                                    throttle_duration_sec=5.0)
-            return
-        if world is None or now - received > timeout:
-            self._write_all_zero()
-            for controller in team.controllers.values():
-                controller.reset()
-            if world is not None:
-                self.get_logger().warning(
-                    f'ground truth {now - received:.2f} s old (limit {timeout} s): '
-                    f'opponents stopped', throttle_duration_sec=5.0)
-            return
-        commands = team.step(world, referee, dt_s)
+        elif output.stopped_because == STALE_GROUND_TRUTH and output.ground_truth_age_s < math.inf:
+            self.get_logger().warning(
+                f'ground truth {output.ground_truth_age_s:.2f} s old (limit '
+                f'{self.config.ground_truth_timeout_s} s): opponents stopped',
+                throttle_duration_sec=5.0)
         stamp_ns = time.time_ns()
-        for robot_id, pwm in commands.items():
+        for robot_id, pwm in output.commands.items():
             self._hardware[robot_id].write_pwm(pwm.left, pwm.right, stamp_ns)
 
     def _write_all_zero(self) -> None:

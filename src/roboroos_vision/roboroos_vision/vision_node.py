@@ -1,13 +1,14 @@
 """vision_node: /camera/image_raw (rgb8) in, /vision/frame (roboroos_msgs/VisionFrame) out.
 
-A thin shell over tracker.Tracker (paper section 2.2). The image callback only validates the
-stamp and stores the image in a rotating buffer (frame_buffer.py); a worker thread takes the
-newest frame, runs the tracker and publishes the VisionFrame with header.stamp = the image's
-capture stamp, frame_id 'field', the camera frame number (counted from the capture stamps on the
-camera's camera_rate_hz grid, so dropped frames leave gaps: tracker.camera_frame_index), the
-processing time (image received -> frame published) and all ten robots (valid=false for those
-not seen) and the ball. Every TrackEvent (new or lost track, suspected swap, recovery) goes on the
-frame and into the log.
+A thin shell over vision_core.VisionCore (tracker.Tracker, paper section 2.2, with the referee's
+kickoffs and our robots' odometry; ROS-free, and the arena drives the same object). The image
+callback only validates the stamp and stores the image in a rotating buffer (frame_buffer.py); a
+worker thread takes the newest frame, runs the tracker and publishes the VisionFrame with
+header.stamp = the image's capture stamp, frame_id 'field', the camera frame number (counted from
+the capture stamps on the camera's camera_rate_hz grid, so dropped frames leave gaps:
+tracker.camera_frame_index), the processing time (image received -> frame published) and all ten
+robots (valid=false for those not seen) and the ball. Every TrackEvent (new or lost track,
+suspected swap, recovery) goes on the frame and into the log.
 
 Optional identity evidence: with use_odometry, each of our robots' /robot_<id>/joint_states
 (wheel speeds, the robot's own encoders, not vision) gives its forward speed and yaw rate, which
@@ -24,14 +25,14 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
-from roboroos_common import field, kickoff, node_main, params, stamps, topics
+from roboroos_common import field, node_main, params, stamps, topics
 from roboroos_common.camera_model import CameraModel
-from roboroos_common.vocabulary import Side, Stage, Team
 from roboroos_msgs.msg import RefereeState, VisionFrame
 from roboroos_vision import conversions
 from roboroos_vision.frame_buffer import FrameBuffer
 from roboroos_vision.parameters import VisionNodeConfig
-from roboroos_vision.tracker import LOST_TRACK, NEW_TRACK, BadImage, Tracker
+from roboroos_vision.tracker import LOST_TRACK, NEW_TRACK, BadImage
+from roboroos_vision.vision_core import VisionCore
 
 param = params.param
 
@@ -45,13 +46,12 @@ class VisionNode(Node):
         cv2.setNumThreads(1)
         self._config: VisionNodeConfig = params.declare_config(self, VisionNodeConfig)
         self._camera = CameraModel()
-        self._tracker = Tracker(self._config.to_core(), self._camera)
+        self._core = VisionCore(self._config, self._camera)
         self._tracker_lock = threading.Lock()
         params.watch_config(self, lambda: self._config, self._apply)
         self._buffer = FrameBuffer(self._config.buffer_slots)
         self._rejected = 0
         self._processing_s: list[float] = []
-        self._odometry: dict[int, tuple] = {}
         self._odometry_lock = threading.Lock()
         self._publisher = self.create_publisher(
             VisionFrame, topics.VISION_FRAME,
@@ -65,9 +65,7 @@ class VisionNode(Node):
                 self.create_subscription(
                     JointState, name, lambda msg, i=robot_id: self._on_joint_state(i, msg),
                     QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
-        self._referee_stage = None
         if self._config.use_kickoff_formation:
-            self._tracker.set_formation(self._formation(None))
             self.create_subscription(
                 RefereeState, topics.REFEREE_STATE, self._on_referee,
                 QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE))
@@ -77,8 +75,8 @@ class VisionNode(Node):
         self._worker.start()
 
     def _apply(self, config: VisionNodeConfig) -> None:
-        with self._tracker_lock:
-            self._tracker.set_config(config.to_core())
+        with self._tracker_lock, self._odometry_lock:
+            self._core.configure(config)
         self._config = config
 
     # ----------------------------------------------------------------- input
@@ -98,23 +96,12 @@ class VisionNode(Node):
                 f'late image (capture {stamp_s:.3f} s is not newer than the last one): dropped',
                 throttle_duration_sec=2.0)
 
-    @staticmethod
-    def _formation(kicking_team: Team | None) -> dict:
-        return {(p.team, p.robot_id): (p.x_m, p.y_m)
-                for p in kickoff.kickoff_formation(kicking_team)}
-
     def _on_referee(self, msg: RefereeState) -> None:
         """At the start of a kickoff the robots stand in the formation: restart the tracks."""
-        entering = msg.stage == Stage.KICKOFF and self._referee_stage not in (
-            None, Stage.KICKOFF)
-        self._referee_stage = msg.stage
-        if not entering:
-            return
-        # an unknown side value (a hostile message) places the formation with nobody kicking
-        kicking = Side(msg.kickoff_side).team if msg.kickoff_side in set(Side) else None
         with self._tracker_lock:
-            self._tracker.place(self._formation(kicking))
-        self.get_logger().info('kickoff: every track restarts from the kickoff formation')
+            restarted = self._core.on_referee(msg.stage, msg.kickoff_side)
+        if restarted:
+            self.get_logger().info('kickoff: every track restarts from the kickoff formation')
 
     def _on_joint_state(self, robot_id: int, msg: JointState) -> None:
         try:
@@ -124,13 +111,7 @@ class VisionNode(Node):
                                       throttle_duration_sec=5.0)
             return
         with self._odometry_lock:
-            self._odometry[robot_id] = (odometry, time.monotonic())
-
-    def _fresh_odometry(self) -> dict:
-        now = time.monotonic()
-        with self._odometry_lock:
-            return {i: odo for i, (odo, at) in self._odometry.items()
-                    if now - at <= self._config.odometry_timeout_s}
+            self._core.on_odometry(robot_id, odometry, time.monotonic())
 
     # ---------------------------------------------------------------- worker
     def _work(self) -> None:
@@ -139,10 +120,11 @@ class VisionNode(Node):
             if frame is None or not self._running:
                 continue
             pixels, stamp = frame.payload
-            odometry = self._fresh_odometry() if self._config.use_odometry else None
+            with self._odometry_lock:
+                odometry = self._core.fresh_odometry(time.monotonic())
             try:
                 with self._tracker_lock:
-                    result = self._tracker.process(pixels, frame.stamp_s, odometry)
+                    result = self._core.tracker.process(pixels, frame.stamp_s, odometry)
             except BadImage as error:
                 self.get_logger().warning(f'image rejected by the tracker: {error}',
                                           throttle_duration_sec=2.0)
