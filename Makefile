@@ -10,7 +10,7 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 VPY := $(VENV)/bin/python
 PKGS := roboroos_common roboroos_sim roboroos_vision roboroos_maps roboroos_robot roboroos_bringup \
-        roboroos_eval
+        roboroos_eval roboroos_arena
 MSG_SRCS := $(wildcard src/roboroos_msgs/msg/*.msg src/roboroos_msgs/srv/*.srv) \
             src/roboroos_msgs/CMakeLists.txt src/roboroos_msgs/package.xml
 PKG_META := $(foreach p,$(PKGS),src/$(p)/setup.py src/$(p)/setup.cfg src/$(p)/package.xml \

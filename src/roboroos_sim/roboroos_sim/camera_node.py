@@ -64,15 +64,8 @@ class CameraNode(Node):
         except camera_render.RenderError as error:
             self.get_logger().warning(f'cannot render: {error}', throttle_duration_sec=5.0)
             return
-        image = Image()
-        image.header.stamp = stamps.time_msg_s(capture.stamp_s)
-        image.header.frame_id = 'camera'
-        image.height, image.width = pixels.shape[0], pixels.shape[1]
-        image.encoding = 'rgb8'
-        image.is_bigendian = 0
-        image.step = pixels.shape[1] * 3
-        image.data = pixels.tobytes()
-        self._publisher.publish(image)
+        self._publisher.publish(conversions.image_msg(pixels,
+                                                      stamps.time_msg_s(capture.stamp_s)))
         self._frames += 1
 
     def _log_counts(self) -> None:

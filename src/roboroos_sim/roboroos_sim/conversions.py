@@ -7,7 +7,7 @@ the RobotObservation.TEAM_* codes.
 """
 import math
 
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Image, JointState
 
 from roboroos_common import field
 from roboroos_common.stamps import time_msg
@@ -44,6 +44,19 @@ def ground_truth_frame(snapshot: world.WorldSnapshot, state_time_ns: int,
     msg.ball = BallObservation(x=ball.x_m, y=ball.y_m, vx=ball.vx_mps, vy=ball.vy_mps,
                                confidence=1.0, valid=True)
     return msg
+
+
+def image_msg(pixels, stamp) -> Image:
+    """A rendered camera frame (H x W x 3 uint8 RGB) as sensor_msgs/Image rgb8, frame 'camera'."""
+    image = Image()
+    image.header.stamp = stamp
+    image.header.frame_id = 'camera'
+    image.height, image.width = pixels.shape[0], pixels.shape[1]
+    image.encoding = 'rgb8'
+    image.is_bigendian = 0
+    image.step = pixels.shape[1] * 3
+    image.data = pixels.tobytes()
+    return image
 
 
 def joint_state(state: world.RobotState, state_time_ns: int) -> JointState:

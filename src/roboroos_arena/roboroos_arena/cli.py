@@ -1,0 +1,124 @@
+"""scripts/arena.py: one match in simulated time, the same settings and output as a match.
+
+    scripts/arena.py [--config FILE] [--seed N] [--opponents chaser] [--half-length-s S] ...
+
+Takes the match's config file and flags (roboroos_bringup.match_config: every scripts/match.py
+setting) plus the arena's own (config.ArenaSettings), refuses a bad value before anything runs
+(exit 2, the node and field named), plays the match (engine.Arena) with a progress line every 5
+simulated seconds, and leaves the folder scripts/match.py leaves: match.mcap, summary.md/json,
+score.txt, trails.png, flood_fill.png, camera.gif; summary.json also carries the ground truth's
+SHA-256 (identical for the same config and seed on any machine) and arena.json the simulated
+and CPU seconds.
+"""
+import argparse
+import dataclasses
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+from roboroos_bringup.match import default_config_path, stage_name
+from roboroos_bringup.match_config import FLAGS, MatchConfigError, load_config, with_overrides
+from roboroos_bringup.report import write_report
+from roboroos_bringup.summary import format_table
+
+from .config import ARENA_FLAGS, ArenaSettings, arena_config
+from .engine import Arena
+from .recording import ArenaRecording
+
+LOG = logging.getLogger('roboroos.arena')
+PROGRESS_PERIOD_S = 5.0
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--config', type=Path, default=default_config_path(),
+                        help='match config file (default: the match.yaml of make match)')
+    parser.add_argument('--out', type=Path, help='output folder (default out/arena_<time>)')
+    parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    settings = parser.add_argument_group(
+        'match settings', 'each overrides the config file; unset, the file (or the node '
+        'default) holds')
+    for flag in FLAGS:
+        _add(settings, flag.name, flag.kind, flag.help)
+    arena = parser.add_argument_group('arena settings', 'the latencies the graph incurs for '
+                                      'real, and the vision mode (docs/arena.md)')
+    for f in ARENA_FLAGS:
+        _add(arena, f.name, type(f.default), f"{f.metadata['help']} (default {f.default})")
+    return parser.parse_args(argv)
+
+
+def _add(group, name: str, kind: type, help_text: str) -> None:
+    option = '--' + name.replace('_', '-')
+    if kind is bool:
+        group.add_argument(option, dest=name, action=argparse.BooleanOptionalAction,
+                           default=None, help=help_text)
+    else:
+        group.add_argument(option, dest=name, type=kind, default=None, help=help_text)
+
+
+def build_config(args):
+    """The ArenaConfig of parsed arguments. Raises MatchConfigError naming the bad value."""
+    match = with_overrides(load_config(args.config),
+                           {flag.name: getattr(args, flag.name) for flag in FLAGS})
+    changes = {f.name: getattr(args, f.name) for f in ARENA_FLAGS
+               if getattr(args, f.name) is not None}
+    return arena_config(match, dataclasses.replace(ArenaSettings(), **changes))
+
+
+def play(config, out_dir: Path, progress: bool = True):
+    """Play one match into out_dir; returns (summary, engine result, cpu seconds)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    settings = config.match.settings
+    recording = ArenaRecording(out_dir / 'match.mcap', len(config.nodes.robots),
+                               settings.record_images, settings.video_rate_hz)
+    started_cpu_s, started_wall_s = time.process_time(), time.monotonic()
+    next_line = [0.0]
+
+    def on_progress(simulated_s: float, state) -> None:
+        if simulated_s < next_line[0]:
+            return
+        next_line[0] = simulated_s + PROGRESS_PERIOD_S
+        wall_s = time.monotonic() - started_wall_s
+        LOG.info('[%6.1f s simulated, %5.1f s wall, %4.1fx] half %d  %5.1f s left  %-9s '
+                 'ours %d : %d theirs', simulated_s, wall_s, simulated_s / max(wall_s, 1e-9),
+                 state.half, state.time_left_s, stage_name(state.stage), state.score_ours,
+                 state.score_theirs)
+
+    try:
+        result = Arena(config, recording.publish, on_progress if progress else None).run()
+    finally:
+        recording.close()
+    cpu_s = time.process_time() - started_cpu_s
+    opponents = config.nodes.opponents.strategy
+    summary = write_report(out_dir, recording.recorder.path, len(config.nodes.robots), {}, {},
+                           [], recording.recording.video_frames, settings.video_rate_hz,
+                           recording.recording.camera_images_seen,
+                           f'roboroos arena match, seed {config.seed}, opponents {opponents}')
+    path = out_dir / 'summary.json'
+    path.write_text(json.dumps(json.loads(path.read_text())
+                               | {'ground_truth_sha256': result.trail_sha256}, indent=2))
+    (out_dir / 'arena.json').write_text(json.dumps({
+        'simulated_s': result.simulated_s, 'cpu_s': round(cpu_s, 3),
+        'real_time_factor_per_cpu_s': round(result.simulated_s / max(cpu_s, 1e-9), 2),
+        'vision': config.settings.vision, 'events': list(result.events)}, indent=2))
+    return summary, result, cpu_s
+
+
+def main(argv=None) -> int:
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        config = build_config(args)
+    except MatchConfigError as error:
+        print(f'arena: {error}', file=sys.stderr)
+        return 2
+    out_dir = args.out or Path('out') / time.strftime('arena_%Y%m%d_%H%M%S')
+    logging.basicConfig(level=logging.INFO, format='%(asctime)s %(message)s', datefmt='%H:%M:%S',
+                        stream=sys.stdout)
+    LOG.info('arena match, seed %d, output %s', config.seed, out_dir)
+    summary, result, cpu_s = play(config, out_dir, progress=not args.quiet)
+    print(format_table(summary))
+    LOG.info('%.1f s simulated in %.1f s of CPU (%.1fx real time); report in %s',
+             result.simulated_s, cpu_s, result.simulated_s / max(cpu_s, 1e-9), out_dir)
+    return 0

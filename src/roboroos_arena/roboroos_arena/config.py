@@ -1,0 +1,121 @@
+"""What one arena match is: the match's own config (the same YAML and flags as scripts/match.py)
+and the latencies the graph incurs for real, here explicit parameters (no ROS).
+
+The nodes' settings come from the match config exactly as scripts/match.py gives them to the
+processes: match_config.build_node_specs + validate_nodes, then each node's own parameter
+dataclass (roboroos_*/parameters.py) built from them, so a value means the same in both engines
+and a bad one is refused the same way, naming the node and the field.
+
+Latencies (ArenaSettings), each from the event that starts it to the moment the next core gets
+its input; every one a constant, so the arena is deterministic. In the graph they are the time
+of real work and of DDS transport on a loaded machine; the defaults are calibrated from the
+graph's measured frame ages (docs/results.md, "Arena"):
+    capture -> image at vision      camera_delay_s  (rendered when the ground-truth state after
+                                                     the deadline arrives, then render + DDS)
+    image -> frame at MAPS and RF   vision_delay_s  (tracking + DDS)
+    frame -> command list at RF     maps_delay_s    (planning + DDS)
+    packet sent -> robot callback   receive_delay_s (DDS to the robot process)
+The RF channel's own seeded delay, jitter and losses are rf_node's parameters, as in the graph.
+"""
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+from roboroos_bringup import match_config
+from roboroos_bringup.match_config import MatchConfig, MatchConfigError
+
+VISION_MODES = ('render', 'model')
+
+
+def _setting(default, help_text: str):
+    return field(default=default, metadata={'help': help_text})
+
+
+@dataclass(frozen=True)
+class ArenaSettings:
+    """The arena's own settings (scripts/arena.py flags of the same names)."""
+
+    camera_delay_s: float = _setting(0.020, 'capture to image at vision (s)')
+    vision_delay_s: float = _setting(0.008, 'image at vision to frame at MAPS and RF (s)')
+    maps_delay_s: float = _setting(0.004, 'frame at MAPS to command list at RF (s)')
+    receive_delay_s: float = _setting(0.001, 'packet sent to robot callback (s)')
+    vision: str = _setting('render', "'render': the camera renderer and the tracker; 'model': "
+                                     'ground truth with the tracker\'s measured noise '
+                                     '(vision_model.py)')
+    time_limit_s: float = _setting(0.0, 'stop after this much simulated time (0: at full time, '
+                                        'or 3x the playing time)')
+
+    def validate(self) -> list[str]:
+        errors = []
+        for name in ('camera_delay_s', 'vision_delay_s', 'maps_delay_s', 'receive_delay_s',
+                     'time_limit_s'):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                errors.append(f'arena: {name} {value} must be finite and >= 0')
+        if self.vision not in VISION_MODES:
+            errors.append(f"arena: vision {self.vision!r} is not 'render' or 'model'")
+        return errors
+
+
+ARENA_FLAGS = tuple(dataclasses.fields(ArenaSettings))
+
+
+@dataclass(frozen=True)
+class NodeConfigs:
+    """Each node's validated parameter dataclass, as its process would have built it."""
+
+    sim: object
+    camera: object
+    referee: object
+    opponents: object
+    vision: object
+    maps: object
+    rf: object
+    robots: tuple
+
+
+@dataclass(frozen=True)
+class ArenaConfig:
+    """One arena match: the match config, the arena's settings and the nodes' configs."""
+
+    match: MatchConfig
+    settings: ArenaSettings
+    nodes: NodeConfigs
+
+    @property
+    def seed(self) -> int:
+        return self.match.settings.seed
+
+    @property
+    def playing_s(self) -> float:
+        return self.nodes.referee.half_length_s * self.nodes.referee.halves
+
+
+_KEYS = ('sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf')
+
+
+def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings()) -> ArenaConfig:
+    """The arena's view of a match config.
+
+    Raises:
+        MatchConfigError: a node is missing, or a value is refused (node and field named).
+    """
+    errors = settings.validate()
+    if errors:
+        raise MatchConfigError('; '.join(errors))
+    specs = match_config.validate_nodes(match_config.build_node_specs(match, run_id='arena'))
+    configs, robots = {}, []
+    for spec in specs:
+        config_class = match_config.config_type(spec.package, spec.executable)
+        names = {f.name for f in dataclasses.fields(config_class)}
+        built = config_class(**{k: v for k, v in spec.params.items() if k in names})
+        if spec.executable == 'robot_node':
+            robots.append(built)
+        else:
+            configs[spec.key] = built
+    missing = [key for key in _KEYS if key not in configs] + ([] if robots else ['robot'])
+    if missing:
+        raise MatchConfigError(f'the arena needs the nodes {", ".join(missing)} in the config')
+    robots.sort(key=lambda robot: robot.robot_id)
+    return ArenaConfig(match, settings, NodeConfigs(robots=tuple(robots),
+                                                    **{key: configs[key] for key in _KEYS}))

@@ -1,0 +1,356 @@
+"""A whole match in simulated time, in one thread: the nodes' cores driven on a simulated clock.
+
+Every decision is made by the code the nodes run (docs/architecture.md, "Shared words and
+cores"); this module only says when each core runs and hands each one's output to the next,
+through the same message conversions the nodes use, so the data a core sees is the data it would
+get over DDS:
+
+    every 1 ms    placements (referee), PWM in (hardware_server.HardwareServer over one
+                  InProcessBlock per robot), world.step, encoders out; then each robot's
+                  schema/servo tick (onboard.Onboard's SchemaLoop.tick, link watchdog first)
+    every 10 ms   the opponents' control tick (opponents_core.OpponentsCore)
+    ground truth  at sim's ground_truth_rate_hz: the referee (referee.Referee, placements into
+                  the world's placements.PlacementQueue), the opponents, the camera's capture
+                  grid (capture_grid.CaptureGrid); joint states at joint_state_rate_hz to vision
+    each capture  after camera_delay_s the image (camera_render.render_frame, the camera's
+                  lighting and seeded generator) through vision_core.VisionCore and the tracker
+                  (or vision_model.VisionModel); after vision_delay_s the VisionFrame reaches
+                  MAPS (maps_core.MapsCore) and RF (transmitter.Transmitter)
+    each plan     after maps_delay_s the CommandList reaches RF, which draws the channel's delay
+                  and losses (seeded, as rf_node); at the delivery time the packet is stamped
+                  and, after receive_delay_s, each receiving robot's Onboard.receive runs
+    25 Hz         robot status (and robot GRID_ROBOT_ID's grid at grid_rate_hz, the MAPS
+                  field at field_rate_hz) when something records them
+
+Time is an integer count of nanoseconds from EPOCH_NS, the one clock of every core here (the
+graph's wall clock and monotonic clock are the same clock in the arena). Events are kept in a
+heap ordered by (time, order of scheduling): nothing depends on dict or set order, no clock is
+read and every random draw comes from a seeded generator, so a match is a pure function of its
+config and seed. The messages of the recorded topics go to `publish(topic, msg, time_ns)` when
+one is given (recording.py writes them to MCAP as the match's monitor does).
+"""
+import hashlib
+import heapq
+import math
+import struct
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from roboroos_bringup.match_config import GRID_ROBOT_ID
+from roboroos_common import hardware_interface, stamps, topics
+from roboroos_common.camera_model import CameraModel
+from roboroos_common.vocabulary import Stage, Team
+from roboroos_maps import conversions as maps_conversions
+from roboroos_maps.maps_core import MapsCore
+from roboroos_maps.transmitter import Transmitter
+from roboroos_robot import conversions as robot_conversions
+from roboroos_robot.onboard import Onboard
+from roboroos_sim import camera_render, opponent_conversions, placements, scenario, world
+from roboroos_sim import conversions as sim_conversions
+from roboroos_sim.capture_grid import CaptureGrid, Scene
+from roboroos_sim.hardware_server import HardwareServer
+from roboroos_sim.opponents_core import OpponentsCore
+from roboroos_sim.referee import Referee
+from roboroos_vision import conversions as vision_conversions
+from roboroos_vision.tracker import BadImage
+from roboroos_vision.vision_core import VisionCore
+
+from .config import ArenaConfig
+from .vision_model import VisionModel
+
+EPOCH_NS = 1_767_225_600 * 1_000_000_000   # 2026-01-01T00:00:00Z: stamps look like wall time
+STEP_NS = 1_000_000                         # physics and schema/servo loops: 1 kHz
+FULL_TIME_MARGIN_NS = 500_000_000           # played on after FULL_TIME so it is recorded
+Publish = Callable[[str, object, int], None]
+
+
+@dataclass(frozen=True)
+class ArenaResult:
+    """What a match left: the referee's last state, its events, counts and the trail's hash."""
+
+    score_ours: int
+    score_theirs: int
+    final_stage: int
+    simulated_s: float
+    events: tuple[str, ...]
+    camera_images: int
+    vision_frames: int
+    packets_sent: int
+    trail_sha256: str
+
+
+def _s(time_ns: int) -> float:
+    return time_ns * 1e-9
+
+
+class Arena:
+    """One match. run() plays it to full time; every core is built here from config."""
+
+    def __init__(self, config: ArenaConfig, publish: Publish | None = None,
+                 on_progress: Callable[[float, object], None] | None = None):
+        nodes = config.nodes
+        self.config = config
+        self._publish = publish
+        self._on_progress = on_progress
+        self.now_ns = EPOCH_NS
+        self._events: list = []
+        self._order = 0
+        # simulator
+        sim = nodes.sim
+        self.world = world.World(scenario.load_scenario(sim.scenario, sim.seed))
+        self._blocks = {key: hardware_interface.InProcessBlock()
+                        for key in self.world.robot_keys()}
+        self._hardware = HardwareServer(self.world, self._blocks, sim.pwm_timeout_s)
+        self._placements = placements.PlacementQueue()
+        self._truth_period_ns = round(1e9 / sim.ground_truth_rate_hz)
+        self._joint_period_ns = round(1e9 / sim.joint_state_rate_hz)
+        self._truth_frames = 0
+        self._trail = hashlib.sha256()
+        # camera and vision
+        camera = nodes.camera
+        self._grid = CaptureGrid(camera.rate_hz, camera.max_gap_s)
+        self._lighting = camera.lighting()
+        self._camera_rng = np.random.default_rng(camera.seed)
+        self._camera_model = CameraModel()
+        self._images = 0
+        self._vision_frames = 0
+        self.vision = VisionCore(nodes.vision, self._camera_model)
+        self._vision_model = (VisionModel(config.seed, camera.lighting_profile)
+                              if config.settings.vision == 'model' else None)
+        # PC: referee, MAPS, RF; their opponents
+        self.referee = Referee(nodes.referee.core())
+        self._referee_period_ns = round(1e9 / nodes.referee.publish_rate_hz)
+        self._published_referee = None
+        self.maps = MapsCore(nodes.maps)
+        self._field_period_ns = round(1e9 / nodes.maps.field_rate_hz)
+        self.rf = Transmitter(nodes.rf)
+        self.opponents = OpponentsCore(nodes.opponents)
+        self._opponents_period_ns = round(1e9 / nodes.opponents.control_rate_hz)
+        # our robots
+        self.robots = []
+        for robot in nodes.robots:
+            block = self._blocks[(Team.OURS, robot.robot_id)]
+            self.robots.append(Onboard(robot, lambda block=block: block, self._clock_ns))
+        robot = nodes.robots[0]
+        self._status_period_ns = round(1e9 / robot.status_rate_hz)
+        self._grid_period_ns = round(1e9 / robot.grid_rate_hz)
+        self._delays_ns = {name: round(getattr(config.settings, name) * 1e9) for name in (
+            'camera_delay_s', 'vision_delay_s', 'maps_delay_s', 'receive_delay_s')}
+        self.events: list[str] = []
+
+    def _clock_ns(self) -> int:
+        return self.now_ns
+
+    # --- the event queue ------------------------------------------------------------------------
+    def _at(self, time_ns: int, handler: Callable, *args) -> None:
+        heapq.heappush(self._events, (time_ns, self._order, handler, args))
+        self._order += 1
+
+    def _run_due(self) -> None:
+        events = self._events
+        while events and events[0][0] <= self.now_ns:
+            _, _, handler, args = heapq.heappop(events)
+            handler(*args)
+
+    def _emit(self, topic: str, msg) -> None:
+        if self._publish is not None:
+            self._publish(topic, msg, self.now_ns)
+
+    # --- the match ------------------------------------------------------------------------------
+    def run(self) -> ArenaResult:
+        """Play until FULL_TIME (and FULL_TIME_MARGIN_NS more) or the time limit."""
+        settings = self.config.settings
+        limit_s = settings.time_limit_s or 3.0 * self.config.playing_s + 30.0
+        end_ns = EPOCH_NS + round(limit_s * 1e9)
+        step_s = STEP_NS * 1e-9
+        next_truth = next_joints = next_opponents = next_status = next_referee = self.now_ns
+        next_grid = next_field = next_progress = self.now_ns
+        full_time_ns = None
+        opponents_dt_s = self._opponents_period_ns * 1e-9
+        while self.now_ns < end_ns:
+            self._run_due()
+            self._placements.apply_pending(self.world)
+            self._hardware.read_commands(self.now_ns, self.now_ns)
+            self.world.step(step_s)
+            self.now_ns += STEP_NS
+            now = self.now_ns
+            self._hardware.write_encoders(now)
+            if now >= next_truth:
+                next_truth += self._truth_period_ns
+                self._ground_truth(now >= next_joints)
+                if now >= next_joints:
+                    next_joints += self._joint_period_ns
+            if now >= next_opponents:
+                next_opponents += self._opponents_period_ns
+                self._opponents_tick(opponents_dt_s)
+            for robot in self.robots:
+                robot.loop.tick(now)
+            if now >= next_referee:
+                next_referee += self._referee_period_ns
+                self._announce(force=True)
+            if self._publish is not None:
+                if now >= next_status:
+                    next_status += self._status_period_ns
+                    self._statuses(now >= next_grid)
+                    if now >= next_grid:
+                        next_grid += self._grid_period_ns
+                if now >= next_field and self.maps.last_world is not None:
+                    next_field += self._field_period_ns
+                    self._emit(topics.MAPS_FIELD, maps_conversions.occupancy_grid_msg(
+                        self.maps.field_grid(), self.config.nodes.maps.field_resolution_m,
+                        stamps.time_msg(now)))
+            if self._on_progress is not None and now >= next_progress:
+                next_progress += 1_000_000_000
+                self._on_progress(_s(now - EPOCH_NS), self.referee.state)
+            if full_time_ns is None and self.referee.state.stage == Stage.FULL_TIME:
+                full_time_ns = now
+            if full_time_ns is not None and now - full_time_ns >= FULL_TIME_MARGIN_NS:
+                break
+        state = self.referee.state
+        return ArenaResult(state.score_ours, state.score_theirs, int(state.stage),
+                           _s(self.now_ns - EPOCH_NS), tuple(self.events), self._images,
+                           self._vision_frames, self.rf.sent, self._trail.hexdigest())
+
+    # --- simulator side -------------------------------------------------------------------------
+    def _ground_truth(self, joints_due: bool) -> None:
+        now = self.now_ns
+        snapshot = self.world.snapshot()
+        msg = sim_conversions.ground_truth_frame(snapshot, now, self._truth_frames)
+        self._truth_frames += 1
+        self._hash_trail(snapshot)
+        self._emit(topics.GROUND_TRUTH, msg)
+        now_s = _s(now)
+        truth = opponent_conversions.world_from_frame(msg, time_s=now_s)
+        self._judge(truth)
+        self.opponents.on_world(truth, now_s)
+        robots, ball_xy = sim_conversions.render_inputs(msg)
+        for capture in self._grid.offer(Scene(now_s, tuple(robots), ball_xy)):
+            self._at(round(capture.stamp_s * 1e9) + self._delays_ns['camera_delay_s'],
+                     self._image, capture)
+        if joints_due:
+            for state in snapshot.robots:
+                if state.team == Team.OURS:
+                    odometry = vision_conversions.odometry_from_joint_state(
+                        sim_conversions.joint_state(state, now))
+                    self.vision.on_odometry(state.robot_id, odometry, now_s)
+
+    def _hash_trail(self, snapshot: world.WorldSnapshot) -> None:
+        values = [snapshot.ball.x_m, snapshot.ball.y_m]
+        for state in snapshot.robots:
+            values += (state.x_m, state.y_m, state.heading_rad)
+        self._trail.update(struct.pack(f'<{len(values)}d', *values))
+
+    def _judge(self, truth) -> None:
+        """referee_node's step on one ground-truth state (auto_start, placements, events)."""
+        if self.config.nodes.referee.auto_start and self.referee.state.stage == Stage.PRE_GAME:
+            self.referee.start()
+        output = self.referee.update(truth)
+        state = output.state
+        for event in output.events:
+            self.events.append(f'{_s(self.now_ns - EPOCH_NS):.3f} s: {event}: half '
+                               f'{state.half}, {state.score_ours}:{state.score_theirs}')
+        if output.placement is not None:
+            self._placements.submit(output.placement)
+        self._announce(force=False)
+
+    def _announce(self, force: bool) -> None:
+        """The referee's state to its subscribers: on every change and each publish period."""
+        state = self.referee.state
+        if not force and self._published_referee is not None \
+                and state.same_announcement(self._published_referee):
+            return
+        self._published_referee = state
+        msg = opponent_conversions.referee_to_msg(state, stamps.time_msg(self.now_ns))
+        self._emit(topics.REFEREE_STATE, msg)
+        view, _ = maps_conversions.referee_from_msg(msg)
+        if view is not None:
+            self.maps.referee = view
+        self.vision.on_referee(msg.stage, msg.kickoff_side)
+        self.opponents.on_referee(opponent_conversions.referee_from_msg(msg))
+
+    def _opponents_tick(self, dt_s: float) -> None:
+        output = self.opponents.tick(_s(self.now_ns), dt_s)
+        for robot_id, pwm in output.commands.items():
+            self._blocks[(Team.THEIRS, robot_id)].write_pwm(pwm.left, pwm.right, self.now_ns)
+
+    # --- the vision PC ----------------------------------------------------------------------
+    def _image(self, capture: Scene) -> None:
+        """An image reaches vision: render it, track it; its frame goes out vision_delay_s on."""
+        self._images += 1
+        stamp = stamps.time_msg_s(capture.stamp_s)
+        if self._vision_model is not None:
+            result = self._vision_model.observe(capture)
+            pixels = None
+        else:
+            pixels = camera_render.render_frame(capture.robots, capture.ball_xy_m,
+                                                self._lighting, self._camera_rng)
+            try:
+                result = self.vision.tracker.process(pixels, capture.stamp_s,
+                                                     self.vision.fresh_odometry(_s(self.now_ns)))
+            except BadImage:
+                return
+        if self._publish is not None and pixels is not None:
+            self._emit(topics.CAMERA_IMAGE, sim_conversions.image_msg(pixels, stamp))
+        delay_ns = self._delays_ns['vision_delay_s']
+        msg = vision_conversions.frame_to_msg(
+            result, stamp, (self.now_ns + delay_ns) * 1e-9 - capture.stamp_s)
+        self._at(self.now_ns + delay_ns, self._vision_frame, msg)
+
+    def _vision_frame(self, msg) -> None:
+        """A VisionFrame reaches MAPS and RF (both track it, as the two nodes do)."""
+        self._vision_frames += 1
+        self._emit(topics.VISION_FRAME, msg)
+        now_s = _s(self.now_ns)
+        frame = maps_conversions.frame_from_msg(msg)
+        self._schedule_deliveries(self.rf.on_frame(frame, now_s))
+        plan = self.maps.on_frame(frame, now_s).plan
+        if plan is not None:
+            commands = maps_conversions.command_list_msg(plan, msg.header.stamp,
+                                                         msg.frame_number)
+            self._emit(topics.MAPS_COMMANDS, commands)
+            self._at(self.now_ns + self._delays_ns['maps_delay_s'], self._commands, commands)
+
+    def _commands(self, msg) -> None:
+        command_list, problems = maps_conversions.command_list_from_msg(msg, _s(self.now_ns))
+        self._schedule_deliveries(self.rf.on_commands(command_list, tuple(problems)))
+
+    def _schedule_deliveries(self, sent) -> None:
+        for delivery in sent.deliveries:
+            self._at(max(self.now_ns, math.ceil(delivery.deliver_time_s * 1e9)),
+                     self._transmit, delivery)
+
+    def _transmit(self, delivery) -> None:
+        """The packet goes on the air now; each receiver gets it receive_delay_s later."""
+        msg = maps_conversions.rf_packet_msg(self.rf.stamp(delivery, _s(self.now_ns)),
+                                             stamps.time_msg(self.now_ns))
+        for receiver in delivery.receivers:
+            self._emit(f'{topics.robot_namespace(receiver)}/{topics.RF_PACKET}', msg)
+            self._at(self.now_ns + self._delays_ns['receive_delay_s'], self._receive,
+                     receiver, msg)
+
+    # --- our robots -------------------------------------------------------------------------
+    def _receive(self, robot_id: int, msg) -> None:
+        robot = self.robots[robot_id]
+        try:
+            packet = robot_conversions.packet_from_msg(msg)
+        except (TypeError, ValueError) as error:
+            robot.core.on_malformed(f'malformed packet: {error}')
+            return
+        robot.receive(packet, self.now_ns)
+
+    def _statuses(self, grid_due: bool) -> None:
+        now = self.now_ns
+        stamp = stamps.time_msg(now)
+        for robot_id, robot in enumerate(self.robots):
+            snapshot = robot.core.status(now)
+            state = robot.loop.state
+            namespace = topics.robot_namespace(robot_id)
+            self._emit(f'{namespace}/{topics.ROBOT_STATUS}', robot_conversions.status_to_msg(
+                robot_id, snapshot, int(state.schema.kind), state.tick_rate_hz, stamp))
+            decision = snapshot.decision
+            if grid_due and robot_id == GRID_ROBOT_ID and decision.obstacles is not None:
+                self._emit(f'{namespace}/{topics.ROBOT_GRID}', robot_conversions.grid_to_msg(
+                    decision.values, decision.obstacles, stamp))
+

@@ -1,0 +1,51 @@
+"""The arena's match folder: the messages it publishes recorded as the match's monitor does.
+
+The engine hands every message of a recorded topic (monitor.recorded_topics: the same topics and
+types as a match) to ArenaRecording.publish with its simulated time; it is serialised to CDR and
+given to monitor.MatchRecording, the match's own per-message work (MCAP with ros2msg schemas, the
+view for the video overlay, decimated camera frames). report.write_report then writes the same
+summary, score, plots and video from the MCAP as scripts/match.py does. This module is the only
+part of the arena that uses rclpy (its CDR serialiser); the engine does not.
+"""
+import logging
+from pathlib import Path
+
+from rclpy.serialization import serialize_message
+
+from roboroos_bringup.monitor import MatchRecording, recorded_topics
+from roboroos_bringup.recorder import McapRecorder, message_type_name
+from roboroos_common import topics
+
+LOG = logging.getLogger('roboroos.arena')
+
+
+class ArenaRecording:
+    """publish(topic, msg, time_ns) for the engine; close() when the match is over."""
+
+    def __init__(self, path: Path, robot_count: int, record_images: bool, video_rate_hz: float):
+        self.recorder = McapRecorder(path)
+        self.recording = MatchRecording(self.recorder, video_rate_hz, self._log_error)
+        self._topics = recorded_topics(robot_count, record_images)
+        for topic, (msg_class, _) in self._topics.items():
+            self.recorder.add_topic(topic, message_type_name(msg_class))
+        self._video_period_ns = round(1e9 / video_rate_hz)
+        self._next_video_ns = 0
+
+    def publish(self, topic: str, msg, time_ns: int) -> None:
+        if topic == topics.CAMERA_IMAGE:
+            self.recording.camera_images_seen += 1
+            if time_ns >= self._next_video_ns:
+                self._next_video_ns = time_ns + self._video_period_ns
+                self.recording.on_image(serialize_message(msg), time_ns * 1e-9)
+                self.recording.camera_images_seen -= 1     # on_image counted it too
+        entry = self._topics.get(topic)
+        if entry is not None:
+            self.recording.on_message(topic, entry[0], serialize_message(msg), time_ns,
+                                      time_ns * 1e-9)
+
+    def close(self) -> None:
+        self.recorder.close()
+
+    @staticmethod
+    def _log_error(message: str) -> None:
+        LOG.warning(message)
