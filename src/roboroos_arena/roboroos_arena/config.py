@@ -62,16 +62,20 @@ ARENA_FLAGS = tuple(dataclasses.fields(ArenaSettings))
 
 @dataclass(frozen=True)
 class NodeConfigs:
-    """Each node's validated parameter dataclass, as its process would have built it."""
+    """Each node's validated parameter dataclass, as its process would have built it.
+
+    referee, opponents and maps may be None (an evaluation plays referee and MAPS itself, and a
+    match without opponents has them stand); robots holds the robots the config starts, any ids.
+    """
 
     sim: object
     camera: object
-    referee: object
-    opponents: object
     vision: object
-    maps: object
     rf: object
     robots: tuple
+    referee: object = None
+    opponents: object = None
+    maps: object = None
 
 
 @dataclass(frozen=True)
@@ -88,14 +92,18 @@ class ArenaConfig:
 
     @property
     def playing_s(self) -> float:
-        return self.nodes.referee.half_length_s * self.nodes.referee.halves
+        referee = self.nodes.referee
+        return referee.half_length_s * referee.halves if referee is not None else 0.0
 
 
-_KEYS = ('sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf')
+_REQUIRED = ('sim', 'camera', 'vision', 'rf')
+_OPTIONAL = ('referee', 'opponents', 'maps')
 
 
-def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings()) -> ArenaConfig:
-    """The arena's view of a match config.
+def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
+                 specs: list | None = None) -> ArenaConfig:
+    """The arena's view of a match config (specs: the node specs to use, already validated;
+    default: every node of the config, as scripts/match.py starts them).
 
     Raises:
         MatchConfigError: a node is missing, or a value is refused (node and field named).
@@ -103,7 +111,9 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings()) 
     errors = settings.validate()
     if errors:
         raise MatchConfigError('; '.join(errors))
-    specs = match_config.validate_nodes(match_config.build_node_specs(match, run_id='arena'))
+    if specs is None:
+        specs = match_config.validate_nodes(match_config.build_node_specs(match,
+                                                                          run_id='arena'))
     configs, robots = {}, []
     for spec in specs:
         config_class = match_config.config_type(spec.package, spec.executable)
@@ -113,9 +123,9 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings()) 
             robots.append(built)
         else:
             configs[spec.key] = built
-    missing = [key for key in _KEYS if key not in configs] + ([] if robots else ['robot'])
+    missing = [key for key in _REQUIRED if key not in configs] + ([] if robots else ['robot'])
     if missing:
         raise MatchConfigError(f'the arena needs the nodes {", ".join(missing)} in the config')
     robots.sort(key=lambda robot: robot.robot_id)
-    return ArenaConfig(match, settings, NodeConfigs(robots=tuple(robots),
-                                                    **{key: configs[key] for key in _KEYS}))
+    return ArenaConfig(match, settings, NodeConfigs(
+        robots=tuple(robots), **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}))

@@ -52,7 +52,7 @@ from roboroos_sim import conversions as sim_conversions
 from roboroos_sim.capture_grid import CaptureGrid, Scene
 from roboroos_sim.hardware_server import HardwareServer
 from roboroos_sim.opponents_core import OpponentsCore
-from roboroos_sim.referee import Referee
+from roboroos_sim.referee import Referee, RefereeState
 from roboroos_vision import conversions as vision_conversions
 from roboroos_vision.tracker import BadImage
 from roboroos_vision.vision_core import VisionCore
@@ -89,11 +89,14 @@ class Arena:
     """One match. run() plays it to full time; every core is built here from config."""
 
     def __init__(self, config: ArenaConfig, publish: Publish | None = None,
-                 on_progress: Callable[[float, object], None] | None = None):
+                 on_progress: Callable[[float, object], None] | None = None,
+                 command_source: Callable[[object], object] | None = None):
         nodes = config.nodes
         self.config = config
         self._publish = publish
         self._on_progress = on_progress
+        # without MAPS (an evaluation plays it): VisionFrame msg -> CommandList msg or None
+        self._command_source = command_source
         self.now_ns = EPOCH_NS
         self._events: list = []
         self._order = 0
@@ -120,25 +123,40 @@ class Arena:
         self._vision_model = (VisionModel(config.seed, camera.lighting_profile)
                               if config.settings.vision == 'model' else None)
         # PC: referee, MAPS, RF; their opponents
-        self.referee = Referee(nodes.referee.core())
-        self._referee_period_ns = round(1e9 / nodes.referee.publish_rate_hz)
+        self.referee = Referee(nodes.referee.core()) if nodes.referee is not None else None
+        self._referee_period_ns = (round(1e9 / nodes.referee.publish_rate_hz)
+                                   if nodes.referee is not None else None)
         self._published_referee = None
-        self.maps = MapsCore(nodes.maps)
-        self._field_period_ns = round(1e9 / nodes.maps.field_rate_hz)
+        self.maps = MapsCore(nodes.maps) if nodes.maps is not None else None
+        self._field_period_ns = (round(1e9 / nodes.maps.field_rate_hz)
+                                 if nodes.maps is not None else None)
         self.rf = Transmitter(nodes.rf)
-        self.opponents = OpponentsCore(nodes.opponents)
-        self._opponents_period_ns = round(1e9 / nodes.opponents.control_rate_hz)
-        # our robots
-        self.robots = []
+        self.opponents = OpponentsCore(nodes.opponents) if nodes.opponents is not None else None
+        self._opponents_period_ns = (round(1e9 / nodes.opponents.control_rate_hz)
+                                     if nodes.opponents is not None else None)
+        # our robots, by id
+        self.robots: dict[int, Onboard] = {}
         for robot in nodes.robots:
             block = self._blocks[(Team.OURS, robot.robot_id)]
-            self.robots.append(Onboard(robot, lambda block=block: block, self._clock_ns))
+            self.robots[robot.robot_id] = Onboard(robot, lambda block=block: block,
+                                                  self._clock_ns)
         robot = nodes.robots[0]
         self._status_period_ns = round(1e9 / robot.status_rate_hz)
         self._grid_period_ns = round(1e9 / robot.grid_rate_hz)
         self._delays_ns = {name: round(getattr(config.settings, name) * 1e9) for name in (
             'camera_delay_s', 'vision_delay_s', 'maps_delay_s', 'receive_delay_s')}
         self.events: list[str] = []
+        self.latest_truth = None      # the newest ground-truth VisionFrame
+        self.latest_vision = None     # the newest VisionFrame MAPS and RF got
+        now = self.now_ns
+        self._next = dict(truth=now, joints=now, opponents=now, status=now, referee=now,
+                          grid=now, field=now, progress=now)
+        self._full_time_ns: int | None = None
+
+    @property
+    def time_s(self) -> float:
+        """Simulated seconds since the start."""
+        return _s(self.now_ns - EPOCH_NS)
 
     def _clock_ns(self) -> int:
         return self.now_ns
@@ -161,57 +179,84 @@ class Arena:
     # --- the match ------------------------------------------------------------------------------
     def run(self) -> ArenaResult:
         """Play until FULL_TIME (and FULL_TIME_MARGIN_NS more) or the time limit."""
-        settings = self.config.settings
-        limit_s = settings.time_limit_s or 3.0 * self.config.playing_s + 30.0
+        limit_s = self.config.settings.time_limit_s or 3.0 * self.config.playing_s + 30.0
         end_ns = EPOCH_NS + round(limit_s * 1e9)
-        step_s = STEP_NS * 1e-9
-        next_truth = next_joints = next_opponents = next_status = next_referee = self.now_ns
-        next_grid = next_field = next_progress = self.now_ns
-        full_time_ns = None
-        opponents_dt_s = self._opponents_period_ns * 1e-9
         while self.now_ns < end_ns:
-            self._run_due()
-            self._placements.apply_pending(self.world)
-            self._hardware.read_commands(self.now_ns, self.now_ns)
-            self.world.step(step_s)
-            self.now_ns += STEP_NS
-            now = self.now_ns
-            self._hardware.write_encoders(now)
-            if now >= next_truth:
-                next_truth += self._truth_period_ns
-                self._ground_truth(now >= next_joints)
-                if now >= next_joints:
-                    next_joints += self._joint_period_ns
-            if now >= next_opponents:
-                next_opponents += self._opponents_period_ns
-                self._opponents_tick(opponents_dt_s)
-            for robot in self.robots:
-                robot.loop.tick(now)
-            if now >= next_referee:
-                next_referee += self._referee_period_ns
-                self._announce(force=True)
-            if self._publish is not None:
-                if now >= next_status:
-                    next_status += self._status_period_ns
-                    self._statuses(now >= next_grid)
-                    if now >= next_grid:
-                        next_grid += self._grid_period_ns
-                if now >= next_field and self.maps.last_world is not None:
-                    next_field += self._field_period_ns
-                    self._emit(topics.MAPS_FIELD, maps_conversions.occupancy_grid_msg(
-                        self.maps.field_grid(), self.config.nodes.maps.field_resolution_m,
-                        stamps.time_msg(now)))
-            if self._on_progress is not None and now >= next_progress:
-                next_progress += 1_000_000_000
-                self._on_progress(_s(now - EPOCH_NS), self.referee.state)
-            if full_time_ns is None and self.referee.state.stage == Stage.FULL_TIME:
-                full_time_ns = now
-            if full_time_ns is not None and now - full_time_ns >= FULL_TIME_MARGIN_NS:
+            self.step()
+            if self._full_time_ns is not None \
+                    and self.now_ns - self._full_time_ns >= FULL_TIME_MARGIN_NS:
                 break
-        state = self.referee.state
-        return ArenaResult(state.score_ours, state.score_theirs, int(state.stage),
-                           _s(self.now_ns - EPOCH_NS), tuple(self.events), self._images,
-                           self._vision_frames, self.rf.sent, self._trail.hexdigest())
+        return self.result()
+
+    def result(self) -> ArenaResult:
+        state = self.referee.state if self.referee is not None else None
+        return ArenaResult(state.score_ours if state else 0, state.score_theirs if state else 0,
+                           int(state.stage) if state else 0, self.time_s, tuple(self.events),
+                           self._images, self._vision_frames, self.rf.sent,
+                           self._trail.hexdigest())
+
+    def run_until(self, condition: Callable[[], bool], timeout_s: float) -> bool:
+        """Step until condition() holds (True) or timeout_s of simulated time passed (False)."""
+        end_ns = self.now_ns + round(timeout_s * 1e9)
+        while not condition():
+            if self.now_ns >= end_ns:
+                return False
+            self.step()
+        return True
+
+    def step(self) -> None:
+        """One millisecond of the match: due events, physics, then every loop that is due."""
+        self._run_due()
+        self._placements.apply_pending(self.world)
+        self._hardware.read_commands(self.now_ns, self.now_ns)
+        self.world.step(STEP_NS * 1e-9)
+        self.now_ns += STEP_NS
+        now, due = self.now_ns, self._next
+        self._hardware.write_encoders(now)
+        if now >= due['truth']:
+            due['truth'] += self._truth_period_ns
+            joints = now >= due['joints']
+            if joints:
+                due['joints'] += self._joint_period_ns
+            self._ground_truth(joints)
+        if self.opponents is not None and now >= due['opponents']:
+            due['opponents'] += self._opponents_period_ns
+            self._opponents_tick(self._opponents_period_ns * 1e-9)
+        for robot in self.robots.values():
+            robot.loop.tick(now)
+        if self.referee is not None and now >= due['referee']:
+            due['referee'] += self._referee_period_ns
+            self._announce(force=True)
+        if self._publish is not None:
+            if now >= due['status']:
+                due['status'] += self._status_period_ns
+                grid = now >= due['grid']
+                if grid:
+                    due['grid'] += self._grid_period_ns
+                self._statuses(grid)
+            if self.maps is not None and now >= due['field'] \
+                    and self.maps.last_world is not None:
+                due['field'] += self._field_period_ns
+                self._emit(topics.MAPS_FIELD, maps_conversions.occupancy_grid_msg(
+                    self.maps.field_grid(), self.config.nodes.maps.field_resolution_m,
+                    stamps.time_msg(now)))
+        if self.referee is not None:
+            if self._on_progress is not None and now >= due['progress']:
+                due['progress'] += 1_000_000_000
+                self._on_progress(self.time_s, self.referee.state)
+            if self._full_time_ns is None and self.referee.state.stage == Stage.FULL_TIME:
+                self._full_time_ns = now
+
+    def place(self, placement: placements.Placement) -> placements.PendingPlacement:
+        """Move robots and the ball by hand (applied before the next physics step)."""
+        return self._placements.submit(placement)
+
+    def announce(self, stage: Stage) -> None:
+        """Without a referee (an evaluation plays it): a referee state of this stage to vision
+        and the opponents, as the evaluation process publishes it."""
+        msg = opponent_conversions.referee_to_msg(
+            RefereeState(stage=stage), stamps.time_msg(self.now_ns))
+        self._referee_msg(msg)
 
     # --- simulator side -------------------------------------------------------------------------
     def _ground_truth(self, joints_due: bool) -> None:
@@ -220,11 +265,14 @@ class Arena:
         msg = sim_conversions.ground_truth_frame(snapshot, now, self._truth_frames)
         self._truth_frames += 1
         self._hash_trail(snapshot)
+        self.latest_truth = msg
         self._emit(topics.GROUND_TRUTH, msg)
         now_s = _s(now)
         truth = opponent_conversions.world_from_frame(msg, time_s=now_s)
-        self._judge(truth)
-        self.opponents.on_world(truth, now_s)
+        if self.referee is not None:
+            self._judge(truth)
+        if self.opponents is not None:
+            self.opponents.on_world(truth, now_s)
         robots, ball_xy = sim_conversions.render_inputs(msg)
         for capture in self._grid.offer(Scene(now_s, tuple(robots), ball_xy)):
             self._at(round(capture.stamp_s * 1e9) + self._delays_ns['camera_delay_s'],
@@ -262,13 +310,18 @@ class Arena:
                 and state.same_announcement(self._published_referee):
             return
         self._published_referee = state
-        msg = opponent_conversions.referee_to_msg(state, stamps.time_msg(self.now_ns))
+        self._referee_msg(opponent_conversions.referee_to_msg(state, stamps.time_msg(self.now_ns)))
+
+    def _referee_msg(self, msg) -> None:
+        """A RefereeState message to its subscribers: MAPS, vision, the opponents."""
         self._emit(topics.REFEREE_STATE, msg)
-        view, _ = maps_conversions.referee_from_msg(msg)
-        if view is not None:
-            self.maps.referee = view
+        if self.maps is not None:
+            view, _ = maps_conversions.referee_from_msg(msg)
+            if view is not None:
+                self.maps.referee = view
         self.vision.on_referee(msg.stage, msg.kickoff_side)
-        self.opponents.on_referee(opponent_conversions.referee_from_msg(msg))
+        if self.opponents is not None:
+            self.opponents.on_referee(opponent_conversions.referee_from_msg(msg))
 
     def _opponents_tick(self, dt_s: float) -> None:
         output = self.opponents.tick(_s(self.now_ns), dt_s)
@@ -301,14 +354,18 @@ class Arena:
     def _vision_frame(self, msg) -> None:
         """A VisionFrame reaches MAPS and RF (both track it, as the two nodes do)."""
         self._vision_frames += 1
+        self.latest_vision = msg
         self._emit(topics.VISION_FRAME, msg)
         now_s = _s(self.now_ns)
         frame = maps_conversions.frame_from_msg(msg)
         self._schedule_deliveries(self.rf.on_frame(frame, now_s))
-        plan = self.maps.on_frame(frame, now_s).plan
-        if plan is not None:
-            commands = maps_conversions.command_list_msg(plan, msg.header.stamp,
-                                                         msg.frame_number)
+        if self.maps is None:
+            commands = self._command_source(msg) if self._command_source else None
+        else:
+            plan = self.maps.on_frame(frame, now_s).plan
+            commands = (None if plan is None else maps_conversions.command_list_msg(
+                plan, msg.header.stamp, msg.frame_number))
+        if commands is not None:
             self._emit(topics.MAPS_COMMANDS, commands)
             self._at(self.now_ns + self._delays_ns['maps_delay_s'], self._commands, commands)
 
@@ -326,6 +383,8 @@ class Arena:
         msg = maps_conversions.rf_packet_msg(self.rf.stamp(delivery, _s(self.now_ns)),
                                              stamps.time_msg(self.now_ns))
         for receiver in delivery.receivers:
+            if receiver not in self.robots:
+                continue
             self._emit(f'{topics.robot_namespace(receiver)}/{topics.RF_PACKET}', msg)
             self._at(self.now_ns + self._delays_ns['receive_delay_s'], self._receive,
                      receiver, msg)
@@ -343,7 +402,7 @@ class Arena:
     def _statuses(self, grid_due: bool) -> None:
         now = self.now_ns
         stamp = stamps.time_msg(now)
-        for robot_id, robot in enumerate(self.robots):
+        for robot_id, robot in self.robots.items():
             snapshot = robot.core.status(now)
             state = robot.loop.state
             namespace = topics.robot_namespace(robot_id)
