@@ -18,8 +18,14 @@ import sys
 import time
 from pathlib import Path
 
-from roboroos_bringup.match import default_config_path, stage_name
-from roboroos_bringup.match_config import FLAGS, MatchConfigError, load_config, with_overrides
+from roboroos_bringup.match import stage_name
+from roboroos_bringup.match_config import (
+    FLAGS,
+    MatchConfigError,
+    default_config_path,
+    load_config,
+    with_overrides,
+)
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
 

@@ -19,13 +19,13 @@ import os
 import signal
 import sys
 import time
-from importlib import resources
 from pathlib import Path
 
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
     build_node_specs,
+    default_config_path,
     load_config,
     validate_nodes,
     with_overrides,
@@ -43,10 +43,6 @@ MIN_SCHEMA_RATE_HZ = 950.0
 MIN_VISION_RATE_HZ = 22.0
 MIN_REAL_TIME_FACTOR = 0.99
 STATUS_SILENCE_S = 1.0
-
-
-def default_config_path() -> Path:
-    return Path(str(resources.files('roboroos_bringup'))).parent / 'config' / 'match.yaml'
 
 
 def parse_args(argv):

@@ -12,6 +12,7 @@ import dataclasses
 import importlib
 import math
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 import yaml
@@ -133,6 +134,11 @@ class NodeSpec:
     @property
     def fully_qualified_name(self) -> str:
         return (self.namespace or '') + '/' + self.name
+
+
+def default_config_path() -> Path:
+    """The match config of `make match` (src/roboroos_bringup/config/match.yaml)."""
+    return Path(str(resources.files('roboroos_bringup'))).parent / 'config' / 'match.yaml'
 
 
 def config_type(package: str, executable: str) -> type:
