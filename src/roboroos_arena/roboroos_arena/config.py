@@ -35,10 +35,10 @@ def _setting(default, help_text: str):
 class ArenaSettings:
     """The arena's own settings (scripts/arena.py flags of the same names)."""
 
-    camera_delay_s: float = _setting(0.020, 'capture to image at vision (s)')
-    vision_delay_s: float = _setting(0.008, 'image at vision to frame at MAPS and RF (s)')
-    maps_delay_s: float = _setting(0.004, 'frame at MAPS to command list at RF (s)')
-    receive_delay_s: float = _setting(0.001, 'packet sent to robot callback (s)')
+    camera_delay_s: float = _setting(0.039, 'capture to image at vision (s)')
+    vision_delay_s: float = _setting(0.019, 'image at vision to frame at MAPS and RF (s)')
+    maps_delay_s: float = _setting(0.012, 'frame at MAPS to command list at RF (s)')
+    receive_delay_s: float = _setting(0.005, 'packet sent to robot callback (s)')
     vision: str = _setting('render', "'render': the camera renderer and the tracker; 'model': "
                                      'ground truth with the tracker\'s measured noise '
                                      '(vision_model.py)')
