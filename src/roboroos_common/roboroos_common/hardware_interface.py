@@ -28,8 +28,8 @@ import glob
 import mmap
 import os
 import struct
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 LAYOUT_VERSION = 1
 _SIZE_BYTES = 4096
@@ -51,18 +51,18 @@ class HardwareInterfaceError(RuntimeError):
     """The shared block is missing, of another layout, or was never readable."""
 
 
-@dataclass(frozen=True)
-class EncoderSample:
-    """Cumulative counts of both wheels and the wall-clock time they were sampled."""
+class EncoderSample(NamedTuple):
+    """Cumulative counts of both wheels and the wall-clock time they were sampled (a tuple:
+    made every millisecond per robot, so as cheap to build as Python allows)."""
 
     left_counts: int
     right_counts: int
     sample_time_ns: int
 
 
-@dataclass(frozen=True)
-class PwmCommand:
-    """PWM duty per wheel in -1..1 and the wall-clock time it was written (0: never)."""
+class PwmCommand(NamedTuple):
+    """PWM duty per wheel in -1..1 and the wall-clock time it was written (0: never; a tuple,
+    like EncoderSample)."""
 
     left_pwm: float
     right_pwm: float

@@ -239,13 +239,15 @@ class Planner:
             commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO, *cell)
         claimed_xy = [ball_xy] if kicker_id is not None else []
         allowed_zone = self._zone_mask(kickoff)
+        frame_field = potential_field.FrameField(self._centres, ball_xy, opponents,
+                                                 self.field_config)
         for robot_id in field_ids:
             if robot_id == kicker_id:
                 continue
             others = [(r.x_m, r.y_m) for i, r in ours.items()
                       if i not in (robot_id, field.GOALKEEPER_ID, kicker_id)
                       and i not in commands]
-            cell = self._best_cell(ours[robot_id], ball_xy, opponents, claimed_xy + others,
+            cell = self._best_cell(ours[robot_id], frame_field, claimed_xy + others,
                                    occupied, claimed, allowed_zone)
             if cell is None:
                 commands[robot_id] = Command(robot_id, CommandKind.HALT)
@@ -372,12 +374,13 @@ class Planner:
             allowed &= (x < -margin) & (radius > self.config.centre_circle_radius_m + margin)
         return allowed
 
-    def _best_cell(self, robot: TrackedRobot, ball_xy, opponents: np.ndarray, mates_xy,
-                   occupied: dict, claimed: set,
+    def _best_cell(self, robot: TrackedRobot, frame_field: potential_field.FrameField,
+                   mates_xy, occupied: dict, claimed: set,
                    allowed_zone: np.ndarray) -> tuple[int, int] | None:
-        """argmin over allowed cells of U + travel cost - hysteresis; None if no cell is allowed."""
-        value = potential_field.evaluate(self._centres, ball_xy, opponents, mates_xy,
-                                         self.field_config)
+        """argmin over allowed cells of U + travel cost - hysteresis; None if no cell is allowed.
+
+        frame_field: this frame's U at the grid centres (the ball's and opponents' terms)."""
+        value = frame_field.value(mates_xy)
         robot_xy = np.array([robot.x_m, robot.y_m])
         value = value + (self.config.travel_gain
                          * np.linalg.norm(self._centres - robot_xy, axis=-1)

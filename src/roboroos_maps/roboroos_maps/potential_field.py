@@ -101,31 +101,58 @@ def evaluate(points: np.ndarray, ball_xy, opponents_xy, teammates_xy,
     Returns:
         U with the shape of points[..., 0].
     """
-    points = np.asarray(points, dtype=float)
-    ball = np.asarray(ball_xy, dtype=float)
-    opponents = np.asarray(opponents_xy, dtype=float).reshape(-1, 2)
-    teammates = np.asarray(teammates_xy, dtype=float).reshape(-1, 2)
-    length = field.FIELD_LENGTH_M
-    goal_plus = np.asarray(OPPONENT_GOAL_XY)
-    goal_minus = np.asarray(OUR_GOAL_XY)
+    return FrameField(points, ball_xy, opponents_xy, config).value(teammates_xy)
 
-    to_ball = np.linalg.norm(points - ball, axis=-1)
-    value = config.attack_gain * np.linalg.norm(points - goal_plus, axis=-1) / length
-    value += config.support_gain * np.abs(to_ball - config.support_radius_m) / length
-    defend_weight = float(np.clip(0.5 - ball[0] / length, 0.0, 1.0))
-    value += (config.defend_gain * defend_weight
-              * segment_distance(points, goal_minus, np.broadcast_to(ball, points.shape)) / length)
-    for mate in teammates:
-        value += config.spacing_gain * _gaussian(points - mate, config.spacing_sigma_m)
-    for opponent in opponents:
-        value += config.opponent_gain * _gaussian(points - opponent, config.opponent_sigma_m)
-        blocked = segment_distance(np.broadcast_to(opponent, points.shape),
-                                   np.broadcast_to(ball, points.shape), points)
-        value += config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)
-    wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
-                               field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
-    value += config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0) / config.wall_sigma_m)
-    return value
+
+class FrameField:
+    """The terms of U that are the same for every robot of one frame, computed once.
+
+    Only the spacing from teammates differs between the robots MAPS places in a frame; value()
+    adds the terms in the same order evaluate() always has, so the result is the same to the
+    last bit whether the terms were computed for this robot or kept from the frame's first.
+    """
+
+    def __init__(self, points: np.ndarray, ball_xy, opponents_xy, config: FieldConfig):
+        points = np.asarray(points, dtype=float)
+        ball = np.asarray(ball_xy, dtype=float)
+        opponents = np.asarray(opponents_xy, dtype=float).reshape(-1, 2)
+        length = field.FIELD_LENGTH_M
+        goal_plus = np.asarray(OPPONENT_GOAL_XY)
+        goal_minus = np.asarray(OUR_GOAL_XY)
+        self._points = points
+        self._config = config
+        to_ball = np.linalg.norm(points - ball, axis=-1)
+        value = config.attack_gain * np.linalg.norm(points - goal_plus, axis=-1) / length
+        value += config.support_gain * np.abs(to_ball - config.support_radius_m) / length
+        defend_weight = float(np.clip(0.5 - ball[0] / length, 0.0, 1.0))
+        value += (config.defend_gain * defend_weight
+                  * segment_distance(points, goal_minus, np.broadcast_to(ball, points.shape))
+                  / length)
+        self._goals_and_ball = value
+        self._opponent_terms = []          # (their push, the open-for-pass push) per opponent
+        for opponent in opponents:
+            blocked = segment_distance(np.broadcast_to(opponent, points.shape),
+                                       np.broadcast_to(ball, points.shape), points)
+            self._opponent_terms.append((
+                config.opponent_gain * _gaussian(points - opponent, config.opponent_sigma_m),
+                config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)))
+        wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
+                                   field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
+        self._walls = config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0)
+                                                / config.wall_sigma_m)
+
+    def value(self, teammates_xy) -> np.ndarray:
+        """U at the points with the spacing from teammates_xy ((K, 2) m, K may be 0)."""
+        config = self._config
+        teammates = np.asarray(teammates_xy, dtype=float).reshape(-1, 2)
+        value = self._goals_and_ball.copy()
+        for mate in teammates:
+            value += config.spacing_gain * _gaussian(self._points - mate, config.spacing_sigma_m)
+        for opponent_push, open_push in self._opponent_terms:
+            value += opponent_push
+            value += open_push
+        value += self._walls
+        return value
 
 
 def _gaussian(offsets: np.ndarray, sigma_m: float) -> np.ndarray:

@@ -100,7 +100,6 @@ class SchemaLoop:
         self.on_motion = on_motion
         self._on_tick = on_tick
         self.slot = SchemaSlot()
-        self._state_lock = threading.Lock()
         self._tick_times: collections.deque[int] = collections.deque()
         self._ticks = 0
         self.read_failures = 0
@@ -108,12 +107,13 @@ class SchemaLoop:
         self._next_attach_ns = 0
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
-        self._state = LoopState(runner.schema, True, runner.set_point, 0.0, 0.0, 0.0, False, 0)
+        # the fields of the newest LoopState, one tuple stored at the end of every tick (a single
+        # attribute store, atomic for the reading thread; the dataclass is built when read)
+        self._state_fields = (runner.schema, True, runner.set_point, 0.0, 0.0, 0.0, False, 0)
 
     @property
     def state(self) -> LoopState:
-        with self._state_lock:
-            return self._state
+        return LoopState(*self._state_fields)
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self._run, name='schema_loop', daemon=True)
@@ -211,11 +211,10 @@ class SchemaLoop:
         span_ns = now_ns - times[0]
         rate = (len(times) - 1) * 1e9 / span_ns if span_ns > 500_000_000 else 0.0
         age_s = (now_ns - self._newest_seen_ns) * 1e-9 if self._newest_sample_ns else math.inf
-        state = LoopState(self._runner.schema, self._runner.finished, self._runner.set_point,
-                          self._odometry.forward_mps, self._odometry.rotation_radps, rate, True,
-                          self._ticks, stale, self._stale_ticks, age_s)
-        with self._state_lock:
-            self._state = state
+        runner, odometry_speeds = self._runner, self._odometry
+        self._state_fields = (runner.schema, runner.finished, runner.set_point,
+                              odometry_speeds.forward_mps, odometry_speeds.rotation_radps, rate,
+                              True, self._ticks, stale, self._stale_ticks, age_s)
 
     def _stale(self, now_ns: int) -> bool:
         """An encoder sample has been seen, and its time has not changed for the timeout."""

@@ -35,6 +35,7 @@ Units: forward velocity v (m/s), rotational velocity w (rad/s, counter-clockwise
 import enum
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 
 class SchemaKind(enum.IntEnum):
@@ -110,16 +111,17 @@ class RunnerLimits:
     rotation_decel_radps2: float = 20.0
 
 
-@dataclass(frozen=True)
-class Odometry:
-    """Cumulative wheel travel turned into robot motion: forward (m) and rotation (rad)."""
+class Odometry(NamedTuple):
+    """Cumulative wheel travel turned into robot motion: forward (m) and rotation (rad); a
+    tuple, made every tick of the 1 kHz loop."""
 
     forward_m: float
     rotation_rad: float
 
 
-@dataclass(frozen=True)
-class SetPoint:
+class SetPoint(NamedTuple):
+    """The active schema's velocity this tick (m/s, rad/s); a tuple, made every tick."""
+
     forward_mps: float
     rotation_radps: float
 

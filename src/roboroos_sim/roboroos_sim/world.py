@@ -290,9 +290,15 @@ class World:
     @staticmethod
     def _drive(robot: _Robot, dt_s: float) -> None:
         body = robot.body
+        wx, wy = body.velocity
+        if (robot.left_pwm == 0.0 and robot.right_pwm == 0.0 and robot.left_radps == 0.0
+                and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0
+                and body.angular_velocity == 0.0):
+            # at rest and unpowered: every force of the drive model is exactly 0 and the wheels
+            # keep still; pymunk clears forces after each step, so there is nothing to apply
+            return
         angle = body.angle
         c, s = math.cos(angle), math.sin(angle)
-        wx, wy = body.velocity
         fx, fy, torque, left_radps, right_radps, _, _ = robot.model.step(
             c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
             robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
