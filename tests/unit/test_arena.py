@@ -4,6 +4,7 @@ A match here is one short half (3 s of play after the kickoff placement), so eac
 seconds of CPU.
 """
 import json
+import math
 import subprocess
 import sys
 
@@ -13,10 +14,18 @@ from mcap.reader import make_reader
 from roboroos_arena import cli
 from roboroos_arena.config import ArenaSettings, arena_config
 from roboroos_arena.engine import Arena
-from roboroos_bringup.match_config import default_config_path, load_config, with_overrides
+from roboroos_arena.vision_model import PROFILE_NOISE, VisionModel
+from roboroos_bringup.match_config import (
+    MatchConfig,
+    MatchConfigError,
+    default_config_path,
+    load_config,
+    with_overrides,
+)
 from roboroos_bringup.monitor import recorded_topics
 from roboroos_bringup.recorder import message_type_name
-from roboroos_common.vocabulary import Stage
+from roboroos_common.vocabulary import RobotPose, Stage, Team
+from roboroos_sim.capture_grid import Scene
 
 SHORT = ['--half-length-s', '3', '--halves', '1', '--quiet']
 
@@ -93,3 +102,29 @@ def test_the_engine_runs_without_rclpy():
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                             timeout=120)
     assert result.returncode == 0, result.stderr
+
+
+def test_the_vision_model_needs_a_measured_lighting_profile():
+    match = load_config(default_config_path())
+    camera = dict(match.nodes['camera'], params={'lighting_profile': 'low', 'level_ratio': 0.3})
+    overridden = MatchConfig(match.settings, dict(match.nodes, camera=camera))
+    with pytest.raises(MatchConfigError, match='overrides its lighting profile'):
+        arena_config(overridden, ArenaSettings(vision='model'))
+    arena_config(overridden, ArenaSettings(vision='render'))   # the renderer draws any light
+
+
+def test_the_vision_model_reports_the_measured_detection_and_noise():
+    model = VisionModel(seed=3, lighting_profile='low_noisy')
+    noise = PROFILE_NOISE['low_noisy']
+    poses = tuple(RobotPose(team, i, 0.1 * i, -0.2 * i, 0.3) for team in Team for i in range(5))
+    errors, detected, frames = [], 0, 4000
+    for k in range(frames):
+        result = model.observe(Scene(1.0 + 0.04 * k, poses, (0.5, 0.1)))
+        assert result.frame_number == k + 1
+        for estimate, pose in zip(result.robots[:5], poses[:5], strict=True):
+            if estimate.valid:
+                detected += 1
+                errors.append(math.hypot(estimate.x_m - pose.x_m, estimate.y_m - pose.y_m))
+    assert detected / (5 * frames) == pytest.approx(noise.detect_ours_ratio, abs=0.001)
+    rms = math.sqrt(sum(e * e for e in errors) / len(errors))
+    assert rms == pytest.approx(noise.position_rms_ours_m, rel=0.05)

@@ -23,6 +23,9 @@ from dataclasses import dataclass, field
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError
+from roboroos_sim import camera_render
+
+from .vision_model import PROFILE_NOISE
 
 VISION_MODES = ('render', 'model')
 
@@ -96,6 +99,18 @@ class ArenaConfig:
         return referee.half_length_s * referee.halves if referee is not None else 0.0
 
 
+def _model_errors(camera) -> list[str]:
+    """The vision model knows the tracker's noise of the named lighting profiles only."""
+    if camera.lighting_profile not in PROFILE_NOISE:
+        return [f'arena: vision model: no measured tracker noise for lighting profile '
+                f'{camera.lighting_profile!r} (known: {", ".join(PROFILE_NOISE)})']
+    if camera.lighting() != camera_render.LIGHTING_PROFILES[camera.lighting_profile]:
+        return ['arena: vision model: the camera overrides its lighting profile '
+                '(level_ratio, gradient_ratio, flicker_ratio or noise_std); the model has '
+                'measured noise for the profiles as they are only']
+    return []
+
+
 _REQUIRED = ('sim', 'camera', 'vision', 'rf')
 _OPTIONAL = ('referee', 'opponents', 'maps')
 
@@ -127,5 +142,9 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
     if missing:
         raise MatchConfigError(f'the arena needs the nodes {", ".join(missing)} in the config')
     robots.sort(key=lambda robot: robot.robot_id)
+    if settings.vision == 'model':
+        errors += _model_errors(configs['camera'])
+    if errors:
+        raise MatchConfigError('; '.join(errors))
     return ArenaConfig(match, settings, NodeConfigs(
         robots=tuple(robots), **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}))

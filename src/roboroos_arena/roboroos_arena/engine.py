@@ -36,6 +36,7 @@ import struct
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from roboroos_bringup.match_config import GRID_ROBOT_ID
@@ -122,6 +123,8 @@ class Arena:
         self.vision = VisionCore(nodes.vision, self._camera_model)
         self._vision_model = (VisionModel(config.seed, camera.lighting_profile)
                               if config.settings.vision == 'model' else None)
+        # one core, as vision_node gives its worker: no OpenCV thread pool (process-wide)
+        cv2.setNumThreads(1)
         # PC: referee, MAPS, RF; their opponents
         self.referee = Referee(nodes.referee.core()) if nodes.referee is not None else None
         self._referee_period_ns = (round(1e9 / nodes.referee.publish_rate_hz)
