@@ -1,6 +1,7 @@
 """The overhead camera renderer: determinism, geometry against the truth, lighting, sub-pixels."""
 import math
 
+import cv2
 import numpy as np
 import pytest
 
@@ -136,3 +137,32 @@ def test_bad_robot_rejected():
         draw_scene([make_robot(team='blue')], None)
     with pytest.raises(RenderError):
         draw_scene([make_robot(x_m=float('nan'))], None)
+
+
+def _whole_canvas_scene(robots, ball_xy_m, camera=camera_render.DEFAULT_CAMERA):
+    """The straightforward rendering: draw everything on the whole canvas, average it all."""
+    canvas = camera_render._background(camera).copy()
+    for robot in robots:
+        camera_render._draw_robot(canvas, camera, robot)
+    if ball_xy_m is not None:
+        camera_render._fill_disc(canvas, camera, ball_xy_m[0], ball_xy_m[1],
+                                 field.BALL_RADIUS_M, appearance.BALL_RGB)
+    return cv2.resize(canvas, (camera.width_px, camera.height_px), interpolation=cv2.INTER_AREA)
+
+
+def test_redrawing_only_around_objects_gives_the_whole_canvas_pixels():
+    rng = np.random.default_rng(7)
+    scenes = []
+    for k in range(150):
+        robots = [RobotPose(Team(int(rng.integers(0, 2))), i, float(rng.uniform(-1.7, 1.7)),
+                            float(rng.uniform(-1.0, 1.0)), float(rng.uniform(-3.2, 3.2)))
+                  for i in range(int(rng.integers(0, 11)))]
+        if len(robots) > 1 and k % 3 == 0:      # touching covers: drawing order matters
+            robots[1] = RobotPose(robots[1].team, 1, robots[0].x_m + 0.05, robots[0].y_m, 0.4)
+        ball = (float(rng.uniform(-1.6, 1.6)), float(rng.uniform(-0.95, 0.95))) if k % 4 else None
+        scenes.append((robots, ball))
+    corner = [RobotPose(Team.OURS, 0, -1.55, 0.86, 0.7), RobotPose(Team.THEIRS, 1, 1.56, -0.87, 2)]
+    scenes += [(corner, (1.56, 0.87)), ([], None), (corner, None)]
+    for robots, ball in scenes:
+        assert np.array_equal(camera_render.draw_scene(robots, ball),
+                              _whole_canvas_scene(robots, ball))

@@ -24,6 +24,7 @@ centred so that the mean level stays level_ratio. All randomness comes from the 
 the same seed gives identical frames.
 """
 import statistics
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -194,14 +195,78 @@ def draw_scene(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | Non
     Raises:
         RenderError: a robot has an unknown team or a non-finite pose.
     """
-    canvas = _background(camera).copy()
-    for robot in robots:
-        _draw_robot(canvas, camera, robot)
-    if ball_xy_m is not None and all(np.isfinite(v) for v in ball_xy_m):
-        _fill_disc(canvas, camera, float(ball_xy_m[0]), float(ball_xy_m[1]),
-                   field.BALL_RADIUS_M, appearance.BALL_RGB)
-    return cv2.resize(canvas, (camera.width_px, camera.height_px),
-                      interpolation=cv2.INTER_AREA)
+    canvas = _scene_canvas(camera)
+    with canvas.lock:
+        return canvas.draw(robots, ball_xy_m)
+
+
+# Drawn objects reach at most this far from their centre (m): a cover's half diagonal is
+# 0.096 m, the markers lie inside it, the ball's radius is 0.021 m.
+_ROBOT_REACH_M = 0.1
+_AA_MARGIN_PX = 2 * SUPERSAMPLE     # anti-aliased edges, in supersampled pixels
+
+
+class _SceneCanvas:
+    """One camera's supersampled canvas, redrawn only where objects are.
+
+    Drawing the whole supersampled scene and box-averaging it down costs 1.7 ms a frame, nearly
+    all in copying the static background and averaging it again. Each output pixel is the mean
+    of its own SUPERSAMPLE x SUPERSAMPLE block, so only the blocks around this frame's objects
+    need averaging (the rest is the averaged background, kept once), and only the blocks drawn
+    last frame need the background back. The pixels are the same as drawing and averaging the
+    whole canvas (tests/unit/test_camera_render.py compares them).
+    """
+
+    def __init__(self, camera: CameraModel):
+        self.lock = threading.Lock()
+        self._camera = camera
+        self._background = _background(camera)
+        self._canvas = self._background.copy()
+        self._small_background = cv2.resize(self._background, (camera.width_px,
+                                                               camera.height_px),
+                                             interpolation=cv2.INTER_AREA)
+        self._dirty: list[tuple[int, int, int, int]] = []
+
+    def _block(self, x_m: float, y_m: float, reach_m: float) -> tuple[int, int, int, int]:
+        """The whole blocks (output pixels x0, y0, x1, y1) a disc of reach_m at (x, y) touches."""
+        camera = self._camera
+        u = camera.width_px / 2.0 + x_m / camera.metres_per_pixel
+        v = camera.height_px / 2.0 - y_m / camera.metres_per_pixel
+        reach_px = reach_m / camera.metres_per_pixel + _AA_MARGIN_PX / SUPERSAMPLE
+        x0 = max(0, int(np.floor(u - reach_px)))
+        y0 = max(0, int(np.floor(v - reach_px)))
+        x1 = min(camera.width_px, int(np.ceil(u + reach_px)) + 1)
+        y1 = min(camera.height_px, int(np.ceil(v + reach_px)) + 1)
+        return x0, y0, max(x0, x1), max(y0, y1)
+
+    def draw(self, robots: Sequence[RobotPose], ball_xy_m) -> np.ndarray:
+        canvas, background, s = self._canvas, self._background, SUPERSAMPLE
+        for x0, y0, x1, y1 in self._dirty:
+            canvas[y0 * s:y1 * s, x0 * s:x1 * s] = background[y0 * s:y1 * s, x0 * s:x1 * s]
+        drawn: list[tuple[int, int, int, int]] = []
+        try:
+            for robot in robots:
+                _draw_robot(canvas, self._camera, robot)   # checks the pose before drawing
+                drawn.append(self._block(robot.x_m, robot.y_m, _ROBOT_REACH_M))
+            if ball_xy_m is not None and all(np.isfinite(v) for v in ball_xy_m):
+                x_m, y_m = float(ball_xy_m[0]), float(ball_xy_m[1])
+                _fill_disc(canvas, self._camera, x_m, y_m, field.BALL_RADIUS_M,
+                           appearance.BALL_RGB)
+                drawn.append(self._block(x_m, y_m, field.BALL_RADIUS_M))
+        finally:
+            self._dirty = drawn
+        image = self._small_background.copy()
+        for x0, y0, x1, y1 in drawn:
+            if x1 > x0 and y1 > y0:
+                image[y0:y1, x0:x1] = cv2.resize(canvas[y0 * s:y1 * s, x0 * s:x1 * s],
+                                                 (x1 - x0, y1 - y0),
+                                                 interpolation=cv2.INTER_AREA)
+        return image
+
+
+@lru_cache(maxsize=4)
+def _scene_canvas(camera: CameraModel) -> _SceneCanvas:
+    return _SceneCanvas(camera)
 
 
 def apply_lighting(image: np.ndarray, lighting: Lighting, rng: np.random.Generator) -> np.ndarray:
