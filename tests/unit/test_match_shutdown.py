@@ -58,6 +58,31 @@ def test_a_restarted_node_keeps_the_crash_that_restarted_it_in_its_log(tmp_path,
     assert text.index('boom') < text.index('restart #1') < text.index('up again')
 
 
+def test_a_node_that_keeps_failing_at_start_is_given_up_and_fails_the_match(tmp_path,
+                                                                             monkeypatch):
+    script = 'echo "cannot start: bad parameter" >&2; exit 3'
+    monkeypatch.setenv('AMENT_PREFIX_PATH', str(fake_package(tmp_path / 'prefix', 'pkg', 'node',
+                                                             script)))
+    spec = NodeSpec('broken', 'pkg', 'node', 'broken', None, {})
+    supervisor = Supervisor([spec], 7, tmp_path / 'out', restart_delay_s=0.01,
+                            max_quick_failures=3, shm_dir=str(tmp_path / 'shm'))
+    (tmp_path / 'out').mkdir()
+    supervisor.start_all()
+    try:
+        assert supervisor.failure is None
+        wait_until(lambda: supervisor.poll() is not None and supervisor.failure, 10.0,
+                   'the supervisor giving up')
+        for _ in range(20):                     # and it stays given up: no restart loop
+            supervisor.poll()
+            time.sleep(0.02)
+    finally:
+        supervisor.stop_all(timeout_s=0.5)
+    assert supervisor.restarts()['broken'] == 2          # started 3 times, exited 3 times
+    assert 'broken exited 3 times in a row' in supervisor.failure
+    assert 'last exit code 3' in supervisor.failure
+    assert any('not restarted again' in event for event in supervisor.events)
+
+
 def test_stopping_removes_the_blocks_a_killed_simulator_left(tmp_path):
     shm = tmp_path / 'shm'
     shm.mkdir()
@@ -140,7 +165,7 @@ def test_play_and_the_wait_for_the_graph_end_on_a_stop_signal(monkeypatch, stop_
             deliver(signal.SIGINT)
 
     monkeypatch.setattr(match.time, 'sleep', lambda s: None)
-    supervisor = SimpleNamespace(poll=poll)
+    supervisor = SimpleNamespace(poll=poll, failure=None)
     view = SimpleNamespace(failure=None, node=SimpleNamespace(snapshot=monitor.MatchView),
                            node_names=set)
     assert match._play(view, supervisor, wall_limit_s=60.0, stop=stop_signals) is None

@@ -5,8 +5,9 @@
 Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five robot nodes as
 separate processes on one ROS domain (localhost-only discovery), waits until every node is up
 (exit code 2 if the graph never comes up), prints the match clock and score as it goes and a
-warning line when a robot misses its loop rates, restarts any node that dies, and ends at full
-time. Ctrl-C or SIGTERM stops it cleanly (every node stopped, the MCAP closed, the report written,
+warning line when a robot misses its loop rates, restarts any node that dies (one that exits
+right after starting five times in a row is given up, and the match ends as failed: exit 2
+during start-up, 1 during play), and ends at full time. Ctrl-C or SIGTERM stops it cleanly (every node stopped, the MCAP closed, the report written,
 no process or hardware block left behind) with exit code 130 or 143; signals during that stop are
 ignored. If the recording stops (the monitor thread died or the recorder failed: no clock, no
 score, a truncated MCAP) the match ends at once with exit code 1. A failed or stopped match's
@@ -212,6 +213,8 @@ def _wait_for_graph(monitor, supervisor, specs, timeout_s: float,
         if stop.requested:
             return None
         supervisor.poll()
+        if supervisor.failure is not None:
+            return f'a node could not start: {supervisor.failure}'
         if monitor.failure is not None:
             return f'recording stopped during start-up: {monitor.failure}'
         missing = expected - monitor.node_names()
@@ -232,6 +235,8 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
         if stop.requested:
             return None
         supervisor.poll()
+        if supervisor.failure is not None:
+            return f'a node could not stay up: {supervisor.failure}'
         if monitor.failure is not None:
             return f'recording stopped: {monitor.failure}'
         view = monitor.node.snapshot()

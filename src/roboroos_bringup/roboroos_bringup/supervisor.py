@@ -4,8 +4,11 @@ No ROS here: processes are started with roboroos_common.launching, which gives e
 process group so stopping a node stops everything it spawned. Every start, exit and restart is
 logged, a restarted node's output is appended to its log (the crash that caused the restart stays
 readable), and processes.json in the output folder always lists the live pids (tests use it to
-kill a node on purpose). Stopping stops every node at once and then removes the shared hardware
-blocks a killed simulator left in /dev/shm.
+kill a node on purpose). A node that exits within quick_failure_s of its start
+max_quick_failures times in a row is not restarted again: it cannot stay up (a bad parameter, a
+missing library), and `failure` says which and why, so the match ends as failed instead of
+playing on without it in a restart loop. Stopping stops every node at once and then removes the
+shared hardware blocks a killed simulator left in /dev/shm.
 """
 import json
 import logging
@@ -33,6 +36,7 @@ class _Running:
     psutil_process: psutil.Process | None = None
     restart_at: float | None = None      # monotonic time of a pending restart
     quick_failures: int = 0              # consecutive exits soon after a start: backs off
+    given_up: str | None = None          # why it is not restarted any more
 
     def total_cpu_s(self) -> float:
         return self.cpu_s_before_restarts + self.last_cpu_s
@@ -43,7 +47,8 @@ class Supervisor:
 
     def __init__(self, specs: list[NodeSpec], domain_id: int, out_dir: Path,
                  restart_delay_s: float = 0.5, max_restart_delay_s: float = 10.0,
-                 quick_failure_s: float = 5.0, shm_dir: str = '/dev/shm'):
+                 quick_failure_s: float = 5.0, max_quick_failures: int = 5,
+                 shm_dir: str = '/dev/shm'):
         self.specs = specs
         self.domain_id = domain_id
         self.out_dir = out_dir
@@ -51,6 +56,7 @@ class Supervisor:
         self.restart_delay_s = restart_delay_s
         self.max_restart_delay_s = max_restart_delay_s
         self.quick_failure_s = quick_failure_s
+        self.max_quick_failures = max_quick_failures
         self.shm_dir = shm_dir
         self.running: dict[str, _Running] = {}
         self.events: list[str] = []
@@ -83,6 +89,8 @@ class Supervisor:
                 if sample_cpu:
                     entry.last_cpu_s = _cpu_seconds(entry.psutil_process) or entry.last_cpu_s
                 continue
+            if entry.given_up is not None:
+                continue
             if entry.restart_at is None:
                 self._schedule_restart(key, entry, now)
             elif now >= entry.restart_at:
@@ -102,6 +110,13 @@ class Supervisor:
         entry.last_cpu_s = 0.0
         entry.process.stop()
         entry.quick_failures = entry.quick_failures + 1 if lived_s < self.quick_failure_s else 0
+        if entry.quick_failures >= self.max_quick_failures:
+            entry.given_up = (f'{key} exited {entry.quick_failures} times in a row within '
+                              f'{self.quick_failure_s:.0f} s of starting (last exit code {code}): '
+                              f'not restarted again; see {entry.process.log_path}')
+            LOG.error(entry.given_up)
+            self.events.append(f'{now - self._started_at:.1f} s: {entry.given_up}')
+            return
         delay_s = min(self.max_restart_delay_s,
                       self.restart_delay_s * 2 ** max(0, entry.quick_failures - 1))
         entry.restart_at = now + delay_s
@@ -109,6 +124,12 @@ class Supervisor:
                    f'{delay_s:.1f} s (restart #{entry.restarts + 1})')
         LOG.warning(message)
         self.events.append(f'{now - self._started_at:.1f} s: {message}')
+
+    @property
+    def failure(self) -> str | None:
+        """Why the match cannot go on: the nodes that could not stay up (None: all can)."""
+        reasons = [entry.given_up for entry in self.running.values() if entry.given_up]
+        return '; '.join(reasons) if reasons else None
 
     def cpu_percent(self) -> dict[str, float]:
         """Each node's CPU use since the match started, in % of one core."""
