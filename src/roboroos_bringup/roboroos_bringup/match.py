@@ -3,16 +3,16 @@
     scripts/match.py [--config FILE] [--half-length-s S] [--opponents chaser] [--seed N] ...
 
 Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five robot nodes as
-separate processes on one ROS domain (localhost-only discovery), waits until every node is up
-(exit code 2 if the graph never comes up), prints the match clock and score as it goes and a
-warning line when a robot misses its loop rates, restarts any node that dies (one that exits
-right after starting five times in a row is given up, and the match ends as failed: exit 2
-during start-up, 1 during play), and ends at full time. Ctrl-C or SIGTERM stops it cleanly (every node stopped, the MCAP closed, the report written,
-no process or hardware block left behind) with exit code 130 or 143; signals during that stop are
-ignored. If the recording stops (the monitor thread died or the recorder failed: no clock, no
-score, a truncated MCAP) the match ends at once with exit code 1. A failed or stopped match's
-reason is logged and heads summary.md. The output folder gets match.mcap, summary.md/json,
-score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
+separate processes on one ROS domain (localhost-only discovery), waits until every node is up (exit
+code 2 if the graph never comes up), prints the match clock and score as it goes and a warning line
+when a robot misses its loop rates, restarts any node that dies (one that exits right after
+starting five times in a row is given up, and the match ends as failed: exit 2 during start-up, 1
+during play), and ends at full time. Ctrl-C or SIGTERM stops it cleanly (every node stopped, the
+MCAP closed, the report written, no process or hardware block left behind) with exit code 130 or
+143; signals during that stop are ignored. If the recording stops (the monitor thread died or the
+recorder failed: no clock, no score, a truncated MCAP) the match ends at once with exit code 1. A
+failed or stopped match's reason is logged and heads summary.md. The output folder gets match.mcap,
+summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
 """
 import argparse
 import logging

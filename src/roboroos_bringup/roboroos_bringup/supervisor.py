@@ -8,7 +8,8 @@ kill a node on purpose). A node that exits within quick_failure_s of its start
 max_quick_failures times in a row is not restarted again: it cannot stay up (a bad parameter, a
 missing library), and `failure` says which and why, so the match ends as failed instead of
 playing on without it in a restart loop. Stopping stops every node at once and then removes the
-shared hardware blocks a killed simulator left in /dev/shm.
+shared hardware blocks a killed simulator left in /dev/shm, and the Fast DDS shared-memory files
+no process uses any more (roboroos_common.dds_shm: killed participants leave theirs).
 """
 import json
 import logging
@@ -19,7 +20,7 @@ from pathlib import Path
 import psutil
 
 from roboroos_bringup.match_config import NodeSpec
-from roboroos_common import hardware_interface
+from roboroos_common import dds_shm, hardware_interface
 from roboroos_common.launching import NodeProcess, start_node, stop_processes
 
 LOG = logging.getLogger('roboroos.supervisor')
@@ -154,6 +155,10 @@ class Supervisor:
         for path in self._leftover_blocks():
             path.unlink(missing_ok=True)
             LOG.warning('removed %s, left by a simulator that did not stop cleanly', path)
+        removed = dds_shm.remove_stale_files(self.shm_dir)
+        if removed:
+            LOG.info('removed %d Fast DDS shared-memory files no process uses (left by killed '
+                     'participants)', len(removed))
         return cpu
 
     def _leftover_blocks(self) -> list[Path]:

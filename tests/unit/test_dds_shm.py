@@ -1,0 +1,39 @@
+"""Fast DDS shared-memory leftovers (roboroos_common.dds_shm): only files no process uses and
+that are old enough are stale, and only those are removed."""
+import os
+import time
+
+from roboroos_common import dds_shm
+
+
+def make(directory, name: str, age_s: float):
+    path = directory / name
+    path.write_bytes(b'\0' * 64)
+    old = time.time() - age_s
+    os.utime(path, (old, old))
+    return path
+
+
+def test_only_unused_old_fast_dds_files_are_stale_and_removed(tmp_path):
+    left = make(tmp_path, 'fastrtps_port7411', 60)
+    lock = make(tmp_path, 'fastrtps_port7411_el', 60)
+    open_one = make(tmp_path, 'fastrtps_65599ba554f0a812', 60)
+    young = make(tmp_path, 'fastrtps_port7413', 1)
+    other = make(tmp_path, 'roboroos_hw_m7_ours_1', 60)
+    with open(open_one, 'rb'):                 # this process uses it: not stale
+        assert dds_shm.stale_files(str(tmp_path), min_age_s=10) == [left, lock]
+        assert dds_shm.remove_stale_files(str(tmp_path), min_age_s=10) == [left, lock]
+    assert not left.exists() and not lock.exists()
+    assert open_one.exists() and young.exists() and other.exists()
+
+
+def test_a_mapped_file_counts_as_used(tmp_path):
+    import mmap
+    path = make(tmp_path, 'fastrtps_mapped', 60)
+    with open(path, 'r+b') as stream:
+        mapping = mmap.mmap(stream.fileno(), 64)
+    try:
+        assert dds_shm.stale_files(str(tmp_path)) == []
+    finally:
+        mapping.close()
+    assert dds_shm.stale_files(str(tmp_path)) == [path]
