@@ -188,6 +188,7 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
         if monitor:
             monitor.close()
         recorder.close()
+        supervisor.remove_dds_leftovers()    # every participant of the match is gone now
     for signum, at_s in stop.ignored:
         LOG.info('%s at %.1f s ignored: the match was already stopping',
                  signal.Signals(signum).name, at_s)

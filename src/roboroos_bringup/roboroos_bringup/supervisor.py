@@ -8,8 +8,9 @@ kill a node on purpose). A node that exits within quick_failure_s of its start
 max_quick_failures times in a row is not restarted again: it cannot stay up (a bad parameter, a
 missing library), and `failure` says which and why, so the match ends as failed instead of
 playing on without it in a restart loop. Stopping stops every node at once and then removes the
-shared hardware blocks a killed simulator left in /dev/shm, and the Fast DDS shared-memory files
-no process uses any more (roboroos_common.dds_shm: killed participants leave theirs).
+shared hardware blocks a killed simulator left in /dev/shm; remove_dds_leftovers() the Fast DDS
+shared-memory files no process uses any more (roboroos_common.dds_shm: killed participants
+leave theirs).
 """
 import json
 import logging
@@ -25,6 +26,8 @@ from roboroos_common.launching import NodeProcess, start_node, stop_processes
 
 LOG = logging.getLogger('roboroos.supervisor')
 CPU_SAMPLE_PERIOD_S = 2.0   # reading /proc for a dozen processes is not free: not every poll
+# a Fast DDS file this young may belong to a participant that has created it and not mapped it yet
+DDS_FILE_MIN_AGE_S = 1.0
 
 
 @dataclass
@@ -155,11 +158,17 @@ class Supervisor:
         for path in self._leftover_blocks():
             path.unlink(missing_ok=True)
             LOG.warning('removed %s, left by a simulator that did not stop cleanly', path)
-        removed = dds_shm.remove_stale_files(self.shm_dir)
+        return cpu
+
+    def remove_dds_leftovers(self) -> int:
+        """Remove the Fast DDS shared-memory files no process uses any more (killed nodes leave
+        theirs); call it once every participant of the match is gone, the match's own monitor
+        too: a live participant keeps the queues of the peers it talked to mapped."""
+        removed = dds_shm.remove_stale_files(self.shm_dir, min_age_s=DDS_FILE_MIN_AGE_S)
         if removed:
             LOG.info('removed %d Fast DDS shared-memory files no process uses (left by killed '
                      'participants)', len(removed))
-        return cpu
+        return len(removed)
 
     def _leftover_blocks(self) -> list[Path]:
         """The /dev/shm blocks of this match's run ids (a node's empty hw_run_id means its ROS

@@ -1,0 +1,110 @@
+"""Faults of a playing match (issue 19): kill -9 of every node, SIGSTOP of RF, the simulator and
+vision for 2 s. After each the node's output flows again (roboroos_bringup.faults measures how
+soon), play goes on, and the match stops cleanly at the end: the report's score is the
+referee's, the MCAP reads back, and no process, hardware block or unused Fast DDS file of the
+match is left. The recovery table is printed (pytest -s) and written to recovery.md."""
+import contextlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from roboroos_bringup.faults import FaultProbe, recovery_table, run_faults, watched_topic
+from roboroos_bringup.recording import read_recording
+from roboroos_common import dds_shm, hardware_interface, topics
+
+pytestmark = pytest.mark.graph
+REPO = Path(__file__).resolve().parents[2]
+NODES = ['sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf',
+         'robot_0', 'robot_1', 'robot_2', 'robot_3', 'robot_4']
+KILLS = ['camera', 'vision', 'maps', 'rf', 'referee', 'opponents', 'robot_0', 'robot_2',
+         'robot_4', 'robot_1', 'robot_3', 'sim']
+STOPS = ['rf', 'sim', 'vision']
+RECOVERY_LIMIT_S = 20.0     # restart back-off 0.5 s, start-up and discovery on a loaded machine
+
+
+def modified_before(path: Path, time_s: float) -> bool:
+    try:
+        return path.stat().st_mtime < time_s
+    except FileNotFoundError:
+        return False
+
+
+def log_text(out: Path) -> str:
+    path = out / 'match.log'
+    return path.read_text() if path.exists() else ''
+
+
+def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(
+        tmp_path, allocate_domain_id, find_node_processes):
+    out = tmp_path / 'match'
+    domain_id = allocate_domain_id()
+    argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
+            '--domain-id', str(domain_id), '--halves', '1', '--half-length-s', '600',
+            '--opponents', 'chaser', '--seed', '4', '--wall-limit-s', '900']
+    out.mkdir()
+    console = out / 'console.txt'
+    with console.open('w') as console_file:
+        process = subprocess.Popen(argv, stdout=console_file, stderr=subprocess.STDOUT,
+                                   cwd=REPO, start_new_session=True)
+    probe, stop_s = None, time.time()
+    try:
+        deadline = time.monotonic() + 120
+        while ' PLAY ' not in log_text(out):
+            assert process.poll() is None, console.read_text()[-3000:]
+            assert time.monotonic() < deadline, 'the match never played:\n' + log_text(out)
+            time.sleep(0.5)
+        probe = FaultProbe(domain_id, out, NODES)
+        time.sleep(3.0)
+        results = run_faults(probe, KILLS, STOPS, timeout_s=RECOVERY_LIMIT_S + 10)
+        table = recovery_table(results)
+        (tmp_path / 'recovery.md').write_text(table + '\n')
+        print('\n' + table)
+        slow = [r for r in results if r.recovery_s is None or r.recovery_s > RECOVERY_LIMIT_S]
+        assert not slow, f'did not recover within {RECOVERY_LIMIT_S} s:\n{table}'
+        packets = watched_topic('rf')[0]          # robot 1's packets
+        before = len(probe.arrivals(packets))
+        time.sleep(2.0)
+        assert len(probe.arrivals(packets)) - before > 20, 'no packets after the faults'
+        assert process.poll() is None, 'the match ended during the faults:\n' + log_text(out)
+        probe.close()                  # it maps the queues of every node it heard
+        probe = None
+        stop_s = time.time()
+        os.killpg(process.pid, signal.SIGINT)
+        code = process.wait(timeout=60)
+    finally:
+        if probe is not None:
+            probe.close()
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+        deadline = time.monotonic() + 2.0
+        while (leftovers := find_node_processes({str(domain_id)})) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        for pid, _, _ in leftovers:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(pid, signal.SIGKILL)
+        leftover_blocks = hardware_interface.run_blocks(f'm{domain_id}')
+        for path in leftover_blocks:
+            path.unlink(missing_ok=True)
+    text = console.read_text()
+    assert 'Traceback' not in text, text[-3000:]
+    assert code == 130, text[-3000:]
+    assert not leftovers, leftovers
+    assert not leftover_blocks, leftover_blocks
+    # unused at the match's stop, they would be gone; a later one is another process's
+    left = [p for p in dds_shm.stale_files(min_age_s=0.0) if modified_before(p, stop_s - 1.0)]
+    assert not left, f'Fast DDS files no process uses were left: {left}'
+    recording = read_recording(out / 'match.mcap')
+    last = recording[topics.REFEREE_STATE][-1][1]
+    assert (out / 'score.txt').read_text().split() == [str(last.score_ours),
+                                                       str(last.score_theirs)]
+    summary = (out / 'summary.md').read_text()
+    assert 'stopped by SIGINT' in summary
+    restarts = summary.split('node restarts')[1].splitlines()[0]
+    for key in KILLS:
+        assert key in restarts, f'{key} was not restarted: {restarts}'
