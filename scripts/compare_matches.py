@@ -6,19 +6,16 @@
 Reads the summary.json of each match folder (scripts/match.py or scripts/arena.py; a folder with
 arena.json is the arena's) and prints one row per engine: matches, goals for and against, shots,
 kick direction error median, contacts with opponents, frame age median and cognitive rate
-(mean over matches, with the t-distribution's 95 % interval of the mean).
+(mean over matches, with the t-distribution's 95 % interval of the mean, roboroos_common.intervals).
 """
 import argparse
 import json
-import math
 import statistics
 import sys
 from pathlib import Path
 
-# two-sided 95 % quantiles of Student's t for 1..30 degrees of freedom (beyond: the normal's)
-T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-         2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
+from roboroos_common import intervals
+
 COLUMNS = (('goals ours', lambda s: s['score_ours']),
            ('goals theirs', lambda s: s['score_theirs']),
            ('shots', lambda s: s['shots']),
@@ -30,16 +27,8 @@ COLUMNS = (('goals ours', lambda s: s['score_ours']),
 
 
 def mean_interval(values: list[float]) -> str:
-    values = [v for v in values if v is not None and math.isfinite(v)]
-    if not values:
-        return '-'
-    mean = statistics.fmean(values)
-    if len(values) < 2:
-        return f'{mean:.2f}'
-    dof = len(values) - 1
-    quantile = T_975[dof - 1] if dof <= len(T_975) else 1.960
-    half = quantile * statistics.stdev(values) / math.sqrt(len(values))
-    return f'{mean:.2f} ± {half:.2f}'
+    interval = intervals.mean_interval(values)
+    return '-' if interval is None else interval.text()
 
 
 def main() -> int:

@@ -1,0 +1,66 @@
+"""The mean of a sample and its 95 % confidence interval from Student's t (no scipy).
+
+The interval is mean ± t(0.975, n - 1) · s / √n, s the sample standard deviation. t comes from
+the table of two-sided 95 % quantiles for 1..30 degrees of freedom and, beyond, from the
+Cornish-Fisher expansion of t in the normal quantile z (Abramowitz & Stegun 26.7.5), which agrees
+with the table to 1e-4 at 30 degrees of freedom and gets closer as they grow.
+"""
+import math
+import statistics
+from dataclasses import dataclass
+
+T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+         2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
+Z_975 = 1.959963984540054   # the standard normal's 0.975 quantile
+
+
+def t_quantile_975(dof: int) -> float:
+    """Student's t 0.975 quantile for dof >= 1 degrees of freedom.
+
+    Raises:
+        ValueError: dof < 1.
+    """
+    if dof < 1:
+        raise ValueError(f'degrees of freedom {dof} must be >= 1')
+    if dof <= len(T_975):
+        return T_975[dof - 1]
+    z = Z_975
+    return (z + (z ** 3 + z) / (4 * dof)
+            + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * dof ** 2)
+            + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * dof ** 3))
+
+
+@dataclass(frozen=True)
+class MeanInterval:
+    """A sample's mean and the half width of its 95 % interval (None below two values)."""
+
+    mean: float
+    half_width: float | None
+    count: int
+
+    @property
+    def low(self) -> float | None:
+        return None if self.half_width is None else self.mean - self.half_width
+
+    @property
+    def high(self) -> float | None:
+        return None if self.half_width is None else self.mean + self.half_width
+
+    def text(self, digits: int = 2) -> str:
+        """'1.25 ± 0.40', or the mean alone when there is no interval."""
+        if self.half_width is None:
+            return f'{self.mean:.{digits}f}'
+        return f'{self.mean:.{digits}f} ± {self.half_width:.{digits}f}'
+
+
+def mean_interval(values) -> MeanInterval | None:
+    """The mean and 95 % t interval of the finite values among values (None: there are none)."""
+    finite = [float(v) for v in values if v is not None and math.isfinite(v)]
+    if not finite:
+        return None
+    mean = statistics.fmean(finite)
+    if len(finite) < 2:
+        return MeanInterval(mean, None, 1)
+    half = t_quantile_975(len(finite) - 1) * statistics.stdev(finite) / math.sqrt(len(finite))
+    return MeanInterval(mean, half, len(finite))
