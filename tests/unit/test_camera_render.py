@@ -166,3 +166,11 @@ def test_redrawing_only_around_objects_gives_the_whole_canvas_pixels():
     for robots, ball in scenes:
         assert np.array_equal(camera_render.draw_scene(robots, ball),
                               _whole_canvas_scene(robots, ball))
+
+
+def test_objects_far_off_the_table_are_not_drawn_and_do_not_break_the_renderer():
+    far = [RobotPose(Team.OURS, 0, 1e308, -1e308, 0.0), RobotPose(Team.THEIRS, 1, -3e5, 2.0, 1.0)]
+    image = camera_render.draw_scene(far, (0.0, 1e308))
+    assert np.array_equal(image, camera_render.draw_scene([], None))
+    with pytest.raises(camera_render.RenderError, match='non-finite'):
+        camera_render.draw_scene([RobotPose(Team.OURS, 2, 5e3, float('nan'), 0.0)], None)

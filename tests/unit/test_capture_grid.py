@@ -1,5 +1,6 @@
 """The camera's capture grid: exact deadlines, the scene interpolated to them (no ROS)."""
 import math
+import time
 
 import numpy as np
 import pytest
@@ -90,3 +91,19 @@ def test_bad_settings_are_rejected():
                                                             'max_gap_s')):
         with pytest.raises(ValueError, match=name):
             CaptureGrid(**options)
+
+
+def test_a_stamp_far_ahead_is_counted_not_walked_through_and_the_grid_restarts():
+    grid = CaptureGrid(25.0)
+    grid.offer(Scene(1000.0, (), None))
+    started = time.perf_counter()
+    assert grid.offer(Scene(2.0 ** 31, (), None)) == []          # a hostile stamp, 68 years on
+    assert time.perf_counter() - started < 0.01
+    assert grid.counts().missed_deadlines == int((2.0 ** 31 - 1000.0) / 0.04)
+    assert grid.offer(Scene(1000.1, (), None)) != []             # the clock "went back": new grid
+    exact = CaptureGrid(25.0)
+    exact.offer(Scene(10.0, (), None))
+    exact.offer(Scene(10.5, (), None))                        # 0.5 s gap: deadlines 1..12 lost
+    assert exact.counts().missed_deadlines == 12
+    assert [round(s.stamp_s, 3) for s in exact.offer(Scene(10.52, (), None))] == [10.52]
+    assert [round(s.stamp_s, 3) for s in exact.offer(Scene(10.57, (), None))] == [10.56]

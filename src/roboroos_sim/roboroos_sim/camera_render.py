@@ -166,7 +166,12 @@ def _cover_corners(robot: RobotPose) -> np.ndarray:
     return local @ rotation.T + np.array([robot.x_m, robot.y_m])
 
 
-def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> None:
+def _check_robot(robot: RobotPose) -> Team:
+    """The robot's team, after checking it can be drawn.
+
+    Raises:
+        RenderError: an unknown team or a non-finite pose.
+    """
     try:
         team = Team(robot.team)
     except ValueError:
@@ -174,6 +179,11 @@ def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> No
     values = (robot.x_m, robot.y_m, robot.heading_rad)
     if not all(np.isfinite(v) for v in values):
         raise RenderError(f'robot {team.label} {robot.robot_id}: non-finite pose {values}')
+    return team
+
+
+def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> None:
+    team = _check_robot(robot)
     c, s = np.cos(robot.heading_rad), np.sin(robot.heading_rad)
     if team == Team.OURS:
         _fill_polygon(canvas, camera, _cover_corners(robot), appearance.OUR_COVER_RGB)
@@ -227,12 +237,18 @@ class _SceneCanvas:
                                              interpolation=cv2.INTER_AREA)
         self._dirty: list[tuple[int, int, int, int]] = []
 
-    def _block(self, x_m: float, y_m: float, reach_m: float) -> tuple[int, int, int, int]:
-        """The whole blocks (output pixels x0, y0, x1, y1) a disc of reach_m at (x, y) touches."""
+    def _block(self, x_m: float, y_m: float,
+               reach_m: float) -> tuple[int, int, int, int] | None:
+        """The whole blocks (output pixels x0, y0, x1, y1) a disc of reach_m at (x, y) touches;
+        None when it lies entirely outside the image (nothing to draw: a pose far off the table,
+        from a hostile message, would also overflow the drawing's fixed-point coordinates)."""
         camera = self._camera
         u = camera.width_px / 2.0 + x_m / camera.metres_per_pixel
         v = camera.height_px / 2.0 - y_m / camera.metres_per_pixel
         reach_px = reach_m / camera.metres_per_pixel + _AA_MARGIN_PX / SUPERSAMPLE
+        if not (-reach_px < u < camera.width_px + reach_px
+                and -reach_px < v < camera.height_px + reach_px):
+            return None
         x0 = max(0, int(np.floor(u - reach_px)))
         y0 = max(0, int(np.floor(v - reach_px)))
         x1 = min(camera.width_px, int(np.ceil(u + reach_px)) + 1)
@@ -246,13 +262,18 @@ class _SceneCanvas:
         drawn: list[tuple[int, int, int, int]] = []
         try:
             for robot in robots:
-                _draw_robot(canvas, self._camera, robot)   # checks the pose before drawing
-                drawn.append(self._block(robot.x_m, robot.y_m, _ROBOT_REACH_M))
+                _check_robot(robot)
+                block = self._block(robot.x_m, robot.y_m, _ROBOT_REACH_M)
+                if block is not None:
+                    _draw_robot(canvas, self._camera, robot)
+                    drawn.append(block)
             if ball_xy_m is not None and all(np.isfinite(v) for v in ball_xy_m):
                 x_m, y_m = float(ball_xy_m[0]), float(ball_xy_m[1])
-                _fill_disc(canvas, self._camera, x_m, y_m, field.BALL_RADIUS_M,
-                           appearance.BALL_RGB)
-                drawn.append(self._block(x_m, y_m, field.BALL_RADIUS_M))
+                block = self._block(x_m, y_m, field.BALL_RADIUS_M)
+                if block is not None:
+                    _fill_disc(canvas, self._camera, x_m, y_m, field.BALL_RADIUS_M,
+                               appearance.BALL_RGB)
+                    drawn.append(block)
         finally:
             self._dirty = drawn
         image = self._small_background.copy()

@@ -98,11 +98,18 @@ class CaptureGrid:
             return [scene]
         frames = []
         gap_s = stamp_s - last.stamp_s
+        if gap_s > self.max_gap_s:
+            # every deadline in the gap is lost: counted, not visited (a stamp far ahead, from a
+            # stalled clock or a hostile message, would otherwise take forever to walk through)
+            first_after = max(self._next_index,
+                              math.floor((stamp_s - self._first_s) / self.period_s))
+            while self.deadline_s(first_after) <= stamp_s:    # at most once: float rounding
+                first_after += 1
+            self._missed += first_after - self._next_index
+            self._next_index = first_after
+            return frames
         while (deadline := self.deadline_s(self._next_index)) <= stamp_s:
             self._next_index += 1
-            if gap_s > self.max_gap_s:
-                self._missed += 1
-                continue
             frames.append(interpolate(last, scene, deadline, self.max_speed_mps))
         self._captured += len(frames)
         return frames

@@ -24,4 +24,5 @@ vision_node:
     use_kickoff_formation: true     # name tracks by roboroos_common.kickoff; restart at kickoffs
     camera_rate_hz: 25.0            # frame_number = camera periods counted from the capture stamps
     buffer_slots: 2
+    max_future_stamp_s: 0.25        # images stamped further ahead of the wall clock are refused
     stats_period_s: 10.0

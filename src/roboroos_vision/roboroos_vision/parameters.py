@@ -47,6 +47,8 @@ class VisionNodeConfig:
     camera_rate_hz: float = param(25.0, 'Camera frame rate: the frame number counts camera '
                                         'periods between capture stamps (Hz)')
     buffer_slots: int = param(2, 'Slots of the rotating frame buffer')
+    max_future_stamp_s: float = param(0.25, 'Images whose capture stamp is further ahead of '
+                                            "this node's wall clock are refused (s)")
     stats_period_s: float = param(10.0, 'Period of the throughput log line (s)')
 
     def to_core(self) -> TrackerConfig:
@@ -81,6 +83,8 @@ class VisionNodeConfig:
             errors.append(str(error))
         if not (math.isfinite(self.odometry_timeout_s) and self.odometry_timeout_s > 0.0):
             errors.append(f'odometry_timeout_s {self.odometry_timeout_s} must be > 0')
+        if not (math.isfinite(self.max_future_stamp_s) and self.max_future_stamp_s >= 0.0):
+            errors.append(f'max_future_stamp_s {self.max_future_stamp_s} must be >= 0')
         if not 1 <= self.buffer_slots <= 16:
             errors.append(f'buffer_slots {self.buffer_slots} must be in [1, 16]')
         if not self.stats_period_s > 0.0:

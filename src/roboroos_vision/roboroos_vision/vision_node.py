@@ -91,6 +91,17 @@ class VisionNode(Node):
                                       throttle_duration_sec=2.0)
             return
         stamp_s = stamps.to_s(msg.header.stamp)
+        # camera and vision share the wall clock (docs/architecture.md, Timing model): a capture
+        # stamp ahead of it is not genuine, and kept as the newest it would make the buffer
+        # refuse every real image after it as "late"
+        ahead_s = stamp_s - time.time()
+        if ahead_s > self._config.max_future_stamp_s:
+            self._rejected += 1
+            self.get_logger().warning(
+                f'image rejected ({self._rejected} so far): header.stamp {stamp_s:.3f} s is '
+                f'{ahead_s:.3f} s ahead of this node\'s clock (max_future_stamp_s '
+                f'{self._config.max_future_stamp_s} s)', throttle_duration_sec=2.0)
+            return
         if not self._buffer.put((pixels, msg.header.stamp), stamp_s, received_s):
             self.get_logger().warning(
                 f'late image (capture {stamp_s:.3f} s is not newer than the last one): dropped',
