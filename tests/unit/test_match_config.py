@@ -13,6 +13,8 @@ from roboroos_bringup.match_config import (
     validate_nodes,
     with_overrides,
 )
+from roboroos_robot.parameters import RobotConfig
+from roboroos_sim.parameters import CameraConfig, OpponentsNodeConfig, SimConfig
 
 
 def specs_of(overrides=None):
@@ -107,3 +109,16 @@ def test_every_flag_has_help_and_sets_a_parameter_its_node_declares():
             assert hasattr(config_type(entry['package'], entry['executable'])(), flag.param)
     args = parse_args(['--rf-delay-mean-s', '0.1', '--no-path-integration'])
     assert args.rf_delay_mean_s == 0.1 and args.path_integration is False
+
+
+@pytest.mark.parametrize('config, field', [
+    (RobotConfig(schema_rate_hz=1e9), 'schema_rate_hz'),
+    (RobotConfig(grid_rate_hz=50.0, status_rate_hz=25.0), 'grid_rate_hz'),
+    (RobotConfig(history_s=1e12), 'history_s'),
+    (OpponentsNodeConfig(seed=-1), 'seed'),
+    (SimConfig(seed=-1), 'seed'),
+    (CameraConfig(seed=-1), 'seed'),
+])
+def test_values_that_would_burn_a_core_or_mean_nothing_are_refused(config, field):
+    errors = config.validate()
+    assert errors and field in errors[0]

@@ -13,6 +13,9 @@ from roboroos_common.validation import field_errors, param
 from . import cognition, kicking, navigation, occupancy_grid, packet_checks, servo
 from .robot_core import RobotCoreConfig
 
+MIN_SCHEMA_RATE_HZ = 100.0
+MAX_SCHEMA_RATE_HZ = 2000.0
+MAX_STATUS_RATE_HZ = 100.0
 _CORE = RobotCoreConfig()
 _COGNITION = _CORE.cognition
 _NAV = _COGNITION.nav
@@ -92,6 +95,17 @@ class RobotConfig:
             errors.append(f"hw_backend {self.hw_backend!r} is not 'shm' or 'topic'")
         errors += field_errors(self, positive=('schema_rate_hz', 'status_rate_hz',
                                                'grid_rate_hz'))
+        if not errors:
+            # the loop is meant at 1 kHz (paper section 3); far above it only burns a core
+            if not MIN_SCHEMA_RATE_HZ <= self.schema_rate_hz <= MAX_SCHEMA_RATE_HZ:
+                errors.append(f'schema_rate_hz {self.schema_rate_hz} must be in '
+                              f'[{MIN_SCHEMA_RATE_HZ:.0f}, {MAX_SCHEMA_RATE_HZ:.0f}] Hz')
+            if self.status_rate_hz > MAX_STATUS_RATE_HZ:
+                errors.append(f'status_rate_hz {self.status_rate_hz} must be at most '
+                              f'{MAX_STATUS_RATE_HZ:.0f} Hz')
+            if self.grid_rate_hz > self.status_rate_hz:
+                errors.append(f'grid_rate_hz {self.grid_rate_hz} must be at most '
+                              f'status_rate_hz {self.status_rate_hz}')
         return errors + core_config(self).validate() + servo_config(self).validate()
 
 

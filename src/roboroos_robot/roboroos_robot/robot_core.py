@@ -35,6 +35,7 @@ from .cognition import CognitionConfig, Decision
 from .packet_checks import CheckConfig, Packet
 from .path_integration import PathIntegrator
 
+MAX_HISTORY_S = 10.0                         # path-integration history: 100x the paper's latency
 COGNITIVE_RATE_WINDOW_NS = 1_000_000_000     # cognitive rate: accepted packets in the last second
 
 
@@ -61,6 +62,9 @@ class RobotCoreConfig:
     def validate(self) -> list[str]:
         errors = self.cognition.validate() + self.checks.validate()
         errors += field_errors(self, positive=('packet_timeout_s', 'kick_timeout_s', 'history_s'))
+        if not errors and self.history_s > MAX_HISTORY_S:
+            # 1000 samples a second are kept: a longer history is memory, not compensation
+            errors.append(f'history_s {self.history_s} must be at most {MAX_HISTORY_S} s')
         if self.frame_age_mode not in frame_age.FRAME_AGE_MODES:
             errors.append(f"frame_age_mode {self.frame_age_mode!r} is not 'packet' or "
                           "'estimated'")

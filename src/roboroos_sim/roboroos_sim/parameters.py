@@ -39,6 +39,8 @@ class SimConfig:
 
     def validate(self) -> list[str]:
         errors = []
+        if self.seed < 0:
+            errors.append(f'seed {self.seed} must be >= 0')
         if self.hw_backend not in hardware_interface.BACKENDS:
             errors.append(f"hw_backend {self.hw_backend!r} must be 'shm' or 'topic'")
         errors += field_errors(self, positive=(
@@ -83,6 +85,8 @@ class CameraConfig:
 
     def validate(self) -> list[str]:
         errors = []
+        if self.seed < 0:
+            errors.append(f'seed {self.seed} must be >= 0')
         if not (math.isfinite(self.rate_hz) and 0.0 < self.rate_hz <= 200.0):
             errors.append(f'rate_hz {self.rate_hz} must be in (0, 200]')
         if self.lighting_profile not in camera_render.LIGHTING_PROFILES:
@@ -200,6 +204,8 @@ class OpponentsNodeConfig:
 
     def validate(self) -> list[str]:
         errors = []
+        if self.seed < 0:
+            errors.append(f'seed {self.seed} must be >= 0')
         if self.strategy not in STRATEGIES:
             errors.append(f'strategy {self.strategy!r} is not one of {", ".join(STRATEGIES)}')
         if self.hw_backend not in BACKENDS:
