@@ -1,5 +1,5 @@
-"""Faults of a playing match (issue 19): kill -9 of every node, SIGSTOP of RF, the simulator and
-vision for 2 s. After each the node's output flows again (roboroos_bringup.faults measures how
+"""Faults of a playing match (issue 19): kill -9 of every node, then SIGSTOP of every node for
+2 s. After each the node's output flows again (roboroos_bringup.faults measures how
 soon), play goes on, and the match stops cleanly at the end: the report's score is the
 referee's, the MCAP reads back, and no process, hardware block or unused Fast DDS file of the
 match is left. The recovery table is printed (pytest -s) and written to recovery.md."""
@@ -23,7 +23,7 @@ NODES = ['sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf',
          'robot_0', 'robot_1', 'robot_2', 'robot_3', 'robot_4']
 KILLS = ['camera', 'vision', 'maps', 'rf', 'referee', 'opponents', 'robot_0', 'robot_2',
          'robot_4', 'robot_1', 'robot_3', 'sim']
-STOPS = ['rf', 'sim', 'vision']
+STOPS = NODES
 RECOVERY_LIMIT_S = 20.0     # restart back-off 0.5 s, start-up and discovery on a loaded machine
 
 

@@ -13,8 +13,8 @@ way when the node died does not count. The opponents publish nothing of their ow
 time until their restarted process has attached the five hardware blocks again (its log).
 """
 import json
+import math
 import os
-import re
 import signal
 import threading
 import time
@@ -29,14 +29,16 @@ from roboroos_common import topics
 from roboroos_msgs.msg import CommandList, RefereeState, RfPacket, RobotStatus, VisionFrame
 
 SILENCE_S = 0.3
+STANDING_M = 0.001      # an opponent moving less than this between ground-truth states stands
+DRIVING_M = 0.003       # and one moving more than this drives
 _RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 _LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-OPPONENT_ATTACHED = re.compile(r'attached hardware block of opponent \d')
 
 
 def watched_topic(node_key: str) -> tuple[str, type] | None:
-    """The topic (and type) that stops flowing when node_key stops; None for the opponents."""
+    """The topic (and type) that stops flowing when node_key stops; None for the opponents
+    (see opponents_drive_again)."""
     if node_key.startswith('robot_'):
         return f'/{node_key}/{topics.ROBOT_STATUS}', RobotStatus
     return {
@@ -65,10 +67,13 @@ class FaultProbe:
     def __init__(self, domain_id: int, out_dir: Path, node_keys: list[str]):
         self.out_dir = Path(out_dir)
         self._arrivals: dict[str, list[float]] = {}
+        self._theirs: list[tuple[float, tuple]] = []   # (arrival, their robots' positions)
         self._lock = threading.Lock()
         self._context = rclpy.Context()
         rclpy.init(context=self._context, domain_id=domain_id)
         self._node = rclpy.create_node('fault_probe', context=self._context)
+        self._node.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_truth,
+                                       _RELIABLE)
         for key in node_keys:
             watched = watched_topic(key)
             if watched is None or watched[0] in self._arrivals:
@@ -95,6 +100,11 @@ class FaultProbe:
         with self._lock:
             self._arrivals[topic].append(time.monotonic())
 
+    def _on_truth(self, msg: VisionFrame) -> None:
+        theirs = tuple((r.x, r.y) for r in msg.robots if r.team == 1)
+        with self._lock:
+            self._theirs.append((time.monotonic(), theirs))
+
     def arrivals(self, topic: str) -> list[float]:
         with self._lock:
             return list(self._arrivals.get(topic, ()))
@@ -107,8 +117,6 @@ class FaultProbe:
                timeout_s: float = 30.0) -> Recovery:
         """Hurt node_key ('kill' or 'stop') and wait for it to recover; see the module doc."""
         pid = self.pid(node_key)
-        log_path = self.out_dir / 'logs' / f'{node_key}.log'
-        log_size = log_path.stat().st_size if log_path.exists() else 0
         at_s = time.monotonic()
         if fault == 'kill':
             os.killpg(pid, signal.SIGKILL)
@@ -125,25 +133,36 @@ class FaultProbe:
             if watched is not None:
                 recovered_at = _first_after_silence(self.arrivals(watched[0]), at_s)
             else:
-                recovered_at = self._opponents_attached(log_path, log_size)
+                with self._lock:
+                    theirs = [sample for sample in self._theirs if sample[0] > at_s - 0.5]
+                recovered_at = opponents_drive_again(theirs, at_s)
             if recovered_at is not None:
                 return Recovery(node_key, fault, recovered_at - at_s)
             time.sleep(0.05)
         return Recovery(node_key, fault, None)
-
-    @staticmethod
-    def _opponents_attached(log_path: Path, from_byte: int) -> float | None:
-        """When the restarted opponents node had attached its five blocks (now), else None."""
-        with log_path.open('rb') as stream:
-            stream.seek(from_byte)
-            text = stream.read().decode(errors='replace')
-        return time.monotonic() if len(OPPONENT_ATTACHED.findall(text)) >= 5 else None
 
     def close(self) -> None:
         self._executor.shutdown(timeout_sec=1.0)
         self._node.destroy_node()
         rclpy.try_shutdown(context=self._context)
         self._spinner.join(timeout=2.0)
+
+
+def opponents_drive_again(samples: list[tuple[float, tuple]], since_s: float) -> float | None:
+    """When their robots drive again after since_s: the first ground-truth state after one in
+    which all of them stood (moved less than STANDING_M since the state before) where one moved
+    more than DRIVING_M; None if that has not happened (yet)."""
+    stood = False
+    for (_, before), (arrival, after) in zip(samples, samples[1:], strict=False):
+        if arrival <= since_s or len(before) != len(after):
+            continue
+        moved = max((math.hypot(x1 - x0, y1 - y0)
+                     for (x0, y0), (x1, y1) in zip(before, after, strict=True)), default=0.0)
+        if moved < STANDING_M:
+            stood = True
+        elif stood and moved > DRIVING_M:
+            return arrival
+    return None
 
 
 def _first_after_silence(arrivals: list[float], since_s: float) -> float | None:
