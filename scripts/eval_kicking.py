@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Kicking study (paper sections 3.2.2 and 4.2; docs/results.md) on the real graph.
+"""Kicking study (paper sections 3.2.2 and 4.2; docs/results.md) on the arena or the real graph.
 
-Starts the graph (sim with 100 Hz ground truth so the touch is seen, camera, vision, RF at the
-match's latency, one robot node) per variant and runs scenarios.kicking_suite: kicks at
+Starts the engine (--engine: the arena in simulated time, the default, or the real graph; either
+runs sim with 100 Hz ground truth so the touch is seen, camera, vision, RF at the match's
+latency, one robot node) per variant and runs scenarios.kicking_suite: kicks at
 their goal's centre from seeded start poses with the ball at rest, rolling toward the robot and
 rolling across the kick line, the robot starting far off, at the kick point aligned or
 misaligned, or on the line of a ball rolling at it. Prints success rate and kick-direction
@@ -12,7 +13,7 @@ cases) to
 <out>/figure6_kick.png.
 
     .venv/bin/python scripts/eval_kicking.py [--trials 10] [--seed 1]
-        [--variants paper improved] [--out out/eval_kicking]
+        [--variants paper improved] [--engine arena|graph] [--out out/eval_kicking]
 """
 import argparse
 import math
@@ -20,7 +21,8 @@ import sys
 from pathlib import Path
 
 from roboroos_eval import plots, tables
-from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
+from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_kick
 from roboroos_eval.scenarios import KICK_CASES, kicking_suite
 from roboroos_eval.variants import VARIANTS
@@ -46,6 +48,7 @@ def main() -> int:
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
                         choices=list(VARIANTS))
+    add_engine_argument(parser)
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_kicking')
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -53,11 +56,12 @@ def main() -> int:
     by_motion, by_case, per_run, panels = [], [], [], []
     try:
         for variant in args.variants:
-            print(f'{variant}: {len(trials)} kicks, seed {args.seed}', flush=True)
+            print(f'{variant}: {len(trials)} kicks, seed {args.seed}, on the {args.engine}',
+                  flush=True)
             options = GraphOptions(params=dict(
                 VARIANTS[variant], sim={'ground_truth_rate_hz': TRUTH_RATE_HZ}))
             results = []
-            with EvalGraph(options, args.out / 'logs' / variant) as graph:
+            with engine_class(args.engine)(options, args.out / 'logs' / variant) as graph:
                 for trial in trials:
                     result, recording = run_kick(graph, trial)
                     results.append(result)
@@ -94,7 +98,8 @@ def main() -> int:
         [[r['name'], r['ball_motion'], r['start_kind'], r['first_case'], r['kicked'], r['time_s'],
           r['error_deg'], r['ball_speed_mps'], r['variant']] for r in per_run]))
     tables.write_results(args.out / 'results.json',
-                              {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
+                              {'seed': args.seed, 'trials': args.trials, 'engine': args.engine,
+                               'runs': per_run})
     if panels:
         plots.plot_trails(args.out / 'figure6_kick.png', panels,
                                 'Figure 6 (paper 4.2): a kick, robot and ball, cases labelled')

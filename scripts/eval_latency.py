@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""Latency study (paper section 3.3; docs/results.md) on the real graph.
+"""Latency study (paper section 3.3; docs/results.md) on the arena or the real graph.
 
 For each variant, path integration off and on, and each RF delay (frame ages from the ~30 ms
-that camera, vision and planning take alone up to ~200 ms), it starts the graph and drives the
+that camera, vision and planning take alone up to ~200 ms), it starts the engine (--engine: the
+arena in simulated time, the default, or the real graph) and drives the
 seeded crossings of scenarios.latency_suite, then prints: the frame age the robot applied
 (median), the pose error at the moment of use (compensated pose against the ground truth at
 that instant: position and heading, median and p95), Aligns per run, and twitches (Aligns
 toward the cell already being driven to, RobotStatus.aligns_same_target) per run.
 
     .venv/bin/python scripts/eval_latency.py [--trials 4] [--seed 1]
-        [--delays-ms 5 30 70 110 150 175] [--variants paper improved] [--out out/eval_latency]
+        [--delays-ms 5 30 70 110 150 175] [--variants paper improved] [--engine arena|graph]
+        [--out out/eval_latency]
 """
 import argparse
 import math
@@ -17,10 +19,10 @@ import statistics
 import sys
 from pathlib import Path
 
-from roboroos_bringup.match import default_config_path
-from roboroos_bringup.match_config import load_config
+from roboroos_bringup.match_config import default_config_path, load_config
 from roboroos_eval import tables
-from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
+from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import measure_pose_errors, run_navigation
 from roboroos_eval.scenarios import latency_suite
 from roboroos_eval.variants import VARIANTS
@@ -28,7 +30,8 @@ from roboroos_eval.variants import VARIANTS
 REPO = Path(__file__).resolve().parents[1]
 
 
-def run_setting(variant: str, path_integration: bool, delay_s: float, trials, out: Path):
+def run_setting(engine: type, variant: str, path_integration: bool, delay_s: float, trials,
+                out: Path):
     # the match's jitter (config/match.yaml); short delays get half their mean (gamma needs > 0)
     match_jitter_s = load_config(default_config_path()).param('rf', 'delay_jitter_s')
     options = GraphOptions(params={
@@ -36,7 +39,7 @@ def run_setting(variant: str, path_integration: bool, delay_s: float, trials, ou
         'rf': {'delay_mean_s': delay_s, 'delay_jitter_s': min(match_jitter_s, delay_s / 2)}})
     label = f'{variant}_pi{int(path_integration)}_d{round(delay_s * 1000)}'
     position, heading, ages, results = [], [], [], []
-    with EvalGraph(options, out / 'logs' / label) as graph:
+    with engine(options, out / 'logs' / label) as graph:
         for trial in trials:
             result, recording = run_navigation(graph, trial)
             errors = measure_pose_errors(trial, recording)
@@ -66,6 +69,7 @@ def main() -> int:
                         choices=list(VARIANTS))
     parser.add_argument('--path-integration', nargs='+', default=['off', 'on'],
                         choices=['off', 'on'])
+    add_engine_argument(parser)
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_latency')
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -76,9 +80,10 @@ def main() -> int:
             for pi in args.path_integration:
                 for delay_ms in args.delays_ms:
                     print(f'{variant}, path integration {pi}, RF delay {delay_ms:.0f} ms: '
-                          f'{len(trials)} crossings, seed {args.seed}', flush=True)
-                    rows.append(run_setting(variant, pi == 'on', delay_ms / 1000.0, trials,
-                                            args.out))
+                          f'{len(trials)} crossings, seed {args.seed}, on the {args.engine}',
+                          flush=True)
+                    rows.append(run_setting(engine_class(args.engine), variant, pi == 'on',
+                                            delay_ms / 1000.0, trials, args.out))
     except EvalError as error:
         print(f'evaluation failed: {error}', file=sys.stderr)
         return 1
@@ -89,6 +94,7 @@ def main() -> int:
     print()
     print(tables.markdown_table(headers, rows))
     tables.write_results(args.out / 'results.json', {'seed': args.seed, 'trials': args.trials,
+                                                          'engine': args.engine,
                                                           'headers': headers, 'rows': rows})
     return 0
 

@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
-"""Navigation study (paper section 4.1; docs/results.md) on the real graph.
+"""Navigation study (paper section 4.1; docs/results.md) on the arena or the real graph.
 
 For each variant (paper: Traverse/Align toward the next cell; improved: Curve schema with
-look-ahead, docs/robot.md) it starts the graph (sim, camera, vision, RF at the match's latency,
-one robot node; opponents_node for the moving suite), runs the seeded crossings of
+look-ahead, docs/robot.md) it starts the engine (--engine: the arena in simulated time, the
+default, or the real graph; either runs sim, camera, vision, RF at the match's latency, one
+robot node; the opponents for the moving suite), runs the seeded crossings of
 scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
 collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (time-optimal
 lower bound / achieved, roboroos_eval.metrics). Figure 5's trails (one static, one moving
 crossing, paper next to improved) go to <out>/figure5_navigation.png.
 
     .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1] [--suites static moving]
-        [--variants paper improved] [--out out/eval_navigation]
+        [--variants paper improved] [--engine arena|graph] [--out out/eval_navigation]
 """
 import argparse
 import json
@@ -20,7 +21,8 @@ from pathlib import Path
 from roboroos_common.field import Cell
 from roboroos_common.vocabulary import Team
 from roboroos_eval import plots, tables
-from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
+from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_navigation
 from roboroos_eval.scenarios import navigation_suite
 from roboroos_eval.variants import VARIANTS
@@ -30,11 +32,12 @@ HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'short
            'collisions', 'ours drove in', 'boundary events', 'aligns', 'twitches']
 
 
-def run_variant(variant: str, suite: str, trials, out: Path) -> tuple[list, dict]:
+def run_variant(engine: type, variant: str, suite: str, trials, out: Path
+                ) -> tuple[list, dict]:
     options = GraphOptions(params=VARIANTS[variant],
                            opponents='wander' if suite == 'moving' else None)
     results, trails = [], {}
-    with EvalGraph(options, out / 'logs' / f'{variant}_{suite}') as graph:
+    with engine(options, out / 'logs' / f'{variant}_{suite}') as graph:
         for trial in trials:
             result, recording = run_navigation(graph, trial)
             results.append(result)
@@ -72,6 +75,7 @@ def main() -> int:
                         choices=['static', 'moving'])
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
                         choices=list(VARIANTS))
+    add_engine_argument(parser)
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation')
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -80,9 +84,10 @@ def main() -> int:
         for suite in args.suites:
             trials = navigation_suite(args.seed, args.trials, moving=suite == 'moving')
             for variant in args.variants:
-                print(f'{variant} / {suite}: {len(trials)} crossings, seed {args.seed}',
-                      flush=True)
-                results, trails = run_variant(variant, suite, trials, args.out)
+                print(f'{variant} / {suite}: {len(trials)} crossings, seed {args.seed}, '
+                      f'on the {args.engine}', flush=True)
+                results, trails = run_variant(engine_class(args.engine), variant, suite,
+                                              trials, args.out)
                 rows.append(summary_row(variant, suite, results))
                 per_run += [dict(r.row(), variant=variant, suite=suite) for r in results]
                 figure[(variant, suite)] = trails[trials[0].name]
@@ -102,7 +107,8 @@ def main() -> int:
                         'aligns', 'twitches',
                         'variant', 'suite')] for r in per_run]))
     tables.write_results(args.out / 'results.json',
-                              {'seed': args.seed, 'trials': args.trials, 'runs': per_run})
+                              {'seed': args.seed, 'trials': args.trials, 'engine': args.engine,
+                               'runs': per_run})
     panels = []
     for (variant, suite), trail in figure.items():
         panels.append({'title': f'{variant}, {suite} obstacles', 'trail': trail['trail'],

@@ -5,7 +5,9 @@ import time
 
 import pytest
 
-from roboroos_eval.graph import EvalError, EvalGraph, GraphOptions
+from roboroos_eval.engines import GraphOptions
+from roboroos_eval.evaluator import EvalError
+from roboroos_eval.graph import EvalGraph
 from roboroos_eval.runs import run_navigation
 from roboroos_eval.scenarios import navigation_suite
 from roboroos_eval.variants import VARIANTS
@@ -35,13 +37,13 @@ def cross(variant, tmp_path, allocate_domain_id):
     for attempt in range(ATTEMPTS):
         with EvalGraph(options, tmp_path / f'{variant}_{attempt}',
                        domain_id=allocate_domain_id()) as graph:
-            started_s, frames = time.monotonic(), graph.node.vision_frames
+            started_s, frames = time.monotonic(), graph.evaluator.vision_frames
             try:
                 result, recording = run_navigation(graph, trial)
                 error = None
             except EvalError as raised:
                 error = raised
-            rate_hz = (graph.node.vision_frames - frames) / (time.monotonic() - started_s)
+            rate_hz = (graph.evaluator.vision_frames - frames) / (time.monotonic() - started_s)
         if rate_hz >= MIN_VISION_RATE_HZ:
             if error is not None:
                 raise error

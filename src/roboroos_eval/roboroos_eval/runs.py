@@ -1,19 +1,21 @@
-"""One trial of each study on a running EvalGraph, measured with metrics.py (docs/results.md).
+"""One trial of each study on a running engine (engines.EvalEngine: the graph or the arena),
+measured with metrics.py (docs/results.md).
 
 A trial: HALT, place everything by hand, wait until vision sees the robot where it was put and
-it stands still, record, command, wait for the outcome, HALT. Times are the ground truth's
-(wall clock, the sim's state stamps); a trial starts when the first packet with its command
-reaches the robot (the packet's delivery stamp), so the RF delay counts against the robot.
+it stands still, record, command, wait for the outcome, HALT. Every wait and pause is on the
+engine's clock (wall on the graph, simulated on the arena). Times are the ground truth's (the
+sim's state stamps); a trial starts when the first packet with its command reaches the robot
+(the packet's delivery stamp), so the RF delay counts against the robot.
 """
 import math
-import time
 from dataclasses import asdict, dataclass
 
 from roboroos_common import field, stamps
 from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
 
 from . import metrics as em
-from .graph import EvalError, EvalGraph, Recording
+from .engines import EvalEngine
+from .evaluator import EvalError, Recording
 from .scenarios import (
     BALL_OUT_OF_THE_WAY,
     EVAL_ROBOT_ID,
@@ -31,14 +33,14 @@ HOLDING_SPOT = (-1.25, 0.3, math.pi / 2.0)
 ROLL_SEEN_S = 0.2   # a rolling ball is set off this long before the KICK (two frames + RF)
 
 
-def _moved(graph: EvalGraph, pose: RobotPose) -> bool:
+def _moved(graph: EvalEngine, pose: RobotPose) -> bool:
     """Whether the ground truth has the robot away from pose (or not at all)."""
     now = graph.truth_pose(pose.team, pose.robot_id)
     return now is None or math.hypot(now.x_m - pose.x_m, now.y_m - pose.y_m) > 0.01 \
         or abs(field.wrap_angle(now.heading_rad - pose.heading_rad)) > 0.02
 
 
-def _place_and_see(graph: EvalGraph, pose: RobotPose, attempts: int = 3) -> None:
+def _place_and_see(graph: EvalEngine, pose: RobotPose, attempts: int = 3) -> None:
     """Place one robot and wait until vision sees it there; again if a wandering robot
     pushed it off its place meanwhile."""
     for attempt in range(attempts):
@@ -51,7 +53,7 @@ def _place_and_see(graph: EvalGraph, pose: RobotPose, attempts: int = 3) -> None
                 raise
 
 
-def _prepare(graph: EvalGraph, placement: list[RobotPose], ball: tuple) -> None:
+def _prepare(graph: EvalEngine, placement: list[RobotPose], ball: tuple) -> None:
     """Put everything in place without dropping a robot onto another.
 
     Our robots look alike, so vision can only keep their names across a placement when one of
@@ -62,8 +64,8 @@ def _prepare(graph: EvalGraph, placement: list[RobotPose], ball: tuple) -> None:
     the ball waits in a corner until the end.
     """
     graph.command(CommandKind.HALT)
-    graph.node.announce(Stage.PLACEMENT)   # the opponents stop
-    time.sleep(SETTLE_S)                     # HALT packets reach the robot
+    graph.announce(Stage.PLACEMENT)   # the opponents stop
+    graph.sleep(SETTLE_S)               # HALT packets reach the robot
     graph.place([], BALL_PARKED)
     me = placement[0]
     if (me.team, me.robot_id) != ME:
@@ -87,19 +89,16 @@ def _prepare(graph: EvalGraph, placement: list[RobotPose], ball: tuple) -> None:
     graph.place([], ball)
     graph.wait_ball_seen_at(*ball[:2])   # the first command's packet must not show the old ball
     graph.wait_stopped()
-    graph.node.announce(Stage.PLAY)
+    graph.announce(Stage.PLAY)
 
 
-def _record_until(graph: EvalGraph, done, timeout_s: float, linger_s: float) -> Recording:
+def _record_until(graph: EvalEngine, done, timeout_s: float, linger_s: float) -> Recording:
     """Wait for done() or timeout_s, record linger_s longer, HALT and hand back the recording
     (start_recording and the command come first)."""
-    deadline = time.monotonic() + timeout_s
-    while not done() and time.monotonic() < deadline:
-        graph.check_alive()
-        time.sleep(0.02)
-    time.sleep(linger_s)
+    graph.wait_until(done, timeout_s)
+    graph.sleep(linger_s)
     graph.command(CommandKind.HALT)
-    return graph.node.stop_recording()
+    return graph.evaluator.stop_recording()
 
 
 # The packet carries a KICK target in 21.6 x 12.0 mm steps (rf_codec): match within a step.
@@ -147,10 +146,10 @@ class NavigationResult:
         return asdict(self)
 
 
-def run_navigation(graph: EvalGraph, trial: NavigationTrial, timeout_s: float = 12.0
+def run_navigation(graph: EvalEngine, trial: NavigationTrial, timeout_s: float = 12.0
                    ) -> tuple[NavigationResult, Recording]:
     _prepare(graph, trial.placement(), BALL_OUT_OF_THE_WAY)
-    graph.node.start_recording()
+    graph.evaluator.start_recording()
     graph.command(CommandKind.GOTO, trial.goal.col, trial.goal.row)
 
     def arrived():
@@ -202,18 +201,18 @@ class KickResult:
         return asdict(self)
 
 
-def run_kick(graph: EvalGraph, trial: KickTrial, timeout_s: float = 8.0
+def run_kick(graph: EvalEngine, trial: KickTrial, timeout_s: float = 8.0
              ) -> tuple[KickResult, Recording]:
     _prepare(graph, trial.placement(), trial.ball[:2])
     if trial.ball[2] or trial.ball[3]:
         graph.place([], trial.ball)                # set it rolling only now, and let the
-        time.sleep(ROLL_SEEN_S)                    # robot's packets show it rolling
-    graph.node.start_recording()
+        graph.sleep(ROLL_SEEN_S)                   # robot's packets show it rolling
+    graph.evaluator.start_recording()
     graph.command(CommandKind.KICK, *trial.target)
     start_ball = trial.ball[:2]
 
     def kicked():
-        frame = graph.node.latest_truth
+        frame = graph.evaluator.latest_truth
         return frame is not None and math.hypot(frame.ball.x - start_ball[0],
                                                 frame.ball.y - start_ball[1]) > 0.8
     recording = _record_until(graph, kicked, timeout_s, linger_s=0.3)
