@@ -30,13 +30,23 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
 from roboroos_bringup.recording import read_recording
-from roboroos_common import topics
+from roboroos_common import stamps, topics
+from roboroos_common.camera_model import CameraModel
 from roboroos_common.vocabulary import Stage
+from roboroos_maps import conversions as maps_conversions
+from roboroos_maps.world import WorldTracker
 from roboroos_msgs.msg import CommandList, RefereeState, RfPacket, VisionFrame
+from roboroos_robot import conversions as robot_conversions
+from roboroos_robot import packet_checks
+from roboroos_sim import opponent_conversions
+from roboroos_vision import conversions as vision_conversions
+from roboroos_vision.parameters import VisionNodeConfig
+from roboroos_vision.tracker import BadImage
 
 pytestmark = pytest.mark.graph
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = 25
+CAMERA = CameraModel()
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -109,6 +119,61 @@ def referee_strategy():
                      message_strategy(RefereeState), st.sampled_from(invalid))
 
 
+def _refused_image(msg) -> bool:
+    try:
+        vision_conversions.image_to_array(msg, CAMERA.width_px, CAMERA.height_px)
+    except BadImage:
+        return True
+    return stamps.to_s(msg.header.stamp) - time.time() > VisionNodeConfig().max_future_stamp_s
+
+
+def _refused_ground_truth(msg) -> bool:
+    try:
+        opponent_conversions.world_from_frame(msg)
+    except opponent_conversions.BadGroundTruthError:
+        return True
+    return False
+
+
+def _refused_vision_frame(msg) -> bool:
+    try:
+        frame = maps_conversions.frame_from_msg(msg)
+    except (TypeError, ValueError):
+        return True
+    result = WorldTracker().update(frame, time.time())
+    return result.world is None or bool(result.problems)
+
+
+def _refused_packet(msg) -> bool:
+    try:
+        packet = robot_conversions.packet_from_msg(msg)
+    except (TypeError, ValueError):
+        return True
+    return bool(packet_checks.packet_problems(packet, packet_checks.CheckConfig()))
+
+
+def _refused_joint_state(msg) -> bool:
+    try:
+        vision_conversions.odometry_from_joint_state(msg)
+    except ValueError:
+        return True
+    return False
+
+
+# What each topic's subscribers refuse, by the checks they run (the same functions): counted as
+# the fuzz publishes, so the table says how much of the hostile input was refused, not only
+# that nothing crashed.
+REFUSED = {
+    topics.CAMERA_IMAGE: _refused_image,
+    topics.GROUND_TRUTH: _refused_ground_truth,
+    topics.VISION_FRAME: _refused_vision_frame,
+    topics.MAPS_COMMANDS: lambda msg: bool(maps_conversions.command_list_from_msg(msg, 0.0)[1]),
+    topics.REFEREE_STATE: lambda msg: maps_conversions.referee_from_msg(msg)[0] is None,
+    f'{topics.robot_namespace(2)}/{topics.RF_PACKET}': _refused_packet,
+    f'{topics.robot_namespace(3)}/{topics.JOINT_STATES}': _refused_joint_state,
+}
+
+
 class Fuzzer:
     """A node on the match's domain with one publisher per target topic, and a packet counter."""
 
@@ -119,6 +184,7 @@ class Fuzzer:
         self.publishers = {topic: self.node.create_publisher(msg_type, topic, qos)
                            for topic, (msg_type, qos) in TARGETS.items()}
         self.sent = dict.fromkeys(TARGETS, 0)
+        self.refused = dict.fromkeys(TARGETS, 0)
         self.packets = 0
         self.node.create_subscription(RfPacket, f'{topics.robot_namespace(1)}/{topics.RF_PACKET}',
                                       self._on_packet, RELIABLE)
@@ -141,6 +207,7 @@ class Fuzzer:
     def publish(self, topic: str, msg) -> None:
         self.publishers[topic].publish(msg)
         self.sent[topic] += 1
+        self.refused[topic] += REFUSED[topic](msg)
         time.sleep(0.01)
 
     def close(self) -> None:
@@ -225,6 +292,10 @@ def test_hostile_referee_states(playing_match):
 
 def test_after_the_fuzz_every_node_is_up_and_the_robots_still_get_packets(playing_match):
     process, out, fuzzer = playing_match
+    table = ['| topic | hostile messages | refused by the subscribers\' checks |', '|---|---|---|']
+    table += [f'| `{topic}` | {fuzzer.sent[topic]} | {fuzzer.refused[topic]} |'
+              for topic in TARGETS]
+    print('\n' + '\n'.join(table))
     time.sleep(1.0)
     before = fuzzer.packets
     time.sleep(3.0)
