@@ -20,12 +20,12 @@ import math
 import sys
 from pathlib import Path
 
+from roboroos_bringup.variants import VARIANTS
 from roboroos_eval import plots, tables
 from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_kick
 from roboroos_eval.scenarios import KICK_CASES, kicking_suite
-from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 CASE_NAMES = {0: 'none', 1: '1 kick', 2: '2 align', 3: '3 wait', 4: '4 navigate'}

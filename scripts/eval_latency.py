@@ -20,12 +20,12 @@ import sys
 from pathlib import Path
 
 from roboroos_bringup.match_config import default_config_path, load_config
+from roboroos_bringup.variants import VARIANTS
 from roboroos_eval import tables
 from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import measure_pose_errors, run_navigation
 from roboroos_eval.scenarios import latency_suite
-from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -18,6 +18,7 @@ import json
 import sys
 from pathlib import Path
 
+from roboroos_bringup.variants import VARIANTS
 from roboroos_common.field import Cell
 from roboroos_common.vocabulary import Team
 from roboroos_eval import plots, tables
@@ -25,7 +26,6 @@ from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_clas
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_navigation
 from roboroos_eval.scenarios import navigation_suite
-from roboroos_eval.variants import VARIANTS
 
 REPO = Path(__file__).resolve().parents[1]
 HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'shortest m',

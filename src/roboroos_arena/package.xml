@@ -14,8 +14,6 @@
   <exec_depend>roboroos_vision</exec_depend>
   <exec_depend>roboroos_maps</exec_depend>
   <exec_depend>roboroos_robot</exec_depend>
-  <!-- tournament.py: the team variants (roboroos_eval/variants.py) -->
-  <exec_depend>roboroos_eval</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <export>

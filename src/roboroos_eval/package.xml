@@ -14,6 +14,7 @@
   <exec_depend>roboroos_vision</exec_depend>
   <exec_depend>roboroos_maps</exec_depend>
   <exec_depend>roboroos_robot</exec_depend>
+  <exec_depend>roboroos_arena</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

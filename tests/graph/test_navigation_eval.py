@@ -5,12 +5,12 @@ import time
 
 import pytest
 
+from roboroos_bringup.variants import VARIANTS
 from roboroos_eval.engines import GraphOptions
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.graph import EvalGraph
 from roboroos_eval.runs import run_navigation
 from roboroos_eval.scenarios import navigation_suite
-from roboroos_eval.variants import VARIANTS
 from roboroos_msgs.msg import RobotStatus
 
 pytestmark = pytest.mark.graph

@@ -7,13 +7,13 @@ import sys
 
 import pytest
 
+from roboroos_bringup.variants import VARIANTS
 from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_eval.arena_graph import EvalArena
 from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_kick, run_navigation
 from roboroos_eval.scenarios import kicking_suite, navigation_suite
-from roboroos_eval.variants import VARIANTS
 from roboroos_msgs.msg import RobotStatus
 
 CROSSING = navigation_suite(seed=1, trials=1, moving=False)[0]

@@ -2,9 +2,9 @@
 import json
 import math
 
+from roboroos_bringup.variants import VARIANTS
 from roboroos_common.field import Cell
 from roboroos_eval import plots, tables
-from roboroos_eval.variants import VARIANTS
 
 
 def test_markdown_table_formats_numbers_and_nan():

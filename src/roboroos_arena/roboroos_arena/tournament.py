@@ -36,9 +36,9 @@ from roboroos_bringup.match_config import (
     with_overrides,
 )
 from roboroos_bringup.match_metrics import MatchSummary, summarise
+from roboroos_bringup.variants import VARIANTS
 from roboroos_common import intervals, topics
 from roboroos_common.vocabulary import Stage
-from roboroos_eval.variants import VARIANTS
 from roboroos_sim.opponents import STRATEGIES
 
 from .config import VISION_MODES, ArenaConfig, ArenaSettings, arena_config

@@ -1,7 +1,8 @@
-"""The robots every study compares (no ROS): the paper's robot next to ours.
+"""The robots every study and tournament compares (no ROS): the paper's robot next to ours.
 
 A variant is node parameters by node, under the node's own names (here only robot_node's,
-docs/robot.md); GraphOptions.params takes it as it is.
+docs/robot.md), as a match config's `nodes:` holds them; the evaluations' GraphOptions.params
+and the tournaments' pairings (roboroos_arena/tournament.py) take it as it is.
 """
 import math
 
