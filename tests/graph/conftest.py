@@ -6,8 +6,12 @@ the test process to wait for topics, publish and collect messages. Every process
 stopped when the test ends, passes, fails or is interrupted; a process that died early fails the
 test with the end of its log.
 """
+import contextlib
 import itertools
 import os
+import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -21,7 +25,10 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, qos_profile_system_default
 
+from roboroos_common import hardware_interface
 from roboroos_common.launching import NodeProcess, start_node
+
+REPO = Path(__file__).resolve().parents[2]
 
 # Domain ids 101-230 for tests, offset by pid so concurrent suites on one machine do not meet.
 _DOMAIN_BASE = 101
@@ -233,3 +240,72 @@ def no_node_left_behind():
 def allocate_domain_id():
     """For tests that run a whole graph themselves (scripts/match.py): a fresh domain id."""
     return next_domain_id
+
+
+class MatchProcess:
+    """scripts/match.py as a child process on its own domain, in its own process group as at a
+    terminal, for tests of whole matches; cleanup() leaves nothing of it behind."""
+
+    def __init__(self, out: Path, domain_id: int, args: list[str], finder):
+        self.out, self.domain_id, self._finder = out, domain_id, finder
+        out.mkdir(parents=True, exist_ok=True)
+        self.console = out / 'console.txt'   # a file, not a pipe: a full pipe would stall it
+        argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
+                '--domain-id', str(domain_id), *args]
+        with self.console.open('w') as console:
+            self.process = subprocess.Popen(argv, stdout=console, stderr=subprocess.STDOUT,
+                                            cwd=REPO, start_new_session=True)
+
+    def log(self) -> str:
+        path = self.out / 'match.log'
+        return path.read_text() if path.exists() else ''
+
+    def wait_playing(self, timeout_s: float = 120.0) -> None:
+        """Until the referee announces PLAY (the match log's progress line says so)."""
+        deadline = time.monotonic() + timeout_s
+        while ' PLAY ' not in self.log():
+            assert self.process.poll() is None, self.console.read_text()[-3000:]
+            assert time.monotonic() < deadline, 'the match never played:\n' + self.log()
+            time.sleep(0.5)
+
+    def signal(self, signum: int) -> None:
+        os.killpg(self.process.pid, signum)
+
+    def cleanup(self) -> tuple[list, list]:
+        """Kill the match if it still runs, then any node process and hardware block of its
+        domain; returns what there was to clean up: (node processes, blocks)."""
+        if self.process.poll() is None:
+            os.killpg(self.process.pid, signal.SIGKILL)
+            self.process.wait()
+        deadline = time.monotonic() + 2.0   # a process SIGKILLed a moment ago may be dying
+        while ((leftovers := self._finder({str(self.domain_id)}))
+               and time.monotonic() < deadline):
+            time.sleep(0.1)
+        for pid, _, _ in leftovers:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(pid, signal.SIGKILL)   # each node leads its own session
+        blocks = hardware_interface.run_blocks(f'm{self.domain_id}')
+        for path in blocks:
+            path.unlink(missing_ok=True)
+        return leftovers, blocks
+
+
+@pytest.fixture(scope='session')
+def new_match(allocate_domain_id):
+    """new_match(out, args) -> a MatchProcess on a fresh domain; the caller cleans it up."""
+    def start(out: Path, args: list[str]) -> MatchProcess:
+        return MatchProcess(out, allocate_domain_id(), args, node_processes)
+    return start
+
+
+@pytest.fixture
+def start_match(new_match):
+    """start_match(out, args) -> a MatchProcess on a fresh domain, cleaned up after the test."""
+    started = []
+
+    def start(out: Path, args: list[str]) -> MatchProcess:
+        started.append(new_match(out, args))
+        return started[-1]
+    yield start
+    for match in started:
+        match.cleanup()

@@ -3,11 +3,7 @@
 soon), play goes on, and the match stops cleanly at the end: the report's score is the
 referee's, the MCAP reads back, and no process, hardware block or unused Fast DDS file of the
 match is left. The recovery table is printed (pytest -s) and written to recovery.md."""
-import contextlib
-import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -15,10 +11,9 @@ import pytest
 
 from roboroos_bringup.faults import FaultProbe, recovery_table, run_faults, watched_topic
 from roboroos_bringup.recording import read_recording
-from roboroos_common import dds_shm, hardware_interface, topics
+from roboroos_common import dds_shm, topics
 
 pytestmark = pytest.mark.graph
-REPO = Path(__file__).resolve().parents[2]
 NODES = ['sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf',
          'robot_0', 'robot_1', 'robot_2', 'robot_3', 'robot_4']
 KILLS = ['camera', 'vision', 'maps', 'rf', 'referee', 'opponents', 'robot_0', 'robot_2',
@@ -34,31 +29,14 @@ def modified_before(path: Path, time_s: float) -> bool:
         return False
 
 
-def log_text(out: Path) -> str:
-    path = out / 'match.log'
-    return path.read_text() if path.exists() else ''
-
-
-def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(
-        tmp_path, allocate_domain_id, find_node_processes):
+def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_path, start_match):
     out = tmp_path / 'match'
-    domain_id = allocate_domain_id()
-    argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
-            '--domain-id', str(domain_id), '--halves', '1', '--half-length-s', '600',
-            '--opponents', 'chaser', '--seed', '4', '--wall-limit-s', '900']
-    out.mkdir()
-    console = out / 'console.txt'
-    with console.open('w') as console_file:
-        process = subprocess.Popen(argv, stdout=console_file, stderr=subprocess.STDOUT,
-                                   cwd=REPO, start_new_session=True)
+    match = start_match(out, ['--halves', '1', '--half-length-s', '600', '--opponents', 'chaser',
+                              '--seed', '4', '--wall-limit-s', '900'])
     probe, stop_s = None, time.time()
     try:
-        deadline = time.monotonic() + 120
-        while ' PLAY ' not in log_text(out):
-            assert process.poll() is None, console.read_text()[-3000:]
-            assert time.monotonic() < deadline, 'the match never played:\n' + log_text(out)
-            time.sleep(0.5)
-        probe = FaultProbe(domain_id, out, NODES)
+        match.wait_playing()
+        probe = FaultProbe(match.domain_id, out, NODES)
         time.sleep(3.0)
         results = run_faults(probe, KILLS, STOPS, timeout_s=RECOVERY_LIMIT_S + 10)
         table = recovery_table(results)
@@ -70,27 +48,17 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(
         before = len(probe.arrivals(packets))
         time.sleep(2.0)
         assert len(probe.arrivals(packets)) - before > 20, 'no packets after the faults'
-        assert process.poll() is None, 'the match ended during the faults:\n' + log_text(out)
+        assert match.process.poll() is None, 'the match ended during the faults:\n' + match.log()
         probe.close()                  # it maps the queues of every node it heard
         probe = None
         stop_s = time.time()
-        os.killpg(process.pid, signal.SIGINT)
-        code = process.wait(timeout=60)
+        match.signal(signal.SIGINT)
+        code = match.process.wait(timeout=60)
     finally:
         if probe is not None:
             probe.close()
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        deadline = time.monotonic() + 2.0
-        while (leftovers := find_node_processes({str(domain_id)})) and time.monotonic() < deadline:
-            time.sleep(0.1)
-        for pid, _, _ in leftovers:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(pid, signal.SIGKILL)
-        leftover_blocks = hardware_interface.run_blocks(f'm{domain_id}')
-        for path in leftover_blocks:
-            path.unlink(missing_ok=True)
+        leftovers, leftover_blocks = match.cleanup()
+    console = match.console
     text = console.read_text()
     assert 'Traceback' not in text, text[-3000:]
     assert code == 130, text[-3000:]

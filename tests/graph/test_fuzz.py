@@ -16,7 +16,6 @@ import math
 import os
 import signal
 import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
@@ -44,7 +43,6 @@ from roboroos_vision.parameters import VisionNodeConfig
 from roboroos_vision.tracker import BadImage
 
 pytestmark = pytest.mark.graph
-REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = 25
 CAMERA = CameraModel()
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
@@ -223,41 +221,25 @@ def log_text(out: Path, name: str = 'match.log') -> str:
 
 
 @pytest.fixture(scope='module')
-def playing_match(tmp_path_factory, allocate_domain_id, find_node_processes):
+def playing_match(tmp_path_factory, new_match):
     """A match in PLAY and a Fuzzer on its domain; stopped with SIGINT after the module."""
-    out = tmp_path_factory.mktemp('fuzz') / 'match'
-    domain_id = allocate_domain_id()
-    out.mkdir()
-    argv = [sys.executable, str(REPO / 'scripts' / 'match.py'), '--out', str(out),
-            '--domain-id', str(domain_id), '--halves', '1', '--half-length-s', '600',
-            '--opponents', 'wander', '--seed', '6', '--wall-limit-s', '900']
-    console = out / 'console.txt'
-    with console.open('w') as console_file:
-        process = subprocess.Popen(argv, stdout=console_file, stderr=subprocess.STDOUT,
-                                   cwd=REPO, start_new_session=True)
+    match = new_match(tmp_path_factory.mktemp('fuzz') / 'match',
+                      ['--halves', '1', '--half-length-s', '600', '--opponents', 'wander',
+                       '--seed', '6', '--wall-limit-s', '900'])
     fuzzer = None
     try:
-        deadline = time.monotonic() + 120
-        while ' PLAY ' not in log_text(out):
-            assert process.poll() is None, console.read_text()[-3000:]
-            assert time.monotonic() < deadline, 'the match never played:\n' + log_text(out)
-            time.sleep(0.5)
-        fuzzer = Fuzzer(domain_id)
+        match.wait_playing()
+        fuzzer = Fuzzer(match.domain_id)
         time.sleep(2.0)                 # discovery: every subscriber matched
-        yield process, out, fuzzer
+        yield match.process, match.out, fuzzer
     finally:
         if fuzzer is not None:
             fuzzer.close()
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGINT)
+        if match.process.poll() is None:
+            match.signal(signal.SIGINT)
             with contextlib.suppress(subprocess.TimeoutExpired):
-                process.wait(timeout=60)
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-        for pid, _, _ in find_node_processes({str(domain_id)}):
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(pid, signal.SIGKILL)
+                match.process.wait(timeout=60)
+        match.cleanup()
 
 
 FUZZ_SETTINGS = settings(max_examples=EXAMPLES, derandomize=True, deadline=None,
@@ -304,7 +286,7 @@ def test_after_the_fuzz_every_node_is_up_and_the_robots_still_get_packets(playin
     restarted = {key: entry['restarts'] for key, entry in table.items() if entry['restarts']}
     assert not restarted, f'nodes restarted during the fuzz: {restarted}'
     assert all(entry['alive'] for entry in table.values()), table
-    assert process.poll() is None, 'the match ended during the fuzz:\n' + log_text(out)
+    assert process.poll() is None, 'the match ended during the fuzz'
     logs = out / 'logs'
     refused = {name: sum(1 for line in log_text(logs, f'{name}.log').splitlines()
                          if '[WARN]' in line and any(word in line for word in REFUSALS))
