@@ -19,11 +19,12 @@ def test_only_unused_old_fast_dds_files_are_stale_and_removed(tmp_path):
     lock = make(tmp_path, 'fastrtps_port7411_el', 60)
     open_one = make(tmp_path, 'fastrtps_65599ba554f0a812', 60)
     young = make(tmp_path, 'fastrtps_port7413', 1)
+    mutex = make(tmp_path, 'sem.fastrtps_port7411_mutex', 60)
     other = make(tmp_path, 'roboroos_hw_m7_ours_1', 60)
     with open(open_one, 'rb'):                 # this process uses it: not stale
-        assert dds_shm.stale_files(str(tmp_path), min_age_s=10) == [left, lock]
-        assert dds_shm.remove_stale_files(str(tmp_path), min_age_s=10) == [left, lock]
-    assert not left.exists() and not lock.exists()
+        assert dds_shm.stale_files(str(tmp_path), min_age_s=10) == [left, lock, mutex]
+        assert dds_shm.remove_stale_files(str(tmp_path), min_age_s=10) == [left, lock, mutex]
+    assert not left.exists() and not lock.exists() and not mutex.exists()
     assert open_one.exists() and young.exists() and other.exists()
 
 

@@ -1,17 +1,19 @@
 """Fast DDS shared-memory files that no process uses any more, and their removal (no ROS).
 
 Fast DDS's shared-memory transport keeps its segments and port queues as files in /dev/shm
-(`fastrtps_<id>`, `fastrtps_port<port>`, each with an `_el` lock file). A participant that stops
-cleanly removes its own; one killed with SIGKILL (a fault, a restart, a test) leaves them, and
-they pile up: 66 after three fault runs (issue 19), 400 after a day of tests. A file is stale
-when no process has it open or mapped (every /proc/<pid>/fd and /proc/<pid>/maps is read) and it
-was last changed more than min_age_s ago, so a participant still setting itself up is left alone.
+(`fastrtps_<id>`, `fastrtps_port<port>`, each with an `_el` lock file) and a POSIX named semaphore
+per port (`sem.fastrtps_port<port>_mutex`, mapped by every participant that uses it). A participant
+that stops cleanly removes its own; one killed with SIGKILL (a fault, a restart, a test) leaves
+them, and they pile up: 66 after three fault runs (issue 19), 400 after a day of tests. A file is
+stale when no process has it open or mapped (every /proc/<pid>/fd and /proc/<pid>/maps is read) and
+it was last changed more than min_age_s ago, so a participant still setting itself up is left
+alone.
 """
 import os
 import time
 from pathlib import Path
 
-PREFIX = 'fastrtps_'
+PREFIXES = ('fastrtps_', 'sem.fastrtps_')
 
 
 def files_in_use(directory: str = '/dev/shm') -> set[str]:
@@ -45,7 +47,7 @@ def stale_files(directory: str = '/dev/shm', min_age_s: float = 10.0,
     now_s = time.time() if now_s is None else now_s
     used = files_in_use(directory)
     stale = []
-    for path in sorted(Path(directory).glob(PREFIX + '*')):
+    for path in sorted(p for prefix in PREFIXES for p in Path(directory).glob(prefix + '*')):
         try:
             age_s = now_s - path.stat().st_mtime
         except FileNotFoundError:
