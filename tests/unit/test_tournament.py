@@ -1,11 +1,15 @@
 """Tournaments without Dask (roboroos_arena.tournament): seeds and specs are a pure function of the
-settings, the table's counts and intervals on hand-made rows, a match's row equals its match
-folder's summary, a failing or slow match is a row, and every bad setting is refused (exit 2)
-before anything runs. Matches here are one 1 s half with the vision model (~1 s of CPU each).
+settings, the table's counts and intervals on hand-made rows (t and seeded bootstrap), its CSV and
+its plot, a match's row equals its match folder's summary, a failing or slow match is a row, and
+every bad setting is refused (exit 2) before anything runs. Matches here are one 1 s half with
+the vision model (~1 s of CPU each).
 """
+import csv
 import dataclasses
+import io
 import json
 import math
+import struct
 
 import pytest
 
@@ -64,14 +68,23 @@ def row(spec, goals_for, goals_against, status='ok', **numbers):
         | base | numbers
 
 
-def test_aggregate_counts_results_and_gives_t_intervals():
+def hand_made():
+    """(specs, rows) of two pairings of 5 matches: improved played 4 and failed 1, paper played
+    1 (without a kick error) and has no row for the other 4."""
     specs = tournament.match_specs(settings('improved:chaser', 'paper:chaser', matches=5))
     a = [s for s in specs if s.pairing == 'improved:chaser']
     b = [s for s in specs if s.pairing == 'paper:chaser']
     rows = [row(a[0], 1, 0), row(a[1], 2, 2), row(a[2], 3, 1), row(a[3], 4, 5, shots=6),
             a[4].identity() | {'key': a[4].key, 'status': 'error', 'error': 'Boom: x'},
             row(b[0], 0, 1, kick_error_deg_median=None)]   # b[1:] have no row at all
-    improved, paper = tournament.aggregate(specs, rows)
+    return specs, rows
+
+
+def test_aggregate_counts_results_and_gives_t_intervals():
+    specs, rows = hand_made()
+    a = [s for s in specs if s.pairing == 'improved:chaser']
+    b = [s for s in specs if s.pairing == 'paper:chaser']
+    improved, paper = tournament.aggregate(specs, rows, 1)
     assert (improved.matches, improved.played, improved.failed) == (5, 4, 1)
     assert (improved.wins, improved.draws, improved.losses) == (2, 1, 1)
     # goals for 1, 2, 3, 4: mean 2.5, s = sqrt(5/3), t(0.975, 3) = 3.182
@@ -90,6 +103,9 @@ def test_aggregate_counts_results_and_gives_t_intervals():
     text = tournament.results_markdown(settings('improved:chaser', 'paper:chaser', matches=5),
                                        [improved, paper], failed)
     assert '| improved:chaser | 4/5 | 2-1-1 | 2.50 ± 2.05 |' in text
+    # the bootstrap cell right after the goal difference's; '-' for paper's single match
+    assert '| 0.50 ± 2.05 | [-0.50, 1.50] | 3.00 ± 3.18 |' in text
+    assert '| -1.00 | - | 2.00 |' in text
     assert f'- improved:chaser #4 (seed {a[4].seed}): error: Boom: x' in text
 
 
@@ -105,6 +121,91 @@ def test_t_quantiles_from_the_table_and_the_expansion():
     assert intervals.mean_interval([3.0, None, math.nan]).text() == '3.00'
     interval = intervals.mean_interval([1.0, 3.0])
     assert (interval.low, interval.high) == pytest.approx((2 - 12.706, 2 + 12.706))
+
+
+def test_the_bootstrap_is_seeded_from_the_tournament_seed_and_a_pure_function_of_the_rows():
+    specs, rows = hand_made()
+    improved = tournament.aggregate(specs, rows, 1)[0]
+    assert tournament.aggregate(specs, list(reversed(rows)), 1)[0] == improved
+    seed = tournament.bootstrap_seed(1, 'improved:chaser')
+    assert seed == improved.goal_difference_bootstrap.seed != tournament.bootstrap_seed(
+        2, 'improved:chaser')
+    assert seed not in {s.seed for s in specs}
+    # goal differences in index order: 1, 0, 2, -1
+    assert improved.goal_difference_bootstrap == intervals.bootstrap_interval([1, 0, 2, -1],
+                                                                              seed)
+    assert tournament.aggregate(specs, rows, 2)[0].goal_difference_bootstrap == \
+        intervals.bootstrap_interval([1, 0, 2, -1], tournament.bootstrap_seed(2, 'improved:chaser'))
+
+
+def test_bootstrap_intervals_are_deterministic_contain_the_mean_and_narrow_with_more_values():
+    values = [1, 2, 0, 3, -1, 2, 5, 0, 1, 1]
+    first = intervals.bootstrap_interval(values, 7)
+    assert first == intervals.bootstrap_interval(values, 7)
+    # pinned: random.Random(seed).random() is the same on every Python; a change shows here
+    assert (first.low, first.high) == pytest.approx((0.5, 2.4))
+    assert (first.count, first.resamples, first.seed) == (10, 2000, 7)
+    other = intervals.bootstrap_interval(values, 8)
+    assert (other.low, other.high) != (first.low, first.high)
+    assert first.low < 1.4 < first.high            # the mean
+    more = intervals.bootstrap_interval(values * 4, 7)
+    assert more.low < 1.4 < more.high
+    # four times the values: about half the width (1/sqrt(n)), as the t interval's
+    assert more.high - more.low < 0.6 * (first.high - first.low)
+    t = intervals.mean_interval(values * 4)
+    assert more.high - more.low == pytest.approx(2 * t.half_width, rel=0.2)
+    assert intervals.bootstrap_interval([2, 2, 2], 1) == intervals.BootstrapInterval(
+        2.0, 2.0, 3, 2000, 1)
+    assert intervals.bootstrap_interval([3.0, None, math.nan], 1) is None
+    assert intervals.bootstrap_interval([1.0, None, 3.0], 1).count == 2
+    with pytest.raises(ValueError, match='resamples 1'):
+        intervals.bootstrap_interval(values, 1, resamples=1)
+
+
+def test_results_csv_has_the_tables_columns_as_plain_numbers():
+    specs, rows = hand_made()
+    table = tournament.aggregate(specs, rows, 1)
+    text = tournament.results_csv(table)
+    assert text == tournament.results_csv(tournament.aggregate(specs, rows, 1))
+    lines = list(csv.DictReader(io.StringIO(text)))
+    assert list(lines[0]) == [
+        'pairing', 'played', 'matches', 'wins', 'draws', 'losses',
+        'goals_for_mean', 'goals_for_half_width_95',
+        'goals_against_mean', 'goals_against_half_width_95',
+        'goal_difference_mean', 'goal_difference_half_width_95',
+        'goal_difference_bootstrap_low', 'goal_difference_bootstrap_high',
+        'shots_mean', 'shots_half_width_95',
+        'kick_error_deg_median_mean', 'kick_error_deg_median_half_width_95',
+        'contacts_mean', 'contacts_half_width_95', 'failed']
+    improved, paper = lines
+    assert [improved[k] for k in ('pairing', 'played', 'matches', 'wins', 'draws', 'losses',
+                                  'failed')] == ['improved:chaser', '4', '5', '2', '1', '1', '1']
+    assert float(improved['goals_for_mean']) == 2.5
+    assert float(improved['goals_for_half_width_95']) == table[0].goals_for.half_width
+    assert float(improved['goal_difference_bootstrap_low']) == \
+        table[0].goal_difference_bootstrap.low
+    assert float(improved['goal_difference_bootstrap_high']) == \
+        table[0].goal_difference_bootstrap.high
+    assert float(improved['shots_mean']) == 3.0
+    # one match played: a mean without a half width, no bootstrap; no kick error at all
+    assert (paper['goals_against_mean'], paper['goals_against_half_width_95']) == ('1.0', '')
+    assert paper['goal_difference_bootstrap_low'] == paper['goal_difference_bootstrap_high'] == ''
+    assert paper['kick_error_deg_median_mean'] == ''
+    assert text.count('\n') == 3 and '\r' not in text
+
+
+def test_the_plot_is_written_one_column_pair_per_pairing(tmp_path):
+    specs, rows = hand_made()
+    table = tournament.aggregate(specs, rows, 1)
+    nothing = dataclasses.replace(table[1], pairing='none:static', played=0, goals_for=None,
+                                  goals_against=None)
+    path = tmp_path / 'results.png'
+    tournament.results_plot(settings('improved:chaser', 'paper:chaser', matches=5),
+                            [*table, nothing], path)
+    png = path.read_bytes()
+    assert png.startswith(b'\x89PNG\r\n\x1a\n')
+    width_px, height_px = struct.unpack('>II', png[16:24])     # the IHDR chunk
+    assert (width_px, height_px) == (630, 400)                 # 1.6 in a pairing + 1.5, 100 dpi
 
 
 # --- one match ------------------------------------------------------------------------------

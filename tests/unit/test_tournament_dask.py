@@ -44,6 +44,10 @@ def test_a_local_cluster_plays_the_tournament_and_a_rerun_only_what_is_missing(t
             (tournament.Pairing('improved', 'chaser'), tournament.Pairing('paper', 'static')),
             2, 1.0, 1, vision='model'))]
     first = (out / 'results.json').read_bytes()
+    table = (out / 'results.csv').read_text().splitlines()
+    assert [line.split(',')[:3] for line in table[1:]] == \
+        [['improved:chaser', '2', '2'], ['paper:static', '2', '2']]
+    assert (out / 'results.png').read_bytes().startswith(b'\x89PNG')
     written = {path: path.stat().st_mtime_ns for path in (out / 'rows').iterdir()}
 
     assert tournament_cli.main(TINY + ['--workers', '2', '--out', str(out)]) == 0
@@ -57,6 +61,7 @@ def test_a_local_cluster_plays_the_tournament_and_a_rerun_only_what_is_missing(t
     assert 'played 1 matches now (3 were done)' in printed
     assert (out / 'results.md').read_text() in printed
     assert (out / 'results.json').read_bytes() == first     # the same match, replayed exactly
+    assert (out / 'results.csv').read_text().splitlines() == table
 
 
 def test_a_failing_and_a_timed_out_match_are_rows_not_the_end(tmp_path):
@@ -71,7 +76,7 @@ def test_a_failing_and_a_timed_out_match_are_rows_not_the_end(tmp_path):
     rows, played = tournament_dask.play(specs, tmp_path / 't', factory, progress=False)
     assert [row['status'] for row in rows] == ['ok', 'error', 'timeout', 'error']
     assert 'look_ahead_cells -1' in rows[1]['error'] and rows[1]['seed'] == specs[1].seed
-    improved, broken = tournament.aggregate(specs, rows)
+    improved, broken = tournament.aggregate(specs, rows, settings.seed)
     assert (improved.played, improved.failed, broken.played, broken.failed) == (1, 1, 0, 2)
     failed = tournament.failures(specs, rows)
     assert [(f['index'], f['status'], f['seed']) for f in failed] == \

@@ -1,7 +1,7 @@
 """Tournaments: our team variants against the scripted opponents over many seeded arena matches,
 and the per-pairing table of what they did (no ROS, no Dask: tournament_dask.py runs the matches).
 
-A pairing is 'VARIANT:OPPONENT': a variant of roboroos_eval.variants.VARIANTS ('paper',
+A pairing is 'VARIANT:OPPONENT': a variant of roboroos_bringup.variants.VARIANTS ('paper',
 'improved') or a YAML file of the same shape (node key -> that node's parameters), against one of
 the opponents' strategies (roboroos_sim.opponents.STRATEGIES). Each match of a pairing is a
 MatchSpec, the default match config (match.yaml) with the variant's parameters, the opponent and
@@ -13,10 +13,14 @@ run_match plays one spec (engine.Arena, in this process) and returns its row: th
 MatchSummary's numbers (match_metrics.summarise over the messages the engine publishes, the same
 numbers the match folder's summary.json has), or the error that stopped it. aggregate turns rows
 into the table: wins, draws and losses, and the mean of goals for, against, goal difference,
-shots, kick error and contacts with the 95 % t interval of each mean (roboroos_common.intervals).
+shots, kick error and contacts with the 95 % t interval of each mean, and for the goal difference
+also a seeded bootstrap interval (roboroos_common.intervals). The table is written as results.md,
+results.json, results.csv and the plot results.png.
 """
+import csv
 import dataclasses
 import hashlib
+import io
 import json
 import math
 import re
@@ -107,7 +111,7 @@ def load_variant(name: str) -> dict:
             isinstance(key, str) and isinstance(params, dict)
             for key, params in document.items()):
         raise TournamentError(f'pairings: variant {name}: must map node keys to parameter '
-                              f'mappings, as roboroos_eval/variants.py does')
+                              f'mappings, as roboroos_bringup/variants.py does')
     return document
 
 
@@ -178,6 +182,13 @@ def match_seed(tournament_seed: int, pairing: str, index: int) -> int:
     """The seed of a pairing's index-th match: SHA-256 of the three, so it is the same on every
     machine and Python (hash() is salted per process) and independent of the other matches."""
     digest = hashlib.sha256(f'{tournament_seed}/{pairing}/{index}'.encode()).digest()
+    return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
+
+
+def bootstrap_seed(tournament_seed: int, pairing: str) -> int:
+    """The seed of a pairing's bootstrap interval, derived as match_seed derives a match's (a
+    suffix no match index gives), so the table is a pure function of the seed and the rows."""
+    digest = hashlib.sha256(f'{tournament_seed}/{pairing}/bootstrap'.encode()).digest()
     return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
 
 
@@ -347,6 +358,7 @@ class PairingResult:
     shots: intervals.MeanInterval | None
     kick_error_deg_median: intervals.MeanInterval | None
     contacts: intervals.MeanInterval | None
+    goal_difference_bootstrap: intervals.BootstrapInterval | None   # None below two played
 
 
 MEAN_COLUMNS = (('goals_for', 'goals for'), ('goals_against', 'goals against'),
@@ -356,9 +368,12 @@ MEAN_COLUMNS = (('goals_for', 'goals for'), ('goals_against', 'goals against'),
 MEAN_NAMES = tuple(name for name, _ in MEAN_COLUMNS)
 
 
-def aggregate(specs: list[MatchSpec], rows: list[dict]) -> list[PairingResult]:
+def aggregate(specs: list[MatchSpec], rows: list[dict], seed: int) -> list[PairingResult]:
     """The table: one PairingResult per pairing, in the order the specs first name them; a
-    spec without a row counts as failed."""
+    spec without a row counts as failed.
+
+    seed: the tournament's; each pairing's bootstrap seed derives from it (bootstrap_seed).
+    """
     by_key = {row['key']: row for row in rows}
     pairings = list(dict.fromkeys(spec.pairing for spec in specs))
     table = []
@@ -372,7 +387,10 @@ def aggregate(specs: list[MatchSpec], rows: list[dict]) -> list[PairingResult]:
             pairing, len(mine), len(played), len(mine) - len(played),
             sum(d > 0 for d in difference), sum(d == 0 for d in difference),
             sum(d < 0 for d in difference),
-            goal_difference=intervals.mean_interval(difference), **means))
+            goal_difference=intervals.mean_interval(difference),
+            goal_difference_bootstrap=intervals.bootstrap_interval(
+                difference, bootstrap_seed(seed, pairing)),
+            **means))
     return table
 
 
@@ -388,6 +406,15 @@ def failures(specs: list[MatchSpec], rows: list[dict]) -> list[dict]:
     return listed
 
 
+BOOTSTRAP_COLUMN = ('goal_difference_bootstrap', 'goal difference bootstrap 95 %')
+
+
+def _with_bootstrap(means: list, bootstrap) -> list:
+    """The mean columns with the bootstrap one right after the goal difference's."""
+    at = MEAN_NAMES.index('goal_difference') + 1
+    return [*means[:at], bootstrap, *means[at:]]
+
+
 def results_markdown(settings: TournamentSettings, table: list[PairingResult],
                      failed: list[dict]) -> str:
     """results.md: what was played, the table, and each failure with its seed."""
@@ -395,13 +422,17 @@ def results_markdown(settings: TournamentSettings, table: list[PairingResult],
              f'{settings.half_length_s:g} s, vision {settings.vision}, seed {settings.seed}',
              '',
              'W-D-L counts the matches played; every other cell is the mean over them ± the '
-             'half width of its 95 % confidence interval (Student\'s t). Goals for are ours.',
+             'half width of its 95 % confidence interval (Student\'s t), and the goal '
+             'difference\'s 95 % bootstrap interval [low, high] is next to it. Goals for are '
+             'ours.',
              '',
-             '| pairing | played | W-D-L | ' + ' | '.join(h for _, h in MEAN_COLUMNS)
+             '| pairing | played | W-D-L | '
+             + ' | '.join(h for _, h in _with_bootstrap(MEAN_COLUMNS, BOOTSTRAP_COLUMN))
              + ' | failed |',
-             '|---|---|---|' + '---|' * len(MEAN_COLUMNS) + '---|']
+             '|---|---|---|' + '---|' * (len(MEAN_COLUMNS) + 1) + '---|']
     for line in table:
-        cells = [getattr(line, name) for name in MEAN_NAMES]
+        cells = _with_bootstrap([getattr(line, name) for name in MEAN_NAMES],
+                                line.goal_difference_bootstrap)
         lines.append(f'| {line.pairing} | {line.played}/{line.matches} | {line.wins}-'
                      f'{line.draws}-{line.losses} | '
                      + ' | '.join('-' if c is None else c.text() for c in cells)
@@ -424,15 +455,78 @@ def results_document(settings: TournamentSettings, specs: list[MatchSpec], rows:
             return None
         return {'mean': value.mean, 'half_width_95': value.half_width, 'count': value.count}
 
+    def cell(line: PairingResult, name: str):
+        value = getattr(line, name)
+        if name in MEAN_NAMES:
+            return interval(value)
+        if name == BOOTSTRAP_COLUMN[0]:
+            return None if value is None else dataclasses.asdict(value)
+        return value
+
     return {
         'settings': {'pairings': [p.label for p in settings.pairings],
                      'matches': settings.matches, 'half_length_s': settings.half_length_s,
                      'halves': settings.halves, 'seed': settings.seed,
                      'vision': settings.vision},
-        'table': [{f.name: interval(getattr(line, f.name)) if f.name in MEAN_NAMES
-                   else getattr(line, f.name) for f in dataclasses.fields(line)}
+        'table': [{f.name: cell(line, f.name) for f in dataclasses.fields(line)}
                   for line in table],
         'failures': failed,
         'matches': [{k: v for k, v in by_key[spec.key].items() if k not in MACHINE_FIELDS}
                     for spec in specs if spec.key in by_key],
     }
+
+
+def results_csv(table: list[PairingResult]) -> str:
+    """results.csv: the table's columns, one row per pairing, as plain numbers: played and
+    matches, wins, draws and losses apart, each mean and its t half width apart, the bootstrap's
+    low and high; an empty cell where the table has '-' or no ±. Floats are written as Python's
+    shortest exact repr, so the file is the same wherever the table is."""
+    header = ['pairing', 'played', 'matches', 'wins', 'draws', 'losses']
+    for name in _with_bootstrap(list(MEAN_NAMES), BOOTSTRAP_COLUMN[0]):
+        header += ([f'{name}_low', f'{name}_high'] if name == BOOTSTRAP_COLUMN[0]
+                   else [f'{name}_mean', f'{name}_half_width_95'])
+    header.append('failed')
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator='\n')
+    writer.writerow(header)
+    for line in table:
+        cells = [line.pairing, line.played, line.matches, line.wins, line.draws, line.losses]
+        for value in _with_bootstrap([getattr(line, name) for name in MEAN_NAMES],
+                                     line.goal_difference_bootstrap):
+            if value is None:
+                cells += [None, None]
+            elif isinstance(value, intervals.BootstrapInterval):
+                cells += [value.low, value.high]
+            else:
+                cells += [value.mean, value.half_width]
+        cells.append(line.failed)
+        writer.writerow(['' if c is None else c for c in cells])
+    return buffer.getvalue()
+
+
+def results_plot(settings: TournamentSettings, table: list[PairingResult], path: Path) -> None:
+    """results.png: per pairing, the mean goals for and against with their 95 % t intervals
+    (a mean without an interval is a point without a bar; a pairing that played none, none)."""
+    # Imported here only: the workers that import this module to play need no matplotlib. A
+    # bare Figure saves through Agg by the file's suffix, without pyplot's global backend.
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(max(4.0, 1.6 * len(table) + 1.5), 4.0), layout='constrained')
+    axes = figure.add_subplot()
+    positions = range(len(table))
+    for name, label, offset, colour in (('goals_for', 'goals for (ours)', -0.12, 'tab:blue'),
+                                        ('goals_against', 'goals against', 0.12, 'tab:red')):
+        values = [getattr(line, name) for line in table]
+        means = [math.nan if v is None else v.mean for v in values]
+        errors = [0.0 if v is None or v.half_width is None else v.half_width for v in values]
+        axes.errorbar([p + offset for p in positions], means, yerr=errors, fmt='o',
+                      capsize=4, color=colour, label=label)
+    axes.set_xticks(list(positions), [f'{line.pairing}\n({line.played} played)'
+                                      for line in table])
+    axes.set_xlim(-0.5, len(table) - 0.5)
+    axes.set_ylabel('goals per match (mean ± 95 % t interval)')
+    axes.set_title(f'{settings.matches} matches per pairing, {settings.halves} x '
+                   f'{settings.half_length_s:g} s, vision {settings.vision}, seed {settings.seed}')
+    axes.grid(axis='y', alpha=0.3)
+    axes.legend()
+    figure.savefig(path, dpi=100)

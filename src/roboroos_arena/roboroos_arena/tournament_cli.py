@@ -8,8 +8,9 @@ Every setting is checked, and each pairing's match config built (a variant's bad
 refused naming the node and the field), before anything runs (exit 2). The matches run on a
 LocalCluster of --workers single-threaded processes, or on the cluster of --scheduler; each
 finished match's row lands in DIR/rows/ (default out/tournament_seed<S>_<H>x<L>s_<vision>), and
-the same command run again plays only what is missing. At the end results.md (printed) and
-results.json, the same for the same command on any machine (docs/tournaments.md).
+the same command run again plays only what is missing. At the end results.md (printed),
+results.json and results.csv, the same for the same command on any machine, and the plot
+results.png (docs/tournaments.md).
 """
 import argparse
 import functools
@@ -31,8 +32,10 @@ from .tournament import (
     failures,
     match_specs,
     parse_pairing,
+    results_csv,
     results_document,
     results_markdown,
+    results_plot,
     spec_config,
 )
 
@@ -119,12 +122,14 @@ def main(argv=None) -> int:
     except TournamentError as error:
         print(f'tournament: {error}', file=sys.stderr)
         return 2
-    table, failed = aggregate(specs, rows), failures(specs, rows)
+    table, failed = aggregate(specs, rows, settings.seed), failures(specs, rows)
     markdown = results_markdown(settings, table, failed)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / 'results.md').write_text(markdown)
     tournament_dask.write_json(out_dir / 'results.json',
                                results_document(settings, specs, rows, table, failed))
+    (out_dir / 'results.csv').write_text(results_csv(table))
+    results_plot(settings, table, out_dir / 'results.png')
     print(markdown)
     cpu_s = sum(row.get('cpu_s', 0.0) for row in played)
     print(f'tournament: played {len(played)} matches now ({len(specs) - len(played)} were done), '

@@ -1,11 +1,19 @@
-"""The mean of a sample and its 95 % confidence interval from Student's t (no scipy).
+"""The mean of a sample and its 95 % confidence interval: Student's t, and a seeded percentile
+bootstrap that assumes no normal distribution (no scipy).
 
 The interval is mean ± t(0.975, n - 1) · s / √n, s the sample standard deviation. t comes from
 the table of two-sided 95 % quantiles for 1..30 degrees of freedom and, beyond, from the
 Cornish-Fisher expansion of t in the normal quantile z (Abramowitz & Stegun 26.7.5), which agrees
 with the table to 1e-4 at 30 degrees of freedom and gets closer as they grow.
+
+The bootstrap (Efron & Tibshirani, An Introduction to the Bootstrap, ch. 13) resamples the values
+with replacement BOOTSTRAP_RESAMPLES times and takes the 2.5 % and 97.5 % quantiles of the
+resamples' means. Its only random source is random.Random(seed).random(), whose sequence for a
+given integer seed Python guarantees across versions, so the interval is a pure function of the
+values and the seed.
 """
 import math
+import random
 import statistics
 from dataclasses import dataclass
 
@@ -13,6 +21,7 @@ T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 
          2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
          2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
 Z_975 = 1.959963984540054   # the standard normal's 0.975 quantile
+BOOTSTRAP_RESAMPLES = 2000  # Efron & Tibshirani ask for 1000 or more for a percentile interval
 
 
 def t_quantile_975(dof: int) -> float:
@@ -64,3 +73,40 @@ def mean_interval(values) -> MeanInterval | None:
         return MeanInterval(mean, None, 1)
     half = t_quantile_975(len(finite) - 1) * statistics.stdev(finite) / math.sqrt(len(finite))
     return MeanInterval(mean, half, len(finite))
+
+
+@dataclass(frozen=True)
+class BootstrapInterval:
+    """The 95 % percentile bootstrap interval of a sample's mean."""
+
+    low: float
+    high: float
+    count: int
+    resamples: int
+    seed: int
+
+    def text(self, digits: int = 2) -> str:
+        """'[0.50, 2.17]'."""
+        return f'[{self.low:.{digits}f}, {self.high:.{digits}f}]'
+
+
+def bootstrap_interval(values, seed: int,
+                       resamples: int = BOOTSTRAP_RESAMPLES) -> BootstrapInterval | None:
+    """The 95 % percentile bootstrap interval of the mean of the finite values among values, in
+    their order (None below two: one value has no spread to resample).
+
+    Raises:
+        ValueError: resamples < 2.
+    """
+    if resamples < 2:
+        raise ValueError(f'resamples {resamples} must be >= 2')
+    finite = [float(v) for v in values if v is not None and math.isfinite(v)]
+    if len(finite) < 2:
+        return None
+    draw = random.Random(seed).random
+    count = len(finite)
+    means = [math.fsum(finite[int(draw() * count)] for _ in range(count)) / count
+             for _ in range(resamples)]
+    # 39 cut points at 2.5 % steps; 'inclusive' interpolates between order statistics (type 7)
+    cuts = statistics.quantiles(means, n=40, method='inclusive')
+    return BootstrapInterval(cuts[0], cuts[-1], count, resamples, seed)
