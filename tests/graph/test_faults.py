@@ -22,6 +22,15 @@ STOPS = NODES
 RECOVERY_LIMIT_S = 20.0     # restart back-off 0.5 s, start-up and discovery on a loaded machine
 
 
+def log_tail(out: Path, node: str, lines: int = 25) -> str:
+    """The end of a node's log (robots' logs are named robot_<id>_robot.log)."""
+    for name in (f'{node}.log', f'{node}_robot.log'):
+        path = out / 'logs' / name
+        if path.exists():
+            return f'--- {name} ---\n' + '\n'.join(path.read_text().splitlines()[-lines:]) + '\n'
+    return f'--- no log of {node} ---\n'
+
+
 def modified_before(path: Path, time_s: float) -> bool:
     try:
         return path.stat().st_mtime < time_s
@@ -43,7 +52,8 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
         (tmp_path / 'recovery.md').write_text(table + '\n')
         print('\n' + table)
         slow = [r for r in results if r.recovery_s is None or r.recovery_s > RECOVERY_LIMIT_S]
-        assert not slow, f'did not recover within {RECOVERY_LIMIT_S} s:\n{table}'
+        assert not slow, (f'did not recover within {RECOVERY_LIMIT_S} s:\n{table}\n'
+                          + ''.join(log_tail(out, r.node) for r in slow))
         packets = watched_topic('rf')[0]          # robot 1's packets
         before = len(probe.arrivals(packets))
         time.sleep(2.0)
