@@ -19,7 +19,9 @@ NODES = ['sim', 'camera', 'referee', 'opponents', 'vision', 'maps', 'rf',
 KILLS = ['camera', 'vision', 'maps', 'rf', 'referee', 'opponents', 'robot_0', 'robot_2',
          'robot_4', 'robot_1', 'robot_3', 'sim']
 STOPS = NODES
-RECOVERY_LIMIT_S = 20.0     # restart back-off 0.5 s, start-up and discovery on a loaded machine
+# restart back-off 0.5 s, start-up and discovery on a loaded machine; the opponents recover when
+# their robots drive again, which after a goal waits out the pause, placement and kickoff
+RECOVERY_LIMIT_S = 40.0
 
 
 def log_tail(out: Path, node: str, lines: int = 25) -> str:
