@@ -182,6 +182,13 @@ class Graph:
         self._spinner.join(timeout=2.0)
 
 
+@pytest.fixture(scope='session')
+def new_graph():
+    """new_graph(domain_id, log_dir) -> a Graph on that domain (for a module's fixture: the
+    caller closes it)."""
+    return Graph
+
+
 @pytest.fixture
 def graph(tmp_path):
     """An isolated ROS graph for one test; every process it starts is stopped afterwards."""

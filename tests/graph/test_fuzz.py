@@ -16,15 +16,12 @@ import math
 import os
 import signal
 import subprocess
-import threading
 import time
 from pathlib import Path
 
 import pytest
-import rclpy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Image, JointState
 
@@ -173,46 +170,27 @@ REFUSED = {
 
 
 class Fuzzer:
-    """A node on the match's domain with one publisher per target topic, and a packet counter."""
+    """The probe node of a Graph on the match's domain with one publisher per target topic, and
+    a counter of robot 1's packets."""
 
-    def __init__(self, domain_id: int):
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node('fuzzer', context=self.context)
-        self.publishers = {topic: self.node.create_publisher(msg_type, topic, qos)
+    def __init__(self, graph):
+        self.graph = graph
+        self.publishers = {topic: graph.publisher(topic, msg_type, qos)
                            for topic, (msg_type, qos) in TARGETS.items()}
         self.sent = dict.fromkeys(TARGETS, 0)
         self.refused = dict.fromkeys(TARGETS, 0)
         self.packets = 0
-        self.node.create_subscription(RfPacket, f'{topics.robot_namespace(1)}/{topics.RF_PACKET}',
-                                      self._on_packet, RELIABLE)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.spinner = threading.Thread(target=self._spin, daemon=True)
-        self.spinner.start()
+        graph.node.create_subscription(RfPacket, f'{topics.robot_namespace(1)}/{topics.RF_PACKET}',
+                                       self._on_packet, RELIABLE)
 
     def _on_packet(self, _msg) -> None:
         self.packets += 1
-
-    def _spin(self) -> None:
-        while self.context.ok():
-            try:
-                self.executor.spin_once(timeout_sec=0.05)
-            except Exception:  # noqa: BLE001 - shut down under us at close()
-                if self.context.ok():
-                    raise
 
     def publish(self, topic: str, msg) -> None:
         self.publishers[topic].publish(msg)
         self.sent[topic] += 1
         self.refused[topic] += REFUSED[topic](msg)
         time.sleep(0.01)
-
-    def close(self) -> None:
-        self.executor.shutdown(timeout_sec=1.0)
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        self.spinner.join(timeout=2.0)
 
 
 def log_text(out: Path, name: str = 'match.log') -> str:
@@ -221,20 +199,21 @@ def log_text(out: Path, name: str = 'match.log') -> str:
 
 
 @pytest.fixture(scope='module')
-def playing_match(tmp_path_factory, new_match):
+def playing_match(tmp_path_factory, new_match, new_graph):
     """A match in PLAY and a Fuzzer on its domain; stopped with SIGINT after the module."""
-    match = new_match(tmp_path_factory.mktemp('fuzz') / 'match',
+    root = tmp_path_factory.mktemp('fuzz')
+    match = new_match(root / 'match',
                       ['--halves', '1', '--half-length-s', '600', '--opponents', 'wander',
                        '--seed', '6', '--wall-limit-s', '900'])
     fuzzer = None
     try:
         match.wait_playing()
-        fuzzer = Fuzzer(match.domain_id)
+        fuzzer = Fuzzer(new_graph(match.domain_id, root / 'fuzzer_logs'))
         time.sleep(2.0)                 # discovery: every subscriber matched
         yield match.process, match.out, fuzzer
     finally:
         if fuzzer is not None:
-            fuzzer.close()
+            fuzzer.graph.close()
         if match.process.poll() is None:
             match.signal(signal.SIGINT)
             with contextlib.suppress(subprocess.TimeoutExpired):

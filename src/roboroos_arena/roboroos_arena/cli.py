@@ -22,6 +22,7 @@ from roboroos_bringup.match import stage_name
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
+    add_flag,
     default_config_path,
     load_config,
     with_overrides,
@@ -47,21 +48,12 @@ def parse_args(argv):
         'match settings', 'each overrides the config file; unset, the file (or the node '
         'default) holds')
     for flag in FLAGS:
-        _add(settings, flag.name, flag.kind, flag.help)
+        add_flag(settings, flag.name, flag.kind, flag.help)
     arena = parser.add_argument_group('arena settings', 'the latencies the graph incurs for '
                                       'real, and the vision mode (docs/arena.md)')
     for f in ARENA_FLAGS:
-        _add(arena, f.name, type(f.default), f"{f.metadata['help']} (default {f.default})")
+        add_flag(arena, f.name, type(f.default), f"{f.metadata['help']} (default {f.default})")
     return parser.parse_args(argv)
-
-
-def _add(group, name: str, kind: type, help_text: str) -> None:
-    option = '--' + name.replace('_', '-')
-    if kind is bool:
-        group.add_argument(option, dest=name, action=argparse.BooleanOptionalAction,
-                           default=None, help=help_text)
-    else:
-        group.add_argument(option, dest=name, type=kind, default=None, help=help_text)
 
 
 def build_config(args):
@@ -101,10 +93,8 @@ def play(config, out_dir: Path, progress: bool = True):
     summary = write_report(out_dir, recording.recorder.path, len(config.nodes.robots), {}, {},
                            [], recording.recording.video_frames, settings.video_rate_hz,
                            recording.recording.camera_images_seen,
-                           f'roboroos arena match, seed {config.seed}, opponents {opponents}')
-    path = out_dir / 'summary.json'
-    path.write_text(json.dumps(json.loads(path.read_text())
-                               | {'ground_truth_sha256': result.trail_sha256}, indent=2))
+                           f'roboroos arena match, seed {config.seed}, opponents {opponents}',
+                           extra={'ground_truth_sha256': result.trail_sha256})
     (out_dir / 'arena.json').write_text(json.dumps({
         'simulated_s': result.simulated_s, 'cpu_s': round(cpu_s, 3),
         'real_time_factor_per_cpu_s': round(result.simulated_s / max(cpu_s, 1e-9), 2),

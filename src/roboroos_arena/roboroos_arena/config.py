@@ -19,10 +19,10 @@ The RF channel's own seeded delay, jitter and losses are rf_node's parameters, a
 """
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from roboroos_bringup import match_config
-from roboroos_bringup.match_config import MatchConfig, MatchConfigError
+from roboroos_bringup.match_config import MatchConfig, MatchConfigError, setting
 from roboroos_sim import camera_render
 
 from .vision_model import PROFILE_NOISE
@@ -30,22 +30,18 @@ from .vision_model import PROFILE_NOISE
 VISION_MODES = ('render', 'model')
 
 
-def _setting(default, help_text: str):
-    return field(default=default, metadata={'help': help_text})
-
-
 @dataclass(frozen=True)
 class ArenaSettings:
     """The arena's own settings (scripts/arena.py flags of the same names)."""
 
-    camera_delay_s: float = _setting(0.039, 'capture to image at vision (s)')
-    vision_delay_s: float = _setting(0.019, 'image at vision to frame at MAPS and RF (s)')
-    maps_delay_s: float = _setting(0.012, 'frame at MAPS to command list at RF (s)')
-    receive_delay_s: float = _setting(0.005, 'packet sent to robot callback (s)')
-    vision: str = _setting('render', "'render': the camera renderer and the tracker; 'model': "
+    camera_delay_s: float = setting(0.039, 'capture to image at vision (s)')
+    vision_delay_s: float = setting(0.019, 'image at vision to frame at MAPS and RF (s)')
+    maps_delay_s: float = setting(0.012, 'frame at MAPS to command list at RF (s)')
+    receive_delay_s: float = setting(0.005, 'packet sent to robot callback (s)')
+    vision: str = setting('render', "'render': the camera renderer and the tracker; 'model': "
                                      'ground truth with the tracker\'s measured noise '
                                      '(vision_model.py)')
-    time_limit_s: float = _setting(0.0, 'stop after this much simulated time (0: at full time, '
+    time_limit_s: float = setting(0.0, 'stop after this much simulated time (0: at full time, '
                                         'or 3x the playing time)')
 
     def validate(self) -> list[str]:

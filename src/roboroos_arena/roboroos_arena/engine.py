@@ -121,7 +121,8 @@ class Arena:
         self._images = 0
         self._vision_frames = 0
         self.vision = VisionCore(nodes.vision, self._camera_model)
-        self._vision_model = (VisionModel(config.seed, camera.lighting_profile)
+        self._vision_model = (VisionModel(config.seed, camera.lighting_profile,
+                                          1.0 / nodes.vision.camera_rate_hz)
                               if config.settings.vision == 'model' else None)
         # one core, as vision_node gives its worker: no OpenCV thread pool (process-wide)
         cv2.setNumThreads(1)

@@ -28,16 +28,10 @@ class ArenaRecording:
         self._topics = recorded_topics(robot_count, record_images)
         for topic, (msg_class, _) in self._topics.items():
             self.recorder.add_topic(topic, message_type_name(msg_class))
-        self._video_period_ns = round(1e9 / video_rate_hz)
-        self._next_video_ns = 0
 
     def publish(self, topic: str, msg, time_ns: int) -> None:
         if topic == topics.CAMERA_IMAGE:
-            self.recording.camera_images_seen += 1
-            if time_ns >= self._next_video_ns:
-                self._next_video_ns = time_ns + self._video_period_ns
-                self.recording.on_image(serialize_message(msg), time_ns * 1e-9)
-                self.recording.camera_images_seen -= 1     # on_image counted it too
+            self.recording.on_image(lambda: serialize_message(msg), time_ns * 1e-9)
         entry = self._topics.get(topic)
         if entry is not None:
             self.recording.on_message(topic, entry[0], serialize_message(msg), time_ns,

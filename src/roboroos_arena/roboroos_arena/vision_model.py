@@ -9,8 +9,9 @@ frame costs) and reports, for each capture, what the tracker measurably reports 
 - identities always right: the tracker made 0 identity swaps in every profile (its swap guard
   and the kickoff formation), so the model makes none;
 - the ball at its true position plus our robots' position noise, its velocity from the same
-  blended frame differences as tracker.Tracker._update_ball (weight BALL_VELOCITY_BLEND);
-- the camera frame index from the capture stamps (tracker.camera_frame_index).
+  blended frame differences as the tracker's (tracker.VELOCITY_BLEND);
+- the camera frame index from the capture stamps on the camera's grid of frame_interval_s
+  (tracker.camera_frame_index).
 Every draw comes from one generator seeded with the match seed, a fixed number per frame.
 """
 import math
@@ -21,10 +22,13 @@ import numpy as np
 from roboroos_common import field
 from roboroos_common.vocabulary import Team
 from roboroos_sim.capture_grid import Scene
-from roboroos_vision.tracker import BallEstimate, FrameResult, RobotEstimate, camera_frame_index
-
-BALL_VELOCITY_BLEND = 0.6        # tracker.Tracker._update_ball
-NOMINAL_FRAME_INTERVAL_S = 0.04  # the camera's 25 Hz grid
+from roboroos_vision.tracker import (
+    VELOCITY_BLEND,
+    BallEstimate,
+    FrameResult,
+    RobotEstimate,
+    camera_frame_index,
+)
 
 
 @dataclass(frozen=True)
@@ -51,11 +55,13 @@ PROFILE_NOISE = {
 class VisionModel:
     """observe(capture) -> the FrameResult the tracker would report, drawn from its noise."""
 
-    def __init__(self, seed: int, lighting_profile: str = 'nominal'):
+    def __init__(self, seed: int, lighting_profile: str = 'nominal',
+                 frame_interval_s: float = 0.04):
         if lighting_profile not in PROFILE_NOISE:
             raise ValueError(f'vision model: no measured noise for lighting profile '
                              f'{lighting_profile!r} (known: {", ".join(PROFILE_NOISE)})')
         self.noise = PROFILE_NOISE[lighting_profile]
+        self._frame_interval_s = frame_interval_s   # the camera's grid (vision's camera_rate_hz)
         self._rng = np.random.default_rng(seed)
         self._last: dict[tuple[Team, int], RobotEstimate] = {}
         self._ball: BallEstimate | None = None
@@ -66,10 +72,10 @@ class VisionModel:
         noise = self.noise
         stamp_s = capture.stamp_s
         if self._last_stamp_s is None:
-            self._frame_number, dt_s = 1, NOMINAL_FRAME_INTERVAL_S
+            self._frame_number, dt_s = 1, self._frame_interval_s
         else:
             self._frame_number = camera_frame_index(self._frame_number, self._last_stamp_s,
-                                                    stamp_s, NOMINAL_FRAME_INTERVAL_S)
+                                                    stamp_s, self._frame_interval_s)
             dt_s = max(1e-3, stamp_s - self._last_stamp_s)
         self._last_stamp_s = stamp_s
         poses = {(pose.team, pose.robot_id): pose for pose in capture.robots}
@@ -111,7 +117,7 @@ class VisionModel:
         if last is None:
             vx, vy = 0.0, 0.0
         else:
-            blend = BALL_VELOCITY_BLEND
+            blend = VELOCITY_BLEND
             vx = blend * (x_m - last.x_m) / dt_s + (1 - blend) * last.vx_mps
             vy = blend * (y_m - last.y_m) / dt_s + (1 - blend) * last.vy_mps
         self._ball = BallEstimate(x_m, y_m, vx, vy, 1.0, True)

@@ -25,6 +25,7 @@ from pathlib import Path
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
+    add_flag,
     build_node_specs,
     default_config_path,
     load_config,
@@ -56,13 +57,7 @@ def parse_args(argv):
     settings = parser.add_argument_group(
         'settings', 'each overrides the config file; unset, the file (or the node default) holds')
     for flag in FLAGS:
-        option = '--' + flag.name.replace('_', '-')
-        if flag.kind is bool:
-            settings.add_argument(option, dest=flag.name, action=argparse.BooleanOptionalAction,
-                                  default=None, help=flag.help)
-        else:
-            settings.add_argument(option, dest=flag.name, type=flag.kind, default=None,
-                                  help=flag.help)
+        add_flag(settings, flag.name, flag.kind, flag.help)
     return parser.parse_args(argv)
 
 

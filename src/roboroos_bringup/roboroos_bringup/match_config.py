@@ -8,6 +8,7 @@ parameters and calls its validate(), so a bad value is refused, naming the node 
 before any process starts. FLAGS maps each command-line setting of scripts/match.py to the node
 parameter it sets, so one flag reaches every node it concerns under the node's own name.
 """
+import argparse
 import dataclasses
 import importlib
 import math
@@ -27,19 +28,30 @@ class MatchConfigError(ValueError):
     """The match config or an override is invalid; the message names the key."""
 
 
-def _setting(default, help_text: str):
+def setting(default, help_text: str):
+    """A settings dataclass field whose help text is its command-line flag's."""
     return field(default=default, metadata={'help': help_text})
+
+
+def add_flag(group, name: str, kind: type, help_text: str) -> None:
+    """--<name> on an argparse group, unset (None) by default: --x/--no-x for a bool."""
+    option = '--' + name.replace('_', '-')
+    if kind is bool:
+        group.add_argument(option, dest=name, action=argparse.BooleanOptionalAction,
+                           default=None, help=help_text)
+    else:
+        group.add_argument(option, dest=name, type=kind, default=None, help=help_text)
 
 
 @dataclass(frozen=True)
 class MatchSettings:
     """Settings of the run itself, not of any node."""
 
-    seed: int = _setting(1, 'given to every node that has a seed parameter (>= 0)')
-    startup_timeout_s: float = _setting(60.0, 'the graph must be up by then, or the match exits '
+    seed: int = setting(1, 'given to every node that has a seed parameter (>= 0)')
+    startup_timeout_s: float = setting(60.0, 'the graph must be up by then, or the match exits '
                                               '2 (s)')
-    record_images: bool = _setting(False, 'camera images in the MCAP file (6 MB/s)')
-    video_rate_hz: float = _setting(5.0, 'camera frames kept for the GIF (Hz)')
+    record_images: bool = setting(False, 'camera images in the MCAP file (6 MB/s)')
+    video_rate_hz: float = setting(5.0, 'camera frames kept for the GIF (Hz)')
 
     def validate(self) -> list[str]:
         errors = []

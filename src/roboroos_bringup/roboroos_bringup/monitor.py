@@ -118,13 +118,15 @@ class MatchRecording:
             self._guarded(topic, lambda: self._update_view(
                 deserialize_message(data, msg_class), now_s))
 
-    def on_image(self, data: bytes, now_s: float) -> None:
-        """One raw camera Image (monotonic now_s): kept, overlay drawn, every video period."""
+    def on_image(self, read: Callable[[], bytes], now_s: float) -> None:
+        """One camera Image (monotonic now_s), counted; every video period it is kept with the
+        overlay drawn. read() gives its raw CDR bytes, asked only for a frame that is kept (the
+        arena serialises an image only then)."""
         self.camera_images_seen += 1
         if now_s < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
             return
         self._next_video_s = now_s + self._video_period_s
-        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(data))
+        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read()))
 
     def _guarded(self, topic: str, handle: Callable[[], None]) -> None:
         try:
@@ -193,7 +195,7 @@ class MatchMonitor(Node):
         return on_raw
 
     def _on_image(self, data: bytes) -> None:
-        self.recording.on_image(data, time.monotonic())
+        self.recording.on_image(lambda: data, time.monotonic())
 
     def _log_error(self, message: str) -> None:
         self.get_logger().warning(message, throttle_duration_sec=1.0)

@@ -16,11 +16,13 @@ from roboroos_bringup.video import write_video
 
 def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dict,
                  restarts: dict, events: list, frames: list, video_rate_hz: float,
-                 camera_images: int, title: str, failure: str | None = None) -> MatchSummary:
+                 camera_images: int, title: str, failure: str | None = None,
+                 extra: dict | None = None) -> MatchSummary:
     """Write summary.json/md, score.txt, trails.png, flood_fill.png and camera.gif to out_dir.
 
     failure: why the match failed (match.py exits non-zero), None for a match that ran; it
     heads summary.md and is summary.json's "failure".
+    extra: more keys for summary.json (the arena's ground-truth hash).
     """
     recording = read_recording(recording_path)
     summary = summarise(recording, robot_count)
@@ -31,8 +33,8 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     summary.total_cpu_percent = float(sum(cpu.values()))
     summary.restarts = {k: v for k, v in restarts.items() if v}
     summary.supervisor_events = events
-    (out_dir / 'summary.json').write_text(json.dumps(asdict(summary) | {'failure': failure},
-                                                     indent=2))
+    (out_dir / 'summary.json').write_text(json.dumps(
+        asdict(summary) | {'failure': failure} | (extra or {}), indent=2))
     failed = '' if failure is None else f'**Match failed:** {failure}\n\n'
     (out_dir / 'summary.md').write_text(f'# {title}\n\n{failed}' + format_table(summary))
     (out_dir / 'score.txt').write_text(f'{summary.score_ours} {summary.score_theirs}\n')

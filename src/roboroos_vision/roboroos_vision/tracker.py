@@ -61,6 +61,7 @@ SUSPECTED_SWAP = 'suspected_swap'
 SWAP_RECOVERED = 'swap_recovered'
 
 _TRACKED, _COASTING, _LOST, _NEW = 'tracked', 'coasting', 'lost', 'new'
+VELOCITY_BLEND = 0.6   # weight of the newest frame difference in a track's velocity estimate
 _DUPLICATE_PX = 4.0   # two detections closer than this are one robot (robots are >= 14 px apart)
 
 
@@ -422,7 +423,7 @@ class Tracker:
         if modulo_pi and abs(wrap_angle(heading - track.heading_rad)) > math.pi / 2.0:
             heading = wrap_angle(heading + math.pi)
         if track.state == _TRACKED:
-            blend = 0.6
+            blend = VELOCITY_BLEND
             track.vx_mps = blend * (detection.x_m - track.x_m) / dt_s + (1 - blend) * track.vx_mps
             track.vy_mps = blend * (detection.y_m - track.y_m) / dt_s + (1 - blend) * track.vy_mps
             track.yaw_rate_radps = (blend * wrap_angle(heading - track.heading_rad) / dt_s
@@ -576,7 +577,7 @@ class Tracker:
         if ball is None:
             self._ball = ball = _Track(None, 0, _COASTING, detection.x_m, detection.y_m)
         else:
-            blend = 0.6
+            blend = VELOCITY_BLEND
             ball.vx_mps = blend * (detection.x_m - ball.x_m) / dt_s + (1 - blend) * ball.vx_mps
             ball.vy_mps = blend * (detection.y_m - ball.y_m) / dt_s + (1 - blend) * ball.vy_mps
             ball.x_m, ball.y_m, ball.state = detection.x_m, detection.y_m, _TRACKED
