@@ -13,10 +13,12 @@ summed into one force and torque about the centre of mass each step (the same ph
 applying them at the contact points). Encoders integrate the wheels' own rotation, so a
 slipping wheel counts turns the body did not make.
 """
+import array
 import math
 from dataclasses import dataclass
 
 import pymunk
+from pymunk import batch
 
 from roboroos_common import field, robot_hardware
 from roboroos_common.vocabulary import BallState, RobotPose, Team
@@ -34,6 +36,20 @@ WALL_FRICTION = 0.3
 ROBOT_FRICTION = 0.4
 MAX_STEP_S = 0.005
 OPEN_FIELD_PARK_Y_M = 50.0          # where place_far() puts robots in a world without walls
+
+# pymunk.batch record layouts of World.step: what is read of each body, what is written
+_FIELDS = batch.BodyFields
+_STATE_FIELDS = _FIELDS.ANGLE | _FIELDS.VELOCITY | _FIELDS.ANGULAR_VELOCITY
+_FORCE_FIELDS = _FIELDS.FORCE | _FIELDS.TORQUE
+_STATE_LAYOUT = batch.get_body_layout(_STATE_FIELDS)
+_FORCE_LAYOUT = batch.get_body_layout(_FORCE_FIELDS)
+_STATE_STRIDE = _STATE_LAYOUT.float_stride
+_ANGLE_AT = _STATE_LAYOUT[_FIELDS.ANGLE][0]
+_VELOCITY_AT = _STATE_LAYOUT[_FIELDS.VELOCITY][0]
+_ANGULAR_VELOCITY_AT = _STATE_LAYOUT[_FIELDS.ANGULAR_VELOCITY][0]
+_FORCE_STRIDE = _FORCE_LAYOUT.float_stride
+_FORCE_AT = _FORCE_LAYOUT[_FIELDS.FORCE][0]
+_TORQUE_AT = _FORCE_LAYOUT[_FIELDS.TORQUE][0]
 
 
 class WorldError(ValueError):
@@ -113,6 +129,7 @@ class _Robot:
         self.right_rad = 0.0
         self.left_pwm = 0.0
         self.right_pwm = 0.0
+        self.row = -1                  # its record in pymunk.batch's buffers (World sets it)
 
 
 class World:
@@ -145,9 +162,23 @@ class World:
                 robot = _Robot(team, robot_id, spec)
                 self._robots[(team, robot_id)] = robot
                 self.space.add(robot.body, robot.shape)
+        self._index_bodies()
         self.reset(start if start is not None else scenario.load_scenario('kickoff'))
 
     # --- construction -------------------------------------------------------------------------
+    def _index_bodies(self) -> None:
+        """Each body's row in pymunk.batch's records (the space's own order; no body is added
+        or removed after construction, so the rows hold)."""
+        ids = batch.Buffer()
+        batch.get_space_bodies(self.space, _FIELDS.BODY_ID, ids)
+        rows = {body_id: row for row, body_id in enumerate(memoryview(ids.int_buf()).cast('P'))}
+        for robot in self._robots.values():
+            robot.row = rows[robot.body.id]
+        self._ball_row = rows[self.ball.id]
+        self._force_values = len(rows) * _FORCE_STRIDE
+        self._state_buffer = batch.Buffer()
+        self._force_buffer = batch.Buffer()
+
     def _add_walls(self) -> None:
         radius = field.WALL_THICKNESS_M / 2.0
         hl, hw = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
@@ -270,40 +301,56 @@ class World:
     def step(self, dt_s: float) -> None:
         """Advance by dt_s (0 < dt_s <= MAX_STEP_S): drive forces, ball friction, pymunk step.
 
+        The bodies' velocities are read and their forces written in one batch each
+        (pymunk.batch) rather than attribute by attribute: at 1 kHz with eleven bodies the
+        per-attribute cffi calls cost ten times the drive model's arithmetic.
+
         Raises:
             WorldError: dt_s out of range.
         """
         if not 0.0 < dt_s <= MAX_STEP_S:
             raise WorldError(f'step {dt_s} s outside (0, {MAX_STEP_S}] s')
+        state = self._state_buffer
+        state.clear()
+        batch.get_space_bodies(self.space, _STATE_FIELDS, state)
+        values = memoryview(state.float_buf()).cast('d').tolist()
+        forces = [0.0] * self._force_values
         for robot in self._robots.values():
-            self._drive(robot, dt_s)
-        ball = self.ball
-        vx, vy = ball.velocity
+            self._drive(robot, values, forces, dt_s)
+        ball_at = self._ball_row * _STATE_STRIDE
+        vx, vy = values[ball_at + _VELOCITY_AT], values[ball_at + _VELOCITY_AT + 1]
         speed = math.hypot(vx, vy)
         if speed > 0.0:
             gain = field.BALL_MASS_KG * BALL_ROLLING_DECEL_MPS2 / max(speed, BALL_SLIP_MPS)
-            ball.force = (-gain * vx, -gain * vy)
-        ball.angular_velocity *= max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
+            force_at = self._ball_row * _FORCE_STRIDE + _FORCE_AT
+            forces[force_at] = -gain * vx
+            forces[force_at + 1] = -gain * vy
+        self._force_buffer.set_float_buf(array.array('d', forces))
+        batch.set_space_bodies(self.space, _FORCE_FIELDS, self._force_buffer)
+        self.ball.angular_velocity *= max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
         self.space.step(dt_s)
         self._time_s += dt_s
 
     @staticmethod
-    def _drive(robot: _Robot, dt_s: float) -> None:
-        body = robot.body
-        wx, wy = body.velocity
+    def _drive(robot: _Robot, values: list, forces: list, dt_s: float) -> None:
+        """The drive model's force and torque on one robot into forces (its row of them)."""
+        at = robot.row * _STATE_STRIDE
+        wx, wy = values[at + _VELOCITY_AT], values[at + _VELOCITY_AT + 1]
+        omega = values[at + _ANGULAR_VELOCITY_AT]
         if (robot.left_pwm == 0.0 and robot.right_pwm == 0.0 and robot.left_radps == 0.0
-                and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0
-                and body.angular_velocity == 0.0):
+                and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0 and omega == 0.0):
             # at rest and unpowered: every force of the drive model is exactly 0 and the wheels
-            # keep still; pymunk clears forces after each step, so there is nothing to apply
+            # keep still (pymunk clears forces after each step: the row stays 0)
             return
-        angle = body.angle
+        angle = values[at + _ANGLE_AT]
         c, s = math.cos(angle), math.sin(angle)
         fx, fy, torque, left_radps, right_radps, _, _ = robot.model.step(
-            c * wx + s * wy, -s * wx + c * wy, body.angular_velocity,
+            c * wx + s * wy, -s * wx + c * wy, omega,
             robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
-        body.force = (c * fx - s * fy, s * fx + c * fy)
-        body.torque = torque
+        force_at = robot.row * _FORCE_STRIDE
+        forces[force_at + _FORCE_AT] = c * fx - s * fy
+        forces[force_at + _FORCE_AT + 1] = s * fx + c * fy
+        forces[force_at + _TORQUE_AT] = torque
         # the wheel angle advances with the mean speed over the step (trapezoid)
         robot.left_rad += 0.5 * (robot.left_radps + left_radps) * dt_s
         robot.right_rad += 0.5 * (robot.right_radps + right_radps) * dt_s
