@@ -147,3 +147,28 @@ def test_find_kick_of_a_rolling_ball_takes_the_direction_after_the_hit():
     # a ball the robot only pushes along at its own speed is no kick
     pushed = [em.BallSample(s.t_s, s.x_m + contact_gap, 0.0) for s in robot]
     assert em.find_kick(robot, pushed) is None
+
+
+def test_find_kick_with_thump_times_skips_a_touch_before_the_thump():
+    """A robot that brushes the ball at t = 0.2 s before its kick case 1 (reported at 0.9 s)
+    and kicks at 1.0 s: only the touch after the thump is the kick."""
+    robot, ball = [], []
+    contact_gap = field.ROBOT_LENGTH_M / 2 + field.BALL_RADIUS_M
+    for k in range(150):
+        t = k * 0.01
+        robot.append(em.Sample(t, -0.5 + 1.0 * t, 0.0, 0.0))
+        if t < 0.2:
+            ball.append(em.BallSample(t, -0.3 + contact_gap, 0.0))
+        elif t < 1.0:   # the brush sends it off 60 deg left, slowly
+            d = 0.4 * (t - 0.2)
+            ball.append(em.BallSample(t, -0.3 + contact_gap + 0.5 * d, 0.866 * d))
+        else:           # placed back in front of the robot for the real kick, 5 deg left
+            d = 2.0 * (t - 1.0)
+            ball.append(em.BallSample(t, 0.5 + contact_gap + d * math.cos(0.0873),
+                                      d * math.sin(0.0873)))
+    first = em.find_kick(robot, ball)
+    assert first is not None and first.t_s == pytest.approx(0.2, abs=0.05)
+    kick = em.find_kick(robot, ball, thump_times_s=[0.9])
+    assert kick is not None and kick.t_s == pytest.approx(1.0, abs=0.05)
+    assert math.degrees(kick.direction_rad) == pytest.approx(5.0, abs=0.05)
+    assert em.find_kick(robot, ball, thump_times_s=[]) is None

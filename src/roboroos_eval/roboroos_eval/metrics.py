@@ -25,6 +25,7 @@ use. The definitions:
   touch) to the target.
 Units: metres, seconds, radians; field frame.
 """
+import bisect
 import heapq
 import itertools
 import math
@@ -45,6 +46,10 @@ KICK_MIN_ROBOT_SPEED_MPS = 0.4
 KICK_TOUCH_GAP_M = 0.04         # front-to-ball gap counted as a touch (a 100 Hz step at 3 m/s)
 KICK_VELOCITY_CHANGE_MPS = 0.3  # the hit: the ball's velocity changes by this much
 KICK_HIT_WITHIN_S = 0.3         # after the touch, or it was no kick
+# A touch counts as the kick only this soon after the robot reported kick case 1 (its thump;
+# the Traverse from the kick point to the ball takes about 0.25 s): a robot circling the ball
+# can brush it with a front corner on the way, and that is no kick (docs/results.md, "Arena").
+KICK_CASE_LEAD_S = 0.6
 POLYGON_SIDES = 24
 WALL_MARGIN_M = field.ROBOT_WIDTH_M / 2.0
 
@@ -336,10 +341,12 @@ def _ball_touches_front(robot: Sample, ball: BallSample,
 
 
 def find_kick(robot: list[Sample], ball: list[BallSample],
-              window_s: float = KICK_DIRECTION_WINDOW_S) -> Kick | None:
+              window_s: float = KICK_DIRECTION_WINDOW_S,
+              thump_times_s: list[float] | None = None) -> Kick | None:
     """The first time the robot's front meets the ball while driving forward faster than
     KICK_MIN_ROBOT_SPEED_MPS, and the ball's direction over window_s after (robot and ball
-    sampled at the same times)."""
+    sampled at the same times). With thump_times_s (sorted times the robot reported kick case 1),
+    only a touch within KICK_CASE_LEAD_S after one of them counts."""
     for i in range(1, len(robot)):
         a, b = robot[i - 1], robot[i]
         dt = b.t_s - a.t_s
@@ -348,6 +355,8 @@ def find_kick(robot: list[Sample], ball: list[BallSample],
         forward = ((b.x_m - a.x_m) * math.cos(b.heading_rad)
                    + (b.y_m - a.y_m) * math.sin(b.heading_rad)) / dt
         if forward < KICK_MIN_ROBOT_SPEED_MPS or not _ball_touches_front(b, ball[i]):
+            continue
+        if thump_times_s is not None and not _thumping(thump_times_s, b.t_s):
             continue
         contact = ball[i]
         start = _hit_index(ball, i)
@@ -361,6 +370,12 @@ def find_kick(robot: list[Sample], ball: list[BallSample],
         return Kick(contact.t_s, (contact.x_m, contact.y_m), math.atan2(dy, dx),
                     math.hypot(dx, dy) / (end.t_s - first.t_s))
     return None
+
+
+def _thumping(thump_times_s: list[float], t_s: float) -> bool:
+    """A kick-case-1 report within KICK_CASE_LEAD_S before t_s."""
+    before = bisect.bisect_right(thump_times_s, t_s)
+    return before > 0 and t_s - thump_times_s[before - 1] <= KICK_CASE_LEAD_S
 
 
 def _velocity(a: BallSample, b: BallSample) -> tuple[float, float]:

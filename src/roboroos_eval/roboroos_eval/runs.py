@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 
 from roboroos_common import field, stamps
 from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
+from roboroos_robot.kicking import KickCase
 
 from . import metrics as em
 from .engines import EvalEngine
@@ -224,7 +225,9 @@ def measure_kick(trial: KickTrial, recording: Recording) -> KickResult:
     me = recording.robots.get(ME, [])
     cases = [s.kick_case for s in recording.statuses if s.kick_case]
     first_case = cases[0] if cases else 0
-    kick = em.find_kick(me, recording.ball) if me else None
+    thumps = sorted(stamps.to_s(s.header.stamp) for s in recording.statuses
+                    if s.kick_case == KickCase.KICK)
+    kick = em.find_kick(me, recording.ball, thump_times_s=thumps) if me else None
     if kick is None or t0 is None:
         return KickResult(trial.name, trial.ball_motion, trial.start_kind, first_case, False,
                           math.nan, math.nan, math.nan)
