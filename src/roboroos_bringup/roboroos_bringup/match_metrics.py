@@ -12,6 +12,8 @@ from roboroos_common.vocabulary import CommandKind, Team
 
 KICK_CASE_TRAVERSE = 1          # RobotStatus.kick_case of the paper's first case: the kick itself
 CONTACT_DISTANCE_M = geometry.ROBOT_WIDTH_M + 0.01
+TOUCH_MARGIN_M = 0.01           # ball surface within this of a robot's box: it touches the ball
+LAST_TOUCH_WINDOW_S = 10.0      # a goal's last touch is looked for this far back
 KICK_DIRECTION_DELAY_S = 0.3    # ball direction is taken this long after a kick starts
 
 
@@ -27,6 +29,8 @@ class MatchSummary:
     kick_error_deg_median: float | None = None
     kick_error_deg_p95: float | None = None
     collisions_with_opponents: int = 0
+    contacts_caused_by_ours: int = 0   # of those, the ones ours closed faster than theirs
+    own_goals: int = 0                 # goals against us that one of ours touched last
     packets_transmitted: int = 0
     packets_received: dict[str, int] = field(default_factory=dict)
     packet_loss_ratio: dict[str, float] = field(default_factory=dict)
@@ -73,7 +77,8 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     summary.sim_real_time_factor_median = _percentile(factors, 50)
 
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
-    summary.collisions_with_opponents = _count_contacts(truth)
+    summary.collisions_with_opponents, summary.contacts_caused_by_ours = _count_contacts(truth)
+    summary.own_goals = _own_goals(recording.get(topics.REFEREE_STATE, []), truth)
     balls = np.array([(m.ball.x, m.ball.y) for m in truth]) if truth else np.zeros((0, 2))
     if len(balls) > 1:
         summary.ball_path_m = float(np.sum(np.linalg.norm(np.diff(balls, axis=0), axis=1)))
@@ -106,18 +111,81 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     return summary
 
 
-def _count_contacts(truth: list) -> int:
-    """Onsets of contact between one of ours and one of theirs (centre distance)."""
+def _count_contacts(truth: list) -> tuple[int, int]:
+    """Onsets of contact between one of ours and one of theirs (centre distance), and how many
+    of them ours caused: at the onset, ours moved toward theirs faster than theirs toward ours
+    (velocities from the frame before)."""
     touching = set()
-    onsets = 0
+    onsets = caused = 0
+    previous = None
     for frame in truth:
         ours = [r for r in frame.robots if r.team == Team.OURS]
         theirs = [r for r in frame.robots if r.team == Team.THEIRS]
         now = {(a.id, b.id) for a in ours for b in theirs
                if math.hypot(a.x - b.x, a.y - b.y) < CONTACT_DISTANCE_M}
-        onsets += len(now - touching)
+        new = now - touching
+        onsets += len(new)
+        if new and previous is not None:
+            caused += sum(_closing_faster(previous, frame, pair) for pair in sorted(new))
         touching = now
-    return onsets
+        previous = frame
+    return onsets, caused
+
+
+def _closing_faster(before, frame, pair: tuple[int, int]) -> bool:
+    """Ours (pair[0]) closed on theirs (pair[1]) faster than theirs on ours, from before."""
+    dt = stamps.to_s(frame.header.stamp) - stamps.to_s(before.header.stamp)
+    poses = {(r.team, r.id): r for r in frame.robots}
+    old = {(r.team, r.id): r for r in before.robots}
+    a, b = poses[(Team.OURS, pair[0])], poses[(Team.THEIRS, pair[1])]
+    a0, b0 = old.get((Team.OURS, pair[0])), old.get((Team.THEIRS, pair[1]))
+    if dt <= 0.0 or a0 is None or b0 is None:
+        return False
+    ux, uy = b.x - a.x, b.y - a.y
+    norm = math.hypot(ux, uy) or 1.0
+    ours_closing = ((a.x - a0.x) * ux + (a.y - a0.y) * uy) / norm / dt
+    theirs_closing = -((b.x - b0.x) * ux + (b.y - b0.y) * uy) / norm / dt
+    return ours_closing > theirs_closing
+
+
+def touches_ball(robot, ball) -> bool:
+    """The ball's surface within TOUCH_MARGIN_M of the robot's box (pose at its centre)."""
+    c, s = math.cos(robot.heading), math.sin(robot.heading)
+    dx, dy = ball.x - robot.x, ball.y - robot.y
+    along, across = abs(dx * c + dy * s), abs(-dx * s + dy * c)
+    reach = geometry.BALL_RADIUS_M + TOUCH_MARGIN_M
+    out_along = max(along - geometry.ROBOT_LENGTH_M / 2.0, 0.0)
+    out_across = max(across - geometry.ROBOT_WIDTH_M / 2.0, 0.0)
+    return math.hypot(out_along, out_across) <= reach
+
+
+def last_touch(truth: list, truth_times: np.ndarray, before_s: float):
+    """(team, id) of the robot that touched the ball last before before_s (within
+    LAST_TOUCH_WINDOW_S), or None; two touching in one frame: the nearer one."""
+    end = int(np.searchsorted(truth_times, before_s, side='right'))
+    start = int(np.searchsorted(truth_times, before_s - LAST_TOUCH_WINDOW_S))
+    for frame in reversed(truth[start:end]):
+        touching = [r for r in frame.robots if touches_ball(r, frame.ball)]
+        if touching:
+            nearest = min(touching, key=lambda r: math.hypot(r.x - frame.ball.x,
+                                                             r.y - frame.ball.y))
+            return Team(nearest.team), nearest.id
+    return None
+
+
+def _own_goals(referee: list, truth: list) -> int:
+    """Goals against us (score_theirs going up) whose last touch was one of ours."""
+    if not truth:
+        return 0
+    truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
+    own = 0
+    against = 0
+    for _, state in referee:
+        if state.score_theirs > against:
+            toucher = last_touch(truth, truth_times, stamps.to_s(state.header.stamp))
+            own += toucher is not None and toucher[0] == Team.OURS
+        against = state.score_theirs
+    return own
 
 
 def _kick_errors_deg(recording: dict, truth: list, robot_count: int) -> list[float]:
