@@ -107,7 +107,7 @@ def test_match_runs_to_full_time_and_leaves_its_files(match):
     assert match.result.returncode == 0, match.result.stdout[-3000:]
     assert 'full time' in match.result.stdout
     for name in ('match.mcap', 'summary.md', 'summary.json', 'score.txt', 'trails.png',
-                 'flood_fill.png', 'camera.gif', 'processes.json'):
+                 'flood_fill.png', 'camera.mp4', 'processes.json'):
         assert (match.out / name).stat().st_size > 0, name
 
 

@@ -22,6 +22,7 @@ from roboroos_bringup.match_config import (
     load_config,
     with_overrides,
 )
+from roboroos_bringup import video
 from roboroos_bringup.monitor import recorded_topics
 from roboroos_bringup.recorder import message_type_name
 from roboroos_common.vocabulary import RobotPose, Stage, Team
@@ -62,8 +63,11 @@ def test_the_match_plays_to_full_time_through_every_core():
 def test_the_folder_holds_what_a_match_leaves_with_the_same_topics_and_types(tmp_path):
     assert cli.main(SHORT + ['--seed', '2', '--out', str(tmp_path)]) == 0
     for name in ('match.mcap', 'summary.md', 'summary.json', 'score.txt', 'trails.png',
-                 'flood_fill.png', 'camera.gif', 'arena.json'):
+                 'flood_fill.png', 'camera.mp4', 'arena.json'):
         assert (tmp_path / name).stat().st_size > 0, name
+    frames = list(video.read_frames(tmp_path / 'camera.mp4'))     # every camera image, 25 Hz
+    assert len(frames) == json.loads((tmp_path / 'summary.json').read_text())['camera_images']
+    assert frames[0][1].shape == (434, 752, 3) and abs(frames[1][0] - frames[0][0] - 0.04) < 1e-3
     with open(tmp_path / 'match.mcap', 'rb') as stream:
         summary = make_reader(stream).get_summary()
     schemas = {schema.id: schema.name for schema in summary.schemas.values()}

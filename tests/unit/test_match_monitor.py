@@ -115,7 +115,8 @@ def make_recording(tmp_path, recorder=None):
     for topic, msg_class in table.items():
         recorder.add_topic(topic, message_type_name(msg_class))
     errors = []
-    return monitor.MatchRecording(recorder, 100.0, errors.append), recorder, errors
+    writer = video.Mp4Writer(tmp_path / 'camera.mp4', 100.0)
+    return monitor.MatchRecording(recorder, writer, errors.append), recorder, errors
 
 
 def test_hostile_messages_are_recorded_drawn_and_the_recording_goes_on(tmp_path):
@@ -132,7 +133,7 @@ def test_hostile_messages_are_recorded_drawn_and_the_recording_goes_on(tmp_path)
     recording.on_message(topics.REFEREE_STATE, RefereeState, serialize_message(referee), 9,
                          now_s)
     assert errors == [] and recording.failure is None
-    assert len(recording.video_frames) == 3
+    assert recording.video.frame_count == 3
     assert recording.snapshot().referee.score_ours == 2      # the view kept up after them
     recorder.close()
     read_back = read_recording(recorder.path)
@@ -196,7 +197,7 @@ def test_a_failed_match_says_why_in_its_summary(tmp_path):
     recorder.add_topic(topics.REFEREE_STATE, message_type_name(RefereeState))
     recorder.write(topics.REFEREE_STATE, serialize_message(RefereeState()), 1, 1)
     recorder.close()
-    write_report(tmp_path, recorder.path, 5, {}, {}, [], [], 4.0, 0, 'test match',
+    write_report(tmp_path, recorder.path, 5, {}, {}, [], None, None, 0, 'test match',
                  'recording stopped: monitor thread died: OverflowError')
     text = (tmp_path / 'summary.md').read_text()
     assert '**Match failed:** recording stopped: monitor thread died' in text

@@ -6,9 +6,9 @@ Takes the match's config file and flags (roboroos_bringup.match_config: every sc
 setting) plus the arena's own (config.ArenaSettings), refuses a bad value before anything runs
 (exit 2, the node and field named), plays the match (engine.Arena) with a progress line every 5
 simulated seconds, and leaves the folder scripts/match.py leaves: match.mcap, summary.md/json,
-score.txt, trails.png, flood_fill.png, camera.gif; summary.json also carries the ground truth's
-SHA-256 (identical for the same config and seed on any machine) and arena.json the simulated
-and CPU seconds.
+score.txt, trails.png, flood_fill.png, camera.mp4, goal_highlight.gif (with a goal);
+summary.json also carries the ground truth's SHA-256 (identical for the same config and seed on
+any machine) and arena.json the simulated and CPU seconds.
 """
 import argparse
 import dataclasses
@@ -29,6 +29,7 @@ from roboroos_bringup.match_config import (
 )
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
+from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
 
 from .config import ARENA_FLAGS, ArenaSettings, arena_config
 from .engine import Arena
@@ -70,7 +71,8 @@ def play(config, out_dir: Path, progress: bool = True):
     out_dir.mkdir(parents=True, exist_ok=True)
     settings = config.match.settings
     recording = ArenaRecording(out_dir / 'match.mcap', len(config.nodes.robots),
-                               settings.record_images, settings.video_rate_hz)
+                               settings.record_images,
+                               Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz))
     started_cpu_s, started_wall_s = time.process_time(), time.monotonic()
     next_line = [0.0]
 
@@ -88,10 +90,11 @@ def play(config, out_dir: Path, progress: bool = True):
         result = Arena(config, recording.publish, on_progress if progress else None).run()
     finally:
         recording.close()
+        video_path, highlight_at_s = recording.recording.close_video()
     cpu_s = time.process_time() - started_cpu_s
     opponents = config.nodes.opponents.strategy
     summary = write_report(out_dir, recording.recorder.path, len(config.nodes.robots), {}, {},
-                           [], recording.recording.video_frames, settings.video_rate_hz,
+                           [], video_path, highlight_at_s,
                            recording.recording.camera_images_seen,
                            f'roboroos arena match, seed {config.seed}, opponents {opponents}',
                            extra={'ground_truth_sha256': result.trail_sha256})

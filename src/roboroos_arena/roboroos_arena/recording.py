@@ -3,9 +3,10 @@
 The engine hands every message of a recorded topic (monitor.recorded_topics: the same topics and
 types as a match) to ArenaRecording.publish with its simulated time; it is serialised to CDR and
 given to monitor.MatchRecording, the match's own per-message work (MCAP with ros2msg schemas, the
-view for the video overlay, decimated camera frames). report.write_report then writes the same
-summary, score, plots and video from the MCAP as scripts/match.py does. This module is the only
-part of the arena that uses rclpy (its CDR serialiser); the engine does not.
+view for the video overlay, the camera frames encoded into the MP4). report.write_report then
+writes the same summary, score, plots and highlight from the MCAP as scripts/match.py does.
+This module is the only part of the arena that uses rclpy (its CDR serialiser); the engine does
+not.
 """
 import logging
 from pathlib import Path
@@ -14,6 +15,7 @@ from rclpy.serialization import serialize_message
 
 from roboroos_bringup.monitor import MatchRecording, recorded_topics
 from roboroos_bringup.recorder import McapRecorder, message_type_name
+from roboroos_bringup.video import Mp4Writer
 from roboroos_common import topics
 
 LOG = logging.getLogger('roboroos.arena')
@@ -22,9 +24,10 @@ LOG = logging.getLogger('roboroos.arena')
 class ArenaRecording:
     """publish(topic, msg, time_ns) for the engine; close() when the match is over."""
 
-    def __init__(self, path: Path, robot_count: int, record_images: bool, video_rate_hz: float):
+    def __init__(self, path: Path, robot_count: int, record_images: bool,
+                 video: Mp4Writer | None):
         self.recorder = McapRecorder(path)
-        self.recording = MatchRecording(self.recorder, video_rate_hz, self._log_error)
+        self.recording = MatchRecording(self.recorder, video, self._log_error)
         self._topics = recorded_topics(robot_count, record_images)
         for topic, (msg_class, _) in self._topics.items():
             self.recorder.add_topic(topic, message_type_name(msg_class))

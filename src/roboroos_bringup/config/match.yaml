@@ -6,7 +6,7 @@ match:
   seed: 1                      # given to every node that has a `seed` parameter
   startup_timeout_s: 60.0      # the graph must be up by then, or the match exits non-zero
   record_images: false         # camera images in the MCAP file (6 MB/s)
-  video_rate_hz: 5.0           # camera frames kept for the GIF
+  video_rate_hz: 25.0          # camera frames a second in camera.mp4
 
 nodes:
   # 50 Hz ground truth is plenty for the 25 Hz camera, the referee and the opponents, and joint

@@ -12,7 +12,8 @@ MCAP closed, the report written, no process or hardware block left behind) with 
 143; signals during that stop are ignored. If the recording stops (the monitor thread died or the
 recorder failed: no clock, no score, a truncated MCAP) the match ends at once with exit code 1. A
 failed or stopped match's reason is logged and heads summary.md. The output folder gets match.mcap,
-summary.md/json, score.txt, trails.png, flood_fill.png, camera.gif, processes.json and logs/.
+summary.md/json, score.txt, trails.png, flood_fill.png, camera.mp4 (the camera view with the
+overlay, H.264), goal_highlight.gif (around the first goal, if any), processes.json and logs/.
 """
 import argparse
 import logging
@@ -37,6 +38,7 @@ from roboroos_bringup.recorder import McapRecorder
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.supervisor import Supervisor
+from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
 from roboroos_common.vocabulary import Stage
 
 LOG = logging.getLogger('roboroos.match')
@@ -160,7 +162,7 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
     try:
         supervisor.start_all()
         monitor = MonitorThread(domain_id, recorder, robot_count, settings.record_images,
-                                settings.video_rate_hz)
+                                Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz))
         failure = _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s, stop)
         if failure is not None:
             code = 2
@@ -178,10 +180,11 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
         if recording_failure is not None and (failure is None or stopped):
             failure = '; '.join(filter(None, (failure, f'recording stopped: {recording_failure}')))
         cpu = supervisor.stop_all()
-        frames = monitor.node.recording.video_frames if monitor else []
-        camera_images = monitor.node.recording.camera_images_seen if monitor else 0
+        video_path, highlight_at_s, camera_images = None, None, 0
         if monitor:
             monitor.close()
+            video_path, highlight_at_s = monitor.node.recording.close_video()
+            camera_images = monitor.node.recording.camera_images_seen
         recorder.close()
         supervisor.remove_dds_leftovers()    # every participant of the match is gone now
     for signum, at_s in stop.ignored:
@@ -191,7 +194,7 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
         code = code or 1
         LOG.error('match failed: %s', failure)
     summary = write_report(out_dir, recorder.path, robot_count, cpu, supervisor.restarts(),
-                           supervisor.events, frames, settings.video_rate_hz, camera_images,
+                           supervisor.events, video_path, highlight_at_s, camera_images,
                            f'roboroos match, seed {settings.seed}, opponents '
                            f'{config.param("opponents", "strategy")}', failure)
     print(format_table(summary))

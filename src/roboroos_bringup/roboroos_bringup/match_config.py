@@ -51,7 +51,8 @@ class MatchSettings:
     startup_timeout_s: float = setting(60.0, 'the graph must be up by then, or the match exits '
                                               '2 (s)')
     record_images: bool = setting(False, 'camera images in the MCAP file (6 MB/s)')
-    video_rate_hz: float = setting(5.0, 'camera frames kept for the GIF (Hz)')
+    video_rate_hz: float = setting(25.0, 'camera frames a second in camera.mp4, at most the '
+                                          "camera's 25 (Hz)")
 
     def validate(self) -> list[str]:
         errors = []

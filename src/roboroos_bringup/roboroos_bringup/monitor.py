@@ -1,18 +1,19 @@
-"""The match's own rclpy node: follows the referee and the robots, records topics, keeps frames.
+"""The match's own rclpy node: follows the referee and the robots, records topics and the video.
 
 It subscribes to what a person watching the match wants to know (referee state, robot status),
-records the main topics to MCAP as raw CDR, and keeps decimated camera frames with the latest vision
-tracks and commands drawn over them for the match video (video.py). It never subscribes to anything
-on behalf of the team's nodes. MatchRecording does the work on each message without the node: a
-message it cannot handle (anyone can publish on the graph) is dropped and logged with its topic,
-and recording goes on; a failing recorder, or a monitor thread that dies anyway, is reported by
-MonitorThread.failure, and match.py ends the match on it with a non-zero exit.
+records the main topics to MCAP as raw CDR, and encodes the camera frames with the latest vision
+tracks and commands drawn over them into the match video (video.Mp4Writer). It never subscribes
+to anything on behalf of the team's nodes. MatchRecording does the work on each message without
+the node: a message it cannot handle (anyone can publish on the graph) is dropped and logged with
+its topic, and recording goes on; a failing recorder, or a monitor thread that dies anyway, is
+reported by MonitorThread.failure, and match.py ends the match on it with a non-zero exit.
 """
 import logging
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import rclpy
@@ -41,7 +42,6 @@ from roboroos_msgs.msg import (
 _RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 _LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-_MAX_VIDEO_FRAMES = 900
 _VIEWED = (RefereeState, RobotStatus, VisionFrame, CommandList, DiagnosticArray)
 
 
@@ -82,24 +82,25 @@ class MatchView:
 
 class MatchRecording:
     """What the monitor does with each message, without the node (tests drive it directly):
-    record it, keep the view up to date, keep decimated camera frames with the overlay.
+    record it, keep the view up to date, encode camera frames with the overlay into the video
+    (None: no video), and note when the first goal was scored (first_goal_s, on now_s's clock,
+    for the video's highlight).
 
     A message whose handling raises is dropped and reported through on_error with its topic
     (anyone can publish on the graph); recording goes on with the next one. Only a failing
     recorder is fatal: failure says why, and the match ends (match.py).
     """
 
-    def __init__(self, recorder: McapRecorder, video_rate_hz: float,
+    def __init__(self, recorder: McapRecorder, video: video.Mp4Writer | None,
                  on_error: Callable[[str], None]):
         self.view = MatchView()
-        self.video_frames: list[np.ndarray] = []
+        self.video = video
         self.camera_images_seen = 0
         self.dropped_messages = 0
+        self.first_goal_s: float | None = None
         self.failure: str | None = None
         self._recorder = recorder
         self._on_error = on_error
-        self._video_period_s = 1.0 / video_rate_hz
-        self._next_video_s = 0.0
         self._camera = CameraModel()
         self._lock = threading.Lock()
 
@@ -119,14 +120,22 @@ class MatchRecording:
                 deserialize_message(data, msg_class), now_s))
 
     def on_image(self, read: Callable[[], bytes], now_s: float) -> None:
-        """One camera Image (monotonic now_s), counted; every video period it is kept with the
-        overlay drawn. read() gives its raw CDR bytes, asked only for a frame that is kept (the
-        arena serialises an image only then)."""
+        """One camera Image (monotonic now_s), counted; the frames the video wants are encoded
+        with the overlay drawn. read() gives its raw CDR bytes, asked only for a frame that is
+        kept (the arena serialises an image only then)."""
         self.camera_images_seen += 1
-        if now_s < self._next_video_s or len(self.video_frames) >= _MAX_VIDEO_FRAMES:
+        if self.video is None or not self.video.wants(now_s):
             return
-        self._next_video_s = now_s + self._video_period_s
-        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read()))
+        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read(), now_s))
+
+    def close_video(self) -> tuple[Path | None, float | None]:
+        """Close the video: (its file, None when it has no frame; the first goal in seconds
+        from the video's start, None without a goal)."""
+        if self.video is None or not self.video.close():
+            return None, None
+        if self.first_goal_s is None:
+            return self.video.path, None
+        return self.video.path, max(0.0, self.first_goal_s - self.video.start_s)
 
     def _guarded(self, topic: str, handle: Callable[[], None]) -> None:
         try:
@@ -136,19 +145,23 @@ class MatchRecording:
             self._on_error(f'{topic}: message dropped ({self.dropped_messages} so far): '
                            f'{type(error).__name__}: {error}')
 
-    def _keep_frame(self, data: bytes) -> None:
+    def _keep_frame(self, data: bytes, now_s: float) -> None:
         image = deserialize_message(data, Image)
-        if image.encoding != 'rgb8' or len(image.data) != image.height * image.width * 3:
-            return
+        if (image.encoding != 'rgb8' or (image.width, image.height) != (
+                self._camera.width_px, self._camera.height_px)
+                or len(image.data) != image.height * image.width * 3):
+            return                          # the video's frames all have the camera's size
         frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()
         robots, ball_xy_m, commands, text = overlay_inputs(self.snapshot())
-        self.video_frames.append(
-            video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text))
+        self.video.add(video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text),
+                       now_s)
 
     def _update_view(self, msg, now_s: float) -> None:
         with self._lock:
             if isinstance(msg, RefereeState):
                 self.view.referee = msg
+                if self.first_goal_s is None and msg.score_ours + msg.score_theirs > 0:
+                    self.first_goal_s = now_s
             elif isinstance(msg, RobotStatus):
                 self.view.status[msg.robot_id] = msg
                 self.view.status_time[msg.robot_id] = now_s
@@ -177,9 +190,9 @@ class MatchMonitor(Node):
     """The node around a MatchRecording: one raw subscription per recorded topic, the camera."""
 
     def __init__(self, recorder: McapRecorder, robot_count: int, record_images: bool,
-                 video_rate_hz: float, context=None):
+                 video: video.Mp4Writer | None, context=None):
         super().__init__('match_monitor', context=context)
-        self.recording = MatchRecording(recorder, video_rate_hz, self._log_error)
+        self.recording = MatchRecording(recorder, video, self._log_error)
         for topic, (msg_class, qos) in recorded_topics(robot_count, record_images).items():
             recorder.add_topic(topic, message_type_name(msg_class))
             self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
@@ -239,11 +252,11 @@ class MonitorThread:
     """
 
     def __init__(self, domain_id: int, recorder: McapRecorder, robot_count: int,
-                 record_images: bool, video_rate_hz: float):
+                 record_images: bool, video: video.Mp4Writer | None):
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.executor = EventsExecutor(context=self.context)
-        self.node = MatchMonitor(recorder, robot_count, record_images, video_rate_hz,
+        self.node = MatchMonitor(recorder, robot_count, record_images, video,
                                  context=self.context)
         self.executor.add_node(self.node)
         self._died: str | None = None

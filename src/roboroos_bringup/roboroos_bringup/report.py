@@ -1,4 +1,4 @@
-"""What a match leaves behind: summary, trail plots, a flood-fill contour and the match video.
+"""What a match leaves behind: summary, trail plots, the flood-fill grid and the video's highlight.
 
 Everything except CPU use and restarts is computed from the MCAP recording, read back with the
 mcap_ros2 decoder (recording.py), so a report that exists proves the recording reads back.
@@ -11,15 +11,20 @@ from roboroos_bringup.match_metrics import MatchSummary, summarise
 from roboroos_bringup.plots import plot_flood_fill, plot_trails
 from roboroos_bringup.recording import read_recording
 from roboroos_bringup.summary import format_table
-from roboroos_bringup.video import write_video
+from roboroos_bringup.video import write_highlight_gif
+
+HIGHLIGHT_NAME = 'goal_highlight.gif'
 
 
 def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dict,
-                 restarts: dict, events: list, frames: list, video_rate_hz: float,
-                 camera_images: int, title: str, failure: str | None = None,
-                 extra: dict | None = None) -> MatchSummary:
-    """Write summary.json/md, score.txt, trails.png, flood_fill.png and camera.gif to out_dir.
+                 restarts: dict, events: list, video_path: Path | None,
+                 highlight_at_s: float | None, camera_images: int, title: str,
+                 failure: str | None = None, extra: dict | None = None) -> MatchSummary:
+    """Write summary.json/md, score.txt, trails.png, flood_fill.png and, when the match had a
+    goal, goal_highlight.gif to out_dir.
 
+    video_path: the match's MP4 (closed), None or a missing file when it has none.
+    highlight_at_s: the first goal, in seconds from the video's start (None: no goal).
     failure: why the match failed (match.py exits non-zero), None for a match that ran; it
     heads summary.md and is summary.json's "failure".
     extra: more keys for summary.json (the arena's ground-truth hash).
@@ -40,5 +45,6 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     (out_dir / 'score.txt').write_text(f'{summary.score_ours} {summary.score_theirs}\n')
     plot_trails(recording, out_dir / 'trails.png', title)
     plot_flood_fill(recording, out_dir / 'flood_fill.png')
-    write_video(frames, out_dir / 'camera.gif', video_rate_hz)
+    if video_path is not None and video_path.is_file() and highlight_at_s is not None:
+        write_highlight_gif(video_path, out_dir / HIGHLIGHT_NAME, highlight_at_s)
     return summary

@@ -1,4 +1,5 @@
-"""The match video: camera frames with the monitor's overlay drawn on them, as an animated GIF.
+"""The match video: camera frames with the monitor's overlay drawn on them, as an H.264 MP4
+(PyAV, whose wheel carries ffmpeg), and a short GIF highlight around the first goal cut from it.
 
 The overlay (monitor.py draws it on each kept frame) marks the latest vision tracks (a circle and
 a heading tick per robot, the ball), each of our robots' MAPS command (a line to a GOTO cell's
@@ -12,8 +13,10 @@ finite or lies absurdly far off the image (inf, nan, 1e308 in a /vision/frame or
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 
+import av
 import cv2
 import numpy as np
 from PIL import Image as PilImage
@@ -26,6 +29,16 @@ HEADING_TICK_M = 0.09
 # points up to one image size beyond each edge are still drawn (a line leaving the image is
 # clipped by OpenCV); farther is no place on or near the table
 OFF_IMAGE_RATIO = 1.0
+# H.264 quality (lower is better, 23 is libx264's default) and speed: the camera view is flat
+# colour, so crf 30 keeps markers and text sharp at ~25 kB/s (docs/results.md)
+VIDEO_NAME = 'camera.mp4'
+MP4_CRF = 30
+MP4_PRESET = 'veryfast'
+_MILLISECOND = Fraction(1, 1000)
+# the highlight GIF: this long before and after the first goal (s), at this rate (Hz)
+HIGHLIGHT_BEFORE_S = 6.0
+HIGHLIGHT_AFTER_S = 3.0
+HIGHLIGHT_RATE_HZ = 10.0
 _OURS_RGB = (255, 255, 255)
 _THEIRS_RGB = (255, 255, 0)
 
@@ -123,12 +136,103 @@ def draw_overlay(frame: np.ndarray, camera: CameraModel, robots: Sequence[RobotP
     return frame
 
 
-def write_video(frames: list, path: Path, rate_hz: float) -> bool:
-    if not frames:
-        return False
-    # a full palette per frame keeps the marker and ball colours a person tells robots apart by
-    images = [PilImage.fromarray(f).quantize(colors=256, method=PilImage.Quantize.FASTOCTREE)
-              for f in frames]
-    images[0].save(path, save_all=True, append_images=images[1:],
-                   duration=int(1000 / rate_hz), loop=0, optimize=False)
-    return True
+class Mp4Writer:
+    """Overlay frames encoded to H.264 in an MP4 file as they come, none kept in memory.
+
+    Frames are timed by when they were kept (now_s: the monitor's monotonic clock, the arena's
+    simulated one), in milliseconds from the first, so the video plays at the pace the camera
+    delivered; wants() keeps at most rate_hz of them (a frame up to JITTER_S early still counts,
+    so a 25 Hz camera delivering with jitter loses none at rate_hz 25). The file is opened at the
+    first frame (its size sets the video's) and is playable once close() returned.
+    """
+
+    JITTER_S = 0.015
+
+    def __init__(self, path: Path, rate_hz: float, crf: int = MP4_CRF):
+        self.path = Path(path)
+        self.frame_count = 0
+        self.start_s: float | None = None      # now_s of the first frame
+        self._period_s = 1.0 / rate_hz
+        self._rate_hz = rate_hz
+        self._crf = crf
+        self._next_s: float | None = None     # when the next frame is due
+        self._last_pts_ms = -1
+        self._container = None
+        self._stream = None
+        self._closed = False
+
+    def wants(self, now_s: float) -> bool:
+        """Whether a frame at now_s (s) is kept: at most rate_hz of them a second."""
+        return not self._closed and (self._next_s is None
+                                     or now_s >= self._next_s - self.JITTER_S)
+
+    def add(self, frame: np.ndarray, now_s: float) -> None:
+        """Encode one rgb8 frame (even width and height, every frame the first's size)."""
+        if self._container is None:
+            self._open(frame.shape[1], frame.shape[0])
+            self.start_s = now_s
+        # on the rate's grid, or a period after this frame if it came late by a period or more
+        behind = self._next_s is None or now_s - self._next_s >= self._period_s
+        self._next_s = (now_s if behind else self._next_s) + self._period_s
+        pts_ms = max(int(round((now_s - self.start_s) * 1000.0)), self._last_pts_ms + 1)
+        self._last_pts_ms = pts_ms
+        video_frame = av.VideoFrame.from_ndarray(frame, format='rgb24')
+        video_frame.pts = pts_ms
+        video_frame.time_base = _MILLISECOND
+        self._container.mux(self._stream.encode(video_frame))
+        self.frame_count += 1
+
+    def _open(self, width_px: int, height_px: int) -> None:
+        self._container = av.open(str(self.path), mode='w')
+        self._stream = self._container.add_stream(
+            'libx264', rate=round(self._rate_hz),
+            options={'crf': str(self._crf), 'preset': MP4_PRESET, 'tune': 'animation',
+                     'threads': '1'})   # one thread: the cost stays on the monitor's core
+        self._stream.width, self._stream.height = width_px, height_px
+        self._stream.pix_fmt = 'yuv420p'
+        self._stream.time_base = _MILLISECOND
+        self._stream.codec_context.time_base = _MILLISECOND
+
+    def close(self) -> bool:
+        """Flush the encoder and close the file; False when no frame came (no file)."""
+        if self._closed:
+            return self.frame_count > 0
+        self._closed = True
+        if self._container is None:
+            return False
+        self._container.mux(self._stream.encode(None))
+        self._container.close()
+        return True
+
+
+def read_frames(path: Path, from_s: float = 0.0, to_s: float = math.inf):
+    """(time s from the video's start, rgb8 frame) of an MP4 between from_s and to_s."""
+    with av.open(str(path)) as container:
+        stream = container.streams.video[0]
+        for frame in container.decode(stream):
+            at_s = float(frame.pts * stream.time_base)
+            if at_s > to_s:
+                break
+            if at_s >= from_s:
+                yield at_s, frame.to_ndarray(format='rgb24')
+
+
+def write_highlight_gif(mp4_path: Path, gif_path: Path, centre_s: float,
+                        before_s: float = HIGHLIGHT_BEFORE_S, after_s: float = HIGHLIGHT_AFTER_S,
+                        rate_hz: float = HIGHLIGHT_RATE_HZ) -> int:
+    """A short animated GIF of the MP4 around centre_s (s from its start, the first goal),
+    at rate_hz and half the video's size; returns the frames written (0: none, no file)."""
+    images, next_s = [], centre_s - before_s
+    for at_s, frame in read_frames(mp4_path, centre_s - before_s, centre_s + after_s):
+        if at_s < next_s - 1e-3:
+            continue
+        next_s += 1.0 / rate_hz
+        small = cv2.resize(frame, (frame.shape[1] // 2, frame.shape[0] // 2),
+                           interpolation=cv2.INTER_AREA)
+        # a full palette per frame keeps the marker and ball colours apart
+        images.append(PilImage.fromarray(small).quantize(
+            colors=256, method=PilImage.Quantize.FASTOCTREE))
+    if images:
+        images[0].save(gif_path, save_all=True, append_images=images[1:],
+                       duration=int(1000 / rate_hz), loop=0, optimize=False)
+    return len(images)
