@@ -13,6 +13,7 @@ to the pixel values divided by gain(u), i.e. to the image as it would look under
 Units: gains are ratios (1.0 = nominal light); u is the image column (pixels).
 """
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -58,25 +59,43 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
     sample = image[step_px // 2::step_px, step_px // 2::step_px].astype(np.int16)
     r, g, b = sample[..., 0], sample[..., 1], sample[..., 2]
     is_field = (2 * g > 3 * r) & (2 * g > 3 * b) & (g > 8)
-    cols = (np.arange(sample.shape[1]) * step_px + step_px // 2).astype(np.float64)
-    band_of_col = np.minimum((cols * bands / width).astype(int), bands - 1)
-    centres, gains = [], []
-    total = 0
-    nominal_green = float(appearance.FIELD_RGB[1])
-    for band in range(bands):
-        in_band = band_of_col == band
-        greens = g[:, in_band][is_field[:, in_band]]
-        total += greens.size
-        if greens.size >= _MIN_FIELD_PIXELS_PER_BAND:
-            centres.append(float(cols[in_band].mean()))
-            gains.append(float(np.median(greens)) / nominal_green)
+    centres, band_of_col = _bands(width, sample.shape[1], bands, step_px)
+    # the median green of each band from one histogram of (band, green) over the table pixels
+    # (the same value as np.median per band, without a sort per band)
+    rows, cols = np.nonzero(is_field)
+    greens = g[rows, cols]
+    histogram = np.bincount(band_of_col[cols] * 256 + greens,
+                            minlength=bands * 256).reshape(bands, 256)
+    counts = histogram.sum(axis=1)
+    total = int(counts.sum())
+    usable = counts >= _MIN_FIELD_PIXELS_PER_BAND
     u = np.arange(width, dtype=np.float64) + 0.5
-    if len(gains) >= 2:
-        slope, intercept = np.polyfit(np.array(centres) + 0.5, np.array(gains), 1)
-        gain = intercept + slope * u
+    if np.count_nonzero(usable) >= 2:
+        cumulative = histogram[usable].cumsum(axis=1)
+        n = counts[usable][:, None]
+        lower = np.argmax(cumulative > (n - 1) // 2, axis=1)
+        upper = np.argmax(cumulative > n // 2, axis=1)
+        gains = (lower + upper) / 2.0 / float(appearance.FIELD_RGB[1])
+        x = centres[usable] + 0.5
+        x_mean = x.mean()
+        slope = float(((x - x_mean) * (gains - gains.mean())).sum() / ((x - x_mean) ** 2).sum())
+        gain = gains.mean() + slope * (u - x_mean)
     elif total > 0:
-        gain = np.full(width, float(np.median(g[is_field])) / nominal_green)
+        gain = np.full(width, float(np.median(greens)) / float(appearance.FIELD_RGB[1]))
     else:
         gain = np.ones(width)
     gain = np.maximum(gain, min_gain_ratio).astype(np.float32)
-    return LightEstimate(gain, float(gain.mean()), int(total))
+    return LightEstimate(gain, float(gain.mean()), total)
+
+
+@lru_cache(maxsize=8)
+def _bands(width_px: int, sampled_columns: int, bands: int,
+           step_px: int) -> tuple[np.ndarray, np.ndarray]:
+    """Mean column (px) of each band's samples and the band of every sampled column."""
+    cols = (np.arange(sampled_columns) * step_px + step_px // 2).astype(np.float64)
+    band_of_col = np.minimum((cols * bands / width_px).astype(int), bands - 1)
+    centres = np.array([cols[band_of_col == band].mean() if np.any(band_of_col == band)
+                        else np.nan for band in range(bands)])
+    for array in (centres, band_of_col):
+        array.setflags(write=False)
+    return centres, band_of_col

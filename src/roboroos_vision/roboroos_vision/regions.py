@@ -43,8 +43,8 @@ from roboroos_common.vocabulary import Team
 from roboroos_vision.lighting import LightEstimate
 
 DEFAULT_CAMERA = CameraModel()
-_NEIGHBOUR_KERNEL = np.array([[1, 1, 1], [1, 0, 1], [1, 1, 1]], dtype=np.float32)
 _DILATE_KERNEL = np.ones((3, 3), dtype=np.uint8)
+_REGION_MARGIN_PX = 2    # a region's mask reaches this far past its pixels: its hull, dilated
 
 
 @dataclass(frozen=True)
@@ -102,19 +102,22 @@ class PreparedFrame:
     inv_gain: np.ndarray       # (W,) float32, 1 / gain(u)
     rgb_sum: np.ndarray        # (H, W) uint16 R + G + B as captured
     solid_dark: np.ndarray     # (H, W) uint8 0/1: dark with enough dark neighbours
+    channels: tuple            # the (H, W) uint8 R, G and B planes
 
 
 @dataclass(frozen=True)
 class Region:
-    """A stage-1 region inside a window of the image."""
+    """A stage-1 region: its mask, cut to its bounding box plus a margin, and the window it was
+    grown in (whose edges, where they are not the image's, may cut markers)."""
 
-    u0: int                    # window origin (column, row) in the image
+    u0: int                    # mask origin (column, row) in the image
     v0: int
-    mask: np.ndarray           # (h, w) uint8 0/1 in window coordinates
+    mask: np.ndarray           # (h, w) uint8 0/1 in mask coordinates
     area_px: int
     centroid_uv: tuple         # continuous pixel coordinates in the image
     width_px: float            # equivalent-rectangle minor dimension
     length_px: float           # equivalent-rectangle major dimension
+    window: tuple              # (u0, v0, u1, v1) of the search window in the image
 
 
 @dataclass(frozen=True)
@@ -156,21 +159,33 @@ class BallDetection:
 def prepare_frame(image: np.ndarray, light: LightEstimate, config: RegionConfig) -> PreparedFrame:
     """Light-normalised average RGB and the neighbour-filtered dark mask of a whole image."""
     inv_gain = (1.0 / light.gain_per_column).astype(np.float32)
-    r, g, b = cv2.split(image)
+    channels = tuple(cv2.split(image))
+    r, g, b = channels
     total = cv2.add(cv2.add(r, g, dtype=cv2.CV_16U), b, dtype=cv2.CV_16U)
-    # average RGB / gain(u) < threshold  <=>  R + G + B < 3 threshold gain(u)
-    limit = (3.0 * config.dark_threshold * light.gain_per_column).astype(np.float32)
-    dark = (total < limit[None, :]).astype(np.uint8)
+    # average RGB / gain(u) < threshold  <=>  R + G + B < 3 threshold gain(u), and for an
+    # integer sum, < L  <=>  < ceil(L): one integer comparison per pixel
+    limit = np.ceil((3.0 * config.dark_threshold * light.gain_per_column).astype(np.float32))
+    dark = np.less(total, np.minimum(limit, 65535.0).astype(np.uint16)[None, :]).view(np.uint8)
     solid = solid_mask(dark, config.min_neighbours)
-    return PreparedFrame(image, light, inv_gain, total, solid)
+    return PreparedFrame(image, light, inv_gain, total, solid, channels)
 
 
 def solid_mask(mask: np.ndarray, min_neighbours: int) -> np.ndarray:
     """Pixels of a 0/1 mask that have at least min_neighbours set pixels among their 8."""
     if min_neighbours <= 0:
         return mask.copy()
-    count = cv2.filter2D(mask, -1, _NEIGHBOUR_KERNEL, borderType=cv2.BORDER_CONSTANT)
-    return (mask & (count >= min_neighbours)).astype(np.uint8)
+    # the 3x3 sum counts the pixel itself too: a set pixel needs min_neighbours + 1
+    count = cv2.boxFilter(mask, -1, (3, 3), normalize=False, borderType=cv2.BORDER_CONSTANT)
+    return cv2.bitwise_and(mask, cv2.compare(count, min_neighbours + 1, cv2.CMP_GE))
+
+
+def _components(mask: np.ndarray):
+    """8-connected components of a 0/1 uint8 mask with their stats and centroids.
+
+    16-bit labels: OpenCV computes the stats of 32-bit labels three times slower, and an image
+    has far fewer than 65536 components.
+    """
+    return cv2.connectedComponentsWithStats(mask, connectivity=8, ltype=cv2.CV_16U)
 
 
 def _window(frame: PreparedFrame, u: float, v: float, radius_px: float):
@@ -184,7 +199,11 @@ def _window(frame: PreparedFrame, u: float, v: float, radius_px: float):
 
 def _shape(mask: np.ndarray) -> tuple[float, float]:
     """Equivalent-rectangle (width, length) in pixels from the mask's second moments."""
-    m = cv2.moments(mask, binaryImage=True)
+    return _shape_of_moments(cv2.moments(mask, binaryImage=True))
+
+
+def _shape_of_moments(m: dict) -> tuple[float, float]:
+    """_shape from a mask's moments (cv2.moments)."""
     if m['m00'] <= 0:
         return 0.0, 0.0
     mu20, mu02, mu11 = m['mu20'] / m['m00'], m['mu02'] / m['m00'], m['mu11'] / m['m00']
@@ -209,7 +228,7 @@ def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
     if u1 - u0 < 3 or v1 - v0 < 3:
         return None
     window = frame.solid_dark[v0:v1, u0:u1]
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(window, connectivity=8)
+    count, labels, stats, centroids = _components(window)
     if count <= 1:
         return None
     su, sv = int(seed_uv[0]) - u0, int(seed_uv[1]) - v0
@@ -241,38 +260,34 @@ def grow_region(frame: PreparedFrame, seed_uv: tuple, radius_px: float,
     return _region_from_label(labels, stats, centroids, best, u0, v0, config)
 
 
-def _region_from_label(labels, stats, centroids, label, u0, v0, config) -> Region | None:
+def _region_from_label(labels, stats, centroids, label: int, u0: int, v0: int,
+                       config: RegionConfig) -> Region | None:
+    """The region of one component (labels of the window at (u0, v0)), cut to its bounding box
+    plus a margin for the dilated hull; None when it is not robot-like."""
     area = int(stats[label, cv2.CC_STAT_AREA])
     if not (config.min_region_area_px <= area
             <= config.max_region_area_px * config.max_merged_robots):
         return None
-    mask = (labels == label).astype(np.uint8)
-    width, length = _shape(mask)
-    if width < config.min_region_width_px:
+    height, width = labels.shape
+    x, y = int(stats[label, cv2.CC_STAT_LEFT]), int(stats[label, cv2.CC_STAT_TOP])
+    x0, y0 = max(0, x - _REGION_MARGIN_PX), max(0, y - _REGION_MARGIN_PX)
+    x1 = min(width, x + int(stats[label, cv2.CC_STAT_WIDTH]) + _REGION_MARGIN_PX)
+    y1 = min(height, y + int(stats[label, cv2.CC_STAT_HEIGHT]) + _REGION_MARGIN_PX)
+    mask = (labels[y0:y1, x0:x1] == label).view(np.uint8)
+    width_px, length_px = _shape(mask)
+    if width_px < config.min_region_width_px:
         return None
     cu, cv_ = centroids[label]
-    return Region(u0, v0, mask, area, (u0 + cu + 0.5, v0 + cv_ + 0.5), width, length)
+    return Region(u0 + x0, v0 + y0, mask, area, (u0 + cu + 0.5, v0 + cv_ + 0.5), width_px,
+                  length_px, (u0, v0, u0 + width, v0 + height))
 
 
 def find_regions(frame: PreparedFrame, config: RegionConfig) -> list[Region]:
     """Global search: every robot-like solid dark region of the whole image."""
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(
-        frame.solid_dark, connectivity=8)
+    count, labels, stats, centroids = _components(frame.solid_dark)
     regions = []
     for label in range(1, count):
-        if stats[label, cv2.CC_STAT_AREA] < config.min_region_area_px:
-            continue
-        x, y, w, h = (int(stats[label, k]) for k in (cv2.CC_STAT_LEFT, cv2.CC_STAT_TOP,
-                                                      cv2.CC_STAT_WIDTH, cv2.CC_STAT_HEIGHT))
-        # re-label inside a padded bounding box so the region carries its own small window
-        u0, v0 = max(0, x - 3), max(0, y - 3)
-        u1 = min(labels.shape[1], x + w + 3)
-        v1 = min(labels.shape[0], y + h + 3)
-        sub = labels[v0:v1, u0:u1]
-        sub_stats = np.array([[0, 0, 0, 0, 0], stats[label]])
-        sub_labels = np.where(sub == label, 1, 0)
-        sub_centroids = np.array([[0.0, 0.0], centroids[label] - (u0, v0)])
-        region = _region_from_label(sub_labels, sub_stats, sub_centroids, 1, u0, v0, config)
+        region = _region_from_label(labels, stats, centroids, label, 0, 0, config)
         if region is not None:
             regions.append(region)
     return regions
@@ -293,33 +308,43 @@ def _unmixing_matrix(target_rgb: tuple, base_rgb: tuple, other_rgb: tuple) -> np
     return matrix
 
 
-def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray, u_rough: float, v_rough: float,
-                       radius_px: float, coverage_row: np.ndarray, base_rgb,
+def _disc_bounds(shape: tuple, u: float, v: float, radius_px: float) -> tuple:
+    """(u0, v0, u1, v1) of the pixels a disc of radius_px around (u, v) can touch, in shape."""
+    h, w = shape[:2]
+    reach = int(math.ceil(radius_px)) + 2
+    return (max(0, int(u) - reach), max(0, int(v) - reach),
+            min(w, int(u) + reach + 1), min(h, int(v) + reach + 1))
+
+
+def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: float,
+                       v_rough: float, radius_px: float, coverage_row: np.ndarray, base_rgb,
                        iterations: int = 2) -> tuple | None:
     """Coverage-weighted centroid (window coordinates) of a disc-like blob near (u, v).
 
-    Only a small sub-window around (u, v) is touched. coverage_row (3,) maps p - base to the
-    blob's coverage of the pixel (first row of the unmixing matrix).
+    Only the pixels a disc of radius_px around (u, v) can reach are touched (_disc_bounds);
+    allowed (bool, the shape of rgb's first two axes; None: all) masks out pixels of other
+    things. coverage_row (3,) maps p - base to the blob's coverage of the pixel (first row of
+    the unmixing matrix).
     """
-    h, w = allowed.shape
-    reach = int(math.ceil(radius_px)) + 2
-    su0, sv0 = max(0, int(u_rough) - reach), max(0, int(v_rough) - reach)
-    su1, sv1 = min(w, int(u_rough) + reach + 1), min(h, int(v_rough) + reach + 1)
+    su0, sv0, su1, sv1 = _disc_bounds(rgb.shape, u_rough, v_rough, radius_px)
     if su1 <= su0 or sv1 <= sv0:
         return None
     patch = rgb[sv0:sv1, su0:su1] - np.asarray(base_rgb, dtype=np.float32)
-    coverage = np.clip(patch @ coverage_row, 0.0, 1.0) * allowed[sv0:sv1, su0:su1]
-    centres_u = np.arange(su0, su1, dtype=np.float32)[None, :] + 0.5
-    centres_v = np.arange(sv0, sv1, dtype=np.float32)[:, None] + 0.5
+    coverage = np.minimum(np.maximum(patch @ coverage_row, 0.0), 1.0)
+    if allowed is not None:
+        coverage *= allowed[sv0:sv1, su0:su1]
+    centres_u = np.arange(su0, su1, dtype=np.float32) + 0.5
+    centres_v = np.arange(sv0, sv1, dtype=np.float32) + 0.5
     u, v, weight = u_rough, v_rough, 0.0
+    radius_sq = radius_px ** 2
     for _ in range(iterations):
-        near = (centres_u - u) ** 2 + (centres_v - v) ** 2 <= radius_px ** 2
+        near = (centres_u[None, :] - u) ** 2 + (centres_v[:, None] - v) ** 2 <= radius_sq
         weights = coverage * near
         weight = float(weights.sum())
         if weight <= 0.0:
             return None
-        u = float((weights * centres_u).sum()) / weight
-        v = float((weights * centres_v).sum()) / weight
+        u = float(weights.sum(axis=0) @ centres_u) / weight
+        v = float(weights.sum(axis=1) @ centres_v) / weight
     return u, v, weight
 
 
@@ -347,51 +372,57 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     keep = np.minimum(d_front, d_back) < d_table
     marker_mask = np.zeros((h, w), dtype=np.uint8)
     marker_mask[rows_b[keep], cols_b[keep]] = 1
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(marker_mask,
-                                                                       connectivity=8)
+    count, labels, stats, centroids = _components(marker_mask)
     radius_px = appearance.MARKER_RADIUS_M / camera.metres_per_pixel
     image_h, image_w = frame.solid_dark.shape
 
+    wu0, wv0, wu1, wv1 = region.window
+
     def clipped(label: int) -> bool:
         # a blob on the window's edge (where that edge is not the image's) is not seen whole
-        x, y = stats[label, cv2.CC_STAT_LEFT], stats[label, cv2.CC_STAT_TOP]
+        x, y = u0 + stats[label, cv2.CC_STAT_LEFT], v0 + stats[label, cv2.CC_STAT_TOP]
         x1, y1 = x + stats[label, cv2.CC_STAT_WIDTH], y + stats[label, cv2.CC_STAT_HEIGHT]
-        return ((x == 0 and u0 > 0) or (y == 0 and v0 > 0)
-                or (x1 == w and u0 + w < image_w) or (y1 == h and v0 + h < image_h))
+        return ((x == wu0 and wu0 > 0) or (y == wv0 and wv0 > 0)
+                or (x1 == wu1 and wu1 < image_w) or (y1 == wv1 and wv1 < image_h))
 
     blobs = [label for label in range(1, count)
              if config.marker_min_area_px <= stats[label, cv2.CC_STAT_AREA]
              <= config.marker_max_area_px and not clipped(label)]
-    rows, cols = np.ogrid[0:h, 0:w]
     markers = []
+    centres = {label: (centroids[label][0] + 0.5, centroids[label][1] + 0.5) for label in blobs}
     for label in blobs:
         area = int(stats[label, cv2.CC_STAT_AREA])
-        blob = labels == label
-        mean_rgb = rgb[blob].mean(axis=0)
+        mean_rgb = rgb[labels == label].mean(axis=0)
         to_front = float(np.linalg.norm(mean_rgb - front))
         to_back = float(np.linalg.norm(mean_rgb - back))
         kind, distance = ('front', to_front) if to_front <= to_back else ('back', to_back)
         if distance > config.marker_max_distance_rgb:
             continue
-        cu, cv_ = centroids[label][0] + 0.5, centroids[label][1] + 0.5
+        cu, cv_ = centres[label]
         if config.subpixel:
             prototype = config.front_prototype_rgb if kind == 'front' else config.back_prototype_rgb
             unmix = _unmixing_matrix(tuple(prototype), tuple(config.cover_rgb),
                                      tuple(config.field_rgb))
-            # exclude the other markers' pixels, and every pixel nearer to another marker than
-            # to this one, so a touching neighbour cannot pull the centroid
-            allowed = (hull_mask > 0) & ((labels == 0) | blob)
+            # only the pixels the centroid's disc can reach: exclude the other markers' pixels,
+            # and every pixel nearer to another marker than to this one, so a touching
+            # neighbour cannot pull the centroid
+            su0, sv0, su1, sv1 = _disc_bounds((h, w), cu, cv_, radius_px + 1.5)
+            sub_labels = labels[sv0:sv1, su0:su1]
+            allowed = (hull_mask[sv0:sv1, su0:su1] > 0) & ((sub_labels == 0)
+                                                           | (sub_labels == label))
+            cols = np.arange(su0, su1, dtype=np.float64)[None, :] + 0.5
+            rows = np.arange(sv0, sv1, dtype=np.float64)[:, None] + 0.5
             own = None
             for other in blobs:
-                ou, ov = centroids[other] + 0.5
+                ou, ov = centres[other]
                 if other != label and (ou - cu) ** 2 + (ov - cv_) ** 2 < (4 * radius_px) ** 2:
                     if own is None:
-                        own = (cols + 0.5 - cu) ** 2 + (rows + 0.5 - cv_) ** 2
-                    allowed &= own <= (cols + 0.5 - ou) ** 2 + (rows + 0.5 - ov) ** 2
-            refined = _subpixel_centroid(rgb, allowed, cu, cv_, radius_px + 1.5, unmix[0],
-                                         config.cover_rgb)
+                        own = (cols - cu) ** 2 + (rows - cv_) ** 2
+                    allowed &= own <= (cols - ou) ** 2 + (rows - ov) ** 2
+            refined = _subpixel_centroid(rgb[sv0:sv1, su0:su1], allowed, cu - su0, cv_ - sv0,
+                                         radius_px + 1.5, unmix[0], config.cover_rgb)
             if refined is not None:
-                cu, cv_ = refined[0], refined[1]
+                cu, cv_ = su0 + refined[0], sv0 + refined[1]
         markers.append(Marker(kind, u0 + cu, v0 + cv_, area, tuple(float(c) for c in mean_rgb),
                               distance))
     return markers
@@ -438,12 +469,13 @@ def detect_ours_in_region(frame: PreparedFrame, region: Region, config: RegionCo
 def find_opponents(frame: PreparedFrame, config: RegionConfig,
                    camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
     """Opponents: solid blue-dominant blobs, positioned by their yellow centre marker."""
-    r, g, b = cv2.split(frame.image)
+    r, g, b = frame.channels
     excess = cv2.subtract(b, cv2.max(r, g))          # saturates at 0 where b <= max(r, g)
-    margin = (config.blue_margin / frame.inv_gain).astype(np.float32)
-    blue = (excess > margin[None, :]).astype(np.uint8)
+    # an integer excess is > m  <=>  > floor(m)
+    margin = np.floor((config.blue_margin / frame.inv_gain).astype(np.float32))
+    blue = np.greater(excess, np.minimum(margin, 255.0).astype(np.uint8)[None, :]).view(np.uint8)
     solid = solid_mask(blue, config.opponent_min_neighbours)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(solid, connectivity=8)
+    count, labels, stats, _ = _components(solid)
     marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel
     unmix = _unmixing_matrix(appearance.THEIR_MARKER_RGB, appearance.THEIR_COVER_RGB,
                              tuple(config.field_rgb))[0]
@@ -460,17 +492,19 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
         hull = cv2.convexHull(cv2.findNonZero(mask))
         hull_mask = np.zeros_like(mask)
         cv2.fillConvexPoly(hull_mask, hull, 1)
-        width_px, _ = _shape(hull_mask)
+        m = cv2.moments(hull_mask, binaryImage=True)
+        width_px, _ = _shape_of_moments(m)
         if width_px < config.min_region_width_px:
             continue
-        m = cv2.moments(hull_mask, binaryImage=True)
         cu, cv_ = m['m10'] / m['m00'] + 0.5, m['m01'] / m['m00'] + 0.5
-        rgb = _normalised_rgb(frame, u0, v0, u1, v1)
-        refined = _subpixel_centroid(rgb, hull_mask > 0, cu, cv_, marker_radius_px + 1.5,
-                                     unmix, appearance.THEIR_COVER_RGB, iterations=3)
+        su0, sv0, su1, sv1 = _disc_bounds(hull_mask.shape, cu, cv_, marker_radius_px + 1.5)
+        rgb = _normalised_rgb(frame, u0 + su0, v0 + sv0, u0 + su1, v0 + sv1)
+        refined = _subpixel_centroid(rgb, hull_mask[sv0:sv1, su0:su1] > 0, cu - su0, cv_ - sv0,
+                                     marker_radius_px + 1.5, unmix, appearance.THEIR_COVER_RGB,
+                                     iterations=3)
         confidence = 0.5
         if refined is not None and refined[2] > 0.5 * math.pi * marker_radius_px ** 2:
-            cu, cv_ = refined[0], refined[1]
+            cu, cv_ = su0 + refined[0], sv0 + refined[1]
             confidence = 0.8
         angle_image = 0.5 * math.atan2(2.0 * m['mu11'], m['mu20'] - m['mu02'])
         heading = math.atan2(-math.sin(angle_image), math.cos(angle_image))
@@ -493,7 +527,7 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None 
     r, g, b = patch[..., 0], patch[..., 1], patch[..., 2]
     bright = r * frame.inv_gain[None, u0:u1] > 0.5 * appearance.BALL_RGB[0]
     orange = ((2 * r > 3 * g) & (2 * b < g) & bright).astype(np.uint8)
-    count, labels, stats, centroids = cv2.connectedComponentsWithStats(orange, connectivity=8)
+    count, labels, stats, centroids = _components(orange)
     best, best_score = 0, None
     for label in range(1, count):
         area = int(stats[label, cv2.CC_STAT_AREA])
