@@ -62,7 +62,8 @@ def test_a_variant_is_a_preset_or_a_yaml_file_of_the_same_shape(tmp_path):
 
 # --- the table ------------------------------------------------------------------------------
 def row(spec, goals_for, goals_against, status='ok', **numbers):
-    base = {'shots': 2, 'kick_error_deg_median': 4.0, 'contacts': 1}
+    base = {'shots': 2, 'kick_error_deg_median': 4.0, 'kick_error_deg_p95': 9.0, 'contacts': 1,
+            'contacts_caused_by_ours': 0, 'own_goals': 0}
     return spec.identity() | {'key': spec.key, 'status': status, 'error': None,
                               'goals_for': goals_for, 'goals_against': goals_against} \
         | base | numbers
@@ -74,9 +75,9 @@ def hand_made():
     specs = tournament.match_specs(settings('improved:chaser', 'paper:chaser', matches=5))
     a = [s for s in specs if s.pairing == 'improved:chaser']
     b = [s for s in specs if s.pairing == 'paper:chaser']
-    rows = [row(a[0], 1, 0), row(a[1], 2, 2), row(a[2], 3, 1), row(a[3], 4, 5, shots=6),
+    rows = [row(a[0], 1, 0), row(a[1], 2, 2), row(a[2], 3, 1), row(a[3], 4, 5, shots=6, own_goals=2),
             a[4].identity() | {'key': a[4].key, 'status': 'error', 'error': 'Boom: x'},
-            row(b[0], 0, 1, kick_error_deg_median=None)]   # b[1:] have no row at all
+            row(b[0], 0, 1, kick_error_deg_median=None, kick_error_deg_p95=None)]   # b[1:]: none
     return specs, rows
 
 
@@ -92,6 +93,7 @@ def test_aggregate_counts_results_and_gives_t_intervals():
     assert improved.goals_for.half_width == pytest.approx(3.182 * math.sqrt(5 / 3) / 2)
     assert improved.goal_difference.mean == pytest.approx((1 + 0 + 2 - 1) / 4)
     assert improved.shots.mean == 3.0 and improved.contacts.mean == 1.0
+    assert improved.own_goals.mean == 0.5 and improved.contacts_caused_by_ours.mean == 0.0
     assert (paper.played, paper.failed, paper.losses) == (1, 4, 1)
     assert paper.goals_against.mean == 1.0 and paper.goals_against.half_width is None
     assert paper.kick_error_deg_median is None
@@ -176,7 +178,10 @@ def test_results_csv_has_the_tables_columns_as_plain_numbers():
         'goal_difference_bootstrap_low', 'goal_difference_bootstrap_high',
         'shots_mean', 'shots_half_width_95',
         'kick_error_deg_median_mean', 'kick_error_deg_median_half_width_95',
-        'contacts_mean', 'contacts_half_width_95', 'failed']
+        'kick_error_deg_p95_mean', 'kick_error_deg_p95_half_width_95',
+        'contacts_mean', 'contacts_half_width_95',
+        'contacts_caused_by_ours_mean', 'contacts_caused_by_ours_half_width_95',
+        'own_goals_mean', 'own_goals_half_width_95', 'failed']
     improved, paper = lines
     assert [improved[k] for k in ('pairing', 'played', 'matches', 'wins', 'draws', 'losses',
                                   'failed')] == ['improved:chaser', '4', '5', '2', '1', '1', '1']
@@ -205,7 +210,7 @@ def test_the_plot_is_written_one_column_pair_per_pairing(tmp_path):
     png = path.read_bytes()
     assert png.startswith(b'\x89PNG\r\n\x1a\n')
     width_px, height_px = struct.unpack('>II', png[16:24])     # the IHDR chunk
-    assert (width_px, height_px) == (630, 400)                 # 1.6 in a pairing + 1.5, 100 dpi
+    assert (width_px, height_px) == (1260, 450)        # 3.2 in a pairing + 3.0, 100 dpi
 
 
 # --- one match ------------------------------------------------------------------------------

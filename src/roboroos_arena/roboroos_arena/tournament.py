@@ -329,6 +329,8 @@ def result_fields(summary: MatchSummary) -> dict:
             'kick_error_deg_median': summary.kick_error_deg_median,
             'kick_error_deg_p95': summary.kick_error_deg_p95,
             'contacts': summary.collisions_with_opponents,
+            'contacts_caused_by_ours': summary.contacts_caused_by_ours,
+            'own_goals': summary.own_goals,
             'frame_age_ms_median': summary.frame_age_ms_median,
             'packet_loss_ratio_mean': sum(losses) / len(losses) if losses else None,
             'ball_path_m': summary.ball_path_m}
@@ -357,14 +359,19 @@ class PairingResult:
     goal_difference: intervals.MeanInterval | None
     shots: intervals.MeanInterval | None
     kick_error_deg_median: intervals.MeanInterval | None
+    kick_error_deg_p95: intervals.MeanInterval | None
     contacts: intervals.MeanInterval | None
+    contacts_caused_by_ours: intervals.MeanInterval | None
+    own_goals: intervals.MeanInterval | None
     goal_difference_bootstrap: intervals.BootstrapInterval | None   # None below two played
 
 
 MEAN_COLUMNS = (('goals_for', 'goals for'), ('goals_against', 'goals against'),
                 ('goal_difference', 'goal difference'), ('shots', 'shots'),
                 ('kick_error_deg_median', 'kick error median (deg)'),
-                ('contacts', 'contacts'))
+                ('kick_error_deg_p95', 'kick error p95 (deg)'),
+                ('contacts', 'contacts'), ('contacts_caused_by_ours', 'contacts caused by ours'),
+                ('own_goals', 'own goals'))
 MEAN_NAMES = tuple(name for name, _ in MEAN_COLUMNS)
 
 
@@ -381,7 +388,7 @@ def aggregate(specs: list[MatchSpec], rows: list[dict], seed: int) -> list[Pairi
         mine = [by_key.get(spec.key) for spec in specs if spec.pairing == pairing]
         played = [row for row in mine if row is not None and row['status'] == OK]
         difference = [r['goals_for'] - r['goals_against'] for r in played]
-        means = {name: intervals.mean_interval([row[name] for row in played])
+        means = {name: intervals.mean_interval([row.get(name) for row in played])
                  for name in MEAN_NAMES if name != 'goal_difference'}
         table.append(PairingResult(
             pairing, len(mine), len(played), len(mine) - len(played),
@@ -506,27 +513,41 @@ def results_csv(table: list[PairingResult]) -> str:
 
 def results_plot(settings: TournamentSettings, table: list[PairingResult], path: Path) -> None:
     """results.png: per pairing, the mean goals for and against with their 95 % t intervals
-    (a mean without an interval is a point without a bar; a pairing that played none, none)."""
+    (left), and the mean goal difference with its t interval and its bootstrap interval (right);
+    a mean without an interval is a point without a bar, a pairing that played none, none."""
     # Imported here only: the workers that import this module to play need no matplotlib. A
     # bare Figure saves through Agg by the file's suffix, without pyplot's global backend.
     from matplotlib.figure import Figure
 
-    figure = Figure(figsize=(max(4.0, 1.6 * len(table) + 1.5), 4.0), layout='constrained')
-    axes = figure.add_subplot()
-    positions = range(len(table))
-    for name, label, offset, colour in (('goals_for', 'goals for (ours)', -0.12, 'tab:blue'),
-                                        ('goals_against', 'goals against', 0.12, 'tab:red')):
-        values = [getattr(line, name) for line in table]
+    figure = Figure(figsize=(max(8.0, 3.2 * len(table) + 3.0), 4.5), layout='constrained')
+    goals, difference = figure.subplots(1, 2)
+    positions = list(range(len(table)))
+    labels = [f'{line.pairing}\n({line.played} played)' for line in table]
+
+    def points(axes, values, offset, colour, label):
         means = [math.nan if v is None else v.mean for v in values]
         errors = [0.0 if v is None or v.half_width is None else v.half_width for v in values]
-        axes.errorbar([p + offset for p in positions], means, yerr=errors, fmt='o',
-                      capsize=4, color=colour, label=label)
-    axes.set_xticks(list(positions), [f'{line.pairing}\n({line.played} played)'
-                                      for line in table])
-    axes.set_xlim(-0.5, len(table) - 0.5)
-    axes.set_ylabel('goals per match (mean ± 95 % t interval)')
-    axes.set_title(f'{settings.matches} matches per pairing, {settings.halves} x '
-                   f'{settings.half_length_s:g} s, vision {settings.vision}, seed {settings.seed}')
-    axes.grid(axis='y', alpha=0.3)
-    axes.legend()
+        axes.errorbar([p + offset for p in positions], means, yerr=errors, fmt='o', capsize=4,
+                      color=colour, label=label)
+
+    points(goals, [line.goals_for for line in table], -0.12, 'tab:blue', 'goals for (ours)')
+    points(goals, [line.goals_against for line in table], 0.12, 'tab:red', 'goals against')
+    goals.set_ylabel('goals per match (mean ± 95 % t interval)')
+    points(difference, [line.goal_difference for line in table], -0.1, 'tab:purple',
+           'mean ± 95 % t interval')
+    for position, line in enumerate(table):
+        interval = line.goal_difference_bootstrap
+        if interval is not None:
+            difference.vlines(position + 0.1, interval.low, interval.high, colors='tab:green',
+                              linewidth=4, label='95 % bootstrap' if position == 0 else None)
+    difference.axhline(0.0, color='grey', linewidth=0.8)
+    difference.set_ylabel('goal difference per match (ours - theirs)')
+    for axes in (goals, difference):
+        axes.set_xticks(positions, labels)
+        axes.set_xlim(-0.5, len(table) - 0.5)
+        axes.grid(axis='y', alpha=0.3)
+        axes.legend()
+    figure.suptitle(f'{settings.matches} matches per pairing, {settings.halves} x '
+                    f'{settings.half_length_s:g} s, vision {settings.vision}, '
+                    f'seed {settings.seed}')
     figure.savefig(path, dpi=100)
