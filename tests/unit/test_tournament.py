@@ -75,7 +75,8 @@ def hand_made():
     specs = tournament.match_specs(settings('improved:chaser', 'paper:chaser', matches=5))
     a = [s for s in specs if s.pairing == 'improved:chaser']
     b = [s for s in specs if s.pairing == 'paper:chaser']
-    rows = [row(a[0], 1, 0), row(a[1], 2, 2), row(a[2], 3, 1), row(a[3], 4, 5, shots=6, own_goals=2),
+    rows = [row(a[0], 1, 0), row(a[1], 2, 2), row(a[2], 3, 1),
+            row(a[3], 4, 5, shots=6, own_goals=2),
             a[4].identity() | {'key': a[4].key, 'status': 'error', 'error': 'Boom: x'},
             row(b[0], 0, 1, kick_error_deg_median=None, kick_error_deg_p95=None)]   # b[1:]: none
     return specs, rows
