@@ -20,6 +20,7 @@ import math
 import sys
 from pathlib import Path
 
+from roboroos_bringup.flag_types import at_least
 from roboroos_bringup.variants import VARIANTS
 from roboroos_eval import plots, tables
 from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
@@ -41,16 +42,24 @@ def summarise(label: str, variant: str, results) -> list:
             tables.quantile([r.time_s for r in results if r.kicked], 50)]
 
 
-def main() -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The study's flags, each with its unit, range and default in the help."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--trials', type=int, default=5,
-                        help='kicks per start (ball motion x start pose, six starts)')
-    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--trials', type=at_least(int, 1), default=5,
+                        help='kicks per start (count, >= 1; ball motion x start pose, six '
+                             'starts); default %(default)s')
+    parser.add_argument('--seed', type=at_least(int, 0), default=1,
+                        help='seed of the scenarios (integer >= 0, no unit); default %(default)s')
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
-                        choices=list(VARIANTS))
+                        choices=list(VARIANTS), help='robot variants to compare; default all')
     add_engine_argument(parser)
-    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_kicking')
-    args = parser.parse_args()
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_kicking',
+                        help='output folder; default out/eval_kicking')
+    return parser
+
+
+def main() -> int:
+    args = build_parser().parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     trials = kicking_suite(args.seed, args.trials)
     by_motion, by_case, per_run, panels = [], [], [], []

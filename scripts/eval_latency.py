@@ -19,6 +19,7 @@ import statistics
 import sys
 from pathlib import Path
 
+from roboroos_bringup.flag_types import at_least, within
 from roboroos_bringup.match_config import default_config_path, load_config
 from roboroos_bringup.variants import VARIANTS
 from roboroos_eval import tables
@@ -59,19 +60,30 @@ def run_setting(engine: type, variant: str, path_integration: bool, delay_s: flo
     return row
 
 
-def main() -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The study's flags, each with its unit, range and default in the help."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--trials', type=int, default=4, help='crossings per setting')
-    parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--delays-ms', type=float, nargs='+', default=[5, 30, 70, 110, 150, 175],
-                        help='RF delays (ms); the match default is 70')
+    parser.add_argument('--trials', type=at_least(int, 1), default=4,
+                        help='crossings per setting (count, >= 1); default %(default)s')
+    parser.add_argument('--seed', type=at_least(int, 0), default=1,
+                        help='seed of the scenarios (integer >= 0, no unit); default %(default)s')
+    parser.add_argument('--delays-ms', type=within(float, 0.0, 1000.0), nargs='+',
+                        default=[5, 30, 70, 110, 150, 175],
+                        help='mean RF delays to try (ms, 0..1000; the match default is 70); '
+                             'default %(default)s')
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
-                        choices=list(VARIANTS))
+                        choices=list(VARIANTS), help='robot variants to compare; default all')
     parser.add_argument('--path-integration', nargs='+', default=['off', 'on'],
-                        choices=['off', 'on'])
+                        choices=['off', 'on'], help='path integration settings to try; '
+                                                    'default both')
     add_engine_argument(parser)
-    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_latency')
-    args = parser.parse_args()
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_latency',
+                        help='output folder; default out/eval_latency')
+    return parser
+
+
+def main() -> int:
+    args = build_parser().parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     trials = latency_suite(args.seed, args.trials)
     rows = []

@@ -18,6 +18,7 @@ import json
 import sys
 from pathlib import Path
 
+from roboroos_bringup.flag_types import at_least
 from roboroos_bringup.variants import VARIANTS
 from roboroos_common.field import Cell
 from roboroos_common.vocabulary import Team
@@ -67,17 +68,26 @@ def summary_row(variant: str, suite: str, results) -> list:
             sum(r.twitches for r in results) / max(len(results), 1)]
 
 
-def main() -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The study's flags, each with its unit, range and default in the help."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--trials', type=int, default=10, help='crossings per suite')
-    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--trials', type=at_least(int, 1), default=10,
+                        help='crossings per suite (count, >= 1); default %(default)s')
+    parser.add_argument('--seed', type=at_least(int, 0), default=1,
+                        help='seed of the scenarios (integer >= 0, no unit); default %(default)s')
     parser.add_argument('--suites', nargs='+', default=['static', 'moving'],
-                        choices=['static', 'moving'])
+                        choices=['static', 'moving'],
+                        help='standing or moving obstacles; default both')
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
-                        choices=list(VARIANTS))
+                        choices=list(VARIANTS), help='robot variants to compare; default all')
     add_engine_argument(parser)
-    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation')
-    args = parser.parse_args()
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation',
+                        help='output folder; default out/eval_navigation')
+    return parser
+
+
+def main() -> int:
+    args = build_parser().parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     rows, per_run, figure = [], [], {}
     try:

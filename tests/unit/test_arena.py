@@ -15,6 +15,7 @@ from roboroos_arena import cli
 from roboroos_arena.config import ArenaSettings, arena_config
 from roboroos_arena.engine import Arena
 from roboroos_arena.vision_model import PROFILE_NOISE, VisionModel
+from roboroos_bringup import video
 from roboroos_bringup.match_config import (
     MatchConfig,
     MatchConfigError,
@@ -22,7 +23,6 @@ from roboroos_bringup.match_config import (
     load_config,
     with_overrides,
 )
-from roboroos_bringup import video
 from roboroos_bringup.monitor import recorded_topics
 from roboroos_bringup.recorder import message_type_name
 from roboroos_common.vocabulary import RobotPose, Stage, Team

@@ -24,7 +24,9 @@ from roboroos_bringup.match_config import (
     MatchConfigError,
     add_flag,
     default_config_path,
+    flag_defaults,
     load_config,
+    name_the_flags,
     with_overrides,
 )
 from roboroos_bringup.report import write_report
@@ -37,24 +39,32 @@ from .recording import ArenaRecording
 
 LOG = logging.getLogger('roboroos.arena')
 PROGRESS_PERIOD_S = 5.0
+ARENA_NAMES = tuple(f.name for f in ARENA_FLAGS)
 
 
-def parse_args(argv):
+def build_parser() -> argparse.ArgumentParser:
+    """scripts/arena.py's flags: scripts/match.py's settings and the arena's own, each with its
+    unit and default in the help."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--config', type=Path, default=default_config_path(),
-                        help='match config file (default: the match.yaml of make match)')
-    parser.add_argument('--out', type=Path, help='output folder (default out/arena_<time>)')
+                        help='match config file (YAML); default the match.yaml of make match')
+    parser.add_argument('--out', type=Path, help='output folder; default out/arena_<time>')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
     settings = parser.add_argument_group(
         'match settings', 'each overrides the config file; unset, the file (or the node '
-        'default) holds')
+        "default) holds: the defaults shown are the default config's")
+    defaults = flag_defaults(load_config(default_config_path()))
     for flag in FLAGS:
-        add_flag(settings, flag.name, flag.kind, flag.help)
+        add_flag(settings, flag.name, flag.kind, flag.help, defaults.get(flag.name))
     arena = parser.add_argument_group('arena settings', 'the latencies the graph incurs for '
                                       'real, and the vision mode (docs/arena.md)')
     for f in ARENA_FLAGS:
-        add_flag(arena, f.name, type(f.default), f"{f.metadata['help']} (default {f.default})")
-    return parser.parse_args(argv)
+        add_flag(arena, f.name, type(f.default), f.metadata['help'], f.default)
+    return parser
+
+
+def parse_args(argv):
+    return build_parser().parse_args(argv)
 
 
 def build_config(args):
@@ -110,7 +120,7 @@ def main(argv=None) -> int:
     try:
         config = build_config(args)
     except MatchConfigError as error:
-        print(f'arena: {error}', file=sys.stderr)
+        print(f'arena: {name_the_flags(str(error), ARENA_NAMES)}', file=sys.stderr)
         return 2
     out_dir = args.out or Path('out') / time.strftime('arena_%Y%m%d_%H%M%S')
     logging.basicConfig(level=logging.INFO, format='%(asctime)s %(message)s', datefmt='%H:%M:%S',

@@ -41,8 +41,8 @@ class ArenaSettings:
     vision: str = setting('render', "'render': the camera renderer and the tracker; 'model': "
                                      'ground truth with the tracker\'s measured noise '
                                      '(vision_model.py)')
-    time_limit_s: float = setting(0.0, 'stop after this much simulated time (0: at full time, '
-                                        'or 3x the playing time)')
+    time_limit_s: float = setting(0.0, 'stop after this much simulated time (s; 0: at full '
+                                        'time, or 3x the playing time)')
 
     def validate(self) -> list[str]:
         errors = []

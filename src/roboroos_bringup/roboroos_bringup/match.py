@@ -23,13 +23,16 @@ import sys
 import time
 from pathlib import Path
 
+from roboroos_bringup.flag_types import at_least, within
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
     add_flag,
     build_node_specs,
     default_config_path,
+    flag_defaults,
     load_config,
+    name_the_flags,
     validate_nodes,
     with_overrides,
 )
@@ -47,20 +50,32 @@ MIN_SCHEMA_RATE_HZ = 950.0
 MIN_VISION_RATE_HZ = 22.0
 MIN_REAL_TIME_FACTOR = 0.99
 STATUS_SILENCE_S = 1.0
+MAX_DOMAIN_ID = 101    # Fast DDS's port arithmetic on Linux allows 0..101 (ROS 2 docs)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """scripts/match.py's flags, each with its unit, range and default in the help."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--config', type=Path, default=default_config_path(),
+                        help='match config file (YAML); default the match.yaml of make match')
+    parser.add_argument('--out', type=Path, help='output folder; default out/match_<time>')
+    parser.add_argument('--domain-id', type=within(int, 0, MAX_DOMAIN_ID),
+                        help=f'ROS domain of the match (no unit, 0..{MAX_DOMAIN_ID}); default '
+                             '1 + the process id modulo 100')
+    parser.add_argument('--wall-limit-s', type=at_least(float, 1.0),
+                        help='stop after this long whatever the referee says (s, >= 1); '
+                             'default 3x the playing time + 120 s')
+    settings = parser.add_argument_group(
+        'settings', 'each overrides the config file; unset, the file (or the node default) '
+        "holds: the defaults shown are the default config's")
+    defaults = flag_defaults(load_config(default_config_path()))
+    for flag in FLAGS:
+        add_flag(settings, flag.name, flag.kind, flag.help, defaults.get(flag.name))
+    return parser
 
 
 def parse_args(argv):
-    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--config', type=Path, default=default_config_path())
-    parser.add_argument('--out', type=Path, help='output folder (default out/match_<time>)')
-    parser.add_argument('--domain-id', type=int, help='ROS domain (default: from the pid)')
-    parser.add_argument('--wall-limit-s', type=float,
-                        help='stop after this long whatever the referee says')
-    settings = parser.add_argument_group(
-        'settings', 'each overrides the config file; unset, the file (or the node default) holds')
-    for flag in FLAGS:
-        add_flag(settings, flag.name, flag.kind, flag.help)
-    return parser.parse_args(argv)
+    return build_parser().parse_args(argv)
 
 
 class StopSignals:
@@ -123,7 +138,7 @@ def main(argv=None) -> int:
                                  for flag in FLAGS})
         specs = validate_nodes(build_node_specs(config, run_id='m'))
     except MatchConfigError as error:
-        print(f'match: {error}', file=sys.stderr)
+        print(f'match: {name_the_flags(str(error))}', file=sys.stderr)
         return 2
     domain_id = args.domain_id if args.domain_id is not None else 1 + os.getpid() % 100
     out_dir = args.out or Path('out') / time.strftime('match_%Y%m%d_%H%M%S')

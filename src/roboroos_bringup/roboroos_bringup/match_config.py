@@ -12,6 +12,7 @@ import argparse
 import dataclasses
 import importlib
 import math
+import re
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -33,26 +34,82 @@ def setting(default, help_text: str):
     return field(default=default, metadata={'help': help_text})
 
 
-def add_flag(group, name: str, kind: type, help_text: str) -> None:
-    """--<name> on an argparse group, unset (None) by default: --x/--no-x for a bool."""
-    option = '--' + name.replace('_', '-')
+def flag_option(name: str) -> str:
+    """'--half-length-s' of 'half_length_s'."""
+    return '--' + name.replace('_', '-')
+
+
+def add_flag(group, name: str, kind: type, help_text: str, default=None) -> None:
+    """--<name> on an argparse group, unset (None) by default: --x/--no-x for a bool.
+
+    default: the value that holds when the flag is not given, shown in the help.
+    """
+    text = help_text.replace('%', '%%') + ('' if default is None else f'; default {default}')
     if kind is bool:
-        group.add_argument(option, dest=name, action=argparse.BooleanOptionalAction,
-                           default=None, help=help_text)
+        group.add_argument(flag_option(name), dest=name, action=argparse.BooleanOptionalAction,
+                           default=None, help=text)
     else:
-        group.add_argument(option, dest=name, type=kind, default=None, help=help_text)
+        group.add_argument(flag_option(name), dest=name, type=kind, default=None, help=text)
+
+
+def flag_defaults(config: 'MatchConfig') -> dict:
+    """FLAGS name -> the value a match of config has when the flag is not given."""
+    return {flag.name: (getattr(config.settings, flag.name) if flag.node is None
+                        else config.param(flag.node, flag.param))
+            for flag in FLAGS if flag.node is None or flag.node in config.nodes}
+
+
+def name_the_flags(message: str, arena_names: tuple[str, ...] = ()) -> str:
+    """A MatchConfigError's message with each error led by the flag that sets its field, and the
+    robots' identical errors given once ('robot_0..4: ...').
+
+    The errors are '; '-joined, each 'node_key: field ...' (validate_nodes), 'field ...'
+    (MatchSettings.validate), 'match setting field: ...' (with_overrides) or 'arena: field ...'
+    (the arena's own settings, arena_names).
+    """
+    errors = message.split('; ')
+    robot_keys = {}                      # error text -> the robots that have it
+    for error in errors:
+        key, _, text = error.partition(': ')
+        if re.fullmatch(r'robot_\d+', key):
+            robot_keys.setdefault(text, []).append(key)
+    lines = []
+    for error in errors:
+        key, _, text = error.partition(': ')
+        keys = robot_keys.get(text, [])
+        if key in keys[1:]:
+            continue
+        if len(keys) > 1:
+            error = f'{keys[0]}..{keys[-1].removeprefix("robot_")}: {text}'
+        option = _option_of(error, arena_names)
+        lines.append(error if option is None else f'{option}: {error}')
+    return '; '.join(lines)
+
+
+def _option_of(error: str, arena_names: tuple[str, ...]) -> str | None:
+    """The flag whose field one error is about, or None."""
+    match = re.match(r'(match setting )?(?:([\w.]+): )?(\w+)', error)
+    setting, key, field_name = match.groups()
+    node = 'robot' if key and key.startswith('robot_') else key
+    if setting:
+        return flag_option(key or field_name) if (key or field_name) in FLAGS_BY_NAME else None
+    if key == 'arena':
+        return flag_option(field_name) if field_name in arena_names else None
+    flag = next((f for f in FLAGS if (f.node, f.param or f.name) == (node, field_name)), None)
+    return None if flag is None else flag_option(flag.name)
 
 
 @dataclass(frozen=True)
 class MatchSettings:
     """Settings of the run itself, not of any node."""
 
-    seed: int = setting(1, 'given to every node that has a seed parameter (>= 0)')
+    seed: int = setting(1, 'given to every node that has a seed parameter (integer >= 0, no '
+                           'unit)')
     startup_timeout_s: float = setting(60.0, 'the graph must be up by then, or the match exits '
-                                              '2 (s)')
+                                              '2 (s, > 0)')
     record_images: bool = setting(False, 'camera images in the MCAP file (6 MB/s)')
     video_rate_hz: float = setting(25.0, 'camera frames a second in camera.mp4, at most the '
-                                          "camera's 25 (Hz)")
+                                          "camera's 25 (Hz, > 0)")
 
     def validate(self) -> list[str]:
         errors = []
@@ -78,18 +135,18 @@ class Flag:
 
 FLAGS = tuple(Flag(f.name, None, None, type(f.default), f.metadata['help'])
               for f in dataclasses.fields(MatchSettings)) + (
-    Flag('half_length_s', 'referee', 'half_length_s', float, 'playing time per half (s)'),
-    Flag('halves', 'referee', 'halves', int, 'number of halves'),
+    Flag('half_length_s', 'referee', 'half_length_s', float, 'playing time per half (s, > 0)'),
+    Flag('halves', 'referee', 'halves', int, 'number of halves (count, >= 1)'),
     Flag('opponents', 'opponents', 'strategy', str, "their strategy: 'static', 'wander' or "
          "'chaser'"),
     Flag('rf_delay_mean_s', 'rf', 'delay_mean_s', float,
-         'mean RF delay, command list in to packet out (s)'),
+         'mean RF delay, command list in to packet out (s, >= 0)'),
     Flag('rf_delay_jitter_s', 'rf', 'delay_jitter_s', float,
-         'standard deviation of the RF delay (s)'),
+         'standard deviation of the RF delay (s, >= 0)'),
     Flag('rf_broadcast_loss_ratio', 'rf', 'broadcast_loss_ratio', float,
-         'share of packets no robot receives'),
+         'share of packets no robot receives (ratio, 0..1)'),
     Flag('rf_receiver_loss_ratio', 'rf', 'receiver_loss_ratio', float,
-         'share of packets each robot misses on its own'),
+         'share of packets each robot misses on its own (ratio, 0..1)'),
     Flag('lighting', 'camera', 'lighting_profile', str,
          "camera lighting: 'nominal', 'low', 'bright', 'gradient' or 'flicker'"),
     Flag('path_integration', 'robot', 'path_integration', bool,
@@ -97,8 +154,8 @@ FLAGS = tuple(Flag(f.name, None, None, type(f.default), f.metadata['help'])
     Flag('motion_mode', 'robot', 'motion_mode', str,
          "robots: 'paper' (Traverse/Align) or 'curve' (docs/robot.md)"),
     Flag('look_ahead_cells', 'robot', 'look_ahead_cells', int,
-         "robots steer at the farthest clear of this many descent cells (0: the paper's next "
-         "cell)"),
+         "robots steer at the farthest clear of this many descent cells (cells, 0..10; 0: the "
+         "paper's next cell)"),
     Flag('frame_age_mode', 'robot', 'frame_age_mode', str,
          "robots: 'packet' (the packet's frame age, paper) or 'estimated' on board"),
 )
