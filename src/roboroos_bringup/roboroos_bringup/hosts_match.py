@@ -257,7 +257,7 @@ def run(args: argparse.Namespace, match_args: list[str]) -> int:
     config = work / 'match_topic.yaml'
     robot_count = topic_config(Path(_option(match_args, '--config') or default_config_path()),
                                config)
-    match_args = [a for a in _strip_option(match_args, '--config')] + ['--config', str(config)]
+    match_args = _strip_option(match_args, '--config') + ['--config', str(config)]
     hosts = HostSet(robot_count)
     stop = {'signum': None}
 
@@ -302,15 +302,17 @@ def _play(args, match_args: list[str], hosts: HostSet, work: Path, out: Path, st
     server = None
     if args.discovery == 'server':
         fastdds = str(Path(sys.executable).parent / 'fastdds')
-        server_log = (out / 'discovery_server.log').open('w')
-        server = subprocess.Popen(hosts.exec_argv('pc', discovery_server_argv(fastdds), {}),
-                                  stdout=server_log, stderr=subprocess.STDOUT,
-                                  start_new_session=True)
+        with (out / 'discovery_server.log').open('w') as server_log:
+            server = subprocess.Popen(hosts.exec_argv('pc', discovery_server_argv(fastdds), {}),
+                                      stdout=server_log, stderr=subprocess.STDOUT,
+                                      start_new_session=True)
     argv = hosts.exec_argv('pc', [sys.executable, str(REPO / 'scripts' / 'match.py'),
                                   *match_args], env)
     LOG.info('hosts %s: PC %s, robots %s; discovery %s; caps (kbit/s) %s; cuts %s', hosts.tag,
              hosts.pc.address, ', '.join(h.address for h in hosts.robots.values()),
-             args.discovery, hosts.caps_kbitps or 'none', args.cut or 'none')
+             args.discovery, caps or 'none', args.cut or 'none')
+    if stop['signum'] is not None:        # Ctrl-C while the hosts were being made
+        return 128 + stop['signum']
     started_s = time.time()
     match = subprocess.Popen(argv, start_new_session=True)
     links, log = LinkLog(hosts), _MatchLog(out / 'match.log')
