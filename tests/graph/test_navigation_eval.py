@@ -1,11 +1,13 @@
 """The evaluation graph (sim, camera, vision, RF, robot node) on one seeded crossing: the Curve
 schema with look-ahead reaches the goal without touching anyone, faster than the paper's
-Traverse/Align robot on the same crossing (docs/results.md, navigation)."""
+Traverse/Align robot on the same crossing (docs/results.md, navigation); and the arena plays the
+same crossing as the graph does (the fidelity check of docs/results.md, "Arena", in make test)."""
 import time
 
 import pytest
 
 from roboroos_bringup.variants import VARIANTS
+from roboroos_eval.arena_graph import EvalArena
 from roboroos_eval.engines import GraphOptions
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.graph import EvalGraph
@@ -22,6 +24,10 @@ pytestmark = pytest.mark.graph
 # that never touches anyone at 25 Hz brushed a parked robot. Such an attempt is made again.
 MIN_VISION_RATE_HZ = 20.0
 ATTEMPTS = 3
+# The arena against the graph on this crossing: the time to the goal and the aligns. Measured
+# (2026-12-15): arena improved 2.90-3.00 s, paper 4.58-4.92 s over seeds 1-3; graph improved
+# 2.4-2.8 s, paper 4.1-4.5 s.
+FIDELITY_TIME_S = 1.0
 
 
 def cross(variant, tmp_path, allocate_domain_id):
@@ -66,3 +72,11 @@ def test_curve_with_look_ahead_crosses_without_contact_and_beats_the_paper_robot
     # measured on this crossing: improved 2.4-2.8 s, paper 4.1-4.5 s
     assert improved.time_s < paper.time_s - 0.5, (improved, paper)
     assert improved.aligns < paper.aligns
+    for variant, on_graph in (('improved', improved), ('paper', paper)):
+        with EvalArena(GraphOptions(params=VARIANTS[variant]), tmp_path / f'arena_{variant}') \
+                as arena:
+            on_arena, _ = run_navigation(arena, navigation_suite(seed=1, trials=1,
+                                                                 moving=False)[0])
+        assert on_arena.reached, (variant, on_arena)
+        assert abs(on_arena.time_s - on_graph.time_s) <= FIDELITY_TIME_S, \
+            (variant, on_arena, on_graph)
