@@ -37,7 +37,7 @@ import numpy as np
 
 from roboroos_common import field
 from roboroos_common.vocabulary import RobotPose, Team
-from roboroos_sim.camera_render import LIGHTING_PROFILES, render_frame
+from roboroos_sim.camera_render import LIGHTING_PROFILES, Lighting, render_frame
 from roboroos_vision.regions import RegionConfig
 from roboroos_vision.tracker import SUSPECTED_SWAP, SWAP_RECOVERED, Odometry, Tracker, TrackerConfig
 
@@ -51,6 +51,20 @@ TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
 MATCH_RADIUS_M = 0.03
 HALF_L = field.FIELD_LENGTH_M / 2.0 - 0.12
 HALF_W = field.FIELD_WIDTH_M / 2.0 - 0.12
+
+# The renderer's profiles plus three of bad light (issue 20): 'combined' is level, gradient,
+# flicker and noise all at once; 'steep_gradient' a gradient of 1.5 (the left edge at 25 % of
+# the light, the right one at 175 %, where the markers saturate); 'dim_gradient' that gradient
+# in dim light with the combined profile's flicker and noise: its dark edge (13 % of the light)
+# is darker than anything in 'combined' and its bright edge still saturates.
+EVAL_PROFILES: dict[str, Lighting] = {
+    **LIGHTING_PROFILES,
+    'steep_gradient': Lighting(gradient_ratio=1.5),
+    'combined': Lighting(level_ratio=0.45, gradient_ratio=0.4, flicker_ratio=0.15,
+                         noise_std=10.0),
+    'dim_gradient': Lighting(level_ratio=0.6, gradient_ratio=1.5, flicker_ratio=0.15,
+                             noise_std=10.0),
+}
 
 
 class Scene:
@@ -291,6 +305,31 @@ class Scene:
         return [RobotPose(team, i, p[0], p[1], p[2]) for (team, i), p in self.poses.items()]
 
 
+class _IdentityScore:
+    """Identity swaps of one team: a robot's track id against the one it was first given."""
+
+    def __init__(self):
+        self.first_id: dict = {}
+        self.wrong_run: dict = {}     # robot -> frames in a row under a wrong id (so far)
+        self.runs: list = []          # finished wrong-id stretches (frames)
+        self.swaps = 0
+
+    def observe(self, robot, track_id: int) -> None:
+        expected = self.first_id.setdefault(robot, track_id)
+        if track_id != expected:
+            if robot not in self.wrong_run:
+                self.wrong_run[robot] = 0
+                self.swaps += 1
+            self.wrong_run[robot] += 1
+        elif robot in self.wrong_run:
+            self.runs.append(self.wrong_run.pop(robot))
+
+    def longest(self) -> int | None:
+        """The longest wrong-id stretch (frames; one still open counts), None without any."""
+        runs = self.runs + list(self.wrong_run.values())
+        return max(runs) if runs else None
+
+
 def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
              config: TrackerConfig | None = None, use_odometry: bool = False,
              inject_swaps: bool = False) -> dict:
@@ -298,13 +337,12 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
     scene = Scene(rng, max_speed_mps)
     render_rng = np.random.default_rng(seed + 1000)
     tracker = Tracker(config or TrackerConfig())
-    lighting = LIGHTING_PROFILES[profile]
+    lighting = EVAL_PROFILES[profile]
     times, cpu_times, pos_err, head_err, opp_err = [], [], [], [], []
     detected = {Team.OURS: 0, Team.THEIRS: 0}
     total = {Team.OURS: 0, Team.THEIRS: 0}
-    mapping: dict = {}
-    wrong_run = {}
-    swaps, recover = 0, []
+    identity = {Team.OURS: _IdentityScore(), Team.THEIRS: _IdentityScore()}
+    ball_detected = 0
     suspected = recovered = injected = reassigned = occluded = 0
     odometry_rng = np.random.default_rng(seed + 2000)
     pending_injections: list = []
@@ -340,6 +378,8 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
         pending_injections = [p for p in pending_injections if p[0] > k]
         hidden = scene.overlapping()
         occluded += len(hidden)
+        ball_detected += (result.ball.valid and math.hypot(
+            result.ball.x_m - scene.ball[0], result.ball.y_m - scene.ball[1]) < MATCH_RADIUS_M)
         for (team, i), pose in scene.poses.items():
             if (team, i) in hidden:
                 continue    # the scene put two covers on top of each other: not scored
@@ -354,22 +394,12 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
             if best is None:
                 continue
             detected[team] += 1
+            identity[team].observe((team, i), best.robot_id)
             if team == Team.THEIRS:
                 opp_err.append(best_d)
                 continue
             pos_err.append(best_d)
             head_err.append(math.remainder(best.heading_rad - pose[2], 2 * math.pi))
-            key = (team, i)
-            if key not in mapping:
-                mapping[key] = best.robot_id
-            if best.robot_id != mapping[key]:
-                if key not in wrong_run:
-                    wrong_run[key] = 0
-                    swaps += 1
-                wrong_run[key] += 1
-            elif key in wrong_run:
-                recover.append(wrong_run.pop(key))
-    recover.extend(wrong_run.values())
     times_ms = np.array(times) * 1000.0
     cpu_ms = np.array(cpu_times) * 1000.0
     return {
@@ -380,8 +410,11 @@ def evaluate(profile: str, frames: int, seed: int, max_speed_mps: float,
         'head_rms_deg': math.degrees(math.sqrt(np.mean(np.square(head_err))))
         if head_err else math.nan,
         'opp_rms_mm': 1000.0 * math.sqrt(np.mean(np.square(opp_err))) if opp_err else math.nan,
-        'swaps': swaps,
-        'recover': max(recover) if recover else None,
+        'det_ball': ball_detected / max(1, frames),
+        'swaps': identity[Team.OURS].swaps,
+        'recover': identity[Team.OURS].longest(),
+        'swaps_theirs': identity[Team.THEIRS].swaps,
+        'recover_theirs': identity[Team.THEIRS].longest(),
         'suspected': suspected,
         'recovered': recovered,
         'injected': injected,
@@ -399,7 +432,7 @@ def main() -> int:
     parser.add_argument('--frames', type=int, default=1000, help='frames per profile')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--max-speed', type=float, default=1.5, help='robot speed limit (m/s)')
-    parser.add_argument('--profiles', default=','.join(LIGHTING_PROFILES),
+    parser.add_argument('--profiles', default=','.join(EVAL_PROFILES),
                         help='comma-separated lighting profiles')
     parser.add_argument('--fixed-light', action='store_true',
                         help="the paper's fixed thresholds (adaptive light off)")
@@ -418,24 +451,27 @@ def main() -> int:
           f'max speed {args.max_speed} m/s, adaptive light {config.adaptive_light}, '
           f'sub-pixel {config.regions.subpixel}, odometry {args.odometry}, '
           f'injected swaps {args.inject_swaps}', flush=True)
-    header = ('| profile | detect ours | detect theirs | pos RMS ours (mm) | heading RMS (deg) '
-              '| pos RMS theirs (mm) | id swaps | frames to recover '
+    header = ('| profile | detect ours | detect theirs | detect ball | pos RMS ours (mm) '
+              '| heading RMS (deg) | pos RMS theirs (mm) | id swaps ours / theirs '
+              '| longest wrong id ours / theirs (frames) '
               '| suspected / resolved / re-assigned / injected '
               '| wall median / p99 (ms) | CPU median / p99 (ms) | not scored |')
     print(header)
     print('|' + '---|' * (header.count('|') - 1))
     failed = False
     for profile in args.profiles.split(','):
-        if profile not in LIGHTING_PROFILES:
-            print(f'unknown profile {profile!r}; known: {", ".join(LIGHTING_PROFILES)}')
+        if profile not in EVAL_PROFILES:
+            print(f'unknown profile {profile!r}; known: {", ".join(EVAL_PROFILES)}')
             return 2
         r = evaluate(profile, args.frames, args.seed, args.max_speed, config, args.odometry,
                      args.inject_swaps)
-        recover = '-' if r['recover'] is None else str(r['recover'])
+        longest = ' / '.join('-' if n is None else str(n)
+                             for n in (r['recover'], r['recover_theirs']))
         print(f"| {profile} | {100 * r['det_ours']:.2f} % | {100 * r['det_theirs']:.2f} % "
+              f"| {100 * r['det_ball']:.2f} % "
               f"| {r['pos_rms_mm']:.2f} | {r['head_rms_deg']:.2f} | {r['opp_rms_mm']:.2f} "
-              f"| {r['swaps']} | {recover} | {r['suspected']} / {r['recovered']} / "
-              f"{r['reassigned']} / {r['injected']} "
+              f"| {r['swaps']} / {r['swaps_theirs']} | {longest} "
+              f"| {r['suspected']} / {r['recovered']} / {r['reassigned']} / {r['injected']} "
               f"| {r['median_ms']:.2f} / {r['p99_ms']:.2f} "
               f"| {r['cpu_median_ms']:.2f} / {r['cpu_p99_ms']:.2f} | {r['occluded']} |",
               flush=True)

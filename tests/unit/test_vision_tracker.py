@@ -253,3 +253,55 @@ def test_frame_number_is_the_camera_index_with_gaps_for_dropped_frames():
     numbers = [tracker.process(image, 100.0 + k * DT_S + rng.uniform(-0.003, 0.003)).frame_number
                for k in captured]
     assert numbers == [k + 1 for k in captured]
+
+
+def lose_two_robots_at_once(odometry: bool):
+    """Robots 0 and 1 drive past each other (1.2 m/s, lanes 0.2 m apart) and are unseen for
+    12 frames around the crossing, as in a dark corner: each comes back nearer the other's last
+    position than its own."""
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    rng = np.random.default_rng(5)
+    step_m = 1.2 * DT_S
+    results = []
+    for k in range(23):
+        truth = [ours(0, -0.35 + step_m * k, -0.1, 0.0), ours(1, 0.35 - step_m * k, 0.1, math.pi)]
+        visible = truth if not 5 <= k < 17 else []
+        motion = {0: Odometry(1.2, 0.0), 1: Odometry(1.2, 0.0)} if odometry else None
+        results.append((truth, tracker.process(render(visible, rng=rng), k * DT_S, motion)))
+    return results
+
+
+def test_robots_lost_at_once_are_reported_missing_not_guessed():
+    results = lose_two_robots_at_once(odometry=False)
+    events = [e for _, result in results for e in result.events]
+    assert sum(e.kind == LOST_TRACK for e in events) == 2
+    assert not any(e.kind == NEW_TRACK and 're-acquired' in e.detail for e in events)
+    for truth, result in results[17:]:
+        for robot_id in (0, 1):
+            # nearest-last-position would name robot 1 as 0 here: missing is the right answer
+            assert not estimate(result, robot_id).valid
+
+
+def test_odometry_lets_robots_lost_at_once_be_reacquired_under_their_own_ids():
+    results = lose_two_robots_at_once(odometry=True)
+    found = [e for e in results[17][1].events if e.kind == NEW_TRACK]
+    assert len(found) == 2 and all('dead-reckoned' in e.detail for e in found)
+    for truth, result in results[17:]:
+        for robot in truth:
+            est = estimate(result, robot.robot_id)
+            assert est.valid and math.hypot(est.x_m - robot.x_m, est.y_m - robot.y_m) < 0.003
+
+
+def test_a_robot_lost_alone_is_reacquired_only_within_its_reach():
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False, lost_after_frames=3))
+    rng = np.random.default_rng(2)
+    for k in range(4):
+        tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, 0.5, 0.3, 1.0)], rng=rng),
+                        k * DT_S)
+    for k in range(4, 8):                       # robot 1 unseen for 4 frames (0.16 s)...
+        result = tracker.process(render([ours(0, -0.5, 0.0, 0.0)], rng=rng), k * DT_S)
+    assert not estimate(result, 1).valid
+    # ... then a robot 1.2 m away: farther than robot 1 can drive in 0.2 s at 2.5 m/s
+    result = tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, -0.5, -0.45, 0.0)],
+                                    rng=rng), 8 * DT_S)
+    assert not estimate(result, 1).valid

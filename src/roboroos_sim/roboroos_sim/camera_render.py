@@ -44,7 +44,7 @@ FLOOR_RGB = (60, 60, 60)  # the hall floor outside the walls
 
 
 class RenderError(ValueError):
-    """A scene that cannot be drawn (unknown team, non-finite pose)."""
+    """A scene that cannot be drawn (unknown team, non-finite pose, invalid lighting)."""
 
 
 @dataclass(frozen=True)
@@ -320,6 +320,10 @@ def render_frame(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | N
         camera: calibration (field metres <-> pixels).
 
     Raises:
-        RenderError: a robot has an unknown team or a non-finite pose.
+        RenderError: the lighting is invalid (Lighting.validate names the field), or a robot
+            has an unknown team or a non-finite pose.
     """
+    errors = lighting.validate()
+    if errors:
+        raise RenderError('invalid lighting: ' + '; '.join(errors))
     return apply_lighting(draw_scene(robots, ball_xy_m, camera), lighting, rng)

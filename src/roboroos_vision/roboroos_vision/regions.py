@@ -53,6 +53,7 @@ class RegionConfig:
 
     dark_threshold: float = 40.0          # average RGB below: cover; above: marker
     min_neighbours: int = 6               # of 8; fewer: pixel rejected (kills streaks)
+    smoothing_px: int = 3                 # cover masks threshold the mean of this box (1: none)
     min_region_area_px: int = 80          # one robot's cover, after filtering (~170 px nominal)
     max_region_area_px: int = 420         # larger regions are treated as touching robots
     max_merged_robots: int = 3            # up to this many touching robots in one region
@@ -78,6 +79,8 @@ class RegionConfig:
         errors = []
         if not 5.0 <= self.dark_threshold <= 250.0:
             errors.append(f'dark_threshold {self.dark_threshold} must be in [5, 250]')
+        if not 1 <= self.smoothing_px <= 5:
+            errors.append(f'smoothing_px {self.smoothing_px} must be in [1, 5]')
         if not 0 <= self.min_neighbours <= 8:
             errors.append(f'min_neighbours {self.min_neighbours} must be in [0, 8]')
         if not 0 < self.min_region_area_px < self.max_region_area_px:
@@ -164,10 +167,32 @@ def prepare_frame(image: np.ndarray, light: LightEstimate, config: RegionConfig)
     total = cv2.add(cv2.add(r, g, dtype=cv2.CV_16U), b, dtype=cv2.CV_16U)
     # average RGB / gain(u) < threshold  <=>  R + G + B < 3 threshold gain(u), and for an
     # integer sum, < L  <=>  < ceil(L): one integer comparison per pixel
-    limit = np.ceil((3.0 * config.dark_threshold * light.gain_per_column).astype(np.float32))
-    dark = np.less(total, np.minimum(limit, 65535.0).astype(np.uint16)[None, :]).view(np.uint8)
-    solid = solid_mask(dark, config.min_neighbours)
+    limit = 3.0 * config.dark_threshold * light.gain_per_column
+    dark = np.less(total, _integer_limit(limit, 1)[None, :])
+    box = config.smoothing_px
+    if box > 1:
+        # the box mean of the sum, each pixel capped at the table's brightness so that a
+        # bright marker cannot lift the cover pixels next to it above the threshold
+        cap = _integer_limit(float(sum(config.field_rgb)) * light.gain_per_column, 1)
+        mean = _box_sum(np.minimum(total, cap[None, :]), box)
+        dark |= np.less(mean, _integer_limit(limit, box ** 2)[None, :])
+    solid = solid_mask(dark.view(np.uint8), config.min_neighbours)
     return PreparedFrame(image, light, inv_gain, total, solid, channels)
+
+
+def _integer_limit(limit: np.ndarray, scale: int) -> np.ndarray:
+    """ceil(scale * limit) as uint16: an integer x is < scale * limit <=> x < that."""
+    return np.minimum(np.ceil((scale * limit).astype(np.float32)), 65535.0).astype(np.uint16)
+
+
+def _box_sum(plane: np.ndarray, size_px: int) -> np.ndarray:
+    """Sum (uint16) over the size x size box around each pixel.
+
+    Averaging n x n pixels divides the sensor noise by n: under strong noise in dim light it
+    keeps a cover solid where single pixels scatter across the threshold.
+    """
+    return cv2.boxFilter(plane, cv2.CV_16U, (size_px, size_px), normalize=False,
+                         borderType=cv2.BORDER_REPLICATE)
 
 
 def solid_mask(mask: np.ndarray, min_neighbours: int) -> np.ndarray:
@@ -472,8 +497,16 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
     r, g, b = frame.channels
     excess = cv2.subtract(b, cv2.max(r, g))          # saturates at 0 where b <= max(r, g)
     # an integer excess is > m  <=>  > floor(m)
-    margin = np.floor((config.blue_margin / frame.inv_gain).astype(np.float32))
-    blue = np.greater(excess, np.minimum(margin, 255.0).astype(np.uint8)[None, :]).view(np.uint8)
+    margin = config.blue_margin / frame.inv_gain
+    blue = np.greater(excess, np.minimum(np.floor(margin), 255.0).astype(np.uint8)[None, :])
+    box = config.smoothing_px
+    if box > 1:
+        # the box sum of the excess: the yellow marker adds 0 to it (saturated), so it does
+        # not eat into the blue ring around it
+        blue |= np.greater(_box_sum(excess, box),
+                           np.minimum(np.floor(box ** 2 * margin), 65535.0)
+                           .astype(np.uint16)[None, :])
+    blue = blue.view(np.uint8)
     solid = solid_mask(blue, config.opponent_min_neighbours)
     count, labels, stats, _ = _components(solid)
     marker_radius_px = appearance.THEIR_MARKER_RADIUS_M / camera.metres_per_pixel

@@ -88,6 +88,7 @@ class TrackerConfig:
     swap_evidence_ratio: float = 0.5     # exchanged labelling's error below ratio * kept: swap
     min_swap_evidence_m: float = 0.05    # kept labelling's error must exceed this to swap
     min_evidence_frames: int = 3         # odometry frames an encounter needs to decide
+    odometry_drift_mps: float = 0.1      # a lost robot's dead reckoning error grows this fast
     nominal_frame_interval_s: float = 0.04   # the camera's frame period (s): numbers frames
     max_frame_interval_s: float = 0.5
     ball_search_radius_px: float = 30.0
@@ -104,6 +105,8 @@ class TrackerConfig:
             errors.append('release_distance_m must exceed ambiguity_distance_m')
         if self.lost_after_frames < 1:
             errors.append('lost_after_frames must be >= 1')
+        if not self.odometry_drift_mps >= 0.0:
+            errors.append('odometry_drift_mps must be >= 0')
         if not 0.0 < self.swap_evidence_ratio <= 1.0:
             errors.append('swap_evidence_ratio must be in (0, 1]')
         if self.nominal_frame_interval_s <= 0.0:
@@ -171,6 +174,8 @@ class _Track:
     yaw_rate_radps: float = 0.0
     misses: int = 0
     confidence: float = 0.0
+    seen_s: float = 0.0          # capture stamp of the last detection
+    reckoned: bool = False       # lost, and dead-reckoned from odometry every frame since
 
     def predicted(self, dt_s: float) -> tuple[float, float, float]:
         """Constant-velocity prediction, kept on the table (robots cannot leave it)."""
@@ -258,6 +263,7 @@ class Tracker:
         self._ball: _Track | None = None
         self._ball_misses = 0
         self._last_stamp_s: float | None = None
+        self._stamp_s = 0.0
         self._frame_number = 0
         self._encounters: dict[tuple[int, int], _Encounter] = {}
         self._formation: dict[Team, dict[int, tuple]] = {}   # team -> {id: (x_m, y_m)}
@@ -282,7 +288,7 @@ class Tracker:
         """
         self.set_formation(poses)
         for track in self._ours + self._theirs:
-            track.state, track.misses, track.confidence = _NEW, 0, 0.0
+            track.state, track.misses, track.confidence, track.reckoned = _NEW, 0, 0.0, False
             track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
         self._encounters.clear()
 
@@ -317,9 +323,11 @@ class Tracker:
             self._frame_number = camera_frame_index(self._frame_number, self._last_stamp_s,
                                                     stamp_s, config.nominal_frame_interval_s)
         self._last_stamp_s = stamp_s
+        self._stamp_s = stamp_s
         events: list[TrackEvent] = []
 
         detections = self._detect_ours(frame, dt_s)
+        self._reckon_lost(odometry, dt_s)
         self._update_team(self._ours, detections, dt_s, events, modulo_pi=False)
         self._watch_encounters(events, odometry, dt_s)
         if config.track_opponents:
@@ -432,6 +440,7 @@ class Tracker:
             track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
         track.x_m, track.y_m, track.heading_rad = detection.x_m, detection.y_m, heading
         track.state, track.misses, track.confidence = _TRACKED, 0, detection.confidence
+        track.seen_s = self._stamp_s
 
     def _coast(self, track: _Track, dt_s: float, events: list) -> None:
         track.x_m, track.y_m, track.heading_rad = track.predicted(dt_s)
@@ -439,6 +448,7 @@ class Tracker:
         track.state = _COASTING
         if track.misses >= self.config.lost_after_frames:
             track.state = _LOST
+            track.reckoned = True     # until a frame without its odometry
             track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
             events.append(TrackEvent(LOST_TRACK, track.team, (track.robot_id,),
                                      f'not seen for {track.misses} frames, last at '
@@ -447,18 +457,62 @@ class Tracker:
                 if track.team == Team.OURS:
                     del self._encounters[pair]
 
+    def _reckon_lost(self, odometry: dict | None, dt_s: float) -> None:
+        """Move each lost robot of ours by its own wheel odometry while it is unseen."""
+        for track in self._ours:
+            if track.state != _LOST or not track.reckoned:
+                continue
+            motion = (odometry or {}).get(track.robot_id)
+            if motion is None:
+                track.reckoned = False    # a gap: from now on it may be anywhere it can reach
+                continue
+            mid_heading = track.heading_rad + 0.5 * motion.yaw_rate_radps * dt_s
+            track.x_m += motion.forward_speed_mps * math.cos(mid_heading) * dt_s
+            track.y_m += motion.forward_speed_mps * math.sin(mid_heading) * dt_s
+            track.heading_rad = wrap_angle(track.heading_rad + motion.yaw_rate_radps * dt_s)
+
+    def _reach_m(self, track: _Track) -> float:
+        """How far a lost robot can be from its track's pose now (m): its speed limit, or its
+        odometry's drift when dead-reckoned, over the time since it was last seen."""
+        config = self.config
+        speed = config.odometry_drift_mps if track.reckoned else config.max_speed_mps
+        return config.gate_margin_m + speed * max(0.0, self._stamp_s - track.seen_s)
+
     def _acquire(self, tracks: list, free: list, events: list, modulo_pi: bool) -> None:
-        """Give unclaimed detections to lost tracks (nearest) and new tracks (in order of x)."""
+        """Give unclaimed detections to lost tracks, only where that cannot be a guess, and to
+        new tracks (by formation, or in order of x).
+
+        A lost track takes a detection when it is the only unclaimed one the robot can have
+        reached and no other lost robot can have reached it. Otherwise the robots stay lost
+        (reported missing, valid=False) rather than be named by a guess: two robots lost at
+        once and seen again near each other cannot be told apart without odometry.
+        """
         lost = [t for t in tracks if t.state == _LOST]
         while lost and free:
-            pairs = [(math.hypot(d.x_m - t.x_m, d.y_m - t.y_m), i, j)
-                     for i, t in enumerate(lost) for j, d in enumerate(free)]
-            distance, i, j = min(pairs)
-            track, detection = lost.pop(i), free.pop(j)
-            track.state = _COASTING
+            reach = {id(t): self._reach_m(t) for t in lost}
+
+            def reachable(t, d) -> bool:
+                return math.hypot(d.x_m - t.x_m, d.y_m - t.y_m) <= reach[id(t)]
+
+            pair = None
+            for track in lost:
+                candidates = [d for d in free if reachable(track, d)]
+                if len(candidates) == 1 and not any(reachable(other, candidates[0])
+                                                    for other in lost if other is not track):
+                    pair = (track, candidates[0])
+                    break
+            if pair is None:
+                break
+            track, detection = pair
+            lost.remove(track)
+            free.remove(detection)
+            distance = math.hypot(detection.x_m - track.x_m, detection.y_m - track.y_m)
+            how = 'its dead-reckoned pose' if track.reckoned else 'its last position'
+            track.state, track.reckoned = _COASTING, False
             self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
-                                     f're-acquired {distance:.3f} m from its last position'))
+                                     f're-acquired {distance:.3f} m from {how}, the only '
+                                     f'robot that can be there'))
         new = [t for t in tracks if t.state == _NEW]
         if not new or not free:
             return
