@@ -162,3 +162,21 @@ def test_ball_found_by_its_colour():
     assert ball is not None
     assert math.hypot(ball.x_m - 0.31, ball.y_m + 0.22) < 0.001
     assert find_ball(prepared(render([])), CONFIG, camera=CAMERA) is None
+
+
+def test_covers_and_opponents_found_in_dim_noisy_flickering_light():
+    """Issue 20's 'everything at once' (level 0.45, gradient 0.4, flicker 0.15, noise 10), in
+    the darker half: single pixels scatter across the thresholds, the box mean does not."""
+    lighting = Lighting(level_ratio=0.45, gradient_ratio=0.4, flicker_ratio=0.15, noise_std=10.0)
+    rng = np.random.default_rng(7)
+    for seed in range(20):
+        x_m, y_m = rng.uniform(-1.2, -0.2), rng.uniform(-0.6, 0.6)
+        heading = rng.uniform(-math.pi, math.pi)
+        ours = RobotPose(Team.OURS, 0, x_m, y_m, heading)
+        theirs = RobotPose(Team.THEIRS, 0, x_m + 0.3 * math.copysign(1.0, -x_m - 0.7),
+                           -y_m, heading)
+        image = render([ours, theirs], lighting=lighting, seed=seed)
+        found = detect_one(image, x_m, y_m)
+        assert math.hypot(found.x_m - x_m, found.y_m - y_m) < 0.005
+        opponents = find_opponents(prepared(image), CONFIG, CAMERA)
+        assert [round(o.x_m - theirs.x_m, 2) for o in opponents] == [0.0], f'frame {seed}'

@@ -276,7 +276,7 @@ def test_robots_lost_at_once_are_reported_missing_not_guessed():
     events = [e for _, result in results for e in result.events]
     assert sum(e.kind == LOST_TRACK for e in events) == 2
     assert not any(e.kind == NEW_TRACK and 're-acquired' in e.detail for e in events)
-    for truth, result in results[17:]:
+    for _, result in results[17:]:
         for robot_id in (0, 1):
             # nearest-last-position would name robot 1 as 0 here: missing is the right answer
             assert not estimate(result, robot_id).valid

@@ -488,12 +488,12 @@ class Tracker:
         once and seen again near each other cannot be told apart without odometry.
         """
         lost = [t for t in tracks if t.state == _LOST]
+        reach = {id(t): self._reach_m(t) for t in lost}
+
+        def reachable(t, d) -> bool:
+            return math.hypot(d.x_m - t.x_m, d.y_m - t.y_m) <= reach[id(t)]
+
         while lost and free:
-            reach = {id(t): self._reach_m(t) for t in lost}
-
-            def reachable(t, d) -> bool:
-                return math.hypot(d.x_m - t.x_m, d.y_m - t.y_m) <= reach[id(t)]
-
             pair = None
             for track in lost:
                 candidates = [d for d in free if reachable(track, d)]
