@@ -71,10 +71,13 @@ def test_the_folder_holds_what_a_match_leaves_with_the_same_topics_and_types(tmp
     with open(tmp_path / 'match.mcap', 'rb') as stream:
         summary = make_reader(stream).get_summary()
     schemas = {schema.id: schema.name for schema in summary.schemas.values()}
-    channels = {c.topic: schemas[c.schema_id] for c in summary.channels.values()}
+    channels = {c.topic: schemas[c.schema_id] for c in summary.channels.values()
+                if c.message_encoding == 'cdr'}
     expected = {topic: message_type_name(cls)
                 for topic, (cls, _) in recorded_topics(5, record_images=False).items()}
     assert channels == expected
+    scene_topics = {c.topic for c in summary.channels.values() if c.message_encoding != 'cdr'}
+    assert scene_topics == {'/live/scene', '/live/grid', '/live/referee', '/live/rates'}
     counts = summary.statistics.channel_message_counts
     by_topic = {c.topic: counts.get(c.id, 0) for c in summary.channels.values()}
     assert by_topic['/vision/frame'] > 50 and by_topic['/robot_3/rf/packet'] > 50

@@ -128,7 +128,7 @@ def test_hostile_messages_are_recorded_drawn_and_the_recording_goes_on(tmp_path)
                              serialize_message(hostile_vision()), step, now_s)
         recording.on_message(topics.MAPS_COMMANDS, CommandList,
                              serialize_message(hostile_kick()), step, now_s)
-        recording.on_image(camera_image, now_s)
+        recording.on_image(camera_image, step, now_s)
     referee = RefereeState(score_ours=2)
     recording.on_message(topics.REFEREE_STATE, RefereeState, serialize_message(referee), 9,
                          now_s)
@@ -144,7 +144,7 @@ def test_a_message_that_cannot_be_handled_is_dropped_with_its_topic(tmp_path):
     recording, recorder, errors = make_recording(tmp_path)
     recording.on_message(topics.VISION_FRAME, VisionFrame, b'\x00\x01 not a VisionFrame', 1,
                          1.0)
-    recording.on_image(lambda: b'\x00 not an image', 1.0)
+    recording.on_image(lambda: b'\x00 not an image', 1, 1.0)
     assert recording.dropped_messages == 2 and recording.failure is None
     assert errors[0].startswith(topics.VISION_FRAME) and errors[1].startswith(topics.CAMERA_IMAGE)
     recording.on_message(topics.REFEREE_STATE, RefereeState,

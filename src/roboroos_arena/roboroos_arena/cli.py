@@ -18,7 +18,6 @@ import sys
 import time
 from pathlib import Path
 
-from roboroos_bringup.match import stage_name
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
@@ -29,6 +28,7 @@ from roboroos_bringup.match_config import (
     name_the_flags,
     with_overrides,
 )
+from roboroos_bringup.monitor import stage_name
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
@@ -82,7 +82,8 @@ def play(config, out_dir: Path, progress: bool = True):
     settings = config.match.settings
     recording = ArenaRecording(out_dir / 'match.mcap', len(config.nodes.robots),
                                settings.record_images,
-                               Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz))
+                               Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz),
+                               settings.record_scene)
     started_cpu_s, started_wall_s = time.process_time(), time.monotonic()
     next_line = [0.0]
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from rclpy.serialization import serialize_message
 
+from roboroos_bringup.live import SCENE_RATE_HZ, ScenePublisher
 from roboroos_bringup.monitor import MatchRecording, recorded_topics
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_bringup.video import Mp4Writer
@@ -25,16 +26,17 @@ class ArenaRecording:
     """publish(topic, msg, time_ns) for the engine; close() when the match is over."""
 
     def __init__(self, path: Path, robot_count: int, record_images: bool,
-                 video: Mp4Writer | None):
+                 video: Mp4Writer | None, record_scene: bool = True):
         self.recorder = McapRecorder(path)
-        self.recording = MatchRecording(self.recorder, video, self._log_error)
+        scene = ScenePublisher(self.recorder, None, SCENE_RATE_HZ) if record_scene else None
+        self.recording = MatchRecording(self.recorder, video, self._log_error, scene)
         self._topics = recorded_topics(robot_count, record_images)
         for topic, (msg_class, _) in self._topics.items():
             self.recorder.add_topic(topic, message_type_name(msg_class))
 
     def publish(self, topic: str, msg, time_ns: int) -> None:
         if topic == topics.CAMERA_IMAGE:
-            self.recording.on_image(lambda: serialize_message(msg), time_ns * 1e-9)
+            self.recording.on_image(lambda: serialize_message(msg), time_ns, time_ns * 1e-9)
         entry = self._topics.get(topic)
         if entry is not None:
             self.recording.on_message(topic, entry[0], serialize_message(msg), time_ns,

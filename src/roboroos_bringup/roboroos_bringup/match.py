@@ -3,7 +3,8 @@
     scripts/match.py [--config FILE] [--half-length-s S] [--opponents chaser] [--seed N] ...
 
 Starts the simulator, camera, referee, opponents, vision, MAPS, RF and the five robot nodes as
-separate processes on one ROS domain (localhost-only discovery), waits until every node is up (exit
+separate processes on one ROS domain (localhost-only discovery), serves the Foxglove live view
+(live.py: ws://127.0.0.1:8765 unless --live-port or --no-live), waits until every node is up (exit
 code 2 if the graph never comes up), prints the match clock and score as it goes and a warning line
 when a robot misses its loop rates, restarts any node that dies (one that exits right after
 starting five times in a row is given up, and the match ends as failed: exit 2 during start-up, 1
@@ -24,6 +25,14 @@ import time
 from pathlib import Path
 
 from roboroos_bringup.flag_types import at_least, within
+from roboroos_bringup.live import (
+    DEFAULT_PORT,
+    SCENE_RATE_HZ,
+    LivePortBusy,
+    LiveServer,
+    ScenePublisher,
+    start_live_server,
+)
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
@@ -36,7 +45,7 @@ from roboroos_bringup.match_config import (
     validate_nodes,
     with_overrides,
 )
-from roboroos_bringup.monitor import MonitorThread
+from roboroos_bringup.monitor import MonitorThread, stage_name
 from roboroos_bringup.recorder import McapRecorder
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
@@ -50,7 +59,7 @@ MIN_SCHEMA_RATE_HZ = 950.0
 MIN_VISION_RATE_HZ = 22.0
 MIN_REAL_TIME_FACTOR = 0.99
 STATUS_SILENCE_S = 1.0
-MAX_DOMAIN_ID = 101    # Fast DDS's port arithmetic on Linux allows 0..101 (ROS 2 docs)
+MAX_DOMAIN_ID = 232    # the DDS port arithmetic's limit (ROS 2 docs: 0..101 is always safe)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -65,6 +74,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--wall-limit-s', type=at_least(float, 1.0),
                         help='stop after this long whatever the referee says (s, >= 1); '
                              'default 3x the playing time + 120 s')
+    parser.add_argument('--live', action=argparse.BooleanOptionalAction, default=True,
+                        help='serve the Foxglove live view (ws://127.0.0.1:<port>); default '
+                             'on, --no-live for none')
+    parser.add_argument('--live-port', type=within(int, 0, 65535),
+                        help=f'TCP port of the live view (no unit, 0..65535; 0: any free '
+                             f'port); default {DEFAULT_PORT}, or a free port if that one is '
+                             'taken')
     settings = parser.add_argument_group(
         'settings', 'each overrides the config file; unset, the file (or the node default) '
         "holds: the defaults shown are the default config's")
@@ -155,16 +171,28 @@ def main(argv=None) -> int:
     LOG.info('settings: %s', config.settings)
     for spec in specs:
         LOG.info('%s: %s', spec.key, spec.params)
+    server = None
+    if args.live:
+        try:
+            server = start_live_server(args.live_port)
+        except LivePortBusy as error:
+            print(f'match: --live-port {args.live_port}: {error} (another match? --live-port 0 '
+                  'takes a free port, --no-live serves none)', file=sys.stderr)
+            return 2
+        LOG.info('live view: %s (Foxglove: Open connection, Foxglove WebSocket; layout '
+                 'docs/foxglove_layout.json)', server.url)
 
     stop = StopSignals(started_s)
     try:
-        return _run(config, specs, domain_id, out_dir, wall_limit_s, stop)
+        return _run(config, specs, domain_id, out_dir, wall_limit_s, stop, server)
     finally:
         stop.restore()
+        if server is not None:
+            server.stop()
 
 
 def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
-         stop: StopSignals) -> int:
+         stop: StopSignals, server: LiveServer | None) -> int:
     """Start, supervise and stop the match, then write its report; returns the exit code."""
     settings = config.settings
     robot_count = sum(1 for s in specs if s.package == 'roboroos_robot')
@@ -176,8 +204,11 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
     phase = 'during start-up'
     try:
         supervisor.start_all()
+        scene = (ScenePublisher(recorder if settings.record_scene else None, server,
+                                SCENE_RATE_HZ)
+                 if settings.record_scene or server is not None else None)
         monitor = MonitorThread(domain_id, recorder, robot_count, settings.record_images,
-                                Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz))
+                                Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz), scene)
         failure = _wait_for_graph(monitor, supervisor, specs, settings.startup_timeout_s, stop)
         if failure is not None:
             code = 2
@@ -264,15 +295,6 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
         time.sleep(0.2)
     LOG.warning('wall-clock limit of %.0f s reached before full time', wall_limit_s)
     return None
-
-
-def stage_name(stage: int) -> str:
-    """The Stage's name, or the number itself for a value that is no Stage (a referee we do not
-    know must not stop the match)."""
-    try:
-        return Stage(stage).name
-    except ValueError:
-        return str(stage)
 
 
 def _print_progress(elapsed_s: float, view) -> None:

@@ -108,6 +108,8 @@ class MatchSettings:
     startup_timeout_s: float = setting(60.0, 'the graph must be up by then, or the match exits '
                                               '2 (s, > 0)')
     record_images: bool = setting(False, 'camera images in the MCAP file (6 MB/s)')
+    record_scene: bool = setting(True, "the Foxglove scene channels (/live/*) in the MCAP, "
+                                       "10 Hz (docs/foxglove.md)")
     video_rate_hz: float = setting(25.0, 'camera frames a second in camera.mp4, at most the '
                                           "camera's 25 (Hz, > 0)")
 

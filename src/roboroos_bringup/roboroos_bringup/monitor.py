@@ -25,12 +25,13 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Image
 
-from roboroos_bringup import video
+from roboroos_bringup import live, scene, video
+from roboroos_bringup.live import ScenePublisher
 from roboroos_bringup.match_config import GRID_ROBOT_ID
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_common import topics
 from roboroos_common.camera_model import CameraModel
-from roboroos_common.vocabulary import CommandKind, RobotPose, Team
+from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
 from roboroos_msgs.msg import (
     CommandList,
     RefereeState,
@@ -43,6 +44,8 @@ _RELIABLE = QoSProfile(depth=50, reliability=ReliabilityPolicy.RELIABLE)
 _LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 _VIEWED = (RefereeState, RobotStatus, VisionFrame, CommandList, DiagnosticArray)
+VISION_SILENCE_S = 1.0     # no frame for this long: vision is silent
+_GRID_TOPIC = f'{topics.robot_namespace(GRID_ROBOT_ID)}/{topics.ROBOT_GRID}'   # the live grid
 
 
 def recorded_topics(robot_count: int, record_images: bool) -> dict[str, tuple[type, QoSProfile]]:
@@ -78,13 +81,15 @@ class MatchView:
     commands: CommandList | None = None
     vision_arrivals: list[float] = field(default_factory=list)   # monotonic s, last 2 s
     sim_real_time_factor: float | None = None
+    grid: OccupancyGrid | None = None          # GRID_ROBOT_ID's, when the scene is published
 
 
 class MatchRecording:
     """What the monitor does with each message, without the node (tests drive it directly):
     record it, keep the view up to date, encode camera frames with the overlay into the video
-    (None: no video), and note when the first goal was scored (first_goal_s, on now_s's clock,
-    for the video's highlight).
+    (None: no video), publish the Foxglove scene at its pace on vision frames (scene.py through
+    a live.ScenePublisher: the MCAP's scene channels and the live view; None: none), and note
+    when the first goal was scored (first_goal_s, on now_s's clock, for the video's highlight).
 
     A message whose handling raises is dropped and reported through on_error with its topic
     (anyone can publish on the graph); recording goes on with the next one. Only a failing
@@ -92,9 +97,10 @@ class MatchRecording:
     """
 
     def __init__(self, recorder: McapRecorder, video: video.Mp4Writer | None,
-                 on_error: Callable[[str], None]):
+                 on_error: Callable[[str], None], scene: ScenePublisher | None = None):
         self.view = MatchView()
         self.video = video
+        self.scene = scene
         self.camera_images_seen = 0
         self.dropped_messages = 0
         self.first_goal_s: float | None = None
@@ -118,15 +124,44 @@ class MatchRecording:
         if msg_class in _VIEWED and topic != topics.GROUND_TRUTH:
             self._guarded(topic, lambda: self._update_view(
                 deserialize_message(data, msg_class), now_s))
+        elif topic == _GRID_TOPIC and self.scene is not None:
+            self._guarded(topic, lambda: self._keep_grid(deserialize_message(data, msg_class)))
+        if (msg_class is VisionFrame and topic == topics.VISION_FRAME and self.scene is not None
+                and self.scene.wants(now_s)):
+            self._guarded(live.SCENE_TOPIC, lambda: self._publish_scene(now_ns, now_s))
 
-    def on_image(self, read: Callable[[], bytes], now_s: float) -> None:
-        """One camera Image (monotonic now_s), counted; the frames the video wants are encoded
-        with the overlay drawn. read() gives its raw CDR bytes, asked only for a frame that is
-        kept (the arena serialises an image only then)."""
+    def _keep_grid(self, grid: OccupancyGrid) -> None:
+        with self._lock:
+            self.view.grid = grid
+
+    def _publish_scene(self, now_ns: int, now_s: float) -> None:
+        """The scene, the grid, the referee and the rates of the view now (scene.py)."""
+        view = self.snapshot()
+        self.scene.publish(live.SCENE_TOPIC, scene.build_scene(scene_state(view), now_ns),
+                           now_ns)
+        if view.grid is not None:
+            grid = scene.grid_message(view.grid.data, now_ns)
+            if grid is not None:
+                self.scene.publish(live.GRID_TOPIC, grid, now_ns)
+        if view.referee is not None:
+            referee = view.referee
+            self.scene.publish(live.REFEREE_TOPIC, scene.referee_series(
+                stage_name(referee.stage), int(referee.half),
+                referee.time_left.sec + referee.time_left.nanosec * 1e-9,
+                int(referee.score_ours), int(referee.score_theirs), referee.last_event), now_ns)
+        self.scene.publish(live.RATES_TOPIC, scene.rates_series(
+            {robot_id: (float(s.cognitive_rate_hz), float(s.schema_rate_hz), float(s.frame_age))
+             for robot_id, s in view.status.items()},
+            vision_rate_hz(view.vision_arrivals, now_s), view.sim_real_time_factor), now_ns)
+
+    def on_image(self, read: Callable[[], bytes], now_ns: int, now_s: float) -> None:
+        """One camera Image (at wall time now_ns, monotonic now_s), counted; the frames the
+        video wants are encoded with the overlay drawn. read() gives its raw CDR bytes, asked
+        only for a frame that is kept (the arena serialises an image only then)."""
         self.camera_images_seen += 1
         if self.video is None or not self.video.wants(now_s):
             return
-        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read(), now_s))
+        self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read(), now_s, now_ns))
 
     def close_video(self) -> tuple[Path | None, float | None]:
         """Close the video: (its file, None when it has no frame; the first goal in seconds
@@ -145,7 +180,7 @@ class MatchRecording:
             self._on_error(f'{topic}: message dropped ({self.dropped_messages} so far): '
                            f'{type(error).__name__}: {error}')
 
-    def _keep_frame(self, data: bytes, now_s: float) -> None:
+    def _keep_frame(self, data: bytes, now_s: float, now_ns: int) -> None:
         image = deserialize_message(data, Image)
         if (image.encoding != 'rgb8' or (image.width, image.height) != (
                 self._camera.width_px, self._camera.height_px)
@@ -153,8 +188,10 @@ class MatchRecording:
             return                          # the video's frames all have the camera's size
         frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()
         robots, ball_xy_m, commands, text = overlay_inputs(self.snapshot())
-        self.video.add(video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text),
-                       now_s)
+        frame = video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text)
+        self.video.add(frame, now_s)
+        if self.scene is not None and self.scene.camera_wanted(now_s):
+            self.scene.publish_camera(frame, now_ns)
 
     def _update_view(self, msg, now_s: float) -> None:
         with self._lock:
@@ -183,16 +220,18 @@ class MatchRecording:
         with self._lock:
             return MatchView(self.view.referee, dict(self.view.status),
                              dict(self.view.status_time), self.view.vision, self.view.commands,
-                             list(self.view.vision_arrivals), self.view.sim_real_time_factor)
+                             list(self.view.vision_arrivals), self.view.sim_real_time_factor,
+                             self.view.grid)
 
 
 class MatchMonitor(Node):
     """The node around a MatchRecording: one raw subscription per recorded topic, the camera."""
 
     def __init__(self, recorder: McapRecorder, robot_count: int, record_images: bool,
-                 video: video.Mp4Writer | None, context=None):
+                 video: video.Mp4Writer | None, scene: ScenePublisher | None = None,
+                 context=None):
         super().__init__('match_monitor', context=context)
-        self.recording = MatchRecording(recorder, video, self._log_error)
+        self.recording = MatchRecording(recorder, video, self._log_error, scene)
         for topic, (msg_class, qos) in recorded_topics(robot_count, record_images).items():
             recorder.add_topic(topic, message_type_name(msg_class))
             self.create_subscription(msg_class, topic, self._recording_callback(topic, msg_class),
@@ -208,13 +247,50 @@ class MatchMonitor(Node):
         return on_raw
 
     def _on_image(self, data: bytes) -> None:
-        self.recording.on_image(lambda: data, time.monotonic())
+        self.recording.on_image(lambda: data, time.time_ns(), time.monotonic())
 
     def _log_error(self, message: str) -> None:
         self.get_logger().warning(message, throttle_duration_sec=1.0)
 
     def snapshot(self) -> MatchView:
         return self.recording.snapshot()
+
+
+def stage_name(stage: int) -> str:
+    """The Stage's name, or the number itself for a value that is no Stage (a referee we do not
+    know must not stop the match)."""
+    try:
+        return Stage(stage).name
+    except ValueError:
+        return str(stage)
+
+
+def vision_rate_hz(arrivals: list[float], now_s: float) -> float | None:
+    """Vision frames a second over the arrivals (monotonic s) of the last 2 s; 0 when silent
+    for a second, None before two frames."""
+    if len(arrivals) < 2:
+        return None
+    if now_s - arrivals[-1] > VISION_SILENCE_S:
+        return 0.0
+    span_s = arrivals[-1] - arrivals[0]
+    return (len(arrivals) - 1) / span_s if span_s > 0 else None
+
+
+def scene_state(view: MatchView) -> scene.SceneState:
+    """What scene.build_scene draws, from the messages in the view: every vision track (the
+    last prediction of one not seen), our robots' compensated poses, the ball, the commands."""
+    tracks, ball_xy_m, compensated = [], None, {}
+    if view.vision is not None:
+        tracks = [scene.Track(Team.OURS if r.team == r.TEAM_OURS else Team.THEIRS, int(r.id),
+                              float(r.x), float(r.y), float(r.heading), bool(r.valid))
+                  for r in view.vision.robots]
+        if view.vision.ball.valid:
+            ball_xy_m = (float(view.vision.ball.x), float(view.vision.ball.y))
+    for robot_id, status in view.status.items():
+        pose = status.compensated_pose
+        compensated[robot_id] = (float(pose.x), float(pose.y), float(pose.theta))
+    _, _, commands, _ = overlay_inputs(view)
+    return scene.SceneState(tracks, ball_xy_m, commands, compensated)
 
 
 def overlay_inputs(view: MatchView) -> tuple[list[RobotPose], tuple[float, float] | None,
@@ -252,11 +328,12 @@ class MonitorThread:
     """
 
     def __init__(self, domain_id: int, recorder: McapRecorder, robot_count: int,
-                 record_images: bool, video: video.Mp4Writer | None):
+                 record_images: bool, video: video.Mp4Writer | None,
+                 scene: ScenePublisher | None = None):
         self.context = rclpy.context.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.executor = EventsExecutor(context=self.context)
-        self.node = MatchMonitor(recorder, robot_count, record_images, video,
+        self.node = MatchMonitor(recorder, robot_count, record_images, video, scene,
                                  context=self.context)
         self.executor.add_node(self.node)
         self._died: str | None = None

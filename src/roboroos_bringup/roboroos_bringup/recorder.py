@@ -1,4 +1,5 @@
-"""MCAP recording of ROS 2 topics, readable by Foxglove and the rosbag2 MCAP tooling.
+"""MCAP recording of ROS 2 topics, readable by Foxglove and the rosbag2 MCAP tooling, and beside
+them the match's Foxglove scene channels (protobuf and JSON, live.py).
 
 Messages are stored exactly as DDS carried them (CDR, from raw subscriptions), with the `ros2msg`
 schema that rosbag2 writes: the type's .msg text followed by every nested type's definition, each
@@ -91,6 +92,16 @@ class McapRecorder:
                     data=ros2msg_schema(type_name).encode())
             self._channels[topic] = self._writer.register_channel(
                 topic=topic, message_encoding='cdr', schema_id=self._schemas[type_name])
+
+    def add_channel(self, topic: str, schema_name: str, schema_encoding: str, schema_data: bytes,
+                    message_encoding: str) -> None:
+        """A channel of another encoding beside the ROS topics (the Foxglove scene: protobuf
+        and JSON, live.ScenePublisher); write() takes its encoded messages."""
+        with self._lock:
+            schema_id = self._writer.register_schema(name=schema_name, encoding=schema_encoding,
+                                                     data=schema_data)
+            self._channels[topic] = self._writer.register_channel(
+                topic=topic, message_encoding=message_encoding, schema_id=schema_id)
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int) -> None:
         with self._lock:

@@ -20,6 +20,8 @@ def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
     with open(path, 'rb') as stream:
         reader = make_reader(stream)
         for schema, channel, message in reader.iter_messages():
+            if channel.message_encoding != 'cdr':
+                continue                     # the Foxglove scene channels (live.py)
             decoder = factory.decoder_for(channel.message_encoding, schema)
             try:
                 decoded = decoder(message.data)
