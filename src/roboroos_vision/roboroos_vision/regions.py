@@ -323,6 +323,16 @@ def _normalised_rgb(frame: PreparedFrame, u0: int, v0: int, u1: int, v1: int) ->
     return patch * frame.inv_gain[None, u0:u1, None]
 
 
+@lru_cache(maxsize=16)
+def _nearest_colour_terms(*colours_rgb: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """(-2 Q^T, |q|^2) for colours q: p @ -2 Q^T + |q|^2 = |p - q|^2 - |p|^2 for each q."""
+    colours = np.array(colours_rgb, dtype=np.float32)
+    weights, offsets = -2.0 * colours.T, (colours ** 2).sum(axis=1)
+    for array in (weights, offsets):
+        array.setflags(write=False)
+    return weights, offsets
+
+
 @lru_cache(maxsize=64)
 def _unmixing_matrix(target_rgb: tuple, base_rgb: tuple, other_rgb: tuple) -> np.ndarray:
     """P (2x3) with [a, b] = P (p - base) for p = base + a (target - base) + b (other - base)."""
@@ -384,17 +394,19 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     h, w = region.mask.shape
     u0, v0 = region.u0, region.v0
     rgb = _normalised_rgb(frame, u0, v0, u0 + w, v0 + h)
-    intensity = frame.rgb_sum[v0:v0 + h, u0:u0 + w] * (frame.inv_gain[u0:u0 + w] / 3.0)
-    bright = (intensity > config.dark_threshold) & (hull_mask > 0)
+    # average RGB / gain(u) > threshold  <=>  R + G + B > 3 threshold gain(u)
+    limit = (3.0 * config.dark_threshold) * frame.light.gain_per_column[u0:u0 + w]
+    bright = (frame.rgb_sum[v0:v0 + h, u0:u0 + w] > limit) & (hull_mask > 0)
     front = np.asarray(config.front_prototype_rgb, dtype=np.float32)
     back = np.asarray(config.back_prototype_rgb, dtype=np.float32)
-    table = np.asarray(config.field_rgb, dtype=np.float32)
     rows_b, cols_b = np.nonzero(bright)
-    candidates = rgb[rows_b, cols_b]
-    d_front = ((candidates - front) ** 2).sum(axis=1)
-    d_back = ((candidates - back) ** 2).sum(axis=1)
-    d_table = ((candidates - table) ** 2).sum(axis=1)
-    keep = np.minimum(d_front, d_back) < d_table
+    # squared distances to the front, back and table colours, less the candidate's own |p|^2
+    # (the same for all three): |q|^2 - 2 p.q
+    weights, offsets = _nearest_colour_terms(tuple(config.front_prototype_rgb),
+                                             tuple(config.back_prototype_rgb),
+                                             tuple(config.field_rgb))
+    distances = rgb[rows_b, cols_b] @ weights + offsets
+    keep = np.minimum(distances[:, 0], distances[:, 1]) < distances[:, 2]
     marker_mask = np.zeros((h, w), dtype=np.uint8)
     marker_mask[rows_b[keep], cols_b[keep]] = 1
     count, labels, stats, centroids = _components(marker_mask)
