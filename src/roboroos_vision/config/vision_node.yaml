@@ -3,6 +3,7 @@ vision_node:
   ros__parameters:
     dark_threshold: 40.0            # average RGB at nominal light: cover below, markers above
     min_neighbours: 6               # dark neighbours (of 8) a cover pixel needs
+    smoothing_px: 3                 # masks also threshold the mean of this box (1: pixels only)
     min_region_area_px: 80
     max_region_area_px: 420         # one robot; up to 3x for touching robots
     min_region_width_px: 7.0
@@ -16,6 +17,7 @@ vision_node:
     search_radius_px: 20.0
     max_speed_mps: 2.5
     lost_after_frames: 5
+    odometry_drift_mps: 0.1         # a lost robot's dead-reckoning error grows this fast (m/s)
     ambiguity_distance_m: 0.16
     release_distance_m: 0.22
     track_opponents: true

@@ -18,6 +18,8 @@ class VisionNodeConfig:
     dark_threshold: float = param(40.0, 'Average RGB (0-255, at nominal light) below which a '
                                         'pixel is cover; markers are above it')
     min_neighbours: int = param(6, 'Dark neighbours (of 8) a cover pixel needs, fewer: rejected')
+    smoothing_px: int = param(3, 'Cover and opponent masks also threshold the mean of this '
+                                 'box (px side; 1: single pixels only)')
     min_region_area_px: int = param(80, 'Smallest cover region (pixels)')
     max_region_area_px: int = param(420, 'Largest single-robot cover region (pixels)')
     min_region_width_px: float = param(7.0, 'Narrowest cover region, from second moments (px)')
@@ -35,6 +37,8 @@ class VisionNodeConfig:
                                           'prediction (px)')
     max_speed_mps: float = param(2.5, 'Fastest robot motion the gate allows (m/s)')
     lost_after_frames: int = param(5, 'Missed frames before a track is lost')
+    odometry_drift_mps: float = param(0.1, 'Growth rate of a lost robot\'s dead-reckoning '
+                                           'error: its reach for re-acquisition (m/s)')
     ambiguity_distance_m: float = param(0.16, 'Two of ours closer than this: suspected swap (m)')
     release_distance_m: float = param(0.22, 'Encounter resolved when farther apart again (m)')
     track_opponents: bool = param(True, 'Track the opponents (dark-blue covers)')
@@ -54,6 +58,7 @@ class VisionNodeConfig:
     def to_core(self) -> TrackerConfig:
         regions = RegionConfig(
             dark_threshold=float(self.dark_threshold), min_neighbours=int(self.min_neighbours),
+            smoothing_px=int(self.smoothing_px),
             min_region_area_px=int(self.min_region_area_px),
             max_region_area_px=int(self.max_region_area_px),
             min_region_width_px=float(self.min_region_width_px),
@@ -69,6 +74,7 @@ class VisionNodeConfig:
             search_radius_px=float(self.search_radius_px),
             max_speed_mps=float(self.max_speed_mps),
             lost_after_frames=int(self.lost_after_frames),
+            odometry_drift_mps=float(self.odometry_drift_mps),
             ambiguity_distance_m=float(self.ambiguity_distance_m),
             release_distance_m=float(self.release_distance_m),
             nominal_frame_interval_s=1.0 / float(self.camera_rate_hz))
