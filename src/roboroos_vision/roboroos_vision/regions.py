@@ -79,8 +79,8 @@ class RegionConfig:
         errors = []
         if not 5.0 <= self.dark_threshold <= 250.0:
             errors.append(f'dark_threshold {self.dark_threshold} must be in [5, 250]')
-        if not 1 <= self.smoothing_px <= 5:
-            errors.append(f'smoothing_px {self.smoothing_px} must be in [1, 5]')
+        if self.smoothing_px not in (1, 3, 5):
+            errors.append(f'smoothing_px {self.smoothing_px} must be 1, 3 or 5 (an odd box)')
         if not 0 <= self.min_neighbours <= 8:
             errors.append(f'min_neighbours {self.min_neighbours} must be in [0, 8]')
         if not 0 < self.min_region_area_px < self.max_region_area_px:
