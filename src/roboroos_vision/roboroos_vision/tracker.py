@@ -448,7 +448,7 @@ class Tracker:
         track.state = _COASTING
         if track.misses >= self.config.lost_after_frames:
             track.state = _LOST
-            track.reckoned = True     # until a frame without its odometry
+            track.reckoned = track.team == Team.OURS    # until a frame without its odometry
             track.vx_mps = track.vy_mps = track.yaw_rate_radps = 0.0
             events.append(TrackEvent(LOST_TRACK, track.team, (track.robot_id,),
                                      f'not seen for {track.misses} frames, last at '
