@@ -8,6 +8,7 @@ Two matches serve the module's tests, each through the harness the way users run
 Skipped, saying why, only where network namespaces cannot be made.
 """
 import bisect
+import itertools
 import json
 import math
 import os
@@ -36,7 +37,8 @@ CUT_ROBOT, CUT_AT_S, CUT_S = 3, 10.0, 2.0
 PACKET_TIMEOUT_S = 0.5          # robot_node's packet_timeout_s: the schemas' length (paper 3.1)
 FM_BYTES_PER_S = hosts.FM_RATE_KBITPS * 1000 / 8
 CONTACT_DISTANCE_M = field.ROBOT_WIDTH_M + 0.01   # centres closer than this: touching
-_domains = iter(range(80 + 2 * (os.getpid() % 10), 100))   # this task's ROS domains, 80-99
+# ROS domains 80-99 (the hosts tests' own), from an offset by pid so concurrent suites differ
+_domains = (80 + (3 * os.getpid() + k) % 20 for k in itertools.count())
 
 
 class HostsRun:
