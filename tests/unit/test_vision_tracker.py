@@ -305,3 +305,20 @@ def test_a_robot_lost_alone_is_reacquired_only_within_its_reach():
     result = tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, -0.5, -0.45, 0.0)],
                                     rng=rng), 8 * DT_S)
     assert not estimate(result, 1).valid
+
+
+def test_a_lost_opponent_is_reacquired_within_its_reach():
+    tracker = Tracker(TrackerConfig(team_size=1, lost_after_frames=3))
+    rng = np.random.default_rng(8)
+    events = []
+    for k in range(16):
+        robots = [ours(0, -0.5, 0.0, 0.0)]
+        if not 5 <= k < 12:            # the opponent leaves for 7 frames and comes back 0.3 m on
+            robots.append(RobotPose(Team.THEIRS, 0, 0.5 if k < 5 else 0.8, 0.3, 0.0))
+        result = tracker.process(render(robots, rng=rng), k * DT_S)
+        events.extend(result.events)
+    found = [e for e in events if e.kind == NEW_TRACK and e.team == Team.THEIRS
+             and 're-acquired' in e.detail]
+    assert len(found) == 1 and 'last position' in found[0].detail
+    theirs = estimate(result, 0, Team.THEIRS)
+    assert theirs.valid and math.hypot(theirs.x_m - 0.8, theirs.y_m - 0.3) < 0.003
