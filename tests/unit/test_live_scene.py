@@ -180,3 +180,24 @@ def test_the_shipped_layout_is_the_one_the_code_builds_and_names_live_channels()
     named = set(re.findall(r'"(/live/\w+)', shipped))
     assert named == {live.SCENE_TOPIC, live.GRID_TOPIC, live.CAMERA_TOPIC, live.REFEREE_TOPIC,
                      live.RATES_TOPIC}
+
+
+def test_the_arena_serves_the_live_view_at_its_own_pace(tmp_path):
+    with socket.socket() as probe:                      # a free port, for the client to know
+        probe.bind(('127.0.0.1', 0))
+        port = probe.getsockname()[1]
+    codes = []
+    arena = threading.Thread(target=lambda: codes.append(cli.main(
+        ['--half-length-s', '8', '--halves', '1', '--quiet', '--live-port', str(port),
+         '--out', str(tmp_path)])))
+    arena.start()
+    found, deadline = {}, time.monotonic() + 60.0
+    while not found and arena.is_alive() and time.monotonic() < deadline:
+        try:
+            found = collect_sync(f'ws://127.0.0.1:{port}', [live.SCENE_TOPIC],
+                                 lambda topic, m: full_scene(m), 10.0)
+        except OSError:
+            time.sleep(0.1)                              # not serving yet
+    arena.join()
+    assert codes == [0] and full_scene(found[live.SCENE_TOPIC])
+    assert listening_freed(port)

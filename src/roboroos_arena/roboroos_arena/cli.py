@@ -18,6 +18,8 @@ import sys
 import time
 from pathlib import Path
 
+from roboroos_bringup.flag_types import within
+from roboroos_bringup.live import LivePortBusy, LiveServer
 from roboroos_bringup.match_config import (
     FLAGS,
     MatchConfigError,
@@ -50,6 +52,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help='match config file (YAML); default the match.yaml of make match')
     parser.add_argument('--out', type=Path, help='output folder; default out/arena_<time>')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--live-port', type=within(int, 0, 65535),
+                        help='serve the Foxglove live view on ws://127.0.0.1:<port> as the match '
+                             'plays, at the arena\'s pace (no unit, 0..65535; 0: any free port); '
+                             'default none')
     settings = parser.add_argument_group(
         'match settings', 'each overrides the config file; unset, the file (or the node '
         "default) holds: the defaults shown are the default config's")
@@ -76,14 +82,15 @@ def build_config(args):
     return arena_config(match, dataclasses.replace(ArenaSettings(), **changes))
 
 
-def play(config, out_dir: Path, progress: bool = True):
-    """Play one match into out_dir; returns (summary, engine result, cpu seconds)."""
+def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None = None):
+    """Play one match into out_dir (server: the live view to send the scene to, or None);
+    returns (summary, engine result, cpu seconds)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     settings = config.match.settings
     recording = ArenaRecording(out_dir / 'match.mcap', len(config.nodes.robots),
                                settings.record_images,
                                Mp4Writer(out_dir / VIDEO_NAME, settings.video_rate_hz),
-                               settings.record_scene)
+                               settings.record_scene, server)
     started_cpu_s, started_wall_s = time.process_time(), time.monotonic()
     next_line = [0.0]
 
@@ -127,7 +134,19 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.INFO, format='%(asctime)s %(message)s', datefmt='%H:%M:%S',
                         stream=sys.stdout)
     LOG.info('arena match, seed %d, output %s', config.seed, out_dir)
-    summary, result, cpu_s = play(config, out_dir, progress=not args.quiet)
+    server = None
+    if args.live_port is not None:
+        try:
+            server = LiveServer(args.live_port)
+        except LivePortBusy as error:
+            print(f'arena: --live-port {args.live_port}: {error}', file=sys.stderr)
+            return 2
+        LOG.info('live view: %s', server.url)
+    try:
+        summary, result, cpu_s = play(config, out_dir, progress=not args.quiet, server=server)
+    finally:
+        if server is not None:
+            server.stop()
     print(format_table(summary))
     LOG.info('%.1f s simulated in %.1f s of CPU (%.1fx real time); report in %s',
              result.simulated_s, cpu_s, result.simulated_s / max(cpu_s, 1e-9), out_dir)

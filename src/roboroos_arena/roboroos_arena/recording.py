@@ -13,7 +13,7 @@ from pathlib import Path
 
 from rclpy.serialization import serialize_message
 
-from roboroos_bringup.live import SCENE_RATE_HZ, ScenePublisher
+from roboroos_bringup.live import SCENE_RATE_HZ, LiveServer, ScenePublisher
 from roboroos_bringup.monitor import MatchRecording, recorded_topics
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_bringup.video import Mp4Writer
@@ -26,9 +26,11 @@ class ArenaRecording:
     """publish(topic, msg, time_ns) for the engine; close() when the match is over."""
 
     def __init__(self, path: Path, robot_count: int, record_images: bool,
-                 video: Mp4Writer | None, record_scene: bool = True):
+                 video: Mp4Writer | None, record_scene: bool = True,
+                 server: LiveServer | None = None):
         self.recorder = McapRecorder(path)
-        scene = ScenePublisher(self.recorder, None, SCENE_RATE_HZ) if record_scene else None
+        scene = (ScenePublisher(self.recorder if record_scene else None, server, SCENE_RATE_HZ)
+                 if record_scene or server is not None else None)
         self.recording = MatchRecording(self.recorder, video, self._log_error, scene)
         self._topics = recorded_topics(robot_count, record_images)
         for topic, (msg_class, _) in self._topics.items():
