@@ -24,8 +24,9 @@ def referee(t_s, ours, theirs):
 
 
 def test_a_contact_is_caused_by_the_robot_that_closed_faster():
-    """Ours drives into a parked one of theirs (caused by ours); then one of theirs drives
-    into a parked one of ours (not ours)."""
+    """Ours drives into a parked one of theirs at 1 m/s (caused by ours, hard); then one of
+    theirs drives into a parked one of ours (not ours). Footprints within 4 mm: the studies'
+    contact (roboroos_common.contacts)."""
     truth = []
     for k in range(40):
         t = k * 0.02
@@ -34,7 +35,16 @@ def test_a_contact_is_caused_by_the_robot_that_closed_faster():
         truth.append(frame(t, [(0, 1, ours_x, 0.0), (1, 3, 0.0, 0.0),
                                (0, 2, 1.0, 0.0), (1, 4, theirs_x, 0.0)], (0.0, -1.0)))
     summary = summarise({GROUND_TRUTH: list(enumerate(truth))}, robot_count=5)
-    assert summary.collisions_with_opponents == 2 and summary.contacts_caused_by_ours == 1
+    assert summary.collisions_with_opponents == summary.robot_contacts == 2
+    assert summary.contacts_caused_by_ours == summary.hard_contacts_caused_by_ours == 1
+    # the same drive at 0.4 m/s is a contact ours caused, not a hard one; a touch between two of
+    # ours is one ours caused
+    slow = [frame(k * 0.02, [(0, 1, -0.3 + 0.4 * min(k * 0.02, 0.6), 0.0), (1, 3, 0.0, 0.0),
+                             (0, 2, 0.38 - 0.4 * min(k * 0.02, 0.6), 0.6),
+                             (0, 3, 0.0, 0.6)], (0.0, -1.0)) for k in range(40)]
+    summary = summarise({GROUND_TRUTH: list(enumerate(slow))}, robot_count=5)
+    assert (summary.robot_contacts, summary.collisions_with_opponents,
+            summary.contacts_caused_by_ours, summary.hard_contacts_caused_by_ours) == (2, 1, 2, 0)
 
 
 def test_a_goal_against_us_last_touched_by_ours_is_an_own_goal():

@@ -63,7 +63,7 @@ def test_a_variant_is_a_preset_or_a_yaml_file_of_the_same_shape(tmp_path):
 # --- the table ------------------------------------------------------------------------------
 def row(spec, goals_for, goals_against, status='ok', **numbers):
     base = {'shots': 2, 'kick_error_deg_median': 4.0, 'kick_error_deg_p95': 9.0, 'contacts': 1,
-            'contacts_caused_by_ours': 0, 'own_goals': 0}
+            'contacts_caused_by_ours': 0, 'hard_contacts_caused_by_ours': 0, 'own_goals': 0}
     return spec.identity() | {'key': spec.key, 'status': status, 'error': None,
                               'goals_for': goals_for, 'goals_against': goals_against} \
         | base | numbers
@@ -182,6 +182,7 @@ def test_results_csv_has_the_tables_columns_as_plain_numbers():
         'kick_error_deg_p95_mean', 'kick_error_deg_p95_half_width_95',
         'contacts_mean', 'contacts_half_width_95',
         'contacts_caused_by_ours_mean', 'contacts_caused_by_ours_half_width_95',
+        'hard_contacts_caused_by_ours_mean', 'hard_contacts_caused_by_ours_half_width_95',
         'own_goals_mean', 'own_goals_half_width_95', 'failed']
     improved, paper = lines
     assert [improved[k] for k in ('pairing', 'played', 'matches', 'wins', 'draws', 'losses',

@@ -330,6 +330,8 @@ def result_fields(summary: MatchSummary) -> dict:
             'kick_error_deg_p95': summary.kick_error_deg_p95,
             'contacts': summary.collisions_with_opponents,
             'contacts_caused_by_ours': summary.contacts_caused_by_ours,
+            'hard_contacts_caused_by_ours': summary.hard_contacts_caused_by_ours,
+            'robot_contacts': summary.robot_contacts,
             'own_goals': summary.own_goals,
             'frame_age_ms_median': summary.frame_age_ms_median,
             'packet_loss_ratio_mean': sum(losses) / len(losses) if losses else None,
@@ -362,6 +364,7 @@ class PairingResult:
     kick_error_deg_p95: intervals.MeanInterval | None
     contacts: intervals.MeanInterval | None
     contacts_caused_by_ours: intervals.MeanInterval | None
+    hard_contacts_caused_by_ours: intervals.MeanInterval | None
     own_goals: intervals.MeanInterval | None
     goal_difference_bootstrap: intervals.BootstrapInterval | None   # None below two played
 
@@ -371,7 +374,7 @@ MEAN_COLUMNS = (('goals_for', 'goals for'), ('goals_against', 'goals against'),
                 ('kick_error_deg_median', 'kick error median (deg)'),
                 ('kick_error_deg_p95', 'kick error p95 (deg)'),
                 ('contacts', 'contacts'), ('contacts_caused_by_ours', 'contacts caused by ours'),
-                ('own_goals', 'own goals'))
+                ('hard_contacts_caused_by_ours', 'of them > 0.5 m/s'), ('own_goals', 'own goals'))
 MEAN_NAMES = tuple(name for name, _ in MEAN_COLUMNS)
 
 

@@ -6,12 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from roboroos_common import contacts, stamps, topics
 from roboroos_common import field as geometry
-from roboroos_common import stamps, topics
 from roboroos_common.vocabulary import CommandKind, Team
 
 KICK_CASE_TRAVERSE = 1          # RobotStatus.kick_case of the paper's first case: the kick itself
-CONTACT_DISTANCE_M = geometry.ROBOT_WIDTH_M + 0.01
+HARD_CONTACT_MPS = 0.5          # a contact driven into faster than this is a hard one (issue 15)
 TOUCH_MARGIN_M = 0.01           # ball surface within this of a robot's box: it touches the ball
 LAST_TOUCH_WINDOW_S = 10.0      # a goal's last touch is looked for this far back
 KICK_DIRECTION_DELAY_S = 0.3    # ball direction is taken this long after a kick starts
@@ -28,8 +28,11 @@ class MatchSummary:
     shots: int = 0
     kick_error_deg_median: float | None = None
     kick_error_deg_p95: float | None = None
-    collisions_with_opponents: int = 0
-    contacts_caused_by_ours: int = 0   # of those, the ones ours closed faster than theirs
+    # contact episodes (roboroos_common.contacts: footprints within 4 mm, as the studies count)
+    robot_contacts: int = 0            # between any two robots
+    collisions_with_opponents: int = 0  # between one of ours and one of theirs
+    contacts_caused_by_ours: int = 0   # ours-theirs where ours closed faster, and ours-ours
+    hard_contacts_caused_by_ours: int = 0   # of those, driven into at > HARD_CONTACT_MPS
     own_goals: int = 0                 # goals against us that one of ours touched last
     packets_transmitted: int = 0
     packets_received: dict[str, int] = field(default_factory=dict)
@@ -77,7 +80,7 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     summary.sim_real_time_factor_median = _percentile(factors, 50)
 
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
-    summary.collisions_with_opponents, summary.contacts_caused_by_ours = _count_contacts(truth)
+    _count_contacts(truth, summary)
     summary.own_goals = _own_goals(recording.get(topics.REFEREE_STATE, []), truth)
     balls = np.array([(m.ball.x, m.ball.y) for m in truth]) if truth else np.zeros((0, 2))
     if len(balls) > 1:
@@ -111,41 +114,28 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     return summary
 
 
-def _count_contacts(truth: list) -> tuple[int, int]:
-    """Onsets of contact between one of ours and one of theirs (centre distance), and how many
-    of them ours caused: at the onset, ours moved toward theirs faster than theirs toward ours
-    (velocities from the frame before)."""
-    touching = set()
-    onsets = caused = 0
-    previous = None
+def _count_contacts(truth: list, summary: MatchSummary) -> None:
+    """Every contact episode between two robots (contacts.contact_episodes over the ground
+    truth), into summary's contact counts."""
+    trails: dict[tuple[Team, int], list[contacts.Sample]] = {}
     for frame in truth:
-        ours = [r for r in frame.robots if r.team == Team.OURS]
-        theirs = [r for r in frame.robots if r.team == Team.THEIRS]
-        now = {(a.id, b.id) for a in ours for b in theirs
-               if math.hypot(a.x - b.x, a.y - b.y) < CONTACT_DISTANCE_M}
-        new = now - touching
-        onsets += len(new)
-        if new and previous is not None:
-            caused += sum(_closing_faster(previous, frame, pair) for pair in sorted(new))
-        touching = now
-        previous = frame
-    return onsets, caused
-
-
-def _closing_faster(before, frame, pair: tuple[int, int]) -> bool:
-    """Ours (pair[0]) closed on theirs (pair[1]) faster than theirs on ours, from before."""
-    dt = stamps.to_s(frame.header.stamp) - stamps.to_s(before.header.stamp)
-    poses = {(r.team, r.id): r for r in frame.robots}
-    old = {(r.team, r.id): r for r in before.robots}
-    a, b = poses[(Team.OURS, pair[0])], poses[(Team.THEIRS, pair[1])]
-    a0, b0 = old.get((Team.OURS, pair[0])), old.get((Team.THEIRS, pair[1]))
-    if dt <= 0.0 or a0 is None or b0 is None:
-        return False
-    ux, uy = b.x - a.x, b.y - a.y
-    norm = math.hypot(ux, uy) or 1.0
-    ours_closing = ((a.x - a0.x) * ux + (a.y - a0.y) * uy) / norm / dt
-    theirs_closing = -((b.x - b0.x) * ux + (b.y - b0.y) * uy) / norm / dt
-    return ours_closing > theirs_closing
+        t_s = stamps.to_s(frame.header.stamp)
+        for robot in frame.robots:
+            trails.setdefault((Team(robot.team), robot.id), []).append(
+                contacts.Sample(t_s, robot.x, robot.y, robot.heading))
+    keys = sorted(trails)          # ours (0) before theirs (1): a pair's first is ours if any is
+    for index, first in enumerate(keys):
+        for second in keys[index + 1:]:
+            for episode in contacts.contact_episodes(trails[first], {'other': trails[second]}):
+                summary.robot_contacts += 1
+                if first[0] != Team.OURS:
+                    continue
+                opponent = second[0] == Team.THEIRS
+                summary.collisions_with_opponents += opponent
+                if episode.ours_drove_in or not opponent:   # ours-ours: one of ours drove in
+                    summary.contacts_caused_by_ours += 1
+                    driver_mps = max(episode.ours_closing_mps, episode.theirs_closing_mps)
+                    summary.hard_contacts_caused_by_ours += driver_mps > HARD_CONTACT_MPS
 
 
 def touches_ball(robot, ball) -> bool:

@@ -9,7 +9,11 @@ def format_table(summary: MatchSummary) -> str:
             ('shots (kicks started)', summary.shots),
             ('kick direction error median / p95 (deg)',
              _fmt(summary.kick_error_deg_median) + ' / ' + _fmt(summary.kick_error_deg_p95)),
-            ('collisions with opponents', summary.collisions_with_opponents),
+            ('robot contacts (footprints within 4 mm): all / with opponents',
+             f'{summary.robot_contacts} / {summary.collisions_with_opponents}'),
+            ('contacts ours drove into: all / above 0.5 m/s',
+             f'{summary.contacts_caused_by_ours} / {summary.hard_contacts_caused_by_ours}'),
+            ('own goals', summary.own_goals),
             ('ball path length (m)', f'{summary.ball_path_m:.2f}'),
             ('packets transmitted', summary.packets_transmitted),
             ('packet loss per robot', ', '.join(f'{k} {v:.1%}' for k, v in

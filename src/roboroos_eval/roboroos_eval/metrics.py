@@ -11,10 +11,8 @@ use. The definitions:
   turning on the spot to the path's first direction with the wheels at the same limits. Both
   approximations make it shorter (obstacles as inscribed polygons, no turn time at the path's
   corners and no need to stop), so the bound stays a bound.
-- Collision: our robot's rectangle within CONTACT_GAP_M of another robot's rectangle; one per
-  contact episode (it ends once they are CONTACT_RELEASE_M further apart, so a robot
-  jostling against another counts once), split by who drove into whom (the larger closing
-  speed just before).
+- Collision: an episode of roboroos_common.contacts (rectangles within CONTACT_GAP_M), split
+  by who drove into whom.
 - Boundary-effect event (section 4.1: "abrupt changes of heading direction"): an abrupt heading
   change of the robot (a turning episode, |turn rate| > ABRUPT_TURN_RATE_RADPS, of at least
   ABRUPT_TURN_RAD) followed within ZIGZAG_WINDOW_S by one the other way: the zig-zag that
@@ -34,10 +32,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from roboroos_common import field, robot_hardware
+from roboroos_common.contacts import (  # noqa: F401 - the studies' words, defined there
+    CONTACT_GAP_M,
+    Contact,
+    Sample,
+    contact_episodes,
+    footprint_gap_m,
+    point_segment_distance,
+    robot_corners,
+)
 
 OBSTACLE_CLEARANCE_M = 2.0 * (field.ROBOT_WIDTH_M / 2.0)
-CONTACT_GAP_M = 0.004
-CONTACT_RELEASE_M = 0.02     # an episode ends when they are this much further apart
 ABRUPT_TURN_RATE_RADPS = 2.0
 ABRUPT_TURN_RAD = math.radians(20.0)
 ZIGZAG_WINDOW_S = 0.6
@@ -54,108 +59,10 @@ POLYGON_SIDES = 24
 WALL_MARGIN_M = field.ROBOT_WIDTH_M / 2.0
 
 
-@dataclass(frozen=True)
-class Sample:
-    """One ground-truth pose of one robot."""
-
-    t_s: float
-    x_m: float
-    y_m: float
-    heading_rad: float
-
-
-# --- geometry ------------------------------------------------------------------------------
-
-def robot_corners(x_m: float, y_m: float, heading_rad: float) -> np.ndarray:
-    """The four corners (4 x 2) of a robot's footprint, length along its heading."""
-    c, s = math.cos(heading_rad), math.sin(heading_rad)
-    half_l, half_w = field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0
-    local = np.array([[half_l, half_w], [-half_l, half_w], [-half_l, -half_w], [half_l, -half_w]])
-    return local @ np.array([[c, s], [-s, c]]) + np.array([x_m, y_m])
-
-
-def _point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float,
-                            by: float) -> float:
-    """Distance from (px, py) to the segment (ax, ay)-(bx, by)."""
-    dx, dy = bx - ax, by - ay
-    length2 = dx * dx + dy * dy
-    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy)
-                                               / length2))
-    return math.hypot(ax + t * dx - px, ay + t * dy - py)
-
-
-def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
-    """Separating-axis test of two convex quadrilaterals."""
-    for poly in (a, b):
-        for i in range(4):
-            edge = poly[(i + 1) % 4] - poly[i]
-            axis = np.array([-edge[1], edge[0]])
-            pa, pb = a @ axis, b @ axis
-            if pa.max() < pb.min() or pb.max() < pa.min():
-                return False
-    return True
-
-
-def footprint_gap_m(a: Sample, b: Sample) -> float:
-    """Distance between two robots' footprints (0 when they touch or overlap)."""
-    centres_m = math.hypot(a.x_m - b.x_m, a.y_m - b.y_m)
-    if centres_m > field.ROBOT_LENGTH_M * 1.5:
-        return centres_m - field.ROBOT_LENGTH_M * math.sqrt(2.0)
-    pa = robot_corners(a.x_m, a.y_m, a.heading_rad)
-    pb = robot_corners(b.x_m, b.y_m, b.heading_rad)
-    if _overlap(pa, pb):
-        return 0.0
-    gaps = [_point_segment_distance(*p, *q[i], *q[(i + 1) % 4])
-            for p_set, q in ((pa, pb), (pb, pa)) for p in p_set for i in range(4)]
-    return min(gaps)
-
-
-@dataclass(frozen=True)
-class Contact:
-    """One contact episode; closing speeds (m/s) of each robot toward the other just before,
-    along the line between their centres: the faster one drove into the other."""
-
-    t_s: float
-    other: str
-    ours_closing_mps: float
-    theirs_closing_mps: float
-
-    @property
-    def ours_drove_in(self) -> bool:
-        return self.ours_closing_mps > self.theirs_closing_mps
-
-
-def _closing_mps(before: Sample, now: Sample, toward: Sample) -> float:
-    dt = now.t_s - before.t_s
-    if dt <= 0.0:
-        return 0.0
-    dx, dy = toward.x_m - now.x_m, toward.y_m - now.y_m
-    distance = math.hypot(dx, dy) or 1.0
-    return ((now.x_m - before.x_m) * dx + (now.y_m - before.y_m) * dy) / (distance * dt)
-
-
-def contact_episodes(me: list[Sample], others: dict[str, list[Sample]],
-                     gap_m: float = CONTACT_GAP_M) -> list[Contact]:
-    """Each episode of contact, in time order; others sampled at me's times."""
-    episodes = []
-    for name, trail in others.items():
-        touching = False
-        for index, (mine, theirs) in enumerate(zip(me, trail, strict=False)):
-            gap = footprint_gap_m(mine, theirs)
-            now = gap <= gap_m or (touching and gap <= gap_m + CONTACT_RELEASE_M)
-            if now and not touching:
-                before = max(index - 2, 0)
-                episodes.append(Contact(
-                    mine.t_s, name, _closing_mps(me[before], mine, theirs),
-                    _closing_mps(trail[before], theirs, mine)))
-            touching = now
-    return sorted(episodes, key=lambda c: c.t_s)
-
-
 # --- the time-optimal lower bound ------------------------------------------------------------
 
 def _segment_clear(a, b, discs) -> bool:
-    return all(_point_segment_distance(cx, cy, *a, *b) >= radius - 1e-9
+    return all(point_segment_distance(cx, cy, *a, *b) >= radius - 1e-9
                for cx, cy, radius in discs)
 
 
