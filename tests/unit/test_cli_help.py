@@ -1,6 +1,6 @@
-"""The command lines explain themselves: every flag of scripts/match.py, scripts/arena.py and the
-studies has help text, every numeric one its unit and default; bad values are refused naming the
-flag and the range, before anything starts."""
+"""The command lines explain themselves: every flag of scripts/match.py, scripts/arena.py,
+scripts/tournament.py and the studies has help text, every numeric one its unit and default;
+bad values are refused naming the flag and the range, before anything starts."""
 import importlib.util
 import re
 import subprocess
@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from roboroos_arena import cli as arena_cli
+from roboroos_arena import tournament_cli
 from roboroos_bringup import match
 from roboroos_bringup.flag_types import Bounded
 
@@ -26,6 +27,7 @@ def study_parser(name: str):
 
 
 PARSERS = {'match': match.build_parser, 'arena': arena_cli.build_parser,
+           'tournament': tournament_cli.build_parser,
            **{name: (lambda name=name: study_parser(name)) for name in STUDIES}}
 
 
@@ -44,7 +46,7 @@ def test_every_flag_has_help_and_every_numeric_one_its_unit_and_default(script):
                                          f'{action.help!r}'
 
 
-@pytest.mark.parametrize('script', ['match', 'arena', *STUDIES])
+@pytest.mark.parametrize('script', ['match', 'arena', 'tournament', *STUDIES])
 def test_help_runs_as_a_user_runs_it(script):
     result = subprocess.run([sys.executable, str(REPO / 'scripts' / f'{script}.py'), '--help'],
                             capture_output=True, text=True, timeout=60)

@@ -42,34 +42,47 @@ from .tournament import (
 SCHEDULER_ADDRESS = re.compile(r'^(tcp|tls)://[^\s:/]+:\d{1,5}$')
 
 
-def parse_args(argv):
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--pairings', nargs='+', required=True, metavar='VARIANT:OPPONENT',
                         help="our variant ('paper', 'improved' or a YAML file of node "
-                             "parameters) against 'static', 'wander' or 'chaser'")
-    parser.add_argument('--matches', type=int, default=20, help='matches per pairing')
+                             "parameters) against 'static', 'wander' or 'chaser' (required, "
+                             'no default)')
+    parser.add_argument('--matches', type=int, default=20,
+                        help='matches per pairing (count, >= 1; default 20)')
     parser.add_argument('--seed', type=int, default=1,
                         help='tournament seed; each match seed derives from it, the pairing '
-                             'and the match index')
+                             'and the match index (integer >= 0, no unit; default 1)')
     parser.add_argument('--half-length-s', type=float, default=60.0,
-                        help='playing time per half (s)')
-    parser.add_argument('--halves', type=int, default=2, help='halves per match')
+                        help='playing time per half (s, > 0; default 60)')
+    parser.add_argument('--halves', type=int, default=2,
+                        help='halves per match (count, >= 1; default 2)')
     parser.add_argument('--vision', choices=VISION_MODES, default='render',
                         help="'render': camera renderer and tracker; 'model': the tracker's "
-                             'measured noise (docs/arena.md)')
+                             'measured noise (docs/arena.md; default render)')
     parser.add_argument('--out', type=Path, help='tournament folder (default '
                         'out/tournament_seed<S>_<H>x<L>s_<vision>)')
     parser.add_argument('--scheduler', help='tcp://HOST:PORT of a running Dask scheduler '
                         '(default: a local cluster)')
     parser.add_argument('--workers', type=int, help='worker processes of the local cluster '
-                        '(default: one per core)')
-    parser.add_argument('--timeout-s', type=float, help='wall-clock limit per match (s; '
+                        '(count, >= 1; default: one per core)')
+    parser.add_argument('--timeout-s', type=float, help='wall-clock limit per match (s, > 0; '
                         'default 120 + 5 x the playing time)')
     parser.add_argument('--match-folders', action='store_true',
                         help="also write each match's folder (MCAP, summary, plots) to "
                              'DIR/matches/, on the host that plays it')
     parser.add_argument('--quiet', action='store_true', help='no progress bar')
-    return parser.parse_args(argv)
+    return parser
+
+
+def parse_args(argv):
+    return build_parser().parse_args(argv)
+
+
+def _flag_named(error: str) -> str:
+    """'half_length_s: ...' -> '--half-length-s: ...': an error names the flag a user typed."""
+    name, colon, rest = error.partition(':')
+    return f"--{name.replace('_', '-')}{colon}{rest}" if colon and ' ' not in name else error
 
 
 def checked(args):
@@ -90,7 +103,7 @@ def checked(args):
     elif args.workers is not None and args.workers < 1:
         errors.append(f'workers: {args.workers} must be >= 1')
     if errors:
-        raise TournamentError('; '.join(errors))
+        raise TournamentError('; '.join(_flag_named(error) for error in errors))
     out_dir = args.out or Path('out') / settings.name
     specs = match_specs(settings, out_dir.resolve() / 'matches' if args.match_folders else None)
     for pairing in settings.pairings:
