@@ -292,18 +292,31 @@ def test_odometry_lets_robots_lost_at_once_be_reacquired_under_their_own_ids():
             assert est.valid and math.hypot(est.x_m - robot.x_m, est.y_m - robot.y_m) < 0.003
 
 
-def test_a_robot_lost_alone_is_reacquired_only_within_its_reach():
-    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False, lost_after_frames=3))
-    rng = np.random.default_rng(2)
-    for k in range(4):
-        tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, 0.5, 0.3, 1.0)], rng=rng),
-                        k * DT_S)
-    for k in range(4, 8):                       # robot 1 unseen for 4 frames (0.16 s)...
-        result = tracker.process(render([ours(0, -0.5, 0.0, 0.0)], rng=rng), k * DT_S)
-    assert not estimate(result, 1).valid
-    # ... then a robot 1.2 m away: farther than robot 1 can drive in 0.2 s at 2.5 m/s
+def test_a_robot_lost_alone_is_reacquired_where_it_reappears_only_if_no_other_can_be_it():
+    """Robot 1 is lost and reappears 1.2 m away, farther than it can drive in 0.2 s: moved by
+    hand. While robot 0 is seen in the same frame, it can only be robot 1; while robot 0 is
+    also unseen, it could be either, and robot 1 stays missing."""
+    def lose_robot_1(seed):
+        tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False, lost_after_frames=3))
+        rng = np.random.default_rng(seed)
+        for k in range(4):
+            tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, 0.5, 0.3, 1.0)], rng=rng),
+                            k * DT_S)
+        for k in range(4, 8):                   # robot 1 unseen for 4 frames (0.16 s)
+            result = tracker.process(render([ours(0, -0.5, 0.0, 0.0)], rng=rng), k * DT_S)
+        assert not estimate(result, 1).valid
+        return tracker, rng
+
+    tracker, rng = lose_robot_1(2)
     result = tracker.process(render([ours(0, -0.5, 0.0, 0.0), ours(1, -0.5, -0.45, 0.0)],
                                     rng=rng), 8 * DT_S)
+    robot_1 = estimate(result, 1)
+    assert robot_1.valid and math.hypot(robot_1.x_m + 0.5, robot_1.y_m + 0.45) < 0.003
+    assert any('the only robot lost' in e.detail for e in result.events)
+    assert estimate(result, 0).valid
+
+    tracker, rng = lose_robot_1(3)
+    result = tracker.process(render([ours(1, -0.5, -0.45, 0.0)], rng=rng), 8 * DT_S)
     assert not estimate(result, 1).valid
 
 

@@ -483,9 +483,12 @@ class Tracker:
         new tracks (by formation, or in order of x).
 
         A lost track takes a detection when it is the only unclaimed one the robot can have
-        reached and no other lost robot can have reached it. Otherwise the robots stay lost
-        (reported missing, valid=False) rather than be named by a guess: two robots lost at
-        once and seen again near each other cannot be told apart without odometry.
+        reached and no other lost robot can have reached it, or when it is the team's only lost
+        robot, that the only unclaimed detection, and every other robot of the team was seen in
+        this frame (nobody else can it be: a robot moved by hand, which neither its reach nor
+        its odometry foresees). Otherwise the robots stay lost (reported missing, valid=False)
+        rather than be named by a guess: two robots lost at once and seen again near each other
+        cannot be told apart without odometry.
         """
         lost = [t for t in tracks if t.state == _LOST]
         reach = {id(t): self._reach_m(t) for t in lost}
@@ -501,6 +504,10 @@ class Tracker:
                                                     for other in lost if other is not track):
                     pair = (track, candidates[0])
                     break
+            alone = pair is None and len(lost) == 1 and len(free) == 1 \
+                and all(t.state == _TRACKED for t in tracks if t is not lost[0])
+            if alone:
+                pair = (lost[0], free[0])
             if pair is None:
                 break
             track, detection = pair
@@ -508,6 +515,8 @@ class Tracker:
             free.remove(detection)
             distance = math.hypot(detection.x_m - track.x_m, detection.y_m - track.y_m)
             how = 'its dead-reckoned pose' if track.reckoned else 'its last position'
+            if alone:
+                how += ', the only robot lost and the only one unclaimed'
             track.state, track.reckoned = _COASTING, False
             self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
