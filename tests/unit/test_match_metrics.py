@@ -82,3 +82,17 @@ def test_touching_the_ball_is_its_surface_near_the_box_on_any_side():
                            False)):
         ball.x, ball.y = x, y
         assert touches_ball(robot, ball) is touches, (x, y)
+
+
+def test_a_hostile_ground_truth_frame_is_left_out_not_fatal():
+    """The fuzz suite publishes frames with team 52 and missing robots on the ground-truth
+    topic; the recording holds them, and the summary counts without them."""
+    truth = [frame(k * 0.02, [(0, 1, -0.5 + 1.0 * min(k * 0.02, 0.4), 0.0), (1, 3, 0.0, 0.0)],
+                   (0.0, -1.0)) for k in range(40)]
+    hostile = frame(0.31, [(52, 1, 0.0, 0.0), (1, 3, 0.0, 0.0)], (0.0, 0.0))
+    truncated = frame(0.33, [(0, 1, 5.0, 5.0)], (0.0, 0.0))
+    recording = {GROUND_TRUTH: list(enumerate(truth[:16] + [hostile, truncated] + truth[16:])),
+                 REFEREE: [(0, referee(0.0, 0, 0)), (1, referee(0.5, 0, 1))]}
+    summary = summarise(recording, robot_count=5)
+    assert summary.collisions_with_opponents == summary.contacts_caused_by_ours == 1
+    assert summary.own_goals == 0

@@ -114,11 +114,32 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     return summary
 
 
+ROBOT_KEYS = frozenset((team, robot_id) for team in (Team.OURS, Team.THEIRS)
+                       for robot_id in range(geometry.TEAM_SIZE))
+
+
+def _whole_frames(truth: list) -> list:
+    """The ground-truth frames that hold the same robots as the first well-formed one, each
+    once and nothing else (a hostile message on the topic is recorded too and is left out):
+    the contact trails are sampled frame by frame and must line up."""
+    robots = None
+    kept = []
+    for frame in truth:
+        keys = [(r.team, r.id) for r in frame.robots]
+        if len(set(keys)) != len(keys) or not set(keys) <= ROBOT_KEYS:
+            continue
+        if robots is None:
+            robots = set(keys)
+        if set(keys) == robots:
+            kept.append(frame)
+    return kept
+
+
 def _count_contacts(truth: list, summary: MatchSummary) -> None:
     """Every contact episode between two robots (contacts.contact_episodes over the ground
     truth), into summary's contact counts."""
     trails: dict[tuple[Team, int], list[contacts.Sample]] = {}
-    for frame in truth:
+    for frame in _whole_frames(truth):
         t_s = stamps.to_s(frame.header.stamp)
         for robot in frame.robots:
             trails.setdefault((Team(robot.team), robot.id), []).append(
@@ -165,6 +186,7 @@ def last_touch(truth: list, truth_times: np.ndarray, before_s: float):
 
 def _own_goals(referee: list, truth: list) -> int:
     """Goals against us (score_theirs going up) whose last touch was one of ours."""
+    truth = _whole_frames(truth)
     if not truth:
         return 0
     truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
