@@ -80,8 +80,9 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
     summary.sim_real_time_factor_median = _percentile(factors, 50)
 
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
-    _count_contacts(truth, summary)
-    summary.own_goals = _own_goals(recording.get(topics.REFEREE_STATE, []), truth)
+    whole = _whole_frames(truth)
+    _count_contacts(whole, summary)
+    summary.own_goals = _own_goals(recording.get(topics.REFEREE_STATE, []), whole)
     balls = np.array([(m.ball.x, m.ball.y) for m in truth]) if truth else np.zeros((0, 2))
     if len(balls) > 1:
         summary.ball_path_m = float(np.sum(np.linalg.norm(np.diff(balls, axis=0), axis=1)))
@@ -135,11 +136,11 @@ def _whole_frames(truth: list) -> list:
     return kept
 
 
-def _count_contacts(truth: list, summary: MatchSummary) -> None:
-    """Every contact episode between two robots (contacts.contact_episodes over the ground
-    truth), into summary's contact counts."""
+def _count_contacts(whole: list, summary: MatchSummary) -> None:
+    """Every contact episode between two robots (contacts.contact_episodes over the whole
+    ground-truth frames), into summary's contact counts."""
     trails: dict[tuple[Team, int], list[contacts.Sample]] = {}
-    for frame in _whole_frames(truth):
+    for frame in whole:
         t_s = stamps.to_s(frame.header.stamp)
         for robot in frame.robots:
             trails.setdefault((Team(robot.team), robot.id), []).append(
@@ -185,8 +186,8 @@ def last_touch(truth: list, truth_times: np.ndarray, before_s: float):
 
 
 def _own_goals(referee: list, truth: list) -> int:
-    """Goals against us (score_theirs going up) whose last touch was one of ours."""
-    truth = _whole_frames(truth)
+    """Goals against us (score_theirs going up) whose last touch, in the whole ground-truth
+    frames truth, was one of ours."""
     if not truth:
         return 0
     truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
