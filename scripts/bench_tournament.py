@@ -27,34 +27,22 @@ from roboroos_arena.tournament import (
     match_specs,
     parse_pairing,
 )
-
-
-def positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f'{value} must be >= 1')
-    return value
-
-
-def positive_float(text: str) -> float:
-    value = float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f'{value} must be > 0')
-    return value
+from roboroos_arena.tournament_cli import flag_named
+from roboroos_bringup.flag_types import at_least
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--matches', type=positive_int, default=8,
+    parser.add_argument('--matches', type=int, default=8,
                         help='matches played on each worker count (default 8)')
     parser.add_argument('--pairing', default='improved:chaser',
                         help='VARIANT:OPPONENT of every match (default improved:chaser)')
-    parser.add_argument('--half-length-s', type=positive_float, default=30.0,
+    parser.add_argument('--half-length-s', type=float, default=30.0,
                         help='playing time per half, s (default 30)')
-    parser.add_argument('--halves', type=positive_int, default=2, help='halves (default 2)')
+    parser.add_argument('--halves', type=int, default=2, help='halves (default 2)')
     parser.add_argument('--vision', choices=VISION_MODES, default='model',
                         help="'model' (default) or 'render'")
-    parser.add_argument('--workers', type=positive_int, nargs='+', default=[1, 2],
+    parser.add_argument('--workers', type=at_least(int, 1), nargs='+', default=[1, 2],
                         help='worker counts to compare, the first is the reference '
                              '(default 1 2)')
     parser.add_argument('--seed', type=int, default=1, help='tournament seed (default 1)')
@@ -63,7 +51,7 @@ def main() -> int:
                                   args.half_length_s, args.halves, args.seed, args.vision)
     errors = settings.validate()
     if errors:
-        parser.error('; '.join(errors))
+        parser.error('; '.join(flag_named(error) for error in errors))
     specs = match_specs(settings)
     results = []
     for workers in args.workers:

@@ -79,7 +79,7 @@ def parse_args(argv):
     return build_parser().parse_args(argv)
 
 
-def _flag_named(error: str) -> str:
+def flag_named(error: str) -> str:
     """'half_length_s: ...' -> '--half-length-s: ...': an error names the flag a user typed."""
     name, colon, rest = error.partition(':')
     return f"--{name.replace('_', '-')}{colon}{rest}" if colon and ' ' not in name else error
@@ -103,7 +103,7 @@ def checked(args):
     elif args.workers is not None and args.workers < 1:
         errors.append(f'workers: {args.workers} must be >= 1')
     if errors:
-        raise TournamentError('; '.join(_flag_named(error) for error in errors))
+        raise TournamentError('; '.join(flag_named(error) for error in errors))
     out_dir = args.out or Path('out') / settings.name
     specs = match_specs(settings, out_dir.resolve() / 'matches' if args.match_folders else None)
     for pairing in settings.pairings:
