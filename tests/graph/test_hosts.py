@@ -35,6 +35,7 @@ if NETNS_PROBLEM:
 FIELD_ROBOTS = (1, 2, 3, 4)
 CUT_ROBOT, CUT_AT_S, CUT_S = 3, 10.0, 2.0
 PACKET_TIMEOUT_S = 0.5          # robot_node's packet_timeout_s: the schemas' length (paper 3.1)
+HALT_S = 0.35                   # a Halt from 1 m/s at halt_decel_mps2 (3 m/s^2) takes 0.33 s
 FM_BYTES_PER_S = hosts.FM_RATE_KBITPS * 1000 / 8
 CONTACT_DISTANCE_M = field.ROBOT_WIDTH_M + 0.01   # centres closer than this: touching
 # ROS domains 80-99 (the hosts tests' own), from an offset by pid so concurrent suites differ
@@ -183,7 +184,9 @@ def test_a_robot_whose_link_goes_down_halts_in_its_schema_length_and_resumes(acr
     down_s, up_s = cut['down_wall_s'], cut['up_wall_s']
     assert down_s is not None and up_s is not None, 'the link was never cut'
     assert up_s - down_s == pytest.approx(CUT_S, abs=0.3)
-    halted = across.track(Team.OURS, CUT_ROBOT, down_s + PACKET_TIMEOUT_S + 0.1, up_s)
+    # the watchdog's Halt fires PACKET_TIMEOUT_S after the cut and stops a robot at playing
+    # speed within HALT_S (1 m/s at navigation's 3 m/s^2): from then on it must stand still
+    halted = across.track(Team.OURS, CUT_ROBOT, down_s + PACKET_TIMEOUT_S + HALT_S, up_s)
     drift = max(math.dist(halted[0][1:], p[1:]) for p in halted)
     assert drift < 0.02, f'robot {CUT_ROBOT} moved {drift:.3f} m while cut off'
     robot_log = (across.out / 'logs' / f'robot_{CUT_ROBOT}_robot.log').read_text()
