@@ -104,3 +104,10 @@ def test_link_rates_are_medians_over_whole_periods_within_play():
     rates = log.rates(0.0, 3.5)[0]
     assert rates['rx_median_Bps'] == 1000.0 and rates['rx_max_Bps'] == 3000.0
     assert rates['tx_median_Bps'] == 10.0 and rates['rx_total_bytes'] == 5000
+
+
+def test_the_harness_runs_its_ip_and_tc_calls_outside_its_own_session():
+    """Ctrl-C at a terminal signals the harness's process group: an `ip` call in that group would
+    die with it, and its failure end the harness before it cleans up (a CI run exited 1, not 130)."""
+    result = hosts._run(['sh', '-c', 'ps -o sid= -p $$'])
+    assert int(result.stdout) != os.getsid(0)

@@ -44,7 +44,10 @@ def robot_address(robot_id: int) -> str:
 
 
 def _run(argv: list[str], check: bool = True) -> subprocess.CompletedProcess:
-    result = subprocess.run(argv, capture_output=True, text=True)
+    """argv to completion in its own session: a Ctrl-C at the terminal goes to the harness (which
+    stops the match and cleans up), never to an `ip`/`tc` call it has in flight; killed, that
+    call's failure would end the harness before its clean-up and report."""
+    result = subprocess.run(argv, capture_output=True, text=True, start_new_session=True)
     if check and result.returncode != 0:
         raise HostsError(f'{" ".join(argv)}: {result.stderr.strip() or result.returncode}')
     return result
