@@ -65,6 +65,24 @@ def test_markers_where_the_truth_says(heading_rad):
     assert colour_distance(image, *side, appearance.OUR_COVER_RGB) < 8
 
 
+def test_a_team_wears_the_appearance_it_is_given():
+    # opponents as the second roboroos team: black cover, red front and blue back markers
+    robot = make_robot(Team.THEIRS, 2, -0.4, 0.3, 2.0)
+    image = draw_scene([robot], None, appearances={Team.THEIRS: 'roboroos_b'})
+    offset = appearance.MARKER_OFFSET_M
+    front = pixel_of(-0.4 + offset * math.cos(2.0), 0.3 + offset * math.sin(2.0))
+    back = pixel_of(-0.4 - offset * math.cos(2.0), 0.3 - offset * math.sin(2.0))
+    assert colour_distance(image, *front, appearance.B_FRONT_MARKER_RGB) < 8
+    assert colour_distance(image, *back, appearance.B_BACK_MARKER_RGB) < 8
+    side = pixel_of(-0.4 - 0.05 * math.sin(2.0), 0.3 + 0.05 * math.cos(2.0))
+    assert colour_distance(image, *side, appearance.OUR_COVER_RGB) < 8
+    # ours as the scripted scheme: blue cover, yellow centre
+    ours = draw_scene([make_robot()], None, appearances={Team.OURS: 'scripted'})
+    assert colour_distance(ours, *pixel_of(0.3, -0.2), appearance.THEIR_MARKER_RGB) < 8
+    with pytest.raises(RenderError, match='appearances'):
+        draw_scene([], None, appearances={7: 'roboroos'})
+
+
 def test_opponent_cover_and_marker_and_ball():
     robot = make_robot(Team.THEIRS, 3, -0.8, 0.5, 0.4)
     image = draw_scene([robot], (0.9, -0.3))
@@ -142,8 +160,9 @@ def test_bad_robot_rejected():
 def _whole_canvas_scene(robots, ball_xy_m, camera=camera_render.DEFAULT_CAMERA):
     """The straightforward rendering: draw everything on the whole canvas, average it all."""
     canvas = camera_render._background(camera).copy()
+    looks = camera_render.team_appearances(None)
     for robot in robots:
-        camera_render._draw_robot(canvas, camera, robot)
+        camera_render._draw_robot(canvas, camera, robot, looks[Team(robot.team)])
     if ball_xy_m is not None:
         camera_render._fill_disc(canvas, camera, ball_xy_m[0], ball_xy_m[1],
                                  field.BALL_RADIUS_M, appearance.BALL_RGB)

@@ -4,8 +4,11 @@ render_frame() draws what a camera straight above the field centre sees: the gre
 white walls (a band WALL_THICKNESS_M wide around the table, seen from above), the corner panels,
 the goal boxes (GOAL_DEPTH_M deep, GOAL_WIDTH_M wide, walled) behind each goal line, the robots'
 covers with their markers (roboroos_common.appearance; robots are vocabulary.RobotPose, the team a
-vocabulary.Team) and the orange ball. Geometry comes from
-roboroos_common.field; field metres map to pixels with roboroos_common.camera_model.
+vocabulary.Team) and the orange ball. Each team wears the appearance it is given (`appearances`,
+{Team: name in appearance.APPEARANCES}; by default ours 'roboroos', theirs 'scripted'): a team
+against team match draws the opponents as 'roboroos_b' (docs/vision.md, "Team against team").
+Geometry comes from roboroos_common.field; field metres map to pixels with
+roboroos_common.camera_model.
 
 Anti-aliasing: the scene is drawn SUPERSAMPLE times larger with sub-pixel vertex coordinates
 (OpenCV's `shift` fixed point, anti-aliased edges) and box-averaged down to the camera size, so each
@@ -25,7 +28,7 @@ the same seed gives identical frames.
 """
 import statistics
 import threading
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -182,32 +185,55 @@ def _check_robot(robot: RobotPose) -> Team:
     return team
 
 
-def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose) -> None:
-    team = _check_robot(robot)
+def _draw_robot(canvas: np.ndarray, camera: CameraModel, robot: RobotPose,
+                look: appearance.TeamAppearance) -> None:
     c, s = np.cos(robot.heading_rad), np.sin(robot.heading_rad)
-    if team == Team.OURS:
-        _fill_polygon(canvas, camera, _cover_corners(robot), appearance.OUR_COVER_RGB)
+    _fill_polygon(canvas, camera, _cover_corners(robot), look.cover_rgb)
+    if look.has_heading_markers:
         offset = appearance.MARKER_OFFSET_M
         _fill_disc(canvas, camera, robot.x_m + offset * c, robot.y_m + offset * s,
-                   appearance.MARKER_RADIUS_M, appearance.OUR_FRONT_MARKER_RGB)
+                   appearance.MARKER_RADIUS_M, look.front_marker_rgb)
         _fill_disc(canvas, camera, robot.x_m - offset * c, robot.y_m - offset * s,
-                   appearance.MARKER_RADIUS_M, appearance.OUR_BACK_MARKER_RGB)
+                   appearance.MARKER_RADIUS_M, look.back_marker_rgb)
     else:
-        _fill_polygon(canvas, camera, _cover_corners(robot), appearance.THEIR_COVER_RGB)
         _fill_disc(canvas, camera, robot.x_m, robot.y_m, appearance.THEIR_MARKER_RADIUS_M,
-                   appearance.THEIR_MARKER_RGB)
+                   look.centre_marker_rgb)
+
+
+def team_appearances(appearances: Mapping | None) -> dict:
+    """{Team: TeamAppearance} for every team: the given names over DEFAULT_APPEARANCES.
+
+    Raises:
+        RenderError: a key that is not a Team or a name not in appearance.APPEARANCES.
+    """
+    names = dict(appearance.DEFAULT_APPEARANCES)
+    for team, name in (appearances or {}).items():
+        if team not in set(Team):
+            raise RenderError(f'appearances: key {team!r} must be Team.OURS or Team.THEIRS')
+        team = Team(team)
+        errors = appearance.appearance_errors(name, f'appearances[{team.label}]')
+        if errors:
+            raise RenderError(errors[0])
+        names[team] = name
+    return {team: appearance.APPEARANCES[name] for team, name in names.items()}
 
 
 def draw_scene(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | None,
-               camera: CameraModel = DEFAULT_CAMERA) -> np.ndarray:
+               camera: CameraModel = DEFAULT_CAMERA,
+               appearances: Mapping | None = None) -> np.ndarray:
     """The noiseless, nominally lit image (H, W, 3) uint8 RGB of the scene.
 
+    Args:
+        appearances: {Team: appearance name} (render_frame).
+
     Raises:
-        RenderError: a robot has an unknown team or a non-finite pose.
+        RenderError: a robot has an unknown team or a non-finite pose, or an appearance is
+            unknown.
     """
+    looks = team_appearances(appearances)
     canvas = _scene_canvas(camera)
     with canvas.lock:
-        return canvas.draw(robots, ball_xy_m)
+        return canvas.draw(robots, ball_xy_m, looks)
 
 
 # Drawn objects reach at most this far from their centre (m): a cover's half diagonal is
@@ -255,17 +281,17 @@ class _SceneCanvas:
         y1 = min(camera.height_px, int(np.ceil(v + reach_px)) + 1)
         return x0, y0, max(x0, x1), max(y0, y1)
 
-    def draw(self, robots: Sequence[RobotPose], ball_xy_m) -> np.ndarray:
+    def draw(self, robots: Sequence[RobotPose], ball_xy_m, looks: dict) -> np.ndarray:
         canvas, background, s = self._canvas, self._background, SUPERSAMPLE
         for x0, y0, x1, y1 in self._dirty:
             canvas[y0 * s:y1 * s, x0 * s:x1 * s] = background[y0 * s:y1 * s, x0 * s:x1 * s]
         drawn: list[tuple[int, int, int, int]] = []
         try:
             for robot in robots:
-                _check_robot(robot)
+                team = _check_robot(robot)
                 block = self._block(robot.x_m, robot.y_m, _ROBOT_REACH_M)
                 if block is not None:
-                    _draw_robot(canvas, self._camera, robot)
+                    _draw_robot(canvas, self._camera, robot, looks[team])
                     drawn.append(block)
             if ball_xy_m is not None and all(np.isfinite(v) for v in ball_xy_m):
                 x_m, y_m = float(ball_xy_m[0]), float(ball_xy_m[1])
@@ -309,7 +335,8 @@ def apply_lighting(image: np.ndarray, lighting: Lighting, rng: np.random.Generat
 
 def render_frame(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | None,
                  lighting: Lighting, rng: np.random.Generator,
-                 camera: CameraModel = DEFAULT_CAMERA) -> np.ndarray:
+                 camera: CameraModel = DEFAULT_CAMERA,
+                 appearances: Mapping | None = None) -> np.ndarray:
     """One camera frame (camera.height_px, camera.width_px, 3) uint8 RGB.
 
     Args:
@@ -318,12 +345,15 @@ def render_frame(robots: Sequence[RobotPose], ball_xy_m: tuple[float, float] | N
         lighting: illumination and noise (LIGHTING_PROFILES or a custom Lighting).
         rng: source of flicker and noise; the same seed gives the same frames.
         camera: calibration (field metres <-> pixels).
+        appearances: {Team: name in appearance.APPEARANCES} for the teams not wearing their
+            default (ours 'roboroos', theirs 'scripted'); e.g. {Team.THEIRS: 'roboroos_b'}
+            for a team against team match.
 
     Raises:
-        RenderError: the lighting is invalid (Lighting.validate names the field), or a robot
-            has an unknown team or a non-finite pose.
+        RenderError: the lighting is invalid (Lighting.validate names the field), a robot
+            has an unknown team or a non-finite pose, or an appearance is unknown.
     """
     errors = lighting.validate()
     if errors:
         raise RenderError('invalid lighting: ' + '; '.join(errors))
-    return apply_lighting(draw_scene(robots, ball_xy_m, camera), lighting, rng)
+    return apply_lighting(draw_scene(robots, ball_xy_m, camera, appearances), lighting, rng)

@@ -9,8 +9,8 @@ vision_node:
     min_region_width_px: 7.0
     marker_min_area_px: 6
     marker_max_area_px: 60
-    front_prototype_rgb: [250, 90, 210]   # magenta (appearance.OUR_FRONT_MARKER_RGB)
-    back_prototype_rgb: [90, 235, 250]    # cyan (appearance.OUR_BACK_MARKER_RGB)
+    team_appearance: roboroos       # our markers (appearance.APPEARANCES): roboroos | roboroos_b
+    opponent_appearance: scripted   # scripted (blue, centre marker) | roboroos | roboroos_b
     separation_tolerance_px: 0.8
     subpixel: true
     adaptive_light: true

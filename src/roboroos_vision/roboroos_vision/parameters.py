@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from roboroos_common import appearance
 from roboroos_common.validation import param
-from roboroos_vision.regions import RegionConfig
+from roboroos_vision.regions import RegionConfig, with_appearances
 from roboroos_vision.tracker import TrackerConfig
 
 
@@ -25,10 +25,13 @@ class VisionNodeConfig:
     min_region_width_px: float = param(7.0, 'Narrowest cover region, from second moments (px)')
     marker_min_area_px: int = param(6, 'Smallest marker region (pixels)')
     marker_max_area_px: int = param(60, 'Largest marker region (pixels)')
-    front_prototype_rgb: tuple = param(appearance.OUR_FRONT_MARKER_RGB,
-                                       'Front marker prototype colour (RGB 0-255)')
-    back_prototype_rgb: tuple = param(appearance.OUR_BACK_MARKER_RGB,
-                                      'Back marker prototype colour (RGB 0-255)')
+    team_appearance: str = param(appearance.ROBOROOS.name,
+                                 'What our robots wear (roboroos_common.appearance.APPEARANCES, '
+                                 "front/back markers): 'roboroos', or 'roboroos_b' for the "
+                                 'second team of a team against team match')
+    opponent_appearance: str = param(appearance.SCRIPTED.name,
+                                     "What the opponents wear: 'scripted' (blue cover, centre "
+                                     "marker), or 'roboroos' / 'roboroos_b' (front/back markers)")
     separation_tolerance_px: float = param(0.8, 'Allowed error of the marker spacing (px)')
     subpixel: bool = param(True, 'Coverage-weighted sub-pixel marker centroids')
     adaptive_light: bool = param(True, 'Scale thresholds and prototypes with the light '
@@ -64,10 +67,10 @@ class VisionNodeConfig:
             min_region_width_px=float(self.min_region_width_px),
             marker_min_area_px=int(self.marker_min_area_px),
             marker_max_area_px=int(self.marker_max_area_px),
-            front_prototype_rgb=tuple(int(c) for c in self.front_prototype_rgb),
-            back_prototype_rgb=tuple(int(c) for c in self.back_prototype_rgb),
             separation_tolerance_px=float(self.separation_tolerance_px),
             subpixel=bool(self.subpixel))
+        regions = with_appearances(regions, str(self.team_appearance),
+                                   str(self.opponent_appearance))
         return TrackerConfig(
             regions=regions, adaptive_light=bool(self.adaptive_light),
             track_opponents=bool(self.track_opponents),

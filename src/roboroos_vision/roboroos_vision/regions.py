@@ -26,11 +26,16 @@ Opponents (dark-blue cover, one yellow centre marker) are found as blue-dominant
 position is the yellow marker's sub-pixel centroid, their heading the cover's long axis (known only
 modulo pi: the caller resolves it by continuity). The ball is an orange blob.
 
+Opponents wearing a front/back scheme too (a second roboroos team, appearance 'roboroos_b', or
+ours as the second team sees them: `their_front_prototype_rgb` / `their_back_prototype_rgb`) are
+found by the same two stages: each marker blob is named by the nearest of all four prototypes,
+and front and back are paired only within a team.
+
 Pixel coordinates (u, v) are continuous: pixel (i, j) covers [i, i+1) x [j, j+1), its centre is
 (i + 0.5, j + 0.5) (roboroos_common.camera_model). Colours are RGB 0-255 under nominal light.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import cv2
@@ -63,6 +68,8 @@ class RegionConfig:
     marker_max_distance_rgb: float = 110.0   # mean RGB farther than this from both: not a marker
     front_prototype_rgb: tuple = appearance.OUR_FRONT_MARKER_RGB
     back_prototype_rgb: tuple = appearance.OUR_BACK_MARKER_RGB
+    their_front_prototype_rgb: tuple | None = None   # opponents with front/back markers; None:
+    their_back_prototype_rgb: tuple | None = None    # ... they wear the scripted centre marker
     cover_rgb: tuple = appearance.OUR_COVER_RGB
     field_rgb: tuple = appearance.FIELD_RGB
     separation_tolerance_px: float = 0.8  # |marker distance - 2*MARKER_OFFSET| allowed
@@ -87,13 +94,59 @@ class RegionConfig:
             errors.append('need 0 < min_region_area_px < max_region_area_px')
         if not 0 < self.marker_min_area_px < self.marker_max_area_px:
             errors.append('need 0 < marker_min_area_px < marker_max_area_px')
-        for name in ('front_prototype_rgb', 'back_prototype_rgb'):
+        names = ['front_prototype_rgb', 'back_prototype_rgb']
+        if (self.their_front_prototype_rgb is None) != (self.their_back_prototype_rgb is None):
+            errors.append('their_front_prototype_rgb and their_back_prototype_rgb must both be '
+                          'set or both be None')
+        elif self.their_front_prototype_rgb is not None:
+            names += ['their_front_prototype_rgb', 'their_back_prototype_rgb']
+        for name in names:
             value = getattr(self, name)
             if len(value) != 3 or not all(0 <= c <= 255 for c in value):
                 errors.append(f'{name} {value} must be three values in [0, 255]')
+        if len({tuple(getattr(self, name)) for name in names}) < len(names):
+            errors.append('the marker prototypes ' + ', '.join(names) + ' must all differ')
         if self.separation_tolerance_px <= 0.0:
             errors.append('separation_tolerance_px must be > 0')
         return errors
+
+    @property
+    def opponents_have_markers(self) -> bool:
+        """True when the opponents wear front/back markers (found by stages 1 and 2)."""
+        return self.their_front_prototype_rgb is not None
+
+    def marker_prototypes(self) -> tuple:
+        """(team, kind, rgb) of every marker colour stage 2 names blobs by, ours first."""
+        prototypes = ((Team.OURS, 'front', tuple(self.front_prototype_rgb)),
+                      (Team.OURS, 'back', tuple(self.back_prototype_rgb)))
+        if self.opponents_have_markers:
+            prototypes += ((Team.THEIRS, 'front', tuple(self.their_front_prototype_rgb)),
+                           (Team.THEIRS, 'back', tuple(self.their_back_prototype_rgb)))
+        return prototypes
+
+
+def with_appearances(config: RegionConfig, ours: str, theirs: str) -> RegionConfig:
+    """config with the marker prototypes of the appearances our team and the opponents wear
+    (names in roboroos_common.appearance.APPEARANCES; docs/vision.md "Team against team").
+
+    Raises:
+        ValueError: an unknown name, ours without front/back markers, or both the same.
+    """
+    errors = (appearance.appearance_errors(ours, 'team_appearance')
+              + appearance.appearance_errors(theirs, 'opponent_appearance'))
+    if not errors and not appearance.APPEARANCES[ours].has_heading_markers:
+        errors.append(f'team_appearance {ours!r} has no front/back markers: our tracker needs '
+                      'headings')
+    if not errors and ours == theirs:
+        errors.append(f'team_appearance and opponent_appearance are both {ours!r}: the teams '
+                      'could not be told apart')
+    if errors:
+        raise ValueError('; '.join(errors))
+    our_look, their_look = appearance.APPEARANCES[ours], appearance.APPEARANCES[theirs]
+    return replace(config, front_prototype_rgb=our_look.front_marker_rgb,
+                   back_prototype_rgb=our_look.back_marker_rgb, cover_rgb=our_look.cover_rgb,
+                   their_front_prototype_rgb=their_look.front_marker_rgb,
+                   their_back_prototype_rgb=their_look.back_marker_rgb)
 
 
 @dataclass
@@ -133,6 +186,7 @@ class Marker:
     area_px: float             # mask pixels
     mean_rgb: tuple            # under nominal light
     distance_rgb: float        # Euclidean distance of mean_rgb to its prototype
+    team: Team = Team.OURS     # whose prototype it matched
 
 
 @dataclass(frozen=True)
@@ -397,16 +451,15 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     # average RGB / gain(u) > threshold  <=>  R + G + B > 3 threshold gain(u)
     limit = (3.0 * config.dark_threshold) * frame.light.gain_per_column[u0:u0 + w]
     bright = (frame.rgb_sum[v0:v0 + h, u0:u0 + w] > limit) & (hull_mask > 0)
-    front = np.asarray(config.front_prototype_rgb, dtype=np.float32)
-    back = np.asarray(config.back_prototype_rgb, dtype=np.float32)
+    prototypes = config.marker_prototypes()
+    colours = [np.asarray(rgb_, dtype=np.float32) for _, _, rgb_ in prototypes]
     rows_b, cols_b = np.nonzero(bright)
-    # squared distances to the front, back and table colours, less the candidate's own |p|^2
-    # (the same for all three): |q|^2 - 2 p.q
-    weights, offsets = _nearest_colour_terms(tuple(config.front_prototype_rgb),
-                                             tuple(config.back_prototype_rgb),
+    # squared distances to the marker prototypes and the table colour, less the candidate's
+    # own |p|^2 (the same for all): |q|^2 - 2 p.q
+    weights, offsets = _nearest_colour_terms(*(rgb_ for _, _, rgb_ in prototypes),
                                              tuple(config.field_rgb))
     distances = rgb[rows_b, cols_b] @ weights + offsets
-    keep = np.minimum(distances[:, 0], distances[:, 1]) < distances[:, 2]
+    keep = distances[:, :-1].min(axis=1) < distances[:, -1]
     marker_mask = np.zeros((h, w), dtype=np.uint8)
     marker_mask[rows_b[keep], cols_b[keep]] = 1
     count, labels, stats, centroids = _components(marker_mask)
@@ -430,15 +483,18 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     for label in blobs:
         area = int(stats[label, cv2.CC_STAT_AREA])
         mean_rgb = rgb[labels == label].mean(axis=0)
-        to_front = float(np.linalg.norm(mean_rgb - front))
-        to_back = float(np.linalg.norm(mean_rgb - back))
-        kind, distance = ('front', to_front) if to_front <= to_back else ('back', to_back)
+        # the nearest prototype names the blob (the first on a tie)
+        nearest, distance = 0, math.inf
+        for k, colour in enumerate(colours):
+            to_colour = float(np.linalg.norm(mean_rgb - colour))
+            if to_colour < distance:
+                nearest, distance = k, to_colour
+        team, kind, prototype = prototypes[nearest]
         if distance > config.marker_max_distance_rgb:
             continue
         cu, cv_ = centres[label]
         if config.subpixel:
-            prototype = config.front_prototype_rgb if kind == 'front' else config.back_prototype_rgb
-            unmix = _unmixing_matrix(tuple(prototype), tuple(config.cover_rgb),
+            unmix = _unmixing_matrix(prototype, tuple(config.cover_rgb),
                                      tuple(config.field_rgb))
             # only the pixels the centroid's disc can reach: exclude the other markers' pixels,
             # and every pixel nearer to another marker than to this one, so a touching
@@ -461,20 +517,21 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
             if refined is not None:
                 cu, cv_ = su0 + refined[0], sv0 + refined[1]
         markers.append(Marker(kind, u0 + cu, v0 + cv_, area, tuple(float(c) for c in mean_rgb),
-                              distance))
+                              distance, team))
     return markers
 
 
 def pair_markers(markers: list[Marker], config: RegionConfig,
                  camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
-    """Robots from front/back marker pairs at the markers' spacing, each marker used once."""
+    """Robots from front/back marker pairs of one team at the markers' spacing, each marker
+    used once."""
     expected = 2.0 * appearance.MARKER_OFFSET_M / camera.metres_per_pixel
     candidates = []
     for i, f in enumerate(markers):
         if f.kind != 'front':
             continue
         for j, b in enumerate(markers):
-            if b.kind != 'back':
+            if b.kind != 'back' or b.team != f.team:
                 continue
             separation = math.hypot(f.u - b.u, f.v - b.v)
             error = abs(separation - expected)
@@ -492,14 +549,15 @@ def pair_markers(markers: list[Marker], config: RegionConfig,
         x_m, y_m = camera.pixel_to_field(u, v)
         heading = math.atan2(-(f.v - b.v), f.u - b.u)
         confidence = max(0.1, 1.0 - error / config.separation_tolerance_px * 0.5)
-        robots.append(RobotDetection(Team.OURS, x_m, y_m, heading, u, v, separation, confidence,
+        robots.append(RobotDetection(f.team, x_m, y_m, heading, u, v, separation, confidence,
                                      (f, b)))
     return robots
 
 
 def detect_ours_in_region(frame: PreparedFrame, region: Region, config: RegionConfig,
                           camera: CameraModel = DEFAULT_CAMERA) -> list[RobotDetection]:
-    """Both stages on one region: the robots (one, or several touching) it holds."""
+    """Both stages on one region: the robots (one, or several touching) it holds, of our
+    team and, when the opponents wear front/back markers, of theirs."""
     return pair_markers(find_markers(frame, region, config, camera), config, camera)
 
 

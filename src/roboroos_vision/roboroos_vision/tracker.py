@@ -22,7 +22,9 @@ Each frame (image + capture stamp):
    (SWAP_RECOVERED, 're-assigned'), otherwise kept (SWAP_RECOVERED, 'confirmed'); the detail
    carries the evidence (metres). Without odometry the per-frame assignment is all there is.
 6. opponents are tracked the same way (heading modulo pi, resolved by continuity), the ball by
-   its colour in a window around its prediction (whole image when lost).
+   its colour in a window around its prediction (whole image when lost). Opponents that wear
+   front/back markers too (another roboroos team: RegionConfig.opponents_have_markers) are found
+   by steps 2-3 beside ours, seeded by their own tracks, and keep full headings.
 
 Frame numbers: FrameResult.frame_number is the camera's frame index, not a count of processed
 frames. The camera captures on a regular grid of period T = nominal_frame_interval_s, so
@@ -326,11 +328,16 @@ class Tracker:
         self._stamp_s = stamp_s
         events: list[TrackEvent] = []
 
-        detections = self._detect_ours(frame, dt_s)
+        marked_theirs = config.track_opponents and config.regions.opponents_have_markers
+        detections = self._detect_marked(frame, dt_s, marked_theirs)
         self._reckon_lost(odometry, dt_s)
-        self._update_team(self._ours, detections, dt_s, events, modulo_pi=False)
+        self._update_team(self._ours, [d for d in detections if d.team == Team.OURS], dt_s,
+                          events, modulo_pi=False)
         self._watch_encounters(events, odometry, dt_s)
-        if config.track_opponents:
+        if marked_theirs:
+            self._update_team(self._theirs, [d for d in detections if d.team == Team.THEIRS],
+                              dt_s, events, modulo_pi=False)
+        elif config.track_opponents:
             self._update_team(self._theirs, find_opponents(frame, config.regions, self.camera),
                               dt_s, events, modulo_pi=True)
         ball = self._update_ball(frame, dt_s)
@@ -348,7 +355,11 @@ class Tracker:
             raise BadImage(f'image shape {image.shape}, expected {expected}')
 
     # ------------------------------------------------------------ our robots
-    def _detect_ours(self, frame: PreparedFrame, dt_s: float) -> list[RobotDetection]:
+    def _detect_marked(self, frame: PreparedFrame, dt_s: float,
+                       marked_theirs: bool) -> list[RobotDetection]:
+        """Robots with front/back markers: ours, and theirs when marked_theirs, each team's
+        live tracks seeding stage 1 and a global search when one of them is new, lost or
+        not found in its window."""
         config = self.config
         found: dict[tuple, RobotDetection] = {}
         expected = 2.0 * appearance.MARKER_OFFSET_M / self.camera.metres_per_pixel
@@ -373,7 +384,7 @@ class Tracker:
                     found[twin] = detection
 
         need_global = False
-        for track in self._ours:
+        for track in self._ours + (self._theirs if marked_theirs else []):
             if track.state in (_LOST, _NEW):
                 need_global = True
                 continue

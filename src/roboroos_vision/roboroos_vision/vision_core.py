@@ -10,6 +10,11 @@ steps:
 - fresh_odometry(now_s): the odometry not older than odometry_timeout_s, for
   tracker.process(pixels, stamp_s, odometry) on one image.
 Times are seconds on the caller's clock (now_s).
+
+A team against team match runs two of these on the one camera image (docs/vision.md, "Team
+against team"): the second with team_appearance 'roboroos_b', opponent_appearance 'roboroos' and
+world_team=Team.THEIRS, so the kickoff formation (written in the referee's world teams) names its
+own robots from the world's THEIRS places. Poses stay in the camera's (the world's) field frame.
 """
 from roboroos_common import kickoff
 from roboroos_common.camera_model import CameraModel
@@ -18,22 +23,31 @@ from roboroos_vision.parameters import VisionNodeConfig
 from roboroos_vision.tracker import Odometry, Tracker
 
 
-def formation(kicking_team: Team | None) -> dict:
-    """(team, id) -> (x, y) of the kickoff formation with kicking_team kicking (None: nobody)."""
-    return {(p.team, p.robot_id): (p.x_m, p.y_m)
-            for p in kickoff.kickoff_formation(kicking_team)}
+def formation(kicking_team: Team | None, world_team: Team = Team.OURS) -> dict:
+    """(team, id) -> (x, y) of the kickoff formation with kicking_team kicking (None: nobody).
+
+    Teams are the referee's (the world's); world_team is the one whose vision asks, and it is
+    'ours' in the result (for Team.THEIRS the two teams are exchanged).
+    """
+    exchanged = {Team.OURS: Team.THEIRS, Team.THEIRS: Team.OURS}
+    return {(p.team if world_team == Team.OURS else exchanged[p.team], p.robot_id):
+            (p.x_m, p.y_m) for p in kickoff.kickoff_formation(kicking_team)}
 
 
 class VisionCore:
     """The tracker with the referee's kickoffs and our robots' odometry."""
 
-    def __init__(self, config: VisionNodeConfig, camera: CameraModel):
+    def __init__(self, config: VisionNodeConfig, camera: CameraModel,
+                 world_team: Team = Team.OURS):
+        """world_team: the referee's team this vision serves (Team.THEIRS: the second stack of
+        a team against team match)."""
         self.config = config
+        self.world_team = Team(world_team)
         self.tracker = Tracker(config.to_core(), camera)
         self._odometry: dict[int, tuple[Odometry, float]] = {}
         self._stage: int | None = None
         if config.use_kickoff_formation:
-            self.tracker.set_formation(formation(None))
+            self.tracker.set_formation(formation(None, self.world_team))
 
     def configure(self, config: VisionNodeConfig) -> None:
         self.tracker.set_config(config.to_core())
@@ -49,7 +63,7 @@ class VisionCore:
             return False
         # an unknown side value (a hostile message) places the formation with nobody kicking
         kicking = Side(kickoff_side).team if kickoff_side in set(Side) else None
-        self.tracker.place(formation(kicking))
+        self.tracker.place(formation(kicking, self.world_team))
         return True
 
     def on_odometry(self, robot_id: int, odometry: Odometry, now_s: float) -> None:
