@@ -1,6 +1,7 @@
 """scripts/arena.py: one match in simulated time, the same settings and output as a match.
 
     scripts/arena.py [--config FILE] [--seed N] [--opponents chaser] [--half-length-s S] ...
+    scripts/arena.py --opponent-team paper --vision model    # team against team
 
 Takes the match's config file and flags (roboroos_bringup.match_config: every scripts/match.py
 setting) plus the arena's own (config.ArenaSettings), refuses a bad value before anything runs
@@ -38,6 +39,7 @@ from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
 from .config import ARENA_FLAGS, ArenaSettings, arena_config
 from .engine import Arena
 from .recording import ArenaRecording
+from .teams import TEAM_NODES, VariantError, load_variant
 
 LOG = logging.getLogger('roboroos.arena')
 PROGRESS_PERIOD_S = 5.0
@@ -52,6 +54,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help='match config file (YAML); default the match.yaml of make match')
     parser.add_argument('--out', type=Path, help='output folder; default out/arena_<time>')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--opponent-team', metavar='VARIANT',
+                        help="team against team: a second roboroos team plays theirs instead of "
+                             "the scripted opponents, with this variant ('paper', 'improved' or "
+                             f"a YAML file of {', '.join(TEAM_NODES)} parameters; docs/arena.md); "
+                             'default none')
     parser.add_argument('--live-port', type=within(int, 0, 65535),
                         help='serve the Foxglove live view on ws://127.0.0.1:<port> as the match '
                              'plays, at the arena\'s pace (no unit, 0..65535; 0: any free port); '
@@ -79,7 +86,24 @@ def build_config(args):
                            {flag.name: getattr(args, flag.name) for flag in FLAGS})
     changes = {f.name: getattr(args, f.name) for f in ARENA_FLAGS
                if getattr(args, f.name) is not None}
-    return arena_config(match, dataclasses.replace(ArenaSettings(), **changes))
+    second_team = None
+    if args.opponent_team is not None:
+        if args.opponents is not None:
+            raise MatchConfigError('arena: opponent_team: the second team plays theirs; '
+                                   '--opponents (a scripted strategy) cannot be given with it')
+        try:
+            second_team = load_variant(args.opponent_team)
+        except VariantError as error:
+            raise MatchConfigError(f'arena: opponent_team: {error}') from error
+    return arena_config(match, dataclasses.replace(ArenaSettings(), **changes),
+                        second_team=second_team)
+
+
+def opponents_label(config) -> str:
+    """Who theirs are: the scripted strategy, or the second team."""
+    if config.second_team is not None:
+        return 'a second roboroos team'
+    return config.nodes.opponents.strategy if config.nodes.opponents is not None else 'none'
 
 
 def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None = None):
@@ -110,7 +134,7 @@ def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None
         recording.close()
         video_path, highlight_at_s = recording.recording.close_video()
     cpu_s = time.process_time() - started_cpu_s
-    opponents = config.nodes.opponents.strategy
+    opponents = opponents_label(config)
     summary = write_report(out_dir, recording.recorder.path, len(config.nodes.robots), {}, {},
                            [], video_path, highlight_at_s,
                            recording.recording.camera_images_seen,
@@ -128,7 +152,8 @@ def main(argv=None) -> int:
     try:
         config = build_config(args)
     except MatchConfigError as error:
-        print(f'arena: {name_the_flags(str(error), ARENA_NAMES)}', file=sys.stderr)
+        print(f'arena: {name_the_flags(str(error), ARENA_NAMES + ("opponent_team",))}',
+              file=sys.stderr)
         return 2
     out_dir = args.out or Path('out') / time.strftime('arena_%Y%m%d_%H%M%S')
     logging.basicConfig(level=logging.INFO, format='%(asctime)s %(message)s', datefmt='%H:%M:%S',

@@ -16,6 +16,10 @@ graph's measured frame ages (docs/results.md, "Arena"):
     frame -> command list at RF     maps_delay_s    (planning + DDS)
     packet sent -> robot callback   receive_delay_s (DDS to the robot process)
 The RF channel's own seeded delay, jitter and losses are rf_node's parameters, as in the graph.
+
+Team against team: arena_config(..., second_team=VARIANT_PARAMS) adds a second roboroos team
+(teams.second_team_nodes: its own vision, MAPS, RF and five robots) in place of the scripted
+opponents; it plays with the same latencies as ours.
 """
 import dataclasses
 import math
@@ -25,6 +29,7 @@ from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError, setting
 from roboroos_sim import camera_render
 
+from .teams import TeamNodes, build_config, second_team_nodes
 from .vision_model import PROFILE_NOISE
 
 VISION_MODES = ('render', 'model')
@@ -84,6 +89,7 @@ class ArenaConfig:
     match: MatchConfig
     settings: ArenaSettings
     nodes: NodeConfigs
+    second_team: TeamNodes | None = None   # team against team: the other roboroos team
 
     @property
     def seed(self) -> int:
@@ -107,15 +113,25 @@ def _model_errors(camera) -> list[str]:
     return []
 
 
+def _second_team_errors(settings: ArenaSettings) -> list[str]:
+    """Rendered images need a second team appearance the tracker tells from ours."""
+    if settings.vision == 'render':
+        return ["arena: vision 'render' with a second team: the renderer and the tracker have "
+                "no second team appearance yet (docs/vision.md); play it with --vision model"]
+    return []
+
+
 _REQUIRED = ('sim', 'camera', 'vision', 'rf')
 _OPTIONAL = ('referee', 'opponents', 'maps')
 
 
 def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
-                 specs: list | None = None) -> ArenaConfig:
+                 specs: list | None = None, second_team: dict | None = None) -> ArenaConfig:
     """The arena's view of a match config (specs: the node specs to use, already validated;
     default: every node of the config, as scripts/match.py starts them).
 
+    second_team: team against team, the second team's variant (node key -> parameters; {}:
+        the match's own team nodes), which then replaces the scripted opponents.
     Raises:
         MatchConfigError: a node is missing, or a value is refused (node and field named).
     """
@@ -127,9 +143,7 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
                                                                           run_id='arena'))
     configs, robots = {}, []
     for spec in specs:
-        config_class = match_config.config_type(spec.package, spec.executable)
-        names = {f.name for f in dataclasses.fields(config_class)}
-        built = config_class(**{k: v for k, v in spec.params.items() if k in names})
+        built = build_config(spec)
         if spec.executable == 'robot_node':
             robots.append(built)
         else:
@@ -140,7 +154,14 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
     robots.sort(key=lambda robot: robot.robot_id)
     if settings.vision == 'model':
         errors += _model_errors(configs['camera'])
+    if second_team is not None:
+        errors += _second_team_errors(settings)
     if errors:
         raise MatchConfigError('; '.join(errors))
+    team = None
+    if second_team is not None:
+        team = second_team_nodes(match, second_team)
+        configs.pop('opponents', None)      # the second team drives their robots
     return ArenaConfig(match, settings, NodeConfigs(
-        robots=tuple(robots), **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}))
+        robots=tuple(robots), **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}),
+        team)

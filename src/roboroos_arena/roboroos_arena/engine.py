@@ -28,6 +28,12 @@ heap ordered by (time, order of scheduling): nothing depends on dict or set orde
 read and every random draw comes from a seeded generator, so a match is a pure function of its
 config and seed. The messages of the recorded topics go to `publish(topic, msg, time_ns)` when
 one is given (recording.py writes them to MCAP as the match's monitor does).
+
+A team's own stack (vision, MAPS, RF, five robots) is one TeamStack. Team against team
+(config.second_team) adds a second TeamStack in place of the opponents' core: it drives the
+world's Team.THEIRS robots through their hardware blocks, and everything it perceives (the
+capture, the referee's state) is first turned by pi (mirror.py), so its cores play toward +x as
+ours do. Its messages are not recorded: the match's topics and report are ours.
 """
 import hashlib
 import heapq
@@ -58,6 +64,7 @@ from roboroos_vision import conversions as vision_conversions
 from roboroos_vision.tracker import BadImage
 from roboroos_vision.vision_core import VisionCore
 
+from . import mirror
 from .config import ArenaConfig
 from .vision_model import VisionModel
 
@@ -96,8 +103,6 @@ class Arena:
         self.config = config
         self._publish = publish
         self._on_progress = on_progress
-        # without MAPS (an evaluation plays it): VisionFrame msg -> CommandList msg or None
-        self._command_source = command_source
         self.now_ns = EPOCH_NS
         self._events: list = []
         self._order = 0
@@ -112,50 +117,48 @@ class Arena:
         self._joint_period_ns = round(1e9 / sim.joint_state_rate_hz)
         self._truth_frames = 0
         self._trail = hashlib.sha256()
-        # camera and vision
+        # camera
         camera = nodes.camera
         self._grid = CaptureGrid(camera.rate_hz, camera.max_gap_s)
         self._lighting = camera.lighting()
         self._camera_rng = np.random.default_rng(camera.seed)
         self._camera_model = CameraModel()
         self._images = 0
-        self._vision_frames = 0
-        self.vision = VisionCore(nodes.vision, self._camera_model)
-        self._vision_model = (VisionModel(config.seed, camera.lighting_profile,
-                                          1.0 / nodes.vision.camera_rate_hz)
-                              if config.settings.vision == 'model' else None)
         # one core, as vision_node gives its worker: no OpenCV thread pool (process-wide)
         cv2.setNumThreads(1)
-        # PC: referee, MAPS, RF; their opponents
+        self._delays_ns = {name: round(getattr(config.settings, name) * 1e9) for name in (
+            'camera_delay_s', 'vision_delay_s', 'maps_delay_s', 'receive_delay_s')}
+        # PC: referee; the opponents' core, or the second team
         self.referee = Referee(nodes.referee.core()) if nodes.referee is not None else None
         self._referee_period_ns = (round(1e9 / nodes.referee.publish_rate_hz)
                                    if nodes.referee is not None else None)
         self._published_referee = None
-        self.maps = MapsCore(nodes.maps) if nodes.maps is not None else None
-        self._field_period_ns = (round(1e9 / nodes.maps.field_rate_hz)
-                                 if nodes.maps is not None else None)
-        self.rf = Transmitter(nodes.rf)
         self.opponents = OpponentsCore(nodes.opponents) if nodes.opponents is not None else None
         self._opponents_period_ns = (round(1e9 / nodes.opponents.control_rate_hz)
                                      if nodes.opponents is not None else None)
-        # our robots, by id
-        self.robots: dict[int, Onboard] = {}
-        for robot in nodes.robots:
-            block = self._blocks[(Team.OURS, robot.robot_id)]
-            self.robots[robot.robot_id] = Onboard(robot, lambda block=block: block,
-                                                  self._clock_ns)
+        # our team; without MAPS (an evaluation plays it) command_source plans:
+        # VisionFrame msg -> CommandList msg or None
+        self.ours = TeamStack(self, Team.OURS, nodes, config.seed, command_source)
+        second = config.second_team
+        self.second_team = (None if second is None
+                            else TeamStack(self, Team.THEIRS, second, second.seed))
+        self.teams = (self.ours,) if self.second_team is None else (self.ours, self.second_team)
         robot = nodes.robots[0]
         self._status_period_ns = round(1e9 / robot.status_rate_hz)
         self._grid_period_ns = round(1e9 / robot.grid_rate_hz)
-        self._delays_ns = {name: round(getattr(config.settings, name) * 1e9) for name in (
-            'camera_delay_s', 'vision_delay_s', 'maps_delay_s', 'receive_delay_s')}
+        self._field_period_ns = (round(1e9 / nodes.maps.field_rate_hz)
+                                 if nodes.maps is not None else None)
         self.events: list[str] = []
         self.latest_truth = None      # the newest ground-truth VisionFrame
-        self.latest_vision = None     # the newest VisionFrame MAPS and RF got
         now = self.now_ns
         self._next = dict(truth=now, joints=now, opponents=now, status=now, referee=now,
                           grid=now, field=now, progress=now)
         self._full_time_ns: int | None = None
+
+    @property
+    def latest_vision(self):
+        """The newest VisionFrame our MAPS and RF got."""
+        return self.ours.latest_vision
 
     @property
     def time_s(self) -> float:
@@ -196,7 +199,7 @@ class Arena:
         state = self.referee.state if self.referee is not None else None
         return ArenaResult(state.score_ours if state else 0, state.score_theirs if state else 0,
                            int(state.stage) if state else 0, self.time_s, tuple(self.events),
-                           self._images, self._vision_frames, self.rf.sent,
+                           self._images, self.ours.vision_frames, self.ours.rf.sent,
                            self._trail.hexdigest())
 
     def run_until(self, condition: Callable[[], bool], timeout_s: float) -> bool:
@@ -226,8 +229,9 @@ class Arena:
         if self.opponents is not None and now >= due['opponents']:
             due['opponents'] += self._opponents_period_ns
             self._opponents_tick(self._opponents_period_ns * 1e-9)
-        for robot in self.robots.values():
-            robot.loop.tick(now)
+        for team in self.teams:
+            for robot in team.robots.values():
+                robot.loop.tick(now)
         if self.referee is not None and now >= due['referee']:
             due['referee'] += self._referee_period_ns
             self._announce(force=True)
@@ -237,12 +241,12 @@ class Arena:
                 grid = now >= due['grid']
                 if grid:
                     due['grid'] += self._grid_period_ns
-                self._statuses(grid)
-            if self.maps is not None and now >= due['field'] \
-                    and self.maps.last_world is not None:
+                self.ours.statuses(grid)
+            maps = self.ours.maps
+            if maps is not None and now >= due['field'] and maps.last_world is not None:
                 due['field'] += self._field_period_ns
                 self._emit(topics.MAPS_FIELD, maps_conversions.occupancy_grid_msg(
-                    self.maps.field_grid(), self.config.nodes.maps.field_resolution_m,
+                    maps.field_grid(), self.config.nodes.maps.field_resolution_m,
                     stamps.time_msg(now)))
         if self.referee is not None:
             if self._on_progress is not None and now >= due['progress']:
@@ -283,10 +287,9 @@ class Arena:
                      self._image, capture)
         if joints_due:
             for state in snapshot.robots:
-                if state.team == Team.OURS:
-                    odometry = vision_conversions.odometry_from_joint_state(
-                        sim_conversions.joint_state(state, now))
-                    self.vision.on_odometry(state.robot_id, odometry, now_s)
+                for team in self.teams:
+                    if state.team == team.world_team:
+                        team.on_joint_state(state, now)
 
     def _hash_trail(self, snapshot: world.WorldSnapshot) -> None:
         values = [snapshot.ball.x_m, snapshot.ball.y_m]
@@ -317,13 +320,11 @@ class Arena:
         self._referee_msg(opponent_conversions.referee_to_msg(state, stamps.time_msg(self.now_ns)))
 
     def _referee_msg(self, msg) -> None:
-        """A RefereeState message to its subscribers: MAPS, vision, the opponents."""
+        """A RefereeState message to its subscribers: each team's MAPS and vision, the
+        opponents."""
         self._emit(topics.REFEREE_STATE, msg)
-        if self.maps is not None:
-            view, _ = maps_conversions.referee_from_msg(msg)
-            if view is not None:
-                self.maps.referee = view
-        self.vision.on_referee(msg.stage, msg.kickoff_side)
+        for team in self.teams:
+            team.on_referee(msg)
         if self.opponents is not None:
             self.opponents.on_referee(opponent_conversions.referee_from_msg(msg))
 
@@ -332,35 +333,103 @@ class Arena:
         for robot_id, pwm in output.commands.items():
             self._blocks[(Team.THEIRS, robot_id)].write_pwm(pwm.left, pwm.right, self.now_ns)
 
-    # --- the vision PC ----------------------------------------------------------------------
+    # --- the camera -------------------------------------------------------------------------
     def _image(self, capture: Scene) -> None:
-        """An image reaches vision: render it, track it; its frame goes out vision_delay_s on."""
+        """An image reaches vision: rendered once (unless every team models its vision), then
+        each team's vision reports on it."""
         self._images += 1
-        stamp = stamps.time_msg_s(capture.stamp_s)
-        if self._vision_model is not None:
-            result = self._vision_model.observe(capture)
-            pixels = None
-        else:
+        pixels = None
+        if any(team.vision_model is None for team in self.teams):
             pixels = camera_render.render_frame(capture.robots, capture.ball_xy_m,
                                                 self._lighting, self._camera_rng)
+            if self._publish is not None:
+                self._emit(topics.CAMERA_IMAGE, sim_conversions.image_msg(
+                    pixels, stamps.time_msg_s(capture.stamp_s)))
+        for team in self.teams:
+            team.on_image(capture, pixels)
+
+
+class TeamStack:
+    """One roboroos team's own stack: vision (the tracker or its model), MAPS, RF and robots.
+
+    world_team: the world's team it plays. Team.OURS sees the world as it is and its messages
+    are published; Team.THEIRS (the second team) sees it turned by pi (mirror.py), drives the
+    world's robot mirror.robot_id(k) as its robot k, and publishes nothing.
+    """
+
+    def __init__(self, arena: Arena, world_team: Team, nodes, seed: int,
+                 command_source: Callable[[object], object] | None = None):
+        self._arena = arena
+        self.world_team = world_team
+        self._turned = world_team != Team.OURS
+        self._publish = not self._turned
+        self._command_source = command_source
+        settings = arena.config.settings
+        self.vision = VisionCore(nodes.vision, arena._camera_model)
+        self.vision_model = (VisionModel(seed, arena.config.nodes.camera.lighting_profile,
+                                         1.0 / nodes.vision.camera_rate_hz)
+                             if settings.vision == 'model' else None)
+        self.maps = MapsCore(nodes.maps) if nodes.maps is not None else None
+        self.rf = Transmitter(nodes.rf)
+        self.robots: dict[int, Onboard] = {}
+        for robot in nodes.robots:
+            block = arena._blocks[(world_team, self._world_id(robot.robot_id))]
+            self.robots[robot.robot_id] = Onboard(robot, lambda block=block: block,
+                                                  arena._clock_ns)
+        self.vision_frames = 0
+        self.latest_vision = None     # the newest VisionFrame its MAPS and RF got
+
+    def _world_id(self, robot_id: int) -> int:
+        return mirror.robot_id(robot_id) if self._turned else robot_id
+
+    def _emit(self, topic: str, msg) -> None:
+        if self._publish:
+            self._arena._emit(topic, msg)
+
+    # --- inputs from the world ----------------------------------------------------------------
+    def on_referee(self, msg) -> None:
+        """A RefereeState message (as the world's referee has it) to MAPS and vision."""
+        if self._turned:
+            msg = mirror.referee_msg(msg)
+        if self.maps is not None:
+            view, _ = maps_conversions.referee_from_msg(msg)
+            if view is not None:
+                self.maps.referee = view
+        self.vision.on_referee(msg.stage, msg.kickoff_side)
+
+    def on_joint_state(self, state: world.RobotState, now_ns: int) -> None:
+        """One of its robots' joint state: wheel odometry, the same in either frame."""
+        odometry = vision_conversions.odometry_from_joint_state(
+            sim_conversions.joint_state(state, now_ns))
+        self.vision.on_odometry(self._world_id(state.robot_id), odometry, _s(now_ns))
+
+    # --- the vision PC ----------------------------------------------------------------------
+    def on_image(self, capture: Scene, pixels) -> None:
+        """An image reaches vision: track it (or model it); its frame goes out vision_delay_s
+        on."""
+        arena = self._arena
+        if self.vision_model is not None:
+            result = self.vision_model.observe(mirror.scene(capture) if self._turned
+                                               else capture)
+        else:
             try:
                 result = self.vision.tracker.process(pixels, capture.stamp_s,
-                                                     self.vision.fresh_odometry(_s(self.now_ns)))
+                                                     self.vision.fresh_odometry(_s(arena.now_ns)))
             except BadImage:
                 return
-        if self._publish is not None and pixels is not None:
-            self._emit(topics.CAMERA_IMAGE, sim_conversions.image_msg(pixels, stamp))
-        delay_ns = self._delays_ns['vision_delay_s']
+        delay_ns = arena._delays_ns['vision_delay_s']
         msg = vision_conversions.frame_to_msg(
-            result, stamp, (self.now_ns + delay_ns) * 1e-9 - capture.stamp_s)
-        self._at(self.now_ns + delay_ns, self._vision_frame, msg)
+            result, stamps.time_msg_s(capture.stamp_s),
+            (arena.now_ns + delay_ns) * 1e-9 - capture.stamp_s)
+        arena._at(arena.now_ns + delay_ns, self._vision_frame, msg)
 
     def _vision_frame(self, msg) -> None:
         """A VisionFrame reaches MAPS and RF (both track it, as the two nodes do)."""
-        self._vision_frames += 1
+        arena = self._arena
+        self.vision_frames += 1
         self.latest_vision = msg
         self._emit(topics.VISION_FRAME, msg)
-        now_s = _s(self.now_ns)
+        now_s = _s(arena.now_ns)
         frame = maps_conversions.frame_from_msg(msg)
         self._schedule_deliveries(self.rf.on_frame(frame, now_s))
         if self.maps is None:
@@ -371,29 +440,31 @@ class Arena:
                 plan, msg.header.stamp, msg.frame_number))
         if commands is not None:
             self._emit(topics.MAPS_COMMANDS, commands)
-            self._at(self.now_ns + self._delays_ns['maps_delay_s'], self._commands, commands)
+            arena._at(arena.now_ns + arena._delays_ns['maps_delay_s'], self._commands, commands)
 
     def _commands(self, msg) -> None:
-        command_list, problems = maps_conversions.command_list_from_msg(msg, _s(self.now_ns))
+        command_list, problems = maps_conversions.command_list_from_msg(msg, _s(self._arena.now_ns))
         self._schedule_deliveries(self.rf.on_commands(command_list, tuple(problems)))
 
     def _schedule_deliveries(self, sent) -> None:
+        arena = self._arena
         for delivery in sent.deliveries:
-            self._at(max(self.now_ns, math.ceil(delivery.deliver_time_s * 1e9)),
-                     self._transmit, delivery)
+            arena._at(max(arena.now_ns, math.ceil(delivery.deliver_time_s * 1e9)),
+                      self._transmit, delivery)
 
     def _transmit(self, delivery) -> None:
         """The packet goes on the air now; each receiver gets it receive_delay_s later."""
-        msg = maps_conversions.rf_packet_msg(self.rf.stamp(delivery, _s(self.now_ns)),
-                                             stamps.time_msg(self.now_ns))
+        arena = self._arena
+        msg = maps_conversions.rf_packet_msg(self.rf.stamp(delivery, _s(arena.now_ns)),
+                                             stamps.time_msg(arena.now_ns))
         for receiver in delivery.receivers:
             if receiver not in self.robots:
                 continue
             self._emit(f'{topics.robot_namespace(receiver)}/{topics.RF_PACKET}', msg)
-            self._at(self.now_ns + self._delays_ns['receive_delay_s'], self._receive,
-                     receiver, msg)
+            arena._at(arena.now_ns + arena._delays_ns['receive_delay_s'], self._receive,
+                      receiver, msg)
 
-    # --- our robots -------------------------------------------------------------------------
+    # --- its robots -------------------------------------------------------------------------
     def _receive(self, robot_id: int, msg) -> None:
         robot = self.robots[robot_id]
         try:
@@ -401,10 +472,11 @@ class Arena:
         except (TypeError, ValueError) as error:
             robot.core.on_malformed(f'malformed packet: {error}')
             return
-        robot.receive(packet, self.now_ns)
+        robot.receive(packet, self._arena.now_ns)
 
-    def _statuses(self, grid_due: bool) -> None:
-        now = self.now_ns
+    def statuses(self, grid_due: bool) -> None:
+        """Each robot's status (and GRID_ROBOT_ID's grid when due) to the recording."""
+        now = self._arena.now_ns
         stamp = stamps.time_msg(now)
         for robot_id, robot in self.robots.items():
             snapshot = robot.core.status(now)
@@ -416,4 +488,3 @@ class Arena:
             if grid_due and robot_id == GRID_ROBOT_ID and decision.obstacles is not None:
                 self._emit(f'{namespace}/{topics.ROBOT_GRID}', robot_conversions.grid_to_msg(
                     decision.values, decision.obstacles, stamp))
-

@@ -1,10 +1,13 @@
-"""Tournaments: our team variants against the scripted opponents over many seeded arena matches,
-and the per-pairing table of what they did (no ROS, no Dask: tournament_dask.py runs the matches).
+"""Tournaments: our team variants against the scripted opponents or another roboroos team over
+many seeded arena matches, and the per-pairing table of what they did (no ROS, no Dask:
+tournament_dask.py runs the matches).
 
 A pairing is 'VARIANT:OPPONENT': a variant of roboroos_bringup.variants.VARIANTS ('paper',
-'improved') or a YAML file of the same shape (node key -> that node's parameters), against one of
-the opponents' strategies (roboroos_sim.opponents.STRATEGIES). Each match of a pairing is a
-MatchSpec, the default match config (match.yaml) with the variant's parameters, the opponent and
+'improved') or a YAML file of the same shape (node key -> that node's parameters; teams.py),
+against one of the opponents' strategies (roboroos_sim.opponents.STRATEGIES) or, team against
+team, a second roboroos team of a variant ('improved:paper'; docs/arena.md, "Team against
+team"). Each match of a pairing is a MatchSpec, the default match config (match.yaml) with the
+variant's parameters, the opponent and
 the tournament's half length, halves and vision mode, and a seed derived from the tournament seed,
 the pairing and the match's index, so the list of matches, and with it the table, is a pure
 function of the settings; a pairing's first matches are the same whatever the match count.
@@ -30,15 +33,7 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
-from roboroos_bringup.match_config import (
-    MatchConfig,
-    MatchConfigError,
-    default_config_path,
-    load_config,
-    with_overrides,
-)
+from roboroos_bringup.match_config import default_config_path, load_config, with_overrides
 from roboroos_bringup.match_metrics import MatchSummary, summarise
 from roboroos_bringup.variants import VARIANTS
 from roboroos_common import intervals, topics
@@ -47,8 +42,8 @@ from roboroos_sim.opponents import STRATEGIES
 
 from .config import VISION_MODES, ArenaConfig, ArenaSettings, arena_config
 from .engine import Arena
+from .teams import SEED_MODULUS, VariantError, is_variant_name, load_variant, with_variant
 
-SEED_MODULUS = 2 ** 31          # match seeds are in [0, 2^31): every node's seed parameter takes it
 # Row fields that describe the machine, not the match: kept in the row files, left out of
 # results.json so that it is the same on every machine.
 MACHINE_FIELDS = ('cpu_s', 'wall_s', 'host', 'worker', 'traceback')
@@ -65,7 +60,8 @@ class MatchTimedOut(RuntimeError):
 
 @dataclass(frozen=True)
 class Pairing:
-    """Our variant (a VARIANTS name or a YAML path, as given) against a scripted opponent."""
+    """Our variant (a VARIANTS name or a YAML path, as given) against a scripted opponent or,
+    team against team, a second roboroos team of a variant (a name or a path)."""
 
     variant: str
     opponent: str
@@ -74,60 +70,48 @@ class Pairing:
     def label(self) -> str:
         return f'{self.variant}:{self.opponent}'
 
+    @property
+    def team_against_team(self) -> bool:
+        return self.opponent not in STRATEGIES
+
+
+def _opponent_kind(name: str) -> str | None:
+    """'strategy', 'variant' or None (neither)."""
+    if name in STRATEGIES:
+        return 'strategy'
+    return 'variant' if is_variant_name(name) else None
+
 
 def parse_pairing(text: str) -> Pairing:
-    """'improved:chaser' -> Pairing; the variant may be a YAML path (split at the last ':').
+    """'improved:chaser' or 'improved:paper' -> Pairing. Either side may be a YAML path, with
+    ':' in it too: the pairing is split at the one ':' that leaves a variant on the left and a
+    strategy or a variant on the right.
 
     Raises:
-        TournamentError: no ':', or an opponent that is not a scripted strategy.
+        TournamentError: no such split, or more than one (the pairing is ambiguous).
     """
+    splits = []
+    for at in (i for i, char in enumerate(text) if char == ':'):
+        variant, opponent = text[:at], text[at + 1:]
+        if is_variant_name(variant) and _opponent_kind(opponent) is not None:
+            splits.append(Pairing(variant, opponent))
+    if len(splits) > 1:
+        raise TournamentError(f'pairings: {text!r} is ambiguous: it splits as '
+                              + ' or as '.join(f'{p.variant!r} against {p.opponent!r}'
+                                               for p in splits)
+                              + '; rename a file')
+    if splits:
+        return splits[0]
     variant, colon, opponent = text.rpartition(':')
     if not colon or not variant:
-        raise TournamentError(f"pairings: {text!r} is not VARIANT:OPPONENT (improved:chaser)")
-    if opponent not in STRATEGIES:
-        raise TournamentError(f'pairings: {text!r}: opponent {opponent!r} is not one of '
-                              f'{", ".join(STRATEGIES)} (team against team is not built yet)')
-    return Pairing(variant, opponent)
-
-
-def load_variant(name: str) -> dict:
-    """A variant's node parameters: VARIANTS[name], or the YAML file at the path name.
-
-    Raises:
-        TournamentError: neither a known variant nor a readable YAML mapping of node key ->
-            parameter mapping.
-    """
-    if name in VARIANTS:
-        return VARIANTS[name]
-    path = Path(name)
-    if path.suffix not in ('.yaml', '.yml'):
-        raise TournamentError(f'pairings: variant {name!r} is not {", ".join(VARIANTS)} or a '
-                              f'.yaml file')
-    try:
-        document = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as error:
-        raise TournamentError(f'pairings: variant {name}: {error}') from error
-    if not isinstance(document, dict) or not all(
-            isinstance(key, str) and isinstance(params, dict)
-            for key, params in document.items()):
-        raise TournamentError(f'pairings: variant {name}: must map node keys to parameter '
-                              f'mappings, as roboroos_bringup/variants.py does')
-    return document
-
-
-def with_variant(match: MatchConfig, variant: dict) -> MatchConfig:
-    """match with each node's parameters of the variant set over the config file's.
-
-    Raises:
-        MatchConfigError: the variant names a node the match does not have.
-    """
-    nodes = {key: dict(entry) for key, entry in match.nodes.items()}
-    for key, params in variant.items():
-        if key not in nodes:
-            raise MatchConfigError(f'variant: the match has no {key!r} node (known: '
-                                   f'{", ".join(nodes)})')
-        nodes[key]['params'] = dict(nodes[key].get('params') or {}, **params)
-    return MatchConfig(match.settings, nodes)
+        raise TournamentError(f"pairings: {text!r} is not VARIANT:OPPONENT (improved:chaser, "
+                              f"improved:paper)")
+    if not is_variant_name(variant):
+        raise TournamentError(f'pairings: {text!r}: variant {variant!r} is not '
+                              f'{", ".join(VARIANTS)} or a .yaml file')
+    raise TournamentError(f'pairings: {text!r}: opponent {opponent!r} is not a scripted '
+                          f'strategy ({", ".join(STRATEGIES)}), nor a variant for team against '
+                          f'team ({", ".join(VARIANTS)} or a .yaml file)')
 
 
 @dataclass(frozen=True)
@@ -207,6 +191,7 @@ class MatchSpec:
     vision: str
     timeout_s: float = math.inf
     match_folder: str | None = None   # also write the match folder (cli.play) there
+    opponent_params: dict | None = None   # team against team: the second team's variant
 
     @property
     def key(self) -> str:
@@ -215,8 +200,8 @@ class MatchSpec:
 
     def identity(self) -> dict:
         """What decides the match's outcome (not how it is run), as JSON would give it back."""
-        fields = ('pairing', 'variant', 'variant_params', 'opponent', 'index', 'seed',
-                  'half_length_s', 'halves', 'vision')
+        fields = ('pairing', 'variant', 'variant_params', 'opponent', 'opponent_params',
+                  'index', 'seed', 'half_length_s', 'halves', 'vision')
         return json.loads(json.dumps({name: getattr(self, name) for name in fields}))
 
 
@@ -229,7 +214,12 @@ def match_specs(settings: TournamentSettings, folders: Path | None = None) -> li
         TournamentError: a variant is neither known nor a valid YAML file, or two pairings
             would share row files (their labels differ only in characters a file name drops).
     """
-    variants = {p.variant: load_variant(p.variant) for p in settings.pairings}
+    names = [p.variant for p in settings.pairings] + [p.opponent for p in settings.pairings
+                                                       if p.team_against_team]
+    try:
+        variants = {name: load_variant(name) for name in names}
+    except VariantError as error:
+        raise TournamentError(f'pairings: {error}') from error
     timeout_s = settings.timeout_s or settings.default_timeout_s
     specs = []
     for index in range(settings.matches):
@@ -237,7 +227,9 @@ def match_specs(settings: TournamentSettings, folders: Path | None = None) -> li
             spec = MatchSpec(pairing.label, pairing.variant, variants[pairing.variant],
                              pairing.opponent, index,
                              match_seed(settings.seed, pairing.label, index),
-                             settings.half_length_s, settings.halves, settings.vision, timeout_s)
+                             settings.half_length_s, settings.halves, settings.vision, timeout_s,
+                             opponent_params=(variants[pairing.opponent]
+                                              if pairing.team_against_team else None))
             if folders is not None:
                 spec = dataclasses.replace(spec, match_folder=str(folders / spec.key))
             specs.append(spec)
@@ -249,16 +241,18 @@ def match_specs(settings: TournamentSettings, folders: Path | None = None) -> li
 
 
 def spec_config(spec: MatchSpec) -> ArenaConfig:
-    """The arena config of a spec: match.yaml with the variant, opponent and match settings.
+    """The arena config of a spec: match.yaml with the variant, opponent (a scripted strategy,
+    or the second team's variant) and match settings.
 
     Raises:
         MatchConfigError: a value is refused (the node and the field named).
     """
+    team_against_team = spec.opponent_params is not None
     match = with_overrides(load_config(default_config_path()), {
         'seed': spec.seed, 'half_length_s': spec.half_length_s, 'halves': spec.halves,
-        'opponents': spec.opponent})
+        'opponents': None if team_against_team else spec.opponent})
     return arena_config(with_variant(match, spec.variant_params),
-                        ArenaSettings(vision=spec.vision))
+                        ArenaSettings(vision=spec.vision), second_team=spec.opponent_params)
 
 
 def run_match(spec: MatchSpec) -> dict:

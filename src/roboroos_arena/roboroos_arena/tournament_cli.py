@@ -8,9 +8,10 @@ Every setting is checked, and each pairing's match config built (a variant's bad
 refused naming the node and the field), before anything runs (exit 2). The matches run on a
 LocalCluster of --workers single-threaded processes, or on the cluster of --scheduler; each
 finished match's row lands in DIR/rows/ (default out/tournament_seed<S>_<H>x<L>s_<vision>), and
-the same command run again plays only what is missing. At the end results.md (printed),
-results.json and results.csv, the same for the same command on any machine, and the plot
-results.png (docs/tournaments.md).
+the same command run again plays only what is missing. A pairing against a variant
+(improved:paper) is team against team: a second roboroos team plays theirs. At the end
+results.md (printed), results.json and results.csv, the same for the same command on any
+machine, and the plot results.png (docs/tournaments.md).
 """
 import argparse
 import functools
@@ -46,8 +47,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--pairings', nargs='+', required=True, metavar='VARIANT:OPPONENT',
                         help="our variant ('paper', 'improved' or a YAML file of node "
-                             "parameters) against 'static', 'wander' or 'chaser' (required, "
-                             'no default)')
+                             "parameters) against 'static', 'wander' or 'chaser', or against "
+                             "a second roboroos team of a variant ('improved:paper': team "
+                             'against team, --vision model) (required, no default)')
     parser.add_argument('--matches', type=int, default=20,
                         help='matches per pairing (count, >= 1; default 20)')
     parser.add_argument('--seed', type=int, default=1,

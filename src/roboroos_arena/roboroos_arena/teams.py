@@ -1,0 +1,136 @@
+"""Team variants and the second roboroos team's nodes (no ROS).
+
+A variant is node parameters by node key, as roboroos_bringup.variants.VARIANTS holds them
+('paper', 'improved') or a YAML file of the same shape:
+
+    robot: {motion_mode: curve, look_ahead_cells: 2}
+    maps: {...}
+
+with_variant sets a variant over a match config's nodes (our team's, in a tournament). For team
+against team (docs/arena.md, "Team against team") the second team runs the nodes a team runs
+itself, TEAM_NODES, built from the same match config (its flags included) with the second
+team's variant over them and the match seed replaced by second_team_seed(seed), so its RF
+channel and its vision model draw their own numbers; the camera, the simulator and the referee
+are the one the match has.
+"""
+import dataclasses
+import hashlib
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import yaml
+
+from roboroos_bringup import match_config
+from roboroos_bringup.match_config import MatchConfig, MatchConfigError
+from roboroos_bringup.variants import VARIANTS
+
+TEAM_NODES = ('vision', 'maps', 'rf', 'robot')   # the nodes each team runs for itself
+SEED_MODULUS = 2 ** 31                           # every node's seed parameter takes [0, 2^31)
+VARIANT_SUFFIXES = ('.yaml', '.yml')
+
+
+class VariantError(ValueError):
+    """A variant that is neither known nor a readable YAML file of node parameters."""
+
+
+def is_variant_name(name: str) -> bool:
+    """A VARIANTS name or a YAML file name (whether the file is there is load_variant's job)."""
+    return name in VARIANTS or Path(name).suffix in VARIANT_SUFFIXES
+
+
+def load_variant(name: str) -> dict:
+    """A variant's node parameters: VARIANTS[name], or the YAML file at the path name.
+
+    Raises:
+        VariantError: neither a known variant nor a readable YAML mapping of node key ->
+            parameter mapping (the message names the variant).
+    """
+    if name in VARIANTS:
+        return VARIANTS[name]
+    path = Path(name)
+    if path.suffix not in VARIANT_SUFFIXES:
+        raise VariantError(f'variant {name!r} is not {", ".join(VARIANTS)} or a .yaml file')
+    try:
+        document = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise VariantError(f'variant {name}: {error}') from error
+    if not isinstance(document, dict) or not all(
+            isinstance(key, str) and isinstance(params, dict)
+            for key, params in document.items()):
+        raise VariantError(f'variant {name}: must map node keys to parameter mappings, as '
+                           f'roboroos_bringup/variants.py does')
+    return document
+
+
+def with_variant(match: MatchConfig, variant: dict) -> MatchConfig:
+    """match with each node's parameters of the variant set over the config file's.
+
+    Raises:
+        MatchConfigError: the variant names a node the match does not have.
+    """
+    nodes = {key: dict(entry) for key, entry in match.nodes.items()}
+    for key, params in variant.items():
+        if key not in nodes:
+            raise MatchConfigError(f'variant: the match has no {key!r} node (known: '
+                                   f'{", ".join(nodes)})')
+        nodes[key]['params'] = dict(nodes[key].get('params') or {}, **params)
+    return MatchConfig(match.settings, nodes)
+
+
+def second_team_seed(seed: int) -> int:
+    """The second team's seed of a match seed: SHA-256, the same on every machine, and
+    unrelated to the seeds of ours (a shifted seed would replay a neighbour's channel)."""
+    digest = hashlib.sha256(f'{seed}/second team'.encode()).digest()
+    return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
+
+
+@dataclass(frozen=True)
+class TeamNodes:
+    """The node configs of one team's own stack, as its processes would build them."""
+
+    vision: object
+    maps: object
+    rf: object
+    robots: tuple
+    seed: int          # the seed its nodes got (the vision model's too)
+
+
+def second_team_nodes(match: MatchConfig, variant: dict) -> TeamNodes:
+    """The second team's TEAM_NODES: the match's, the variant's parameters over them, seeded
+    with second_team_seed.
+
+    Raises:
+        MatchConfigError: the match lacks a team node, the variant names a shared node, or a
+            value is refused (prefixed 'second team: ', the node and field named).
+    """
+    missing = [key for key in TEAM_NODES if key not in match.nodes]
+    if missing:
+        raise MatchConfigError(f'second team: the match has no {", ".join(missing)} node')
+    shared = sorted(set(variant) - set(TEAM_NODES))
+    if shared:
+        raise MatchConfigError(f'second team: variant node(s) {", ".join(shared)}: shared by '
+                               f'both teams; a team variant sets {", ".join(TEAM_NODES)} only')
+    seed = second_team_seed(match.settings.seed)
+    team = MatchConfig(replace(match.settings, seed=seed),
+                       {key: match.nodes[key] for key in TEAM_NODES})
+    try:
+        specs = match_config.validate_nodes(match_config.build_node_specs(
+            with_variant(team, variant), run_id='arena_second_team'))
+    except MatchConfigError as error:
+        raise MatchConfigError(f'second team: {error}') from error
+    configs, robots = {}, []
+    for spec in specs:
+        built = build_config(spec)
+        if spec.executable == 'robot_node':
+            robots.append(built)
+        else:
+            configs[spec.key] = built
+    robots.sort(key=lambda robot: robot.robot_id)
+    return TeamNodes(configs['vision'], configs['maps'], configs['rf'], tuple(robots), seed)
+
+
+def build_config(spec: match_config.NodeSpec):
+    """A validated node spec's parameter dataclass (the parameters it declares)."""
+    config_class = match_config.config_type(spec.package, spec.executable)
+    names = {f.name for f in dataclasses.fields(config_class)}
+    return config_class(**{k: v for k, v in spec.params.items() if k in names})
