@@ -8,6 +8,7 @@ from roboroos_common import field
 from roboroos_common.vocabulary import CommandKind, Side, Stage
 from roboroos_maps import potential_field
 from roboroos_maps.planner import (
+    PASSES_ROBOT_M,
     Planner,
     PlannerConfig,
     RefereeView,
@@ -313,3 +314,60 @@ def test_a_defender_emerges_between_ball_and_goal_when_the_ball_is_in_our_half()
             if centre[0] < ball[0]:
                 gaps.append(float(potential_field.segment_distance(centre, goal, ball)))
     assert gaps and min(gaps) < 0.15, 'no field robot covers the ball-goal line'
+
+
+TURNING = PlannerConfig(kick_turn_max_rad=math.pi / 2.0)
+
+
+def _line_clearance(ball_xy, target_xy, opponent_xy, length_m):
+    angle = math.atan2(target_xy[1] - ball_xy[1], target_xy[0] - ball_xy[0])
+    end = np.array([[ball_xy[0] + length_m * math.cos(angle),
+                     ball_xy[1] + length_m * math.sin(angle)]])
+    return float(potential_field.segment_distance(np.array(opponent_xy), np.array(ball_xy),
+                                                  end)[0])
+
+
+def test_a_ball_pinned_by_a_defender_is_kicked_past_it_not_into_it():
+    # Their defender stands on the ball's goal line just in front of it; nobody to pass to.
+    ours = [(-1.3, 0.0, 0.0), (0.88, 0.15, 0.0), None, None, None]
+    theirs = [(1.28, 0.1, math.pi / 2.0), (1.12, 0.13, math.pi)]
+    ball = (1.0, 0.15)
+    paper = Planner().plan(make_world(ours=ours, theirs=theirs, ball=ball), PLAY)
+    assert paper.kick_target_xy[0] == pytest.approx(HALF_L)       # 1998: shoots anyway
+    plan = Planner(TURNING).plan(make_world(ours=ours, theirs=theirs, ball=ball), PLAY)
+    assert plan.kicker_id == 1
+    target = plan.kick_target_xy
+    for opponent in theirs:
+        assert _line_clearance(ball, target, opponent[:2], TURNING.dribble_length_m) \
+            >= PASSES_ROBOT_M
+    turn = math.atan2(target[1] - ball[1], target[0] - ball[0]) \
+        - math.atan2(paper.kick_target_xy[1] - ball[1], paper.kick_target_xy[0] - ball[0])
+    assert abs(field.wrap_angle(turn)) <= TURNING.kick_turn_max_rad + 1e-9
+    assert field.in_field(*target)
+
+
+def test_a_ball_on_the_end_wall_beside_their_goal_is_kicked_where_a_robot_fits_behind_it():
+    ours = [(-1.3, 0.0, 0.0), (1.28, 0.5, -math.pi / 2.0), None, None, None]
+    ball = (1.34, 0.32)
+    plan = Planner(TURNING).plan(make_world(ours=ours, theirs=[(1.28, 0.0, math.pi / 2.0)],
+                                            ball=ball), PLAY)
+    target = plan.kick_target_xy
+    angle = math.atan2(target[1] - ball[1], target[0] - ball[0])
+    for back_m in (TURNING.kick_run_up_m, field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M):
+        assert field.in_field(ball[0] - back_m * math.cos(angle),
+                              ball[1] - back_m * math.sin(angle), field.ROBOT_WIDTH_M / 2.0)
+
+
+def test_an_open_playable_shot_is_not_turned():
+    world = make_world(ours=[(-1.3, 0.0, 0.0), (0.5, 0.0, 0.0), None, None, None],
+                       ball=(0.6, 0.0))
+    assert Planner(TURNING).plan(world, PLAY).kick_target_xy == \
+        Planner().plan(world, PLAY).kick_target_xy
+
+
+@pytest.mark.parametrize('name, value', [('kick_turn_max_rad', -0.1), ('kick_turn_max_rad', 4.0),
+                                         ('kick_turn_step_rad', 0.0), ('kick_run_up_m', -0.1),
+                                         ('dribble_length_m', 0.0)])
+def test_turned_kick_settings_are_checked_naming_the_field(name, value):
+    errors = PlannerConfig(**{name: value}).validate()
+    assert errors and all(name in error for error in errors)

@@ -33,6 +33,11 @@ _DESCRIPTIONS = {
     'shot_clearance_m': 'A shot needs opponents this far from the ball path (m)',
     'pass_clearance_m': 'A pass needs opponents this far from the ball path (m)',
     'shot_range_m': 'Beyond this distance to goal, pass if a teammate is open (m)',
+    'kick_turn_max_rad': 'A kick with no clear shot or pass turns by up to this to the '
+                         'clearest playable line (rad; 0: the paper shoots anyway)',
+    'kick_turn_step_rad': 'Step of the directions a turned kick tries (rad)',
+    'kick_run_up_m': 'Room a kick needs behind the ball, a half robot inside the walls (m)',
+    'dribble_length_m': 'A turned kick aims this far along its line (m)',
     'attack_gain': 'Field: pull toward the opponent goal (unitless)',
     'support_gain': 'Field: pull toward the ring of support_radius_m around the ball (unitless)',
     'support_radius_m': 'Field: preferred distance from the ball (m)',

@@ -41,6 +41,11 @@ from roboroos_maps import potential_field
 from roboroos_maps.potential_field import FieldConfig
 from roboroos_maps.world import TrackedRobot, WorldState
 
+# A kicking robot's centre at contact with the ball: half a robot length and a ball radius
+# behind the ball's centre (roboroos_robot/kicking.py, KickConfig.contact_m).
+KICK_CONTACT_M = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+# A ball whose path keeps this far from a robot's centre rolls past it, whichever way it faces.
+PASSES_ROBOT_M = KICK_CONTACT_M + 0.01
 HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME,
                             Stage.FULL_TIME})
 
@@ -94,6 +99,10 @@ class PlannerConfig:
     shot_clearance_m: float = 0.08
     pass_clearance_m: float = 0.15
     shot_range_m: float = 1.2
+    kick_turn_max_rad: float = 0.0
+    kick_turn_step_rad: float = math.radians(15.0)
+    kick_run_up_m: float = 0.17
+    dribble_length_m: float = 0.40
 
     def validate(self) -> list[str]:
         errors = []
@@ -104,15 +113,17 @@ class PlannerConfig:
         if errors:
             return errors
         positive = ('speed_mps', 'turn_rate_radps', 'kick_approach_m', 'stale_timeout_s',
-                    'keeper_standoff_m')
+                    'keeper_standoff_m', 'kick_turn_step_rad', 'dribble_length_m')
         errors += [f'{name}={getattr(self, name)} must be > 0' for name in positive
                    if getattr(self, name) <= 0.0]
         non_negative = ('kick_zone_radius_m', 'kicker_hysteresis_s', 'ball_lookahead_s',
                         'travel_gain', 'target_hysteresis_gain', 'defence_margin_m',
                         'centre_circle_radius_m', 'shot_clearance_m', 'pass_clearance_m',
-                        'shot_range_m')
+                        'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m')
         errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
                    if getattr(self, name) < 0.0]
+        if self.kick_turn_max_rad > math.pi:
+            errors.append(f'kick_turn_max_rad={self.kick_turn_max_rad} must be <= pi')
         if not 0.0 <= self.shot_margin_m < field.GOAL_WIDTH_M / 2.0:
             errors.append(f'shot_margin_m={self.shot_margin_m} must be in '
                           f'[0, {field.GOAL_WIDTH_M / 2.0}) m')
@@ -344,25 +355,82 @@ class Planner:
 
     def _kick_target(self, ball_xy, shot, ours: dict[int, TrackedRobot], kicker_id: int,
                      opponents: np.ndarray) -> tuple[float, float]:
-        """Shoot at the open goal, or pass when the shot is blocked or too long (m)."""
+        """Shoot at the open goal, or pass when the shot is blocked or too long; failing both,
+        the paper shoots anyway, and with kick_turn_max_rad > 0 the kick turns (m)."""
         (shot_xy, clearance) = shot
         distance = math.hypot(shot_xy[0] - ball_xy[0], shot_xy[1] - ball_xy[1])
-        if clearance >= self.config.shot_clearance_m and distance <= self.config.shot_range_m:
+        if clearance >= self.config.shot_clearance_m and distance <= self.config.shot_range_m \
+                and self._playable(ball_xy, shot_xy, opponents):
             return shot_xy
+        passed = self._pass_target(ball_xy, ours, kicker_id, opponents)
+        if passed is not None:
+            return passed
+        if self.config.kick_turn_max_rad <= 0.0:
+            return shot_xy
+        return self._turned_kick(ball_xy, shot_xy, opponents)
+
+    def _pass_target(self, ball_xy, ours: dict[int, TrackedRobot], kicker_id: int,
+                     opponents: np.ndarray) -> tuple[float, float] | None:
+        """The forward-most teammate ahead of the ball whose ball line is clear by
+        pass_clearance_m (m), or None."""
         mates = [r for i, r in sorted(ours.items())
                  if i not in (kicker_id, field.GOALKEEPER_ID) and r.x_m > ball_xy[0]]
-        if mates:
-            positions = np.array([(r.x_m, r.y_m) for r in mates])
-            open_by = self._clearance(ball_xy, positions, opponents)
-            receivers = [(r.x_m, -r.robot_id, r) for r, c in zip(mates, open_by, strict=True)
-                         if c >= self.config.pass_clearance_m]
-            if receivers:
-                receiver = max(receivers, key=lambda entry: entry[:2])[2]
-                return (min(max(receiver.x_m, -field.FIELD_LENGTH_M / 2.0),
-                            field.FIELD_LENGTH_M / 2.0),
-                        min(max(receiver.y_m, -field.FIELD_WIDTH_M / 2.0),
-                            field.FIELD_WIDTH_M / 2.0))
-        return shot_xy
+        if not mates:
+            return None
+        positions = np.array([(r.x_m, r.y_m) for r in mates])
+        open_by = self._clearance(ball_xy, positions, opponents)
+        receivers = [(r.x_m, -r.robot_id, r) for r, c in zip(mates, open_by, strict=True)
+                     if c >= self.config.pass_clearance_m]
+        if not receivers:
+            return None
+        receiver = max(receivers, key=lambda entry: entry[:2])[2]
+        return (min(max(receiver.x_m, -field.FIELD_LENGTH_M / 2.0), field.FIELD_LENGTH_M / 2.0),
+                min(max(receiver.y_m, -field.FIELD_WIDTH_M / 2.0), field.FIELD_WIDTH_M / 2.0))
+
+    def _playable(self, ball_xy, target_xy, opponents: np.ndarray) -> bool:
+        """Whether a robot can run up to the ball along the kick line: the run-up from
+        kick_run_up_m behind the ball to contact stays half a robot width inside the walls and
+        no opponent stands on its start. Always, with kick_turn_max_rad 0 (the paper's kick)."""
+        if self.config.kick_turn_max_rad <= 0.0:
+            return True
+        angle = math.atan2(target_xy[1] - ball_xy[1], target_xy[0] - ball_xy[0])
+        ux, uy = math.cos(angle), math.sin(angle)
+        margin_m = field.ROBOT_WIDTH_M / 2.0 + 0.005
+        for back_m in (self.config.kick_run_up_m, KICK_CONTACT_M):
+            if not field.in_field(ball_xy[0] - back_m * ux, ball_xy[1] - back_m * uy, margin_m):
+                return False
+        start = np.array([ball_xy[0] - self.config.kick_run_up_m * ux,
+                          ball_xy[1] - self.config.kick_run_up_m * uy])
+        return not (len(opponents) and float(np.min(np.linalg.norm(opponents - start, axis=1)))
+                    < field.ROBOT_LENGTH_M)
+
+    def _turned_kick(self, ball_xy, shot_xy, opponents: np.ndarray) -> tuple[float, float]:
+        """The playable line within kick_turn_max_rad of the shot that turns least among those
+        whose first dribble_length_m passes every opponent (else the clearest),
+        aimed dribble_length_m along it, on
+        the table; the shot itself when no line is playable. A ball pinned by a defender or
+        against a wall so moves to where a shot or a pass can open, as the chaser turns its
+        push (roboroos_sim/opponents.py); the paper kept shooting into the block."""
+        config = self.config
+        base = math.atan2(shot_xy[1] - ball_xy[1], shot_xy[0] - ball_xy[0])
+        steps = int(config.kick_turn_max_rad / config.kick_turn_step_rad + 1e-9)
+        half_x = field.FIELD_LENGTH_M / 2.0 - field.BALL_RADIUS_M
+        half_y = field.FIELD_WIDTH_M / 2.0 - field.BALL_RADIUS_M
+        best, best_key = shot_xy, None
+        for k in sorted(range(-steps, steps + 1), key=lambda k: (abs(k), k)):
+            angle = base + k * config.kick_turn_step_rad
+            ahead = (ball_xy[0] + config.dribble_length_m * math.cos(angle),
+                     ball_xy[1] + config.dribble_length_m * math.sin(angle))
+            target = shot_xy if k == 0 else (min(max(ahead[0], -half_x), half_x),
+                                             min(max(ahead[1], -half_y), half_y))
+            if not self._playable(ball_xy, target, opponents):
+                continue
+            clearance = float(self._clearance(ball_xy, np.array([ahead]), opponents)[0])
+            key = ((0, abs(k), 0.0) if clearance >= PASSES_ROBOT_M
+                   else (1, -round(clearance, 3), abs(k)))
+            if best_key is None or key < best_key:
+                best, best_key = target, key
+        return best
 
     def _zone_mask(self, kickoff: bool) -> np.ndarray:
         """Cells a field robot may be sent to (besides occupancy), shape (rows, cols)."""
