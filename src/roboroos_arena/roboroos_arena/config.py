@@ -19,7 +19,8 @@ The RF channel's own seeded delay, jitter and losses are rf_node's parameters, a
 
 Team against team: arena_config(..., second_team=VARIANT_PARAMS) adds a second roboroos team
 (teams.second_team_nodes: its own vision, MAPS, RF and five robots) in place of the scripted
-opponents; it plays with the same latencies as ours.
+opponents; it plays with the same latencies as ours, and our vision tracks it by its appearance
+(teams.OUR_VISION).
 """
 import dataclasses
 import math
@@ -29,7 +30,7 @@ from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError, setting
 from roboroos_sim import camera_render
 
-from .teams import TeamNodes, build_config, second_team_nodes
+from .teams import OUR_VISION, TeamNodes, build_config, second_team_nodes, with_variant
 from .vision_model import PROFILE_NOISE
 
 VISION_MODES = ('render', 'model')
@@ -113,14 +114,6 @@ def _model_errors(camera) -> list[str]:
     return []
 
 
-def _second_team_errors(settings: ArenaSettings) -> list[str]:
-    """Rendered images need a second team appearance the tracker tells from ours."""
-    if settings.vision == 'render':
-        return ["arena: vision 'render' with a second team: the renderer and the tracker have "
-                "no second team appearance yet (docs/vision.md); play it with --vision model"]
-    return []
-
-
 _REQUIRED = ('sim', 'camera', 'vision', 'rf')
 _OPTIONAL = ('referee', 'opponents', 'maps')
 
@@ -138,6 +131,8 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
     errors = settings.validate()
     if errors:
         raise MatchConfigError('; '.join(errors))
+    if second_team is not None and 'vision' in match.nodes:
+        match = with_variant(match, {'vision': OUR_VISION})   # theirs wear roboroos_b
     if specs is None:
         specs = match_config.validate_nodes(match_config.build_node_specs(match,
                                                                           run_id='arena'))
@@ -154,8 +149,6 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
     robots.sort(key=lambda robot: robot.robot_id)
     if settings.vision == 'model':
         errors += _model_errors(configs['camera'])
-    if second_team is not None:
-        errors += _second_team_errors(settings)
     if errors:
         raise MatchConfigError('; '.join(errors))
     team = None

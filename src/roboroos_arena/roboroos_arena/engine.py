@@ -31,9 +31,11 @@ one is given (recording.py writes them to MCAP as the match's monitor does).
 
 A team's own stack (vision, MAPS, RF, five robots) is one TeamStack. Team against team
 (config.second_team) adds a second TeamStack in place of the opponents' core: it drives the
-world's Team.THEIRS robots through their hardware blocks, and everything it perceives (the
-capture, the referee's state) is first turned by pi (mirror.py), so its cores play toward +x as
-ours do. Its messages are not recorded: the match's topics and report are ours.
+world's Team.THEIRS robots through their hardware blocks, they are drawn in their own appearance
+(teams.APPEARANCE_OF), and what its vision reports (the tracker's frame in the camera's, the
+world's, field frame; or the vision model's view) and the referee's state reach its MAPS and RF
+turned by pi (mirror.py), so its cores play toward +x as ours do. Its messages are not recorded:
+the match's topics and report are ours.
 """
 import hashlib
 import heapq
@@ -66,6 +68,7 @@ from roboroos_vision.vision_core import VisionCore
 
 from . import mirror
 from .config import ArenaConfig
+from .teams import APPEARANCE_OF
 from .vision_model import VisionModel
 
 EPOCH_NS = 1_767_225_600 * 1_000_000_000   # 2026-01-01T00:00:00Z: stamps look like wall time
@@ -143,6 +146,9 @@ class Arena:
         self.second_team = (None if second is None
                             else TeamStack(self, Team.THEIRS, second, second.seed))
         self.teams = (self.ours,) if self.second_team is None else (self.ours, self.second_team)
+        # the renderer's appearances: theirs wear the second team's with a second team
+        self._appearances = (None if second is None
+                             else {Team.THEIRS: APPEARANCE_OF[Team.THEIRS]})
         robot = nodes.robots[0]
         self._status_period_ns = round(1e9 / robot.status_rate_hz)
         self._grid_period_ns = round(1e9 / robot.grid_rate_hz)
@@ -341,7 +347,8 @@ class Arena:
         pixels = None
         if any(team.vision_model is None for team in self.teams):
             pixels = camera_render.render_frame(capture.robots, capture.ball_xy_m,
-                                                self._lighting, self._camera_rng)
+                                                self._lighting, self._camera_rng,
+                                                appearances=self._appearances)
             if self._publish is not None:
                 self._emit(topics.CAMERA_IMAGE, sim_conversions.image_msg(
                     pixels, stamps.time_msg_s(capture.stamp_s)))
@@ -353,8 +360,11 @@ class TeamStack:
     """One roboroos team's own stack: vision (the tracker or its model), MAPS, RF and robots.
 
     world_team: the world's team it plays. Team.OURS sees the world as it is and its messages
-    are published; Team.THEIRS (the second team) sees it turned by pi (mirror.py), drives the
-    world's robot mirror.robot_id(k) as its robot k, and publishes nothing.
+    are published; Team.THEIRS (the second team) drives the world's robot mirror.robot_id(k) as
+    its robot k and publishes nothing. Its VisionCore works in the world's frame and teams
+    (world_team=THEIRS: named from the world's kickoff places, the referee's state and the
+    wheel odometry as the world has them); its frames and the referee's state reach MAPS and RF
+    turned by pi.
     """
 
     def __init__(self, arena: Arena, world_team: Team, nodes, seed: int,
@@ -365,7 +375,7 @@ class TeamStack:
         self._publish = not self._turned
         self._command_source = command_source
         settings = arena.config.settings
-        self.vision = VisionCore(nodes.vision, arena._camera_model)
+        self.vision = VisionCore(nodes.vision, arena._camera_model, world_team)
         self.vision_model = (VisionModel(seed, arena.config.nodes.camera.lighting_profile,
                                          1.0 / nodes.vision.camera_rate_hz)
                              if settings.vision == 'model' else None)
@@ -388,20 +398,21 @@ class TeamStack:
 
     # --- inputs from the world ----------------------------------------------------------------
     def on_referee(self, msg) -> None:
-        """A RefereeState message (as the world's referee has it) to MAPS and vision."""
-        if self._turned:
-            msg = mirror.referee_msg(msg)
+        """A RefereeState message (as the world's referee has it) to vision, and to MAPS in
+        the team's own frame."""
+        self.vision.on_referee(msg.stage, msg.kickoff_side)
         if self.maps is not None:
-            view, _ = maps_conversions.referee_from_msg(msg)
+            view, _ = maps_conversions.referee_from_msg(
+                mirror.referee_msg(msg) if self._turned else msg)
             if view is not None:
                 self.maps.referee = view
-        self.vision.on_referee(msg.stage, msg.kickoff_side)
 
     def on_joint_state(self, state: world.RobotState, now_ns: int) -> None:
-        """One of its robots' joint state: wheel odometry, the same in either frame."""
+        """One of its robots' joint state: wheel odometry (body frame), by the world's id as
+        its tracker names its robots."""
         odometry = vision_conversions.odometry_from_joint_state(
             sim_conversions.joint_state(state, now_ns))
-        self.vision.on_odometry(self._world_id(state.robot_id), odometry, _s(now_ns))
+        self.vision.on_odometry(state.robot_id, odometry, _s(now_ns))
 
     # --- the vision PC ----------------------------------------------------------------------
     def on_image(self, capture: Scene, pixels) -> None:
@@ -417,6 +428,8 @@ class TeamStack:
                                                      self.vision.fresh_odometry(_s(arena.now_ns)))
             except BadImage:
                 return
+            if self._turned:
+                result = mirror.frame_result(result)
         delay_ns = arena._delays_ns['vision_delay_s']
         msg = vision_conversions.frame_to_msg(
             result, stamps.time_msg_s(capture.stamp_s),

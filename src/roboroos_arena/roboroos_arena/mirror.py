@@ -2,8 +2,9 @@
 
 Every core of the team is written for a team that attacks +x (REP 103, docs/architecture.md,
 "Frames and units"). The second team, the world's Team.THEIRS, attacks -x; rather than teach
-any core about it, the arena turns what that team perceives, at the one boundary where the
-world enters its stack, so it plays toward +x exactly as ours does:
+any core about it, the arena turns what that team perceives at the one boundary where the
+world enters its MAPS and RF (its vision frames, the referee's state), so it plays toward +x
+exactly as ours does:
 
     (x, y) -> (-x, -y),  heading -> heading + pi,  (vx, vy) -> (-vx, -vy)
     team   -> the other one (its own robots are 'ours' to it)
@@ -21,7 +22,8 @@ line, not turned: their robot 2 stands at (+0.45, +0.40) where ours stands at (-
 which the turn takes to (-0.45, -0.40), the place of our robot 3. So the second team's robot k
 is the world's robot ROBOT_ID_MAP[k], found from the formation itself (each of our formation
 places turned onto theirs): after every kickoff placement the second team's robots stand,
-in its view, where ours stand, and a tracker naming robots by the formation names them right.
+in its view, where ours of the same ids stand, in the same roles. (Its tracker names its robots
+by the world's ids, VisionCore(world_team=THEIRS); frame_result maps them.)
 (The simulator's start line-up, before the first placement, is turned, not mirrored; everyone
 is halted until that placement.)
 """

@@ -12,6 +12,11 @@ itself, TEAM_NODES, built from the same match config (its flags included) with t
 team's variant over them and the match seed replaced by second_team_seed(seed), so its RF
 channel and its vision model draw their own numbers; the camera, the simulator and the referee
 are the one the match has.
+
+What each team wears is the arena's rule, not a variant's (docs/vision.md, "Team against
+team"): the second team wears APPEARANCE_OF[Team.THEIRS] ('roboroos_b'), its tracker tracks that
+as its own and ours as the opponents (SECOND_TEAM_VISION), and our tracker tracks it as the
+opponents (OUR_VISION).
 """
 import dataclasses
 import hashlib
@@ -23,10 +28,17 @@ import yaml
 from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError
 from roboroos_bringup.variants import VARIANTS
+from roboroos_common import appearance
+from roboroos_common.vocabulary import Team
 
 TEAM_NODES = ('vision', 'maps', 'rf', 'robot')   # the nodes each team runs for itself
 SEED_MODULUS = 2 ** 31                           # every node's seed parameter takes [0, 2^31)
 VARIANT_SUFFIXES = ('.yaml', '.yml')
+# team against team: who wears what, and the vision parameters that follow from it
+APPEARANCE_OF = {Team.OURS: appearance.ROBOROOS.name, Team.THEIRS: appearance.ROBOROOS_B.name}
+OUR_VISION = {'opponent_appearance': APPEARANCE_OF[Team.THEIRS]}
+SECOND_TEAM_VISION = {'team_appearance': APPEARANCE_OF[Team.THEIRS],
+                      'opponent_appearance': APPEARANCE_OF[Team.OURS]}
 
 
 class VariantError(ValueError):
@@ -110,12 +122,17 @@ def second_team_nodes(match: MatchConfig, variant: dict) -> TeamNodes:
     if shared:
         raise MatchConfigError(f'second team: variant node(s) {", ".join(shared)}: shared by '
                                f'both teams; a team variant sets {", ".join(TEAM_NODES)} only')
+    worn = sorted(set(variant.get('vision', {})) & set(SECOND_TEAM_VISION))
+    if worn:
+        raise MatchConfigError(f'second team: variant vision {", ".join(worn)}: what each team '
+                               f'wears is the arena\'s (docs/arena.md, "Team against team")')
     seed = second_team_seed(match.settings.seed)
     team = MatchConfig(replace(match.settings, seed=seed),
                        {key: match.nodes[key] for key in TEAM_NODES})
     try:
         specs = match_config.validate_nodes(match_config.build_node_specs(
-            with_variant(team, variant), run_id='arena_second_team'))
+            with_variant(with_variant(team, variant), {'vision': SECOND_TEAM_VISION}),
+            run_id='arena_second_team'))
     except MatchConfigError as error:
         raise MatchConfigError(f'second team: {error}') from error
     configs, robots = {}, []
