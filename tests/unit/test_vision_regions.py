@@ -119,6 +119,22 @@ def test_adaptive_thresholds_work_from_40_to_130_percent_light(level):
     assert abs(math.remainder(detection.heading_rad - 2.0, 2 * math.pi)) < math.radians(2.0)
 
 
+@pytest.mark.parametrize('heading', [0.0, 1.2, 2.5, -2.0])
+def test_saturated_markers_and_ball_found_at_a_steep_gradients_bright_edge(heading):
+    """Gradient 1.5 (steep_gradient): at x = 1.2 m the gain is about 1.6 and the camera clips
+    the markers' bright channels at 255; compared with the unclipped prototypes the cyan
+    marker was 137 from its own, beyond marker_max_distance_rgb, and the ball's 2 r > 3 g
+    failed on the clipped red."""
+    lighting = Lighting(gradient_ratio=1.5)
+    image = render([RobotPose(Team.OURS, 0, 1.2, -0.3, heading)], ball=(1.25, 0.3),
+                   lighting=lighting)
+    detection = detect_one(image, 1.2, -0.3)
+    assert math.hypot(detection.x_m - 1.2, detection.y_m + 0.3) < 0.002
+    assert abs(math.remainder(detection.heading_rad - heading, 2 * math.pi)) < math.radians(2.0)
+    ball = find_ball(prepared(image), CONFIG, camera=CAMERA)
+    assert ball is not None and math.hypot(ball.x_m - 1.25, ball.y_m - 0.3) < 0.002
+
+
 def test_fixed_threshold_fails_in_low_light_where_adaptive_succeeds():
     image = render([RobotPose(Team.OURS, 0, 0.5, -0.3, 2.0)], lighting=Lighting(level_ratio=0.4))
     frame = prepared(image, adaptive=False)

@@ -335,3 +335,25 @@ def test_a_lost_opponent_is_reacquired_within_its_reach():
     assert len(found) == 1 and 'last position' in found[0].detail
     theirs = estimate(result, 0, Team.THEIRS)
     assert theirs.valid and math.hypot(theirs.x_m - 0.8, theirs.y_m - 0.3) < 0.003
+
+
+def test_a_coasting_track_does_not_take_a_detection_a_lost_robot_can_be():
+    """Robot 1 is lost (unseen since frame 4), robot 0 unseen for 3 frames (coasting, its gate
+    widened to 0.56 m). A robot appears 0.3 m from robot 0's last place, where robot 1 can
+    have driven too: either could be it, so neither takes it (the old widened gate gave it to
+    track 0: issue 20's one swap of ours in steep_gradient)."""
+    tracker = Tracker(TrackerConfig(team_size=2, track_opponents=False))
+    rng = np.random.default_rng(6)
+    robot_0, robot_1 = ours(0, -0.5, 0.0, 0.0), ours(1, 0.5, 0.3, 1.0)
+    for k in range(15):
+        visible = ([robot_0] if k < 12 else []) + ([robot_1] if k < 4 else [])
+        result = tracker.process(render(visible, rng=rng), k * DT_S)
+    assert not estimate(result, 0).valid and not estimate(result, 1).valid
+    result = tracker.process(render([ours(1, -0.2, 0.0, 1.0)], rng=rng), 15 * DT_S)
+    assert not estimate(result, 0).valid, 'a coasting track named a robot it cannot tell apart'
+    assert not estimate(result, 1).valid
+    # seen again where only robot 0 can be (its one-frame gate), robot 0 is taken up again
+    result = tracker.process(render([ours(0, -0.49, 0.0, 0.0)], rng=rng), 16 * DT_S)
+    robot_0 = estimate(result, 0)
+    assert robot_0.valid and math.hypot(robot_0.x_m + 0.49, robot_0.y_m) < 0.003
+    assert not estimate(result, 1).valid

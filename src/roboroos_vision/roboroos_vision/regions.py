@@ -483,16 +483,23 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     for label in blobs:
         area = int(stats[label, cv2.CC_STAT_AREA])
         mean_rgb = rgb[labels == label].mean(axis=0)
+        cu, cv_ = centres[label]
+        # A channel the camera clips at 255 shows at most 255 / gain(u) under nominal light,
+        # so a prototype is compared as the camera can show it there: min(prototype, that).
+        # Unclipped, a saturated cyan marker at gain 1.56 is 137 from its prototype, beyond
+        # marker_max_distance_rgb (docs/vision.md, steep_gradient).
+        ceiling = 255.0 * float(frame.inv_gain[min(u0 + int(cu), len(frame.inv_gain) - 1)])
         # the nearest prototype names the blob (the first on a tie)
         nearest, distance = 0, math.inf
         for k, colour in enumerate(colours):
+            if ceiling < 255.0:
+                colour = np.minimum(colour, np.float32(ceiling))
             to_colour = float(np.linalg.norm(mean_rgb - colour))
             if to_colour < distance:
                 nearest, distance = k, to_colour
         team, kind, prototype = prototypes[nearest]
         if distance > config.marker_max_distance_rgb:
             continue
-        cu, cv_ = centres[label]
         if config.subpixel:
             unmix = _unmixing_matrix(prototype, tuple(config.cover_rgb),
                                      tuple(config.field_rgb))
@@ -629,7 +636,14 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None 
     patch = frame.image[v0:v1, u0:u1].astype(np.int16)
     r, g, b = patch[..., 0], patch[..., 1], patch[..., 2]
     bright = r * frame.inv_gain[None, u0:u1] > 0.5 * appearance.BALL_RGB[0]
-    orange = ((2 * r > 3 * g) & (2 * b < g) & bright).astype(np.uint8)
+    # red clipped at 255 was at least that: under gain(u) > 1 the ball's red is 255 gain(u),
+    # and 2 r > 3 g would fail on the clipped value once g > 170 (steep_gradient's bright edge)
+    double_red = 2 * r
+    clipped = r == 255
+    if clipped.any():
+        top = np.maximum(255.0, 255.0 / frame.inv_gain[u0:u1])
+        double_red = np.where(clipped, 2.0 * top[None, :], double_red)
+    orange = ((double_red > 3 * g) & (2 * b < g) & bright).astype(np.uint8)
     count, labels, stats, centroids = _components(orange)
     best, best_score = 0, None
     for label in range(1, count):

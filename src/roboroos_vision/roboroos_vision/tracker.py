@@ -402,9 +402,21 @@ class Tracker:
                 add_region(region)
         return list(found.values())
 
-    def _costs(self, tracks, detections, dt_s: float, modulo_pi: bool):
+    def _gate_m(self, dt_s: float) -> float:
+        """How far a seen robot can be from its prediction one frame on (m)."""
+        return self.config.max_speed_mps * dt_s + self.config.gate_margin_m
+
+    def _costs(self, tracks, detections, dt_s: float, modulo_pi: bool, lost=()):
+        """Assignment costs of live tracks to detections (inf: not allowed).
+
+        A track that missed frames has its gate widened by each; beyond the one-frame gate, a
+        detection that a lost robot of the team can have reached (_reach_m) could be either
+        robot, so the coasting track does not take it (no guess: issue 20's one swap of ours in
+        steep_gradient was a coasting track taking a lost robot's detection this way).
+        """
         config = self.config
-        gate = config.max_speed_mps * dt_s + config.gate_margin_m
+        gate = self._gate_m(dt_s)
+        reach = [(t, self._reach_m(t)) for t in lost]
         costs = []
         for track in tracks:
             x_m, y_m, heading = track.predicted(dt_s)
@@ -412,7 +424,9 @@ class Tracker:
             for detection in detections:
                 distance = math.hypot(detection.x_m - x_m, detection.y_m - y_m)
                 track_gate = gate * (1 + track.misses)
-                if distance > track_gate:
+                if distance > track_gate or (distance > gate and any(
+                        math.hypot(detection.x_m - t.x_m, detection.y_m - t.y_m) <= r
+                        for t, r in reach)):
                     row.append(math.inf)
                     continue
                 row.append(distance + config.heading_cost_m_per_rad * _heading_error(
@@ -424,7 +438,8 @@ class Tracker:
                      events: list, modulo_pi: bool) -> None:
         config = self.config
         live = [t for t in tracks if t.state in (_TRACKED, _COASTING)]
-        costs = self._costs(live, detections, dt_s, modulo_pi)
+        lost = [t for t in tracks if t.state == _LOST]
+        costs = self._costs(live, detections, dt_s, modulo_pi, lost)
         assignment = _best_assignment(costs, config.miss_cost_m)
         claimed: set[int] = set()
         for track, j in zip(live, assignment, strict=True):
@@ -434,7 +449,7 @@ class Tracker:
             else:
                 self._coast(track, dt_s, events)
         free = [d for j, d in enumerate(detections) if j not in claimed]
-        self._acquire(tracks, free, events, modulo_pi)
+        self._acquire(tracks, free, events, modulo_pi, dt_s)
 
     def _correct(self, track: _Track, detection: RobotDetection, dt_s: float,
                  modulo_pi: bool) -> None:
@@ -489,20 +504,26 @@ class Tracker:
         speed = config.odometry_drift_mps if track.reckoned else config.max_speed_mps
         return config.gate_margin_m + speed * max(0.0, self._stamp_s - track.seen_s)
 
-    def _acquire(self, tracks: list, free: list, events: list, modulo_pi: bool) -> None:
+    def _acquire(self, tracks: list, free: list, events: list, modulo_pi: bool,
+                 dt_s: float) -> None:
         """Give unclaimed detections to lost tracks, only where that cannot be a guess, and to
         new tracks (by formation, or in order of x).
 
         A lost track takes a detection when it is the only unclaimed one the robot can have
-        reached and no other lost robot can have reached it, or when it is the team's only lost
-        robot, that the only unclaimed detection, and every other robot of the team was seen in
-        this frame (nobody else can it be: a robot moved by hand, which neither its reach nor
-        its odometry foresees). Otherwise the robots stay lost (reported missing, valid=False)
+        reached, no other lost robot can have reached it and no coasting one (unseen in this
+        frame) can be there within its widened gate, or when it is the team's only lost robot,
+        that the only unclaimed detection, and every other robot of the team was seen in this
+        frame (nobody else can it be: a robot moved by hand, which neither its reach nor its
+        odometry foresees). Otherwise the robots stay lost (reported missing, valid=False)
         rather than be named by a guess: two robots lost at once and seen again near each other
         cannot be told apart without odometry.
         """
         lost = [t for t in tracks if t.state == _LOST]
         reach = {id(t): self._reach_m(t) for t in lost}
+        # coasting tracks stand at their prediction (_coast): their gate, widened by each
+        # miss, is where they can be
+        unseen = [t for t in tracks if t.state == _COASTING and t.misses > 0]
+        reach.update({id(t): self._gate_m(dt_s) * (1 + t.misses) for t in unseen})
 
         def reachable(t, d) -> bool:
             return math.hypot(d.x_m - t.x_m, d.y_m - t.y_m) <= reach[id(t)]
@@ -512,7 +533,8 @@ class Tracker:
             for track in lost:
                 candidates = [d for d in free if reachable(track, d)]
                 if len(candidates) == 1 and not any(reachable(other, candidates[0])
-                                                    for other in lost if other is not track):
+                                                    for other in lost + unseen
+                                                    if other is not track):
                     pair = (track, candidates[0])
                     break
             alone = pair is None and len(lost) == 1 and len(free) == 1 \
