@@ -107,7 +107,8 @@ def test_link_rates_are_medians_over_whole_periods_within_play():
 
 
 def test_the_harness_runs_its_ip_and_tc_calls_outside_its_own_session():
-    """Ctrl-C at a terminal signals the harness's process group: an `ip` call in that group would
-    die with it, and its failure end the harness before it cleans up (a CI run exited 1, not 130)."""
+    """Ctrl-C at a terminal signals the harness's process group: an `ip` call in that group
+    would die with it, and its failure end the harness before it cleans up (a CI run exited 1,
+    not 130)."""
     result = hosts._run(['sh', '-c', 'ps -o sid= -p $$'])
     assert int(result.stdout) != os.getsid(0)

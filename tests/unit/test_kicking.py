@@ -175,3 +175,37 @@ def test_aim_for_ball_motion_realigns_a_robot_aimed_straight_at_the_target():
     assert decision.case == KickCase.ALIGN
     assert decision.schema.length == pytest.approx(line - robot.heading_rad)   # a right turn
     assert decision.schema.length < 0.0
+
+
+STOP_SHORT = kicking.KickConfig(kick_stop_short=True)
+
+
+def _kick_length(others, config=STOP_SHORT, ball=(0.3, 0.0)):
+    robot = make_robot(0.3 - config.kick_standoff_m, 0.0, 0.0)
+    decision = kicking.decide(robot, ball, (0.0, 0.0), TARGET, False, config, NAV, others)
+    assert decision.case == KickCase.KICK
+    return robot, decision.schema.length
+
+
+def test_a_kick_stops_short_of_a_robot_behind_the_ball_and_still_hits_the_ball():
+    # An opponent 0.25 m beyond the ball, on the kick line: the paper runs on into it.
+    other = (0.55, 0.0)
+    assert _kick_length([other], CONFIG)[1] == pytest.approx(0.36)
+    robot, length = _kick_length([other])
+    front_at_end = robot.x_m + length + field.ROBOT_LENGTH_M / 2.0
+    other_near_edge = other[0] - math.hypot(field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M) / 2.0
+    assert front_at_end == pytest.approx(other_near_edge - kicking.KICK_STOP_GAP_M)
+    # One touching the ball: the kick still pushes kick_min_push_m through it.
+    robot, length = _kick_length([(0.40, 0.0)])
+    assert robot.x_m + length == pytest.approx(0.3 - STOP_SHORT.contact_m
+                                               + STOP_SHORT.kick_min_push_m)
+
+
+def test_robots_off_the_kick_line_or_behind_the_kicker_leave_the_full_kick():
+    assert _kick_length([(0.45, 0.4), (-0.2, 0.0)])[1] == pytest.approx(0.36)
+
+
+def test_a_robot_further_on_shortens_the_kick_less():
+    near = _kick_length([(0.50, 0.0)])[1]
+    far = _kick_length([(0.60, 0.0)])[1]
+    assert near < far <= 0.36

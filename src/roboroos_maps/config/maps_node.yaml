@@ -18,6 +18,10 @@ maps_node:
     shot_clearance_m: 0.08  # A shot needs opponents this far from the ball path (m)
     pass_clearance_m: 0.15  # A pass needs opponents this far from the ball path (m)
     shot_range_m: 1.2  # Beyond this distance to goal, pass if a teammate is open (m)
+    kick_turn_max_rad: 0.0  # A kick with no clear shot or pass turns by up to this (rad; 0: the paper)
+    kick_turn_step_rad: 0.2617993877991494  # 15 deg: step of the directions a turned kick tries
+    kick_run_up_m: 0.17  # Room a kick needs behind the ball, a half robot inside the walls (m)
+    dribble_length_m: 0.4  # A turned kick aims this far along its line (m)
     attack_gain: 1.0  # Field: pull toward the opponent goal (unitless)
     support_gain: 1.5  # Field: pull toward the ring of support_radius_m around the ball (unitless)
     support_radius_m: 0.4  # Field: preferred distance from the ball (m)

@@ -35,3 +35,5 @@ robot_node:
     obstacle_prediction_s: 0.0       # 0: the paper's grid; s: block where moving robots go
     kick_aim_for_ball_motion: false  # true: aim off so a ball rolling across still hits the target
     kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this
+    kick_stop_short: false  # true: end a kick Traverse before a robot in its path
+    kick_min_push_m: 0.05  # a kick stopped short still runs this far past meeting the ball (m)

@@ -31,6 +31,8 @@ from roboroos_common.validation import field_errors
 from . import navigation, schemas
 from .path_integration import Pose
 
+KICK_STOP_GAP_M = 0.02   # a kick stopped short ends this far from the robot in its path
+
 
 class KickCase(enum.IntEnum):
     """Numbers as in roboroos_msgs/RobotStatus kick_case."""
@@ -58,9 +60,11 @@ class KickConfig:
     kick_speed_mps: float = robot_hardware.KICK_SPEED_MPS
     kick_aim_for_ball_motion: bool = False  # ours, beyond the paper: see aimed_direction()
     kicked_ball_speed_mps: float = 0.9      # what a kick gives a ball at rest, along the kick
+    kick_stop_short: bool = False           # ours, beyond the paper: see kick_length_m_for()
+    kick_min_push_m: float = 0.05           # a kick stopped short still pushes this far
 
     def validate(self) -> list[str]:
-        return field_errors(self, positive=('kick_standoff_m',),
+        return field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m'),
                             non_negative=('kick_aligned_tolerance_rad',))
 
 
@@ -168,15 +172,44 @@ def _segment_clear_of(point: tuple[float, float], a: tuple[float, float],
     return math.hypot(ax + t * (bx - ax) - px, ay + t * (by - ay) - py) >= clearance_m
 
 
+def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
+                      config: KickConfig) -> float:
+    """The kick's Traverse length (m): kick_length_m (36 cm, paper 3.2.2), or with
+    kick_stop_short (ours) as far as the robot can go before it would reach another robot in
+    its path, KICK_STOP_GAP_M short, but always kick_min_push_m beyond where its front meets
+    the ball. The ball is hit as before, and the robot that kicked
+    stops instead of ramming the one behind the ball (issue 15: most of the contacts ours
+    drove into faster than 0.5 m/s were kicks).
+
+    robots_xy: the other robots' centres (m), ours and theirs.
+    """
+    if not config.kick_stop_short:
+        return config.kick_length_m
+    ux, uy = math.cos(robot.heading_rad), math.sin(robot.heading_rad)
+    other_m = math.hypot(field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M) / 2.0  # any way it faces
+    reach_m = field.ROBOT_LENGTH_M / 2.0 + other_m
+    corridor_m = field.ROBOT_WIDTH_M / 2.0 + other_m
+    length_m = config.kick_length_m
+    for x_m, y_m in robots_xy:
+        dx, dy = x_m - robot.x_m, y_m - robot.y_m
+        along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
+        if along > 0.0 and across < corridor_m:
+            length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
+    to_ball_m = (ball_xy[0] - robot.x_m) * ux + (ball_xy[1] - robot.y_m) * uy
+    return min(config.kick_length_m,
+               max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
+
+
 def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
            target_xy: tuple[float, float], kick_running: bool, config: KickConfig,
-           nav: navigation.NavConfig) -> KickDecision:
+           nav: navigation.NavConfig, robots_xy=()) -> KickDecision:
     """Which of the four cases applies and what to run.
 
     Args:
         robot: compensated pose (m, rad). ball_xy, ball_velocity: m, m/s (last two reports).
         target_xy: where the ball should go (m). kick_running: the case-1 Traverse started
             earlier is still running (it is left to finish its 36 cm).
+        robots_xy: the other robots' centres (m), for kick_stop_short.
     """
     if kick_running:
         return KickDecision(KickCase.KICK, None)
@@ -185,7 +218,8 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= config.kick_aligned_tolerance_rad:
             return KickDecision(KickCase.KICK, schemas.traverse(
-                config.kick_length_m, config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
+                kick_length_m_for(robot, ball_xy, robots_xy, config), config.kick_speed_mps,
+                config.kick_accel_mps2, 'kick'))
         return KickDecision(KickCase.ALIGN, schemas.align(
             error, nav.align_speed_radps, nav.align_accel_radps2, 'kick-align'))
 

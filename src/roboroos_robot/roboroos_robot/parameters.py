@@ -87,6 +87,12 @@ class RobotConfig:
                                            'it still goes to the target (False: paper)')
     kick_aligned_tolerance_rad: float = param(_KICK.kick_aligned_tolerance_rad,
                                               'Kick when aimed within this (rad)')
+    kick_stop_short: bool = param(_KICK.kick_stop_short,
+                                  'End a kick Traverse before a robot in its path '
+                                  '(False: the paper\'s full 36 cm)')
+    kick_min_push_m: float = param(_KICK.kick_min_push_m,
+                                   'A kick stopped short still runs this far past meeting '
+                                   'the ball (m)')
 
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""
