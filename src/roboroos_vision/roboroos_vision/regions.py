@@ -637,9 +637,11 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None 
     r, g, b = patch[..., 0], patch[..., 1], patch[..., 2]
     bright = r * frame.inv_gain[None, u0:u1] > 0.5 * appearance.BALL_RGB[0]
     # red clipped at 255 was at least that: under gain(u) > 1 the ball's red is 255 gain(u),
-    # and 2 r > 3 g would fail on the clipped value once g > 170 (steep_gradient's bright edge)
+    # and 2 r > 3 g would fail on the clipped value once g > 170 (steep_gradient's bright
+    # edge). Not where green is clipped too: that is brighter than the ball's green (128)
+    # can be below gain 2, e.g. the opponents' yellow marker
     double_red = 2 * r
-    clipped = r == 255
+    clipped = (r == 255) & (g < 255)
     if clipped.any():
         top = np.maximum(255.0, 255.0 / frame.inv_gain[u0:u1])
         double_red = np.where(clipped, 2.0 * top[None, :], double_red)
