@@ -31,10 +31,10 @@ from roboroos_vision.tracker import BallEstimate, FrameResult, RobotEstimate, Tr
 SHORT = ['--half-length-s', '5', '--halves', '2', '--vision', 'model', '--quiet']
 
 
-def team_config(seed: int, ours: str = 'paper', theirs: str = 'paper', half_length_s=5.0):
+def team_config(seed: int, ours: str = 'paper', theirs: str = 'paper', vision: str = 'model'):
     match = with_overrides(load_config(default_config_path()),
-                           {'seed': seed, 'half_length_s': half_length_s, 'halves': 2})
-    return arena_config(with_variant(match, VARIANTS[ours]), ArenaSettings(vision='model'),
+                           {'seed': seed, 'half_length_s': 5.0, 'halves': 2})
+    return arena_config(with_variant(match, VARIANTS[ours]), ArenaSettings(vision=vision),
                         second_team=VARIANTS[theirs])
 
 
@@ -56,10 +56,11 @@ def test_the_turn_is_an_involution_of_poses_frames_and_referee_states():
     turned_frame = mirror.frame_result(frame)
     assert [(r.team, r.robot_id) for r in turned_frame.robots] == \
         [(r.team, r.robot_id) for r in robots]                    # ours 0..4, then theirs
-    their_3 = turned_frame.robots[field.TEAM_SIZE + 3]            # was our robot 2
-    assert (their_3.x_m, their_3.y_m, their_3.valid) == (-0.2, -0.2, True)
+    # the tracker names its own robots ours already, in the world's frame and ids
+    ours_3 = turned_frame.robots[3]                               # its world id 2
+    assert (ours_3.x_m, ours_3.y_m, ours_3.valid) == (-0.2, -0.2, True)
     assert turned_frame.ball == BallEstimate(-0.4, 0.1, -1.0, -0.5, 1.0, True)
-    assert turned_frame.events[0].team == Team.THEIRS and turned_frame.events[0].ids == (3, 4)
+    assert turned_frame.events[0].team == Team.OURS and turned_frame.events[0].ids == (3, 4)
     twice = mirror.frame_result(turned_frame)
     assert [(r.team, r.robot_id, r.valid) for r in twice.robots] == \
         [(r.team, r.robot_id, r.valid) for r in robots]
@@ -113,31 +114,50 @@ def test_the_second_team_gets_its_variant_and_its_own_seed_and_shares_nothing_el
     assert {r.motion_mode for r in second.robots} == {'curve'}
     assert {r.motion_mode for r in config.nodes.robots} == {'paper'}
     assert config.nodes.opponents is None          # no scripted opponents with a second team
+    assert (config.nodes.vision.team_appearance, config.nodes.vision.opponent_appearance) == \
+        ('roboroos', 'roboroos_b')
+    assert (second.vision.team_appearance, second.vision.opponent_appearance) == \
+        ('roboroos_b', 'roboroos')
     match = load_config(default_config_path())
     with pytest.raises(MatchConfigError, match="variant node.*camera.*shared"):
         second_team_nodes(match, {'camera': {'lighting_profile': 'low'}})
     with pytest.raises(MatchConfigError, match='second team: robot_0: .*look_ahead_cells'):
         second_team_nodes(match, {'robot': {'look_ahead_cells': -1}})
-    with pytest.raises(MatchConfigError, match="vision 'render' with a second team"):
-        arena_config(match, ArenaSettings(vision='render'), second_team={})
+    with pytest.raises(MatchConfigError, match='team_appearance: what each team wears'):
+        second_team_nodes(match, {'vision': {'team_appearance': 'roboroos'}})
 
 
 # --- matches --------------------------------------------------------------------------------
-def test_the_second_team_sees_its_robots_turned_and_drives_theirs():
+def at_the_first_kickoff(vision: str) -> Arena:
+    """A team against team match 0.3 s into its first KICKOFF: both teams' frames show the
+    robots as the referee placed them."""
+    arena = Arena(team_config(6, vision=vision))
+    assert arena.run_until(lambda: arena.referee.state.stage == Stage.KICKOFF, 10.0)
+    arena.run_until(lambda: False, 0.3)
+    return arena
+
+
+@pytest.mark.parametrize('vision', ['model', 'render'])
+def test_the_second_teams_frames_show_the_world_turned(vision):
+    arena = at_the_first_kickoff(vision)
+    world = {(r.team, r.robot_id): r for r in arena.world.snapshot().robots}
+    for team in arena.teams:
+        frame = team.latest_vision
+        assert sum(seen.valid for seen in frame.robots) == 2 * field.TEAM_SIZE
+        for seen in frame.robots:
+            pose = RobotPose(Team(seen.team), seen.id, seen.x, seen.y, seen.heading)
+            actual = mirror.pose(pose) if team is arena.second_team else pose
+            robot = world[(actual.team, actual.robot_id)]
+            # the frame is ~0.06 s old and the kickoff's robots move slowly (some turn at up to
+            # 6 rad/s); robots 2 and 3 are 0.8 m apart, a heading not turned is pi off
+            assert math.hypot(actual.x_m - robot.x_m, actual.y_m - robot.y_m) < 0.1, seen
+            assert abs(field.wrap_angle(actual.heading_rad - robot.heading_rad)) < 1.0, seen
+
+
+def test_the_second_team_drives_theirs():
     arena = Arena(team_config(6))
     assert arena.opponents is None
     start = {(p.team, p.robot_id): (p.x_m, p.y_m) for p in arena.world.snapshot().robots}
-    # kickoff placement made, 0.3 s on: both teams' frames show the placed robots
-    assert arena.run_until(lambda: arena.referee.state.stage == Stage.KICKOFF, 10.0)
-    arena.run_until(lambda: False, 0.3)
-    second, truth = arena.second_team.latest_vision, arena.world.snapshot()
-    world = {(r.team, r.robot_id): r for r in truth.robots}
-    assert len(second.robots) == 2 * field.TEAM_SIZE
-    for seen in second.robots:
-        actual = mirror.pose(RobotPose(Team(seen.team), seen.id, seen.x, seen.y, seen.heading))
-        robot = world[(actual.team, actual.robot_id)]
-        # the frame is ~0.06 s old and the kickoff's robots move slowly; 2 and 3 are 0.8 m apart
-        assert math.hypot(actual.x_m - robot.x_m, actual.y_m - robot.y_m) < 0.1, seen
     assert arena.run().final_stage == Stage.FULL_TIME
     assert all(count > 50 for count in arena.second_team.rf.delivered)
     assert arena.second_team.vision_frames == arena.ours.vision_frames > 100

@@ -253,10 +253,8 @@ def run_cli(argv) -> int:
 @pytest.mark.parametrize('flags, field', [
     (['--pairings', 'improved'], 'pairings'),
     (['--pairings', 'improved:papr'], "opponent 'papr'"),
-    (['--pairings', 'improved:paper'], '--vision model'),      # team against team: not rendered
     (['--pairings', 'a.yaml:b.yaml:c.yaml'], 'ambiguous'),
-    (['--pairings', 'improved:{tmp}/bad.yaml', '--vision', 'model'],
-     'second team: robot_0: look_ahead_cells -1'),
+    (['--pairings', 'improved:{tmp}/bad.yaml'], 'second team: robot_0: look_ahead_cells -1'),
     (['--pairings', 'nosuch:chaser'], 'variant'),
     (['--pairings', 'improved:chaser', 'improved:chaser'], 'given twice'),
     (['--pairings', 'improved:chaser', '--matches', '0'], '--matches: 0 must be >= 1'),

@@ -7,7 +7,7 @@ world enters its MAPS and RF (its vision frames, the referee's state), so it pla
 exactly as ours does:
 
     (x, y) -> (-x, -y),  heading -> heading + pi,  (vx, vy) -> (-vx, -vy)
-    team   -> the other one (its own robots are 'ours' to it)
+    team   -> the other one (its own robots are 'ours' to it; its tracker already says so)
     id     -> ROBOT_ID_MAP[id]
     referee: score_ours <-> score_theirs, kickoff side OURS <-> THEIRS
 
@@ -96,13 +96,17 @@ def scene(capture: Scene) -> Scene:
 
 
 def frame_result(result: FrameResult) -> FrameResult:
-    """A tracker's frame in the other frame, its robots again ours 0..4, then theirs 0..4."""
-    robots = sorted((RobotEstimate(other_team(Team(r.team)), robot_id(r.robot_id), -r.x_m,
-                                   -r.y_m, heading(r.heading_rad), r.confidence, r.valid)
+    """The second team's tracker's frame in its own frame.
+
+    Its tracker (VisionCore(world_team=THEIRS)) already reports its own robots as ours, but in
+    the camera's (the world's) field frame and by the world's ids: the poses are turned and
+    the ids mapped, the teams kept; the robots again ours 0..4, then theirs 0..4.
+    """
+    robots = sorted((RobotEstimate(Team(r.team), robot_id(r.robot_id), -r.x_m, -r.y_m,
+                                   heading(r.heading_rad), r.confidence, r.valid)
                      for r in result.robots), key=lambda r: (int(r.team), r.robot_id))
     ball = result.ball
-    events = tuple(TrackEvent(e.kind, other_team(Team(e.team)),
-                              tuple(robot_id(i) for i in e.ids), e.detail)
+    events = tuple(TrackEvent(e.kind, e.team, tuple(robot_id(i) for i in e.ids), e.detail)
                    for e in result.events)
     return dataclasses.replace(
         result, robots=tuple(robots), events=events,

@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="our variant ('paper', 'improved' or a YAML file of node "
                              "parameters) against 'static', 'wander' or 'chaser', or against "
                              "a second roboroos team of a variant ('improved:paper': team "
-                             'against team, --vision model) (required, no default)')
+                             'against team) (required, no default)')
     parser.add_argument('--matches', type=int, default=20,
                         help='matches per pairing (count, >= 1; default 20)')
     parser.add_argument('--seed', type=int, default=1,
