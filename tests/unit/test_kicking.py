@@ -209,3 +209,11 @@ def test_a_robot_further_on_shortens_the_kick_less():
     near = _kick_length([(0.50, 0.0)])[1]
     far = _kick_length([(0.60, 0.0)])[1]
     assert near < far <= 0.36
+
+
+def test_a_shot_runs_on_through_a_keeper_in_their_defence_area():
+    robot = make_robot(1.0, 0.0, 0.0)
+    keeper = (field.FIELD_LENGTH_M / 2.0 - 0.09, 0.0)
+    decision = kicking.decide(robot, (1.0 + STOP_SHORT.kick_standoff_m, 0.0), (0.0, 0.0),
+                              TARGET, False, STOP_SHORT, NAV, [keeper])
+    assert decision.schema.length == pytest.approx(0.36)

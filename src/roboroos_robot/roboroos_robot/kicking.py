@@ -177,9 +177,11 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     """The kick's Traverse length (m): kick_length_m (36 cm, paper 3.2.2), or with
     kick_stop_short (ours) as far as the robot can go before it would reach another robot in
     its path, KICK_STOP_GAP_M short, but always kick_min_push_m beyond where its front meets
-    the ball. The ball is hit as before, and the robot that kicked
-    stops instead of ramming the one behind the ball (issue 15: most of the contacts ours
-    drove into faster than 0.5 m/s were kicks).
+    the ball. The ball is hit as before, and the robot that kicked stops instead of ramming
+    the one behind the ball (issue 15: most of the contacts ours drove into faster than
+    0.5 m/s were kicks). Robots in their defence area do not count: a shot runs on through a
+    keeper on its line, which is how the arena's goals against `chaser` go in (the ball
+    squeezed past the keeper along the goal line; docs/results.md).
 
     robots_xy: the other robots' centres (m), ours and theirs.
     """
@@ -191,6 +193,8 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     corridor_m = field.ROBOT_WIDTH_M / 2.0 + other_m
     length_m = config.kick_length_m
     for x_m, y_m in robots_xy:
+        if field.in_defence_area(x_m, y_m, ours=False):
+            continue
         dx, dy = x_m - robot.x_m, y_m - robot.y_m
         along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
         if along > 0.0 and across < corridor_m:
