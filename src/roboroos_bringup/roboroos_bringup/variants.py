@@ -9,8 +9,10 @@ import math
 VARIANTS = {
     'paper': {'robot': {'motion_mode': 'paper', 'look_ahead_cells': 0,
                         'obstacle_prediction_s': 0.0, 'kick_aim_for_ball_motion': False,
-                        'kick_aligned_tolerance_rad': math.radians(8.0)}},
+                        'kick_aligned_tolerance_rad': math.radians(8.0),
+                        'kick_stop_short': False}},
     'improved': {'robot': {'motion_mode': 'curve', 'look_ahead_cells': 3,
                            'obstacle_prediction_s': 0.7, 'kick_aim_for_ball_motion': True,
-                           'kick_aligned_tolerance_rad': math.radians(3.0)}},
+                           'kick_aligned_tolerance_rad': math.radians(3.0),
+                           'kick_stop_short': True}},
 }
