@@ -59,6 +59,7 @@ def test_help_runs_as_a_user_runs_it(script):
     (['--look-ahead-cells', '-2'], ['--look-ahead-cells', 'robot_0..4', '0..10']),
     (['--rf-broadcast-loss-ratio', '1.5'], ['--rf-broadcast-loss-ratio', '[0, 1]']),
     (['--seed', '-3'], ['--seed', '>= 0']),
+    (['--variant', 'fastest'], ['--variant', "'fastest' is not paper, improved"]),
 ])
 def test_a_bad_value_is_refused_naming_the_flag_before_any_node_starts(flags, named, tmp_path,
                                                                         capsys):

@@ -1,6 +1,7 @@
 """Match settings and the node list they give (roboroos_bringup.match_config)."""
 import pytest
 
+from roboroos_bringup import variants
 from roboroos_bringup.match import default_config_path, parse_args
 from roboroos_bringup.match_config import (
     FLAGS,
@@ -122,3 +123,18 @@ def test_every_flag_has_help_and_sets_a_parameter_its_node_declares():
 def test_values_that_would_burn_a_core_or_mean_nothing_are_refused(config, field):
     errors = config.validate()
     assert errors and field in errors[0]
+
+
+def test_a_variant_sets_its_node_parameters_under_the_flags(tmp_path):
+    config = variants.with_variant(load_config(default_config_path()),
+                                   variants.load_variant('improved'))
+    assert config.param('robot', 'kick_stop_short') is True
+    assert config.param('robot', 'motion_mode') == 'curve'
+    flagged = with_overrides(config, {'motion_mode': 'paper'})
+    assert flagged.param('robot', 'motion_mode') == 'paper'
+    (tmp_path / 'v.yaml').write_text('radio: {delay_mean_s: 0.1}\n')
+    with pytest.raises(MatchConfigError, match="no 'radio' node"):
+        variants.with_variant(config, variants.load_variant(str(tmp_path / 'v.yaml')))
+    (tmp_path / 'list.yaml').write_text('- robot\n')
+    with pytest.raises(variants.VariantError, match='must map node keys'):
+        variants.load_variant(str(tmp_path / 'list.yaml'))

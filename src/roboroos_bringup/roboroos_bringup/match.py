@@ -24,6 +24,7 @@ import sys
 import time
 from pathlib import Path
 
+from roboroos_bringup import variants
 from roboroos_bringup.flag_types import at_least, within
 from roboroos_bringup.live import (
     DEFAULT_PORT,
@@ -68,6 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--config', type=Path, default=default_config_path(),
                         help='match config file (YAML); default the match.yaml of make match')
     parser.add_argument('--out', type=Path, help='output folder; default out/match_<time>')
+    parser.add_argument('--variant', help=variants.VARIANT_HELP)
     parser.add_argument('--domain-id', type=within(int, 0, MAX_DOMAIN_ID),
                         help=f'ROS domain of the match (no unit, 0..{MAX_DOMAIN_ID}); default '
                              '1 + the process id modulo 100')
@@ -149,10 +151,15 @@ def main(argv=None) -> int:
     started_s = time.monotonic()
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
-        config = with_overrides(load_config(args.config),
+        config = with_overrides(variants.with_variant(load_config(args.config),
+                                                      variants.load_variant(args.variant)
+                                                      if args.variant else {}),
                                 {flag.name: getattr(args, flag.name)
                                  for flag in FLAGS})
         specs = validate_nodes(build_node_specs(config, run_id='m'))
+    except variants.VariantError as error:
+        print(f'match: --variant: {error}', file=sys.stderr)
+        return 2
     except MatchConfigError as error:
         print(f'match: {name_the_flags(str(error))}', file=sys.stderr)
         return 2

@@ -1,10 +1,22 @@
-"""The robots every study and tournament compares (no ROS): the paper's robot next to ours.
+"""The teams every study, match and tournament compares (no ROS): the paper's next to ours.
 
-A variant is node parameters by node, under the node's own names (here only robot_node's,
-docs/robot.md), as a match config's `nodes:` holds them; the evaluations' GraphOptions.params
-and the tournaments' pairings (roboroos_arena/tournament.py) take it as it is.
+A variant is node parameters by node, under the node's own names (today only robot_node's,
+docs/robot.md), as a match config's `nodes:` holds them: VARIANTS by name, or a YAML file of
+the same shape,
+
+    robot: {motion_mode: curve, look_ahead_cells: 2}
+    maps: {kick_turn_max_rad: 0.8}
+
+The evaluations' GraphOptions.params take it as it is; scripts/match.py, scripts/arena.py
+(--variant) and the tournaments' pairings (roboroos_arena/tournament.py) set it over a match
+config with with_variant, the one way a variant reaches a match.
 """
 import math
+from pathlib import Path
+
+import yaml
+
+from roboroos_bringup.match_config import MatchConfig, MatchConfigError
 
 VARIANTS = {
     'paper': {'robot': {'motion_mode': 'paper', 'look_ahead_cells': 0,
@@ -16,3 +28,55 @@ VARIANTS = {
                            'kick_aligned_tolerance_rad': math.radians(3.0),
                            'kick_stop_short': True}},
 }
+VARIANT_SUFFIXES = ('.yaml', '.yml')
+VARIANT_HELP = ("team variant set over the config file, under the flags: 'paper', 'improved' "
+                "(roboroos_bringup/variants.py) or a YAML file of node parameters by node; "
+                "default none (the config file's parameters)")
+
+
+class VariantError(ValueError):
+    """A variant that is neither known nor a readable YAML file of node parameters."""
+
+
+def is_variant_name(name: str) -> bool:
+    """A VARIANTS name or a YAML file name (whether the file is there is load_variant's job)."""
+    return name in VARIANTS or Path(name).suffix in VARIANT_SUFFIXES
+
+
+def load_variant(name: str) -> dict:
+    """A variant's node parameters: VARIANTS[name], or the YAML file at the path name.
+
+    Raises:
+        VariantError: neither a known variant nor a readable YAML mapping of node key ->
+            parameter mapping (the message names the variant).
+    """
+    if name in VARIANTS:
+        return VARIANTS[name]
+    path = Path(name)
+    if path.suffix not in VARIANT_SUFFIXES:
+        raise VariantError(f'variant {name!r} is not {", ".join(VARIANTS)} or a .yaml file')
+    try:
+        document = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise VariantError(f'variant {name}: {error}') from error
+    if not isinstance(document, dict) or not all(
+            isinstance(key, str) and isinstance(params, dict)
+            for key, params in document.items()):
+        raise VariantError(f'variant {name}: must map node keys to parameter mappings, as '
+                           f'roboroos_bringup/variants.py does')
+    return document
+
+
+def with_variant(match: MatchConfig, variant: dict) -> MatchConfig:
+    """match with each node's parameters of the variant set over the config file's.
+
+    Raises:
+        MatchConfigError: the variant names a node the match does not have.
+    """
+    nodes = {key: dict(entry) for key, entry in match.nodes.items()}
+    for key, params in variant.items():
+        if key not in nodes:
+            raise MatchConfigError(f'variant: the match has no {key!r} node (known: '
+                                   f'{", ".join(nodes)})')
+        nodes[key]['params'] = dict(nodes[key].get('params') or {}, **params)
+    return MatchConfig(match.settings, nodes)
