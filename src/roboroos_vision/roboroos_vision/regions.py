@@ -419,7 +419,9 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
     if su1 <= su0 or sv1 <= sv0:
         return None
     patch = rgb[sv0:sv1, su0:su1] - np.asarray(base_rgb, dtype=np.float32)
-    coverage = np.minimum(np.maximum(patch @ coverage_row, 0.0), 1.0)
+    coverage = patch @ coverage_row
+    np.maximum(coverage, 0.0, out=coverage)
+    np.minimum(coverage, 1.0, out=coverage)
     if allowed is not None:
         coverage *= allowed[sv0:sv1, su0:su1]
     centres_u = np.arange(su0, su1, dtype=np.float32) + 0.5
@@ -427,7 +429,12 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
     u, v, weight = u_rough, v_rough, 0.0
     radius_sq = radius_px ** 2
     for _ in range(iterations):
-        near = (centres_u[None, :] - u) ** 2 + (centres_v[:, None] - v) ** 2 <= radius_sq
+        # squared distances per column and per row, added by broadcasting: fewer numpy calls
+        # than squaring the whole patch, the same values
+        du_sq, dv_sq = centres_u - u, centres_v - v
+        du_sq *= du_sq
+        dv_sq *= dv_sq
+        near = du_sq[None, :] + dv_sq[:, None] <= radius_sq
         weights = coverage * near
         weight = float(weights.sum())
         if weight <= 0.0:
