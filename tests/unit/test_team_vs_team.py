@@ -13,14 +13,14 @@ import pytest
 from roboroos_arena import cli, mirror, tournament
 from roboroos_arena.config import ArenaSettings, arena_config
 from roboroos_arena.engine import Arena
-from roboroos_arena.teams import second_team_nodes, second_team_seed, with_variant
+from roboroos_arena.teams import second_team_nodes, second_team_seed
 from roboroos_bringup.match_config import (
     MatchConfigError,
     default_config_path,
     load_config,
     with_overrides,
 )
-from roboroos_bringup.variants import VARIANTS
+from roboroos_bringup.variants import VARIANTS, with_variant
 from roboroos_common import field, kickoff, stamps, topics
 from roboroos_common.vocabulary import RobotPose, Side, Stage, Team
 from roboroos_sim import opponent_conversions

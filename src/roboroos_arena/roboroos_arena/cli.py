@@ -34,12 +34,13 @@ from roboroos_bringup.match_config import (
 from roboroos_bringup.monitor import stage_name
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
+from roboroos_bringup.variants import VariantError, load_variant
 from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
 
 from .config import ARENA_FLAGS, ArenaSettings, arena_config
 from .engine import Arena
 from .recording import ArenaRecording
-from .teams import TEAM_NODES, VariantError, load_variant
+from .teams import TEAM_NODES
 
 LOG = logging.getLogger('roboroos.arena')
 PROGRESS_PERIOD_S = 5.0

@@ -28,9 +28,10 @@ from dataclasses import dataclass
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError, setting
+from roboroos_bringup.variants import with_variant
 from roboroos_sim import camera_render
 
-from .teams import OUR_VISION, TeamNodes, build_config, second_team_nodes, with_variant
+from .teams import OUR_VISION, TeamNodes, build_config, second_team_nodes
 from .vision_model import PROFILE_NOISE
 
 VISION_MODES = ('render', 'model')

@@ -1,12 +1,7 @@
-"""Team variants and the second roboroos team's nodes (no ROS).
+"""The second roboroos team's nodes (no ROS).
 
-A variant is node parameters by node key, as roboroos_bringup.variants.VARIANTS holds them
-('paper', 'improved') or a YAML file of the same shape:
-
-    robot: {motion_mode: curve, look_ahead_cells: 2}
-    maps: {...}
-
-with_variant sets a variant over a match config's nodes (our team's, in a tournament). For team
+A variant is node parameters by node key, as roboroos_bringup.variants holds them and loads them
+(VARIANTS, load_variant, with_variant: the one way a variant reaches a match). For team
 against team (docs/arena.md, "Team against team") the second team runs the nodes a team runs
 itself, TEAM_NODES, built from the same match config (its flags included) with the second
 team's variant over them and the match seed replaced by second_team_seed(seed), so its RF
@@ -21,72 +16,20 @@ opponents (OUR_VISION).
 import dataclasses
 import hashlib
 from dataclasses import dataclass, replace
-from pathlib import Path
-
-import yaml
 
 from roboroos_bringup import match_config
 from roboroos_bringup.match_config import MatchConfig, MatchConfigError
-from roboroos_bringup.variants import VARIANTS
+from roboroos_bringup.variants import with_variant
 from roboroos_common import appearance
 from roboroos_common.vocabulary import Team
 
 TEAM_NODES = ('vision', 'maps', 'rf', 'robot')   # the nodes each team runs for itself
 SEED_MODULUS = 2 ** 31                           # every node's seed parameter takes [0, 2^31)
-VARIANT_SUFFIXES = ('.yaml', '.yml')
 # team against team: who wears what, and the vision parameters that follow from it
 APPEARANCE_OF = {Team.OURS: appearance.ROBOROOS.name, Team.THEIRS: appearance.ROBOROOS_B.name}
 OUR_VISION = {'opponent_appearance': APPEARANCE_OF[Team.THEIRS]}
 SECOND_TEAM_VISION = {'team_appearance': APPEARANCE_OF[Team.THEIRS],
                       'opponent_appearance': APPEARANCE_OF[Team.OURS]}
-
-
-class VariantError(ValueError):
-    """A variant that is neither known nor a readable YAML file of node parameters."""
-
-
-def is_variant_name(name: str) -> bool:
-    """A VARIANTS name or a YAML file name (whether the file is there is load_variant's job)."""
-    return name in VARIANTS or Path(name).suffix in VARIANT_SUFFIXES
-
-
-def load_variant(name: str) -> dict:
-    """A variant's node parameters: VARIANTS[name], or the YAML file at the path name.
-
-    Raises:
-        VariantError: neither a known variant nor a readable YAML mapping of node key ->
-            parameter mapping (the message names the variant).
-    """
-    if name in VARIANTS:
-        return VARIANTS[name]
-    path = Path(name)
-    if path.suffix not in VARIANT_SUFFIXES:
-        raise VariantError(f'variant {name!r} is not {", ".join(VARIANTS)} or a .yaml file')
-    try:
-        document = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as error:
-        raise VariantError(f'variant {name}: {error}') from error
-    if not isinstance(document, dict) or not all(
-            isinstance(key, str) and isinstance(params, dict)
-            for key, params in document.items()):
-        raise VariantError(f'variant {name}: must map node keys to parameter mappings, as '
-                           f'roboroos_bringup/variants.py does')
-    return document
-
-
-def with_variant(match: MatchConfig, variant: dict) -> MatchConfig:
-    """match with each node's parameters of the variant set over the config file's.
-
-    Raises:
-        MatchConfigError: the variant names a node the match does not have.
-    """
-    nodes = {key: dict(entry) for key, entry in match.nodes.items()}
-    for key, params in variant.items():
-        if key not in nodes:
-            raise MatchConfigError(f'variant: the match has no {key!r} node (known: '
-                                   f'{", ".join(nodes)})')
-        nodes[key]['params'] = dict(nodes[key].get('params') or {}, **params)
-    return MatchConfig(match.settings, nodes)
 
 
 def second_team_seed(seed: int) -> int:

@@ -3,7 +3,7 @@ many seeded arena matches, and the per-pairing table of what they did (no ROS, n
 tournament_dask.py runs the matches).
 
 A pairing is 'VARIANT:OPPONENT': a variant of roboroos_bringup.variants.VARIANTS ('paper',
-'improved') or a YAML file of the same shape (node key -> that node's parameters; teams.py),
+'improved') or a YAML file of the same shape (node key -> that node's parameters),
 against one of the opponents' strategies (roboroos_sim.opponents.STRATEGIES) or, team against
 team, a second roboroos team of a variant ('improved:paper'; docs/arena.md, "Team against
 team"). Each match of a pairing is a MatchSpec, the default match config (match.yaml) with the
@@ -35,14 +35,20 @@ from pathlib import Path
 
 from roboroos_bringup.match_config import default_config_path, load_config, with_overrides
 from roboroos_bringup.match_metrics import MatchSummary, summarise
-from roboroos_bringup.variants import VARIANTS
+from roboroos_bringup.variants import (
+    VARIANTS,
+    VariantError,
+    is_variant_name,
+    load_variant,
+    with_variant,
+)
 from roboroos_common import intervals, topics
 from roboroos_common.vocabulary import Stage
 from roboroos_sim.opponents import STRATEGIES
 
 from .config import VISION_MODES, ArenaConfig, ArenaSettings, arena_config
 from .engine import Arena
-from .teams import SEED_MODULUS, VariantError, is_variant_name, load_variant, with_variant
+from .teams import SEED_MODULUS
 
 # Row fields that describe the machine, not the match: kept in the row files, left out of
 # results.json so that it is the same on every machine.
