@@ -15,7 +15,7 @@ from roboroos_bringup import match
 from roboroos_bringup.flag_types import Bounded
 
 REPO = Path(__file__).resolve().parents[2]
-STUDIES = ('eval_navigation', 'eval_kicking', 'eval_latency')
+STUDIES = ('eval_navigation', 'eval_kicking', 'eval_latency', 'paired_variants')
 UNIT = re.compile(r'\((s|ms|Hz|m|m/s|rad|cells|count|ratio|integer >= 0, no unit|no unit)[,;)]')
 
 
