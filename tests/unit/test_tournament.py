@@ -217,7 +217,8 @@ def test_the_plot_is_written_one_column_pair_per_pairing(tmp_path):
 
 # --- one match ------------------------------------------------------------------------------
 def test_a_row_is_the_summary_of_its_match_folder(tmp_path):
-    spec = tournament.match_specs(settings('improved:chaser', matches=1))[0]
+    # a 2 s half: the 1 s one of the other tests has no shot since improved's kicks stop short
+    spec = tournament.match_specs(settings('improved:chaser', matches=1, half_length_s=2.0))[0]
     in_memory = tournament.run_match(spec)
     with_folder = tournament.run_match(dataclasses.replace(spec, match_folder=str(tmp_path)))
     assert in_memory['status'] == with_folder['status'] == 'ok', in_memory['error']
