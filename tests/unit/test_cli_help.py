@@ -79,3 +79,13 @@ def test_a_study_refuses_a_value_out_of_range_naming_the_flag():
                              '--delays-ms', '-5'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert 'argument --delays-ms: -5 is not in [0, 1000]' in result.stderr
+
+
+def test_the_arena_plays_a_variant_under_the_flags(capsys):
+    config = arena_cli.build_config(arena_cli.parse_args(['--variant', 'improved']))
+    assert all(r.kick_stop_short and r.motion_mode == 'curve' for r in config.nodes.robots)
+    flagged = arena_cli.build_config(arena_cli.parse_args(['--variant', 'improved',
+                                                           '--motion-mode', 'paper']))
+    assert all(r.motion_mode == 'paper' for r in flagged.nodes.robots)
+    assert arena_cli.main(['--variant', 'fastest']) == 2
+    assert "--variant: arena: variant: variant 'fastest' is not" in capsys.readouterr().err

@@ -34,7 +34,7 @@ from roboroos_bringup.match_config import (
 from roboroos_bringup.monitor import stage_name
 from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
-from roboroos_bringup.variants import VariantError, load_variant
+from roboroos_bringup.variants import VARIANT_HELP, VariantError, load_variant, with_variant
 from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
 
 from .config import ARENA_FLAGS, ArenaSettings, arena_config
@@ -55,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help='match config file (YAML); default the match.yaml of make match')
     parser.add_argument('--out', type=Path, help='output folder; default out/arena_<time>')
     parser.add_argument('--quiet', action='store_true', help='no progress lines')
+    parser.add_argument('--variant', help=VARIANT_HELP)
     parser.add_argument('--opponent-team', metavar='VARIANT',
                         help="team against team: a second roboroos team plays theirs instead of "
                              "the scripted opponents, with this variant ('paper', 'improved' or "
@@ -83,7 +84,11 @@ def parse_args(argv):
 
 def build_config(args):
     """The ArenaConfig of parsed arguments. Raises MatchConfigError naming the bad value."""
-    match = with_overrides(load_config(args.config),
+    try:
+        ours = load_variant(args.variant) if args.variant is not None else {}
+    except VariantError as error:
+        raise MatchConfigError(f'arena: variant: {error}') from error
+    match = with_overrides(with_variant(load_config(args.config), ours),
                            {flag.name: getattr(args, flag.name) for flag in FLAGS})
     changes = {f.name: getattr(args, f.name) for f in ARENA_FLAGS
                if getattr(args, f.name) is not None}
@@ -153,7 +158,7 @@ def main(argv=None) -> int:
     try:
         config = build_config(args)
     except MatchConfigError as error:
-        print(f'arena: {name_the_flags(str(error), ARENA_NAMES + ("opponent_team",))}',
+        print(f'arena: {name_the_flags(str(error), ARENA_NAMES + ("opponent_team", "variant"))}',
               file=sys.stderr)
         return 2
     out_dir = args.out or Path('out') / time.strftime('arena_%Y%m%d_%H%M%S')
