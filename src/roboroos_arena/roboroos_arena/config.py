@@ -31,7 +31,7 @@ from roboroos_bringup.match_config import MatchConfig, MatchConfigError, setting
 from roboroos_bringup.variants import with_variant
 from roboroos_sim import camera_render
 
-from .teams import OUR_VISION, TeamNodes, build_config, second_team_nodes
+from .teams import OUR_VISION, TeamNodes, node_configs, second_team_nodes
 from .vision_model import PROFILE_NOISE
 
 VISION_MODES = ('render', 'model')
@@ -137,17 +137,10 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
     if specs is None:
         specs = match_config.validate_nodes(match_config.build_node_specs(match,
                                                                           run_id='arena'))
-    configs, robots = {}, []
-    for spec in specs:
-        built = build_config(spec)
-        if spec.executable == 'robot_node':
-            robots.append(built)
-        else:
-            configs[spec.key] = built
+    configs, robots = node_configs(specs)
     missing = [key for key in _REQUIRED if key not in configs] + ([] if robots else ['robot'])
     if missing:
         raise MatchConfigError(f'the arena needs the nodes {", ".join(missing)} in the config')
-    robots.sort(key=lambda robot: robot.robot_id)
     if settings.vision == 'model':
         errors += _model_errors(configs['camera'])
     if errors:
@@ -157,5 +150,5 @@ def arena_config(match: MatchConfig, settings: ArenaSettings = ArenaSettings(),
         team = second_team_nodes(match, second_team)
         configs.pop('opponents', None)      # the second team drives their robots
     return ArenaConfig(match, settings, NodeConfigs(
-        robots=tuple(robots), **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}),
+        robots=robots, **{key: configs.get(key) for key in _REQUIRED + _OPTIONAL}),
         team)

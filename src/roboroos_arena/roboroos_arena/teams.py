@@ -78,6 +78,13 @@ def second_team_nodes(match: MatchConfig, variant: dict) -> TeamNodes:
             run_id='arena_second_team'))
     except MatchConfigError as error:
         raise MatchConfigError(f'second team: {error}') from error
+    configs, robots = node_configs(specs)
+    return TeamNodes(configs['vision'], configs['maps'], configs['rf'], robots, seed)
+
+
+def node_configs(specs: list[match_config.NodeSpec]) -> tuple[dict, tuple]:
+    """Validated node specs' parameter dataclasses: (node key -> config, the robots' configs
+    in id order)."""
     configs, robots = {}, []
     for spec in specs:
         built = build_config(spec)
@@ -85,8 +92,7 @@ def second_team_nodes(match: MatchConfig, variant: dict) -> TeamNodes:
             robots.append(built)
         else:
             configs[spec.key] = built
-    robots.sort(key=lambda robot: robot.robot_id)
-    return TeamNodes(configs['vision'], configs['maps'], configs['rf'], tuple(robots), seed)
+    return configs, tuple(sorted(robots, key=lambda robot: robot.robot_id))
 
 
 def build_config(spec: match_config.NodeSpec):
