@@ -124,9 +124,13 @@ def test_vision_frame_to_robot_packet_with_delay_and_bad_frames(graph):
         assert capture, f'packet ball x {packet.ball.x} matches no published frame'
         frame_age = packet.frame_age.sec + packet.frame_age.nanosec * 1e-9
         stamp_s = to_s(packet.header.stamp)
-        # 'measured': frame age = transmission stamp - capture stamp of the frame it came from.
-        assert frame_age == pytest.approx(stamp_s - capture[-1], abs=0.002), (
-            index, packet.sequence, sorted(captures)[-5:])
+        # 'measured': frame age = transmission stamp - capture stamp of the frame the commands
+        # were planned from. Its poses are that frame's, or, when rf never had it (at start-up
+        # MAPS can plan on a frame rf's subscription missed), the newest rf had
+        # (frame_matcher.FrameMatcher): a CI run saw frame 4's poses with frame 1's plan.
+        assert packet.frame_number in captures, packet.frame_number
+        assert frame_age == pytest.approx(stamp_s - captures[packet.frame_number], abs=0.002), (
+            index, packet.frame_number, packet.sequence, sorted(captures)[-5:])
         assert arrival_s - stamp_s < 0.2
         ages.append(frame_age)
         if packet.robots[1].valid:
