@@ -32,11 +32,17 @@ SECOND_TEAM_VISION = {'team_appearance': APPEARANCE_OF[Team.THEIRS],
                       'opponent_appearance': APPEARANCE_OF[Team.OURS]}
 
 
-def second_team_seed(seed: int) -> int:
-    """The second team's seed of a match seed: SHA-256, the same on every machine, and
-    unrelated to the seeds of ours (a shifted seed would replay a neighbour's channel)."""
-    digest = hashlib.sha256(f'{seed}/second team'.encode()).digest()
+def derived_seed(*parts) -> int:
+    """A seed in [0, SEED_MODULUS) from the SHA-256 of parts joined by '/': the same on every
+    machine and Python (hash() is salted per process) and unrelated to the seeds of other parts
+    (a shifted seed would replay a neighbour's numbers)."""
+    digest = hashlib.sha256('/'.join(str(part) for part in parts).encode()).digest()
     return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
+
+
+def second_team_seed(seed: int) -> int:
+    """The second team's seed of a match seed, unrelated to the seeds of ours."""
+    return derived_seed(seed, 'second team')
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,6 @@ results.json, results.csv and the plot results.png.
 """
 import csv
 import dataclasses
-import hashlib
 import io
 import json
 import math
@@ -48,7 +47,7 @@ from roboroos_sim.opponents import STRATEGIES
 
 from .config import VISION_MODES, ArenaConfig, ArenaSettings, arena_config
 from .engine import Arena
-from .teams import SEED_MODULUS
+from .teams import derived_seed
 
 # Row fields that describe the machine, not the match: kept in the row files, left out of
 # results.json so that it is the same on every machine.
@@ -171,15 +170,13 @@ class TournamentSettings:
 def match_seed(tournament_seed: int, pairing: str, index: int) -> int:
     """The seed of a pairing's index-th match: SHA-256 of the three, so it is the same on every
     machine and Python (hash() is salted per process) and independent of the other matches."""
-    digest = hashlib.sha256(f'{tournament_seed}/{pairing}/{index}'.encode()).digest()
-    return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
+    return derived_seed(tournament_seed, pairing, index)
 
 
 def bootstrap_seed(tournament_seed: int, pairing: str) -> int:
     """The seed of a pairing's bootstrap interval, derived as match_seed derives a match's (a
     suffix no match index gives), so the table is a pure function of the seed and the rows."""
-    digest = hashlib.sha256(f'{tournament_seed}/{pairing}/bootstrap'.encode()).digest()
-    return int.from_bytes(digest[:8], 'big') % SEED_MODULUS
+    return derived_seed(tournament_seed, pairing, 'bootstrap')
 
 
 @dataclass(frozen=True)
