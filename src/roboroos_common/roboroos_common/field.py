@@ -29,6 +29,9 @@ BALL_MASS_KG = 0.046
 # 150 mm x 120 mm = 180 cm^2, the rules' limit; covers a full 91 x 102 mm cell in any orientation.
 ROBOT_LENGTH_M = 0.15
 ROBOT_WIDTH_M = 0.12
+# A robot's centre when its front meets a ball straight ahead: half its length and a ball radius
+# behind the ball's centre (the robot's kick zone and MAPS's playable kicks start from it).
+BALL_CONTACT_M = ROBOT_LENGTH_M / 2.0 + BALL_RADIUS_M
 
 GRID_COLS = 30   # along +x
 GRID_ROWS = 15   # along +y

@@ -41,11 +41,8 @@ from roboroos_maps import potential_field
 from roboroos_maps.potential_field import FieldConfig
 from roboroos_maps.world import TrackedRobot, WorldState
 
-# A kicking robot's centre at contact with the ball: half a robot length and a ball radius
-# behind the ball's centre (roboroos_robot/kicking.py, KickConfig.contact_m).
-KICK_CONTACT_M = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
 # A ball whose path keeps this far from a robot's centre rolls past it, whichever way it faces.
-PASSES_ROBOT_M = KICK_CONTACT_M + 0.01
+PASSES_ROBOT_M = field.BALL_CONTACT_M + 0.01
 HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME,
                             Stage.FULL_TIME})
 
@@ -396,11 +393,12 @@ class Planner:
         angle = math.atan2(target_xy[1] - ball_xy[1], target_xy[0] - ball_xy[0])
         ux, uy = math.cos(angle), math.sin(angle)
         margin_m = field.ROBOT_WIDTH_M / 2.0 + 0.005
-        for back_m in (self.config.kick_run_up_m, KICK_CONTACT_M):
-            if not field.in_field(ball_xy[0] - back_m * ux, ball_xy[1] - back_m * uy, margin_m):
-                return False
-        start = np.array([ball_xy[0] - self.config.kick_run_up_m * ux,
-                          ball_xy[1] - self.config.kick_run_up_m * uy])
+        run_up_m = self.config.kick_run_up_m
+        start = (ball_xy[0] - run_up_m * ux, ball_xy[1] - run_up_m * uy)
+        contact = (ball_xy[0] - field.BALL_CONTACT_M * ux, ball_xy[1] - field.BALL_CONTACT_M * uy)
+        if not (field.in_field(*start, margin_m) and field.in_field(*contact, margin_m)):
+            return False
+        start = np.array(start)
         return not (len(opponents) and float(np.min(np.linalg.norm(opponents - start, axis=1)))
                     < field.ROBOT_LENGTH_M)
 

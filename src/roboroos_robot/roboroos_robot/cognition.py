@@ -133,8 +133,6 @@ class Cognition:
             self._command = command
         command = self._command
         obstacles = self._obstacles(packet, capture_ns, now_ns)
-        others_xy = tuple((r.x_m, r.y_m) for r in packet.robots if r.valid and not (
-            r.team == Team.OURS and r.id == config.robot_id))
         nav = config.nav
         if command is None or command.command == CommandKind.HALT:
             return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
@@ -143,7 +141,7 @@ class Cognition:
             target = (ball[0] + KICKOFF_TARGET_DISTANCE_M * math.cos(command.x),
                       ball[1] + KICKOFF_TARGET_DISTANCE_M * math.sin(command.x))
             return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
-                              obstacles, others_xy)
+                              obstacles, packet)
         if config.role == 'goalkeeper':
             decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav)
             return Decision(MODE_GOALKEEPER, decision.schema, pose,
@@ -151,7 +149,7 @@ class Cognition:
                             obstacles=obstacles)
         if command.command == CommandKind.KICK:
             return self._kick(MODE_KICK, pose, ball, velocity, (command.x, command.y),
-                              kick_running, obstacles, others_xy)
+                              kick_running, obstacles, packet)
         if command.command == CommandKind.GOTO:
             return self._navigate(MODE_NAVIGATE, pose, field.Cell(int(command.x), int(command.y)),
                                   obstacles)
@@ -216,7 +214,9 @@ class Cognition:
 
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
-              obstacles: np.ndarray, others_xy) -> Decision:
+              obstacles: np.ndarray, packet: Packet) -> Decision:
+        others_xy = tuple((r.x_m, r.y_m) for r in packet.robots if r.valid and not (
+            r.team == Team.OURS and r.id == self.config.robot_id))
         decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
                                   self.config.nav, others_xy)
         case = int(decision.case)

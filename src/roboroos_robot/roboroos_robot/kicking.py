@@ -47,7 +47,7 @@ class KickCase(enum.IntEnum):
 @dataclass(frozen=True)
 class KickConfig:
     kick_standoff_m: float = 0.17
-    contact_m: float = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+    contact_m: float = field.BALL_CONTACT_M
     along_tolerance_m: float = 0.06
     lateral_tolerance_m: float = 0.035
     kick_aligned_tolerance_rad: float = math.radians(8.0)
