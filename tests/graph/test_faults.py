@@ -3,6 +3,7 @@
 soon), play goes on, and the match stops cleanly at the end: the report's score is the
 referee's, the MCAP reads back, and no process, hardware block or unused Fast DDS file of the
 match is left. The recovery table is printed (pytest -s) and written to recovery.md."""
+import os
 import signal
 import time
 from pathlib import Path
@@ -40,6 +41,18 @@ def modified_before(path: Path, time_s: float) -> bool:
         return False
 
 
+def own_dds_files_released(timeout_s: float) -> bool:
+    """Wait until this test process maps no Fast DDS file (its probe's participant is gone)."""
+    deadline_s = time.monotonic() + timeout_s
+    while True:
+        if not any(Path(path).name.startswith(dds_shm.PREFIXES)
+                   for path in dds_shm.files_used_by(os.getpid())):
+            return True
+        if time.monotonic() > deadline_s:
+            return False
+        time.sleep(0.2)
+
+
 def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_path, start_match):
     out = tmp_path / 'match'
     match = start_match(out, ['--halves', '1', '--half-length-s', '600', '--opponents', 'chaser',
@@ -63,6 +76,9 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
         assert match.process.poll() is None, 'the match ended during the faults:\n' + match.log()
         probe.close()                  # it maps the queues of every node it heard
         probe = None
+        # Fast DDS unmaps a killed peer's segment some seconds after its participant is gone;
+        # until then the match's clean-up at its stop must leave that file alone
+        assert own_dds_files_released(timeout_s=20.0), dds_shm.files_used_by(os.getpid())
         stop_s = time.time()
         match.signal(signal.SIGINT)
         code = match.process.wait(timeout=60)

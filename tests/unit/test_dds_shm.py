@@ -38,3 +38,19 @@ def test_a_mapped_file_counts_as_used(tmp_path):
     finally:
         mapping.close()
     assert dds_shm.stale_files(str(tmp_path)) == [path]
+
+
+def test_files_used_by_one_process_are_its_own_open_and_mapped_files(tmp_path):
+    import mmap
+    opened = make(tmp_path, 'fastrtps_opened', 60)
+    mapped = make(tmp_path, 'fastrtps_mapped', 60)
+    make(tmp_path, 'fastrtps_unused', 60)
+    with open(mapped, 'r+b') as stream:
+        mapping = mmap.mmap(stream.fileno(), 64)
+    try:
+        with open(opened, 'rb'):
+            assert dds_shm.files_used_by(os.getpid(), str(tmp_path)) == {str(opened), str(mapped)}
+    finally:
+        mapping.close()
+    assert dds_shm.files_used_by(os.getpid(), str(tmp_path)) == set()
+    assert dds_shm.files_used_by(2 ** 22 + 1, str(tmp_path)) == set()   # no such process

@@ -16,28 +16,35 @@ from pathlib import Path
 PREFIXES = ('fastrtps_', 'sem.fastrtps_')
 
 
-def files_in_use(directory: str = '/dev/shm') -> set[str]:
-    """Paths under directory that some process has open or mapped (as far as /proc shows)."""
+def files_used_by(pid: int | str, directory: str = '/dev/shm') -> set[str]:
+    """Paths under directory that process pid has open or mapped; empty once it has ended or when
+    it is not ours to read."""
     root = os.path.realpath(directory) + '/'
     used: set[str] = set()
+    try:
+        for fd in os.listdir(f'/proc/{pid}/fd'):
+            try:
+                target = os.readlink(f'/proc/{pid}/fd/{fd}')
+            except OSError:
+                continue
+            if target.startswith(root):
+                used.add(target)
+        with open(f'/proc/{pid}/maps') as maps:
+            for line in maps:
+                start = line.find(root)
+                if start >= 0:
+                    used.add(line[start:].rstrip('\n').removesuffix(' (deleted)'))
+    except OSError:            # the process ended while we looked, or is not ours to read
+        return used
+    return used
+
+
+def files_in_use(directory: str = '/dev/shm') -> set[str]:
+    """Paths under directory that some process has open or mapped (as far as /proc shows)."""
+    used: set[str] = set()
     for pid in os.listdir('/proc'):
-        if not pid.isdigit():
-            continue
-        try:
-            for fd in os.listdir(f'/proc/{pid}/fd'):
-                try:
-                    target = os.readlink(f'/proc/{pid}/fd/{fd}')
-                except OSError:
-                    continue
-                if target.startswith(root):
-                    used.add(target)
-            with open(f'/proc/{pid}/maps') as maps:
-                for line in maps:
-                    start = line.find(root)
-                    if start >= 0:
-                        used.add(line[start:].rstrip('\n').removesuffix(' (deleted)'))
-        except OSError:        # the process ended while we looked, or is not ours to read
-            continue
+        if pid.isdigit():
+            used |= files_used_by(pid, directory)
     return used
 
 
