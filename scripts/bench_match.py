@@ -1,14 +1,20 @@
 #!/usr/bin/env python3
-"""CPU budget of a whole match on this machine (docs/results.md): a table against the targets.
+"""CPU budget of a whole match on this machine (issue 16, docs/results.md): a table against the
+targets, one column per run.
 
-Runs scripts/match.py (one half, default 60 s of play) with a bare 1 kHz deadline loop running
-alongside as a separate process, samples every node's CPU over a window of play with psutil, and
-reads loop rates, frame ages and the simulator's real-time factor from the match recording.
+Each run is scripts/match.py (one half, default 60 s of play, the default match config against
+`chaser`) with a bare 1 kHz deadline loop alongside as its own process. Over a window of play:
+- CPU of every node and of the match process, from the pids in the match's processes.json
+  (psutil), and independently the whole process tree under the match process read from /proc
+  (utime + stime of every descendant), so a node the table does not know is still counted;
+- loop rates, the frame age at use and the simulator's real-time factor from the recording, and
+  the share of camera images vision processed from the match's summary.
 
-    .venv/bin/python scripts/bench_match.py [--play-s 60] [--window-s 30] [--out out/bench_match]
+    .venv/bin/python scripts/bench_match.py [--runs 3] [--play-s 60] [--window-s 40]
 """
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -22,6 +28,8 @@ from roboroos_common import stamps
 from roboroos_common.deadline import DeadlinePacer
 
 REPO = Path(__file__).resolve().parents[1]
+CLOCK_TICKS_PER_S = os.sysconf('SC_CLK_TCK')
+MATCH_KEY = 'match (monitor, recorder, video)'
 
 
 def bare_loop(duration_s: float) -> None:
@@ -43,43 +51,66 @@ def cpu_seconds(pid: int) -> float:
         return float('nan')
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--play-s', type=float, default=60.0)
-    parser.add_argument('--window-s', type=float, default=30.0)
-    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'bench_match')
-    parser.add_argument('--bare-loop', type=float, help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.bare_loop:
-        bare_loop(args.bare_loop)
-        return 0
+def tree_cpu_seconds(root_pid: int) -> dict[int, float]:
+    """{pid: CPU s} of root_pid and all its descendants, read from /proc/<pid>/stat."""
+    parents, cpu = {}, {}
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f'/proc/{entry}/stat') as stat_file:
+                stat = stat_file.read()
+        except OSError:
+            continue
+        fields = stat[stat.rindex(')') + 2:].split()    # after the command name
+        parents[int(entry)] = int(fields[1])
+        cpu[int(entry)] = (int(fields[11]) + int(fields[12])) / CLOCK_TICKS_PER_S
+    tree, frontier = {root_pid}, [root_pid]
+    while frontier:
+        parent = frontier.pop()
+        children = [pid for pid, ppid in parents.items() if ppid == parent and pid not in tree]
+        tree.update(children)
+        frontier += children
+    return {pid: cpu[pid] for pid in tree if pid in cpu}
 
-    print(f'$ scripts/match.py --halves 1 --half-length-s {args.play_s} --out {args.out}',
-          flush=True)
+
+def percentile(values: list[float], ratio: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(ratio * len(ordered)))]
+
+
+def run_once(out: Path, play_s: float, window_s: float) -> dict:
+    """One match with the bare loop alongside; the measures of its window of play."""
+    print(f'$ scripts/match.py --halves 1 --half-length-s {play_s} --out {out}', flush=True)
     match = subprocess.Popen([sys.executable, str(REPO / 'scripts' / 'match.py'), '--halves',
-                              '1', '--half-length-s', str(args.play_s), '--out', str(args.out)],
+                              '1', '--half-length-s', str(play_s), '--out', str(out)],
                              stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, cwd=REPO)
-    log = args.out / 'match.log'
+    log = out / 'match.log'
     while match.poll() is None and not (log.exists() and ' PLAY ' in log.read_text()):
         time.sleep(0.5)
+    if match.poll() is not None:
+        raise SystemExit(f'the match ended before play (exit {match.returncode}); see {log}')
     time.sleep(3.0)   # let the kickoff settle
-    processes = json.loads((args.out / 'processes.json').read_text())
+    processes = json.loads((out / 'processes.json').read_text())
     pids = {key: entry['pid'] for key, entry in processes.items()}
-    pids['match (monitor, recorder)'] = match.pid
-    bare = subprocess.Popen([sys.executable, __file__, '--bare-loop', str(args.window_s)],
+    pids[MATCH_KEY] = match.pid
+    bare = subprocess.Popen([sys.executable, __file__, '--bare-loop', str(window_s)],
                             stdout=subprocess.PIPE, text=True)
     before = {key: cpu_seconds(pid) for key, pid in pids.items()}
+    tree_before = tree_cpu_seconds(match.pid)
     started = time.monotonic()
     window_start_wall = time.time()
     bare_out, _ = bare.communicate()
     elapsed = time.monotonic() - started
     after = {key: cpu_seconds(pid) for key, pid in pids.items()}
+    tree_after = tree_cpu_seconds(match.pid)
     window_end_wall = time.time()
     match.wait()
-    bare_rate = json.loads(bare_out)['ticks_per_s']
     cpu = {key: 100.0 * (after[key] - before[key]) / elapsed for key in pids}
+    tree_total = 100.0 * sum(tree_after[pid] - tree_before.get(pid, 0.0)
+                             for pid in tree_after) / elapsed
 
-    recording = read_recording(args.out / 'match.mcap')
+    recording = read_recording(out / 'match.mcap')
 
     def in_window(msg) -> bool:
         return window_start_wall <= stamps.to_s(msg.header.stamp) <= window_end_wall
@@ -90,37 +121,85 @@ def main() -> int:
                     if in_window(m)]
         if statuses:
             schema[robot_id] = statistics.median(s.schema_rate_hz for s in statuses)
-            cognitive[robot_id] = statistics.median(s.cognitive_rate_hz for s in statuses)
+            cognitive[robot_id] = [s.cognitive_rate_hz for s in statuses]
             age_ms += [s.frame_age * 1e3 for s in statuses]
-    summary = json.loads((args.out / 'summary.json').read_text())
+    summary = json.loads((out / 'summary.json').read_text())
     factors = [float(v.value) for _, array in recording.get('/diagnostics', [])
                for status in array.status for v in status.values if v.key == 'real_time_factor']
-    age_ms.sort()
+    return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total,
+            'bare_hz': json.loads(bare_out)['ticks_per_s'], 'schema_hz': schema,
+            'cognitive_hz': cognitive, 'age_ms': age_ms, 'factors': factors,
+            'vision': (summary['vision_frames'], summary['camera_images'])}
 
-    total = sum(v for v in cpu.values() if v == v)
-    rows = [('total CPU of the graph (% of 200 %)', f'{total:.0f}', '<= 150'),
-            ('bare 1 kHz deadline loop (ticks/s)', f'{bare_rate:.0f}', 'reference')]
-    for key, value in sorted(cpu.items(), key=lambda kv: -kv[1]):
-        rows.append((f'CPU {key} (%)', f'{value:.1f}', ''))
-    for robot_id, rate in schema.items():
-        rows.append((f'robot_{robot_id} schema loop rate / bare loop',
-                     f'{rate:.0f} Hz / {bare_rate:.0f} = {rate / bare_rate:.3f}', '>= 0.98'))
-    for robot_id, rate in cognitive.items():
-        rows.append((f'robot_{robot_id} cognitive loop (Hz)', f'{rate:.1f}', '25'))
-    rows.append(('vision frames processed', f"{summary['vision_frames']} / "
-                 f"{summary['camera_images']} images", '>= 99 %'))
-    if factors:
-        rows.append(('simulator real-time factor (median, min)',
-                     f'{statistics.median(factors):.3f}, {min(factors):.3f}', '>= 0.99'))
-    if age_ms:
-        rows.append(('capture-to-wheel latency median / p95 (ms)',
-                     f'{age_ms[len(age_ms) // 2]:.0f} / {age_ms[int(len(age_ms) * 0.95)]:.0f}',
-                     '~120 (+ <= 1 ms servo)'))
+
+def table(runs: list[dict]) -> list[tuple[str, list[str], str]]:
+    """(measure, one value per run, target) rows."""
+    def row(name, fmt, target):
+        return name, [fmt(run) for run in runs], target
+
+    def total(run):
+        return sum(v for v in run['cpu'].values() if v == v)
+
+    rows = [row('total CPU of the graph, match process included (% of 200 %)',
+                lambda r: f'{total(r):.0f}', '<= 100'),
+            row('the same, the process tree read from /proc (%)',
+                lambda r: f"{r['tree_total']:.0f}", '<= 100'),
+            row('bare 1 kHz deadline loop (ticks/s)', lambda r: f"{r['bare_hz']:.0f}", '')]
+    keys = sorted(runs[0]['cpu'], key=lambda k: -runs[0]['cpu'][k])
+    for key in keys:
+        rows.append(row(f'CPU {key} (%)', lambda r, k=key: f"{r['cpu'].get(k, float('nan')):.1f}",
+                        ''))
+    rows.append(row('schema loops / bare loop (min of the five)',
+                    lambda r: f"{min(r['schema_hz'].values()) / r['bare_hz']:.3f}", '>= 0.98'))
+    def slowest(r, statistic):
+        return min(statistic(rates) for rates in r['cognitive_hz'].values())
+
+    rows.append(row('cognitive loops, median Hz (min of the five)',
+                    lambda r: f'{slowest(r, statistics.median):.1f}', '>= 24'))
+    rows.append(row('cognitive loops, p5 Hz (min of the five)',
+                    lambda r: f'{slowest(r, lambda v: percentile(v, 0.05)):.1f}', '>= 20'))
+    rows.append(row('vision: camera images processed',
+                    lambda r: f"{r['vision'][0]}/{r['vision'][1]} = "
+                              f"{100.0 * r['vision'][0] / max(r['vision'][1], 1):.1f} %",
+                    '>= 99.8 %'))
+    rows.append(row('frame age at use, median / p95 (ms)',
+                    lambda r: f"{percentile(r['age_ms'], 0.5):.0f} / "
+                              f"{percentile(r['age_ms'], 0.95):.0f}", '<= 125 / <= 160'))
+    rows.append(row('simulator real-time factor (median, min)',
+                    lambda r: (f"{statistics.median(r['factors']):.3f}, {min(r['factors']):.3f}"
+                               if r['factors'] else '-'), '>= 0.99'))
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--runs', type=int, default=3, help='matches, one after another')
+    parser.add_argument('--play-s', type=float, default=60.0, help='play of the one half (s)')
+    parser.add_argument('--window-s', type=float, default=40.0,
+                        help='the window of play measured (s), at most play-s - 10')
+    parser.add_argument('--out', type=Path, default=REPO / 'out' / 'bench_match')
+    parser.add_argument('--bare-loop', type=float, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.bare_loop:
+        bare_loop(args.bare_loop)
+        return 0
+    if args.runs < 1:
+        parser.error(f'--runs {args.runs}: at least 1')
+    if not 5.0 <= args.window_s <= args.play_s - 10.0:
+        parser.error(f'--window-s {args.window_s}: must be in [5, play-s - 10 = '
+                     f'{args.play_s - 10.0}] s')
+    runs = [run_once(args.out / f'run_{k + 1}', args.play_s, args.window_s)
+            for k in range(args.runs)]
+    rows = table(runs)
     width = max(len(r[0]) for r in rows)
-    print(f'\nCPU window {elapsed:.1f} s of play; {psutil.cpu_count()} cores\n')
-    print(f'| {"measure":<{width}} | value | target |\n|{"-" * (width + 2)}|---|---|')
-    for name, value, target in rows:
-        print(f'| {name:<{width}} | {value} | {target} |')
+    windows = ', '.join(f"{run['window_s']:.1f}" for run in runs)
+    print(f'\nCPU windows {windows} s of play; {psutil.cpu_count()} cores; '
+          f'load average {os.getloadavg()[0]:.1f}\n')
+    header = ' | '.join(f'run {k + 1}' for k in range(len(runs)))
+    print(f'| {"measure":<{width}} | {header} | target |')
+    print(f'|{"-" * (width + 2)}|' + '---|' * len(runs) + '---|')
+    for name, values, target in rows:
+        print(f'| {name:<{width}} | ' + ' | '.join(values) + f' | {target} |')
     return 0
 
 

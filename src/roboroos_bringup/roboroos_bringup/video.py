@@ -30,10 +30,12 @@ HEADING_TICK_M = 0.09
 # clipped by OpenCV); farther is no place on or near the table
 OFF_IMAGE_RATIO = 1.0
 # H.264 quality (lower is better, 23 is libx264's default) and speed: the camera view is flat
-# colour, so crf 30 keeps markers and text sharp at ~25 kB/s (docs/results.md)
+# colour, so crf 30 keeps markers and text sharp. The preset is the encoder's fastest: on the
+# match's 752x434 frames 1.2 ms a frame (28 kB/s) against veryfast's 3.8 ms (15 kB/s), which
+# cost the match process 10 % of a core (docs/results.md, CPU budget)
 VIDEO_NAME = 'camera.mp4'
 MP4_CRF = 30
-MP4_PRESET = 'veryfast'
+MP4_PRESET = 'ultrafast'
 _MILLISECOND = Fraction(1, 1000)
 # the highlight GIF: this long before and after the first goal (s), at this rate (Hz)
 HIGHLIGHT_BEFORE_S = 6.0
