@@ -84,9 +84,12 @@ def run_blocks(run_id: str, directory: str = '/dev/shm') -> list[Path]:
 
 
 def _clamp_pwm(value: float) -> float:
+    """value in -1..1 (NaN: 0); comparisons rather than min/max calls (every write, 1 kHz)."""
     if value != value:  # NaN: a broken controller must not drive the motors
         return 0.0
-    return max(-1.0, min(1.0, float(value)))
+    value = float(value)
+    value = value if value < 1.0 else 1.0
+    return value if value > -1.0 else -1.0
 
 
 class SharedHardwareBlock:

@@ -43,16 +43,17 @@ class PathIntegrator:
     def record(self, time_ns: int, forward_m: float, rotation_rad: float) -> None:
         """Add one cumulative odometry sample (times must increase; older ones are ignored)."""
         with self._lock:
-            if self._times and time_ns <= self._times[-1]:
+            times = self._times
+            if times and time_ns <= times[-1]:
                 return
-            self._times.append(time_ns)
+            times.append(time_ns)
             self._forward.append(forward_m)
             self._rotation.append(rotation_rad)
             cut = time_ns - self._history_ns
-            if self._times[0] < cut and len(self._times) > 64:
-                drop = bisect.bisect_left(self._times, cut)
-                if drop > len(self._times) // 4:   # trim in batches, not every tick
-                    del self._times[:drop], self._forward[:drop], self._rotation[:drop]
+            if times[0] < cut and len(times) > 64:
+                drop = bisect.bisect_left(times, cut)
+                if drop > len(times) // 4:   # trim in batches, not every tick
+                    del times[:drop], self._forward[:drop], self._rotation[:drop]
 
     def compensate(self, pose: Pose, capture_time_ns: int) -> Pose:
         """The vision pose captured at capture_time_ns moved by the motion since then.

@@ -50,6 +50,8 @@ class SchemaSlot:
             self._pending = schema
 
     def take(self) -> schemas.Schema | None:
+        if self._pending is None:    # one atomic read: nothing to take (every tick but a few)
+            return None
         with self._lock:
             pending, self._pending = self._pending, None
             return pending
@@ -107,13 +109,23 @@ class SchemaLoop:
         self._next_attach_ns = 0
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
-        # the fields of the newest LoopState, one tuple stored at the end of every tick (a single
-        # attribute store, atomic for the reading thread; the dataclass is built when read)
-        self._state_fields = (runner.schema, True, runner.set_point, 0.0, 0.0, 0.0, False, 0)
+        # what the newest LoopState is made of, one tuple stored at the end of every tick (a
+        # single attribute store, atomic for the reading thread; LoopState is worked out when
+        # read, not 1000 times a second): the runner's fields, the wheel speeds (m/s), the tick
+        # window (count, span ns), attached, ticks, stale, stale ticks, and now_ns minus the
+        # time the newest sample was first seen (None: no sample yet)
+        self._state_fields = (runner.fields(), 0.0, 0.0, 1, 0, False, 0, False, 0, None)
 
     @property
     def state(self) -> LoopState:
-        return LoopState(*self._state_fields)
+        ((schema, forward_mps, rotation_radps, progress), left_mps, right_mps, tick_count,
+         span_ns, attached, ticks, stale, stale_ticks, age_ns) = self._state_fields
+        rate = (tick_count - 1) * 1e9 / span_ns if span_ns > 500_000_000 else 0.0
+        return LoopState(
+            schema, schemas.is_finished(schema, forward_mps, rotation_radps, progress),
+            schemas.SetPoint(forward_mps, rotation_radps), *servo.robot_speeds(left_mps, right_mps),
+            rate, attached, ticks, stale, stale_ticks,
+            math.inf if age_ns is None else age_ns * 1e-9)
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self._run, name='schema_loop', daemon=True)
@@ -157,16 +169,26 @@ class SchemaLoop:
         return True
 
     def tick(self, now_ns: int) -> None:
-        """One servo step at monotonic time now_ns (public for tests)."""
+        """One servo step at monotonic time now_ns (public for tests).
+
+        Written for its cost (it runs 1000 times a second per robot, in robot_node and five to
+        ten times per simulated millisecond in the arena): attributes bound to locals, nothing
+        built that is not needed.
+        """
         if self._on_tick is not None:
             self._on_tick()
-        if not self._attach(now_ns):
-            return
-        dt_s = 0.0 if self._last_tick_ns is None else (now_ns - self._last_tick_ns) * 1e-9
+        hardware = self._hardware
+        if hardware is None:
+            if not self._attach(now_ns):
+                return
+            hardware = self._hardware
+        last_tick_ns = self._last_tick_ns
+        dt_s = 0.0 if last_tick_ns is None else (now_ns - last_tick_ns) * 1e-9
         self._last_tick_ns = now_ns
-        dt_s = min(dt_s, self._max_dt_s)
+        if self._max_dt_s < dt_s:
+            dt_s = self._max_dt_s
         try:
-            sample = self._hardware.read_encoders()
+            left_counts, right_counts, sample_time_ns = hardware.read_encoders()
         except hardware_interface.HardwareInterfaceError as error:
             # the writer was descheduled mid-write: keep the last PWM, try again next tick,
             # unless the reads have failed for longer than the encoder timeout
@@ -175,46 +197,43 @@ class SchemaLoop:
             if self._stale(now_ns):
                 self._stop_driving()
             return
-        if sample.sample_time_ns != self._newest_sample_ns:
-            self._newest_sample_ns = sample.sample_time_ns
+        if sample_time_ns != self._newest_sample_ns:
+            self._newest_sample_ns = sample_time_ns
             self._newest_seen_ns = now_ns
         stale = self._stale(now_ns)
-        if sample.sample_time_ns > 0:
-            self._odometry.update(sample.left_counts, sample.right_counts, sample.sample_time_ns)
-        odometry = self._odometry.odometry
+        wheels = self._odometry
+        if sample_time_ns > 0:
+            wheels.update(left_counts, right_counts, sample_time_ns)
+        odometry = wheels.odometry
+        runner = self._runner
         pending = self.slot.take()
         if pending is not None:
             try:
-                self._runner.switch(pending, odometry)
+                runner.switch(pending, odometry)
             except ValueError as error:
                 self._on_error(f'schema refused: {error}')
-        if sample.sample_time_ns == 0 or dt_s <= 0.0:
-            self._hardware.write_pwm(0.0, 0.0, self._clock_ns())  # no encoders yet: do not drive
+        if sample_time_ns == 0 or dt_s <= 0.0:
+            hardware.write_pwm(0.0, 0.0, self._clock_ns())  # no encoders yet: do not drive
         elif stale:
             self._stop_driving()
         else:
-            point = self._runner.step(dt_s, odometry)
-            left, right = self._servo.step(point.forward_mps, point.rotation_radps,
-                                           self._odometry.left_mps, self._odometry.right_mps,
-                                           dt_s)
-            self._hardware.write_pwm(left, right, self._clock_ns())
-            self._integrator.record(sample.sample_time_ns, odometry.forward_m,
-                                    odometry.rotation_rad)
+            forward_mps, rotation_radps = runner.step(dt_s, odometry)
+            left, right = self._servo.step(forward_mps, rotation_radps, wheels.left_mps,
+                                           wheels.right_mps, dt_s)
+            hardware.write_pwm(left, right, self._clock_ns())
+            forward_m, rotation_rad = odometry
+            self._integrator.record(sample_time_ns, forward_m, rotation_rad)
             on_motion = self.on_motion        # one read: another thread may replace it
             if on_motion is not None:
-                on_motion(sample.sample_time_ns * 1e-9, odometry.rotation_rad)
+                on_motion(sample_time_ns * 1e-9, rotation_rad)
         self._ticks += 1
         times = self._tick_times
         times.append(now_ns)
-        while times and now_ns - times[0] > 1_000_000_000:
+        while now_ns - times[0] > 1_000_000_000:
             times.popleft()
-        span_ns = now_ns - times[0]
-        rate = (len(times) - 1) * 1e9 / span_ns if span_ns > 500_000_000 else 0.0
-        age_s = (now_ns - self._newest_seen_ns) * 1e-9 if self._newest_sample_ns else math.inf
-        runner, odometry_speeds = self._runner, self._odometry
-        self._state_fields = (runner.schema, runner.finished, runner.set_point,
-                              odometry_speeds.forward_mps, odometry_speeds.rotation_radps, rate,
-                              True, self._ticks, stale, self._stale_ticks, age_s)
+        self._state_fields = (runner.fields(), wheels.left_mps, wheels.right_mps, len(times),
+                              now_ns - times[0], True, self._ticks, stale, self._stale_ticks,
+                              now_ns - self._newest_seen_ns if self._newest_sample_ns else None)
 
     def _stale(self, now_ns: int) -> bool:
         """An encoder sample has been seen, and its time has not changed for the timeout."""

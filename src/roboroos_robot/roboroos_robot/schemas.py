@@ -126,6 +126,9 @@ class SetPoint(NamedTuple):
     rotation_radps: float
 
 
+_TRAVERSE, _ALIGN, _CURVE = SchemaKind.TRAVERSE, SchemaKind.ALIGN, SchemaKind.CURVE
+
+
 def approach(current: float, target: float, max_change: float) -> float:
     """current moved toward target by at most max_change (>= 0)."""
     if target > current:
@@ -184,12 +187,12 @@ class SchemaRunner:
     @property
     def finished(self) -> bool:
         """The schema's length is used up and both set-points are zero."""
-        if self._forward_mps != 0.0 or self._rotation_radps != 0.0:
-            return False
-        if self._schema.kind == SchemaKind.HALT:
-            return True
-        return abs(self._schema.length - self._progress) < 1e-3 or (
-            self._schema.length * (self._schema.length - self._progress) <= 0.0)
+        return is_finished(self._schema, self._forward_mps, self._rotation_radps, self._progress)
+
+    def fields(self) -> tuple:
+        """(schema, forward set-point, rotation set-point, progress): the runner's state in one
+        tuple, for schema_loop's per-tick snapshot (is_finished and SetPoint work on it)."""
+        return self._schema, self._forward_mps, self._rotation_radps, self._progress
 
     def switch(self, schema: Schema, odometry: Odometry) -> None:
         """Make schema active from now; set-points carry over (no velocity jump)."""
@@ -211,34 +214,44 @@ class SchemaRunner:
     def step(self, dt_s: float, odometry: Odometry) -> SetPoint:
         """Advance by the measured tick dt_s (s) with the latest encoder odometry."""
         schema = self._schema
-        limits = self._limits
-        if schema.kind == SchemaKind.TRAVERSE:
-            self._progress = odometry.forward_m - self._start.forward_m
-            remaining = _remaining(schema.length, self._progress)
-            self._forward_mps = profile_speed(self._forward_mps, remaining, schema.max_speed,
-                                              schema.max_accel, dt_s)
-            self._rotation_radps = approach(self._rotation_radps, 0.0,
-                                            limits.rotation_decel_radps2 * dt_s)
-        elif schema.kind == SchemaKind.ALIGN:
-            self._progress = odometry.rotation_rad - self._start.rotation_rad
-            remaining = _remaining(schema.length, self._progress)
-            self._rotation_radps = profile_speed(self._rotation_radps, remaining,
-                                                 schema.max_speed, schema.max_accel, dt_s)
-            self._forward_mps = approach(self._forward_mps, 0.0,
-                                         limits.forward_decel_mps2 * dt_s)
-        elif schema.kind == SchemaKind.CURVE:
-            self._progress = odometry.forward_m - self._start.forward_m
-            turned = odometry.rotation_rad - self._start.rotation_rad
-            self._forward_mps, self._rotation_radps = curve_speeds(
-                self._forward_mps, self._rotation_radps,
-                _remaining(schema.length, self._progress),
+        kind = schema.kind
+        if kind == _TRAVERSE:
+            self._progress = progress = odometry.forward_m - self._start.forward_m
+            forward = profile_speed(self._forward_mps, _remaining(schema.length, progress),
+                                    schema.max_speed, schema.max_accel, dt_s)
+            rotation = approach(self._rotation_radps, 0.0,
+                                self._limits.rotation_decel_radps2 * dt_s)
+        elif kind == _ALIGN:
+            self._progress = progress = odometry.rotation_rad - self._start.rotation_rad
+            rotation = profile_speed(self._rotation_radps, _remaining(schema.length, progress),
+                                     schema.max_speed, schema.max_accel, dt_s)
+            forward = approach(self._forward_mps, 0.0, self._limits.forward_decel_mps2 * dt_s)
+        elif kind == _CURVE:
+            start = self._start
+            self._progress = progress = odometry.forward_m - start.forward_m
+            turned = odometry.rotation_rad - start.rotation_rad
+            forward, rotation = curve_speeds(
+                self._forward_mps, self._rotation_radps, _remaining(schema.length, progress),
                 _remaining(schema.curve.turn_rad, turned), schema, dt_s)
         else:
             self._progress = 0.0
-            self._forward_mps = approach(self._forward_mps, 0.0, schema.max_accel * dt_s)
-            self._rotation_radps = approach(self._rotation_radps, 0.0,
-                                            limits.rotation_decel_radps2 * dt_s)
-        return SetPoint(self._forward_mps, self._rotation_radps)
+            forward = approach(self._forward_mps, 0.0, schema.max_accel * dt_s)
+            rotation = approach(self._rotation_radps, 0.0,
+                                self._limits.rotation_decel_radps2 * dt_s)
+        self._forward_mps = forward
+        self._rotation_radps = rotation
+        return SetPoint(forward, rotation)
+
+
+def is_finished(schema: Schema, forward_mps: float, rotation_radps: float,
+                progress: float) -> bool:
+    """SchemaRunner.finished of a runner with these fields."""
+    if forward_mps != 0.0 or rotation_radps != 0.0:
+        return False
+    if schema.kind == SchemaKind.HALT:
+        return True
+    return abs(schema.length - progress) < 1e-3 or (
+        schema.length * (schema.length - progress) <= 0.0)
 
 
 def curve_speeds(forward_mps: float, rotation_radps: float, remaining_m: float,

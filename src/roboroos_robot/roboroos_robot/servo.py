@@ -27,6 +27,9 @@ from roboroos_common.validation import field_errors
 
 from .schemas import Odometry
 
+_METRES_PER_COUNT = robot_hardware.METRES_PER_COUNT
+_WHEEL_TRACK_M = robot_hardware.WHEEL_TRACK_M
+
 
 @dataclass(frozen=True)
 class ServoConfig:
@@ -56,6 +59,9 @@ class WheelPi:
 
     def __init__(self, config: ServoConfig):
         self._config = config
+        # the config's numbers bound once (step runs 1000 times a second per wheel)
+        self._gains = (config.top_speed_mps, config.accel_ff_gain, config.max_accel_mps2,
+                       config.kp_gain, config.ki_gain)
         self._integral = 0.0
         self._last_target: float | None = 0.0
 
@@ -66,20 +72,30 @@ class WheelPi:
 
     def step(self, target_mps: float, measured_mps: float, dt_s: float) -> float:
         """PWM duty (-1..1) for this tick (dt_s: measured tick length, s)."""
-        config = self._config
-        last_target = target_mps if self._last_target is None else self._last_target
+        top_speed_mps, accel_ff_gain, max_accel_mps2, kp_gain, ki_gain = self._gains
+        last_target = self._last_target
+        if last_target is None:
+            last_target = target_mps
         target_rate = (target_mps - last_target) / dt_s if dt_s > 0.0 else 0.0
         self._last_target = target_mps
-        feed_forward = (target_mps / config.top_speed_mps
-                        + config.accel_ff_gain * target_rate / config.max_accel_mps2)
+        feed_forward = target_mps / top_speed_mps + accel_ff_gain * target_rate / max_accel_mps2
         error = target_mps - measured_mps
-        output = feed_forward + config.kp_gain * error + self._integral
+        integral = self._integral
+        output = feed_forward + kp_gain * error + integral
         saturated_up = output >= 1.0 and error > 0.0
         saturated_down = output <= -1.0 and error < 0.0
         if not (saturated_up or saturated_down) and dt_s > 0.0:
-            self._integral = max(-1.0, min(1.0, self._integral + config.ki_gain * error * dt_s))
-        output = feed_forward + config.kp_gain * error + self._integral
-        return max(-1.0, min(1.0, output))
+            integral = _clamp_unit(integral + ki_gain * error * dt_s)
+            self._integral = integral
+            output = feed_forward + kp_gain * error + integral
+        return _clamp_unit(output)
+
+
+def _clamp_unit(value: float) -> float:
+    """max(-1.0, min(1.0, value)) as two comparisons, without the calls (the same result for
+    every value: NaN gives 1.0 as there)."""
+    value = value if value < 1.0 else 1.0
+    return value if value > -1.0 else -1.0
 
 
 class WheelOdometry:
@@ -106,45 +122,51 @@ class WheelOdometry:
     def update(self, left_counts: int, right_counts: int, sample_time_ns: int) -> None:
         if self._origin is None:
             self._origin = (left_counts, right_counts)
-        if self._samples and sample_time_ns <= self._samples[-1][2]:
+        samples = self._samples
+        if samples and sample_time_ns <= samples[-1][2]:
             return
         if self._restart:
-            self._samples.clear()
+            samples.clear()
             self._restart = False
-        self._samples.append((left_counts, right_counts, sample_time_ns))
-        while len(self._samples) > 2 and sample_time_ns - self._samples[1][2] >= self._window_ns:
-            self._samples.popleft()
-        oldest = self._samples[0]
-        span_s = (sample_time_ns - oldest[2]) * 1e-9
+        samples.append((left_counts, right_counts, sample_time_ns))
+        window_ns = self._window_ns
+        while len(samples) > 2 and sample_time_ns - samples[1][2] >= window_ns:
+            samples.popleft()
+        oldest_left, oldest_right, oldest_ns = samples[0]
+        span_s = (sample_time_ns - oldest_ns) * 1e-9
         if span_s > 0.0:
-            metres = robot_hardware.METRES_PER_COUNT
-            self.left_mps = (left_counts - oldest[0]) * metres / span_s
-            self.right_mps = (right_counts - oldest[1]) * metres / span_s
+            self.left_mps = (left_counts - oldest_left) * _METRES_PER_COUNT / span_s
+            self.right_mps = (right_counts - oldest_right) * _METRES_PER_COUNT / span_s
 
     @property
     def odometry(self) -> Odometry:
         """Forward travel (m) and rotation (rad) since the first sample."""
-        if not self._samples or self._origin is None:
+        samples, origin = self._samples, self._origin
+        if not samples or origin is None:
             return Odometry(0.0, 0.0)
-        left, right, _ = self._samples[-1]
-        metres = robot_hardware.METRES_PER_COUNT
-        left_m = (left - self._origin[0]) * metres
-        right_m = (right - self._origin[1]) * metres
-        return Odometry((left_m + right_m) / 2.0,
-                        (right_m - left_m) / robot_hardware.WHEEL_TRACK_M)
+        left, right, _ = samples[-1]
+        left_m = (left - origin[0]) * _METRES_PER_COUNT
+        right_m = (right - origin[1]) * _METRES_PER_COUNT
+        return Odometry((left_m + right_m) / 2.0, (right_m - left_m) / _WHEEL_TRACK_M)
 
     @property
     def forward_mps(self) -> float:
-        return (self.left_mps + self.right_mps) / 2.0
+        return robot_speeds(self.left_mps, self.right_mps)[0]
 
     @property
     def rotation_radps(self) -> float:
-        return (self.right_mps - self.left_mps) / robot_hardware.WHEEL_TRACK_M
+        return robot_speeds(self.left_mps, self.right_mps)[1]
+
+
+def robot_speeds(left_mps: float, right_mps: float) -> tuple[float, float]:
+    """(forward m/s, rotation rad/s) of the robot for its wheel speeds (the inverse of
+    wheel_targets)."""
+    return (left_mps + right_mps) / 2.0, (right_mps - left_mps) / _WHEEL_TRACK_M
 
 
 def wheel_targets(forward_mps: float, rotation_radps: float) -> tuple[float, float]:
     """(left, right) wheel speeds (m/s) for a robot velocity (m/s, rad/s)."""
-    half = rotation_radps * robot_hardware.WHEEL_TRACK_M / 2.0
+    half = rotation_radps * _WHEEL_TRACK_M / 2.0
     return forward_mps - half, forward_mps + half
 
 

@@ -34,6 +34,7 @@ PWM for a wanted speed and turn rate, the feed-forward of the opponents' control
 """
 import math
 from dataclasses import dataclass
+from math import copysign, hypot, sqrt
 
 from roboroos_common import field, robot_hardware
 
@@ -183,39 +184,62 @@ class DriveModel:
 
     def step(self, vx_mps: float, vy_mps: float, wz_radps: float, left_radps: float,
              right_radps: float, left_pwm: float, right_pwm: float, dt_s: float) -> tuple:
-        """(force_x, force_y, torque, left_radps', right_radps', left_slips, right_slips)."""
+        """(force_x, force_y, torque, left_radps', right_radps', left_slips, right_slips).
+
+        Written for its cost (ten robots at 1 kHz in sim_node and the arena): the constants
+        bound to locals, the two skids unrolled, min/max as comparisons that give the same
+        result as the calls (x if x < y else y is min(y, x) for every x, NaN included).
+        """
         r, j, d, limit = self._r, self._j, self._d, self._limit
-        tau_l = self._volts_gain * _clamp_pwm(left_pwm) - self._emf_gain * left_radps
-        tau_r = self._volts_gain * _clamp_pwm(right_pwm) - self._emf_gain * right_radps
+        diag, off, det = self._diag, self._off, self._det
+        if not -1.0 <= left_pwm <= 1.0:
+            left_pwm = _clamp_pwm(left_pwm)
+        if not -1.0 <= right_pwm <= 1.0:
+            right_pwm = _clamp_pwm(right_pwm)
+        tau_l = self._volts_gain * left_pwm - self._emf_gain * left_radps
+        tau_r = self._volts_gain * right_pwm - self._emf_gain * right_radps
         # Longitudinal: zero slip at both contacts after the step (left y=+d, right y=-d).
         rhs_l = (left_radps * r - (vx_mps - wz_radps * d)) / dt_s + r * tau_l / j
         rhs_r = (right_radps * r - (vx_mps + wz_radps * d)) / dt_s + r * tau_r / j
-        f_l = (self._diag * rhs_l - self._off * rhs_r) / self._det
-        f_r = (self._diag * rhs_r - self._off * rhs_l) / self._det
+        f_l = (diag * rhs_l - off * rhs_r) / det
+        f_r = (diag * rhs_r - off * rhs_l) / det
         slipping_l = abs(f_l) > limit
         slipping_r = abs(f_r) > limit
         if slipping_l:
-            f_l = math.copysign(limit, f_l)
+            f_l = copysign(limit, f_l)
         if slipping_r:
-            f_r = math.copysign(limit, f_r)
+            f_r = copysign(limit, f_r)
         # Lateral: cancel the sideways velocity, within what the friction circle leaves.
         lat_each = -self._m * vy_mps / (2.0 * dt_s)
-        room_l = math.sqrt(max(limit * limit - f_l * f_l, 0.0))
-        room_r = math.sqrt(max(limit * limit - f_r * f_r, 0.0))
+        room_l = limit * limit - f_l * f_l
+        room_l = sqrt(0.0 if 0.0 > room_l else room_l)
+        room_r = limit * limit - f_r * f_r
+        room_r = sqrt(0.0 if 0.0 > room_r else room_r)
         force_x = f_l + f_r
-        force_y = max(-room_l, min(lat_each, room_l)) + max(-room_r, min(lat_each, room_r))
+        lat_l = room_l if room_l < lat_each else lat_each
+        lat_r = room_r if room_r < lat_each else lat_each
+        force_y = (lat_l if lat_l > -room_l else -room_l) + (lat_r if lat_r > -room_r else -room_r)
         torque = d * (f_r - f_l)   # left at (0, +d): tau = -d f_l; right at (0, -d): +d f_r
-        # Skids at (+-s, 0): velocity (vx, vy +- wz s), Coulomb friction against it.
-        if self._skid_n > 0.0:
+        # Skids at (+s, 0) and (-s, 0): velocity (vx, vy +- wz s), Coulomb friction against it.
+        skid_n = self._skid_n
+        if skid_n > 0.0:
             s = self._skid_offset
-            for sign in (1.0, -1.0):
-                uy = vy_mps + sign * wz_radps * s
-                gain = self._skid_n / max(math.hypot(vx_mps, uy), SKID_SLIP_MPS)
-                force_x -= gain * vx_mps
-                force_y -= gain * uy
-                torque -= sign * s * gain * uy
-        if self._scrub > 0.0:
-            torque -= self._scrub * wz_radps / max(abs(wz_radps), YAW_SLIP_RADPS)
+            uy = vy_mps + wz_radps * s
+            speed = hypot(vx_mps, uy)
+            gain = skid_n / (SKID_SLIP_MPS if SKID_SLIP_MPS > speed else speed)
+            force_x -= gain * vx_mps
+            force_y -= gain * uy
+            torque -= s * gain * uy
+            uy = vy_mps - wz_radps * s
+            speed = hypot(vx_mps, uy)
+            gain = skid_n / (SKID_SLIP_MPS if SKID_SLIP_MPS > speed else speed)
+            force_x -= gain * vx_mps
+            force_y -= gain * uy
+            torque += s * gain * uy
+        scrub = self._scrub
+        if scrub > 0.0:
+            turn = abs(wz_radps)
+            torque -= scrub * wz_radps / (YAW_SLIP_RADPS if YAW_SLIP_RADPS > turn else turn)
         return (force_x, force_y, torque,
                 left_radps + dt_s * (tau_l - r * f_l) / j,
                 right_radps + dt_s * (tau_r - r * f_r) / j,

@@ -35,26 +35,29 @@ class HardwareServer:
 
     def __init__(self, sim_world: world.World, backends: dict, timeout_s: float):
         self._world = sim_world
-        self._backends = dict(backends)
+        self._served = tuple((team, robot_id, backend)
+                             for (team, robot_id), backend in dict(backends).items())
         self.timeout_s = timeout_s
         self.stale_robots: tuple = ()
 
     def read_commands(self, wall_ns: int, monotonic_ns: int) -> None:
         """Set every served robot's PWM from its backend (0 when stale or missing)."""
         timeout_ns = int(self.timeout_s * 1e9)
+        set_pwm = self._world.set_pwm
         stale = []
-        for key, backend in self._backends.items():
+        for team, robot_id, backend in self._served:
             command = backend.read_pwm()
             age_ns = command_age_ns(backend, command, wall_ns, monotonic_ns)
             if age_ns is not None and age_ns <= timeout_ns:
-                self._world.set_pwm(key[0], key[1], command.left_pwm, command.right_pwm)
+                set_pwm(team, robot_id, command.left_pwm, command.right_pwm)
             else:
-                self._world.set_pwm(key[0], key[1], 0.0, 0.0)
-                stale.append(key)
+                set_pwm(team, robot_id, 0.0, 0.0)
+                stale.append((team, robot_id))
         self.stale_robots = tuple(stale)
 
     def write_encoders(self, sample_time_ns: int) -> None:
         """Give every served robot its cumulative counts, sampled at sample_time_ns."""
-        for key, backend in self._backends.items():
-            left, right = self._world.encoder_counts(*key)
-            backend.write_encoders(hardware_interface.EncoderSample(left, right, sample_time_ns))
+        encoder_counts, sample = self._world.encoder_counts, hardware_interface.EncoderSample
+        for team, robot_id, backend in self._served:
+            left, right = encoder_counts(team, robot_id)
+            backend.write_encoders(sample(left, right, sample_time_ns))

@@ -87,9 +87,13 @@ class WorldSnapshot:
     ball: BallState
 
 
+_COUNTS_PER_WHEEL_REV = robot_hardware.COUNTS_PER_WHEEL_REV
+_TWO_PI = 2.0 * math.pi
+
+
 def counts_of(wheel_rad: float) -> int:
     """Cumulative encoder counts of a wheel turned by wheel_rad (rounded toward -inf)."""
-    return math.floor(wheel_rad * robot_hardware.COUNTS_PER_WHEEL_REV / (2.0 * math.pi))
+    return math.floor(wheel_rad * _COUNTS_PER_WHEEL_REV / _TWO_PI)
 
 
 def plan_substeps(pending_s: float, step_s: float, max_substeps: int) -> tuple[int, float, float]:
@@ -130,6 +134,8 @@ class _Robot:
         self.left_pwm = 0.0
         self.right_pwm = 0.0
         self.row = -1                  # its record in pymunk.batch's buffers (World sets it)
+        self.state_at = -1             # where its record starts in the state values
+        self.force_at = -1             # where its force starts in the force values
 
 
 class World:
@@ -174,6 +180,9 @@ class World:
         rows = {body_id: row for row, body_id in enumerate(memoryview(ids.int_buf()).cast('P'))}
         for robot in self._robots.values():
             robot.row = rows[robot.body.id]
+            robot.state_at = robot.row * _STATE_STRIDE
+            robot.force_at = robot.row * _FORCE_STRIDE + _FORCE_AT
+        self._robot_list = tuple(self._robots.values())
         self._ball_row = rows[self.ball.id]
         self._force_values = len(rows) * _FORCE_STRIDE
         self._state_buffer = batch.Buffer()
@@ -275,13 +284,15 @@ class World:
     # --- the hardware -------------------------------------------------------------------------
     def set_pwm(self, team: Team, robot_id: int, left_pwm: float, right_pwm: float) -> None:
         """PWM duties (-1..1, NaN counts as 0) held until the next call."""
-        robot = self._robot(team, robot_id)
-        robot.left_pwm = drive_model._clamp_pwm(float(left_pwm))
-        robot.right_pwm = drive_model._clamp_pwm(float(right_pwm))
+        robot = self._robots.get((team, robot_id)) or self._robot(team, robot_id)
+        left_pwm, right_pwm = float(left_pwm), float(right_pwm)
+        robot.left_pwm = left_pwm if -1.0 <= left_pwm <= 1.0 else drive_model._clamp_pwm(left_pwm)
+        robot.right_pwm = (right_pwm if -1.0 <= right_pwm <= 1.0
+                           else drive_model._clamp_pwm(right_pwm))
 
     def encoder_counts(self, team: Team, robot_id: int) -> tuple[int, int]:
         """Cumulative (left, right) encoder counts."""
-        robot = self._robot(team, robot_id)
+        robot = self._robots.get((team, robot_id)) or self._robot(team, robot_id)
         return counts_of(robot.left_rad), counts_of(robot.right_rad)
 
     def robot_spec(self, team: Team, robot_id: int) -> drive_model.RobotSpec:
@@ -315,8 +326,16 @@ class World:
         batch.get_space_bodies(self.space, _STATE_FIELDS, state)
         values = memoryview(state.float_buf()).cast('d').tolist()
         forces = [0.0] * self._force_values
-        for robot in self._robots.values():
-            self._drive(robot, values, forces, dt_s)
+        for robot in self._robot_list:
+            at = robot.state_at
+            wx, wy = values[at + _VELOCITY_AT], values[at + _VELOCITY_AT + 1]
+            omega = values[at + _ANGULAR_VELOCITY_AT]
+            if (robot.left_pwm == 0.0 and robot.right_pwm == 0.0 and robot.left_radps == 0.0
+                    and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0 and omega == 0.0):
+                # at rest and unpowered: every force of the drive model is exactly 0 and the
+                # wheels keep still (pymunk clears forces after each step: the row stays 0)
+                continue
+            self._drive(robot, values[at + _ANGLE_AT], wx, wy, omega, forces, dt_s)
         ball_at = self._ball_row * _STATE_STRIDE
         vx, vy = values[ball_at + _VELOCITY_AT], values[ball_at + _VELOCITY_AT + 1]
         speed = math.hypot(vx, vy)
@@ -327,35 +346,31 @@ class World:
             forces[force_at + 1] = -gain * vy
         self._force_buffer.set_float_buf(array.array('d', forces))
         batch.set_space_bodies(self.space, _FORCE_FIELDS, self._force_buffer)
-        self.ball.angular_velocity *= max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
+        spin = values[ball_at + _ANGULAR_VELOCITY_AT]
+        if spin != 0.0:   # a spin of 0 stays 0: not set (each pymunk attribute is a cffi call)
+            self.ball.angular_velocity = spin * max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
         self.space.step(dt_s)
         self._time_s += dt_s
 
     @staticmethod
-    def _drive(robot: _Robot, values: list, forces: list, dt_s: float) -> None:
-        """The drive model's force and torque on one robot into forces (its row of them)."""
-        at = robot.row * _STATE_STRIDE
-        wx, wy = values[at + _VELOCITY_AT], values[at + _VELOCITY_AT + 1]
-        omega = values[at + _ANGULAR_VELOCITY_AT]
-        if (robot.left_pwm == 0.0 and robot.right_pwm == 0.0 and robot.left_radps == 0.0
-                and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0 and omega == 0.0):
-            # at rest and unpowered: every force of the drive model is exactly 0 and the wheels
-            # keep still (pymunk clears forces after each step: the row stays 0)
-            return
-        angle = values[at + _ANGLE_AT]
+    def _drive(robot: _Robot, angle: float, wx: float, wy: float, omega: float, forces: list,
+               dt_s: float) -> None:
+        """The drive model's force and torque on one robot (heading angle, field-frame velocity
+        wx, wy, omega) into forces (its row of them), and its wheels advanced."""
         c, s = math.cos(angle), math.sin(angle)
-        fx, fy, torque, left_radps, right_radps, _, _ = robot.model.step(
+        left_radps, right_radps = robot.left_radps, robot.right_radps
+        fx, fy, torque, new_left_radps, new_right_radps, _, _ = robot.model.step(
             c * wx + s * wy, -s * wx + c * wy, omega,
-            robot.left_radps, robot.right_radps, robot.left_pwm, robot.right_pwm, dt_s)
-        force_at = robot.row * _FORCE_STRIDE
-        forces[force_at + _FORCE_AT] = c * fx - s * fy
-        forces[force_at + _FORCE_AT + 1] = s * fx + c * fy
-        forces[force_at + _TORQUE_AT] = torque
+            left_radps, right_radps, robot.left_pwm, robot.right_pwm, dt_s)
+        force_at = robot.force_at
+        forces[force_at] = c * fx - s * fy
+        forces[force_at + 1] = s * fx + c * fy
+        forces[force_at - _FORCE_AT + _TORQUE_AT] = torque
         # the wheel angle advances with the mean speed over the step (trapezoid)
-        robot.left_rad += 0.5 * (robot.left_radps + left_radps) * dt_s
-        robot.right_rad += 0.5 * (robot.right_radps + right_radps) * dt_s
-        robot.left_radps = left_radps
-        robot.right_radps = right_radps
+        robot.left_rad += 0.5 * (left_radps + new_left_radps) * dt_s
+        robot.right_rad += 0.5 * (right_radps + new_right_radps) * dt_s
+        robot.left_radps = new_left_radps
+        robot.right_radps = new_right_radps
 
     # --- reading ------------------------------------------------------------------------------
     def robot_state(self, team: Team, robot_id: int) -> RobotState:
