@@ -74,6 +74,28 @@ def tree_cpu_seconds(root_pid: int) -> dict[int, float]:
     return {pid: cpu[pid] for pid in tree if pid in cpu}
 
 
+def thread_cpu_seconds(pid: int) -> dict[str, float]:
+    """{thread label: CPU s} of one process: 'main' is the thread whose id is the pid (the
+    executor's, for a node), the others are named by /proc's comm (Fast DDS names its own:
+    dds.shm.*, dds.udp.*, dds.ev.*; Python threads carry the executable's name)."""
+    cpu: dict[str, float] = {}
+    try:
+        tids = os.listdir(f'/proc/{pid}/task')
+    except OSError:
+        return cpu
+    for tid in tids:
+        try:
+            with open(f'/proc/{pid}/task/{tid}/stat') as stat_file:
+                stat = stat_file.read()
+        except OSError:
+            continue
+        comm = stat[stat.index('(') + 1:stat.rindex(')')]
+        fields = stat[stat.rindex(')') + 2:].split()
+        label = 'main' if int(tid) == pid else ('dds' if comm.startswith('dds.') else 'thread')
+        cpu[label] = cpu.get(label, 0.0) + (int(fields[11]) + int(fields[12])) / CLOCK_TICKS_PER_S
+    return cpu
+
+
 def percentile(values: list[float], ratio: float) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(ratio * len(ordered)))]
@@ -98,12 +120,14 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
                             stdout=subprocess.PIPE, text=True)
     before = {key: cpu_seconds(pid) for key, pid in pids.items()}
     tree_before = tree_cpu_seconds(match.pid)
+    threads_before = {key: thread_cpu_seconds(pid) for key, pid in pids.items()}
     started = time.monotonic()
     window_start_wall = time.time()
     bare_out, _ = bare.communicate()
     elapsed = time.monotonic() - started
     after = {key: cpu_seconds(pid) for key, pid in pids.items()}
     tree_after = tree_cpu_seconds(match.pid)
+    threads_after = {key: thread_cpu_seconds(pid) for key, pid in pids.items()}
     window_end_wall = time.time()
     match.wait()
     cpu = {key: 100.0 * (after[key] - before[key]) / elapsed for key in pids}
@@ -126,7 +150,9 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
     summary = json.loads((out / 'summary.json').read_text())
     factors = [float(v.value) for _, array in recording.get('/diagnostics', [])
                for status in array.status for v in status.values if v.key == 'real_time_factor']
-    return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total,
+    threads = {key: {label: 100.0 * (seconds - threads_before[key].get(label, 0.0)) / elapsed
+                     for label, seconds in threads_after[key].items()} for key in pids}
+    return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total, 'threads': threads,
             'bare_hz': json.loads(bare_out)['ticks_per_s'], 'schema_hz': schema,
             'cognitive_hz': cognitive, 'age_ms': age_ms, 'factors': factors,
             'vision': (summary['vision_frames'], summary['camera_images'])}
@@ -146,8 +172,14 @@ def table(runs: list[dict]) -> list[tuple[str, list[str], str]]:
                 lambda r: f"{r['tree_total']:.0f}", '<= 100'),
             row('bare 1 kHz deadline loop (ticks/s)', lambda r: f"{r['bare_hz']:.0f}", '')]
     keys = sorted(runs[0]['cpu'], key=lambda k: -runs[0]['cpu'][k])
+    def split(r, key):
+        threads = r['threads'].get(key, {})
+        return ' + '.join(f'{threads[label]:.1f}' for label in ('main', 'thread', 'dds')
+                          if label in threads)
+
     for key in keys:
-        rows.append(row(f'CPU {key} (%)', lambda r, k=key: f"{r['cpu'].get(k, float('nan')):.1f}",
+        rows.append(row(f'CPU {key} (%) = main + other threads + DDS',
+                        lambda r, k=key: f"{r['cpu'].get(k, float('nan')):.1f} = {split(r, k)}",
                         ''))
     rows.append(row('schema loops / bare loop (min of the five)',
                     lambda r: f"{min(r['schema_hz'].values()) / r['bare_hz']:.3f}", '>= 0.98'))

@@ -176,3 +176,19 @@ def test_no_team_node_reads_the_ground_truth(match):
     the referee, the opponents and the match recorder may subscribe to /sim/ground_truth."""
     assert EXPECTED_TRUTH_READERS <= match.truth_subscribers
     assert match.truth_subscribers <= ALLOWED_TRUTH_READERS
+
+
+def test_every_delivered_packet_is_decided_on(match):
+    """Between two of a robot's statuses it accepted every packet rf_node delivered to it (the
+    recording has them; one at each end may straddle a status): no packet is overwritten in the
+    robot's subscription when two arrive together (robot_node.PACKET_QOS)."""
+    for robot_id in (1, 3, 4):                       # robot 2 is killed on purpose
+        statuses = [s for _, s in match.recording[f'/robot_{robot_id}/status']]
+        first, last = statuses[len(statuses) // 4], statuses[-2]
+        start_s, end_s = stamps.to_s(first.header.stamp), stamps.to_s(last.header.stamp)
+        delivered = sum(1 for _, p in match.recording[f'/robot_{robot_id}/rf/packet']
+                        if start_s < stamps.to_s(p.header.stamp) <= end_s)
+        accepted = ((last.packets_received - last.packets_rejected)
+                    - (first.packets_received - first.packets_rejected))
+        assert delivered > 100, (robot_id, delivered)
+        assert abs(accepted - delivered) <= 2, (robot_id, accepted, delivered)

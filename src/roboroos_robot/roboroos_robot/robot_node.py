@@ -24,7 +24,7 @@ import time
 
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
-from rclpy.qos import qos_profile_system_default
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from roboroos_common import hardware_interface, topics
 from roboroos_common.node_main import run_node
@@ -38,6 +38,12 @@ from . import (
 from .onboard import Onboard
 from .parameters import RobotConfig
 from .schema_loop import LoopState
+
+# Every packet the radio delivers is decided on, as in the arena and on the 1998 robot. The system
+# default QoS keeps one sample under Fast DDS: two packets arriving together (the RF jitter makes
+# that a few % of them) left only the newer, and the robots accepted 23.2-23.5 of the 24.0
+# packets a second rf_node delivered (docs/results.md, CPU budget).
+PACKET_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 
 class RobotNode(Node):
@@ -71,7 +77,7 @@ class RobotNode(Node):
         self._status_pub = self.create_publisher(RobotStatus, topics.ROBOT_STATUS, 10)
         self._grid_pub = self.create_publisher(OccupancyGrid, topics.ROBOT_GRID, 1)
         self.create_subscription(RfPacket, topics.RF_PACKET, self._on_packet,
-                                 qos_profile_system_default)
+                                 PACKET_QOS)
         self.create_timer(1.0 / config.status_rate_hz, self._on_status_timer)
         watch_config(self, lambda: self._config, self._on_config)
         self._loop.start()
