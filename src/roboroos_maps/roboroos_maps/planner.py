@@ -174,6 +174,7 @@ class Planner:
         self.config = config or PlannerConfig()
         self.field_config = field_config or FieldConfig()
         self._centres = potential_field.grid_centres()          # (rows, cols, 2)
+        self._static_terms: potential_field.StaticTerms | None = None   # kept between frames
         self._defence = self._defence_mask(self.config.defence_margin_m)
         self._previous_kicker: int | None = None
         self._previous_targets: dict[int, tuple[int, int]] = {}
@@ -248,7 +249,8 @@ class Planner:
         claimed_xy = [ball_xy] if kicker_id is not None else []
         allowed_zone = self._zone_mask(kickoff)
         frame_field = potential_field.FrameField(self._centres, ball_xy, opponents,
-                                                 self.field_config)
+                                                 self.field_config, self._static_terms)
+        self._static_terms = frame_field.static
         for robot_id in field_ids:
             if robot_id == kicker_id:
                 continue

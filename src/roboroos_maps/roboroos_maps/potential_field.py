@@ -78,13 +78,28 @@ def segment_distance(points: np.ndarray, start: np.ndarray, ends: np.ndarray) ->
         start: (..., 2) segment starts.
         ends: (..., 2) segment ends.
     """
-    direction = ends - start
-    length_sq = np.sum(direction * direction, axis=-1)
-    safe = np.where(length_sq > 1e-12, length_sq, 1.0)
-    t = np.clip(np.sum((points - start) * direction, axis=-1) / safe, 0.0, 1.0)
-    t = np.where(length_sq > 1e-12, t, 0.0)
-    closest = start + t[..., None] * direction
-    return np.linalg.norm(points - closest, axis=-1)
+    return Segments(start, ends).distance(points)
+
+
+class Segments:
+    """Segments start->end with their lengths worked out once, for the distance of several
+    point sets to the same segments (FrameField: every opponent to the ball->point lines)."""
+
+    def __init__(self, start: np.ndarray, ends: np.ndarray):
+        self._start = start
+        self._direction = direction = ends - start
+        length_sq = np.sum(direction * direction, axis=-1)
+        self._long = length_sq > 1e-12
+        self._safe = np.where(self._long, length_sq, 1.0)
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        """Distance (m) from each point to its segment (shapes broadcast as in
+        segment_distance)."""
+        start, direction = self._start, self._direction
+        t = np.clip(np.sum((points - start) * direction, axis=-1) / self._safe, 0.0, 1.0)
+        t = np.where(self._long, t, 0.0)
+        closest = start + t[..., None] * direction
+        return np.linalg.norm(points - closest, axis=-1)
 
 
 def evaluate(points: np.ndarray, ball_xy, opponents_xy, teammates_xy,
@@ -104,42 +119,64 @@ def evaluate(points: np.ndarray, ball_xy, opponents_xy, teammates_xy,
     return FrameField(points, ball_xy, opponents_xy, config).value(teammates_xy)
 
 
+class StaticTerms:
+    """The terms of U that depend only on the points and the config (attack, walls): the same
+    in every frame, so the planner computes them once (FrameField's static argument)."""
+
+    def __init__(self, points: np.ndarray, config: FieldConfig):
+        self.points = points = np.asarray(points, dtype=float)
+        self.config = config
+        self.attack = (config.attack_gain
+                       * np.linalg.norm(points - np.asarray(OPPONENT_GOAL_XY), axis=-1)
+                       / field.FIELD_LENGTH_M)
+        wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
+                                   field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
+        self.walls = config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0)
+                                               / config.wall_sigma_m)
+
+    def holds_for(self, points: np.ndarray, config: FieldConfig) -> bool:
+        """These terms are those of points (the same array, not changed in place) and config."""
+        return self.points is points and self.config == config
+
+
 class FrameField:
     """The terms of U that are the same for every robot of one frame, computed once.
 
     Only the spacing from teammates differs between the robots MAPS places in a frame; value()
     adds the terms in the same order evaluate() always has, so the result is the same to the
     last bit whether the terms were computed for this robot or kept from the frame's first.
+    static: StaticTerms of these points and config, kept from frame to frame (None: made here).
+    The segment distances take the ball and each opponent as single points: broadcasting them
+    gives the same element-wise arithmetic as the arrays of copies they once were.
     """
 
-    def __init__(self, points: np.ndarray, ball_xy, opponents_xy, config: FieldConfig):
+    def __init__(self, points: np.ndarray, ball_xy, opponents_xy, config: FieldConfig,
+                 static: StaticTerms | None = None):
         points = np.asarray(points, dtype=float)
+        if static is None or not static.holds_for(points, config):
+            static = StaticTerms(points, config)
+        self.static = static
         ball = np.asarray(ball_xy, dtype=float)
         opponents = np.asarray(opponents_xy, dtype=float).reshape(-1, 2)
         length = field.FIELD_LENGTH_M
-        goal_plus = np.asarray(OPPONENT_GOAL_XY)
         goal_minus = np.asarray(OUR_GOAL_XY)
         self._points = points
         self._config = config
         to_ball = np.linalg.norm(points - ball, axis=-1)
-        value = config.attack_gain * np.linalg.norm(points - goal_plus, axis=-1) / length
+        value = static.attack.copy()
         value += config.support_gain * np.abs(to_ball - config.support_radius_m) / length
         defend_weight = float(np.clip(0.5 - ball[0] / length, 0.0, 1.0))
         value += (config.defend_gain * defend_weight
-                  * segment_distance(points, goal_minus, np.broadcast_to(ball, points.shape))
-                  / length)
+                  * segment_distance(points, goal_minus, ball) / length)
         self._goals_and_ball = value
         self._opponent_terms = []          # (their push, the open-for-pass push) per opponent
+        pass_lines = Segments(ball, points)
         for opponent in opponents:
-            blocked = segment_distance(np.broadcast_to(opponent, points.shape),
-                                       np.broadcast_to(ball, points.shape), points)
+            blocked = pass_lines.distance(opponent)
             self._opponent_terms.append((
                 config.opponent_gain * _gaussian(points - opponent, config.opponent_sigma_m),
                 config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)))
-        wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
-                                   field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
-        self._walls = config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0)
-                                                / config.wall_sigma_m)
+        self._walls = static.walls
 
     def value(self, teammates_xy) -> np.ndarray:
         """U at the points with the spacing from teammates_xy ((K, 2) m, K may be 0)."""

@@ -68,6 +68,11 @@ def _neighbour_table() -> tuple[tuple[tuple[int, float, int, int], ...], ...]:
 
 
 _NEIGHBOURS = _neighbour_table()
+# the same table split for flood_fill's loop: side neighbours, and diagonal neighbours with the
+# two cells each passes
+_SIDES = tuple(tuple(n for n, _, a, _ in entries if a < 0) for entries in _NEIGHBOURS)
+_DIAGONALS = tuple(tuple((n, a, b) for n, _, a, b in entries if a >= 0)
+                   for entries in _NEIGHBOURS)
 
 
 def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
@@ -89,25 +94,32 @@ def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     start = goal.row * COLS + goal.col
     if blocked[start]:
         raise GoalBlockedError(f'goal cell ({goal.col}, {goal.row}) is an obstacle')
-    inf = math.inf
-    values = [inf] * (ROWS * COLS)
+    # Obstacles start at -inf: no candidate is below it, so the loop needs no test of its own
+    # for them; they become inf at the end. Dijkstra's values are the fixed point
+    # value(c) = min over n of value(n) + |c - n| (each in float arithmetic), whatever the order
+    # in which a cell's neighbours are relaxed, so the split loop gives the same values.
+    values = np.where(obstacles.ravel(), -math.inf, math.inf).tolist()
     values[start] = 0.0
     heap = [(0.0, start)]
     pop, push = heapq.heappop, heapq.heappush
+    sides, diagonals = _SIDES, _DIAGONALS
     while heap:
         value, index = pop(heap)
         if value > values[index]:
             continue
-        for neighbour, cost, side_a, side_b in _NEIGHBOURS[index]:
-            if blocked[neighbour]:
-                continue
-            if side_a >= 0 and blocked[side_a] and blocked[side_b]:
-                continue
-            candidate = value + cost
+        candidate = value + 1.0
+        for neighbour in sides[index]:
             if candidate < values[neighbour]:
                 values[neighbour] = candidate
                 push(heap, (candidate, neighbour))
-    return np.array(values).reshape(ROWS, COLS)
+        candidate = value + SQRT2
+        for neighbour, side_a, side_b in diagonals[index]:
+            if candidate < values[neighbour] and not (blocked[side_a] and blocked[side_b]):
+                values[neighbour] = candidate
+                push(heap, (candidate, neighbour))
+    filled = np.array(values)
+    filled[filled == -math.inf] = math.inf
+    return filled.reshape(ROWS, COLS)
 
 
 @dataclass(frozen=True)

@@ -72,12 +72,18 @@ class PathIntegrator:
             forward = self._forward[first:]
             rotation = self._rotation[first:]
         x, y, heading = pose.x_m, pose.y_m, pose.heading_rad
+        cos, sin = math.cos, math.sin
+        last_forward, last_rotation = forward[0], rotation[0]
         for index in range(1, len(forward)):
-            ds = forward[index] - forward[index - 1]
-            dtheta = rotation[index] - rotation[index - 1]
+            now_forward, now_rotation = forward[index], rotation[index]
+            ds = now_forward - last_forward
+            dtheta = now_rotation - last_rotation
+            last_forward, last_rotation = now_forward, now_rotation
+            if ds == 0.0 and dtheta == 0.0 and x and y and heading:
+                continue          # standing still: adding zeros to non-zero sums changes nothing
             mid = heading + dtheta / 2.0
-            x += ds * math.cos(mid)
-            y += ds * math.sin(mid)
+            x += ds * cos(mid)
+            y += ds * sin(mid)
             heading += dtheta
         return Pose(x, y, field.wrap_angle(heading))
 
