@@ -405,6 +405,14 @@ def _disc_bounds(shape: tuple, u: float, v: float, radius_px: float) -> tuple:
             min(w, int(u) + reach + 1), min(h, int(v) + reach + 1))
 
 
+@lru_cache(maxsize=4096)
+def _pixel_centres(start: int, stop: int) -> np.ndarray:
+    """float32 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
+    centres = np.arange(start, stop, dtype=np.float32) + 0.5
+    centres.setflags(write=False)
+    return centres
+
+
 def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: float,
                        v_rough: float, radius_px: float, coverage_row: np.ndarray, base_rgb,
                        iterations: int = 2) -> tuple | None:
@@ -420,12 +428,10 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
         return None
     patch = rgb[sv0:sv1, su0:su1] - np.asarray(base_rgb, dtype=np.float32)
     coverage = patch @ coverage_row
-    np.maximum(coverage, 0.0, out=coverage)
-    np.minimum(coverage, 1.0, out=coverage)
+    np.clip(coverage, 0.0, 1.0, out=coverage)
     if allowed is not None:
         coverage *= allowed[sv0:sv1, su0:su1]
-    centres_u = np.arange(su0, su1, dtype=np.float32) + 0.5
-    centres_v = np.arange(sv0, sv1, dtype=np.float32) + 0.5
+    centres_u, centres_v = _pixel_centres(su0, su1), _pixel_centres(sv0, sv1)
     u, v, weight = u_rough, v_rough, 0.0
     radius_sq = radius_px ** 2
     for _ in range(iterations):
@@ -459,7 +465,8 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     limit = (3.0 * config.dark_threshold) * frame.light.gain_per_column[u0:u0 + w]
     bright = (frame.rgb_sum[v0:v0 + h, u0:u0 + w] > limit) & (hull_mask > 0)
     prototypes = config.marker_prototypes()
-    colours = [np.asarray(rgb_, dtype=np.float32) for _, _, rgb_ in prototypes]
+    # Python floats: a blob's few distances to the prototypes cost less than numpy calls
+    colours = [tuple(float(c) for c in rgb_) for _, _, rgb_ in prototypes]
     rows_b, cols_b = np.nonzero(bright)
     # squared distances to the marker prototypes and the table colour, less the candidate's
     # own |p|^2 (the same for all): |q|^2 - 2 p.q
@@ -489,7 +496,12 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     centres = {label: (centroids[label][0] + 0.5, centroids[label][1] + 0.5) for label in blobs}
     for label in blobs:
         area = int(stats[label, cv2.CC_STAT_AREA])
-        mean_rgb = rgb[labels == label].mean(axis=0)
+        # the blob's pixels inside its bounding box (the same pixels, in the same order, as
+        # over the whole region: the same mean)
+        x, y = stats[label, cv2.CC_STAT_LEFT], stats[label, cv2.CC_STAT_TOP]
+        box = (slice(y, y + stats[label, cv2.CC_STAT_HEIGHT]),
+               slice(x, x + stats[label, cv2.CC_STAT_WIDTH]))
+        mean_rgb = tuple(float(c) for c in rgb[box][labels[box] == label].mean(axis=0))
         cu, cv_ = centres[label]
         # A channel the camera clips at 255 shows at most 255 / gain(u) under nominal light,
         # so a prototype is compared as the camera can show it there: min(prototype, that).
@@ -500,8 +512,8 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
         nearest, distance = 0, math.inf
         for k, colour in enumerate(colours):
             if ceiling < 255.0:
-                colour = np.minimum(colour, np.float32(ceiling))
-            to_colour = float(np.linalg.norm(mean_rgb - colour))
+                colour = tuple(min(c, ceiling) for c in colour)
+            to_colour = math.dist(mean_rgb, colour)
             if to_colour < distance:
                 nearest, distance = k, to_colour
         team, kind, prototype = prototypes[nearest]
@@ -530,8 +542,7 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
                                          radius_px + 1.5, unmix[0], config.cover_rgb)
             if refined is not None:
                 cu, cv_ = su0 + refined[0], sv0 + refined[1]
-        markers.append(Marker(kind, u0 + cu, v0 + cv_, area, tuple(float(c) for c in mean_rgb),
-                              distance, team))
+        markers.append(Marker(kind, u0 + cu, v0 + cv_, area, mean_rgb, distance, team))
     return markers
 
 
