@@ -1,5 +1,6 @@
 """Stage by stage tests of the vision core on images with known answers (paper section 2.2)."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -196,3 +197,34 @@ def test_covers_and_opponents_found_in_dim_noisy_flickering_light():
         assert math.hypot(found.x_m - x_m, found.y_m - y_m) < 0.005
         opponents = find_opponents(prepared(image), CONFIG, CAMERA)
         assert [round(o.x_m - theirs.x_m, 2) for o in opponents] == [0.0], f'frame {seed}'
+
+
+def _dark_edge_opponents_found(config: RegionConfig, renders: int = 30) -> tuple[int, int]:
+    """(opponents found within 10 mm, false ones) over renders of one opponent and one of ours
+    at the dark edge of eval_vision's dim_gradient (level 0.6, gradient 1.5, flicker 0.15,
+    noise 10: 13-30 % of the light there)."""
+    lighting = Lighting(level_ratio=0.6, gradient_ratio=1.5, flicker_ratio=0.15, noise_std=10.0)
+    rng = np.random.default_rng(11)
+    found = false = 0
+    for seed in range(renders):
+        x_m, y_m = rng.uniform(-1.25, -1.0), rng.uniform(-0.6, 0.6)
+        heading = rng.uniform(-math.pi, math.pi)
+        image = render([RobotPose(Team.THEIRS, 0, x_m, y_m, heading),
+                        RobotPose(Team.OURS, 0, x_m + 0.25, -y_m, heading)],
+                       lighting=lighting, seed=seed)
+        for opponent in find_opponents(prepared(image), config, CAMERA):
+            if math.hypot(opponent.x_m - x_m, opponent.y_m - y_m) < 0.01:
+                found += 1
+            else:
+                false += 1
+    return found, false
+
+
+def test_opponents_found_at_a_dim_gradients_dark_edge():
+    """blue_margin 25 (of the cover's 80): at 13-30 % of the light the cover's blue excess is
+    10-24 under noise sigma 10, and a margin of 40 x gain missed opponents there (issue 20,
+    dim_gradient theirs 99.55 % on 10 000 frames, every miss at x < -0.9 m)."""
+    found, false = _dark_edge_opponents_found(CONFIG)
+    assert (found, false) == (30, 0)
+    old_found, _ = _dark_edge_opponents_found(replace(CONFIG, blue_margin=40.0))
+    assert old_found < found

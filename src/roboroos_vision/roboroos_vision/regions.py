@@ -74,7 +74,9 @@ class RegionConfig:
     field_rgb: tuple = appearance.FIELD_RGB
     separation_tolerance_px: float = 0.8  # |marker distance - 2*MARKER_OFFSET| allowed
     subpixel: bool = True                 # False: plain centroid of the marker pixels
-    blue_margin: float = 40.0             # opponents: b - max(r, g) above this (nominal light)
+    # opponents: b - max(r, g) above this (nominal light); their cover's is 80, and 25 keeps
+    # it found at 13 % of the light under noise (40 did not: docs/vision.md, dim_gradient)
+    blue_margin: float = 25.0
     opponent_min_neighbours: int = 5      # their cover is less contrasted: a milder filter
     min_opponent_area_px: int = 100
     max_opponent_area_px: int = 600
