@@ -51,6 +51,11 @@ TOUCH_SEPARATION_M = field.ROBOT_LENGTH_M + 0.005
 MATCH_RADIUS_M = 0.03
 HALF_L = field.FIELD_LENGTH_M / 2.0 - 0.12
 HALF_W = field.FIELD_WIDTH_M / 2.0 - 0.12
+# a transit to an encounter's start that has not arrived by then is given up and a new encounter
+# planned: a start 0.125 m from where the partner already waits (an escort's lanes) next to a
+# wall can be out of reach for ever when the transit goes around the partner (seed 1 from frame
+# ~1000: no encounter in the last 9000 of 10 000 frames before this limit)
+MAX_TRANSIT_FRAMES = 250
 
 # The renderer's profiles plus three of bad light (issue 20): 'combined' is level, gradient,
 # flicker and noise all at once; 'steep_gradient' a gradient of 1.5 (the left edge at 25 % of
@@ -85,6 +90,7 @@ class Scene:
         self.ball_vel = np.zeros(2)
         self.script = []
         self.scripted = {(Team.OURS, 1), (Team.OURS, 2)}
+        self.transit_frames = 0
 
     # -- scripted encounters of our robots 1 and 2 --------------------------------------
     def _plan_episode(self) -> list:
@@ -172,8 +178,13 @@ class Scene:
                 if abs(turn) > limit:
                     done = False
                 pose[2] = math.remainder(pose[2] + max(-limit, min(limit, turn)), 2 * math.pi)
+            self.transit_frames += 1
             if done:
                 self.script.pop(0)
+                self.transit_frames = 0
+            elif self.transit_frames > MAX_TRANSIT_FRAMES:
+                self.script = []
+                self.transit_frames = 0
         else:
             a[0], a[1], a[2] = pa[0], pa[1], ha
             b[0], b[1], b[2] = pb[0], pb[1], hb
