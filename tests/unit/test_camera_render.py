@@ -134,6 +134,30 @@ def test_lighting_level_gradient_and_noise():
     assert abs(float(residual.mean())) < 0.2
 
 
+@pytest.mark.parametrize('lighting', [Lighting(), Lighting(noise_std=0.0),
+                                      Lighting(level_ratio=0.45, gradient_ratio=0.4,
+                                               flicker_ratio=0.15, noise_std=10.0),
+                                      Lighting(level_ratio=1.6, gradient_ratio=1.99)])
+def test_lighting_is_the_module_docstring_formula_in_float32(lighting):
+    """apply_lighting works in place and skips a gain of exactly 1; the pixels are still
+    clip(round(colour * gain(u) + noise), 0, 255) computed step by step in float32."""
+    image = draw_scene([make_robot(), make_robot(Team.THEIRS, 2, -0.4, 0.1)], (0.1, 0.2))
+    got = camera_render.apply_lighting(image, lighting, np.random.default_rng(5))
+    rng = np.random.default_rng(5)
+    flicker = (rng.uniform(-lighting.flicker_ratio, lighting.flicker_ratio)
+               if lighting.flicker_ratio > 0.0 else 0.0)
+    ramp = np.linspace(-0.5, 0.5, CAMERA.width_px, dtype=np.float32)
+    gain = np.float32(lighting.level_ratio * (1.0 + flicker)) * (
+        np.float32(1.0) + np.float32(lighting.gradient_ratio) * ramp)
+    value = image.astype(np.float32) * gain[None, :, None]
+    if lighting.noise_std > 0.0:
+        draws = np.frombuffer(rng.bytes(2 * image.size), dtype='<u2')
+        noise = camera_render._normal_quantiles()[draws].reshape(image.shape)
+        value = value + noise * np.float32(lighting.noise_std)
+    expected = np.clip(np.rint(value), 0.0, 255.0).astype(np.uint8)
+    assert np.array_equal(got, expected)
+
+
 def test_flicker_changes_level_between_frames():
     rng = np.random.default_rng(3)
     lighting = Lighting(flicker_ratio=0.2, noise_std=0.0)

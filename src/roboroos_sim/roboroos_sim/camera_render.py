@@ -19,12 +19,11 @@ Lighting is applied after drawing, in this order (all factors multiply the RGB v
     gain(u) = level_ratio * (1 + flicker) * (1 + gradient_ratio * (u / (W - 1) - 1/2))
     flicker ~ U(-flicker_ratio, +flicker_ratio), drawn once per frame
     pixel   = clip(round(colour * gain(u) + N(0, noise_std^2)), 0, 255)
-The Gaussian noise is drawn by inverse-CDF lookup: 16 random bits per value index a table of the
-65536 standard-normal quantiles (tails cut at 4.3 sigma), four times cheaper than numpy's normal
-generator on a 376x217x3 frame.
 so gradient_ratio is the fractional brightness difference between the right and the left edge,
-centred so that the mean level stays level_ratio. All randomness comes from the caller's rng:
-the same seed gives identical frames.
+centred so that the mean level stays level_ratio. The Gaussian noise is drawn by inverse-CDF
+lookup: 16 random bits per value index a table of the 65536 standard-normal quantiles (tails cut
+at 4.3 sigma), four times cheaper than numpy's normal generator on a 376x217x3 frame. All
+randomness comes from the caller's rng: the same seed gives identical frames.
 """
 import statistics
 import threading
@@ -89,11 +88,21 @@ def _normal_quantiles() -> np.ndarray:
     return np.array([unit.inv_cdf((k + 0.5) / 65536.0) for k in range(65536)], dtype=np.float32)
 
 
-def _gaussian_noise(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
-    """Standard-normal float32 samples of the given shape (see the module docstring)."""
+@lru_cache(maxsize=8)
+def _scaled_quantiles(noise_std: float) -> np.ndarray:
+    """The quantile table times noise_std, each entry rounded to float32 as the product of a
+    drawn sample and noise_std is: scaling the table or the samples gives the same values."""
+    return _normal_quantiles() * np.float32(noise_std)
+
+
+def _gaussian_noise(rng: np.random.Generator, shape: tuple[int, ...],
+                    noise_std: float = 1.0) -> np.ndarray:
+    """Normal float32 samples of the given shape, standard deviation noise_std (see the module
+    docstring)."""
     count = int(np.prod(shape))
     indices = np.frombuffer(rng.bytes(2 * count), dtype='<u2')
-    return _normal_quantiles().take(indices).reshape(shape)
+    table = _normal_quantiles() if noise_std == 1.0 else _scaled_quantiles(noise_std)
+    return table.take(indices).reshape(shape)
 
 
 def _to_fixed(camera: CameraModel, points_m: np.ndarray) -> np.ndarray:
@@ -325,11 +334,16 @@ def apply_lighting(image: np.ndarray, lighting: Lighting, rng: np.random.Generat
     ramp = np.linspace(-0.5, 0.5, width, dtype=np.float32) if width > 1 else np.zeros(1, np.float32)
     gain = np.float32(lighting.level_ratio * (1.0 + flicker)) * (
         np.float32(1.0) + np.float32(lighting.gradient_ratio) * ramp)
-    out = image.astype(np.float32) * gain[None, :, None]
+    # in place, one pass each: a gain of exactly 1 leaves every value as it is, and minimum and
+    # maximum clip as np.clip does (no NaN can occur), at a third of its cost
+    out = image.astype(np.float32)
+    if not np.all(gain == np.float32(1.0)):
+        out *= gain[None, :, None]
     if lighting.noise_std > 0.0:
-        out += _gaussian_noise(rng, out.shape) * np.float32(lighting.noise_std)
+        out += _gaussian_noise(rng, out.shape, lighting.noise_std)
     np.rint(out, out=out)
-    np.clip(out, 0.0, 255.0, out=out)
+    np.minimum(out, np.float32(255.0), out=out)
+    np.maximum(out, np.float32(0.0), out=out)
     return out.astype(np.uint8)
 
 
