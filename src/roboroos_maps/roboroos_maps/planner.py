@@ -347,10 +347,9 @@ class Planner:
         """For each target, the least distance (m) of an opponent to the ball->target segment."""
         if len(opponents) == 0:
             return np.full(len(targets), np.inf)
-        start = np.broadcast_to(np.asarray(ball_xy, dtype=float), (len(opponents), len(targets), 2))
-        ends = np.broadcast_to(targets[None, :, :], start.shape)
-        points = np.broadcast_to(opponents[:, None, :], start.shape)
-        return np.min(potential_field.segment_distance(points, start, ends), axis=0)
+        # (opponents, targets): the ball and the targets broadcast against the opponents
+        lines = potential_field.Segments(np.asarray(ball_xy, dtype=float), targets)
+        return np.min(lines.distance(opponents[:, None, :]), axis=0)
 
     def _kick_target(self, ball_xy, shot, ours: dict[int, TrackedRobot], kicker_id: int,
                      opponents: np.ndarray) -> tuple[float, float]:
@@ -451,7 +450,7 @@ class Planner:
         value = frame_field.value(mates_xy)
         robot_xy = np.array([robot.x_m, robot.y_m])
         value = value + (self.config.travel_gain
-                         * np.linalg.norm(self._centres - robot_xy, axis=-1)
+                         * potential_field.norms(self._centres - robot_xy)
                          / field.FIELD_LENGTH_M)
         previous = self._previous_targets.get(robot.robot_id)
         if previous is not None:

@@ -88,7 +88,7 @@ class Segments:
     def __init__(self, start: np.ndarray, ends: np.ndarray):
         self._start = start
         self._direction = direction = ends - start
-        length_sq = np.sum(direction * direction, axis=-1)
+        length_sq = _dot(direction, direction)
         self._long = length_sq > 1e-12
         self._safe = np.where(self._long, length_sq, 1.0)
 
@@ -96,10 +96,24 @@ class Segments:
         """Distance (m) from each point to its segment (shapes broadcast as in
         segment_distance)."""
         start, direction = self._start, self._direction
-        t = np.clip(np.sum((points - start) * direction, axis=-1) / self._safe, 0.0, 1.0)
+        # a dot product of exactly 0 may come out -0 here where a sum over the axis gave +0;
+        # the clip makes both +0 (clip(-0.0, 0.0, 1.0) is 0.0)
+        t = np.asarray(_dot(points - start, direction) / self._safe).clip(0.0, 1.0)
         t = np.where(self._long, t, 0.0)
         closest = start + t[..., None] * direction
-        return np.linalg.norm(points - closest, axis=-1)
+        return norms(points - closest)
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The dot products of 2-vectors along the last axis: np.sum(a * b, axis=-1) (the same
+    products and sum), without the reduction over an axis of length 2 (several us a call)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def norms(vectors: np.ndarray) -> np.ndarray:
+    """np.linalg.norm(vectors, axis=-1) of 2-vectors, to the last bit (numpy works it out as
+    sqrt(add.reduce(v * v)): the squares are >= +0, so their sum is the same either way)."""
+    return np.sqrt(_dot(vectors, vectors))
 
 
 def evaluate(points: np.ndarray, ball_xy, opponents_xy, teammates_xy,
@@ -162,7 +176,7 @@ class FrameField:
         goal_minus = np.asarray(OUR_GOAL_XY)
         self._points = points
         self._config = config
-        to_ball = np.linalg.norm(points - ball, axis=-1)
+        to_ball = norms(points - ball)
         value = static.attack.copy()
         value += config.support_gain * np.abs(to_ball - config.support_radius_m) / length
         defend_weight = float(np.clip(0.5 - ball[0] / length, 0.0, 1.0))
@@ -193,7 +207,7 @@ class FrameField:
 
 
 def _gaussian(offsets: np.ndarray, sigma_m: float) -> np.ndarray:
-    return np.exp(-0.5 * np.sum(offsets * offsets, axis=-1) / (sigma_m * sigma_m))
+    return np.exp(-0.5 * _dot(offsets, offsets) / (sigma_m * sigma_m))
 
 
 def scale_to_occupancy(values: np.ndarray, forbidden: np.ndarray | None = None) -> np.ndarray:

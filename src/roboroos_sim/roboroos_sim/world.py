@@ -326,16 +326,34 @@ class World:
         batch.get_space_bodies(self.space, _STATE_FIELDS, state)
         values = memoryview(state.float_buf()).cast('d').tolist()
         forces = [0.0] * self._force_values
+        cos, sin = math.cos, math.sin
         for robot in self._robot_list:
+            # the drive model's force and torque on each robot into its row of forces, and its
+            # wheels advanced (inline: a call per robot costs as much as a tenth of the model)
             at = robot.state_at
             wx, wy = values[at + _VELOCITY_AT], values[at + _VELOCITY_AT + 1]
             omega = values[at + _ANGULAR_VELOCITY_AT]
-            if (robot.left_pwm == 0.0 and robot.right_pwm == 0.0 and robot.left_radps == 0.0
-                    and robot.right_radps == 0.0 and wx == 0.0 and wy == 0.0 and omega == 0.0):
+            left_pwm, right_pwm = robot.left_pwm, robot.right_pwm
+            left_radps, right_radps = robot.left_radps, robot.right_radps
+            if (left_pwm == 0.0 and right_pwm == 0.0 and left_radps == 0.0
+                    and right_radps == 0.0 and wx == 0.0 and wy == 0.0 and omega == 0.0):
                 # at rest and unpowered: every force of the drive model is exactly 0 and the
                 # wheels keep still (pymunk clears forces after each step: the row stays 0)
                 continue
-            self._drive(robot, values[at + _ANGLE_AT], wx, wy, omega, forces, dt_s)
+            angle = values[at + _ANGLE_AT]
+            c, s = cos(angle), sin(angle)
+            fx, fy, torque, new_left_radps, new_right_radps, _, _ = robot.model.step(
+                c * wx + s * wy, -s * wx + c * wy, omega,
+                left_radps, right_radps, left_pwm, right_pwm, dt_s)
+            force_at = robot.force_at
+            forces[force_at] = c * fx - s * fy
+            forces[force_at + 1] = s * fx + c * fy
+            forces[force_at - _FORCE_AT + _TORQUE_AT] = torque
+            # the wheel angle advances with the mean speed over the step (trapezoid)
+            robot.left_rad += 0.5 * (left_radps + new_left_radps) * dt_s
+            robot.right_rad += 0.5 * (right_radps + new_right_radps) * dt_s
+            robot.left_radps = new_left_radps
+            robot.right_radps = new_right_radps
         ball_at = self._ball_row * _STATE_STRIDE
         vx, vy = values[ball_at + _VELOCITY_AT], values[ball_at + _VELOCITY_AT + 1]
         speed = math.hypot(vx, vy)
@@ -351,26 +369,6 @@ class World:
             self.ball.angular_velocity = spin * max(0.0, 1.0 - dt_s / BALL_SPIN_DECAY_S)
         self.space.step(dt_s)
         self._time_s += dt_s
-
-    @staticmethod
-    def _drive(robot: _Robot, angle: float, wx: float, wy: float, omega: float, forces: list,
-               dt_s: float) -> None:
-        """The drive model's force and torque on one robot (heading angle, field-frame velocity
-        wx, wy, omega) into forces (its row of them), and its wheels advanced."""
-        c, s = math.cos(angle), math.sin(angle)
-        left_radps, right_radps = robot.left_radps, robot.right_radps
-        fx, fy, torque, new_left_radps, new_right_radps, _, _ = robot.model.step(
-            c * wx + s * wy, -s * wx + c * wy, omega,
-            left_radps, right_radps, robot.left_pwm, robot.right_pwm, dt_s)
-        force_at = robot.force_at
-        forces[force_at] = c * fx - s * fy
-        forces[force_at + 1] = s * fx + c * fy
-        forces[force_at - _FORCE_AT + _TORQUE_AT] = torque
-        # the wheel angle advances with the mean speed over the step (trapezoid)
-        robot.left_rad += 0.5 * (left_radps + new_left_radps) * dt_s
-        robot.right_rad += 0.5 * (right_radps + new_right_radps) * dt_s
-        robot.left_radps = new_left_radps
-        robot.right_radps = new_right_radps
 
     # --- reading ------------------------------------------------------------------------------
     def robot_state(self, team: Team, robot_id: int) -> RobotState:
