@@ -99,6 +99,10 @@ class SharedHardwareBlock:
     calls read_encoders()/write_pwm().
     """
 
+    # no receive time: hardware_server.command_age_ns judges a command by its write time (a
+    # class attribute, so that look-up finds it instead of raising AttributeError each time)
+    last_receive_ns = None
+
     def __init__(self, name: str, create: bool, directory: str = '/dev/shm'):
         self.path = os.path.join(directory, name)
         self._owner = create
@@ -264,6 +268,8 @@ class InProcessBlock:
     The same four calls as SharedHardwareBlock, on plain attributes: one thread calls both sides
     in turn, so no lock and no copy. PWM is clamped to -1..1 (NaN: 0) as the shared block does.
     """
+
+    last_receive_ns = None      # as SharedHardwareBlock's
 
     def __init__(self):
         self._encoders = EncoderSample(0, 0, 0)

@@ -8,6 +8,8 @@ robots only: the goalkeeper lives there) and the cells next to the walls are obs
 Frame: field frame (REP 103, metres). Arrays are indexed [row, col]: row along +y, col along +x.
 Cells are 91.3 x 101.7 mm (docs/robot.md says why not the paper's 45 mm).
 """
+import functools
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -24,6 +26,10 @@ _CENTRE_X_M = (-field.FIELD_LENGTH_M / 2.0
                + (np.arange(COLS) + 0.5) * field.CELL_LENGTH_M)[np.newaxis, :].repeat(ROWS, 0)
 _CENTRE_Y_M = (-field.FIELD_WIDTH_M / 2.0
                + (np.arange(ROWS) + 0.5) * field.CELL_WIDTH_M)[:, np.newaxis].repeat(COLS, 1)
+# the same centres once per column (x) and once per row (y): a cell's distance from a point is
+# made of its column's x and its row's y alone
+_COLUMN_X_M = _CENTRE_X_M[0, :].copy()
+_ROW_Y_M = _CENTRE_Y_M[:, 0].copy()
 
 
 @dataclass(frozen=True)
@@ -56,7 +62,9 @@ class GridConfig:
         return field_errors(self, positive=('robot_clearance_m', 'ball_clearance_m'))
 
 
+@functools.lru_cache(maxsize=4)
 def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray:
+    """The defence area and wall cells (read-only: the same every packet, made once)."""
     mask = np.zeros((ROWS, COLS), dtype=bool)
     if block_wall_cells:
         mask[0, :] = mask[-1, :] = True
@@ -68,6 +76,7 @@ def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray
                   < field.DEFENCE_AREA_DEPTH_M)
                  & (np.abs(_CENTRE_Y_M) - field.CELL_WIDTH_M / 2.0
                     < field.DEFENCE_AREA_WIDTH_M / 2.0))
+    mask.flags.writeable = False
     return mask
 
 
@@ -81,11 +90,13 @@ def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.nda
     Returns:
         (GRID_ROWS, GRID_COLS) bool array.
     """
-    mask = _static_mask(config.block_defence_area, config.block_wall_cells)
+    mask = _static_mask(bool(config.block_defence_area), bool(config.block_wall_cells)).copy()
     for obstacle in obstacles:
-        if not (np.isfinite(obstacle.x_m) and np.isfinite(obstacle.y_m)):
+        if not (math.isfinite(obstacle.x_m) and math.isfinite(obstacle.y_m)):
             continue
-        distance_sq = (_CENTRE_X_M - obstacle.x_m) ** 2 + (_CENTRE_Y_M - obstacle.y_m) ** 2
+        # each cell's (x - x_o)^2 + (y - y_o)^2, the squares worked out per column and per row
+        distance_sq = ((_ROW_Y_M - obstacle.y_m) ** 2)[:, np.newaxis] \
+            + (_COLUMN_X_M - obstacle.x_m) ** 2
         mask |= distance_sq < obstacle.clearance_m ** 2
     return mask
 

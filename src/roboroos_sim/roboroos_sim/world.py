@@ -50,6 +50,12 @@ _ANGULAR_VELOCITY_AT = _STATE_LAYOUT[_FIELDS.ANGULAR_VELOCITY][0]
 _FORCE_STRIDE = _FORCE_LAYOUT.float_stride
 _FORCE_AT = _FORCE_LAYOUT[_FIELDS.FORCE][0]
 _TORQUE_AT = _FORCE_LAYOUT[_FIELDS.TORQUE][0]
+_POSE_FIELDS = _FIELDS.POSITION | _STATE_FIELDS       # World.snapshot reads all four at once
+_POSE_LAYOUT = batch.get_body_layout(_POSE_FIELDS)
+_POSE_STRIDE = _POSE_LAYOUT.float_stride
+_POSE_AT = {name: _POSE_LAYOUT[flag][0] for name, flag in (
+    ('position', _FIELDS.POSITION), ('angle', _FIELDS.ANGLE), ('velocity', _FIELDS.VELOCITY),
+    ('angular_velocity', _FIELDS.ANGULAR_VELOCITY))}
 
 
 class WorldError(ValueError):
@@ -186,6 +192,7 @@ class World:
         self._ball_row = rows[self.ball.id]
         self._force_values = len(rows) * _FORCE_STRIDE
         self._state_buffer = batch.Buffer()
+        self._pose_buffer = batch.Buffer()
         self._force_buffer = batch.Buffer()
 
     def _add_walls(self) -> None:
@@ -377,10 +384,15 @@ class World:
         body = robot.body
         x, y = body.position
         vx, vy = body.velocity
+        return self._state_of(robot, x, y, body.angle, vx, vy, body.angular_velocity)
+
+    @staticmethod
+    def _state_of(robot: _Robot, x: float, y: float, angle: float, vx: float, vy: float,
+                  omega: float) -> RobotState:
         return RobotState(
             team=robot.team, robot_id=robot.robot_id, x_m=x, y_m=y,
-            heading_rad=field.wrap_angle(body.angle), vx_mps=vx, vy_mps=vy,
-            omega_radps=body.angular_velocity, left_wheel_rad=robot.left_rad,
+            heading_rad=field.wrap_angle(angle), vx_mps=vx, vy_mps=vy,
+            omega_radps=omega, left_wheel_rad=robot.left_rad,
             right_wheel_rad=robot.right_rad, left_wheel_radps=robot.left_radps,
             right_wheel_radps=robot.right_radps, left_pwm=robot.left_pwm,
             right_pwm=robot.right_pwm, left_counts=counts_of(robot.left_rad),
@@ -393,8 +405,24 @@ class World:
         return BallState(x, y, vx, vy)
 
     def snapshot(self) -> WorldSnapshot:
-        """Plain-data copy of the whole world now (safe to hand to another thread)."""
+        """Plain-data copy of the whole world now (safe to hand to another thread).
+
+        The bodies are read in one pymunk.batch call (the same doubles robot_state reads
+        attribute by attribute, one cffi call each)."""
+        buffer = self._pose_buffer
+        buffer.clear()
+        batch.get_space_bodies(self.space, _POSE_FIELDS, buffer)
+        values = memoryview(buffer.float_buf()).cast('d').tolist()
+        position, angle = _POSE_AT['position'], _POSE_AT['angle']
+        velocity, spin = _POSE_AT['velocity'], _POSE_AT['angular_velocity']
+        robots = []
+        for robot in self._robot_list:
+            at = robot.row * _POSE_STRIDE
+            robots.append(self._state_of(
+                robot, values[at + position], values[at + position + 1], values[at + angle],
+                values[at + velocity], values[at + velocity + 1], values[at + spin]))
+        at = self._ball_row * _POSE_STRIDE
         return WorldSnapshot(
-            time_s=self._time_s,
-            robots=tuple(self.robot_state(team, robot_id) for team, robot_id in self._robots),
-            ball=self.ball_state())
+            time_s=self._time_s, robots=tuple(robots),
+            ball=BallState(values[at + position], values[at + position + 1],
+                           values[at + velocity], values[at + velocity + 1]))
