@@ -2,6 +2,7 @@
 import math
 from dataclasses import replace
 
+import cv2
 import numpy as np
 import pytest
 
@@ -12,6 +13,7 @@ from roboroos_sim.camera_render import Lighting, render_frame
 from roboroos_vision.lighting import estimate_light, nominal_light
 from roboroos_vision.regions import (
     RegionConfig,
+    _sized_components,
     detect_ours_in_region,
     find_ball,
     find_markers,
@@ -228,3 +230,24 @@ def test_opponents_found_at_a_dim_gradients_dark_edge():
     assert (found, false) == (30, 0)
     old_found, _ = _dark_edge_opponents_found(replace(CONFIG, blue_margin=40.0))
     assert old_found < found
+
+
+def test_sized_components_match_opencvs_stats():
+    """_sized_components (find_opponents' whole-image pass) gives OpenCV's labels, and the
+    boxes of exactly the components in the size range, on a noisy opponents' mask."""
+    lighting = Lighting(level_ratio=0.45, gradient_ratio=0.4, flicker_ratio=0.15, noise_std=10.0)
+    image = render([RobotPose(Team.THEIRS, i, -1.0 + 0.5 * i, 0.3, 0.4 * i) for i in range(5)]
+                   + [RobotPose(Team.OURS, 0, 0.2, -0.3, 0.0)], lighting=lighting, seed=3)
+    frame = prepared(image)
+    r, g, b = frame.channels
+    mask = solid_mask((np.subtract(b, np.maximum(r, g), dtype=np.int16) > 8).astype(np.uint8),
+                      3)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8,
+                                                               ltype=cv2.CV_16U)
+    sized_labels, boxes = _sized_components(mask, 100, 600)
+    assert np.array_equal(sized_labels, labels)
+    expected = [(label, *(int(v) for v in stats[label, :4])) for label in range(1, count)
+                if 100 <= stats[label, cv2.CC_STAT_AREA] <= 600]
+    assert len(expected) == 5
+    assert boxes == expected
+    assert _sized_components(np.zeros((5, 5), np.uint8), 1, 10)[1] == []
