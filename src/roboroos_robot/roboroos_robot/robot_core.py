@@ -225,7 +225,11 @@ class RobotCore:
 
     def on_tick(self, now_ns: int) -> schemas.Schema | None:
         """The link watchdog, every schema-loop tick: the Halt to run now that the link is lost
-        (once, on the change to NO_LINK), else None. Cheap: the 1 kHz thread calls it."""
+        (once, on the change to NO_LINK), else None. Cheap: the 1 kHz thread calls it, and while
+        the link is alive it returns without the lock (reading the watchdog's last feed is one
+        atomic attribute read; a feed racing it is seen, under the lock, just below)."""
+        if not self._watchdog.expired(now_ns * 1e-9):
+            return None
         with self._lock:
             if (not self._watchdog.expired(now_ns * 1e-9)
                     or self._decision.mode == cognition.MODE_NO_LINK):
