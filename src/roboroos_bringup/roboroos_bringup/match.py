@@ -52,6 +52,7 @@ from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.supervisor import Supervisor
 from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
+from roboroos_common import allocator
 from roboroos_common.vocabulary import Stage
 
 LOG = logging.getLogger('roboroos.match')
@@ -149,6 +150,7 @@ class StopSignals:
 
 def main(argv=None) -> int:
     started_s = time.monotonic()
+    allocator.keep_freed_blocks()        # the monitor's images and video frames (allocator.py)
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         config = with_overrides(variants.with_variant(load_config(args.config),

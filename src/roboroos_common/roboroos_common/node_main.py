@@ -1,15 +1,17 @@
 """Entry-point plumbing shared by every roboroos node (Jazzy habits from ros2/demos).
 
-run_node() initialises rclpy, builds the node, spins it, treats Ctrl-C, SIGTERM
-(ExternalShutdownException), and the RCLError or pybind RuntimeError that a SIGINT can raise in
-the middle of a wait or a take as a normal exit, and always destroys the node and shuts rclpy
-down.
+run_node() keeps freed large blocks in the heap (allocator.py), initialises rclpy, builds the
+node, spins it, treats Ctrl-C, SIGTERM (ExternalShutdownException), and the RCLError or pybind
+RuntimeError that a SIGINT can raise in the middle of a wait or a take as a normal exit, and
+always destroys the node and shuts rclpy down.
 """
 from collections.abc import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+
+from roboroos_common import allocator
 
 
 class StartupError(RuntimeError):
@@ -18,6 +20,7 @@ class StartupError(RuntimeError):
 
 def run_node(make_node: Callable[[], Node], args=None) -> int:
     """Build the node with make_node() and spin it until shutdown; returns the exit code."""
+    allocator.keep_freed_blocks()
     rclpy.init(args=args)
     node = None
     code = 0

@@ -10,7 +10,7 @@ robot_node:
     align_threshold_rad: 0.17453292519943295   # 10 deg
     packet_timeout_s: 0.5            # s without a packet -> Halt (NO_LINK)
     schema_rate_hz: 1000.0
-    status_rate_hz: 10.0
+    status_rate_hz: 25.0
     grid_rate_hz: 5.0
     traverse_speed_mps: 1.0          # paper 4.3 playing speed
     traverse_accel_mps2: 2.0

@@ -39,8 +39,8 @@ class RobotConfig:
     packet_timeout_s: float = param(_CORE.packet_timeout_s,
                                     'Halt (NO_LINK) after no packet for (s)')
     schema_rate_hz: float = param(1000.0, 'Schema/servo loop rate (Hz)')
-    status_rate_hz: float = param(10.0, 'Status publishing rate (Hz); diagnostics for people '
-                                   'and the match monitor, not a control path')
+    status_rate_hz: float = param(25.0, 'Status publishing rate (Hz): the match finds kicks in '
+                                   'it (match_metrics), so one a cognitive step')
     grid_rate_hz: float = param(5.0, 'Occupancy-grid publishing rate, at most status_rate_hz (Hz)')
     traverse_speed_mps: float = param(_NAV.traverse_speed_mps, 'Navigation Traverse speed (m/s)')
     traverse_accel_mps2: float = param(_NAV.traverse_accel_mps2,
