@@ -8,7 +8,7 @@ Each run is scripts/match.py (one half, default 60 s of play, the default match 
   (psutil), and independently the whole process tree under the match process read from /proc
   (utime + stime of every descendant), so a node the table does not know is still counted;
 - loop rates, the frame age at use and the simulator's real-time factor from the recording, and
-  the share of camera images vision processed from the match's summary.
+  the share of camera images vision processed from the gaps in the frames' numbers.
 
     .venv/bin/python scripts/bench_match.py [--runs 3] [--play-s 60] [--window-s 40]
 """
@@ -147,7 +147,10 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
             schema[robot_id] = statistics.median(s.schema_rate_hz for s in statuses)
             cognitive[robot_id] = [s.cognitive_rate_hz for s in statuses]
             age_ms += [s.frame_age * 1e3 for s in statuses]
-    summary = json.loads((out / 'summary.json').read_text())
+    # a vision frame's number counts the camera periods since the first image, so the images
+    # vision skipped are the gaps (roboroos_msgs/VisionFrame.msg); the match monitor's own
+    # count of images (summary.json) is what it received, not what the camera sent
+    numbers = [m.frame_number for _, m in recording.get('/vision/frame', []) if in_window(m)]
     factors = [float(v.value) for _, array in recording.get('/diagnostics', [])
                for status in array.status for v in status.values if v.key == 'real_time_factor']
     threads = {key: {label: 100.0 * (seconds - threads_before[key].get(label, 0.0)) / elapsed
@@ -155,7 +158,7 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
     return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total, 'threads': threads,
             'bare_hz': json.loads(bare_out)['ticks_per_s'], 'schema_hz': schema,
             'cognitive_hz': cognitive, 'age_ms': age_ms, 'factors': factors,
-            'vision': (summary['vision_frames'], summary['camera_images'])}
+            'vision': (len(numbers), max(numbers) - min(numbers) + 1 if numbers else 0)}
 
 
 def table(runs: list[dict]) -> list[tuple[str, list[str], str]]:
@@ -190,7 +193,7 @@ def table(runs: list[dict]) -> list[tuple[str, list[str], str]]:
                     lambda r: f'{slowest(r, statistics.median):.1f}', '>= 24'))
     rows.append(row('cognitive loops, p5 Hz (min of the five)',
                     lambda r: f'{slowest(r, lambda v: percentile(v, 0.05)):.1f}', '>= 20'))
-    rows.append(row('vision: camera images processed',
+    rows.append(row('vision: camera images processed (frames / frame numbers spanned)',
                     lambda r: f"{r['vision'][0]}/{r['vision'][1]} = "
                               f"{100.0 * r['vision'][0] / max(r['vision'][1], 1):.1f} %",
                     '>= 99.8 %'))
