@@ -150,3 +150,19 @@ def test_straight_run_counts_cells_in_one_direction():
     choice = flood_fill.choose_next_cell(values, empty_grid(), field.Cell(10, 7), 0.0)
     run = flood_fill.straight_run(values, field.Cell(10, 7), choice.step)
     assert 1 <= run <= 10
+
+
+def test_repeated_fill_is_a_copy_of_the_same_values():
+    """A repeat of (obstacles, goal) comes from the cache: the same values, and its own array
+    (a caller writing to one does not change the next)."""
+    obstacles = empty_grid()
+    obstacles[5:10, 12] = True
+    goal = field.Cell(3, 7)
+    first = flood_fill.flood_fill(obstacles, goal)
+    uncached = flood_fill._fill(obstacles, goal)
+    first[0, 0] = -1.0
+    second = flood_fill.flood_fill(obstacles, goal)
+    np.testing.assert_array_equal(second, uncached)
+    obstacles[5, 12] = False        # another mask: filled afresh
+    np.testing.assert_array_equal(flood_fill.flood_fill(obstacles, goal),
+                                  flood_fill._fill(obstacles, goal))

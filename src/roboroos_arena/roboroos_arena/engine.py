@@ -146,6 +146,9 @@ class Arena:
         self.second_team = (None if second is None
                             else TeamStack(self, Team.THEIRS, second, second.seed))
         self.teams = (self.ours,) if self.second_team is None else (self.ours, self.second_team)
+        # every robot's schema/servo tick, team by team, bound once (step calls them each ms)
+        self._loop_ticks = tuple(robot.loop.tick for team in self.teams
+                                 for robot in team.robots.values())
         # the renderer's appearances: theirs wear the second team's with a second team
         self._appearances = (None if second is None
                              else {Team.THEIRS: APPEARANCE_OF[Team.THEIRS]})
@@ -235,9 +238,8 @@ class Arena:
         if self.opponents is not None and now >= due['opponents']:
             due['opponents'] += self._opponents_period_ns
             self._opponents_tick(self._opponents_period_ns * 1e-9)
-        for team in self.teams:
-            for robot in team.robots.values():
-                robot.loop.tick(now)
+        for tick in self._loop_ticks:
+            tick(now)
         if self.referee is not None and now >= due['referee']:
             due['referee'] += self._referee_period_ns
             self._announce(force=True)

@@ -282,7 +282,13 @@ class InProcessBlock:
         return self._encoders
 
     def write_pwm(self, left_pwm: float, right_pwm: float, write_time_ns: int) -> None:
-        self._pwm = PwmCommand(_clamp_pwm(left_pwm), _clamp_pwm(right_pwm), write_time_ns)
+        # PwmCommand(...) without the NamedTuple's Python-level __new__; a float in -1..1 is
+        # its own clamp
+        self._pwm = tuple.__new__(PwmCommand, (
+            left_pwm if type(left_pwm) is float and -1.0 <= left_pwm <= 1.0
+            else _clamp_pwm(left_pwm),
+            right_pwm if type(right_pwm) is float and -1.0 <= right_pwm <= 1.0
+            else _clamp_pwm(right_pwm), write_time_ns))
 
     def read_pwm(self) -> PwmCommand:
         return self._pwm

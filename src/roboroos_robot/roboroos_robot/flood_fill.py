@@ -16,8 +16,10 @@ both). Obstacles and unreachable cells keep value inf.
 Next cell: the neighbour with the smallest value; "in the cases where there are multiple cells with
 the same value, the cell in the current direction of travel is chosen".
 """
+import collections
 import heapq
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,6 +77,14 @@ _DIAGONALS = tuple(tuple((n, a, b) for n, _, a, b in entries if a >= 0)
                    for entries in _NEIGHBOURS)
 
 
+# the newest fills by (obstacle mask, goal): a robot's next packet often has the same cells
+# blocked and the same goal cell (a robot moves about a tenth of a cell a packet), and the fill
+# is a function of those two alone, so a repeat gets a copy of the stored values
+FILL_CACHE_SIZE = 32
+_fills: collections.OrderedDict[tuple[bytes, int, int], np.ndarray] = collections.OrderedDict()
+_fills_lock = threading.Lock()   # robot_node's cognitive thread and plots may both fill
+
+
 def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     """Path distance (cells) from every cell to the goal cell.
 
@@ -90,6 +100,22 @@ def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     if not (0 <= goal.col < COLS and 0 <= goal.row < ROWS):
         raise field.OutsideField(f'goal cell ({goal.col}, {goal.row}) is outside the '
                                  f'{COLS}x{ROWS} grid')
+    key = (np.asarray(obstacles, dtype=bool).tobytes(), goal.col, goal.row)
+    with _fills_lock:
+        stored = _fills.get(key)
+        if stored is not None:
+            _fills.move_to_end(key)
+            return stored.copy()
+    filled = _fill(obstacles, goal)
+    with _fills_lock:
+        _fills[key] = filled.copy()
+        if len(_fills) > FILL_CACHE_SIZE:
+            _fills.popitem(last=False)
+    return filled
+
+
+def _fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
+    """flood_fill's Dijkstra (goal inside the grid)."""
     blocked = obstacles.ravel().tolist()
     start = goal.row * COLS + goal.col
     if blocked[start]:

@@ -34,8 +34,8 @@ class HardwareServer:
     """
 
     def __init__(self, sim_world: world.World, backends: dict, timeout_s: float):
-        self._world = sim_world
-        self._served = tuple((team, robot_id, backend)
+        # each robot's world handle looked up once (a dict lookup a robot a step saved)
+        self._served = tuple((team, robot_id, backend, sim_world.hardware_handle(team, robot_id))
                              for (team, robot_id), backend in dict(backends).items())
         self.timeout_s = timeout_s
         self.stale_robots: tuple = ()
@@ -43,21 +43,22 @@ class HardwareServer:
     def read_commands(self, wall_ns: int, monotonic_ns: int) -> None:
         """Set every served robot's PWM from its backend (0 when stale or missing)."""
         timeout_ns = int(self.timeout_s * 1e9)
-        set_pwm = self._world.set_pwm
         stale = []
-        for team, robot_id, backend in self._served:
+        for team, robot_id, backend, robot in self._served:
             command = backend.read_pwm()
             age_ns = command_age_ns(backend, command, wall_ns, monotonic_ns)
             if age_ns is not None and age_ns <= timeout_ns:
-                set_pwm(team, robot_id, command.left_pwm, command.right_pwm)
+                robot.set_pwm(command.left_pwm, command.right_pwm)
             else:
-                set_pwm(team, robot_id, 0.0, 0.0)
+                robot.set_pwm(0.0, 0.0)
                 stale.append((team, robot_id))
         self.stale_robots = tuple(stale)
 
     def write_encoders(self, sample_time_ns: int) -> None:
         """Give every served robot its cumulative counts, sampled at sample_time_ns."""
-        encoder_counts, sample = self._world.encoder_counts, hardware_interface.EncoderSample
-        for team, robot_id, backend in self._served:
-            left, right = encoder_counts(team, robot_id)
-            backend.write_encoders(sample(left, right, sample_time_ns))
+        new, sample = tuple.__new__, hardware_interface.EncoderSample
+        for _, _, backend, robot in self._served:
+            left, right = robot.encoder_counts()
+            # EncoderSample(left, right, sample_time_ns) without the NamedTuple's Python-level
+            # __new__ (ten a step)
+            backend.write_encoders(new(sample, (left, right, sample_time_ns)))

@@ -143,6 +143,17 @@ class _Robot:
         self.state_at = -1             # where its record starts in the state values
         self.force_at = -1             # where its force starts in the force values
 
+    def set_pwm(self, left_pwm: float, right_pwm: float) -> None:
+        """PWM duties (-1..1, NaN counts as 0) held until the next call."""
+        left_pwm, right_pwm = float(left_pwm), float(right_pwm)
+        self.left_pwm = left_pwm if -1.0 <= left_pwm <= 1.0 else drive_model._clamp_pwm(left_pwm)
+        self.right_pwm = (right_pwm if -1.0 <= right_pwm <= 1.0
+                          else drive_model._clamp_pwm(right_pwm))
+
+    def encoder_counts(self) -> tuple[int, int]:
+        """Cumulative (left, right) encoder counts."""
+        return counts_of(self.left_rad), counts_of(self.right_rad)
+
 
 class World:
     """The field and everything on it; step(dt_s) advances it.
@@ -291,16 +302,21 @@ class World:
     # --- the hardware -------------------------------------------------------------------------
     def set_pwm(self, team: Team, robot_id: int, left_pwm: float, right_pwm: float) -> None:
         """PWM duties (-1..1, NaN counts as 0) held until the next call."""
-        robot = self._robots.get((team, robot_id)) or self._robot(team, robot_id)
-        left_pwm, right_pwm = float(left_pwm), float(right_pwm)
-        robot.left_pwm = left_pwm if -1.0 <= left_pwm <= 1.0 else drive_model._clamp_pwm(left_pwm)
-        robot.right_pwm = (right_pwm if -1.0 <= right_pwm <= 1.0
-                           else drive_model._clamp_pwm(right_pwm))
+        (self._robots.get((team, robot_id)) or self._robot(team, robot_id)).set_pwm(
+            left_pwm, right_pwm)
 
     def encoder_counts(self, team: Team, robot_id: int) -> tuple[int, int]:
         """Cumulative (left, right) encoder counts."""
-        robot = self._robots.get((team, robot_id)) or self._robot(team, robot_id)
-        return counts_of(robot.left_rad), counts_of(robot.right_rad)
+        return (self._robots.get((team, robot_id)) or self._robot(team, robot_id)).encoder_counts()
+
+    def hardware_handle(self, team: Team, robot_id: int) -> _Robot:
+        """One robot's set_pwm(left, right) and encoder_counts() without the (team, id) lookup
+        (hardware_server.HardwareServer calls them for every robot every step).
+
+        Raises:
+            WorldError: no such robot.
+        """
+        return self._robot(team, robot_id)
 
     def robot_spec(self, team: Team, robot_id: int) -> drive_model.RobotSpec:
         """The drive spec of one robot (goalkeepers: id 0 of each team)."""
