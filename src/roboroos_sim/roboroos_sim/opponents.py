@@ -30,6 +30,7 @@ extra wheels scrub: it needs PWM 0.5 to turn at all).
 """
 import itertools
 import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -169,10 +170,10 @@ class DiffDriveController:
         else:
             wanted = self.wheel_speeds(pose, target)
         max_change = self.config.accel_mps2 * max(0.0, dt_s)
-        ramped = tuple(last + max(-max_change, min(max_change, want - last))
-                       for last, want in zip(self._wheels_mps, wanted, strict=True))
-        self._wheels_mps = ramped
-        left, right = ramped
+        (last_left, last_right), (want_left, want_right) = self._wheels_mps, wanted
+        left = last_left + max(-max_change, min(max_change, want_left - last_left))
+        right = last_right + max(-max_change, min(max_change, want_right - last_right))
+        self._wheels_mps = (left, right)
         return WheelPwm(*self.model.pwm_for((left + right) / 2.0, (right - left) / self.track_m))
 
 
@@ -531,15 +532,19 @@ def make_strategy(name: str, config: StrategyConfig) -> Strategy:
     return kinds[name](config)
 
 
+_distance_of = operator.itemgetter(0)
+
+
 def avoid_robots(world: WorldState, pose: RobotPose, target: Target,
                  clearance_m: float) -> Target:
     """target, or a detour round the first other robot that lies on the straight path to it."""
-    path_m = math.hypot(target.x_m - pose.x_m, target.y_m - pose.y_m)
+    x_m, y_m, hypot = pose.x_m, pose.y_m, math.hypot
+    path_m = hypot(target.x_m - x_m, target.y_m - y_m)
+    own = (pose.team, pose.robot_id)
     blockers = sorted(
-        ((math.hypot(other.x_m - pose.x_m, other.y_m - pose.y_m), other)
-         for other in world.robots
-         if (other.team, other.robot_id) != (pose.team, pose.robot_id)),
-        key=lambda item: item[0])
+        [(hypot(other.x_m - x_m, other.y_m - y_m), other)
+         for other in world.robots if (other.team, other.robot_id) != own],
+        key=_distance_of)
     for distance, other in blockers:
         if distance > path_m + clearance_m:
             break
