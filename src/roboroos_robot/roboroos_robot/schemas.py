@@ -240,7 +240,7 @@ class SchemaRunner:
                                 self._limits.rotation_decel_radps2 * dt_s)
         self._forward_mps = forward
         self._rotation_radps = rotation
-        return SetPoint(forward, rotation)
+        return tuple.__new__(SetPoint, (forward, rotation))  # SetPoint(...) without its __new__
 
 
 def is_finished(schema: Schema, forward_mps: float, rotation_radps: float,

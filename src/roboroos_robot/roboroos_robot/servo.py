@@ -147,7 +147,9 @@ class WheelOdometry:
         left, right, _ = samples[-1]
         left_m = (left - origin[0]) * _METRES_PER_COUNT
         right_m = (right - origin[1]) * _METRES_PER_COUNT
-        return Odometry((left_m + right_m) / 2.0, (right_m - left_m) / _WHEEL_TRACK_M)
+        # Odometry(...) without the NamedTuple's Python-level __new__ (every tick)
+        return tuple.__new__(Odometry, ((left_m + right_m) / 2.0,
+                                        (right_m - left_m) / _WHEEL_TRACK_M))
 
     @property
     def forward_mps(self) -> float:
