@@ -78,8 +78,8 @@ _DIAGONALS = tuple(tuple((n, a, b) for n, _, a, b in entries if a >= 0)
 
 
 # the newest fills by (obstacle mask, goal): a robot's next packet often has the same cells
-# blocked and the same goal cell (a robot moves about a tenth of a cell a packet), and the fill
-# is a function of those two alone, so a repeat gets a copy of the stored values
+# blocked and the same goal cell (docs/arena.md, "Speed": about one fill in ten repeats one of
+# the last 32), and the fill is a function of those two alone, so a repeat gets a copy
 FILL_CACHE_SIZE = 32
 _fills: collections.OrderedDict[tuple[bytes, int, int], np.ndarray] = collections.OrderedDict()
 _fills_lock = threading.Lock()   # robot_node's cognitive thread and plots may both fill
