@@ -96,6 +96,20 @@ def thread_cpu_seconds(pid: int) -> dict[str, float]:
     return cpu
 
 
+def _own_cpu_s(process: subprocess.Popen) -> float:
+    """CPU s of a running child so far; the bare loop's, sampled just before it ends."""
+    handle = psutil.Process(process.pid)
+    last_s = 0.0
+    while process.poll() is None:
+        try:
+            times = handle.cpu_times()
+        except psutil.NoSuchProcess:
+            break
+        last_s = times.user + times.system
+        time.sleep(0.2)
+    return last_s
+
+
 def percentile(values: list[float], ratio: float) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(ratio * len(ordered)))]
@@ -123,6 +137,7 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
     threads_before = {key: thread_cpu_seconds(pid) for key, pid in pids.items()}
     started = time.monotonic()
     window_start_wall = time.time()
+    bare_cpu_s = _own_cpu_s(bare)
     bare_out, _ = bare.communicate()
     elapsed = time.monotonic() - started
     after = {key: cpu_seconds(pid) for key, pid in pids.items()}
@@ -156,7 +171,8 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
     threads = {key: {label: 100.0 * (seconds - threads_before[key].get(label, 0.0)) / elapsed
                      for label, seconds in threads_after[key].items()} for key in pids}
     return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total, 'threads': threads,
-            'bare_hz': json.loads(bare_out)['ticks_per_s'], 'schema_hz': schema,
+            'bare_hz': json.loads(bare_out)['ticks_per_s'],
+            'bare_cpu': 100.0 * bare_cpu_s / elapsed, 'schema_hz': schema,
             'cognitive_hz': cognitive, 'age_ms': age_ms, 'factors': factors,
             'vision': (len(numbers), max(numbers) - min(numbers) + 1 if numbers else 0)}
 
@@ -173,7 +189,10 @@ def table(runs: list[dict]) -> list[tuple[str, list[str], str]]:
                 lambda r: f'{total(r):.0f}', '<= 100'),
             row('the same, the process tree read from /proc (%)',
                 lambda r: f"{r['tree_total']:.0f}", '<= 100'),
-            row('bare 1 kHz deadline loop (ticks/s)', lambda r: f"{r['bare_hz']:.0f}", '')]
+            row('bare 1 kHz deadline loop (ticks/s)', lambda r: f"{r['bare_hz']:.0f}", ''),
+            # the same loop's cost moves with the machine's state: a reference for the CPU rows
+            row('bare 1 kHz deadline loop, its own CPU (%)', lambda r: f"{r['bare_cpu']:.2f}",
+                'reference')]
     keys = sorted(runs[0]['cpu'], key=lambda k: -runs[0]['cpu'][k])
     def split(r, key):
         threads = r['threads'].get(key, {})
