@@ -9,7 +9,6 @@ core with the same output, and a whole match 93 -> 89 % (docs/results.md, CPU bu
 is memory the process keeps: at most about TRIM_THRESHOLD_BYTES beyond what it uses.
 """
 import ctypes
-import ctypes.util
 
 MMAP_THRESHOLD_BYTES = 64 << 20      # blocks below this come from the heap
 TRIM_THRESHOLD_BYTES = 128 << 20     # free heap kept before it is given back to the kernel
@@ -21,8 +20,7 @@ def keep_freed_blocks() -> bool:
     """Raise glibc's mmap and trim thresholds for this process; False where there is no glibc
     mallopt (another C library), which changes nothing but the CPU."""
     try:
-        libc = ctypes.CDLL(ctypes.util.find_library('c') or 'libc.so.6')
-        mallopt = libc.mallopt
+        mallopt = ctypes.CDLL(None).mallopt   # the C library this process runs on
     except (OSError, AttributeError):
         return False
     mallopt.argtypes = (ctypes.c_int, ctypes.c_int)

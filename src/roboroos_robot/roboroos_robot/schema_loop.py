@@ -197,13 +197,10 @@ class SchemaLoop:
             if self._stale(now_ns):
                 self._stop_driving()
             return
-        newest_sample_ns = self._newest_sample_ns
-        if sample_time_ns != newest_sample_ns:
-            self._newest_sample_ns = newest_sample_ns = sample_time_ns
+        if sample_time_ns != self._newest_sample_ns:
+            self._newest_sample_ns = sample_time_ns
             self._newest_seen_ns = now_ns
-        newest_seen_ns = self._newest_seen_ns
-        # self._stale(now_ns) on the values just read (a call saved a tick)
-        stale = newest_sample_ns != 0 and now_ns - newest_seen_ns > self._encoder_timeout_ns
+        stale = self._stale(now_ns)
         wheels = self._odometry
         if sample_time_ns > 0:
             wheels.update(left_counts, right_counts, sample_time_ns)
@@ -236,7 +233,7 @@ class SchemaLoop:
             times.popleft()
         self._state_fields = (runner.fields(), wheels.left_mps, wheels.right_mps, len(times),
                               now_ns - times[0], True, self._ticks, stale, self._stale_ticks,
-                              now_ns - newest_seen_ns if newest_sample_ns else None)
+                              now_ns - self._newest_seen_ns if self._newest_sample_ns else None)
 
     def _stale(self, now_ns: int) -> bool:
         """An encoder sample has been seen, and its time has not changed for the timeout."""

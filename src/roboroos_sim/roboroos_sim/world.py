@@ -302,12 +302,11 @@ class World:
     # --- the hardware -------------------------------------------------------------------------
     def set_pwm(self, team: Team, robot_id: int, left_pwm: float, right_pwm: float) -> None:
         """PWM duties (-1..1, NaN counts as 0) held until the next call."""
-        (self._robots.get((team, robot_id)) or self._robot(team, robot_id)).set_pwm(
-            left_pwm, right_pwm)
+        self._robot(team, robot_id).set_pwm(left_pwm, right_pwm)
 
     def encoder_counts(self, team: Team, robot_id: int) -> tuple[int, int]:
         """Cumulative (left, right) encoder counts."""
-        return (self._robots.get((team, robot_id)) or self._robot(team, robot_id)).encoder_counts()
+        return self._robot(team, robot_id).encoder_counts()
 
     def hardware_handle(self, team: Team, robot_id: int) -> _Robot:
         """One robot's set_pwm(left, right) and encoder_counts() without the (team, id) lookup
