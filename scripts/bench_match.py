@@ -35,12 +35,14 @@ MATCH_KEY = 'match (monitor, recorder, video)'
 def bare_loop(duration_s: float) -> None:
     """A bare loop paced like the schema loops (same DeadlinePacer); prints ticks per second."""
     pacer = DeadlinePacer(0.001)
-    start = time.monotonic()
+    start, start_cpu_s = time.monotonic(), time.process_time()
     ticks = 0
     while time.monotonic() - start < duration_s:
         pacer.wait()
         ticks += 1
-    print(json.dumps({'ticks_per_s': ticks / (time.monotonic() - start)}))
+    elapsed_s = time.monotonic() - start
+    print(json.dumps({'ticks_per_s': ticks / elapsed_s,
+                      'cpu_percent': 100.0 * (time.process_time() - start_cpu_s) / elapsed_s}))
 
 
 def cpu_seconds(pid: int) -> float:
@@ -51,20 +53,26 @@ def cpu_seconds(pid: int) -> float:
         return float('nan')
 
 
+def read_stat(path: str) -> tuple[str, int, float] | None:
+    """(command name, parent pid, CPU s: utime + stime) of a /proc/.../stat file; None once the
+    process or thread has gone."""
+    try:
+        with open(path) as stat_file:
+            stat = stat_file.read()
+    except OSError:
+        return None
+    fields = stat[stat.rindex(')') + 2:].split()        # after the command name
+    return (stat[stat.index('(') + 1:stat.rindex(')')], int(fields[1]),
+            (int(fields[11]) + int(fields[12])) / CLOCK_TICKS_PER_S)
+
+
 def tree_cpu_seconds(root_pid: int) -> dict[int, float]:
     """{pid: CPU s} of root_pid and all its descendants, read from /proc/<pid>/stat."""
     parents, cpu = {}, {}
     for entry in os.listdir('/proc'):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f'/proc/{entry}/stat') as stat_file:
-                stat = stat_file.read()
-        except OSError:
-            continue
-        fields = stat[stat.rindex(')') + 2:].split()    # after the command name
-        parents[int(entry)] = int(fields[1])
-        cpu[int(entry)] = (int(fields[11]) + int(fields[12])) / CLOCK_TICKS_PER_S
+        stat = read_stat(f'/proc/{entry}/stat') if entry.isdigit() else None
+        if stat is not None:
+            parents[int(entry)], cpu[int(entry)] = stat[1], stat[2]
     tree, frontier = {root_pid}, [root_pid]
     while frontier:
         parent = frontier.pop()
@@ -84,30 +92,13 @@ def thread_cpu_seconds(pid: int) -> dict[str, float]:
     except OSError:
         return cpu
     for tid in tids:
-        try:
-            with open(f'/proc/{pid}/task/{tid}/stat') as stat_file:
-                stat = stat_file.read()
-        except OSError:
+        stat = read_stat(f'/proc/{pid}/task/{tid}/stat')
+        if stat is None:
             continue
-        comm = stat[stat.index('(') + 1:stat.rindex(')')]
-        fields = stat[stat.rindex(')') + 2:].split()
+        comm, _, cpu_s = stat
         label = 'main' if int(tid) == pid else ('dds' if comm.startswith('dds.') else 'thread')
-        cpu[label] = cpu.get(label, 0.0) + (int(fields[11]) + int(fields[12])) / CLOCK_TICKS_PER_S
+        cpu[label] = cpu.get(label, 0.0) + cpu_s
     return cpu
-
-
-def _own_cpu_s(process: subprocess.Popen) -> float:
-    """CPU s of a running child so far; the bare loop's, sampled just before it ends."""
-    handle = psutil.Process(process.pid)
-    last_s = 0.0
-    while process.poll() is None:
-        try:
-            times = handle.cpu_times()
-        except psutil.NoSuchProcess:
-            break
-        last_s = times.user + times.system
-        time.sleep(0.2)
-    return last_s
 
 
 def percentile(values: list[float], ratio: float) -> float:
@@ -137,7 +128,6 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
     threads_before = {key: thread_cpu_seconds(pid) for key, pid in pids.items()}
     started = time.monotonic()
     window_start_wall = time.time()
-    bare_cpu_s = _own_cpu_s(bare)
     bare_out, _ = bare.communicate()
     elapsed = time.monotonic() - started
     after = {key: cpu_seconds(pid) for key, pid in pids.items()}
@@ -170,9 +160,10 @@ def run_once(out: Path, play_s: float, window_s: float) -> dict:
                for status in array.status for v in status.values if v.key == 'real_time_factor']
     threads = {key: {label: 100.0 * (seconds - threads_before[key].get(label, 0.0)) / elapsed
                      for label, seconds in threads_after[key].items()} for key in pids}
+    bare_result = json.loads(bare_out)
     return {'window_s': elapsed, 'cpu': cpu, 'tree_total': tree_total, 'threads': threads,
-            'bare_hz': json.loads(bare_out)['ticks_per_s'],
-            'bare_cpu': 100.0 * bare_cpu_s / elapsed, 'schema_hz': schema,
+            'bare_hz': bare_result['ticks_per_s'], 'bare_cpu': bare_result['cpu_percent'],
+            'schema_hz': schema,
             'cognitive_hz': cognitive, 'age_ms': age_ms, 'factors': factors,
             'vision': (len(numbers), max(numbers) - min(numbers) + 1 if numbers else 0)}
 
