@@ -6,12 +6,15 @@ look-ahead, docs/robot.md) it starts the engine (--engine: the arena in simulate
 default, or the real graph; either runs sim, camera, vision, RF at the match's latency, one
 robot node; the opponents for the moving suite), runs the seeded crossings of
 scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
-collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (time-optimal
-lower bound / achieved, roboroos_eval.metrics). Figure 5's trails (one static, one moving
+collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (reference /
+achieved: the time-optimal lower bound of roboroos_eval.metrics for standing robots; for moving
+ones the oracle of roboroos_eval.moving_reference that knows their recorded trails, with the
+straight-line bound's figure beside it). Figure 5's trails (one static, one moving
 crossing, paper next to improved) go to <out>/figure5_navigation.png.
 
     .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1] [--suites static moving]
-        [--variants paper improved] [--engine arena|graph] [--out out/eval_navigation]
+        [--variants paper improved docs/experiments/x.yaml] [--engine arena|graph]
+        [--out out/eval_navigation]
 """
 import argparse
 import json
@@ -19,7 +22,7 @@ import sys
 from pathlib import Path
 
 from roboroos_bringup.flag_types import at_least
-from roboroos_bringup.variants import VARIANTS
+from roboroos_bringup.variants import VARIANTS, VariantError, is_variant_name, load_variant
 from roboroos_common.field import Cell
 from roboroos_common.vocabulary import Team
 from roboroos_eval import plots, tables
@@ -29,22 +32,30 @@ from roboroos_eval.runs import ME, run_navigation
 from roboroos_eval.scenarios import navigation_suite
 
 REPO = Path(__file__).resolve().parents[1]
-HEADERS = ['run', 'reached', 'time s', 'bound s', 'efficiency', 'path m', 'shortest m',
-           'collisions', 'ours drove in', 'boundary events', 'aligns', 'twitches']
+HEADERS = ['run', 'reached', 'time s', 'bound s', 'reference s', 'efficiency',
+           'efficiency (straight)', 'path m', 'shortest m', 'collisions', 'ours drove in',
+           'boundary events', 'aligns', 'twitches']
+
+
+def variant_label(variant: str) -> str:
+    """A VARIANTS name as it is, a YAML file by its stem (for tables and folder names)."""
+    return variant if variant in VARIANTS else Path(variant).stem
 
 
 def run_variant(engine: type, variant: str, suite: str, trials, out: Path
                 ) -> tuple[list, dict]:
-    options = GraphOptions(params=VARIANTS[variant],
+    label = variant_label(variant)
+    options = GraphOptions(params=load_variant(variant),
                            opponents='wander' if suite == 'moving' else None)
     results, trails = [], {}
-    with engine(options, out / 'logs' / f'{variant}_{suite}') as graph:
+    with engine(options, out / 'logs' / f'{label}_{suite}') as graph:
         for trial in trials:
             result, recording = run_navigation(graph, trial)
             results.append(result)
-            print(f'  {variant:8s} {result.name}: reached {result.reached}, '
-                  f'{result.time_s:.2f} s vs bound {result.bound_s:.2f} s, efficiency '
-                  f'{result.efficiency:.2f}, collisions {result.collisions} '
+            print(f'  {label:8s} {result.name}: reached {result.reached}, '
+                  f'{result.time_s:.2f} s vs reference {result.reference_s:.2f} s, efficiency '
+                  f'{result.efficiency:.2f} (straight line {result.efficiency_straight:.2f}), '
+                  f'collisions {result.collisions} '
                   f'({result.collisions_ours} ours), boundary events '
                   f'{result.boundary_events}, aligns {result.aligns}', flush=True)
             trails[trial.name] = {
@@ -58,14 +69,29 @@ def run_variant(engine: type, variant: str, suite: str, trials, out: Path
 
 def summary_row(variant: str, suite: str, results) -> list:
     efficiencies = [r.efficiency for r in results]
+    straight = [r.efficiency_straight for r in results]
     times = [r.time_s for r in results]
     return [variant, suite, len(results), sum(r.reached for r in results),
-            tables.quantile(efficiencies, 50), tables.quantile(efficiencies, 5),
+            tables.quantile(efficiencies, 50), tables.median_interval(efficiencies),
+            tables.quantile(efficiencies, 5),
+            tables.quantile(straight, 50), tables.quantile(straight, 5),
             tables.quantile(times, 50), tables.quantile(times, 95),
             sum(r.collisions for r in results), sum(r.collisions_ours for r in results),
             sum(r.boundary_events for r in results) / max(len(results), 1),
             sum(r.aligns for r in results) / max(len(results), 1),
             sum(r.twitches for r in results) / max(len(results), 1)]
+
+
+def _variant(name: str) -> str:
+    """A --variants entry that load_variant can read (checked before any run starts)."""
+    if not is_variant_name(name):
+        raise argparse.ArgumentTypeError(
+            f'{name!r} is not one of {", ".join(VARIANTS)} nor a .yaml file')
+    try:
+        load_variant(name)
+    except VariantError as error:
+        raise argparse.ArgumentTypeError(str(error)) from error
+    return name
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -78,8 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--suites', nargs='+', default=['static', 'moving'],
                         choices=['static', 'moving'],
                         help='standing or moving obstacles; default both')
-    parser.add_argument('--variants', nargs='+', default=list(VARIANTS),
-                        choices=list(VARIANTS), help='robot variants to compare; default all')
+    parser.add_argument('--variants', nargs='+', default=list(VARIANTS), type=_variant,
+                        help='robot variants to compare: names of roboroos_bringup/variants.py '
+                             'or YAML files of node parameters by node; default all names')
     add_engine_argument(parser)
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation',
                         help='output folder; default out/eval_navigation')
@@ -98,23 +125,24 @@ def main() -> int:
                       f'on the {args.engine}', flush=True)
                 results, trails = run_variant(engine_class(args.engine), variant, suite,
                                               trials, args.out)
-                rows.append(summary_row(variant, suite, results))
-                per_run += [dict(r.row(), variant=variant, suite=suite) for r in results]
-                figure[(variant, suite)] = trails[trials[0].name]
+                label = variant_label(variant)
+                rows.append(summary_row(label, suite, results))
+                per_run += [dict(r.row(), variant=label, suite=suite) for r in results]
+                figure[(label, suite)] = trails[trials[0].name]
     except EvalError as error:
         print(f'evaluation failed: {error}', file=sys.stderr)
         return 1
     print()
     print(tables.markdown_table(
-        ['variant', 'suite', 'runs', 'reached', 'efficiency median', 'efficiency p5',
+        ['variant', 'suite', 'runs', 'reached', 'efficiency median', 'median 95 % CI',
+         'efficiency p5', 'straight-line efficiency median', 'straight-line p5',
          'time median s', 'time p95 s', 'collisions', 'ours drove in', 'boundary events/run',
-         'aligns/run',
-         'twitches/run'], rows))
+         'aligns/run', 'twitches/run'], rows))
     print()
     print(tables.markdown_table(HEADERS + ['variant', 'suite'], [
-        [r[k] for k in ('name', 'reached', 'time_s', 'bound_s', 'efficiency', 'path_m',
-                        'shortest_m', 'collisions', 'collisions_ours', 'boundary_events',
-                        'aligns', 'twitches',
+        [r[k] for k in ('name', 'reached', 'time_s', 'bound_s', 'reference_s', 'efficiency',
+                        'efficiency_straight', 'path_m', 'shortest_m', 'collisions',
+                        'collisions_ours', 'boundary_events', 'aligns', 'twitches',
                         'variant', 'suite')] for r in per_run]))
     tables.write_results(args.out / 'results.json',
                               {'seed': args.seed, 'trials': args.trials, 'engine': args.engine,

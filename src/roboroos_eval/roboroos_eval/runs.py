@@ -15,6 +15,7 @@ from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
 from roboroos_robot.kicking import KickCase
 
 from . import metrics as em
+from . import moving_reference
 from .engines import EvalEngine
 from .evaluator import EvalError, Recording
 from .scenarios import (
@@ -133,8 +134,8 @@ class NavigationResult:
     name: str
     reached: bool
     time_s: float            # first packet of the GOTO -> centre inside the goal cell
-    bound_s: float           # time-optimal lower bound
-    efficiency: float        # bound_s / time_s, 0 when not reached
+    bound_s: float           # time-optimal lower bound (moving suite: the straight line)
+    efficiency: float        # reference_s / time_s, 0 when not reached
     path_m: float
     shortest_m: float
     collisions: int          # contact episodes with another robot
@@ -142,6 +143,9 @@ class NavigationResult:
     boundary_events: int
     aligns: int
     twitches: int
+    # moving suite: the oracle that knows the others' trails (moving_reference); static: bound_s
+    reference_s: float = math.nan
+    efficiency_straight: float = 0.0   # bound_s / time_s: the moving suite's old figure
 
     def row(self) -> dict:
         return asdict(self)
@@ -173,18 +177,25 @@ def measure_navigation(trial: NavigationTrial, recording: Recording) -> Navigati
     obstacles = [] if trial.moving else [
         (trail[0].x_m, trail[0].y_m) for key, trail in recording.robots.items() if key != ME]
     bound_s, shortest_m = em.time_bound_s(start, trial.goal, obstacles)
+    reference_s = bound_s if not trial.moving else moving_reference.reference_time_s(
+        start, trial.goal, [samples for key, samples in recording.robots.items() if key != ME])
     trail = _window(me, t0, t1)
     others = {f'{team.name.lower()} {robot_id}': _window(samples, t0, t1)
               for (team, robot_id), samples in recording.robots.items() if (team, robot_id) != ME}
     contacts = em.contact_episodes(trail, others)
     reached = arrival is not None
     time_s = t1 - t0
+    timed = reached and time_s > 0
+
+    def efficiency(reference: float) -> float:
+        return reference / time_s if timed and not math.isnan(reference) else 0.0
     return NavigationResult(
-        trial.name, reached, time_s if reached else math.nan, bound_s,
-        bound_s / time_s if reached and time_s > 0 else 0.0, em.path_length_m(trail), shortest_m,
+        trial.name, reached, time_s if reached else math.nan, bound_s, efficiency(reference_s),
+        em.path_length_m(trail), shortest_m,
         len(contacts), sum(c.ours_drove_in for c in contacts), len(em.boundary_events(trail)),
         _status_delta(recording, t0, t1, 'aligns_started'),
-        _status_delta(recording, t0, t1, 'aligns_same_target'))
+        _status_delta(recording, t0, t1, 'aligns_same_target'), reference_s,
+        efficiency(bound_s))
 
 
 @dataclass

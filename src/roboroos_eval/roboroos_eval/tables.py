@@ -35,3 +35,18 @@ def quantile(values, q: float) -> float:
     """The q-th percentile of the values that are not nan (nan when none is)."""
     finite = [v for v in values if not math.isnan(v)]
     return float(np.percentile(finite, q)) if finite else math.nan
+
+
+BOOTSTRAP_RESAMPLES = 2000
+
+
+def median_interval(values, seed: int = 1, resamples: int = BOOTSTRAP_RESAMPLES) -> str:
+    """'[low, high]': the 95 % percentile bootstrap interval of the median of the values that
+    are not nan (seeded, numpy's Generator), '–' below two values."""
+    finite = np.array([v for v in values if not math.isnan(v)], dtype=float)
+    if finite.size < 2:
+        return '–'
+    draws = np.random.default_rng(seed).integers(0, finite.size, (resamples, finite.size))
+    medians = np.median(finite[draws], axis=1)
+    low, high = np.percentile(medians, [2.5, 97.5])
+    return f'[{low:.3f}, {high:.3f}]'
