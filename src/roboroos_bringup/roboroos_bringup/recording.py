@@ -6,15 +6,37 @@ The monitor records raw CDR as it arrives, and anyone can publish on the graph: 
 does not decode as its topic's type is left out instead of ending the read, and with it the
 match report.
 """
+import gc
 from collections import defaultdict
+from contextlib import contextmanager
 from pathlib import Path
 
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 
+@contextmanager
+def collector_paused():
+    """The cyclic garbage collector off inside (as it was after). A decoded recording is
+    hundreds of thousands of small objects that all stay alive, and each full pass of the
+    collector, set off by allocating more, walks them all again: in a 2x60 s match's report
+    1.3 s of the 3.0 s read, and 0.65 s of the 0.7 s spent making the contacts' samples."""
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if collecting:
+            gc.enable()
+
+
 def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
-    """topic -> [(log time ns, decoded message)] in recording order."""
+    """topic -> [(log time ns, decoded message)] in recording order (collector_paused)."""
+    with collector_paused():
+        return _read(path)
+
+
+def _read(path: Path) -> dict[str, list[tuple[int, object]]]:
     by_topic = defaultdict(list)
     factory = DecoderFactory()
     with open(path, 'rb') as stream:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from roboroos_bringup.match_metrics import MatchSummary, summarise
 from roboroos_bringup.plots import plot_flood_fill, plot_trails
-from roboroos_bringup.recording import read_recording
+from roboroos_bringup.recording import collector_paused, read_recording
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.video import write_highlight_gif
 
@@ -29,7 +29,14 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     heads summary.md and is summary.json's "failure".
     extra: more keys for summary.json (the arena's ground-truth hash).
     """
-    recording = read_recording(recording_path)
+    with collector_paused():          # the recording's objects stay alive (recording.py)
+        return _write_report(out_dir, read_recording(recording_path), robot_count, cpu,
+                             restarts, events, video_path, highlight_at_s, camera_images,
+                             title, failure, extra)
+
+
+def _write_report(out_dir, recording, robot_count, cpu, restarts, events, video_path,
+                  highlight_at_s, camera_images, title, failure, extra) -> MatchSummary:
     summary = summarise(recording, robot_count)
     summary.camera_images = camera_images
     if camera_images:
