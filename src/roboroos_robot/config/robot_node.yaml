@@ -33,6 +33,9 @@ robot_node:
     curve_max_turn_rad: 1.7453292519943295     # 100 deg: larger turns still Align
     curve_turn_distance_m: 0.15      # Curve: the rest of a turn fits into this much travel
     obstacle_prediction_s: 0.0       # 0: the paper's grid; s: block where moving robots go
+    path_check_horizon_s: 0.0        # 0: off (paper); s: check the next drive against movers
+    path_check_clearance_m: 0.19     # path check: centre-to-centre separation from a mover (m)
+    path_check_margin_s: 0.1         # path check: added separation per m/s of its speed
     kick_aim_for_ball_motion: false  # true: aim off so a ball rolling across still hits the target
     kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this
     kick_stop_short: false  # true: end a kick Traverse before a robot in its path

@@ -17,6 +17,7 @@ whatever they hold: the ball is then where it was last seen, moving at the last 
 estimate, and is no obstacle; before any valid report it is at the field centre, where the PC
 puts a ball it never saw (rf_link.PacketAssembler in src/roboroos_maps).
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -26,7 +27,7 @@ from roboroos_common import field
 from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import CommandKind, Team
 
-from . import flood_fill, goalkeeper, kicking, navigation, occupancy_grid, schemas
+from . import flood_fill, goalkeeper, kicking, motion_check, navigation, occupancy_grid, schemas
 from .packet_checks import Packet
 from .path_integration import PathIntegrator, Pose
 
@@ -47,6 +48,10 @@ class CognitionConfig:
     kick: kicking.KickConfig = kicking.KickConfig()
     keeper: goalkeeper.KeeperConfig = goalkeeper.KeeperConfig()
     obstacle_prediction_s: float = 0.0   # ours: see Cognition._obstacles (0: the paper's grid)
+    # ours: the drive's speed checked against moving robots (motion_check; 0 s: off, the paper)
+    path_check_horizon_s: float = 0.0
+    path_check_clearance_m: float = 0.19     # centre to centre: two footprints' half-diagonals
+    path_check_margin_s: float = 0.1         # added separation per m/s of the other's speed
 
     def validate(self) -> list[str]:
         errors = []
@@ -54,7 +59,9 @@ class CognitionConfig:
             errors.append(f'robot_id {self.robot_id} is not 0..{field.TEAM_SIZE - 1}')
         if self.role not in ROLES:
             errors.append(f"role {self.role!r} is not 'field' or 'goalkeeper'")
-        errors += field_errors(self, non_negative=('obstacle_prediction_s',))
+        errors += field_errors(self, positive=('path_check_clearance_m',),
+                               non_negative=('obstacle_prediction_s', 'path_check_horizon_s',
+                                             'path_check_margin_s'))
         return errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
 
 
@@ -91,6 +98,8 @@ class Cognition:
         self._last_pose: Pose | None = None
         self._last_capture_ns = 0
         self._robot_velocity: dict[tuple[int, int], kicking.BallVelocity] = {}
+        self._own_velocity = kicking.BallVelocity()
+        self._moving: list[motion_check.MovingRobot] = []   # of this packet (_obstacles)
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
@@ -122,6 +131,8 @@ class Cognition:
         if capture_ns is None:
             capture_ns = packet.capture_ns(now_ns)
         pose = self._own_pose(packet, capture_ns)
+        if config.path_check_horizon_s > 0.0:
+            self._own_velocity.update(pose.x_m, pose.y_m, now_ns)
         if packet.ball.valid:
             self._ball_xy = (packet.ball.x_m, packet.ball.y_m)
             velocity = self._ball_velocity.update(*self._ball_xy, capture_ns)
@@ -177,19 +188,26 @@ class Cognition:
         positions are as old as ours."""
         grid = self._grid_config
         horizon_s = self.config.obstacle_prediction_s
+        checking = self.config.path_check_horizon_s > 0.0
         age_s = max(now_ns - capture_ns, 0) * 1e-9
         items = []
+        self._moving = []
         for r in packet.robots:
             if not r.valid or (r.team == Team.OURS and r.id == self.config.robot_id):
                 continue
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
-            if horizon_s <= 0.0:
+            if horizon_s <= 0.0 and not checking:
                 continue
             tracker = self._robot_velocity.setdefault((r.team, r.id), kicking.BallVelocity())
             vx, vy = tracker.update(r.x_m, r.y_m, capture_ns)
             speed = math.hypot(vx, vy)
             if not MIN_PREDICTED_SPEED_MPS <= speed <= MAX_PREDICTED_SPEED_MPS:
                 continue          # standing (vision noise) or a jump (moved by hand)
+            if checking:
+                self._moving.append(motion_check.MovingRobot(r.x_m + vx * age_s,
+                                                             r.y_m + vy * age_s, vx, vy))
+            if horizon_s <= 0.0:
+                continue
             sweep_m = speed * (age_s + horizon_s)
             steps = max(1, int(sweep_m / PREDICTION_STEP_M))
             items += [occupancy_grid.Obstacle(r.x_m + vx * t, r.y_m + vy * t,
@@ -209,8 +227,37 @@ class Cognition:
         except flood_fill.NavigationError as error:
             return Decision(mode, schemas.halt(nav.halt_decel_mps2, 'no-path'), pose, goal, None,
                             kick_case, None, obstacles, str(error))
-        return Decision(mode, decision.schema, pose, goal, decision.next_cell, kick_case,
+        schema = decision.schema
+        if self.config.path_check_horizon_s > 0.0 and self._moving:
+            schema = self._checked_speed(schema, pose)
+        return Decision(mode, schema, pose, goal, decision.next_cell, kick_case,
                         decision.values, obstacles)
+
+    def _checked_speed(self, schema: schemas.Schema, pose: Pose) -> schemas.Schema:
+        """schema at the speed motion_check allows against the moving robots of this packet:
+        as it is, slower (tag 'slow') or a Halt (tag 'yield'). Only drives are checked, along
+        the heading a Traverse keeps or the one a Curve turns to."""
+        if schema.kind == schemas.SchemaKind.TRAVERSE:
+            direction_rad = pose.heading_rad
+        elif schema.kind == schemas.SchemaKind.CURVE:
+            direction_rad = pose.heading_rad + schema.curve.turn_rad
+        else:
+            return schema
+        config, nav = self.config, self.config.nav
+        velocity = (self._own_velocity.vx_mps, self._own_velocity.vy_mps)
+        forward_mps = velocity[0] * math.cos(direction_rad) + velocity[1] * math.sin(
+            direction_rad)
+        motion = motion_check.Motion(pose.x_m, pose.y_m, direction_rad, schema.length,
+                                     max(forward_mps, 0.0), schema.max_speed, schema.max_accel,
+                                     nav.halt_decel_mps2)
+        scale = motion_check.speed_scale(motion, self._moving, config.path_check_horizon_s,
+                                         config.path_check_clearance_m,
+                                         config.path_check_margin_s)
+        if scale >= 1.0:
+            return schema
+        if scale <= 0.0:
+            return schemas.halt(nav.halt_decel_mps2, 'yield')
+        return dataclasses.replace(schema, max_speed=scale * schema.max_speed, tag='slow')
 
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,

@@ -83,6 +83,16 @@ class RobotConfig:
                                          'Block the cells a moving robot will cross in the '
                                          'next (s), from its age-compensated position '
                                          '(0: the paper)')
+    path_check_horizon_s: float = param(_COGNITION.path_check_horizon_s,
+                                        'Check the next drive against moving robots over '
+                                        'this long, slowing down or waiting when it would '
+                                        'come too close (s; 0: off, the paper)')
+    path_check_clearance_m: float = param(_COGNITION.path_check_clearance_m,
+                                          'Path check: centre-to-centre separation kept from '
+                                          'a moving robot (m)')
+    path_check_margin_s: float = param(_COGNITION.path_check_margin_s,
+                                       "Path check: added separation per m/s of the other "
+                                       "robot's speed (s, i.e. m per m/s)")
     kick_aim_for_ball_motion: bool = param(_KICK.kick_aim_for_ball_motion,
                                            'Turn the kick line so a ball rolling across '
                                            'it still goes to the target (False: paper)')
