@@ -1,5 +1,4 @@
 """Occupancy grid and flood fill (section 3.2.1): hand-checked values, paths around robots."""
-import heapq
 import math
 
 import numpy as np
@@ -153,37 +152,17 @@ def test_straight_run_counts_cells_in_one_direction():
     assert 1 <= run <= 10
 
 
-def _interpreted_dijkstra(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
-    """Section 3.2.1's wavefront as plain Python: heapq over the 8-neighbourhood, a diagonal
-    not squeezed between two blocked side cells (the compiled fill's reference)."""
-    values = np.full((ROWS, COLS), math.inf)
-    values[goal.row, goal.col] = 0.0
-    heap = [(0.0, goal.col, goal.row)]
-    while heap:
-        value, col, row = heapq.heappop(heap)
-        if value > values[row, col]:
-            continue
-        for dcol, drow in flood_fill.STEPS:
-            ncol, nrow = col + dcol, row + drow
-            if not (0 <= ncol < COLS and 0 <= nrow < ROWS) or obstacles[nrow, ncol]:
-                continue
-            if dcol and drow and obstacles[row, ncol] and obstacles[nrow, col]:
-                continue
-            candidate = value + (SQRT2 if dcol and drow else 1.0)
-            if candidate < values[nrow, ncol]:
-                values[nrow, ncol] = candidate
-                heapq.heappush(heap, (candidate, ncol, nrow))
-    return values
-
-
-def test_compiled_fill_equals_an_interpreted_dijkstra_bit_for_bit():
-    rng = np.random.default_rng(11)
-    for _ in range(300):
-        obstacles = rng.random((ROWS, COLS)) < rng.uniform(0.0, 0.6)
-        goal = field.Cell(int(rng.integers(COLS)), int(rng.integers(ROWS)))
-        obstacles[goal.row, goal.col] = False
-        filled = flood_fill.flood_fill(obstacles, goal)
-        reference = _interpreted_dijkstra(obstacles, goal)
-        np.testing.assert_array_equal(filled, reference)
-        filled[0, 0] = -1.0        # each fill is the caller's own array
-        np.testing.assert_array_equal(flood_fill.flood_fill(obstacles, goal), reference)
+def test_repeated_fill_is_a_copy_of_the_same_values():
+    """A repeat of (obstacles, goal) comes from the cache: the same values, and its own array
+    (a caller writing to one does not change the next)."""
+    obstacles = empty_grid()
+    obstacles[5:10, 12] = True
+    goal = field.Cell(3, 7)
+    first = flood_fill.flood_fill(obstacles, goal)
+    uncached = flood_fill._fill(obstacles, goal)
+    first[0, 0] = -1.0
+    second = flood_fill.flood_fill(obstacles, goal)
+    np.testing.assert_array_equal(second, uncached)
+    obstacles[5, 12] = False        # another mask: filled afresh
+    np.testing.assert_array_equal(flood_fill.flood_fill(obstacles, goal),
+                                  flood_fill._fill(obstacles, goal))

@@ -16,11 +16,13 @@ both). Obstacles and unreachable cells keep value inf.
 Next cell: the neighbour with the smallest value; "in the cases where there are multiple cells with
 the same value, the cell in the current direction of travel is chosen".
 """
+import collections
+import heapq
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from roboroos_common import field
 
@@ -67,24 +69,20 @@ def _neighbour_table() -> tuple[tuple[tuple[int, float, int, int], ...], ...]:
     return tuple(table)
 
 
-def _padded_tables(table) -> tuple[np.ndarray, np.ndarray]:
-    """_neighbour_table as the arrays the compiled fill reads: per cell its side neighbours
-    (N x 4) and its diagonal neighbours with the two cells each passes (N x 4 x 3), -1 after
-    the last."""
-    sides = np.full((len(table), 4), -1, dtype=np.int64)
-    diagonals = np.full((len(table), 4, 3), -1, dtype=np.int64)
-    for index, entries in enumerate(table):
-        side = [n for n, _, a, _ in entries if a < 0]
-        diagonal = [(n, a, b) for n, _, a, b in entries if a >= 0]
-        sides[index, :len(side)] = side
-        diagonals[index, :len(diagonal)] = diagonal
-    for array in (sides, diagonals):
-        array.setflags(write=False)
-    return sides, diagonals
-
-
 _NEIGHBOURS = _neighbour_table()
-_SIDES, _DIAGONALS = _padded_tables(_NEIGHBOURS)
+# the same table split for flood_fill's loop: side neighbours, and diagonal neighbours with the
+# two cells each passes
+_SIDES = tuple(tuple(n for n, _, a, _ in entries if a < 0) for entries in _NEIGHBOURS)
+_DIAGONALS = tuple(tuple((n, a, b) for n, _, a, b in entries if a >= 0)
+                   for entries in _NEIGHBOURS)
+
+
+# the newest fills by (obstacle mask, goal): a robot's next packet often has the same cells
+# blocked and the same goal cell (docs/arena.md, "Speed": about one fill in ten repeats one of
+# the last 32), and the fill is a function of those two alone, so a repeat gets a copy
+FILL_CACHE_SIZE = 32
+_fills: collections.OrderedDict[tuple[bytes, int, int], np.ndarray] = collections.OrderedDict()
+_fills_lock = threading.Lock()   # robot_node's cognitive thread and plots may both fill
 
 
 def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
@@ -102,99 +100,52 @@ def flood_fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
     if not (0 <= goal.col < COLS and 0 <= goal.row < ROWS):
         raise field.OutsideField(f'goal cell ({goal.col}, {goal.row}) is outside the '
                                  f'{COLS}x{ROWS} grid')
-    blocked = np.ascontiguousarray(obstacles, dtype=np.bool_).ravel()
+    key = (np.asarray(obstacles, dtype=bool).tobytes(), goal.col, goal.row)
+    with _fills_lock:
+        stored = _fills.get(key)
+        if stored is not None:
+            _fills.move_to_end(key)
+            return stored.copy()
+    filled = _fill(obstacles, goal)
+    with _fills_lock:
+        _fills[key] = filled.copy()
+        if len(_fills) > FILL_CACHE_SIZE:
+            _fills.popitem(last=False)
+    return filled
+
+
+def _fill(obstacles: np.ndarray, goal: field.Cell) -> np.ndarray:
+    """flood_fill's Dijkstra (goal inside the grid)."""
+    blocked = obstacles.ravel().tolist()
     start = goal.row * COLS + goal.col
     if blocked[start]:
         raise GoalBlockedError(f'goal cell ({goal.col}, {goal.row}) is an obstacle')
-    return _dijkstra(blocked, start, _SIDES, _DIAGONALS).reshape(ROWS, COLS)
-
-
-# The fill is compiled (numba, cached on disk beside this file): every robot fills its grid at
-# each packet, 120 times a simulated second in a match, and the interpreted loop took 115 us a
-# fill where this takes 4 (docs/arena.md, "Speed"). Its values are Dijkstra's, the fixed point
-# value(c) = min over n of value(n) + |c - n| in float arithmetic, which does not depend on the
-# order of relaxation (tests/unit/test_flood_fill.py compares it with an interpreted Dijkstra).
-@njit(cache=True)
-def _dijkstra(blocked, start, sides, diagonals):
-    """flood_fill's Dijkstra over flat cells (the goal inside the grid and free). Obstacles
-    start at -inf: no candidate is below it, so they need no test of their own; they become
-    inf at the end. The heap is two arrays, (value, cell) ordered as heapq orders tuples."""
-    count = blocked.shape[0]
-    values = np.empty(count)
-    for index in range(count):
-        values[index] = -math.inf if blocked[index] else math.inf
+    # Obstacles start at -inf: no candidate is below it, so the loop needs no test of its own
+    # for them; they become inf at the end. Dijkstra's values are the fixed point
+    # value(c) = min over n of value(n) + |c - n| (each in float arithmetic), whatever the order
+    # in which a cell's neighbours are relaxed, so the split loop gives the same values.
+    values = np.where(obstacles.ravel(), -math.inf, math.inf).tolist()
     values[start] = 0.0
-    heap_values = np.empty(8 * count + 1)      # at most one push per edge, and the goal
-    heap_cells = np.empty(8 * count + 1, dtype=np.int64)
-    size = _push(heap_values, heap_cells, 0, 0.0, start)
-    while size > 0:
-        value, index = heap_values[0], heap_cells[0]
-        size = _pop(heap_values, heap_cells, size)
+    heap = [(0.0, start)]
+    pop, push = heapq.heappop, heapq.heappush
+    sides, diagonals = _SIDES, _DIAGONALS
+    while heap:
+        value, index = pop(heap)
         if value > values[index]:
             continue
         candidate = value + 1.0
-        for k in range(4):
-            neighbour = sides[index, k]
-            if neighbour < 0:
-                break
+        for neighbour in sides[index]:
             if candidate < values[neighbour]:
                 values[neighbour] = candidate
-                size = _push(heap_values, heap_cells, size, candidate, neighbour)
+                push(heap, (candidate, neighbour))
         candidate = value + SQRT2
-        for k in range(4):
-            neighbour = diagonals[index, k, 0]
-            if neighbour < 0:
-                break
-            if candidate < values[neighbour] and not (blocked[diagonals[index, k, 1]]
-                                                      and blocked[diagonals[index, k, 2]]):
+        for neighbour, side_a, side_b in diagonals[index]:
+            if candidate < values[neighbour] and not (blocked[side_a] and blocked[side_b]):
                 values[neighbour] = candidate
-                size = _push(heap_values, heap_cells, size, candidate, neighbour)
-    for index in range(count):
-        if values[index] == -math.inf:
-            values[index] = math.inf
-    return values
-
-
-@njit(cache=True)
-def _before(value_a, cell_a, value_b, cell_b):
-    return value_a < value_b or (value_a == value_b and cell_a < cell_b)
-
-
-@njit(cache=True)
-def _push(heap_values, heap_cells, size, value, cell):
-    """Sift (value, cell) up from the end; returns the new size."""
-    position = size
-    while position > 0:
-        parent = (position - 1) // 2
-        if not _before(value, cell, heap_values[parent], heap_cells[parent]):
-            break
-        heap_values[position], heap_cells[position] = heap_values[parent], heap_cells[parent]
-        position = parent
-    heap_values[position], heap_cells[position] = value, cell
-    return size + 1
-
-
-@njit(cache=True)
-def _pop(heap_values, heap_cells, size):
-    """Remove the top, sifting the last entry down from it; returns the new size."""
-    size -= 1
-    if size == 0:
-        return 0
-    value, cell = heap_values[size], heap_cells[size]
-    position = 0
-    while True:
-        child = 2 * position + 1
-        if child >= size:
-            break
-        if child + 1 < size and _before(heap_values[child + 1], heap_cells[child + 1],
-                                        heap_values[child], heap_cells[child]):
-            child += 1
-        if not _before(heap_values[child], heap_cells[child], value, cell):
-            break
-        heap_values[position], heap_cells[position] = heap_values[child], heap_cells[child]
-        position = child
-    heap_values[position], heap_cells[position] = value, cell
-    return size
+                push(heap, (candidate, neighbour))
+    filled = np.array(values)
+    filled[filled == -math.inf] = math.inf
+    return filled.reshape(ROWS, COLS)
 
 
 @dataclass(frozen=True)
