@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from roboroos_common import field
 from roboroos_robot.path_integration import PathIntegrator, Pose
 
 
@@ -70,3 +71,36 @@ def test_stationary_robot_is_not_moved():
     vision = Pose(-0.5, 0.4, 1.0)
     fixed = integrator.compensate(vision, 100_000_000)
     assert fixed.x_m == pytest.approx(-0.5) and fixed.heading_rad == pytest.approx(1.0)
+
+
+def _summed_one_by_one(pose, forward, rotation):
+    """The module docstring's sums, sample after sample."""
+    x, y, heading = pose.x_m, pose.y_m, pose.heading_rad
+    for index in range(1, len(forward)):
+        ds, dtheta = forward[index] - forward[index - 1], rotation[index] - rotation[index - 1]
+        mid = heading + dtheta / 2.0
+        x += ds * math.cos(mid)
+        y += ds * math.sin(mid)
+        heading += dtheta
+    return x, y, heading
+
+
+def test_compensation_is_the_sums_of_the_docstring_value_for_value():
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        integrator = PathIntegrator()
+        forward, rotation, times = [0.0], [0.0], [0]
+        for _ in range(int(rng.integers(2, 300))):
+            standing = rng.random() < 0.3          # runs of samples without motion
+            forward.append(forward[-1] + (0.0 if standing else rng.uniform(-1e-3, 3e-3)))
+            rotation.append(rotation[-1] + (0.0 if standing else rng.uniform(-5e-3, 5e-3)))
+            times.append(times[-1] + int(rng.integers(500_000, 1_500_000)))
+        for time_ns, f, r in zip(times, forward, rotation, strict=True):
+            integrator.record(time_ns, f, r)
+        pose = Pose(*rng.choice([0.0, -0.0, 0.3, -1.2], 2), float(rng.choice([0.0, 2.0])))
+        capture = int(rng.integers(0, times[-1]))
+        first = max(np.searchsorted(times, capture, side='right') - 1, 0)
+        x, y, heading = _summed_one_by_one(pose, forward[first:], rotation[first:])
+        got = integrator.compensate(pose, capture)
+        assert (got.x_m, got.y_m) == (x, y)
+        assert got.heading_rad == field.wrap_angle(heading)

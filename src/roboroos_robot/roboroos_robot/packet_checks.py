@@ -114,16 +114,23 @@ def _finite(*values: float) -> bool:
     return all(math.isfinite(v) for v in values)
 
 
+def _robot_name(index: int, report: RobotReport) -> str:
+    return f'robots[{index}] (team {report.team} id {report.id})'
+
+
 def _robot_problems(index: int, report: RobotReport, margin_m: float) -> list[str]:
-    name = f'robots[{index}] (team {report.team} id {report.id})'
+    # the name is made only for a problem: ten robots a packet, 120 packets a simulated second
     if report.team not in _TEAMS:
-        return [f'{name}.team {report.team} is not 0 or 1']
+        return [f'{_robot_name(index, report)}.team {report.team} is not 0 or 1']
     if not report.valid:
         return []                      # not seen this frame: not used, so not checked
-    if not _finite(report.x_m, report.y_m, report.heading_rad):
-        return [f'{name} pose ({report.x_m}, {report.y_m}, {report.heading_rad}) is not finite']
-    if not field.in_field(report.x_m, report.y_m, -margin_m):
-        return [f'{name} pose ({report.x_m:.3f} m, {report.y_m:.3f} m) is off the field']
+    x_m, y_m, heading_rad = report.x_m, report.y_m, report.heading_rad
+    if not (math.isfinite(x_m) and math.isfinite(y_m) and math.isfinite(heading_rad)):
+        return [f'{_robot_name(index, report)} pose ({x_m}, {y_m}, {heading_rad}) is not '
+                'finite']
+    if not field.in_field(x_m, y_m, -margin_m):
+        return [f'{_robot_name(index, report)} pose ({x_m:.3f} m, {y_m:.3f} m) is off the '
+                'field']
     return []
 
 
@@ -139,22 +146,27 @@ def _ball_problems(ball: BallReport, margin_m: float) -> list[str]:
     return []
 
 
+def _command_name(index: int, command: CommandReport) -> str:
+    return f'commands[{index}] (robot {command.robot_id})'
+
+
 def _command_problems(index: int, command: CommandReport) -> list[str]:
-    name = f'commands[{index}] (robot {command.robot_id})'
     if command.command not in _COMMANDS:
-        return [f'{name}.command {command.command} is unknown']
-    if not _finite(command.x, command.y):
-        return [f'{name} x, y ({command.x}, {command.y}) are not finite']
+        return [f'{_command_name(index, command)}.command {command.command} is unknown']
+    if not (math.isfinite(command.x) and math.isfinite(command.y)):
+        return [f'{_command_name(index, command)} x, y ({command.x}, {command.y}) are not '
+                'finite']
     if command.command == CommandKind.GOTO:
         col, row = command.x, command.y
         if (col != int(col) or row != int(row) or not 0 <= col < field.GRID_COLS
                 or not 0 <= row < field.GRID_ROWS):
-            return [f'{name} GOTO cell ({col}, {row}) is not a cell of the '
-                    f'{field.GRID_COLS}x{field.GRID_ROWS} grid']
+            return [f'{_command_name(index, command)} GOTO cell ({col}, {row}) is not a cell '
+                    f'of the {field.GRID_COLS}x{field.GRID_ROWS} grid']
     if command.command == CommandKind.KICK and not (
             abs(command.x) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M
             and abs(command.y) <= field.FIELD_WIDTH_M / 2.0):
-        return [f'{name} KICK target ({command.x:.3f} m, {command.y:.3f} m) is off the field']
+        return [f'{_command_name(index, command)} KICK target ({command.x:.3f} m, '
+                f'{command.y:.3f} m) is off the field']
     return []
 
 
