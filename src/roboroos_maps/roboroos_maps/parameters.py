@@ -33,11 +33,30 @@ _DESCRIPTIONS = {
     'shot_clearance_m': 'A shot needs opponents this far from the ball path (m)',
     'pass_clearance_m': 'A pass needs opponents this far from the ball path (m)',
     'shot_range_m': 'Beyond this distance to goal, pass if a teammate is open (m)',
+    'shot_hysteresis_m': 'The last frame\'s shot point stays unless another is clearer of '
+                         'opponents by this much (m; 0: the paper\'s widest each frame)',
     'kick_turn_max_rad': 'A kick with no clear shot or pass turns by up to this to the '
                          'clearest playable line (rad; 0: the paper shoots anyway)',
     'kick_turn_step_rad': 'Step of the directions a turned kick tries (rad)',
     'kick_run_up_m': 'Room a kick needs behind the ball, a half robot inside the walls (m)',
     'dribble_length_m': 'A turned kick aims this far along its line (m)',
+    'poke_depth_m': 'A ball this close to their goal line in front of the mouth is kicked '
+                    'straight on, through their keeper (m; 0: the paper\'s shot)',
+    'wall_push_angle_rad': 'A ball at their end wall beside the goal is pushed along the wall '
+                           'into the mouth, the kick line turned at least this far into the '
+                           'wall (rad; 0: the paper\'s shot)',
+    'wall_push_depth_m': 'The wall push takes balls this close to their end wall (m)',
+    'wall_push_room_m': 'The wall push keeps its kick point this far off their end wall (m)',
+    'wall_bank_y_m': 'The wall push aims a ball further out at their end wall this far '
+                     'outside the post (m; 0: along the least turned line)',
+    'wall_push_corner': 'In a corner the wall push turns steeper until its kick point fits '
+                        'beside the side wall (false: no wall push there)',
+    'corner_y_m': 'A blocked shot from their half with no pass goes to their end wall this '
+                  'far beside the goal centre, on the ball\'s side (m; 0: the paper shoots)',
+    'screen_depth_m': 'With the ball in their half one supporting robot stands this far in '
+                      'front of their goal centre (m; 0: off)',
+    'screen_beside': 'The screen takes a cell beside its own when another robot is in it '
+                     '(false: no screen then)',
     'attack_gain': 'Field: pull toward the opponent goal (unitless)',
     'support_gain': 'Field: pull toward the ring of support_radius_m around the ball (unitless)',
     'support_radius_m': 'Field: preferred distance from the ball (m)',

@@ -96,10 +96,20 @@ class PlannerConfig:
     shot_clearance_m: float = 0.08
     pass_clearance_m: float = 0.15
     shot_range_m: float = 1.2
+    shot_hysteresis_m: float = 0.0
     kick_turn_max_rad: float = 0.0
     kick_turn_step_rad: float = math.radians(15.0)
     kick_run_up_m: float = 0.17
     dribble_length_m: float = 0.40
+    poke_depth_m: float = 0.0
+    wall_push_angle_rad: float = 0.0
+    wall_push_depth_m: float = 0.15
+    wall_push_room_m: float = 0.10
+    wall_bank_y_m: float = 0.0
+    wall_push_corner: bool = False
+    corner_y_m: float = 0.0
+    screen_depth_m: float = 0.0
+    screen_beside: bool = False
 
     def validate(self) -> list[str]:
         errors = []
@@ -110,17 +120,30 @@ class PlannerConfig:
         if errors:
             return errors
         positive = ('speed_mps', 'turn_rate_radps', 'kick_approach_m', 'stale_timeout_s',
-                    'keeper_standoff_m', 'kick_turn_step_rad', 'dribble_length_m')
+                    'keeper_standoff_m', 'kick_turn_step_rad', 'dribble_length_m',
+                    'wall_push_depth_m', 'wall_push_room_m')
         errors += [f'{name}={getattr(self, name)} must be > 0' for name in positive
                    if getattr(self, name) <= 0.0]
         non_negative = ('kick_zone_radius_m', 'kicker_hysteresis_s', 'ball_lookahead_s',
                         'travel_gain', 'target_hysteresis_gain', 'defence_margin_m',
                         'centre_circle_radius_m', 'shot_clearance_m', 'pass_clearance_m',
-                        'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m')
+                        'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m',
+                        'shot_hysteresis_m', 'poke_depth_m', 'wall_push_angle_rad',
+                        'wall_bank_y_m', 'corner_y_m', 'screen_depth_m')
         errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
                    if getattr(self, name) < 0.0]
         if self.kick_turn_max_rad > math.pi:
             errors.append(f'kick_turn_max_rad={self.kick_turn_max_rad} must be <= pi')
+        if self.wall_push_angle_rad > math.pi / 2.0:
+            errors.append(f'wall_push_angle_rad={self.wall_push_angle_rad} must be <= pi/2')
+        if self.corner_y_m and not (field.GOAL_WIDTH_M / 2.0 <= self.corner_y_m
+                                    <= field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M):
+            errors.append(f'corner_y_m={self.corner_y_m} must be 0 or in '
+                          f'[{field.GOAL_WIDTH_M / 2.0}, '
+                          f'{field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:.4f}] m')
+        if self.screen_depth_m > field.DEFENCE_AREA_DEPTH_M:
+            errors.append(f'screen_depth_m={self.screen_depth_m} must be <= '
+                          f'{field.DEFENCE_AREA_DEPTH_M} m (their defence area)')
         if not 0.0 <= self.shot_margin_m < field.GOAL_WIDTH_M / 2.0:
             errors.append(f'shot_margin_m={self.shot_margin_m} must be in '
                           f'[0, {field.GOAL_WIDTH_M / 2.0}) m')
@@ -177,6 +200,7 @@ class Planner:
         self._static_terms: potential_field.StaticTerms | None = None   # kept between frames
         self._defence = self._defence_mask(self.config.defence_margin_m)
         self._previous_kicker: int | None = None
+        self._previous_shot: int | None = None      # index of the last frame's shot point
         self._previous_targets: dict[int, tuple[int, int]] = {}
 
     def reconfigure(self, config: PlannerConfig, field_config: FieldConfig) -> None:
@@ -215,6 +239,7 @@ class Planner:
                 commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO,
                                                         *cell)
             self._previous_kicker = None
+            self._previous_shot = None
             return self._finish(commands, None, None, 'no fresh ball: field robots halt')
         ball_xy = (ball.x_m, ball.y_m)
         kickoff = stage == Stage.KICKOFF
@@ -222,6 +247,7 @@ class Planner:
 
         kicker_id = None
         kick_target = None
+        screen_xy = None
         if kickoff and side == Side.OURS:
             kicker_id = self._choose_kicker(ours, field_ids, ball_xy, self.config.kickoff_angle_rad)
             if kicker_id is not None:
@@ -229,15 +255,20 @@ class Planner:
                                               self.config.kickoff_angle_rad, 0.0)
         elif not kickoff:
             predicted = self._predicted_ball(ball)
-            shot = self._shot_target(predicted, opponents)
+            screen_xy = self._screen_point(predicted)
+            shot = self._shot_target(predicted, self._shot_blockers(opponents, ours, screen_xy))
+            wall_push = self._wall_push_target(predicted) or self._poke_target(predicted)
+            aim = shot[0] if wall_push is None else wall_push
             in_our_box = field.in_defence_area(*predicted, ours=True)
             if in_our_box and field.GOALKEEPER_ID in ours:
                 kicker_id = field.GOALKEEPER_ID
             else:
-                direction = math.atan2(shot[0][1] - predicted[1], shot[0][0] - predicted[0])
+                direction = math.atan2(aim[1] - predicted[1], aim[0] - predicted[0])
                 kicker_id = self._choose_kicker(ours, field_ids, predicted, direction)
             if kicker_id is not None:
-                kick_target = self._kick_target(predicted, shot, ours, kicker_id, opponents)
+                kick_target = (self._kick_target(predicted, shot, ours, kicker_id, opponents)
+                               if wall_push is None or kicker_id == field.GOALKEEPER_ID
+                               else wall_push)
                 commands[kicker_id] = Command(kicker_id, CommandKind.KICK, *kick_target)
         self._previous_kicker = kicker_id
 
@@ -247,12 +278,20 @@ class Planner:
             claimed.add(cell)
             commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO, *cell)
         claimed_xy = [ball_xy] if kicker_id is not None else []
+        if not kickoff and screen_xy is not None:
+            screener = self._screen_cell(ours, field_ids, kicker_id, screen_xy, ball_xy[1],
+                                         occupied)
+            if screener is not None:
+                robot_id, cell = screener
+                claimed.add(cell)
+                claimed_xy.append(field.cell_centre(field.Cell(*cell)))
+                commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
         allowed_zone = self._zone_mask(kickoff)
         frame_field = potential_field.FrameField(self._centres, ball_xy, opponents,
                                                  self.field_config, self._static_terms)
         self._static_terms = frame_field.static
         for robot_id in field_ids:
-            if robot_id == kicker_id:
+            if robot_id == kicker_id or robot_id in commands:
                 continue
             others = [(r.x_m, r.y_m) for i, r in ours.items()
                       if i not in (robot_id, field.GOALKEEPER_ID, kicker_id)
@@ -291,6 +330,7 @@ class Planner:
 
     def _all_halt(self, reason: str) -> Plan:
         self._previous_kicker = None
+        self._previous_shot = None
         return self._finish({}, None, None, reason)
 
     def _finish(self, commands: dict[int, Command], kicker_id, kick_target, reason) -> Plan:
@@ -333,13 +373,25 @@ class Planner:
         return best
 
     def _shot_target(self, ball_xy, opponents: np.ndarray) -> tuple[tuple[float, float], float]:
-        """The goal-mouth point with the widest opponent clearance (m) and that clearance (m)."""
+        """The goal-mouth point with the widest opponent clearance (m) and that clearance (m).
+
+        With shot_hysteresis_m > 0 the last frame's point, while still clear by
+        shot_clearance_m, stays unless another is clearer by that much: a kick line that
+        swings with every step of their keeper moves the kick point round the ball, and the
+        robot re-plans its approach instead of kicking (in a traced match the target crossed
+        the mouth five times in 1.5 s)."""
         half = field.GOAL_WIDTH_M / 2.0 - self.config.shot_margin_m
         ys = np.linspace(-half, half, 21)
         targets = np.stack([np.full_like(ys, field.FIELD_LENGTH_M / 2.0), ys], axis=-1)
         clearance = self._clearance(ball_xy, targets, opponents)
         order = np.lexsort((np.abs(ys), -np.round(clearance, 6)))
         best = int(order[0])
+        previous = self._previous_shot
+        if (self.config.shot_hysteresis_m > 0.0 and previous is not None
+                and clearance[previous] >= self.config.shot_clearance_m
+                and clearance[best] < clearance[previous] + self.config.shot_hysteresis_m):
+            best = previous
+        self._previous_shot = best
         return (float(targets[best, 0]), float(targets[best, 1])), float(clearance[best])
 
     @staticmethod
@@ -363,9 +415,123 @@ class Planner:
         passed = self._pass_target(ball_xy, ours, kicker_id, opponents)
         if passed is not None:
             return passed
+        if self.config.corner_y_m > 0.0 and ball_xy[0] > 0.0:
+            return self._corner_target(ball_xy)
         if self.config.kick_turn_max_rad <= 0.0:
             return shot_xy
         return self._turned_kick(ball_xy, shot_xy, opponents)
+
+    def _corner_target(self, ball_xy) -> tuple[float, float]:
+        """Their end wall corner_y_m beside the goal centre on the ball's side (m): a blocked
+        shot from their half goes where the wall push (_wall_push_target) can take it on,
+        instead of into their defender (docs/results.md, issue 15: 4 of 25 kicks pinned
+        against it, none from range scored past their keeper)."""
+        side = 1.0 if ball_xy[1] >= 0.0 else -1.0
+        return field.FIELD_LENGTH_M / 2.0, side * self.config.corner_y_m
+
+    def _poke_target(self, ball_xy) -> tuple[float, float] | None:
+        """For a ball within poke_depth_m of their goal line in front of the mouth, the
+        goal-line point straight ahead of it, inside the posts by shot_margin_m (m); None when
+        off (depth 0) or elsewhere. Their keeper stands on the ball's y, so every shot from
+        there meets it (docs/results.md, issue 15); a kick straight on runs its Traverse on
+        through the ball and the keeper behind it (kick_stop_short spares robots in their
+        defence area, docs/robot.md) and shoves both back into the goal."""
+        half_length = field.FIELD_LENGTH_M / 2.0
+        if (self.config.poke_depth_m <= 0.0 or ball_xy[0] < half_length - self.config.poke_depth_m
+                or not field.in_goal_mouth_y(ball_xy[1])):
+            return None
+        half_mouth = field.GOAL_WIDTH_M / 2.0 - self.config.shot_margin_m
+        return half_length, min(max(ball_xy[1], -half_mouth), half_mouth)
+
+    def _wall_push_target(self, ball_xy) -> tuple[float, float] | None:
+        """For a ball within wall_push_depth_m of their end wall beside the goal (outside the
+        posts), the goal-line point the ball reaches along a line turned into the end wall
+        (toward the goal mouth) by at least wall_push_angle_rad, steep enough that the robot's
+        kick point kick_run_up_m behind the ball keeps its centre wall_push_room_m off the end
+        wall (m). None when off (angle 0), when the ball is elsewhere, or when that kick point
+        is not half a robot width inside the side wall (with wall_push_corner the line turns
+        steeper until it is, up to straight at the end wall: a ball in the corner otherwise
+        lies there with our kicker unable to get behind it until the referee drops it, 10 s in
+        one traced match).
+
+        Their keeper stands on its goal line at the ball's y but 3.5 cm in front of it
+        (roboroos_sim/opponents.py keeper_target): a ball running along the end wall passes
+        behind it into the goal, the way two of the three goals of a traced match went
+        (docs/results.md, issue 15), where a shot along the wall at the posts needs the robot
+        inside the wall and is never kicked. With wall_bank_y_m > 0 a ball further out than
+        that beside the post is aimed at the end wall there instead (at least as steep as the
+        room needs): it comes off the wall (restitution 0.68, roboroos_sim/world.py) running
+        along it behind their keeper, whose path along its line then meets the ball and steers
+        round it, off the line (opponents.py avoid_point)."""
+        config = self.config
+        if config.wall_push_angle_rad <= 0.0:
+            return None
+        half_length = field.FIELD_LENGTH_M / 2.0
+        bx, by = ball_xy
+        if bx < half_length - config.wall_push_depth_m or field.in_goal_mouth_y(by):
+            return None
+        side = 1.0 if by > 0.0 else -1.0
+        least = math.sin(config.wall_push_angle_rad)
+        bank_y = field.GOAL_WIDTH_M / 2.0 + config.wall_bank_y_m
+        if config.wall_bank_y_m > 0.0 and abs(by) > bank_y:
+            least = (half_length - bx) / math.hypot(half_length - bx, abs(by) - bank_y)
+        sin_angle = min(1.0, max(least, (bx - (half_length - config.wall_push_room_m))
+                                 / config.kick_run_up_m))
+        cos_angle = math.sqrt(1.0 - sin_angle * sin_angle)
+        # room for the kick point beside the side wall: in a corner, a steeper line
+        room_y = field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 2.0 - abs(by)
+        if config.kick_run_up_m * cos_angle > room_y:
+            if room_y < 0.0 or not config.wall_push_corner:
+                return None
+            cos_angle = room_y / config.kick_run_up_m
+            sin_angle = math.sqrt(1.0 - cos_angle * cos_angle)
+        if sin_angle >= 1.0 - 1e-9:
+            return half_length, by
+        run_m = max(half_length - bx, 0.0) / sin_angle
+        return half_length, by - side * cos_angle * run_m
+
+    def _screen_point(self, ball_xy) -> tuple[float, float] | None:
+        """The point screen_depth_m in front of their goal centre (m) while the ball is in
+        their half, None otherwise or when off (depth 0)."""
+        if self.config.screen_depth_m <= 0.0 or ball_xy[0] <= 0.0:
+            return None
+        return field.FIELD_LENGTH_M / 2.0 - self.config.screen_depth_m, 0.0
+
+    def _shot_blockers(self, opponents: np.ndarray, ours: dict[int, TrackedRobot],
+                       screen_xy) -> np.ndarray:
+        """The robots a shot must clear (m): the opponents, and with a screen our field robots
+        within a cell of the screen point (the screener stands in the goal mouth)."""
+        if screen_xy is None:
+            return opponents
+        near = [(r.x_m, r.y_m) for i, r in sorted(ours.items()) if i != field.GOALKEEPER_ID
+                and math.hypot(r.x_m - screen_xy[0], r.y_m - screen_xy[1]) < field.CELL_WIDTH_M]
+        return np.concatenate([opponents, np.array(near, dtype=float).reshape(-1, 2)])
+
+    def _screen_cell(self, ours: dict[int, TrackedRobot], field_ids: list[int], kicker_id,
+                     screen_xy, ball_y_m: float,
+                     occupied: dict) -> tuple[int, tuple[int, int]] | None:
+        """(robot, cell): the field robot other than the kicker nearest the screen point goes
+        to its cell, so their keeper, which tracks the ball's y along its goal line and steers
+        round robots (roboroos_sim/opponents.py avoid_robots), cannot cross the goal mouth
+        behind a shot to the far side. When another robot (their keeper) is in the cell, with
+        screen_beside the free one of the cells beside it, the far side from the ball first;
+        None when nobody is free or no cell is."""
+        free = [i for i in field_ids if i != kicker_id]
+        if not free:
+            return None
+        robot_id = min(free, key=lambda i: (round(math.hypot(ours[i].x_m - screen_xy[0],
+                                                             ours[i].y_m - screen_xy[1]), 6), i))
+        cell = field.world_to_cell(*screen_xy)
+        me = {(Team.OURS, robot_id)}
+        if not occupied.get((cell.col, cell.row), set()) - me:
+            return robot_id, (cell.col, cell.row)
+        if not self.config.screen_beside:
+            return None
+        away = -1 if ball_y_m >= 0.0 else 1          # the row on the far side from the ball
+        for row in (cell.row + away, cell.row - away):
+            if 0 <= row < field.GRID_ROWS and not occupied.get((cell.col, row), set()) - me:
+                return robot_id, (cell.col, row)
+        return None
 
     def _pass_target(self, ball_xy, ours: dict[int, TrackedRobot], kicker_id: int,
                      opponents: np.ndarray) -> tuple[float, float] | None:

@@ -1,0 +1,3 @@
+# the improved variant: wall push (20 deg), blocked shots to their end wall 35 cm beside the goal centre
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true}
+maps: {wall_push_angle_rad: 0.35, corner_y_m: 0.35}

@@ -1,0 +1,3 @@
+# poke30 plus the wall push (20 deg)
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true}
+maps: {poke_depth_m: 0.30, wall_push_angle_rad: 0.35}

@@ -1,0 +1,3 @@
+# a robot screening their keeper 14 cm in front of their goal, beside it when their keeper is in its cell
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true}
+maps: {screen_depth_m: 0.14, screen_beside: true}
