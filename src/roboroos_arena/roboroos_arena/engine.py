@@ -472,20 +472,24 @@ class TeamStack:
         arena = self._arena
         msg = maps_conversions.rf_packet_msg(self.rf.stamp(delivery, _s(arena.now_ns)),
                                              stamps.time_msg(arena.now_ns))
+        # converted once for all its receivers (each robot_node converts its own copy of the
+        # broadcast; the Packet is immutable, so one conversion gives each the same)
+        try:
+            packet, malformed = robot_conversions.packet_from_msg(msg), None
+        except (TypeError, ValueError) as error:
+            packet, malformed = None, f'malformed packet: {error}'
         for receiver in delivery.receivers:
             if receiver not in self.robots:
                 continue
             self._emit(f'{topics.robot_namespace(receiver)}/{topics.RF_PACKET}', msg)
             arena._at(arena.now_ns + arena._delays_ns['receive_delay_s'], self._receive,
-                      receiver, msg)
+                      receiver, packet, malformed)
 
     # --- its robots -------------------------------------------------------------------------
-    def _receive(self, robot_id: int, msg) -> None:
+    def _receive(self, robot_id: int, packet, malformed: str | None) -> None:
         robot = self.robots[robot_id]
-        try:
-            packet = robot_conversions.packet_from_msg(msg)
-        except (TypeError, ValueError) as error:
-            robot.core.on_malformed(f'malformed packet: {error}')
+        if malformed is not None:
+            robot.core.on_malformed(malformed)
             return
         robot.receive(packet, self._arena.now_ns)
 

@@ -32,6 +32,7 @@ kick-offs; here the simulator's place-objects service is the hand):
 """
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 from roboroos_common import field, kickoff
 from roboroos_common.validation import field_errors
@@ -60,11 +61,17 @@ class WorldState:
     frame_number: int | None = None
 
     def robot(self, team: Team, robot_id: int) -> RobotPose | None:
-        """The pose of one robot, or None when it is not in the state."""
+        """The pose of one robot (the first listed), or None when it is not in the state."""
+        return self._by_robot.get((team, robot_id))
+
+    @cached_property
+    def _by_robot(self) -> dict:
+        """(team, id) -> pose, made at the first lookup: the opponents look robots up about 36
+        times a control tick."""
+        index = {}
         for pose in self.robots:
-            if pose.team == team and pose.robot_id == robot_id:
-                return pose
-        return None
+            index.setdefault((pose.team, pose.robot_id), pose)
+        return index
 
 
 @dataclass(frozen=True)
