@@ -174,3 +174,16 @@ def test_shot_hysteresis_keeps_an_open_shot_point_until_another_is_clearly_bette
 def test_attack_settings_are_checked_naming_the_field(name, value):
     errors = PlannerConfig(**{name: value}).validate()
     assert errors and all(name in error for error in errors)
+
+
+def test_the_corner_margin_keeps_the_kick_point_off_the_side_wall_turning_into_the_corner():
+    ball = (1.28, -0.70)         # a corner ball of a traced match, our kicker halted 10 s
+    tight = PlannerConfig(wall_push_angle_rad=0.35, wall_push_corner=True)
+    roomy = PlannerConfig(wall_push_angle_rad=0.35, wall_push_corner=True,
+                          wall_push_corner_margin_m=0.05)
+    assert Planner(tight)._wall_push_target(ball) == pytest.approx((HALF_L, ball[1]), abs=0.01)
+    target = Planner(roomy)._wall_push_target(ball)
+    assert target[1] < ball[1]                           # past straight on, into the corner
+    assert field.in_field(*target)
+    kick = _kick_point(ball, target, roomy)
+    assert abs(kick[1]) <= HALF_W - field.ROBOT_WIDTH_M / 2.0 - 0.05 + 1e-9

@@ -29,6 +29,7 @@ maps_node:
     wall_push_room_m: 0.1  # The wall push keeps its kick point this far off their end wall (m)
     wall_bank_y_m: 0.0  # The wall push aims a ball further out at their end wall this far outside the post (m; 0: off)
     wall_push_corner: false  # In a corner the wall push turns steeper until its kick point fits (false: no push there)
+    wall_push_corner_margin_m: 0.0  # The corner wall push keeps its kick point this much further off the side wall (m)
     corner_y_m: 0.0  # A blocked shot from their half goes to their end wall this far beside the goal centre (m; 0: off)
     screen_depth_m: 0.0  # With the ball in their half one robot stands this far in front of their goal centre (m; 0: off)
     screen_beside: false  # The screen takes a cell beside its own when another robot is in it (false: no screen then)

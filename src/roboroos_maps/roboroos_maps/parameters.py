@@ -51,6 +51,9 @@ _DESCRIPTIONS = {
                      'outside the post (m; 0: along the least turned line)',
     'wall_push_corner': 'In a corner the wall push turns steeper until its kick point fits '
                         'beside the side wall (false: no wall push there)',
+    'wall_push_corner_margin_m': 'The corner wall push keeps its kick point this much '
+                                 'further off the side wall, turning into the corner if it '
+                                 'must (m; 0: half a robot width)',
     'corner_y_m': 'A blocked shot from their half with no pass goes to their end wall this '
                   'far beside the goal centre, on the ball\'s side (m; 0: the paper shoots)',
     'screen_depth_m': 'With the ball in their half one supporting robot stands this far in '

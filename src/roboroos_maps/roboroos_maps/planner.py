@@ -107,6 +107,7 @@ class PlannerConfig:
     wall_push_room_m: float = 0.10
     wall_bank_y_m: float = 0.0
     wall_push_corner: bool = False
+    wall_push_corner_margin_m: float = 0.0
     corner_y_m: float = 0.0
     screen_depth_m: float = 0.0
     screen_beside: bool = False
@@ -129,7 +130,8 @@ class PlannerConfig:
                         'centre_circle_radius_m', 'shot_clearance_m', 'pass_clearance_m',
                         'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m',
                         'shot_hysteresis_m', 'poke_depth_m', 'wall_push_angle_rad',
-                        'wall_bank_y_m', 'corner_y_m', 'screen_depth_m')
+                        'wall_bank_y_m', 'wall_push_corner_margin_m', 'corner_y_m',
+                        'screen_depth_m')
         errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
                    if getattr(self, name) < 0.0]
         if self.kick_turn_max_rad > math.pi:
@@ -479,15 +481,22 @@ class Planner:
                                  / config.kick_run_up_m))
         cos_angle = math.sqrt(1.0 - sin_angle * sin_angle)
         # room for the kick point beside the side wall: in a corner, a steeper line
-        room_y = field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 2.0 - abs(by)
+        # (and with wall_push_corner_margin_m > 0 that much further from the side wall, the
+        # line turning on past straight at the end wall into the corner when it must)
+        room_y = (field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 2.0
+                  - config.wall_push_corner_margin_m - abs(by))
         if config.kick_run_up_m * cos_angle > room_y:
-            if room_y < 0.0 or not config.wall_push_corner:
+            if not config.wall_push_corner or (room_y < 0.0
+                                               and config.wall_push_corner_margin_m <= 0.0):
                 return None
-            cos_angle = room_y / config.kick_run_up_m
+            cos_angle = max(-1.0, room_y / config.kick_run_up_m)
             sin_angle = math.sqrt(1.0 - cos_angle * cos_angle)
         if sin_angle >= 1.0 - 1e-9:
             return half_length, by
         run_m = max(half_length - bx, 0.0) / sin_angle
+        if cos_angle < 0.0:       # into the corner: the goal line or the side wall first
+            run_m = min(run_m, (field.FIELD_WIDTH_M / 2.0 - abs(by)) / -cos_angle)
+            return bx + sin_angle * run_m, by - side * cos_angle * run_m
         return half_length, by - side * cos_angle * run_m
 
     def _screen_point(self, ball_xy) -> tuple[float, float] | None:
