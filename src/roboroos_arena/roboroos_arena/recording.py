@@ -33,6 +33,7 @@ class ArenaRecording:
                  if record_scene or server is not None else None)
         self.recording = MatchRecording(self.recorder, video, self._log_error, scene)
         self._topics = recorded_topics(robot_count, record_images)
+        self._last_serialised: tuple = (None, b'')
         for topic, (msg_class, _) in self._topics.items():
             self.recorder.add_topic(topic, message_type_name(msg_class))
 
@@ -41,8 +42,15 @@ class ArenaRecording:
             self.recording.on_image(lambda: serialize_message(msg), time_ns, time_ns * 1e-9)
         entry = self._topics.get(topic)
         if entry is not None:
-            self.recording.on_message(topic, entry[0], serialize_message(msg), time_ns,
+            self.recording.on_message(topic, entry[0], self._serialised(msg), time_ns,
                                       time_ns * 1e-9)
+
+    def _serialised(self, msg) -> bytes:
+        """msg's CDR; the same object published again straight after (an RF packet goes to
+        each receiver's topic in turn) is serialised once."""
+        if self._last_serialised[0] is not msg:
+            self._last_serialised = (msg, serialize_message(msg))
+        return self._last_serialised[1]
 
     def close(self) -> None:
         self.recorder.close()
