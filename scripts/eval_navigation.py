@@ -42,11 +42,12 @@ def variant_label(variant: str) -> str:
     return variant if variant in VARIANTS else Path(variant).stem
 
 
-def run_variant(engine: type, variant: str, suite: str, trials, out: Path
-                ) -> tuple[list, dict]:
+def run_variant(engine: type, variant: str, suite: str, trials, out: Path,
+                arena_vision: str = 'render') -> tuple[list, dict]:
     label = variant_label(variant)
     options = GraphOptions(params=load_variant(variant),
-                           opponents='wander' if suite == 'moving' else None)
+                           opponents='wander' if suite == 'moving' else None,
+                           arena_vision=arena_vision)
     results, trails = [], {}
     with engine(options, out / 'logs' / f'{label}_{suite}') as graph:
         for trial in trials:
@@ -77,6 +78,8 @@ def summary_row(variant: str, suite: str, results) -> list:
             tables.quantile(straight, 50), tables.quantile(straight, 5),
             tables.quantile(times, 50), tables.quantile(times, 95),
             sum(r.collisions for r in results), sum(r.collisions_ours for r in results),
+            sum(r.contacts_unseen for r in results),
+            tables.quantile([r.theirs_seen for r in results], 50),
             sum(r.boundary_events for r in results) / max(len(results), 1),
             sum(r.aligns for r in results) / max(len(results), 1),
             sum(r.twitches for r in results) / max(len(results), 1)]
@@ -107,7 +110,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS), type=_variant,
                         help='robot variants to compare: names of roboroos_bringup/variants.py '
                              'or YAML files of node parameters by node; default all names')
-    add_engine_argument(parser)
+    add_engine_argument(parser, arena_vision=True)
     parser.add_argument('--out', type=Path, default=REPO / 'out' / 'eval_navigation',
                         help='output folder; default out/eval_navigation')
     return parser
@@ -124,7 +127,7 @@ def main() -> int:
                 print(f'{variant} / {suite}: {len(trials)} crossings, seed {args.seed}, '
                       f'on the {args.engine}', flush=True)
                 results, trails = run_variant(engine_class(args.engine), variant, suite,
-                                              trials, args.out)
+                                              trials, args.out, args.arena_vision)
                 label = variant_label(variant)
                 rows.append(summary_row(label, suite, results))
                 per_run += [dict(r.row(), variant=label, suite=suite) for r in results]
@@ -136,7 +139,8 @@ def main() -> int:
     print(tables.markdown_table(
         ['variant', 'suite', 'runs', 'reached', 'efficiency median', 'median 95 % CI',
          'efficiency p5', 'straight-line efficiency median', 'straight-line p5',
-         'time median s', 'time p95 s', 'collisions', 'ours drove in', 'boundary events/run',
+         'time median s', 'time p95 s', 'collisions', 'ours drove in',
+         'with a robot reported unseen', 'theirs seen (median share)', 'boundary events/run',
          'aligns/run', 'twitches/run'], rows))
     print()
     print(tables.markdown_table(HEADERS + ['variant', 'suite'], [

@@ -81,3 +81,16 @@ def test_median_interval_holds_the_median_and_needs_two_values():
     low, high = (float(v) for v in text.strip('[]').split(','))
     assert low <= 0.9 <= high
     assert tables.median_interval([0.5]) == '–'
+
+
+def test_a_contact_counts_as_unseen_when_the_last_packet_before_had_the_robot_invalid():
+    from roboroos_eval.runs import _seen_before
+    from roboroos_msgs.msg import RfPacket, RobotObservation
+
+    def packet(valid):
+        return RfPacket(robots=[RobotObservation(team=1, id=3, valid=valid)])
+    contact = em.Contact(2.0, 'theirs 3', 0.5, 0.0)
+    assert _seen_before([(1.0, packet(False)), (1.9, packet(True))], contact)
+    assert not _seen_before([(1.0, packet(True)), (1.9, packet(False)), (2.1, packet(True))],
+                            contact)
+    assert _seen_before([], contact)

@@ -49,7 +49,8 @@ class EvalArena(EvalEngine):
         config = eval_config(self.options)
         specs = node_specs(self.options, config, write_start_scenario(self.log_dir),
                            run_id='eval_arena')
-        self.arena = Arena(arena_config(config, EVAL_LATENCIES, specs=specs),
+        settings = dataclasses.replace(EVAL_LATENCIES, vision=self.options.arena_vision)
+        self.arena = Arena(arena_config(config, settings, specs=specs),
                            publish=self._publish, command_source=self.evaluator.on_vision)
         self.wait_for(self.started, timeout_s, 'ground truth, vision frames and robot status')
 

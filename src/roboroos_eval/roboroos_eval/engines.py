@@ -37,6 +37,9 @@ class GraphOptions:
     opponents: str | None = None                        # None: no opponents node (they stand)
     seed: int = 1
     config_path: Path | None = None
+    # the arena engine's vision (roboroos_arena ArenaSettings.vision): 'render' (renderer and
+    # tracker) or 'model' (ground truth with the tracker's measured noise); the graph renders
+    arena_vision: str = 'render'
 
 
 def eval_config(options: GraphOptions) -> match_config.MatchConfig:
@@ -200,8 +203,14 @@ def engine_class(name: str) -> type[EvalEngine]:
     raise ValueError(f'engine {name!r} is not one of {", ".join(ENGINES)}')
 
 
-def add_engine_argument(parser: argparse.ArgumentParser) -> None:
-    """The studies' --engine flag (default arena)."""
+def add_engine_argument(parser: argparse.ArgumentParser, arena_vision: bool = False) -> None:
+    """The studies' --engine flag (default arena); with arena_vision also --arena-vision."""
     parser.add_argument('--engine', choices=ENGINES, default='arena',
                         help="'arena': simulated time in this process, deterministic for a seed "
                              "(default); 'graph': every node its own process, in real time")
+    if not arena_vision:
+        return
+    parser.add_argument('--arena-vision', choices=('render', 'model'), default='render',
+                        help="the arena's vision: 'render' (camera renderer and tracker, as the "
+                             "graph; default) or 'model' (ground truth with the tracker's "
+                             'measured noise and misses, roboroos_arena/vision_model.py)')

@@ -42,28 +42,35 @@ def _moved(graph: EvalEngine, pose: RobotPose) -> bool:
         or abs(field.wrap_angle(now.heading_rad - pose.heading_rad)) > 0.02
 
 
-def _place_and_see(graph: EvalEngine, pose: RobotPose, attempts: int = 3) -> None:
+def _place_and_see(graph: EvalEngine, pose: RobotPose, attempts: int = 3,
+                   required: bool = True) -> None:
     """Place one robot and wait until vision sees it there; again if a wandering robot
-    pushed it off its place meanwhile."""
-    for attempt in range(attempts):
+    pushed it off its place meanwhile. Not required: one try, and on without it if vision
+    does not name it again (see _prepare)."""
+    for attempt in range(attempts if required else 1):
         graph.place([pose])
         try:
-            graph.wait_seen_at(pose.team, pose.robot_id, pose.x_m, pose.y_m, timeout_s=2.0)
+            graph.wait_seen_at(pose.team, pose.robot_id, pose.x_m, pose.y_m,
+                               timeout_s=2.0 if required else 0.5)
             return
         except EvalError:
-            if attempt == attempts - 1:
+            if required and attempt == attempts - 1:
                 raise
 
 
 def _prepare(graph: EvalEngine, placement: list[RobotPose], ball: tuple) -> None:
     """Put everything in place without dropping a robot onto another.
 
-    Our robots look alike, so vision can only keep their names across a placement when one of
-    them moves at a time: each is moved alone and seen at its new place before the next. The
-    robot under test waits at HOLDING_SPOT (free in every suite) while the others move. Theirs
-    (anonymous obstacles here) wait on their bench (PARKED_THEIRS) while ours move, so that no
-    wanderer stopped by PLACEMENT stands on a place of ours, then move together to their places;
-    the ball waits in a corner until the end.
+    Vision keeps a robot's track across a placement only when one robot moves at a time (a
+    robot moved by hand is lost, and taken up again only when it is the only one lost,
+    roboroos_vision.tracker._acquire): each is moved alone and waited for at its new place
+    before the next. Ours must be seen again; theirs are waited for briefly only: two of theirs
+    lost at once (wanderers meeting) stay lost, reported invalid, whatever is done here (the
+    study reports the share seen, NavigationResult.theirs_seen). Moved together, as before,
+    all four stayed lost for the rest of the run. The robot under test waits at HOLDING_SPOT
+    (free in every suite) while the others move. Theirs wait on their bench (PARKED_THEIRS)
+    while ours move, so that no wanderer stopped by PLACEMENT stands on a place of ours, then go
+    to their places; the ball waits in a corner until the end.
     """
     graph.command(CommandKind.HALT)
     graph.announce(Stage.PLACEMENT)   # the opponents stop
@@ -77,15 +84,15 @@ def _prepare(graph: EvalEngine, placement: list[RobotPose], ball: tuple) -> None
         _place_and_see(graph, RobotPose(*ME, *HOLDING_SPOT))
     # a wanderer stopped by PLACEMENT may stand where one of ours goes: theirs wait on their
     # bench along the upper wall while ours move, then go to their places
-    bench = [pose for pose in PARKED_THEIRS if _moved(graph, pose)]
-    if bench:
-        graph.place(bench)
+    for pose in PARKED_THEIRS:
+        if _moved(graph, pose):
+            _place_and_see(graph, pose, required=False)
     for pose in placement[1:]:
         if pose.team == Team.OURS and _moved(graph, pose):
             _place_and_see(graph, pose)
-    theirs = [pose for pose in placement if pose.team == Team.THEIRS and _moved(graph, pose)]
-    if theirs:
-        graph.place(theirs)
+    for pose in placement:
+        if pose.team == Team.THEIRS and _moved(graph, pose):
+            _place_and_see(graph, pose, required=False)
     if _moved(graph, me):
         _place_and_see(graph, me)
     graph.place([], ball)
@@ -146,6 +153,10 @@ class NavigationResult:
     # moving suite: the oracle that knows the others' trails (moving_reference); static: bound_s
     reference_s: float = math.nan
     efficiency_straight: float = 0.0   # bound_s / time_s: the moving suite's old figure
+    # of their robots 1-4 in the packets the robot got while driving, the share reported valid
+    # (vision's tracker keeps a lost robot invalid while it cannot tell which one it is)
+    theirs_seen: float = math.nan
+    contacts_unseen: int = 0   # contacts with a robot the last packet before reported invalid
 
     def row(self) -> dict:
         return asdict(self)
@@ -183,6 +194,10 @@ def measure_navigation(trial: NavigationTrial, recording: Recording) -> Navigati
     others = {f'{team.name.lower()} {robot_id}': _window(samples, t0, t1)
               for (team, robot_id), samples in recording.robots.items() if (team, robot_id) != ME}
     contacts = em.contact_episodes(trail, others)
+    packets = [(t_s, packet) for t_s, packet in recording.packets if t0 <= t_s <= t1]
+    theirs = [r.valid for _, packet in packets for r in packet.robots
+              if r.team == Team.THEIRS and r.id != 0]
+    unseen = sum(not _seen_before(packets, contact) for contact in contacts)
     reached = arrival is not None
     time_s = t1 - t0
     timed = reached and time_s > 0
@@ -195,7 +210,18 @@ def measure_navigation(trial: NavigationTrial, recording: Recording) -> Navigati
         len(contacts), sum(c.ours_drove_in for c in contacts), len(em.boundary_events(trail)),
         _status_delta(recording, t0, t1, 'aligns_started'),
         _status_delta(recording, t0, t1, 'aligns_same_target'), reference_s,
-        efficiency(bound_s))
+        efficiency(bound_s), sum(theirs) / len(theirs) if theirs else math.nan, unseen)
+
+
+def _seen_before(packets: list, contact: em.Contact) -> bool:
+    """Whether the last packet delivered before the contact reported the other robot valid
+    (contact.other is 'ours 2', 'theirs 3'; True when there was no packet before)."""
+    team_name, robot_id = contact.other.split()
+    team = Team[team_name.upper()]
+    before = [packet for t_s, packet in packets if t_s <= contact.t_s]
+    if not before:
+        return True
+    return any(r.valid for r in before[-1].robots if r.team == team and r.id == int(robot_id))
 
 
 @dataclass

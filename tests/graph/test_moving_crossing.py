@@ -1,0 +1,70 @@
+"""The evaluation graph (sim, camera, vision, RF, robot node, opponents) with one of their
+robots driving across our robot's path while ours crosses the field (issue 15, moving robots):
+ours reaches its goal and is not the one who drives into anybody (docs/results.md, navigation;
+contacts split by closing speed as the studies do, roboroos_common.contacts)."""
+import math
+import time
+
+import pytest
+
+from roboroos_bringup.variants import VARIANTS
+from roboroos_common import field
+from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_eval.engines import GraphOptions
+from roboroos_eval.evaluator import EvalError
+from roboroos_eval.graph import EvalGraph
+from roboroos_eval.runs import run_navigation
+from roboroos_eval.scenarios import PARKED_THEIRS, THEIR_KEEPER, NavigationTrial
+
+pytestmark = pytest.mark.graph
+
+MIN_VISION_RATE_HZ = 20.0    # as test_navigation_eval: a starved attempt is no trial
+ATTEMPTS = 3
+CROSSER_START = (0.1, -0.5, math.pi / 2.0)
+CROSSER_TARGET = (0.1, 0.4)       # the static strategy drives it there at 0.8 m/s, and holds
+# ours from x = -0.9 to the goal cell at x = 0.9 along y = 0: at x = 0.1 after ~1.2 s; theirs
+# is on y = 0 after ~0.7 s and clear of our line (0.19 m) after ~1 s
+TRIAL = NavigationTrial('crossing', (-0.9, 0.0, 0.0), field.world_to_cell(0.9, 0.0),
+                        (RobotPose(Team.THEIRS, 1, *CROSSER_START), *PARKED_THEIRS[1:]), True)
+
+
+def static_poses() -> list[float]:
+    """Their keeper and robots 2-4 hold their places; robot 1 drives across."""
+    poses = {0: (THEIR_KEEPER.x_m, THEIR_KEEPER.y_m, THEIR_KEEPER.heading_rad),
+             1: (*CROSSER_TARGET, math.pi / 2.0)}
+    poses.update({p.robot_id: (p.x_m, p.y_m, p.heading_rad) for p in PARKED_THEIRS[1:]})
+    return [value for robot_id in range(field.TEAM_SIZE) for value in poses[robot_id]]
+
+
+def crossed_our_line(recording) -> bool:
+    """Their robot 1 went from below our straight line (y = 0) to above it."""
+    trail = recording.robots.get((Team.THEIRS, 1), [])
+    return bool(trail) and min(s.y_m for s in trail) < -0.2 and max(s.y_m for s in trail) > 0.2
+
+
+def test_a_robot_driving_across_our_path_is_not_driven_into(tmp_path, allocate_domain_id):
+    params = dict(VARIANTS['improved'])
+    params['opponents'] = {'static_poses': static_poses()}
+    options = GraphOptions(params=params, opponents='static')
+    starved = []
+    for attempt in range(ATTEMPTS):
+        with EvalGraph(options, tmp_path / f'attempt_{attempt}',
+                       domain_id=allocate_domain_id()) as graph:
+            started_s, frames = time.monotonic(), graph.evaluator.vision_frames
+            try:
+                result, recording = run_navigation(graph, TRIAL)
+                error = None
+            except EvalError as raised:
+                error = raised
+            rate_hz = (graph.evaluator.vision_frames - frames) / (time.monotonic() - started_s)
+        if rate_hz >= MIN_VISION_RATE_HZ:
+            break
+        starved.append(f'{rate_hz:.1f} Hz' + (f' ({error})' if error else ''))
+    else:
+        pytest.skip(f'the machine could not run the graph in real time: vision at '
+                    f'{"; ".join(starved)} in {ATTEMPTS} attempts')
+    if error is not None:
+        raise error
+    assert crossed_our_line(recording), recording.robots.get((Team.THEIRS, 1), [])[-1:]
+    assert result.reached, result
+    assert result.collisions_ours == 0, result
