@@ -5,6 +5,7 @@ import math
 from roboroos_bringup.variants import VARIANTS
 from roboroos_common.field import Cell
 from roboroos_eval import plots, tables
+from roboroos_maps.planner import PlannerConfig
 
 
 def test_markdown_table_formats_numbers_and_nan():
@@ -18,12 +19,17 @@ def test_quantile_ignores_runs_without_a_value():
     assert math.isnan(tables.quantile([math.nan], 50))
 
 
-def test_paper_variant_is_the_paper_robot_and_both_set_the_same_parameters():
-    paper, improved = VARIANTS['paper']['robot'], VARIANTS['improved']['robot']
-    assert VARIANTS['paper'].keys() == VARIANTS['improved'].keys() == {'robot'}
-    assert paper.keys() == improved.keys()
+def test_paper_variant_is_the_paper_team_and_both_set_the_same_parameters():
+    assert VARIANTS['paper'].keys() == VARIANTS['improved'].keys() == {'robot', 'maps'}
+    for node in ('robot', 'maps'):
+        assert VARIANTS['paper'][node].keys() == VARIANTS['improved'][node].keys()
+    paper = VARIANTS['paper']['robot']
     assert paper['motion_mode'] == 'paper' and paper['look_ahead_cells'] == 0
     assert paper['obstacle_prediction_s'] == 0.0 and not paper['kick_aim_for_ball_motion']
+    # the paper's MAPS is MAPS's defaults (every attack option off)
+    defaults = PlannerConfig()
+    assert all(getattr(defaults, name) == value
+               for name, value in VARIANTS['paper']['maps'].items())
 
 
 def test_plot_trails_writes_a_png_with_two_panels_a_row(tmp_path):

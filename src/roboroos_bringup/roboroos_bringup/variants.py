@@ -1,8 +1,8 @@
 """The teams every study, match and tournament compares (no ROS): the paper's next to ours.
 
-A variant is node parameters by node, under the node's own names (today only robot_node's,
-docs/robot.md), as a match config's `nodes:` holds them: VARIANTS by name, or a YAML file of
-the same shape,
+A variant is node parameters by node, under the node's own names (robot_node's, docs/robot.md,
+and maps_node's, docs/maps_rf.md), as a match config's `nodes:` holds them: VARIANTS by name,
+or a YAML file of the same shape,
 
     robot: {motion_mode: curve, look_ahead_cells: 2}
     maps: {kick_turn_max_rad: 0.8}
@@ -22,11 +22,15 @@ VARIANTS = {
     'paper': {'robot': {'motion_mode': 'paper', 'look_ahead_cells': 0,
                         'obstacle_prediction_s': 0.0, 'kick_aim_for_ball_motion': False,
                         'kick_aligned_tolerance_rad': math.radians(8.0),
-                        'kick_stop_short': False}},
+                        'kick_stop_short': False},
+              'maps': {'screen_depth_m': 0.0, 'screen_beside': False}},
     'improved': {'robot': {'motion_mode': 'curve', 'look_ahead_cells': 3,
                            'obstacle_prediction_s': 0.7, 'kick_aim_for_ball_motion': True,
                            'kick_aligned_tolerance_rad': math.radians(3.0),
-                           'kick_stop_short': True}},
+                           'kick_stop_short': True},
+                 # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
+                 # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
+                 'maps': {'screen_depth_m': 0.14, 'screen_beside': True}},
 }
 VARIANT_SUFFIXES = ('.yaml', '.yml')
 VARIANT_HELP = ("team variant set over the config file, under the flags: 'paper', 'improved' "
