@@ -1,0 +1,2 @@
+# issue 15: path check 0.4 s / 0.16 m / 0.05 s over the improved variant; tried, not kept (moving suite, 30 crossings: efficiency median 0.655, 48 contacts, 36 ours)
+robot: {motion_mode: curve, look_ahead_cells: 3, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982988, kick_stop_short: true, obstacle_prediction_s: 0.7, path_check_horizon_s: 0.4, path_check_clearance_m: 0.16, path_check_margin_s: 0.05}
