@@ -357,3 +357,32 @@ def test_a_coasting_track_does_not_take_a_detection_a_lost_robot_can_be():
     robot_0 = estimate(result, 0)
     assert robot_0.valid and math.hypot(robot_0.x_m + 0.49, robot_0.y_m) < 0.003
     assert not estimate(result, 1).valid
+
+
+def lose_two_opponents_at_once(guess: bool):
+    """Two of theirs (one centre marker each) cross, unseen for 12 frames around the crossing,
+    and come back nearer each other's last position than their own."""
+    tracker = Tracker(TrackerConfig(team_size=2, guess_lost_opponents=guess))
+    rng = np.random.default_rng(5)
+    step_m = 1.2 * DT_S
+    result = None
+    for k in range(23):
+        theirs = [RobotPose(Team.THEIRS, 0, -0.35 + step_m * k, -0.1, 0.0),
+                  RobotPose(Team.THEIRS, 1, 0.35 - step_m * k, 0.1, math.pi)]
+        visible = [ours(0, -0.9, 0.5, 0.0), ours(1, -0.9, -0.5, 0.0)]
+        visible += theirs if not 5 <= k < 17 else []
+        result = tracker.process(render(visible, rng=rng), k * DT_S)
+    return theirs, result
+
+
+def test_their_robots_lost_at_once_are_seen_again_as_obstacles():
+    """Their identities are not used: lost at once, they are not left missing for good (the
+    robot would drive into them); each detection is reported where one of theirs is."""
+    theirs, result = lose_two_opponents_at_once(guess=True)
+    reported = [r for r in result.robots if r.team == Team.THEIRS]
+    assert all(r.valid for r in reported)
+    for robot in theirs:
+        assert min(math.hypot(r.x_m - robot.x_m, r.y_m - robot.y_m) for r in reported) < 0.01
+    # without the guess they stay missing, as ours do without odometry
+    _, result = lose_two_opponents_at_once(guess=False)
+    assert not any(r.valid for r in result.robots if r.team == Team.THEIRS)

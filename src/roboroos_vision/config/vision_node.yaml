@@ -17,6 +17,7 @@ vision_node:
     search_radius_px: 20.0
     max_speed_mps: 2.5
     lost_after_frames: 5
+    guess_lost_opponents: true
     odometry_drift_mps: 0.1         # a lost robot's dead-reckoning error grows this fast (m/s)
     ambiguity_distance_m: 0.16
     release_distance_m: 0.22

@@ -40,6 +40,9 @@ class VisionNodeConfig:
                                           'prediction (px)')
     max_speed_mps: float = param(2.5, 'Fastest robot motion the gate allows (m/s)')
     lost_after_frames: int = param(5, 'Missed frames before a track is lost')
+    guess_lost_opponents: bool = param(True, 'Their lost robots take the detections left '
+                                             'unclaimed, nearest first (their identities are '
+                                             'not used; false: only where it is no guess)')
     odometry_drift_mps: float = param(0.1, 'Growth rate of a lost robot\'s dead-reckoning '
                                            'error: its reach for re-acquisition (m/s)')
     ambiguity_distance_m: float = param(0.16, 'Two of ours closer than this: suspected swap (m)')
@@ -77,6 +80,7 @@ class VisionNodeConfig:
             search_radius_px=float(self.search_radius_px),
             max_speed_mps=float(self.max_speed_mps),
             lost_after_frames=int(self.lost_after_frames),
+            guess_lost_opponents=bool(self.guess_lost_opponents),
             odometry_drift_mps=float(self.odometry_drift_mps),
             ambiguity_distance_m=float(self.ambiguity_distance_m),
             release_distance_m=float(self.release_distance_m),

@@ -85,6 +85,7 @@ class TrackerConfig:
     heading_cost_m_per_rad: float = 0.05
     miss_cost_m: float = 10.0            # above any gated cost: a gated detection beats a miss
     lost_after_frames: int = 5           # misses before a track is declared lost
+    guess_lost_opponents: bool = True    # their lost robots take what is left, nearest first
     ambiguity_distance_m: float = 0.16   # two of ours closer: identity may be exchanged
     release_distance_m: float = 0.22     # ... farther again: encounter resolved
     swap_evidence_ratio: float = 0.5     # exchanged labelling's error below ratio * kept: swap
@@ -555,6 +556,8 @@ class Tracker:
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
                                      f're-acquired {distance:.3f} m from {how}, the only '
                                      f'robot that can be there'))
+        if lost and free and lost[0].team == Team.THEIRS and self.config.guess_lost_opponents:
+            self._guess_opponents(lost, free, events, modulo_pi)
         new = [t for t in tracks if t.state == _NEW]
         if not new or not free:
             return
@@ -575,6 +578,23 @@ class Tracker:
             events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
                                      f'first seen {how} ({detection.x_m:.3f} m, '
                                      f'{detection.y_m:.3f} m)'))
+
+    def _guess_opponents(self, lost: list, free: list, events: list, modulo_pi: bool) -> None:
+        """Their robots still lost take the detections still unclaimed, by the least total
+        distance from where each was last (guess_lost_opponents). Nobody reads their
+        identities: the robots' grids and MAPS take them as obstacles, and an obstacle reported
+        lost is one the robot drives into (two of theirs lost at once stayed lost for good,
+        docs/results.md, issue 15). Ours keep _acquire's rule: their identities matter."""
+        costs = [[math.hypot(d.x_m - t.x_m, d.y_m - t.y_m) for d in free] for t in lost]
+        pairs = [(track, free[j]) for track, j in zip(
+            lost, _best_assignment(costs, self.config.miss_cost_m), strict=True) if j >= 0]
+        for track, detection in pairs:
+            free.remove(detection)
+            track.state, track.reckoned = _COASTING, False
+            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
+            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
+                                     f'one of theirs re-acquired at ({detection.x_m:.3f} m, '
+                                     f'{detection.y_m:.3f} m), the nearest unclaimed'))
 
     # --------------------------------------------------------- swap guard
     def _watch_encounters(self, events: list, odometry: dict | None, dt_s: float) -> None:
