@@ -11,7 +11,8 @@ Each frame (image + capture stamp):
    cost = |position - prediction| + heading_cost_m_per_rad * |heading - predicted heading|
    over all one-to-one assignments within each track's gate (missing is allowed at miss_cost_m),
    so identity is carried by motion: position, velocity and heading continuity. Unclaimed
-   detections go to lost tracks (nearest last known position) or, at start-up and after a
+   detections go to lost tracks (where that is no guess, and then to their robots still lost,
+   nearest last known position first: _acquire) or, at start-up and after a
    placement, to new tracks: nearest their formation place (set_formation / place, e.g. the
    kickoff formation) or, without one, in order of x (id 0 nearest our goal);
 5. identity-swap guard: when two of our tracks come within ambiguity_distance_m an encounter starts
@@ -517,7 +518,8 @@ class Tracker:
         frame (nobody else can it be: a robot moved by hand, which neither its reach nor its
         odometry foresees). Otherwise the robots stay lost (reported missing, valid=False)
         rather than be named by a guess: two robots lost at once and seen again near each other
-        cannot be told apart without odometry.
+        cannot be told apart without odometry. Their robots still lost then take what is left
+        by a guess (_guess_opponents), unless guess_lost_opponents is off.
         """
         lost = [t for t in tracks if t.state == _LOST]
         reach = {id(t): self._reach_m(t) for t in lost}
