@@ -36,10 +36,18 @@ def static_poses() -> list[float]:
     return [value for robot_id in range(field.TEAM_SIZE) for value in poses[robot_id]]
 
 
+# their robot (heading +y, its half length along y) is clear of the band our robot sweeps along
+# y = 0 (its half width either side) beyond this distance from the line
+CLEAR_OF_OUR_PATH_M = (field.ROBOT_LENGTH_M + field.ROBOT_WIDTH_M) / 2.0
+
+
 def crossed_our_line(recording) -> bool:
-    """Their robot 1 went from below our straight line (y = 0) to above it."""
+    """Their robot 1 went from clear of our path on one side (y < 0) to clear of it on the
+    other (it may steer round ours on the way, so it need not reach its target before ours
+    reaches the goal)."""
     trail = recording.robots.get((Team.THEIRS, 1), [])
-    return bool(trail) and min(s.y_m for s in trail) < -0.2 and max(s.y_m for s in trail) > 0.2
+    return (bool(trail) and min(s.y_m for s in trail) < -CLEAR_OF_OUR_PATH_M
+            and max(s.y_m for s in trail) > CLEAR_OF_OUR_PATH_M)
 
 
 def test_a_robot_driving_across_our_path_is_not_driven_into(tmp_path, allocate_domain_id):
