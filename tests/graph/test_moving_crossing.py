@@ -3,23 +3,18 @@ robots driving across our robot's path while ours crosses the field (issue 15, m
 ours reaches its goal and is not the one who drives into anybody (docs/results.md, navigation;
 contacts split by closing speed as the studies do, roboroos_common.contacts)."""
 import math
-import time
 
 import pytest
+from real_time_runs import navigate_at_rate
 
 from roboroos_bringup.variants import VARIANTS
 from roboroos_common import field
 from roboroos_common.vocabulary import RobotPose, Team
 from roboroos_eval.engines import GraphOptions
-from roboroos_eval.evaluator import EvalError
-from roboroos_eval.graph import EvalGraph
-from roboroos_eval.runs import run_navigation
 from roboroos_eval.scenarios import PARKED_THEIRS, THEIR_KEEPER, NavigationTrial
 
 pytestmark = pytest.mark.graph
 
-MIN_VISION_RATE_HZ = 20.0    # as test_navigation_eval: a starved attempt is no trial
-ATTEMPTS = 3
 CROSSER_START = (0.1, -0.5, math.pi / 2.0)
 CROSSER_TARGET = (0.1, 0.4)       # the static strategy drives it there at 0.8 m/s, and holds
 # ours from x = -0.9 to the goal cell at x = 0.9 along y = 0: at x = 0.1 after ~1.2 s; theirs
@@ -54,25 +49,8 @@ def test_a_robot_driving_across_our_path_is_not_driven_into(tmp_path, allocate_d
     params = dict(VARIANTS['improved'])
     params['opponents'] = {'static_poses': static_poses()}
     options = GraphOptions(params=params, opponents='static')
-    starved = []
-    for attempt in range(ATTEMPTS):
-        with EvalGraph(options, tmp_path / f'attempt_{attempt}',
-                       domain_id=allocate_domain_id()) as graph:
-            started_s, frames = time.monotonic(), graph.evaluator.vision_frames
-            try:
-                result, recording = run_navigation(graph, TRIAL)
-                error = None
-            except EvalError as raised:
-                error = raised
-            rate_hz = (graph.evaluator.vision_frames - frames) / (time.monotonic() - started_s)
-        if rate_hz >= MIN_VISION_RATE_HZ:
-            break
-        starved.append(f'{rate_hz:.1f} Hz' + (f' ({error})' if error else ''))
-    else:
-        pytest.skip(f'the machine could not run the graph in real time: vision at '
-                    f'{"; ".join(starved)} in {ATTEMPTS} attempts')
-    if error is not None:
-        raise error
+    result, recording, _ = navigate_at_rate(options, TRIAL, tmp_path, allocate_domain_id,
+                                            'crossing')
     assert crossed_our_line(recording), recording.robots.get((Team.THEIRS, 1), [])[-1:]
     assert result.reached, result
     assert result.collisions_ours == 0, result
