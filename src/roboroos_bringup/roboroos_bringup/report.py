@@ -30,28 +30,22 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     extra: more keys for summary.json (the arena's ground-truth hash).
     """
     with collector_paused():          # the recording's objects stay alive (recording.py)
-        return _write_report(out_dir, read_recording(recording_path), robot_count, cpu,
-                             restarts, events, video_path, highlight_at_s, camera_images,
-                             title, failure, extra)
-
-
-def _write_report(out_dir, recording, robot_count, cpu, restarts, events, video_path,
-                  highlight_at_s, camera_images, title, failure, extra) -> MatchSummary:
-    summary = summarise(recording, robot_count)
-    summary.camera_images = camera_images
-    if camera_images:
-        summary.vision_processed_ratio = summary.vision_frames / camera_images
-    summary.node_cpu_percent = cpu
-    summary.total_cpu_percent = float(sum(cpu.values()))
-    summary.restarts = {k: v for k, v in restarts.items() if v}
-    summary.supervisor_events = events
-    (out_dir / 'summary.json').write_text(json.dumps(
-        asdict(summary) | {'failure': failure} | (extra or {}), indent=2))
-    failed = '' if failure is None else f'**Match failed:** {failure}\n\n'
-    (out_dir / 'summary.md').write_text(f'# {title}\n\n{failed}' + format_table(summary))
-    (out_dir / 'score.txt').write_text(f'{summary.score_ours} {summary.score_theirs}\n')
-    plot_trails(recording, out_dir / 'trails.png', title)
-    plot_flood_fill(recording, out_dir / 'flood_fill.png')
-    if video_path is not None and video_path.is_file() and highlight_at_s is not None:
-        write_highlight_gif(video_path, out_dir / HIGHLIGHT_NAME, highlight_at_s)
-    return summary
+        recording = read_recording(recording_path)
+        summary = summarise(recording, robot_count)
+        summary.camera_images = camera_images
+        if camera_images:
+            summary.vision_processed_ratio = summary.vision_frames / camera_images
+        summary.node_cpu_percent = cpu
+        summary.total_cpu_percent = float(sum(cpu.values()))
+        summary.restarts = {k: v for k, v in restarts.items() if v}
+        summary.supervisor_events = events
+        (out_dir / 'summary.json').write_text(json.dumps(
+            asdict(summary) | {'failure': failure} | (extra or {}), indent=2))
+        failed = '' if failure is None else f'**Match failed:** {failure}\n\n'
+        (out_dir / 'summary.md').write_text(f'# {title}\n\n{failed}' + format_table(summary))
+        (out_dir / 'score.txt').write_text(f'{summary.score_ours} {summary.score_theirs}\n')
+        plot_trails(recording, out_dir / 'trails.png', title)
+        plot_flood_fill(recording, out_dir / 'flood_fill.png')
+        if video_path is not None and video_path.is_file() and highlight_at_s is not None:
+            write_highlight_gif(video_path, out_dir / HIGHLIGHT_NAME, highlight_at_s)
+        return summary
