@@ -124,13 +124,12 @@ def _robot_problems(index: int, report: RobotReport, margin_m: float) -> list[st
         return [f'{_robot_name(index, report)}.team {report.team} is not 0 or 1']
     if not report.valid:
         return []                      # not seen this frame: not used, so not checked
-    x_m, y_m, heading_rad = report.x_m, report.y_m, report.heading_rad
-    if not (math.isfinite(x_m) and math.isfinite(y_m) and math.isfinite(heading_rad)):
-        return [f'{_robot_name(index, report)} pose ({x_m}, {y_m}, {heading_rad}) is not '
-                'finite']
-    if not field.in_field(x_m, y_m, -margin_m):
-        return [f'{_robot_name(index, report)} pose ({x_m:.3f} m, {y_m:.3f} m) is off the '
-                'field']
+    if not _finite(report.x_m, report.y_m, report.heading_rad):
+        return [f'{_robot_name(index, report)} pose ({report.x_m}, {report.y_m}, '
+                f'{report.heading_rad}) is not finite']
+    if not field.in_field(report.x_m, report.y_m, -margin_m):
+        return [f'{_robot_name(index, report)} pose ({report.x_m:.3f} m, {report.y_m:.3f} m) '
+                'is off the field']
     return []
 
 
@@ -153,7 +152,7 @@ def _command_name(index: int, command: CommandReport) -> str:
 def _command_problems(index: int, command: CommandReport) -> list[str]:
     if command.command not in _COMMANDS:
         return [f'{_command_name(index, command)}.command {command.command} is unknown']
-    if not (math.isfinite(command.x) and math.isfinite(command.y)):
+    if not _finite(command.x, command.y):
         return [f'{_command_name(index, command)} x, y ({command.x}, {command.y}) are not '
                 'finite']
     if command.command == CommandKind.GOTO:
