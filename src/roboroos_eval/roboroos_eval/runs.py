@@ -64,13 +64,13 @@ def _prepare(graph: EvalEngine, placement: list[RobotPose], ball: tuple) -> None
     Vision keeps a robot's track across a placement only when one robot moves at a time (a
     robot moved by hand is lost, and taken up again only when it is the only one lost,
     roboroos_vision.tracker._acquire): each is moved alone and waited for at its new place
-    before the next. Ours must be seen again; theirs are waited for briefly only: two of theirs
-    lost at once (wanderers meeting) stay lost, reported invalid, whatever is done here (the
-    study reports the share seen, NavigationResult.theirs_seen). Moved together, as before,
-    all four stayed lost for the rest of the run. The robot under test waits at HOLDING_SPOT
-    (free in every suite) while the others move. Theirs wait on their bench (PARKED_THEIRS)
-    while ours move, so that no wanderer stopped by PLACEMENT stands on a place of ours, then go
-    to their places; the ball waits in a corner until the end.
+    before the next. Ours must be seen again; theirs are waited for briefly only (vision takes a
+    lost one of theirs up again by the nearest detection, guess_lost_opponents; the study
+    reports the share seen, NavigationResult.theirs_seen). Moved together, as before the
+    tracker guessed for theirs, all four stayed lost for the rest of the run. The robot under
+    test waits at HOLDING_SPOT (free in every suite) while the others move. Theirs wait on
+    their bench (PARKED_THEIRS) while ours move, so that no wanderer stopped by PLACEMENT stands
+    on a place of ours, then go to their places; the ball waits in a corner until the end.
     """
     graph.command(CommandKind.HALT)
     graph.announce(Stage.PLACEMENT)   # the opponents stop
@@ -154,7 +154,7 @@ class NavigationResult:
     reference_s: float = math.nan
     efficiency_straight: float = 0.0   # bound_s / time_s: the moving suite's old figure
     # of their robots 1-4 in the packets the robot got while driving, the share reported valid
-    # (vision's tracker keeps a lost robot invalid while it cannot tell which one it is)
+    # (vision's tracker reports a robot invalid while it is lost)
     theirs_seen: float = math.nan
     contacts_unseen: int = 0   # contacts with a robot the last packet before reported invalid
 
