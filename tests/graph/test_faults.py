@@ -41,18 +41,6 @@ def modified_before(path: Path, time_s: float) -> bool:
         return False
 
 
-def own_dds_files_released(timeout_s: float) -> bool:
-    """Wait until this test process maps no Fast DDS file (its probe's participant is gone)."""
-    deadline_s = time.monotonic() + timeout_s
-    while True:
-        if not any(Path(path).name.startswith(dds_shm.PREFIXES)
-                   for path in dds_shm.files_used_by(os.getpid())):
-            return True
-        if time.monotonic() > deadline_s:
-            return False
-        time.sleep(0.2)
-
-
 def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_path, start_match):
     out = tmp_path / 'match'
     match = start_match(out, ['--halves', '1', '--half-length-s', '600', '--opponents', 'chaser',
@@ -78,7 +66,7 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
         probe = None
         # Fast DDS unmaps a killed peer's segment some seconds after its participant is gone;
         # until then the match's clean-up at its stop must leave that file alone
-        assert own_dds_files_released(timeout_s=20.0), dds_shm.files_used_by(os.getpid())
+        assert dds_shm.released_by(os.getpid(), timeout_s=20.0), dds_shm.files_used_by(os.getpid())
         stop_s = time.time()
         match.signal(signal.SIGINT)
         code = match.process.wait(timeout=60)

@@ -54,3 +54,18 @@ def test_files_used_by_one_process_are_its_own_open_and_mapped_files(tmp_path):
         mapping.close()
     assert dds_shm.files_used_by(os.getpid(), str(tmp_path)) == set()
     assert dds_shm.files_used_by(2 ** 22 + 1, str(tmp_path)) == set()   # no such process
+
+
+def test_released_by_waits_for_the_process_to_unmap_its_fast_dds_files(tmp_path):
+    import mmap
+    import threading
+    path = make(tmp_path, 'fastrtps_segment', 60)
+    with open(path, 'r+b') as stream:
+        mapping = mmap.mmap(stream.fileno(), 64)
+    assert not dds_shm.released_by(os.getpid(), timeout_s=0.1, directory=str(tmp_path))
+    unmapping = threading.Timer(0.3, mapping.close)
+    unmapping.start()
+    started_s = time.monotonic()
+    assert dds_shm.released_by(os.getpid(), timeout_s=5.0, directory=str(tmp_path))
+    assert time.monotonic() - started_s >= 0.25
+    unmapping.join()

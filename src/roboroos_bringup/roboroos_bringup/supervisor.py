@@ -14,6 +14,7 @@ leave theirs).
 """
 import json
 import logging
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +29,8 @@ LOG = logging.getLogger('roboroos.supervisor')
 CPU_SAMPLE_PERIOD_S = 2.0   # reading /proc for a dozen processes is not free: not every poll
 # a Fast DDS file this young may belong to a participant that has created it and not mapped it yet
 DDS_FILE_MIN_AGE_S = 1.0
+# Fast DDS lets go of the peers' segments some time after rclpy's shutdown (dds_shm.released_by)
+DDS_RELEASE_TIMEOUT_S = 5.0
 
 
 @dataclass
@@ -163,7 +166,11 @@ class Supervisor:
     def remove_dds_leftovers(self) -> int:
         """Remove the Fast DDS shared-memory files no process uses any more (killed nodes leave
         theirs); call it once every participant of the match is gone, the match's own monitor
-        too: a live participant keeps the queues of the peers it talked to mapped."""
+        too: a live participant keeps the queues of the peers it talked to mapped, and a shut
+        down one keeps them a moment longer, so this waits until this process maps none."""
+        if not dds_shm.released_by(os.getpid(), DDS_RELEASE_TIMEOUT_S, self.shm_dir):
+            LOG.warning('this process still maps Fast DDS files %.0f s after its participant was '
+                        'shut down: those are left', DDS_RELEASE_TIMEOUT_S)
         removed = dds_shm.remove_stale_files(self.shm_dir, min_age_s=DDS_FILE_MIN_AGE_S)
         if removed:
             LOG.info('removed %d Fast DDS shared-memory files no process uses (left by killed '

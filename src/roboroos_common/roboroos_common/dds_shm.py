@@ -39,6 +39,21 @@ def files_used_by(pid: int | str, directory: str = '/dev/shm') -> set[str]:
     return used
 
 
+def released_by(pid: int | str, timeout_s: float, directory: str = '/dev/shm',
+                poll_s: float = 0.05) -> bool:
+    """Wait until process pid maps no Fast DDS file; False if it still does after timeout_s.
+
+    rclpy's shutdown returns before Fast DDS lets go of the segments of the peers it heard: one
+    stayed mapped 0.75 s after rclpy.try_shutdown here (a killed peer's). Until then that
+    file counts as used, so a clean-up that ran at once left it behind (issue 19's fault test)."""
+    deadline_s = time.monotonic() + timeout_s
+    while any(Path(path).name.startswith(PREFIXES) for path in files_used_by(pid, directory)):
+        if time.monotonic() > deadline_s:
+            return False
+        time.sleep(poll_s)
+    return True
+
+
 def files_in_use(directory: str = '/dev/shm') -> set[str]:
     """Paths under directory that some process has open or mapped (as far as /proc shows)."""
     used: set[str] = set()
