@@ -1,5 +1,6 @@
 """The mean of a sample and its 95 % confidence interval: Student's t, and a seeded percentile
-bootstrap that assumes no normal distribution (no scipy).
+bootstrap of any statistic (the mean by default, the median for the studies' efficiencies) that
+assumes no normal distribution (no scipy).
 
 The interval is mean ± t(0.975, n - 1) · s / √n, s the sample standard deviation. t comes from
 the table of two-sided 95 % quantiles for 1..30 degrees of freedom and, beyond, from the
@@ -8,13 +9,14 @@ with the table to 1e-4 at 30 degrees of freedom and gets closer as they grow.
 
 The bootstrap (Efron & Tibshirani, An Introduction to the Bootstrap, ch. 13) resamples the values
 with replacement BOOTSTRAP_RESAMPLES times and takes the 2.5 % and 97.5 % quantiles of the
-resamples' means. Its only random source is random.Random(seed).random(), whose sequence for a
+resamples' statistics. Its only random source is random.Random(seed).random(), whose sequence for a
 given integer seed Python guarantees across versions, so the interval is a pure function of the
 values and the seed.
 """
 import math
 import random
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass
 
 T_975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
@@ -77,7 +79,8 @@ def mean_interval(values) -> MeanInterval | None:
 
 @dataclass(frozen=True)
 class BootstrapInterval:
-    """The 95 % percentile bootstrap interval of a sample's mean."""
+    """The 95 % percentile bootstrap interval of a statistic of a sample (its mean unless
+    bootstrap_interval was given another)."""
 
     low: float
     high: float
@@ -90,10 +93,18 @@ class BootstrapInterval:
         return f'[{self.low:.{digits}f}, {self.high:.{digits}f}]'
 
 
-def bootstrap_interval(values, seed: int,
-                       resamples: int = BOOTSTRAP_RESAMPLES) -> BootstrapInterval | None:
-    """The 95 % percentile bootstrap interval of the mean of the finite values among values, in
-    their order (None below two: one value has no spread to resample).
+def fsum_mean(values: list[float]) -> float:
+    """The mean as math.fsum / count: bootstrap_interval's default statistic (exact sum, so
+    a resample's mean does not depend on the order of its values)."""
+    return math.fsum(values) / len(values)
+
+
+def bootstrap_interval(values, seed: int, resamples: int = BOOTSTRAP_RESAMPLES,
+                       statistic: Callable[[list[float]], float] = fsum_mean
+                       ) -> BootstrapInterval | None:
+    """The 95 % percentile bootstrap interval of statistic (a function of a list of floats:
+    the mean by default, statistics.median for a median) of the finite values among values,
+    in their order (None below two: one value has no spread to resample).
 
     Raises:
         ValueError: resamples < 2.
@@ -105,8 +116,8 @@ def bootstrap_interval(values, seed: int,
         return None
     draw = random.Random(seed).random
     count = len(finite)
-    means = [math.fsum(finite[int(draw() * count)] for _ in range(count)) / count
-             for _ in range(resamples)]
+    estimates = [statistic([finite[int(draw() * count)] for _ in range(count)])
+                 for _ in range(resamples)]
     # 39 cut points at 2.5 % steps; 'inclusive' interpolates between order statistics (type 7)
-    cuts = statistics.quantiles(means, n=40, method='inclusive')
+    cuts = statistics.quantiles(estimates, n=40, method='inclusive')
     return BootstrapInterval(cuts[0], cuts[-1], count, resamples, seed)

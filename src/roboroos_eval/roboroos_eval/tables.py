@@ -1,9 +1,12 @@
 """Markdown tables, quantiles and results files of the scripts/eval_*.py studies (no ROS)."""
 import json
 import math
+import statistics
 from pathlib import Path
 
 import numpy as np
+
+from roboroos_common import intervals
 
 
 def markdown_table(headers: list[str], rows: list[list]) -> str:
@@ -37,16 +40,9 @@ def quantile(values, q: float) -> float:
     return float(np.percentile(finite, q)) if finite else math.nan
 
 
-BOOTSTRAP_RESAMPLES = 2000
-
-
-def median_interval(values, seed: int = 1, resamples: int = BOOTSTRAP_RESAMPLES) -> str:
-    """'[low, high]': the 95 % percentile bootstrap interval of the median of the values that
-    are not nan (seeded, numpy's Generator), '–' below two values."""
-    finite = np.array([v for v in values if not math.isnan(v)], dtype=float)
-    if finite.size < 2:
-        return '–'
-    draws = np.random.default_rng(seed).integers(0, finite.size, (resamples, finite.size))
-    medians = np.median(finite[draws], axis=1)
-    low, high = np.percentile(medians, [2.5, 97.5])
-    return f'[{low:.3f}, {high:.3f}]'
+def median_interval(values, seed: int = 1,
+                    resamples: int = intervals.BOOTSTRAP_RESAMPLES) -> str:
+    """'[low, high]': the 95 % percentile bootstrap interval of the median of the finite values
+    (intervals.bootstrap_interval, the tournament's seeded bootstrap), '–' below two values."""
+    interval = intervals.bootstrap_interval(values, seed, resamples, statistic=statistics.median)
+    return '–' if interval is None else interval.text(digits=3)
