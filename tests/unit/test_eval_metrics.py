@@ -1,6 +1,7 @@
 """The evaluation measures: bound, collisions, boundary events, kicks (roboroos_eval.metrics)."""
 import math
 
+import numpy as np
 import pytest
 
 from roboroos_common import field
@@ -18,6 +19,17 @@ def test_turn_on_the_spot_is_limited_by_wheel_acceleration_and_speed():
     assert em.turn_time_s(math.pi / 2) == pytest.approx(2 * math.sqrt((math.pi / 2) / 72.0))
     assert em.turn_time_s(-math.pi / 2) == em.turn_time_s(math.pi / 2)
     assert em.turn_time_s(0.0) == 0.0
+
+
+def test_turn_and_drive_times_of_arrays_equal_those_of_each_float():
+    # the motion-aware reference takes them over its whole lattice (moving_reference.py)
+    angles = np.array([[-3.0, -0.1, 0.0], [0.5, 1.5, math.pi]])
+    lengths = np.array([0.0, 0.05, 1.0 / 7.2, 0.5, 2.0])
+    turns, drives = em.turn_time_s(angles), em.drive_time_s(lengths)
+    assert turns.shape == angles.shape and drives.shape == lengths.shape
+    assert turns.tolist() == [[em.turn_time_s(float(a)) for a in row] for row in angles]
+    assert drives.tolist() == [em.drive_time_s(float(d)) for d in lengths]
+    assert type(em.turn_time_s(0.5)) is float and type(em.drive_time_s(0.5)) is float
 
 
 def test_shortest_path_goes_round_an_obstacle_and_is_never_longer_than_a_real_detour():

@@ -9,7 +9,12 @@ import pytest
 from roboroos_common import field
 from roboroos_eval import metrics as em
 from roboroos_eval import tables
-from roboroos_eval.moving_reference import TIME_STEP_S, reference_time_s
+from roboroos_eval.moving_reference import (
+    TIME_STEP_S,
+    _free_reach_time_s,
+    _grid,
+    reference_time_s,
+)
 
 GOAL = field.world_to_cell(0.95, 0.1)
 START = em.Sample(0.0, -0.95, 0.0, 0.0)
@@ -24,6 +29,17 @@ def test_no_obstacle_gives_the_straight_line_bound_whatever_the_heading():
         start = em.Sample(0.0, -0.95, 0.0, heading)
         bound, _ = em.time_bound_s(start, GOAL, [])
         assert reference_time_s(start, GOAL, []) == pytest.approx(bound, abs=0.02)
+
+
+def test_the_free_reach_time_is_the_bounds_turn_then_drive_at_every_lattice_point():
+    start = em.Sample(0.0, -0.31, 0.12, 2.5)
+    xs, ys = _grid()
+    reach = _free_reach_time_s(xs, ys, start)
+    for row, col in [(0, 0), (40, 100), (xs.shape[0] - 1, xs.shape[1] - 1), (57, 64)]:
+        dx, dy = xs[row, col] - start.x_m, ys[row, col] - start.y_m
+        turn = field.wrap_angle(math.atan2(dy, dx) - start.heading_rad)
+        assert reach[row, col] == pytest.approx(
+            em.turn_time_s(turn) + em.drive_time_s(math.hypot(dx, dy)), abs=1e-12)
 
 
 def test_the_start_time_shifts_the_trails_not_the_answer():

@@ -127,25 +127,33 @@ def shortest_path(start: tuple[float, float], goal_box: tuple[float, float, floa
     return result[0], waypoints[::-1]
 
 
-def drive_time_s(length_m: float, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
-                 speed_mps: float = robot_hardware.PLAYING_SPEED_MPS) -> float:
-    """Fastest time over length_m from rest (no need to stop at the end)."""
+def drive_time_s(length_m, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
+                 speed_mps: float = robot_hardware.PLAYING_SPEED_MPS):
+    """Fastest time over length_m from rest (no need to stop at the end): a float for a float,
+    an array for an array (moving_reference's lattice), the same value either way."""
     ramp_m = speed_mps ** 2 / (2.0 * accel_mps2)
-    if length_m <= ramp_m:
-        return math.sqrt(2.0 * length_m / accel_mps2)
-    return speed_mps / accel_mps2 + (length_m - ramp_m) / speed_mps
+    length = np.asarray(length_m, dtype=float)
+    time_s = np.where(length <= ramp_m, np.sqrt(2.0 * length / accel_mps2),
+                      speed_mps / accel_mps2 + (length - ramp_m) / speed_mps)
+    return _float_if_scalar(time_s)
 
 
-def turn_time_s(angle_rad: float, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
+def turn_time_s(angle_rad, accel_mps2: float = robot_hardware.FIELD_MAX_ACCEL_MPS2,
                 speed_mps: float = robot_hardware.PLAYING_SPEED_MPS,
-                track_m: float = robot_hardware.WHEEL_TRACK_M) -> float:
-    """Fastest turn on the spot by angle_rad, rest to rest, wheels at +-accel and +-speed."""
+                track_m: float = robot_hardware.WHEEL_TRACK_M):
+    """Fastest turn on the spot by angle_rad, rest to rest, wheels at +-accel and +-speed: a
+    float for a float, an array for an array, the same value either way."""
     alpha = 2.0 * accel_mps2 / track_m
     omega = 2.0 * speed_mps / track_m
-    angle = abs(angle_rad)
-    if angle <= omega ** 2 / alpha:
-        return 2.0 * math.sqrt(angle / alpha)
-    return omega / alpha + angle / omega
+    angle = np.abs(np.asarray(angle_rad, dtype=float))
+    time_s = np.where(angle <= omega ** 2 / alpha, 2.0 * np.sqrt(angle / alpha),
+                      omega / alpha + angle / omega)
+    return _float_if_scalar(time_s)
+
+
+def _float_if_scalar(result: np.ndarray):
+    """A 0-d result (from a number) as a float, others as the arrays they are."""
+    return float(result) if result.ndim == 0 else result
 
 
 def cell_box(cell: field.Cell) -> tuple[float, float, float, float]:

@@ -66,19 +66,13 @@ def _dilate(mask: np.ndarray, offsets: list[tuple[int, int]]) -> np.ndarray:
 
 
 def _free_reach_time_s(xs: np.ndarray, ys: np.ndarray, start: em.Sample) -> np.ndarray:
-    """Time to each lattice point with nobody in the way: turn toward it, then drive."""
+    """Time to each lattice point with nobody in the way: turn toward it, then drive (the
+    static bound's metrics.turn_time_s and drive_time_s, over the whole lattice)."""
     dx, dy = xs - start.x_m, ys - start.y_m
     distance = np.hypot(dx, dy)
-    turn = np.abs(np.angle(np.exp(1j * (np.arctan2(dy, dx) - start.heading_rad))))
-    alpha = 2.0 * robot_hardware.FIELD_MAX_ACCEL_MPS2 / robot_hardware.WHEEL_TRACK_M
-    omega = 2.0 * robot_hardware.PLAYING_SPEED_MPS / robot_hardware.WHEEL_TRACK_M
-    turn_s = np.where(turn <= omega ** 2 / alpha, 2.0 * np.sqrt(turn / alpha),
-                      omega / alpha + turn / omega)
-    accel, speed = robot_hardware.FIELD_MAX_ACCEL_MPS2, robot_hardware.PLAYING_SPEED_MPS
-    ramp_m = speed ** 2 / (2.0 * accel)
-    drive_s = np.where(distance <= ramp_m, np.sqrt(2.0 * distance / accel),
-                       speed / accel + (distance - ramp_m) / speed)
-    return np.where(distance < LATTICE_M / 2.0, 0.0, turn_s + drive_s)
+    turn = np.angle(np.exp(1j * (np.arctan2(dy, dx) - start.heading_rad)))
+    return np.where(distance < LATTICE_M / 2.0, 0.0,
+                    em.turn_time_s(turn) + em.drive_time_s(distance))
 
 
 def _position(trail: list[em.Sample], t_s: float) -> tuple[float, float]:
