@@ -10,7 +10,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Image
 
 from roboroos_bringup import match, monitor, plots, video
@@ -90,7 +90,7 @@ def camera_image():
     image = Image(height=CAMERA.height_px, width=CAMERA.width_px, encoding='rgb8',
                   step=3 * CAMERA.width_px)
     image.data = bytes(CAMERA.height_px * CAMERA.width_px * 3)
-    return serialize_message(image)
+    return image
 
 
 def hostile_vision():
@@ -144,7 +144,7 @@ def test_a_message_that_cannot_be_handled_is_dropped_with_its_topic(tmp_path):
     recording, recorder, errors = make_recording(tmp_path)
     recording.on_message(topics.VISION_FRAME, VisionFrame, b'\x00\x01 not a VisionFrame', 1,
                          1.0)
-    recording.on_image(lambda: b'\x00 not an image', 1, 1.0)
+    recording.on_image(lambda: deserialize_message(b'\x00 not an image', Image), 1, 1.0)
     assert recording.dropped_messages == 2 and recording.failure is None
     assert errors[0].startswith(topics.VISION_FRAME) and errors[1].startswith(topics.CAMERA_IMAGE)
     recording.on_message(topics.REFEREE_STATE, RefereeState,
@@ -153,6 +153,16 @@ def test_a_message_that_cannot_be_handled_is_dropped_with_its_topic(tmp_path):
     recorder.close()
     read_back = read_recording(recorder.path)      # as the report reads it: the bad one left out
     assert len(read_back[topics.REFEREE_STATE]) == 1 and not read_back[topics.VISION_FRAME]
+
+
+def test_a_message_the_caller_has_updates_the_view_without_being_decoded(tmp_path):
+    recording, recorder, errors = make_recording(tmp_path)
+    data = serialize_message(RefereeState(half=1))
+    recording.on_message(topics.REFEREE_STATE, RefereeState, data, 1, 1.0,
+                         RefereeState(half=2))
+    assert errors == [] and recording.snapshot().referee.half == 2
+    recorder.close()
+    assert read_recording(recorder.path)[topics.REFEREE_STATE][0][1].half == 1   # data recorded
 
 
 def test_a_failing_recorder_is_the_recordings_failure(tmp_path):

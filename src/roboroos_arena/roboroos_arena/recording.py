@@ -2,7 +2,8 @@
 
 The engine hands every message of a recorded topic (monitor.recorded_topics: the same topics and
 types as a match) to ArenaRecording.publish with its simulated time; it is serialised to CDR and
-given to monitor.MatchRecording, the match's own per-message work (MCAP with ros2msg schemas, the
+given to monitor.MatchRecording with the message itself (not decoded again), the match's own
+per-message work (MCAP with ros2msg schemas, the
 view for the video overlay, the camera frames encoded into the MP4). report.write_report then
 writes the same summary, score, plots and highlight from the MCAP as scripts/match.py does.
 This module is the only part of the arena that uses rclpy (its CDR serialiser); the engine does
@@ -39,11 +40,11 @@ class ArenaRecording:
 
     def publish(self, topic: str, msg, time_ns: int) -> None:
         if topic == topics.CAMERA_IMAGE:
-            self.recording.on_image(lambda: serialize_message(msg), time_ns, time_ns * 1e-9)
+            self.recording.on_image(lambda: msg, time_ns, time_ns * 1e-9)
         entry = self._topics.get(topic)
         if entry is not None:
             self.recording.on_message(topic, entry[0], self._serialised(msg), time_ns,
-                                      time_ns * 1e-9)
+                                      time_ns * 1e-9, msg)
 
     def _serialised(self, msg) -> bytes:
         """msg's CDR; the same object published again straight after (an RF packet goes to

@@ -111,8 +111,10 @@ class MatchRecording:
         self._lock = threading.Lock()
 
     def on_message(self, topic: str, msg_class: type, data: bytes, now_ns: int,
-                   now_s: float) -> None:
-        """Record one raw (CDR) message at wall time now_ns; update the view (monotonic now_s)."""
+                   now_s: float, msg=None) -> None:
+        """Record one raw (CDR) message at wall time now_ns; update the view (monotonic now_s).
+        msg: the message data holds, when the caller has it (the arena), so it is not decoded
+        again (22 us a message, 0.65 s of a 2 x 60 s arena match)."""
         if self.failure is not None:
             return
         try:
@@ -121,11 +123,12 @@ class MatchRecording:
             self.failure = f'recorder failed on {topic}: {type(error).__name__}: {error}'
             self._on_error(self.failure)
             return
+        def decoded():
+            return deserialize_message(data, msg_class) if msg is None else msg
         if msg_class in _VIEWED and topic != topics.GROUND_TRUTH:
-            self._guarded(topic, lambda: self._update_view(
-                deserialize_message(data, msg_class), now_s))
+            self._guarded(topic, lambda: self._update_view(decoded(), now_s))
         elif topic == _GRID_TOPIC and self.scene is not None:
-            self._guarded(topic, lambda: self._keep_grid(deserialize_message(data, msg_class)))
+            self._guarded(topic, lambda: self._keep_grid(decoded()))
         if (msg_class is VisionFrame and topic == topics.VISION_FRAME and self.scene is not None
                 and self.scene.wants(now_s)):
             self._guarded(live.SCENE_TOPIC, lambda: self._publish_scene(now_ns, now_s))
@@ -154,10 +157,10 @@ class MatchRecording:
              for robot_id, s in view.status.items()},
             vision_rate_hz(view.vision_arrivals, now_s), view.sim_real_time_factor), now_ns)
 
-    def on_image(self, read: Callable[[], bytes], now_ns: int, now_s: float) -> None:
+    def on_image(self, read: Callable[[], Image], now_ns: int, now_s: float) -> None:
         """One camera Image (at wall time now_ns, monotonic now_s), counted; the frames the
-        video wants are encoded with the overlay drawn. read() gives its raw CDR bytes, asked
-        only for a frame that is kept (the arena serialises an image only then)."""
+        video wants are encoded with the overlay drawn. read() gives the Image, asked only for
+        a frame that is kept (the monitor decodes its raw CDR only then)."""
         self.camera_images_seen += 1
         if self.video is None or not self.video.wants(now_s):
             return
@@ -180,8 +183,7 @@ class MatchRecording:
             self._on_error(f'{topic}: message dropped ({self.dropped_messages} so far): '
                            f'{type(error).__name__}: {error}')
 
-    def _keep_frame(self, data: bytes, now_s: float, now_ns: int) -> None:
-        image = deserialize_message(data, Image)
+    def _keep_frame(self, image: Image, now_s: float, now_ns: int) -> None:
         if (image.encoding != 'rgb8' or (image.width, image.height) != (
                 self._camera.width_px, self._camera.height_px)
                 or len(image.data) != image.height * image.width * 3):
@@ -247,7 +249,8 @@ class MatchMonitor(Node):
         return on_raw
 
     def _on_image(self, data: bytes) -> None:
-        self.recording.on_image(lambda: data, time.time_ns(), time.monotonic())
+        self.recording.on_image(lambda: deserialize_message(data, Image), time.time_ns(),
+                                time.monotonic())
 
     def _log_error(self, message: str) -> None:
         self.get_logger().warning(message, throttle_duration_sec=1.0)

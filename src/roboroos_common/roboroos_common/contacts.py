@@ -27,36 +27,31 @@ class Sample:
     heading_rad: float
 
 
-def robot_corners(x_m: float, y_m: float, heading_rad: float) -> np.ndarray:
-    """The four corners (4 x 2) of a robot's footprint, length along its heading."""
-    c, s = math.cos(heading_rad), math.sin(heading_rad)
-    half_l, half_w = field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0
-    local = np.array([[half_l, half_w], [-half_l, half_w], [-half_l, -half_w], [half_l, -half_w]])
-    return local @ np.array([[c, s], [-s, c]]) + np.array([x_m, y_m])
-
-
-def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float,
-                            by: float) -> float:
-    """Distance from (px, py) to the segment (ax, ay)-(bx, by)."""
-    dx, dy = bx - ax, by - ay
-    length2 = dx * dx + dy * dy
-    t = 0.0 if length2 == 0.0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy)
-                                               / length2))
-    return math.hypot(ax + t * dx - px, ay + t * dy - py)
-
-
 _HALF_L_M, _HALF_W_M = field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0
-_LOCAL_X_M = np.array([_HALF_L_M, -_HALF_L_M, -_HALF_L_M, _HALF_L_M])    # robot_corners' order
-_LOCAL_Y_M = np.array([_HALF_W_M, _HALF_W_M, -_HALF_W_M, -_HALF_W_M])
+_LOCAL_X_M = np.array([_HALF_L_M, -_HALF_L_M, -_HALF_L_M, _HALF_L_M])    # front left first,
+_LOCAL_Y_M = np.array([_HALF_W_M, _HALF_W_M, -_HALF_W_M, -_HALF_W_M])    # anticlockwise
 _FAR_CENTRES_M = field.ROBOT_LENGTH_M * 1.5      # beyond: the gap is centres - L sqrt 2
 
 
-def _corners(x_m: np.ndarray, y_m: np.ndarray,
-             heading_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The corners' x and y (N x 4) of N footprints, in robot_corners' order."""
+def robot_corners(x_m: np.ndarray, y_m: np.ndarray,
+                  heading_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The corners' x and y (N x 4) of N robots' footprints (poses as arrays of N), length
+    along the heading, front left first and anticlockwise."""
     c, s = np.cos(heading_rad)[:, None], np.sin(heading_rad)[:, None]
     return (x_m[:, None] + _LOCAL_X_M * c - _LOCAL_Y_M * s,
             y_m[:, None] + _LOCAL_X_M * s + _LOCAL_Y_M * c)
+
+
+def point_segment_distance(px, py, ax, ay, bx, by):
+    """Distance from the points (px, py) to the segments (ax, ay)-(bx, by): numbers or arrays
+    that broadcast together (the footprints' corners against their edges here, obstacle
+    centres against a path segment in roboroos_eval.metrics)."""
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    with np.errstate(invalid='ignore', divide='ignore'):
+        t = np.where(length2 == 0.0, 0.0,
+                     np.clip(((px - ax) * dx + (py - ay) * dy) / length2, 0.0, 1.0))
+    return np.hypot(ax + t * dx - px, ay + t * dy - py)
 
 
 def _separated(ax, ay, bx, by) -> np.ndarray:
@@ -78,13 +73,9 @@ def _corner_to_edges_m(px, py, qx, qy) -> np.ndarray:
     best = np.full(px.shape[0], np.inf)
     for i in range(4):
         j = (i + 1) % 4
-        ax, ay = qx[:, i:i + 1], qy[:, i:i + 1]
-        dx, dy = qx[:, j:j + 1] - ax, qy[:, j:j + 1] - ay
-        length2 = dx * dx + dy * dy
-        with np.errstate(invalid='ignore', divide='ignore'):
-            t = np.where(length2 == 0.0, 0.0,
-                         np.clip(((px - ax) * dx + (py - ay) * dy) / length2, 0.0, 1.0))
-        np.minimum(best, np.hypot(ax + t * dx - px, ay + t * dy - py).min(axis=1), out=best)
+        distances = point_segment_distance(px, py, qx[:, i:i + 1], qy[:, i:i + 1],
+                                           qx[:, j:j + 1], qy[:, j:j + 1])
+        np.minimum(best, distances.min(axis=1), out=best)
     return best
 
 
@@ -98,8 +89,8 @@ def footprint_gaps_m(a_x_m, a_y_m, a_heading_rad, b_x_m, b_y_m, b_heading_rad) -
     gaps = centres_m - field.ROBOT_LENGTH_M * math.sqrt(2.0)
     near = np.flatnonzero(centres_m <= _FAR_CENTRES_M)
     if near.size:
-        ax, ay = _corners(a_x_m[near], a_y_m[near], a_h[near])
-        bx, by = _corners(b_x_m[near], b_y_m[near], b_h[near])
+        ax, ay = robot_corners(a_x_m[near], a_y_m[near], a_h[near])
+        bx, by = robot_corners(b_x_m[near], b_y_m[near], b_h[near])
         apart = np.minimum(_corner_to_edges_m(ax, ay, bx, by), _corner_to_edges_m(bx, by, ax, ay))
         gaps[near] = np.where(_separated(ax, ay, bx, by), apart, 0.0)
     return gaps

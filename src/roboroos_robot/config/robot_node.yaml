@@ -20,6 +20,8 @@ robot_node:
     robot_clearance_m: 0.15          # cell centres nearer than this to a robot are blocked
     ball_clearance_m: 0.09           # ... to the ball
     kick_standoff_m: 0.17            # kick point behind the ball
+    kick_accel_mps2: 3.0             # kick Traverse acceleration (paper 3.2.2), at most 3.6
+    kick_speed_mps: 3.0              # kick Traverse top speed (paper 3.2.2), at most 3.4
     kick_timeout_s: 1.5              # a kick Traverse is left running at most this long
     pose_margin_m: 0.05              # poses this far off the table are still accepted
     kp_gain: 8.0                     # wheel PI, PWM per m/s

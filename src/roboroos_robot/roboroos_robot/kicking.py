@@ -64,8 +64,18 @@ class KickConfig:
     kick_min_push_m: float = 0.05           # a kick stopped short still pushes this far
 
     def validate(self) -> list[str]:
-        return field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m'),
-                            non_negative=('kick_aligned_tolerance_rad',))
+        errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
+                                              'kick_accel_mps2', 'kick_speed_mps'),
+                              non_negative=('kick_aligned_tolerance_rad',))
+        # a kick faster than the field robot's datasheet would be a set-point the wheels lag
+        # (robot_hardware, paper 2.5: 3.6 m/s^2, 3.4 m/s)
+        if self.kick_accel_mps2 > robot_hardware.FIELD_MAX_ACCEL_MPS2:
+            errors.append(f'kick_accel_mps2 {self.kick_accel_mps2} must be at most the '
+                          f'robot\'s {robot_hardware.FIELD_MAX_ACCEL_MPS2} m/s^2')
+        if self.kick_speed_mps > robot_hardware.FIELD_TOP_SPEED_MPS:
+            errors.append(f'kick_speed_mps {self.kick_speed_mps} must be at most the '
+                          f'robot\'s {robot_hardware.FIELD_TOP_SPEED_MPS} m/s')
+        return errors
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,12 @@ class RobotConfig:
     ball_clearance_m: float = param(_GRID.ball_clearance_m,
                                     'Cells within this of the ball are blocked (m)')
     kick_standoff_m: float = param(_KICK.kick_standoff_m, 'Kick point distance behind the ball (m)')
+    kick_accel_mps2: float = param(_KICK.kick_accel_mps2,
+                                   'Kick Traverse acceleration, at most the robot\'s 3.6 '
+                                   '(m/s^2; 3: the paper)')
+    kick_speed_mps: float = param(_KICK.kick_speed_mps,
+                                  'Kick Traverse top speed, at most the robot\'s 3.4 '
+                                  '(m/s; 3: the paper)')
     kick_timeout_s: float = param(_CORE.kick_timeout_s,
                                   'A kick Traverse is left running at most (s)')
     pose_margin_m: float = param(_CHECKS.pose_margin_m,
