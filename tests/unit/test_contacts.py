@@ -25,12 +25,40 @@ def test_batch_gaps_equal_the_pairwise_gaps_and_find_every_overlap():
     for gap, first, second in zip(gaps, a, b, strict=True):
         assert gap == contacts.footprint_gap_m(first, second)
         assert gap == pytest.approx(contacts.footprint_gap_m(second, first), abs=1e-15)
-        corners = contacts.robot_corners(first.x_m, first.y_m, first.heading_rad)
-        inside = any(_point_in_footprint(x, y, second) for x, y in corners)
+        xs, ys = contacts.robot_corners(np.array([first.x_m]), np.array([first.y_m]),
+                                        np.array([first.heading_rad]))
+        inside = any(_point_in_footprint(x, y, second)
+                     for x, y in zip(xs[0], ys[0], strict=True))
         if inside:                        # a corner of one inside the other: they overlap
             assert gap == 0.0
         if gap > 0.0:
             assert not inside
+
+
+def test_corners_lie_on_the_footprint_front_left_first_and_anticlockwise():
+    xs, ys = contacts.robot_corners(np.array([0.3, -1.0]), np.array([0.2, 0.5]),
+                                    np.array([math.pi / 2, 0.0]))
+    half_l, half_w = field.ROBOT_LENGTH_M / 2, field.ROBOT_WIDTH_M / 2
+    # facing +y: its front left is toward -x
+    assert xs[0].tolist() == pytest.approx([0.3 - half_w, 0.3 - half_w, 0.3 + half_w,
+                                            0.3 + half_w])
+    assert ys[0].tolist() == pytest.approx([0.2 + half_l, 0.2 - half_l, 0.2 - half_l,
+                                            0.2 + half_l])
+    assert xs[1].tolist() == pytest.approx([-1.0 + half_l, -1.0 - half_l, -1.0 - half_l,
+                                            -1.0 + half_l])
+
+
+def test_point_segment_distance_of_numbers_and_of_arrays_alike():
+    assert contacts.point_segment_distance(0.0, 1.0, -1.0, 0.0, 1.0, 0.0) == 1.0   # beside
+    assert contacts.point_segment_distance(4.0, 4.0, -1.0, 0.0, 1.0, 0.0) == 5.0   # past b
+    assert contacts.point_segment_distance(3.0, 4.0, 0.0, 0.0, 0.0, 0.0) == 5.0    # a point
+    rng = np.random.default_rng(5)
+    px, py, ax, ay, bx, by = rng.uniform(-1, 1, (6, 50))
+    batch = contacts.point_segment_distance(px, py, ax, ay, bx, by)
+    assert batch.tolist() == [contacts.point_segment_distance(*v)
+                              for v in zip(px, py, ax, ay, bx, by, strict=True)]
+    # broadcast: many points against one segment (metrics' obstacle centres against a path)
+    assert contacts.point_segment_distance(px, py, 0.1, 0.2, 0.3, 0.4).shape == (50,)
 
 
 def test_an_episode_ends_at_samples_too_far_apart_to_be_tested():

@@ -46,7 +46,7 @@ def point_segment_distance(px, py, ax, ay, bx, by):
     """Distance from the points (px, py) to the segments (ax, ay)-(bx, by): numbers or arrays
     that broadcast together (the footprints' corners against their edges here, obstacle
     centres against a path segment in roboroos_eval.metrics)."""
-    dx, dy = bx - ax, by - ay
+    dx, dy = np.subtract(bx, ax), np.subtract(by, ay)    # numpy's: a point's 0 / 0 is no error
     length2 = dx * dx + dy * dy
     with np.errstate(invalid='ignore', divide='ignore'):
         t = np.where(length2 == 0.0, 0.0,

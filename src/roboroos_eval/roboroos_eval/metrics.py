@@ -39,7 +39,6 @@ from roboroos_common.contacts import (  # noqa: F401 - the studies' words, defin
     contact_episodes,
     footprint_gap_m,
     point_segment_distance,
-    robot_corners,
 )
 
 OBSTACLE_CLEARANCE_M = 2.0 * (field.ROBOT_WIDTH_M / 2.0)
@@ -61,9 +60,10 @@ WALL_MARGIN_M = field.ROBOT_WIDTH_M / 2.0
 
 # --- the time-optimal lower bound ------------------------------------------------------------
 
-def _segment_clear(a, b, discs) -> bool:
-    return all(point_segment_distance(cx, cy, *a, *b) >= radius - 1e-9
-               for cx, cy, radius in discs)
+def _segment_clear(a, b, discs: np.ndarray) -> bool:
+    """Whether the segment a-b keeps out of every disc (rows x, y, radius)."""
+    return bool(np.all(point_segment_distance(discs[:, 0], discs[:, 1], *a, *b)
+                       >= discs[:, 2] - 1e-9))
 
 
 def _nearest_in_box(point, box) -> tuple[float, float]:
@@ -78,7 +78,7 @@ def shortest_path(start: tuple[float, float], goal_box: tuple[float, float, floa
     keeping clearance_m from each obstacle centre (visibility graph over inscribed polygons,
     so never longer than the true shortest path). Raises ValueError when there is none."""
     inner = clearance_m * math.cos(math.pi / POLYGON_SIDES)
-    discs = [(x, y, inner) for x, y in obstacles]
+    discs = np.array([(x, y, inner) for x, y in obstacles], dtype=float).reshape(-1, 3)
     half_x = field.FIELD_LENGTH_M / 2.0 - WALL_MARGIN_M
     half_y = field.FIELD_WIDTH_M / 2.0 - WALL_MARGIN_M
     nodes = [tuple(start)]
@@ -87,7 +87,7 @@ def shortest_path(start: tuple[float, float], goal_box: tuple[float, float, floa
             angle = 2.0 * math.pi * k / POLYGON_SIDES
             vx, vy = x + clearance_m * math.cos(angle), y + clearance_m * math.sin(angle)
             if abs(vx) <= half_x and abs(vy) <= half_y and all(
-                    math.hypot(vx - ox, vy - oy) >= inner - 1e-9 for ox, oy, _ in discs):
+                    math.hypot(vx - ox, vy - oy) >= inner - 1e-9 for ox, oy in obstacles):
                 nodes.append((vx, vy))
     best = {0: 0.0}
     previous: dict[int, int] = {}
