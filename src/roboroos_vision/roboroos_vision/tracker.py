@@ -553,11 +553,9 @@ class Tracker:
             how = 'its dead-reckoned pose' if track.reckoned else 'its last position'
             if alone:
                 how += ', the only robot lost and the only one unclaimed'
-            track.state, track.reckoned = _COASTING, False
-            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
-            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
-                                     f're-acquired {distance:.3f} m from {how}, the only '
-                                     f'robot that can be there'))
+            self._take_up(track, detection, modulo_pi, events,
+                          f're-acquired {distance:.3f} m from {how}, the only robot that can '
+                          f'be there')
         if lost and free and lost[0].team == Team.THEIRS and self.config.guess_lost_opponents:
             self._guess_opponents(lost, free, events, modulo_pi)
         new = [t for t in tracks if t.state == _NEW]
@@ -575,11 +573,8 @@ class Tracker:
             pairs = list(zip(new, sorted(free, key=lambda d: (d.x_m, d.y_m)), strict=False))
             how = 'in order of x'
         for track, detection in pairs:
-            track.state = _COASTING
-            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
-            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
-                                     f'first seen {how} ({detection.x_m:.3f} m, '
-                                     f'{detection.y_m:.3f} m)'))
+            self._take_up(track, detection, modulo_pi, events,
+                          f'first seen {how} ({detection.x_m:.3f} m, {detection.y_m:.3f} m)')
 
     def _guess_opponents(self, lost: list, free: list, events: list, modulo_pi: bool) -> None:
         """Their robots still lost take the detections still unclaimed, by the least total
@@ -592,11 +587,18 @@ class Tracker:
             lost, _best_assignment(costs, self.config.miss_cost_m), strict=True) if j >= 0]
         for track, detection in pairs:
             free.remove(detection)
-            track.state, track.reckoned = _COASTING, False
-            self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
-            events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,),
-                                     f'one of theirs re-acquired at ({detection.x_m:.3f} m, '
-                                     f'{detection.y_m:.3f} m), the nearest unclaimed'))
+            self._take_up(track, detection, modulo_pi, events,
+                          f'one of theirs re-acquired at ({detection.x_m:.3f} m, '
+                          f'{detection.y_m:.3f} m), the nearest unclaimed')
+
+    def _take_up(self, track: _Track, detection: RobotDetection, modulo_pi: bool,
+                 events: list, message: str) -> None:
+        """A lost or new track takes detection (_acquire, _guess_opponents): seen again, not
+        dead-reckoned, corrected over a nominal frame (its state is not _TRACKED, so no
+        velocity is blended from the gap) and reported as NEW_TRACK with message."""
+        track.state, track.reckoned = _COASTING, False
+        self._correct(track, detection, self.config.nominal_frame_interval_s, modulo_pi)
+        events.append(TrackEvent(NEW_TRACK, track.team, (track.robot_id,), message))
 
     # --------------------------------------------------------- swap guard
     def _watch_encounters(self, events: list, odometry: dict | None, dt_s: float) -> None:
