@@ -25,6 +25,7 @@ from roboroos_bringup.match_config import (
 )
 from roboroos_bringup.monitor import recorded_topics
 from roboroos_bringup.recorder import message_type_name
+from roboroos_bringup.report import write_report
 from roboroos_common.vocabulary import RobotPose, Stage, Team
 from roboroos_sim.capture_grid import Scene
 
@@ -82,6 +83,16 @@ def test_the_folder_holds_what_a_match_leaves_with_the_same_topics_and_types(tmp
     by_topic = {c.topic: counts.get(c.id, 0) for c in summary.channels.values()}
     assert by_topic['/vision/frame'] > 50 and by_topic['/robot_3/rf/packet'] > 50
     assert by_topic['/robot_1/status'] > 50 and by_topic['/sim/ground_truth'] > 100
+    # the report, made from the messages the arena kept, is the one the MCAP read back gives
+    back = tmp_path / 'read_back'
+    back.mkdir()
+    kept = json.loads((tmp_path / 'summary.json').read_text())
+    title = (tmp_path / 'summary.md').read_text().splitlines()[0].removeprefix('# ')
+    write_report(back, tmp_path / 'match.mcap', 5, {}, {}, [], None, None, kept['camera_images'],
+                 title, extra={'ground_truth_sha256': kept['ground_truth_sha256']})
+    assert json.loads((back / 'summary.json').read_text()) == kept
+    for name in ('summary.md', 'trails.png', 'flood_fill.png', 'score.txt'):
+        assert (back / name).read_bytes() == (tmp_path / name).read_bytes(), name
 
 
 @pytest.mark.parametrize('flags, field', [

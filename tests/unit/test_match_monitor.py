@@ -213,6 +213,19 @@ def test_a_failed_match_says_why_in_its_summary(tmp_path):
     assert '**Match failed:** recording stopped: monitor thread died' in text
 
 
+def test_messages_in_hand_must_be_the_ones_the_file_counts(tmp_path):
+    recorder = McapRecorder(tmp_path / 'match.mcap')
+    recorder.add_topic(topics.REFEREE_STATE, message_type_name(RefereeState))
+    recorder.write(topics.REFEREE_STATE, serialize_message(RefereeState()), 1, 1)
+    recorder.close()
+    one = {topics.REFEREE_STATE: [(1, RefereeState(score_ours=3))]}
+    assert write_report(tmp_path, recorder.path, 5, {}, {}, [], None, None, 0, 'kept',
+                        messages=one).score_ours == 3          # what was kept, not re-read
+    two = {topics.REFEREE_STATE: one[topics.REFEREE_STATE] * 2}
+    with pytest.raises(ValueError, match=r"/referee/state': \(2, 1\)"):
+        write_report(tmp_path, recorder.path, 5, {}, {}, [], None, None, 0, 'kept', messages=two)
+
+
 # --- the plots -----------------------------------------------------------------------------
 
 def test_trails_leave_out_non_finite_and_absurd_points(tmp_path):

@@ -146,7 +146,8 @@ def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None
                            [], video_path, highlight_at_s,
                            recording.recording.camera_images_seen,
                            f'roboroos arena match, seed {config.seed}, opponents {opponents}',
-                           extra={'ground_truth_sha256': result.trail_sha256})
+                           extra={'ground_truth_sha256': result.trail_sha256},
+                           messages=recording.messages)
     (out_dir / 'arena.json').write_text(json.dumps({
         'simulated_s': result.simulated_s, 'cpu_s': round(cpu_s, 3),
         'real_time_factor_per_cpu_s': round(result.simulated_s / max(cpu_s, 1e-9), 2),

@@ -5,7 +5,8 @@ types as a match) to ArenaRecording.publish with its simulated time; it is seria
 given to monitor.MatchRecording with the message itself (not decoded again), the match's own
 per-message work (MCAP with ros2msg schemas, the
 view for the video overlay, the camera frames encoded into the MP4). report.write_report then
-writes the same summary, score, plots and highlight from the MCAP as scripts/match.py does.
+writes the same summary, score, plots and highlight as scripts/match.py does, from the messages
+kept here (`messages`, the same ones the MCAP holds; report.py checks its index counts them).
 This module is the only part of the arena that uses rclpy (its CDR serialiser); the engine does
 not.
 """
@@ -24,7 +25,8 @@ LOG = logging.getLogger('roboroos.arena')
 
 
 class ArenaRecording:
-    """publish(topic, msg, time_ns) for the engine; close() when the match is over."""
+    """publish(topic, msg, time_ns) for the engine; close() when the match is over. messages:
+    {topic: [(time ns, message)]} of the recorded topics, for the report."""
 
     def __init__(self, path: Path, robot_count: int, record_images: bool,
                  video: Mp4Writer | None, record_scene: bool = True,
@@ -35,6 +37,7 @@ class ArenaRecording:
         self.recording = MatchRecording(self.recorder, video, self._log_error, scene)
         self._topics = recorded_topics(robot_count, record_images)
         self._last_serialised: tuple = (None, b'')
+        self.messages: dict[str, list[tuple[int, object]]] = {}
         for topic, (msg_class, _) in self._topics.items():
             self.recorder.add_topic(topic, message_type_name(msg_class))
 
@@ -45,6 +48,7 @@ class ArenaRecording:
         if entry is not None:
             self.recording.on_message(topic, entry[0], self._serialised(msg), time_ns,
                                       time_ns * 1e-9, msg)
+            self.messages.setdefault(topic, []).append((time_ns, msg))
 
     def _serialised(self, msg) -> bytes:
         """msg's CDR; the same object published again straight after (an RF packet goes to

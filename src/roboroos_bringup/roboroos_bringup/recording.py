@@ -36,6 +36,22 @@ def read_recording(path: Path) -> dict[str, list[tuple[int, object]]]:
         return _read(path)
 
 
+def message_counts(path: Path) -> dict[str, int]:
+    """topic -> messages of the CDR channels, from the file's summary section (its index):
+    nothing is decoded."""
+    with open(path, 'rb') as stream:
+        summary = make_reader(stream).get_summary()
+    if summary is None or summary.statistics is None:
+        raise ValueError(f'{path}: no summary section (the recording was not closed)')
+    channels = summary.channels
+    counts: dict[str, int] = {}
+    for channel_id, count in summary.statistics.channel_message_counts.items():
+        channel = channels[channel_id]
+        if channel.message_encoding == 'cdr' and count:
+            counts[channel.topic] = counts.get(channel.topic, 0) + count
+    return counts
+
+
 def _read(path: Path) -> dict[str, list[tuple[int, object]]]:
     by_topic = defaultdict(list)
     factory = DecoderFactory()

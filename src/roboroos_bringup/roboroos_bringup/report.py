@@ -1,7 +1,10 @@
 """What a match leaves behind: summary, trail plots, the flood-fill grid and the video's highlight.
 
 Everything except CPU use and restarts is computed from the MCAP recording, read back with the
-mcap_ros2 decoder (recording.py), so a report that exists proves the recording reads back.
+mcap_ros2 decoder (recording.py), so a report that exists proves the recording reads back. The
+arena has every message it recorded in hand: its report is computed from those, and the MCAP's
+own index must then count the same messages per topic (recording.message_counts), which proves
+the file complete without decoding it again (1.7 s of a 2 x 60 s match).
 """
 import json
 from dataclasses import asdict
@@ -9,7 +12,7 @@ from pathlib import Path
 
 from roboroos_bringup.match_metrics import MatchSummary, summarise
 from roboroos_bringup.plots import plot_flood_fill, plot_trails
-from roboroos_bringup.recording import collector_paused, read_recording
+from roboroos_bringup.recording import collector_paused, message_counts, read_recording
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.video import write_highlight_gif
 
@@ -19,7 +22,8 @@ HIGHLIGHT_NAME = 'goal_highlight.gif'
 def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dict,
                  restarts: dict, events: list, video_path: Path | None,
                  highlight_at_s: float | None, camera_images: int, title: str,
-                 failure: str | None = None, extra: dict | None = None) -> MatchSummary:
+                 failure: str | None = None, extra: dict | None = None,
+                 messages: dict | None = None) -> MatchSummary:
     """Write summary.json/md, score.txt, trails.png, flood_fill.png and, when the match had a
     goal, goal_highlight.gif to out_dir.
 
@@ -28,9 +32,25 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
     failure: why the match failed (match.py exits non-zero), None for a match that ran; it
     heads summary.md and is summary.json's "failure".
     extra: more keys for summary.json (the arena's ground-truth hash).
+    messages: the recording's messages, {topic: [(log time ns, message)]}, when the caller
+    kept them (the arena); None: read back from recording_path.
+
+    Raises:
+        ValueError: messages given, and the file's index counts other messages for a topic.
     """
     with collector_paused():          # the recording's objects stay alive (recording.py)
-        recording = read_recording(recording_path)
+        if messages is None:
+            recording = read_recording(recording_path)
+        else:
+            counts = message_counts(recording_path)
+            kept = {topic: len(listed) for topic, listed in messages.items()}
+            wrong = {topic: (kept.get(topic, 0), counts.get(topic, 0))
+                     for topic in set(kept) | set(counts)
+                     if kept.get(topic, 0) != counts.get(topic, 0)}
+            if wrong:
+                raise ValueError(f'{recording_path}: messages kept vs recorded per topic differ: '
+                                 f'{dict(sorted(wrong.items()))}')
+            recording = messages
         summary = summarise(recording, robot_count)
         summary.camera_images = camera_images
         if camera_images:
