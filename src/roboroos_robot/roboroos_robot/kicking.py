@@ -16,6 +16,15 @@ its distance behind the ball along u, b = (B - R) . u, lies in [contact_m, kick_
 ball then meets the middle third of its 120 mm front). Aligned: |heading - angle(u)| <=
 kick_aligned_tolerance_rad (the paper observes kicks within +-10 deg).
 
+Wall line (ours, beyond the paper; kick_wall_margin_m > 0): when the robot's footprint, facing
+along u, would come within kick_wall_margin_m of a wall at K or where its front meets the ball
+(a ball near a wall kicked toward the field's inside puts K in the wall), the kick line turns
+the least that lets it fit; a ball on a wall, where no line fits, is kicked along the wall from
+beside the line, the robot's centre ROBOT_WIDTH_M / 2 + kick_wall_margin_m off the wall, so the
+ball meets its front off the middle and runs along the wall (wall_line). The paper's rule leaves
+the robot at the kick point clamped inside the field, out of the zone, halted (two traced
+matches, docs/results.md issue 15: a corner ball lay still 10-11 s).
+
 Prediction (cases 3 and 4): the ball rolls on at its estimated velocity (no friction, clamped to
 the field); K(t) follows it. Case 3 when the robot is in the zone of B(t) for some t in
 (0, horizon]; case 4 heads for K(t*) with t* the fixed point of t = |K(t) - R| / approach speed.
@@ -32,6 +41,9 @@ from . import navigation, schemas
 from .path_integration import Pose
 
 KICK_STOP_GAP_M = 0.02   # a kick stopped short ends this far from the robot in its path
+WALL_AHEAD_M = 0.25      # wall line: no push along a wall toward another wall this near the ball
+WALL_TURN_STEP_RAD = math.radians(5.0)   # wall line: the turns tried, in steps of this
+WALL_APPROACH_M = 0.25   # wall line: the final approach starts this far from the kick point
 
 
 class KickCase(enum.IntEnum):
@@ -62,11 +74,17 @@ class KickConfig:
     kicked_ball_speed_mps: float = 0.9      # what a kick gives a ball at rest, along the kick
     kick_stop_short: bool = False           # ours, beyond the paper: see kick_length_m_for()
     kick_min_push_m: float = 0.05           # a kick stopped short still pushes this far
+    kick_wall_margin_m: float = 0.0         # ours, beyond the paper: see wall_line(); 0: off
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
                                               'kick_accel_mps2', 'kick_speed_mps'),
-                              non_negative=('kick_aligned_tolerance_rad',))
+                              non_negative=('kick_aligned_tolerance_rad',
+                                            'kick_wall_margin_m'))
+        # the ball's centre, a ball radius off the wall, must still meet the robot's front
+        if self.kick_wall_margin_m > field.BALL_RADIUS_M:
+            errors.append(f'kick_wall_margin_m {self.kick_wall_margin_m} must be at most the '
+                          f'ball radius {field.BALL_RADIUS_M:.4f} m')
         # a kick faster than the field robot's datasheet would be a set-point the wheels lag
         # (robot_hardware, paper 2.5: 3.6 m/s^2, 3.4 m/s)
         if self.kick_accel_mps2 > robot_hardware.FIELD_MAX_ACCEL_MPS2:
@@ -138,10 +156,106 @@ def aimed_direction(ball_xy: tuple[float, float], velocity: tuple[float, float],
 
 
 def kick_point(ball_xy: tuple[float, float], direction_rad: float,
-               config: KickConfig) -> tuple[float, float]:
-    """K = B - kick_standoff_m * u (m)."""
-    return (ball_xy[0] - config.kick_standoff_m * math.cos(direction_rad),
-            ball_xy[1] - config.kick_standoff_m * math.sin(direction_rad))
+               config: KickConfig, offset_m: float = 0.0) -> tuple[float, float]:
+    """K = B - kick_standoff_m * u + offset_m * l (m), l = (u_y, -u_x) the lateral axis of
+    zone_offsets (offset_m: wall_line's, 0 for the paper's kick)."""
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+    x_m, y_m = ball_xy[0] - config.kick_standoff_m * ux, ball_xy[1] - config.kick_standoff_m * uy
+    if offset_m:
+        x_m, y_m = x_m + offset_m * uy, y_m - offset_m * ux
+    return x_m, y_m
+
+
+def _walls() -> tuple[tuple[tuple[float, float], float], ...]:
+    """Every wall as (inward unit normal n, offset c), the wall at n . p = c (the goal mouths
+    count as wall: the kick point stays on the field)."""
+    half_x, half_y = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
+    return (((0.0, -1.0), -half_y), ((0.0, 1.0), -half_y), ((-1.0, 0.0), -half_x),
+            ((1.0, 0.0), -half_x))
+
+
+def _wall_clearance_m(point: tuple[float, float], normal: tuple[float, float],
+                      offset: float) -> float:
+    """Distance (m) of point inside the wall n . p = offset (negative: beyond it)."""
+    return normal[0] * point[0] + normal[1] * point[1] - offset
+
+
+def _footprint_clear(centre: tuple[float, float], heading_rad: float, margin_m: float) -> bool:
+    """The robot's footprint at centre facing heading_rad keeps margin_m inside every wall."""
+    ux, uy = math.cos(heading_rad), math.sin(heading_rad)
+    for normal, offset in _walls():
+        facing = abs(ux * normal[0] + uy * normal[1])
+        extent_m = (field.ROBOT_LENGTH_M / 2.0 * facing
+                    + field.ROBOT_WIDTH_M / 2.0 * math.sqrt(max(0.0, 1.0 - facing * facing)))
+        if _wall_clearance_m(centre, normal, offset) < extent_m + margin_m:
+            return False
+    return True
+
+
+def _wall_ahead(ball_xy: tuple[float, float], direction_rad: float) -> bool:
+    """A wall within WALL_AHEAD_M of the ball along the line: the kick would run into it."""
+    ahead = (ball_xy[0] + WALL_AHEAD_M * math.cos(direction_rad),
+             ball_xy[1] + WALL_AHEAD_M * math.sin(direction_rad))
+    return any(_wall_clearance_m(ahead, n, c) < 0.0 for n, c in _walls())
+
+
+def _line_fits(ball_xy: tuple[float, float], direction_rad: float, config: KickConfig) -> bool:
+    """A robot facing along the line fits at its kick point and where its front meets the ball."""
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+    contact = (ball_xy[0] - config.contact_m * ux, ball_xy[1] - config.contact_m * uy)
+    return (_footprint_clear(kick_point(ball_xy, direction_rad, config), direction_rad,
+                             config.kick_wall_margin_m)
+            and _footprint_clear(contact, direction_rad, config.kick_wall_margin_m))
+
+
+def wall_line(ball_xy: tuple[float, float], direction_rad: float,
+              config: KickConfig) -> tuple[float, float]:
+    """(kick line heading (rad), lateral offset of the kick point (m)).
+
+    The paper's (kick_wall_margin_m 0, or a line whose robot fits): direction_rad and 0.
+    Otherwise (ours) the least-turned line, in WALL_TURN_STEP_RAD steps, on which a robot fits
+    at the kick point and at the ball, kick_wall_margin_m inside every wall, and which meets
+    no wall within WALL_AHEAD_M of the ball (the kick would drive into it); with none (a ball
+    on a wall), the line along a wall the ball is on, the sense nearest direction_rad that has
+    no wall within WALL_AHEAD_M ahead of the ball and does not run along our end wall (our
+    goal mouth), kicked from beside the line with the robot's centre ROBOT_WIDTH_M / 2 +
+    kick_wall_margin_m off that wall (the offset); with none of those, direction_rad and 0.
+    """
+    margin_m = config.kick_wall_margin_m
+    if margin_m <= 0.0 or _line_fits(ball_xy, direction_rad, config):
+        return direction_rad, 0.0
+    steps = int(math.pi / WALL_TURN_STEP_RAD)
+    for step in range(1, steps + 1):
+        for sign in (1.0, -1.0):
+            turned = field.wrap_angle(direction_rad + sign * step * WALL_TURN_STEP_RAD)
+            if _line_fits(ball_xy, turned, config) and not _wall_ahead(ball_xy, turned):
+                return turned, 0.0
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+    walls = _walls()
+    best = None
+    for normal, offset in walls[:3]:       # not our end wall (x = -half length)
+        inside_m = field.ROBOT_WIDTH_M / 2.0 + margin_m - _wall_clearance_m(ball_xy, normal,
+                                                                            offset)
+        if inside_m < 0.0:
+            continue
+        for sense in (1.0, -1.0):
+            along = (-sense * normal[1], sense * normal[0])
+            if _wall_ahead(ball_xy, math.atan2(along[1], along[0])):
+                continue
+            score = along[0] * ux + along[1] * uy
+            if best is None or score > best[0]:
+                # the offset on zone_offsets' lateral axis l = (u_y, -u_x), toward the inside
+                lateral = normal[0] * along[1] - normal[1] * along[0]
+                best = (score, math.atan2(along[1], along[0]), inside_m * lateral)
+    if best is None:
+        return direction_rad, 0.0
+    return best[1], best[2]
+
+
+def kick_line(ball_xy: tuple[float, float], velocity: tuple[float, float],
+              target_xy: tuple[float, float], config: KickConfig) -> tuple[float, float]:
+    """(heading (rad), lateral offset (m)) of the kick: aimed_direction, then wall_line."""
+    return wall_line(ball_xy, aimed_direction(ball_xy, velocity, target_xy, config), config)
 
 
 def zone_offsets(robot: Pose, ball_xy: tuple[float, float],
@@ -153,10 +267,11 @@ def zone_offsets(robot: Pose, ball_xy: tuple[float, float],
 
 
 def in_kick_zone(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,
-                 config: KickConfig) -> bool:
+                 config: KickConfig, offset_m: float = 0.0) -> bool:
+    """The robot is behind the ball on the kick line (offset_m beside it: wall_line's)."""
     behind, lateral = zone_offsets(robot, ball_xy, direction_rad)
     return (config.contact_m <= behind <= config.kick_standoff_m + config.along_tolerance_m
-            and abs(lateral) <= config.lateral_tolerance_m)
+            and abs(lateral - offset_m) <= config.lateral_tolerance_m)
 
 
 def _clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
@@ -227,8 +342,9 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     """
     if kick_running:
         return KickDecision(KickCase.KICK, None)
-    direction = aimed_direction(ball_xy, ball_velocity, target_xy, config)
-    if in_kick_zone(robot, ball_xy, direction, config):
+    aimed = aimed_direction(ball_xy, ball_velocity, target_xy, config)
+    direction, offset_m = wall_line(ball_xy, aimed, config)
+    if in_kick_zone(robot, ball_xy, direction, config, offset_m):
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= config.kick_aligned_tolerance_rad:
             return KickDecision(KickCase.KICK, schemas.traverse(
@@ -243,8 +359,9 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         for index in range(1, steps + 1):
             t_s = config.horizon_s * index / steps
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            future_direction = aimed_direction(future, ball_velocity, target_xy, config)
-            if in_kick_zone(robot, future, future_direction, config):
+            future_direction, future_offset_m = kick_line(future, ball_velocity, target_xy,
+                                                          config)
+            if in_kick_zone(robot, future, future_direction, config, future_offset_m):
                 error = field.wrap_angle(future_direction - robot.heading_rad)
                 if abs(error) <= config.kick_aligned_tolerance_rad:
                     return KickDecision(KickCase.WAIT, schemas.halt(nav.halt_decel_mps2, 'wait'))
@@ -252,12 +369,13 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
                     error, nav.align_speed_radps, nav.align_accel_radps2, 'wait-align'))
 
     t_s = 0.0
-    goal = kick_point(ball_xy, direction, config)
+    goal = kick_point(ball_xy, direction, config, offset_m)
     if speed >= config.moving_ball_speed_mps:
         for _ in range(6):
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            goal = kick_point(future, aimed_direction(future, ball_velocity, target_xy, config),
-                              config)
+            future_direction, future_offset_m = kick_line(future, ball_velocity, target_xy,
+                                                          config)
+            goal = kick_point(future, future_direction, config, future_offset_m)
             t_s = min(config.horizon_s,
                       math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
                       / config.approach_speed_mps)
@@ -266,7 +384,11 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         ball_then = ball_xy
     goal = _clamp_to_field(*goal, margin_m=field.ROBOT_WIDTH_M / 2.0)
     distance = math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
-    if distance <= config.final_approach_m and _segment_clear_of(
+    # a kick point on a wall line lies in the grid's blocked wall cells: the nearest free cell
+    # can be WALL_APPROACH_M from it, and the robot would halt there
+    reach_m = (config.final_approach_m if (direction, offset_m) == (aimed, 0.0)
+               else max(config.final_approach_m, WALL_APPROACH_M))
+    if distance <= reach_m and _segment_clear_of(
             ball_then, (robot.x_m, robot.y_m), goal, config.contact_m + 0.01):
         schema = navigation.go_direct(robot.x_m, robot.y_m, robot.heading_rad, goal[0], goal[1],
                                       nav, speed_mps=0.5, tag='kick-approach')

@@ -110,6 +110,11 @@ class RobotConfig:
     kick_min_push_m: float = param(_KICK.kick_min_push_m,
                                    'A kick stopped short still runs this far past meeting '
                                    'the ball (m)')
+    kick_wall_margin_m: float = param(_KICK.kick_wall_margin_m,
+                                      'Turn a kick line whose robot would come within this of '
+                                      'a wall, the least that fits, or along the wall for a '
+                                      'ball on it (m, at most the ball radius; 0: off, the '
+                                      'paper)')
 
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""
