@@ -85,3 +85,15 @@ def test_topic_commands_age_by_receive_time_not_the_remote_clock():
     assert w.robot_state(Team.OURS, 1).left_pwm == 0.0
     server.write_encoders(123)
     assert fresh.samples[-1] == hardware_interface.EncoderSample(0, 0, 123)
+
+
+def test_only_the_encoder_readers_get_samples_but_every_robot_is_driven():
+    w = world.World()
+    command = hardware_interface.PwmCommand(0.5, 0.5, 5)
+    ours, theirs = FakeTopicSide(command, 1), FakeTopicSide(command, 1)
+    server = hardware_server.HardwareServer(w, {(Team.OURS, 1): ours, (Team.THEIRS, 1): theirs},
+                                            TIMEOUT_S, encoder_readers={(Team.OURS, 1)})
+    server.read_commands(0, 2)
+    server.write_encoders(7)
+    assert [s.sample_time_ns for s in ours.samples] == [7] and theirs.samples == []
+    assert w.robot_state(Team.THEIRS, 1).left_pwm == 0.5       # its PWM still applied

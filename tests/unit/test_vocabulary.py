@@ -4,7 +4,7 @@ import math
 import pytest
 from builtin_interfaces.msg import Duration, Time
 
-from roboroos_common import stamps
+from roboroos_common import stamps, vocabulary
 from roboroos_common.vocabulary import BallState, CommandKind, Side, Stage, Team
 from roboroos_msgs.msg import PlannerCommand, RefereeState, RobotObservation
 
@@ -66,3 +66,10 @@ def test_durations_and_second_stamps_round_to_the_nearest_nanosecond():
     assert (duration.sec, duration.nanosec) == (19, 640303881)
     assert stamps.to_s(stamps.time_msg_s(12.5)) == 12.5
     assert math.isclose(stamps.to_s(stamps.time_msg_s(1.000000001)), 1.000000001)
+
+
+def test_team_of_a_code_is_the_enum_call_and_none_for_anything_else():
+    for code in (0, 1, True, 1.0):
+        assert vocabulary.team_of(code) is Team(code)
+    for code in (2, -1, 0.5, None, 'ours', [0]):
+        assert vocabulary.team_of(code) is None

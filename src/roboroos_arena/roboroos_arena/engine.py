@@ -114,7 +114,12 @@ class Arena:
         self.world = world.World(scenario.load_scenario(sim.scenario, sim.seed))
         self._blocks = {key: hardware_interface.InProcessBlock()
                         for key in self.world.robot_keys()}
-        self._hardware = HardwareServer(self.world, self._blocks, sim.pwm_timeout_s)
+        # encoder counts for the robots a team's stack drives (a second team's too), not for
+        # the scripted opponents, which steer on ground truth
+        self._hardware = HardwareServer(
+            self.world, self._blocks, sim.pwm_timeout_s,
+            {key for key in self._blocks
+             if key[0] == Team.OURS or config.second_team is not None})
         self._placements = placements.PlacementQueue()
         self._truth_period_ns = round(1e9 / sim.ground_truth_rate_hz)
         self._joint_period_ns = round(1e9 / sim.joint_state_rate_hz)
@@ -411,7 +416,9 @@ class TeamStack:
 
     def on_joint_state(self, state: world.RobotState, now_ns: int) -> None:
         """One of its robots' joint state: wheel odometry (body frame), by the world's id as
-        its tracker names its robots."""
+        its tracker names its robots. The vision model uses none: not converted for it."""
+        if self.vision_model is not None:
+            return
         odometry = vision_conversions.odometry_from_joint_state(
             sim_conversions.joint_state(state, now_ns))
         self.vision.on_odometry(state.robot_id, odometry, _s(now_ns))

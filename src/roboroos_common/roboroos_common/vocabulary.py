@@ -41,6 +41,18 @@ class Team(IntEnum):
         return Side.OURS if self == Team.OURS else Side.THEIRS
 
 
+_TEAM_OF_CODE = {int(team): team for team in Team}
+
+
+def team_of(code) -> Team | None:
+    """The Team of a message's team code, None for any other value: a dict lookup where
+    Team(code) looks up and raises (ground truth names ten robots fifty times a second)."""
+    try:
+        return _TEAM_OF_CODE.get(code)
+    except TypeError:              # unhashable: no team code either
+        return None
+
+
 class Side(IntEnum):
     """A team as the referee names it (kick-offs); values equal RefereeState.SIDE_*."""
 

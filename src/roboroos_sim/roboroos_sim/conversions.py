@@ -6,12 +6,13 @@ VisionFrames become what the camera renderer draws. Teams are vocabulary.Team, w
 the RobotObservation.TEAM_* codes.
 """
 import math
+from math import isfinite
 
 from sensor_msgs.msg import Image, JointState
 
 from roboroos_common import field
 from roboroos_common.stamps import time_msg
-from roboroos_common.vocabulary import RobotPose, Team
+from roboroos_common.vocabulary import RobotPose, team_of
 from roboroos_msgs.msg import BallObservation, RobotObservation, VisionFrame
 from roboroos_sim import world
 from roboroos_sim.placements import Placement
@@ -70,13 +71,6 @@ def joint_state(state: world.RobotState, state_time_ns: int) -> JointState:
     return msg
 
 
-def _team_of(code: int) -> Team | None:
-    try:
-        return Team(code)
-    except ValueError:
-        return None
-
-
 def placement_from_request(request) -> Placement:
     """Validate a PlaceObjects request.
 
@@ -86,7 +80,7 @@ def placement_from_request(request) -> Placement:
     robots, seen = [], set()
     for index, robot in enumerate(request.robots):
         where = f'robots[{index}]'
-        team = _team_of(robot.team)
+        team = team_of(robot.team)
         if team is None:
             raise BadPlacement(f'{where}.team={robot.team} is neither TEAM_OURS nor TEAM_THEIRS')
         if not 0 <= robot.id < field.TEAM_SIZE:
@@ -120,10 +114,11 @@ def render_inputs(frame: VisionFrame) -> tuple[list[RobotPose], tuple[float, flo
     """What the camera draws from a ground-truth frame (invalid or non-finite entries skipped)."""
     robots = []
     for robot in frame.robots:
-        team = _team_of(robot.team)
+        team = team_of(robot.team)
+        x, y, heading = robot.x, robot.y, robot.heading
         if (robot.valid and team is not None
-                and all(math.isfinite(v) for v in (robot.x, robot.y, robot.heading))):
-            robots.append(RobotPose(team, int(robot.id), robot.x, robot.y, robot.heading))
+                and isfinite(x) and isfinite(y) and isfinite(heading)):
+            robots.append(RobotPose(team, int(robot.id), x, y, heading))
     ball = frame.ball
     ball_xy = (ball.x, ball.y) if ball.valid and math.isfinite(ball.x) \
         and math.isfinite(ball.y) else None

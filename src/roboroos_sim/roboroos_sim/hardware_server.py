@@ -31,12 +31,18 @@ class HardwareServer:
         sim_world: the world (only the physics thread may call this object).
         backends: {(team, robot_id): backend} for the robots served.
         timeout_s: commands older than this are applied as 0.
+        encoder_readers: the (team, robot_id) whose counts someone reads (None: all served).
+            The arena's scripted opponents steer on ground truth and read none: their five
+            samples a step are not written (3 us of each simulated ms).
     """
 
-    def __init__(self, sim_world: world.World, backends: dict, timeout_s: float):
+    def __init__(self, sim_world: world.World, backends: dict, timeout_s: float,
+                 encoder_readers=None):
         # each robot's world handle looked up once (a dict lookup a robot a step saved)
         self._served = tuple((team, robot_id, backend, sim_world.hardware_handle(team, robot_id))
                              for (team, robot_id), backend in dict(backends).items())
+        self._read = tuple((backend, robot) for team, robot_id, backend, robot in self._served
+                           if encoder_readers is None or (team, robot_id) in encoder_readers)
         self.timeout_s = timeout_s
         self.stale_robots: tuple = ()
 
@@ -55,10 +61,11 @@ class HardwareServer:
         self.stale_robots = tuple(stale)
 
     def write_encoders(self, sample_time_ns: int) -> None:
-        """Give every served robot its cumulative counts, sampled at sample_time_ns."""
-        new, sample = tuple.__new__, hardware_interface.EncoderSample
-        for _, _, backend, robot in self._served:
-            left, right = robot.encoder_counts()
+        """Give every robot of encoder_readers its cumulative counts, sampled at
+        sample_time_ns."""
+        new, sample, counts = tuple.__new__, hardware_interface.EncoderSample, world.counts_of
+        for backend, robot in self._read:
             # EncoderSample(left, right, sample_time_ns) without the NamedTuple's Python-level
-            # __new__ (ten a step)
-            backend.write_encoders(new(sample, (left, right, sample_time_ns)))
+            # __new__ (ten a step), the counts without robot.encoder_counts()'s call and tuple
+            backend.write_encoders(new(sample, (counts(robot.left_rad), counts(robot.right_rad),
+                                                sample_time_ns)))

@@ -5,9 +5,10 @@ field; referee.RefereeState <-> roboroos_msgs/RefereeState; placements.Placement
 PlaceObjects.Request. Field frame, metres, radians, seconds throughout.
 """
 import math
+from math import isfinite
 
 from roboroos_common import field, stamps
-from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, Team
+from roboroos_common.vocabulary import BallState, RobotPose, Side, Stage, team_of
 from roboroos_msgs.msg import BallObservation, RobotObservation
 from roboroos_msgs.msg import RefereeState as RefereeStateMsg
 from roboroos_msgs.srv import PlaceObjects
@@ -30,6 +31,10 @@ def _check_xy(name: str, x_m: float, y_m: float) -> None:
         raise BadGroundTruthError(f'{name} position ({x_m:.3f}, {y_m:.3f}) m is off the field')
 
 
+def _name(robot) -> str:
+    return f'robots[team={robot.team}, id={robot.id}]'
+
+
 def world_from_frame(msg, time_s: float | None = None) -> WorldState:
     """The ground truth as a WorldState (time_s defaults to header.stamp, frame_number copied);
     invalid robots left out.
@@ -42,14 +47,16 @@ def world_from_frame(msg, time_s: float | None = None) -> WorldState:
     for robot in msg.robots:
         if not robot.valid:
             continue
-        name = f'robots[team={robot.team}, id={robot.id}]'
-        if robot.team not in (Team.OURS, Team.THEIRS):
-            raise BadGroundTruthError(f'{name}.team {robot.team} is not 0 or 1')
-        _check_xy(name, robot.x, robot.y)
-        if not math.isfinite(robot.heading):
-            raise BadGroundTruthError(f'{name}.heading {robot.heading} rad is not finite')
-        robots.append(RobotPose(Team(robot.team), int(robot.id), robot.x, robot.y,
-                                field.wrap_angle(robot.heading)))
+        team, x_m, y_m, heading_rad = team_of(robot.team), robot.x, robot.y, robot.heading
+        # the robot's name made only for a problem (ten robots fifty times a second)
+        if team is None:
+            raise BadGroundTruthError(f'{_name(robot)}.team {robot.team} is not 0 or 1')
+        if not (isfinite(x_m) and isfinite(y_m)
+                and abs(x_m) <= _X_LIMIT_M and abs(y_m) <= _Y_LIMIT_M):
+            _check_xy(_name(robot), x_m, y_m)
+        if not isfinite(heading_rad):
+            raise BadGroundTruthError(f'{_name(robot)}.heading {heading_rad} rad is not finite')
+        robots.append(RobotPose(team, int(robot.id), x_m, y_m, field.wrap_angle(heading_rad)))
     ball = msg.ball
     if not ball.valid:
         raise BadGroundTruthError('ball.valid is false in ground truth')
