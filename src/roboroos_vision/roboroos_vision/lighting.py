@@ -58,18 +58,16 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
     height, width = image.shape[:2]
     sample = image[step_px // 2::step_px, step_px // 2::step_px].astype(np.int16)
     r, g, b = sample[..., 0], sample[..., 1], sample[..., 2]
-    is_field = (2 * g > 3 * r) & (2 * g > 3 * b) & (g > 8)
-    centres, band_of_col = _bands(width, sample.shape[1], bands, step_px)
+    double_g = 2 * g
+    is_field = (double_g > 3 * r) & (double_g > 3 * b) & (g > 8)
+    centres, band_key, u = _bands(width, sample.shape[1], bands, step_px)
     # the median green of each band from one histogram of (band, green) over the table pixels
     # (the same value as np.median per band, without a sort per band)
-    rows, cols = np.nonzero(is_field)
-    greens = g[rows, cols]
-    histogram = np.bincount(band_of_col[cols] * 256 + greens,
+    histogram = np.bincount((band_key[None, :] + g)[is_field],
                             minlength=bands * 256).reshape(bands, 256)
     counts = histogram.sum(axis=1)
     total = int(counts.sum())
     usable = counts >= _MIN_FIELD_PIXELS_PER_BAND
-    u = np.arange(width, dtype=np.float64) + 0.5
     if np.count_nonzero(usable) >= 2:
         cumulative = histogram[usable].cumsum(axis=1)
         n = counts[usable][:, None]
@@ -81,7 +79,7 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
         slope = float(((x - x_mean) * (gains - gains.mean())).sum() / ((x - x_mean) ** 2).sum())
         gain = gains.mean() + slope * (u - x_mean)
     elif total > 0:
-        gain = np.full(width, float(np.median(greens)) / float(appearance.FIELD_RGB[1]))
+        gain = np.full(width, float(np.median(g[is_field])) / float(appearance.FIELD_RGB[1]))
     else:
         gain = np.ones(width)
     gain = np.maximum(gain, min_gain_ratio).astype(np.float32)
@@ -90,12 +88,15 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
 
 @lru_cache(maxsize=8)
 def _bands(width_px: int, sampled_columns: int, bands: int,
-           step_px: int) -> tuple[np.ndarray, np.ndarray]:
-    """Mean column (px) of each band's samples and the band of every sampled column."""
+           step_px: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean column (px) of each band's samples, 256 x the band of every sampled column (a
+    histogram key with the green value added) and every image column's centre (px)."""
     cols = (np.arange(sampled_columns) * step_px + step_px // 2).astype(np.float64)
     band_of_col = np.minimum((cols * bands / width_px).astype(int), bands - 1)
     centres = np.array([cols[band_of_col == band].mean() if np.any(band_of_col == band)
                         else np.nan for band in range(bands)])
-    for array in (centres, band_of_col):
+    band_key = band_of_col * 256
+    u = np.arange(width_px, dtype=np.float64) + 0.5
+    for array in (centres, band_key, u):
         array.setflags(write=False)
-    return centres, band_of_col
+    return centres, band_key, u

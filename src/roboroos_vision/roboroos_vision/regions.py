@@ -220,7 +220,11 @@ def prepare_frame(image: np.ndarray, light: LightEstimate, config: RegionConfig)
     inv_gain = (1.0 / light.gain_per_column).astype(np.float32)
     channels = tuple(cv2.split(image))
     r, g, b = channels
-    total = cv2.add(cv2.add(r, g, dtype=cv2.CV_16U), b, dtype=cv2.CV_16U)
+    # exact integer sums (at most 765), in place: a third of two cv2.add calls' time, as those
+    # convert each operand to 16 bits first
+    total = r.astype(np.uint16)
+    total += g
+    total += b
     # average RGB / gain(u) < threshold  <=>  R + G + B < 3 threshold gain(u), and for an
     # integer sum, < L  <=>  < ceil(L): one integer comparison per pixel
     limit = 3.0 * config.dark_threshold * light.gain_per_column
@@ -400,14 +404,26 @@ def _normalised_rgb(frame: PreparedFrame, u0: int, v0: int, u1: int, v1: int) ->
     return patch * frame.inv_gain[None, u0:u1, None]
 
 
+@dataclass(frozen=True)
+class _PrototypeTerms:
+    """What stage 2 computes from the marker prototypes (made once per set of colours)."""
+
+    colours: tuple          # each prototype's RGB as Python floats (cheaper than numpy calls)
+    weights: np.ndarray     # -2 Q^T (3, n + 1) for the prototypes q and, last, the table
+    offsets: np.ndarray     # |q|^2: p @ -2 Q^T + |q|^2 = |p - q|^2 - |p|^2 for each q
+    coverage_rows: tuple    # each prototype's first unmixing row over cover and table
+
+
 @lru_cache(maxsize=16)
-def _nearest_colour_terms(*colours_rgb: tuple) -> tuple[np.ndarray, np.ndarray]:
-    """(-2 Q^T, |q|^2) for colours q: p @ -2 Q^T + |q|^2 = |p - q|^2 - |p|^2 for each q."""
-    colours = np.array(colours_rgb, dtype=np.float32)
+def _prototype_terms(prototypes: tuple, cover_rgb: tuple, field_rgb: tuple) -> _PrototypeTerms:
+    """The stage-2 terms of prototypes ((team, kind, rgb) ..., RegionConfig.marker_prototypes)."""
+    colours = np.array([rgb for _, _, rgb in prototypes] + [field_rgb], dtype=np.float32)
     weights, offsets = -2.0 * colours.T, (colours ** 2).sum(axis=1)
     for array in (weights, offsets):
         array.setflags(write=False)
-    return weights, offsets
+    return _PrototypeTerms(
+        tuple(tuple(float(c) for c in rgb) for _, _, rgb in prototypes), weights, offsets,
+        tuple(_unmixing_matrix(rgb, cover_rgb, field_rgb)[0] for _, _, rgb in prototypes))
 
 
 @lru_cache(maxsize=64)
@@ -428,10 +444,26 @@ def _disc_bounds(shape: tuple, u: float, v: float, radius_px: float) -> tuple:
             min(w, int(u) + reach + 1), min(h, int(v) + reach + 1))
 
 
+@lru_cache(maxsize=16)
+def _float32_rgb(rgb: tuple) -> np.ndarray:
+    """A colour as a read-only float32 (3,) array, made once per colour."""
+    array = np.asarray(rgb, dtype=np.float32)
+    array.setflags(write=False)
+    return array
+
+
 @lru_cache(maxsize=4096)
 def _pixel_centres(start: int, stop: int) -> np.ndarray:
     """float32 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
     centres = np.arange(start, stop, dtype=np.float32) + 0.5
+    centres.setflags(write=False)
+    return centres
+
+
+@lru_cache(maxsize=4096)
+def _pixel_centres_f64(start: int, stop: int) -> np.ndarray:
+    """float64 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
+    centres = np.arange(start, stop, dtype=np.float64) + 0.5
     centres.setflags(write=False)
     return centres
 
@@ -449,9 +481,11 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
     su0, sv0, su1, sv1 = _disc_bounds(rgb.shape, u_rough, v_rough, radius_px)
     if su1 <= su0 or sv1 <= sv0:
         return None
-    patch = rgb[sv0:sv1, su0:su1] - np.asarray(base_rgb, dtype=np.float32)
+    patch = rgb[sv0:sv1, su0:su1] - _float32_rgb(tuple(base_rgb))
     coverage = patch @ coverage_row
-    np.clip(coverage, 0.0, 1.0, out=coverage)
+    # clip to [0, 1] (the same values as np.clip, whose wrapper costs more than both calls)
+    np.maximum(coverage, 0.0, out=coverage)
+    np.minimum(coverage, 1.0, out=coverage)
     if allowed is not None:
         coverage *= allowed[sv0:sv1, su0:su1]
     centres_u, centres_v = _pixel_centres(su0, su1), _pixel_centres(sv0, sv1)
@@ -480,51 +514,56 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
     hull = cv2.convexHull(points)
     hull_mask = np.zeros_like(region.mask)
     cv2.fillConvexPoly(hull_mask, hull, 1)
-    hull_mask = cv2.dilate(hull_mask, _DILATE_KERNEL)
+    inside = cv2.dilate(hull_mask, _DILATE_KERNEL) > 0
     h, w = region.mask.shape
     u0, v0 = region.u0, region.v0
     rgb = _normalised_rgb(frame, u0, v0, u0 + w, v0 + h)
     # average RGB / gain(u) > threshold  <=>  R + G + B > 3 threshold gain(u)
     limit = (3.0 * config.dark_threshold) * frame.light.gain_per_column[u0:u0 + w]
-    bright = (frame.rgb_sum[v0:v0 + h, u0:u0 + w] > limit) & (hull_mask > 0)
+    bright = (frame.rgb_sum[v0:v0 + h, u0:u0 + w] > limit) & inside
     prototypes = config.marker_prototypes()
-    # Python floats: a blob's few distances to the prototypes cost less than numpy calls
-    colours = [tuple(float(c) for c in rgb_) for _, _, rgb_ in prototypes]
+    terms = _prototype_terms(prototypes, tuple(config.cover_rgb), tuple(config.field_rgb))
     rows_b, cols_b = np.nonzero(bright)
     # squared distances to the marker prototypes and the table colour, less the candidate's
     # own |p|^2 (the same for all): |q|^2 - 2 p.q
-    weights, offsets = _nearest_colour_terms(*(rgb_ for _, _, rgb_ in prototypes),
-                                             tuple(config.field_rgb))
-    distances = rgb[rows_b, cols_b] @ weights + offsets
-    keep = distances[:, :-1].min(axis=1) < distances[:, -1]
+    distances = rgb[rows_b, cols_b] @ terms.weights + terms.offsets
+    # the nearest prototype's distance, one column at a time (min is exact: the same values
+    # as distances[:, :-1].min(axis=1), in fewer calls for the two or four prototypes)
+    nearest_prototype = distances[:, 0]
+    for k in range(1, len(prototypes)):
+        nearest_prototype = np.minimum(nearest_prototype, distances[:, k])
+    keep = nearest_prototype < distances[:, -1]
     marker_mask = np.zeros((h, w), dtype=np.uint8)
     marker_mask[rows_b[keep], cols_b[keep]] = 1
     count, labels, stats, centroids = _components(marker_mask)
+    stats = stats.tolist()    # Python ints: cheaper to index than numpy's, the same values
     radius_px = appearance.MARKER_RADIUS_M / camera.metres_per_pixel
+    near_sq = (4 * radius_px) ** 2
     image_h, image_w = frame.solid_dark.shape
 
     wu0, wv0, wu1, wv1 = region.window
 
     def clipped(label: int) -> bool:
         # a blob on the window's edge (where that edge is not the image's) is not seen whole
-        x, y = u0 + stats[label, cv2.CC_STAT_LEFT], v0 + stats[label, cv2.CC_STAT_TOP]
-        x1, y1 = x + stats[label, cv2.CC_STAT_WIDTH], y + stats[label, cv2.CC_STAT_HEIGHT]
+        x, y = u0 + stats[label][cv2.CC_STAT_LEFT], v0 + stats[label][cv2.CC_STAT_TOP]
+        x1, y1 = x + stats[label][cv2.CC_STAT_WIDTH], y + stats[label][cv2.CC_STAT_HEIGHT]
         return ((x == wu0 and wu0 > 0) or (y == wv0 and wv0 > 0)
                 or (x1 == wu1 and wu1 < image_w) or (y1 == wv1 and wv1 < image_h))
 
     blobs = [label for label in range(1, count)
-             if config.marker_min_area_px <= stats[label, cv2.CC_STAT_AREA]
+             if config.marker_min_area_px <= stats[label][cv2.CC_STAT_AREA]
              <= config.marker_max_area_px and not clipped(label)]
     markers = []
+    # numpy float64 centres: the first refinement step then computes its distances in float64
+    # as it always has (a Python float would make them float32, other last bits)
     centres = {label: (centroids[label][0] + 0.5, centroids[label][1] + 0.5) for label in blobs}
+    outside_blobs = None    # inside the hull and in no marker blob: made once, when needed
     for label in blobs:
-        area = int(stats[label, cv2.CC_STAT_AREA])
+        x, y, box_w, box_h, area = stats[label]
         # the blob's pixels inside its bounding box (the same pixels, in the same order, as
         # over the whole region: the same mean)
-        x, y = stats[label, cv2.CC_STAT_LEFT], stats[label, cv2.CC_STAT_TOP]
-        box = (slice(y, y + stats[label, cv2.CC_STAT_HEIGHT]),
-               slice(x, x + stats[label, cv2.CC_STAT_WIDTH]))
-        mean_rgb = tuple(float(c) for c in rgb[box][labels[box] == label].mean(axis=0))
+        box = (slice(y, y + box_h), slice(x, x + box_w))
+        mean_rgb = _mean_rgb(rgb[box][labels[box] == label])
         cu, cv_ = centres[label]
         # A channel the camera clips at 255 shows at most 255 / gain(u) under nominal light,
         # so a prototype is compared as the camera can show it there: min(prototype, that).
@@ -533,40 +572,51 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
         ceiling = 255.0 * float(frame.inv_gain[min(u0 + int(cu), len(frame.inv_gain) - 1)])
         # the nearest prototype names the blob (the first on a tie)
         nearest, distance = 0, math.inf
-        for k, colour in enumerate(colours):
+        for k, colour in enumerate(terms.colours):
             if ceiling < 255.0:
                 colour = tuple(min(c, ceiling) for c in colour)
             to_colour = math.dist(mean_rgb, colour)
             if to_colour < distance:
                 nearest, distance = k, to_colour
-        team, kind, prototype = prototypes[nearest]
+        team, kind, _ = prototypes[nearest]
         if distance > config.marker_max_distance_rgb:
             continue
         if config.subpixel:
-            unmix = _unmixing_matrix(prototype, tuple(config.cover_rgb),
-                                     tuple(config.field_rgb))
             # only the pixels the centroid's disc can reach: exclude the other markers' pixels,
             # and every pixel nearer to another marker than to this one, so a touching
             # neighbour cannot pull the centroid
             su0, sv0, su1, sv1 = _disc_bounds((h, w), cu, cv_, radius_px + 1.5)
-            sub_labels = labels[sv0:sv1, su0:su1]
-            allowed = (hull_mask[sv0:sv1, su0:su1] > 0) & ((sub_labels == 0)
-                                                           | (sub_labels == label))
-            cols = np.arange(su0, su1, dtype=np.float64)[None, :] + 0.5
-            rows = np.arange(sv0, sv1, dtype=np.float64)[:, None] + 0.5
+            if outside_blobs is None:
+                outside_blobs = inside & (labels == 0)
+            # its own pixels are all inside the hull (bright is): hull and (no blob or this)
+            allowed = outside_blobs[sv0:sv1, su0:su1] | (labels[sv0:sv1, su0:su1] == label)
+            cols = _pixel_centres_f64(su0, su1)[None, :]
+            rows = _pixel_centres_f64(sv0, sv1)[:, None]
             own = None
             for other in blobs:
                 ou, ov = centres[other]
-                if other != label and (ou - cu) ** 2 + (ov - cv_) ** 2 < (4 * radius_px) ** 2:
+                if other != label and (ou - cu) ** 2 + (ov - cv_) ** 2 < near_sq:
                     if own is None:
                         own = (cols - cu) ** 2 + (rows - cv_) ** 2
                     allowed &= own <= (cols - ou) ** 2 + (rows - ov) ** 2
             refined = _subpixel_centroid(rgb[sv0:sv1, su0:su1], allowed, cu - su0, cv_ - sv0,
-                                         radius_px + 1.5, unmix[0], config.cover_rgb)
+                                         radius_px + 1.5, terms.coverage_rows[nearest],
+                                         config.cover_rgb)
             if refined is not None:
                 cu, cv_ = su0 + refined[0], sv0 + refined[1]
         markers.append(Marker(kind, u0 + cu, v0 + cv_, area, mean_rgb, distance, team))
     return markers
+
+
+def _mean_rgb(pixels: np.ndarray) -> tuple:
+    """Mean of (n, 3) float32 pixels as Python floats, the same values as pixels.mean(axis=0).
+
+    numpy's mean sums in float32, divides in float64 by the count and rounds the quotient to
+    float32 (numpy/_core/_methods.py, _mean); here the same steps in a third of its time.
+    """
+    count = len(pixels)
+    return tuple(float(np.float32(total / count))
+                 for total in np.add.reduce(pixels, axis=0).tolist())
 
 
 def pair_markers(markers: list[Marker], config: RegionConfig,
@@ -635,7 +685,7 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
     for label, x, y, w, h in boxes:
         u0, v0 = max(0, x - 2), max(0, y - 2)
         u1, v1 = min(labels.shape[1], x + w + 2), min(labels.shape[0], y + h + 2)
-        mask = (labels[v0:v1, u0:u1] == label).astype(np.uint8)
+        mask = (labels[v0:v1, u0:u1] == label).view(np.uint8)
         hull = cv2.convexHull(cv2.findNonZero(mask))
         hull_mask = np.zeros_like(mask)
         cv2.fillConvexPoly(hull_mask, hull, 1)
