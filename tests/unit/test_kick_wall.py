@@ -19,14 +19,15 @@ ON_SIDE_WALL = (0.0, HALF_Y - field.BALL_RADIUS_M - 0.001)
 
 
 def robot_at_kick_point(ball, config, target=TARGET):
-    direction, offset_m = kicking.kick_line(ball, (0.0, 0.0), target, config)
-    x_m, y_m = kicking.kick_point(ball, direction, config, offset_m)
-    return Pose(x_m, y_m, direction)
+    line = kicking.kick_line(ball, (0.0, 0.0), target, config)
+    x_m, y_m = kicking.kick_point(ball, line.direction_rad, config, line.offset_m,
+                                  line.standoff_m)
+    return Pose(x_m, y_m, line.direction_rad)
 
 
 def test_default_keeps_the_paper_line_even_for_a_wall_ball():
     direction = kicking.kick_direction(ON_SIDE_WALL, TARGET)
-    assert kicking.wall_line(ON_SIDE_WALL, direction, PAPER) == (direction, 0.0)
+    assert kicking.wall_line(ON_SIDE_WALL, direction, PAPER) == (direction, 0.0, 0.17)
 
 
 def test_paper_robot_at_the_clamped_kick_point_of_a_wall_ball_is_never_in_the_zone():
@@ -40,7 +41,7 @@ def test_paper_robot_at_the_clamped_kick_point_of_a_wall_ball_is_never_in_the_zo
 
 
 def test_wall_ball_is_kicked_along_the_wall_from_beside_the_line():
-    direction, offset_m = kicking.kick_line(ON_SIDE_WALL, (0.0, 0.0), TARGET, WALL)
+    direction, offset_m, standoff_m = kicking.kick_line(ON_SIDE_WALL, (0.0, 0.0), TARGET, WALL)
     assert direction == pytest.approx(0.0)            # along the wall toward their end
     robot = robot_at_kick_point(ON_SIDE_WALL, WALL)
     assert robot.y_m == pytest.approx(HALF_Y - field.ROBOT_WIDTH_M / 2.0 - 0.01)
@@ -54,7 +55,7 @@ def test_ball_near_a_wall_turns_the_least_that_fits():
     ball = (0.0, HALF_Y - 0.15)
     wanted = -math.pi / 2.0                            # away from the wall: K is in it
     target = (0.0, -HALF_Y)
-    direction, offset_m = kicking.kick_line(ball, (0.0, 0.0), target, WALL)
+    direction, offset_m, standoff_m = kicking.kick_line(ball, (0.0, 0.0), target, WALL)
     assert offset_m == 0.0
     turn = abs(field.wrap_angle(direction - wanted))
     assert 0.0 < turn < math.pi / 2.0
@@ -64,20 +65,38 @@ def test_ball_near_a_wall_turns_the_least_that_fits():
         assert not kicking._line_fits(ball, less, WALL)
 
 
-def test_corner_ball_goes_along_their_end_wall_toward_the_goal():
-    ball = (HALF_X - field.BALL_RADIUS_M - 0.002, HALF_Y - field.BALL_RADIUS_M - 0.002)
-    direction, offset_m = kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL)
+def test_end_wall_ball_goes_along_their_end_wall_toward_the_goal():
+    ball = (HALF_X - field.BALL_RADIUS_M - 0.002, 0.45)
+    direction, offset_m, standoff_m = kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL)
     assert direction == pytest.approx(-math.pi / 2.0)
     assert offset_m > 0.0
     robot = robot_at_kick_point(ball, WALL)
     assert robot.x_m == pytest.approx(HALF_X - field.ROBOT_WIDTH_M / 2.0 - 0.01)
 
 
+def test_corner_ball_is_pushed_along_their_end_wall_from_closer():
+    # at the full standoff the kick point along either wall would lie beyond the other
+    ball = (HALF_X - field.BALL_RADIUS_M - 0.002, HALF_Y - 0.2)
+    direction, offset_m, standoff_m = kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL)
+    assert direction == pytest.approx(-math.pi / 2.0) and offset_m > 0.0
+    assert WALL.contact_m + kicking.WALL_MIN_RUN_UP_M <= standoff_m < WALL.kick_standoff_m
+    robot = robot_at_kick_point(ball, WALL)
+    assert robot.y_m + field.ROBOT_LENGTH_M / 2.0 <= HALF_Y
+    decision = kicking.decide(robot, ball, (0.0, 0.0), TARGET, False, WALL, NAV)
+    assert decision.case == KickCase.KICK
+
+
+def test_ball_in_the_very_corner_fits_no_line_and_keeps_the_paper_one():
+    ball = (HALF_X - field.BALL_RADIUS_M - 0.002, HALF_Y - field.BALL_RADIUS_M - 0.002)
+    wanted = kicking.kick_direction(ball, TARGET)
+    assert kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL) == (wanted, 0.0, 0.17)
+
+
 def test_no_push_along_our_end_wall():
     # no line fits a ball on our end wall, and along it runs our goal mouth: the paper's line
     ball = (-HALF_X + field.BALL_RADIUS_M + 0.001, 0.5)
     wanted = kicking.kick_direction(ball, TARGET)
-    assert kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL) == (wanted, 0.0)
+    assert kicking.kick_line(ball, (0.0, 0.0), TARGET, WALL) == (wanted, 0.0, 0.17)
 
 
 def test_kick_schema_takes_the_configured_acceleration_and_speed():

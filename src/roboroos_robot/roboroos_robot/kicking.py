@@ -33,6 +33,7 @@ Frame: field frame, metres, radians, seconds.
 import enum
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from roboroos_common import field, robot_hardware
 from roboroos_common.validation import field_errors
@@ -44,6 +45,8 @@ KICK_STOP_GAP_M = 0.02   # a kick stopped short ends this far from the robot in 
 WALL_AHEAD_M = 0.25      # wall line: no push along a wall toward another wall this near the ball
 WALL_TURN_STEP_RAD = math.radians(5.0)   # wall line: the turns tried, in steps of this
 WALL_APPROACH_M = 0.25   # wall line: the final approach starts this far from the kick point
+WALL_MIN_RUN_UP_M = 0.01  # wall line: a kick point moved up to the ball keeps this much run-up
+WALL_RUN_UP_STEP_M = 0.01  # ... in steps of this
 
 
 class KickCase(enum.IntEnum):
@@ -105,6 +108,16 @@ class KickDecision:
     goal_xy_m: tuple[float, float] | None = None
 
 
+class KickLine(NamedTuple):
+    """The kick line's heading (rad), the kick point's offset across it (m, zone_offsets' lateral
+    axis) and its distance behind the ball (m): (direction, 0, kick_standoff_m) but for
+    wall_line."""
+
+    direction_rad: float
+    offset_m: float
+    standoff_m: float
+
+
 class BallVelocity:
     """Ball velocity from the previous two reported positions (paper 3.2.2)."""
 
@@ -156,11 +169,14 @@ def aimed_direction(ball_xy: tuple[float, float], velocity: tuple[float, float],
 
 
 def kick_point(ball_xy: tuple[float, float], direction_rad: float,
-               config: KickConfig, offset_m: float = 0.0) -> tuple[float, float]:
-    """K = B - kick_standoff_m * u + offset_m * l (m), l = (u_y, -u_x) the lateral axis of
-    zone_offsets (offset_m: wall_line's, 0 for the paper's kick)."""
+               config: KickConfig, offset_m: float = 0.0,
+               standoff_m: float | None = None) -> tuple[float, float]:
+    """K = B - s * u + offset_m * l (m), s = kick_standoff_m, l = (u_y, -u_x) the lateral axis
+    of zone_offsets (offset_m and a shorter s: wall_line's; 0 and None for the paper's kick)."""
+    if standoff_m is None:
+        standoff_m = config.kick_standoff_m
     ux, uy = math.cos(direction_rad), math.sin(direction_rad)
-    x_m, y_m = ball_xy[0] - config.kick_standoff_m * ux, ball_xy[1] - config.kick_standoff_m * uy
+    x_m, y_m = ball_xy[0] - standoff_m * ux, ball_xy[1] - standoff_m * uy
     if offset_m:
         x_m, y_m = x_m + offset_m * uy, y_m - offset_m * ux
     return x_m, y_m
@@ -209,29 +225,35 @@ def _line_fits(ball_xy: tuple[float, float], direction_rad: float, config: KickC
 
 
 def wall_line(ball_xy: tuple[float, float], direction_rad: float,
-              config: KickConfig) -> tuple[float, float]:
-    """(kick line heading (rad), lateral offset of the kick point (m)).
+              config: KickConfig) -> KickLine:
+    """The kick line for a kick along direction_rad.
 
-    The paper's (kick_wall_margin_m 0, or a line whose robot fits): direction_rad and 0.
-    Otherwise (ours) the least-turned line, in WALL_TURN_STEP_RAD steps, on which a robot fits
-    at the kick point and at the ball, kick_wall_margin_m inside every wall, and which meets
-    no wall within WALL_AHEAD_M of the ball (the kick would drive into it); with none (a ball
-    on a wall), the line along a wall the ball is on, the sense nearest direction_rad that has
-    no wall within WALL_AHEAD_M ahead of the ball and does not run along our end wall (our
-    goal mouth), kicked from beside the line with the robot's centre ROBOT_WIDTH_M / 2 +
-    kick_wall_margin_m off that wall (the offset); with none of those, direction_rad and 0.
+    The paper's (kick_wall_margin_m 0, or a line whose robot fits): direction_rad, offset 0,
+    kick_standoff_m. Otherwise (ours) the least-turned line, in WALL_TURN_STEP_RAD steps, on
+    which a robot fits at the kick point and at the ball, kick_wall_margin_m inside every
+    wall, and which meets no wall within WALL_AHEAD_M of the ball (the kick would drive into
+    it); with none (a ball on a wall), the line along a wall the ball is on, the sense nearest
+    direction_rad that has no wall within WALL_AHEAD_M ahead of the ball and does not run along
+    our end wall (our goal mouth), kicked from beside the line with the robot's centre
+    ROBOT_WIDTH_M / 2 + kick_wall_margin_m off that wall (the offset), from the farthest kick
+    point behind the ball, down to WALL_MIN_RUN_UP_M of run-up, that lies inside the other
+    walls (a corner: a push more than a kick); with none of those, the paper's line.
     """
+    paper = KickLine(direction_rad, 0.0, config.kick_standoff_m)
     margin_m = config.kick_wall_margin_m
     if margin_m <= 0.0 or _line_fits(ball_xy, direction_rad, config):
-        return direction_rad, 0.0
+        return paper
     steps = int(math.pi / WALL_TURN_STEP_RAD)
     for step in range(1, steps + 1):
         for sign in (1.0, -1.0):
             turned = field.wrap_angle(direction_rad + sign * step * WALL_TURN_STEP_RAD)
             if _line_fits(ball_xy, turned, config) and not _wall_ahead(ball_xy, turned):
-                return turned, 0.0
+                return KickLine(turned, 0.0, config.kick_standoff_m)
     ux, uy = math.cos(direction_rad), math.sin(direction_rad)
     walls = _walls()
+    shortest_m = config.contact_m + WALL_MIN_RUN_UP_M
+    standoffs = [config.kick_standoff_m - i * WALL_RUN_UP_STEP_M for i in range(
+        int((config.kick_standoff_m - shortest_m) / WALL_RUN_UP_STEP_M) + 1)]
     best = None
     for normal, offset in walls[:3]:       # not our end wall (x = -half length)
         inside_m = field.ROBOT_WIDTH_M / 2.0 + margin_m - _wall_clearance_m(ball_xy, normal,
@@ -240,21 +262,22 @@ def wall_line(ball_xy: tuple[float, float], direction_rad: float,
             continue
         for sense in (1.0, -1.0):
             along = (-sense * normal[1], sense * normal[0])
-            if _wall_ahead(ball_xy, math.atan2(along[1], along[0])):
-                continue
+            heading = math.atan2(along[1], along[0])
             score = along[0] * ux + along[1] * uy
-            if best is None or score > best[0]:
-                # the offset on zone_offsets' lateral axis l = (u_y, -u_x), toward the inside
-                lateral = normal[0] * along[1] - normal[1] * along[0]
-                best = (score, math.atan2(along[1], along[0]), inside_m * lateral)
-    if best is None:
-        return direction_rad, 0.0
-    return best[1], best[2]
+            if _wall_ahead(ball_xy, heading) or (best is not None and score <= best[0]):
+                continue
+            # the offset on zone_offsets' lateral axis l = (u_y, -u_x), toward the inside
+            offset_m = inside_m * (normal[0] * along[1] - normal[1] * along[0])
+            standoff_m = next((s_m for s_m in standoffs if _footprint_clear(
+                kick_point(ball_xy, heading, config, offset_m, s_m), heading, 0.0)), None)
+            if standoff_m is not None:
+                best = (score, KickLine(heading, offset_m, standoff_m))
+    return paper if best is None else best[1]
 
 
 def kick_line(ball_xy: tuple[float, float], velocity: tuple[float, float],
-              target_xy: tuple[float, float], config: KickConfig) -> tuple[float, float]:
-    """(heading (rad), lateral offset (m)) of the kick: aimed_direction, then wall_line."""
+              target_xy: tuple[float, float], config: KickConfig) -> KickLine:
+    """The kick's line: aimed_direction, then wall_line."""
     return wall_line(ball_xy, aimed_direction(ball_xy, velocity, target_xy, config), config)
 
 
@@ -343,7 +366,8 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     if kick_running:
         return KickDecision(KickCase.KICK, None)
     aimed = aimed_direction(ball_xy, ball_velocity, target_xy, config)
-    direction, offset_m = wall_line(ball_xy, aimed, config)
+    line = wall_line(ball_xy, aimed, config)
+    direction, offset_m = line.direction_rad, line.offset_m
     if in_kick_zone(robot, ball_xy, direction, config, offset_m):
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= config.kick_aligned_tolerance_rad:
@@ -359,8 +383,8 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         for index in range(1, steps + 1):
             t_s = config.horizon_s * index / steps
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            future_direction, future_offset_m = kick_line(future, ball_velocity, target_xy,
-                                                          config)
+            future_direction, future_offset_m, _ = kick_line(future, ball_velocity, target_xy,
+                                                             config)
             if in_kick_zone(robot, future, future_direction, config, future_offset_m):
                 error = field.wrap_angle(future_direction - robot.heading_rad)
                 if abs(error) <= config.kick_aligned_tolerance_rad:
@@ -369,13 +393,13 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
                     error, nav.align_speed_radps, nav.align_accel_radps2, 'wait-align'))
 
     t_s = 0.0
-    goal = kick_point(ball_xy, direction, config, offset_m)
+    goal = kick_point(ball_xy, direction, config, offset_m, line.standoff_m)
     if speed >= config.moving_ball_speed_mps:
         for _ in range(6):
             future = predict_ball(ball_xy, ball_velocity, t_s)
-            future_direction, future_offset_m = kick_line(future, ball_velocity, target_xy,
-                                                          config)
-            goal = kick_point(future, future_direction, config, future_offset_m)
+            future_line = kick_line(future, ball_velocity, target_xy, config)
+            goal = kick_point(future, future_line.direction_rad, config, future_line.offset_m,
+                              future_line.standoff_m)
             t_s = min(config.horizon_s,
                       math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
                       / config.approach_speed_mps)
@@ -386,7 +410,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     distance = math.hypot(goal[0] - robot.x_m, goal[1] - robot.y_m)
     # a kick point on a wall line lies in the grid's blocked wall cells: the nearest free cell
     # can be WALL_APPROACH_M from it, and the robot would halt there
-    reach_m = (config.final_approach_m if (direction, offset_m) == (aimed, 0.0)
+    reach_m = (config.final_approach_m if line == (aimed, 0.0, config.kick_standoff_m)
                else max(config.final_approach_m, WALL_APPROACH_M))
     if distance <= reach_m and _segment_clear_of(
             ball_then, (robot.x_m, robot.y_m), goal, config.contact_m + 0.01):
