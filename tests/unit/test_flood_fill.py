@@ -130,6 +130,29 @@ def test_grid_marks_walls_defence_area_ball_and_robots():
     assert ball.sum() - obstacles.sum() in (1, 2, 4)
 
 
+def test_a_cell_is_blocked_exactly_when_a_finite_obstacle_is_nearer_than_its_clearance():
+    config = occupancy_grid.GridConfig()
+    rng = np.random.default_rng(5)
+    static = occupancy_grid.build_obstacles([], config)
+    for count in (1, 3, 12):
+        items = [occupancy_grid.Obstacle(float(x), float(y), float(c)) for x, y, c in zip(
+            rng.uniform(-1.6, 1.6, count), rng.uniform(-0.9, 0.9, count),
+            rng.choice([0.09, 0.15, 0.3], count), strict=True)]
+        items.append(occupancy_grid.Obstacle(math.nan, 0.0, 0.15))      # skipped
+        mask = occupancy_grid.build_obstacles(items, config)
+        for row in range(ROWS):
+            for col in range(COLS):
+                x_m, y_m = field.cell_centre(field.Cell(col, row))
+                near = any((x_m - o.x_m) ** 2 + (y_m - o.y_m) ** 2 < o.clearance_m ** 2 - 1e-12
+                           for o in items[:-1])
+                far = all((x_m - o.x_m) ** 2 + (y_m - o.y_m) ** 2 > o.clearance_m ** 2 + 1e-12
+                          for o in items[:-1])
+                if near:
+                    assert mask[row, col], (row, col)
+                elif far:
+                    assert mask[row, col] == static[row, col], (row, col)
+
+
 def test_own_cell_blocked_by_neighbour_inflation_still_gives_a_way_out():
     config = occupancy_grid.GridConfig()
     mate_x, mate_y = field.cell_centre(field.Cell(15, 7))

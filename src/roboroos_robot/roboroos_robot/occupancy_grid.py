@@ -90,13 +90,18 @@ def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.nda
     Returns:
         (GRID_ROWS, GRID_COLS) bool array.
     """
-    mask = _static_mask(bool(config.block_defence_area), bool(config.block_wall_cells)).copy()
-    for obstacle in obstacles:
-        if not (math.isfinite(obstacle.x_m) and math.isfinite(obstacle.y_m)):
-            continue
-        # each cell's (x - x_o)^2 + (y - y_o)^2, the squares worked out per column and per row
-        distance_sq = ((_ROW_Y_M - obstacle.y_m) ** 2)[:, np.newaxis] \
-            + (_COLUMN_X_M - obstacle.x_m) ** 2
-        mask |= distance_sq < obstacle.clearance_m ** 2
-    return mask
+    static = _static_mask(bool(config.block_defence_area), bool(config.block_wall_cells))
+    isfinite = math.isfinite
+    drawn = [o for o in obstacles if isfinite(o.x_m) and isfinite(o.y_m)]
+    if not drawn:
+        return static.copy()
+    # all obstacles at once (a dozen numpy calls a packet, not a dozen per obstacle): each
+    # cell's (y - y_o)^2 + (x - x_o)^2, the squares worked out per row and per column, the
+    # same operations on the same values as one obstacle at a time
+    rows_sq = np.square(_ROW_Y_M - np.array([o.y_m for o in drawn])[:, np.newaxis])
+    columns_sq = np.square(_COLUMN_X_M - np.array([o.x_m for o in drawn])[:, np.newaxis])
+    limits_sq = np.array([o.clearance_m ** 2 for o in drawn])
+    inside = rows_sq[:, :, np.newaxis] + columns_sq[:, np.newaxis, :] \
+        < limits_sq[:, np.newaxis, np.newaxis]
+    return inside.any(axis=0) | static
 
