@@ -13,7 +13,9 @@ from roboroos_sim.camera_render import Lighting, render_frame
 from roboroos_vision.lighting import estimate_light, nominal_light
 from roboroos_vision.regions import (
     RegionConfig,
+    _mean_rgb,
     _sized_components,
+    _subpixel_centroid,
     detect_ours_in_region,
     find_ball,
     find_markers,
@@ -251,3 +253,49 @@ def test_sized_components_match_opencvs_stats():
     assert len(expected) == 5
     assert boxes == expected
     assert _sized_components(np.zeros((5, 5), np.uint8), 1, 10)[1] == []
+
+
+def test_mean_rgb_is_numpys_float32_mean_bit_for_bit():
+    """_mean_rgb replaces pixels.mean(axis=0) in stage 2: the same float32 sums, the same
+    division and rounding, so every marker's colour (and the tracker's output) is unchanged."""
+    rng = np.random.default_rng(7)
+    for count in list(range(1, 70)) + [97, 128, 500]:
+        pixels = (rng.random((count, 3)) * 300.0).astype(np.float32)
+        assert _mean_rgb(pixels) == tuple(float(c) for c in pixels.mean(axis=0)), count
+
+
+def _centroid_steps(rgb, u, v, radius_px, row, base, steps):
+    """The sub-pixel centroid's refinement written out step by step, every step taken."""
+    coverage = np.clip((rgb - np.float32(base)) @ row, 0.0, 1.0)
+    cols = np.arange(rgb.shape[1], dtype=np.float32) + 0.5
+    rows = np.arange(rgb.shape[0], dtype=np.float32) + 0.5
+    for _ in range(steps):
+        near = (cols[None, :] - np.float32(u)) ** 2 + (rows[:, None] - np.float32(v)) ** 2 \
+            <= radius_px ** 2
+        weights = coverage * near
+        weight = float(weights.sum())
+        u = float(weights.sum(axis=0) @ cols) / weight
+        v = float(weights.sum(axis=1) @ rows) / weight
+    return u, v, weight
+
+
+def test_subpixel_centroid_stops_when_its_disc_repeats_with_the_values_of_every_step():
+    """The refinement stops once a step's disc holds the same pixels as the step before
+    (a fixed point): the result must be the one all the requested steps give, whether the
+    start is near (the disc repeats at once) or 2 px off (it moves first)."""
+    base, target = (18.0, 18.0, 18.0), (240.0, 200.0, 40.0)
+    rgb = np.empty((24, 24, 3), dtype=np.float32)
+    rgb[:] = base
+    yy, xx = np.mgrid[0:24, 0:24] + 0.5
+    # a disc of radius 3 px at (11.3, 12.6), each pixel's colour mixed by its coverage
+    coverage = np.clip(3.5 - np.hypot(xx - 11.3, yy - 12.6), 0.0, 1.0)
+    rgb += coverage[..., None] * (np.float32(target) - np.float32(base))
+    direction = np.subtract(target, base).astype(np.float32)
+    row = direction / float(direction @ direction)
+    for start in ((11.5, 12.5), (9.4, 14.1)):
+        for steps in (1, 2, 3, 6):
+            found = _subpixel_centroid(rgb, None, float(start[0]), float(start[1]), 4.5, row,
+                                       base, iterations=steps)
+            expected = _centroid_steps(rgb, start[0], start[1], 4.5, row, base, steps)
+            assert found == pytest.approx(expected, abs=1e-5), (start, steps)
+        assert math.hypot(found[0] - 11.3, found[1] - 12.6) < 0.05

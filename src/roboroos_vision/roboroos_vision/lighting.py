@@ -60,7 +60,7 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
     r, g, b = sample[..., 0], sample[..., 1], sample[..., 2]
     double_g = 2 * g
     is_field = (double_g > 3 * r) & (double_g > 3 * b) & (g > 8)
-    centres, band_key, u = _bands(width, sample.shape[1], bands, step_px)
+    band_key = _bands(width, sample.shape[1], bands, step_px)[1]
     # the median green of each band from one histogram of (band, green) over the table pixels
     # (the same value as np.median per band, without a sort per band)
     histogram = np.bincount((band_key[None, :] + g)[is_field],
@@ -74,10 +74,13 @@ def estimate_light(image: np.ndarray, bands: int = 8, step_px: int = 5,
         lower = np.argmax(cumulative > (n - 1) // 2, axis=1)
         upper = np.argmax(cumulative > n // 2, axis=1)
         gains = (lower + upper) / 2.0 / float(appearance.FIELD_RGB[1])
-        x = centres[usable] + 0.5
-        x_mean = x.mean()
-        slope = float(((x - x_mean) * (gains - gains.mean())).sum() / ((x - x_mean) ** 2).sum())
-        gain = gains.mean() + slope * (u - x_mean)
+        # least squares through the band gains: the columns' terms depend only on which bands
+        # are usable, so they are made once per set (the same values as made every frame)
+        x_offsets, x_spread, u_offsets = _fit_terms(width, sample.shape[1], bands, step_px,
+                                                    usable.tobytes())
+        gain_mean = gains.mean()
+        slope = float((x_offsets * (gains - gain_mean)).sum() / x_spread)
+        gain = gain_mean + slope * u_offsets
     elif total > 0:
         gain = np.full(width, float(np.median(g[is_field])) / float(appearance.FIELD_RGB[1]))
     else:
@@ -100,3 +103,18 @@ def _bands(width_px: int, sampled_columns: int, bands: int,
     for array in (centres, band_key, u):
         array.setflags(write=False)
     return centres, band_key, u
+
+
+@lru_cache(maxsize=64)
+def _fit_terms(width_px: int, sampled_columns: int, bands: int, step_px: int,
+               usable: bytes) -> tuple[np.ndarray, float, np.ndarray]:
+    """The line fit's column terms over the usable bands (usable: their bool mask's bytes):
+    x - mean(x) for the bands' centres x (px), sum((x - mean(x))^2) and u - mean(x) for every
+    image column u."""
+    centres, _, u = _bands(width_px, sampled_columns, bands, step_px)
+    x = centres[np.frombuffer(usable, dtype=bool)] + 0.5
+    x_mean = x.mean()
+    x_offsets, u_offsets = x - x_mean, u - x_mean
+    for array in (x_offsets, u_offsets):
+        array.setflags(write=False)
+    return x_offsets, ((x - x_mean) ** 2).sum(), u_offsets

@@ -287,10 +287,14 @@ def _sized_components(mask: np.ndarray, min_area_px: int, max_area_px: int):
     points = points.reshape(-1, 2)
     of_point = labels[points[:, 1], points[:, 0]]
     areas = np.bincount(of_point, minlength=count)
+    # the set pixels grouped by label (a stable sort keeps each label's pixels together): a
+    # label's box from its slice instead of a comparison over all the pixels per label
+    by_label = points[np.argsort(of_point, kind='stable')]
+    ends = np.cumsum(areas).tolist()
     boxes = []
-    for label in np.flatnonzero((areas >= min_area_px) & (areas <= max_area_px)):
+    for label in np.flatnonzero((areas >= min_area_px) & (areas <= max_area_px)).tolist():
         if label > 0:
-            boxes.append((int(label), *cv2.boundingRect(points[of_point == label])))
+            boxes.append((label, *cv2.boundingRect(by_label[ends[label - 1]:ends[label]])))
     return labels, boxes
 
 
@@ -460,6 +464,16 @@ def _pixel_centres(start: int, stop: int) -> np.ndarray:
     return centres
 
 
+@lru_cache(maxsize=4)
+def _ball_coverage_row(field_rgb: tuple) -> np.ndarray:
+    """(ball - f) / |ball - f|^2 (float32, read-only): a = (p - f).(ball - f) / |ball - f|^2
+    is the ball's coverage of a pixel p over the table f."""
+    direction = np.subtract(appearance.BALL_RGB, field_rgb).astype(np.float32)
+    row = direction / float(direction @ direction)
+    row.setflags(write=False)
+    return row
+
+
 @lru_cache(maxsize=4096)
 def _pixel_centres_f64(start: int, stop: int) -> np.ndarray:
     """float64 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
@@ -491,6 +505,7 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
     centres_u, centres_v = _pixel_centres(su0, su1), _pixel_centres(sv0, sv1)
     u, v, weight = u_rough, v_rough, 0.0
     radius_sq = radius_px ** 2
+    disc_before = None
     for _ in range(iterations):
         # squared distances per column and per row, added by broadcasting: fewer numpy calls
         # than squaring the whole patch, the same values
@@ -498,12 +513,20 @@ def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: flo
         du_sq *= du_sq
         dv_sq *= dv_sq
         near = du_sq[None, :] + dv_sq[:, None] <= radius_sq
+        # the same disc as the step before: the same weights, so (u, v) is already its fixed
+        # point and every further step would return these values again
+        disc = near.tobytes()
+        if disc == disc_before:
+            break
+        disc_before = disc
         weights = coverage * near
-        weight = float(weights.sum())
+        # np.add.reduce is what ndarray.sum calls (numpy/_core/_methods.py, _sum): the same
+        # sums without the method's Python layer
+        weight = float(np.add.reduce(weights, axis=None))
         if weight <= 0.0:
             return None
-        u = float(weights.sum(axis=0) @ centres_u) / weight
-        v = float(weights.sum(axis=1) @ centres_v) / weight
+        u = float(np.add.reduce(weights, axis=0) @ centres_u) / weight
+        v = float(np.add.reduce(weights, axis=1) @ centres_v) / weight
     return u, v, weight
 
 
@@ -696,9 +719,10 @@ def find_opponents(frame: PreparedFrame, config: RegionConfig,
         cu, cv_ = m['m10'] / m['m00'] + 0.5, m['m01'] / m['m00'] + 0.5
         su0, sv0, su1, sv1 = _disc_bounds(hull_mask.shape, cu, cv_, marker_radius_px + 1.5)
         rgb = _normalised_rgb(frame, u0 + su0, v0 + sv0, u0 + su1, v0 + sv1)
-        refined = _subpixel_centroid(rgb, hull_mask[sv0:sv1, su0:su1] > 0, cu - su0, cv_ - sv0,
-                                     marker_radius_px + 1.5, unmix, appearance.THEIR_COVER_RGB,
-                                     iterations=3)
+        # the 0/1 hull mask seen as bool: the same mask as hull_mask > 0, without a copy
+        refined = _subpixel_centroid(rgb, hull_mask[sv0:sv1, su0:su1].view(bool), cu - su0,
+                                     cv_ - sv0, marker_radius_px + 1.5, unmix,
+                                     appearance.THEIR_COVER_RGB, iterations=3)
         confidence = 0.5
         if refined is not None and refined[2] > 0.5 * math.pi * marker_radius_px ** 2:
             cu, cv_ = su0 + refined[0], sv0 + refined[1]
@@ -720,8 +744,9 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None 
         u0, v0, u1, v1 = 0, 0, width, height
     else:
         u0, v0, u1, v1 = _window(frame, seed_uv[0], seed_uv[1], radius_px)
-    patch = frame.image[v0:v1, u0:u1].astype(np.int16)
-    r, g, b = patch[..., 0], patch[..., 1], patch[..., 2]
+    # each channel from its contiguous plane: the int16 operations below then run on
+    # contiguous arrays (a third of their time on the interleaved image's strided views)
+    r, g, b = (plane[v0:v1, u0:u1].astype(np.int16) for plane in frame.channels)
     bright = r * frame.inv_gain[None, u0:u1] > 0.5 * appearance.BALL_RGB[0]
     # red clipped at 255 was at least that: under gain(u) > 1 the ball's red is 255 gain(u),
     # and 2 r > 3 g would fail on the clipped value once g > 170 (steep_gradient's bright
@@ -750,16 +775,14 @@ def find_ball(frame: PreparedFrame, config: RegionConfig, seed_uv: tuple | None 
         return None
     cu, cv_ = centroids[best] + 0.5
     if config.subpixel:
-        # coverage of the ball over the table: a = (p - f).(ball - f) / |ball - f|^2
         bu0, bv0 = max(0, int(u0 + cu) - 5), max(0, int(v0 + cv_) - 5)
         bu1, bv1 = min(width, int(u0 + cu) + 6), min(height, int(v0 + cv_) + 6)
         rgb = _normalised_rgb(frame, bu0, bv0, bu1, bv1)
-        direction = np.subtract(appearance.BALL_RGB, config.field_rgb).astype(np.float32)
-        unmix = direction / float(direction @ direction)
         radius_px = field_geometry.BALL_RADIUS_M / camera.metres_per_pixel
-        allowed = np.ones(rgb.shape[:2], dtype=bool)
-        refined = _subpixel_centroid(rgb, allowed, u0 + cu - bu0, v0 + cv_ - bv0,
-                                     radius_px + 1.5, unmix, config.field_rgb)
+        # every pixel allowed (None: the same values as multiplying by an all-True mask)
+        refined = _subpixel_centroid(rgb, None, u0 + cu - bu0, v0 + cv_ - bv0,
+                                     radius_px + 1.5, _ball_coverage_row(tuple(config.field_rgb)),
+                                     config.field_rgb)
         if refined is not None:
             return BallDetection(*camera.pixel_to_field(bu0 + refined[0], bv0 + refined[1]),
                                  bu0 + refined[0], bv0 + refined[1],
