@@ -635,11 +635,12 @@ def _mean_rgb(pixels: np.ndarray) -> tuple:
     """Mean of (n, 3) float32 pixels as Python floats, the same values as pixels.mean(axis=0).
 
     numpy's mean sums in float32, divides in float64 by the count and rounds the quotient to
-    float32 (numpy/_core/_methods.py, _mean); here the same steps in a third of its time.
+    float32 (numpy/_core/_methods.py, _mean). Dividing in float32 instead gives the same
+    quotient: float64 has more than 2 x 24 + 2 bits, so the correctly rounded float64 quotient,
+    rounded again to float32, is the correctly rounded float32 one (double rounding is
+    innocuous for division at that precision). Here: the same sum, one float32 division.
     """
-    count = len(pixels)
-    return tuple(float(np.float32(total / count))
-                 for total in np.add.reduce(pixels, axis=0).tolist())
+    return tuple((np.add.reduce(pixels, axis=0) / len(pixels)).tolist())
 
 
 def pair_markers(markers: list[Marker], config: RegionConfig,
