@@ -2,7 +2,7 @@
 synthetic ground truth: the numbers the tournament table's own-goal and contact columns count."""
 from roboroos_bringup.match_metrics import summarise, touches_ball
 from roboroos_common import field, stamps
-from roboroos_msgs.msg import RefereeState, RobotObservation, VisionFrame
+from roboroos_msgs.msg import RefereeState, RobotObservation, RobotStatus, VisionFrame
 
 GROUND_TRUTH = '/sim/ground_truth'
 REFEREE = '/referee/state'
@@ -37,6 +37,15 @@ def test_a_contact_is_caused_by_the_robot_that_closed_faster():
     summary = summarise({GROUND_TRUTH: list(enumerate(truth))}, robot_count=5)
     assert summary.collisions_with_opponents == summary.robot_contacts == 2
     assert summary.contacts_caused_by_ours == summary.hard_contacts_caused_by_ours == 1
+    # the hard one described: when, who, what it reported doing (no status: said so), where
+    [hard] = summary.hard_contacts
+    assert hard.startswith('0.4 s: ours 1 (no status yet) into theirs 3 at 1.00 m/s')
+    assert hard.endswith('at (-0.14, +0.00) m'), hard
+    kicking = RobotStatus(robot_id=1, mode=RobotStatus.MODE_KICK, kick_case=1)
+    kicking.header.stamp = stamps.time_msg_s(0.1)
+    summary = summarise({GROUND_TRUTH: list(enumerate(truth)),
+                         '/robot_1/status': [(0, kicking)]}, robot_count=5)
+    assert summary.hard_contacts[0].startswith('0.4 s: ours 1 (kick, kick case 1) into theirs 3')
     # the same drive at 0.4 m/s is a contact ours caused, not a hard one; a touch between two of
     # ours is one ours caused
     slow = [frame(k * 0.02, [(0, 1, -0.3 + 0.4 * min(k * 0.02, 0.6), 0.0), (1, 3, 0.0, 0.0),

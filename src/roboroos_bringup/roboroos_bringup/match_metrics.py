@@ -1,6 +1,7 @@
 """What a match did, from its recording: score and goals, shots and kick errors, contacts, the RF
 link (packets, losses, frame ages) and the loop rates (field frame, metres, seconds).
 """
+import bisect
 import math
 from dataclasses import dataclass, field
 
@@ -9,11 +10,15 @@ import numpy as np
 from roboroos_common import contacts, stamps, topics
 from roboroos_common import field as geometry
 from roboroos_common.vocabulary import CommandKind, Team
+from roboroos_msgs.msg import RobotStatus
 
 KICK_CASE_TRAVERSE = 1          # RobotStatus.kick_case of the paper's first case: the kick itself
 HARD_CONTACT_MPS = 0.5          # a contact driven into faster than this is a hard one (issue 15)
 TOUCH_MARGIN_M = 0.01           # ball surface within this of a robot's box: it touches the ball
 LAST_TOUCH_WINDOW_S = 10.0      # a goal's last touch is looked for this far back
+# RobotStatus.mode -> its name, for the hard contacts' listing (decoded messages have no constants)
+MODE_NAMES = {getattr(RobotStatus, f'MODE_{name}'): name.lower()
+              for name in ('HALTED', 'NAVIGATE', 'KICK', 'KICKOFF', 'GOALKEEPER', 'NO_LINK')}
 KICK_DIRECTION_DELAY_S = 0.3    # ball direction is taken this long after a kick starts
 
 
@@ -33,6 +38,7 @@ class MatchSummary:
     collisions_with_opponents: int = 0  # between one of ours and one of theirs
     contacts_caused_by_ours: int = 0   # ours-theirs where ours closed faster, and ours-ours
     hard_contacts_caused_by_ours: int = 0   # of those, driven into at > HARD_CONTACT_MPS
+    hard_contacts: list[str] = field(default_factory=list)   # each: when, who, doing what
     own_goals: int = 0                 # goals against us that one of ours touched last
     packets_transmitted: int = 0
     packets_received: dict[str, int] = field(default_factory=dict)
@@ -81,7 +87,7 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
 
     truth = [m for _, m in recording.get(topics.GROUND_TRUTH, [])]
     whole = _whole_frames(truth)
-    _count_contacts(whole, summary)
+    _count_contacts(whole, summary, _statuses(recording, robot_count))
     summary.own_goals = _own_goals(recording.get(topics.REFEREE_STATE, []), whole)
     balls = np.array([(m.ball.x, m.ball.y) for m in truth]) if truth else np.zeros((0, 2))
     if len(balls) > 1:
@@ -136,10 +142,33 @@ def _whole_frames(truth: list) -> list:
     return kept
 
 
-def _count_contacts(whole: list, summary: MatchSummary) -> None:
+def _statuses(recording: dict, robot_count: int) -> dict[int, tuple[list, list]]:
+    """Our robot id -> (header stamps in s, RobotStatus messages) in recording order."""
+    table = {}
+    for robot_id in range(robot_count):
+        listed = [m for _, m in recording.get(
+            f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', [])]
+        table[robot_id] = ([stamps.to_s(m.header.stamp) for m in listed], listed)
+    return table
+
+
+def _doing(statuses: dict, robot_id: int, t_s: float) -> str:
+    """What one of ours reported doing at t_s (its newest status by then): mode and kick case."""
+    times, listed = statuses.get(robot_id, ([], []))
+    index = bisect.bisect_right(times, t_s) - 1
+    if index < 0:
+        return 'no status yet'
+    status = listed[index]
+    mode = MODE_NAMES.get(status.mode, f'mode {status.mode}')
+    return f'{mode}, kick case {status.kick_case}' if status.kick_case else mode
+
+
+def _count_contacts(whole: list, summary: MatchSummary, statuses: dict) -> None:
     """Every contact episode between two robots (contacts.contact_episodes over the whole
-    ground-truth frames), into summary's contact counts. Teams are made Team once per robot,
-    not once per sample (an Enum call costs 9 us: 0.6 s a match)."""
+    ground-truth frames), into summary's contact counts, and each hard one ours drove into
+    described (match time from the first frame, who drove in doing what, the closing speeds,
+    where). Teams are made Team once per robot, not once per sample (an Enum call costs 9 us:
+    0.6 s a match)."""
     raw: dict[tuple[int, int], list[contacts.Sample]] = {}
     for frame in whole:
         t_s = stamps.to_s(frame.header.stamp)
@@ -160,7 +189,28 @@ def _count_contacts(whole: list, summary: MatchSummary) -> None:
             if episode.ours_drove_in or not opponent:   # ours-ours: one of ours drove in
                 summary.contacts_caused_by_ours += 1
                 driver_mps = max(episode.ours_closing_mps, episode.theirs_closing_mps)
-                summary.hard_contacts_caused_by_ours += driver_mps > HARD_CONTACT_MPS
+                if driver_mps > HARD_CONTACT_MPS:
+                    summary.hard_contacts_caused_by_ours += 1
+                    summary.hard_contacts.append(_hard_contact(
+                        episode, first, later[episode.other], trails, statuses,
+                        trails[first][0].t_s))
+
+
+def _hard_contact(episode: contacts.Contact, first: tuple, other: tuple, trails: dict,
+                  statuses: dict, start_s: float) -> str:
+    """One hard contact for the summary: the one of ours that drove in first (of two of ours,
+    the faster), what it was doing, both closing speeds and where it was."""
+    driver, hit = first, other
+    driver_mps, hit_mps = episode.ours_closing_mps, episode.theirs_closing_mps
+    if not episode.ours_drove_in:                  # two of ours, the second the faster
+        driver, hit, driver_mps, hit_mps = other, first, hit_mps, driver_mps
+    trail = trails[driver]
+    times = [sample.t_s for sample in trail]
+    where = trail[max(bisect.bisect_right(times, episode.t_s) - 1, 0)]
+    return (f'{episode.t_s - start_s:.1f} s: {driver[0].label} {driver[1]} '
+            f'({_doing(statuses, driver[1], episode.t_s)}) into {hit[0].label} {hit[1]} at '
+            f'{driver_mps:.2f} m/s (it {hit_mps:.2f} m/s), at ({where.x_m:+.2f}, '
+            f'{where.y_m:+.2f}) m')
 
 
 def touches_ball(robot, ball) -> bool:

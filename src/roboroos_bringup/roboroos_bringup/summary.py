@@ -13,6 +13,8 @@ def format_table(summary: MatchSummary) -> str:
              f'{summary.robot_contacts} / {summary.collisions_with_opponents}'),
             ('contacts ours drove into: all / above 0.5 m/s',
              f'{summary.contacts_caused_by_ours} / {summary.hard_contacts_caused_by_ours}'),
+            ('contacts ours drove into above 0.5 m/s, each', '; '.join(summary.hard_contacts)
+             or 'none'),
             ('own goals', summary.own_goals),
             ('ball path length (m)', f'{summary.ball_path_m:.2f}'),
             ('packets transmitted', summary.packets_transmitted),
