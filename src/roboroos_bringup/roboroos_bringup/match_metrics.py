@@ -177,6 +177,7 @@ def _count_contacts(whole: list, summary: MatchSummary, statuses: dict) -> None:
                 contacts.Sample(t_s, robot.x, robot.y, robot.heading))
     trails = {(Team(team), robot_id): trail for (team, robot_id), trail in raw.items()}
     keys = sorted(trails)          # ours (0) before theirs (1): a pair's first is ours if any is
+    hard = []                      # (t_s, description), in time order at the end
     for index, first in enumerate(keys):
         later = {f'{key[0].label} {key[1]}': key for key in keys[index + 1:]}
         for episode in contacts.contact_episodes(
@@ -191,9 +192,10 @@ def _count_contacts(whole: list, summary: MatchSummary, statuses: dict) -> None:
                 driver_mps = max(episode.ours_closing_mps, episode.theirs_closing_mps)
                 if driver_mps > HARD_CONTACT_MPS:
                     summary.hard_contacts_caused_by_ours += 1
-                    summary.hard_contacts.append(_hard_contact(
+                    hard.append((episode.t_s, _hard_contact(
                         episode, first, later[episode.other], trails, statuses,
-                        trails[first][0].t_s))
+                        trails[first][0].t_s)))
+    summary.hard_contacts = [text for _, text in sorted(hard)]
 
 
 def _hard_contact(episode: contacts.Contact, first: tuple, other: tuple, trails: dict,
