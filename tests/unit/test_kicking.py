@@ -217,3 +217,17 @@ def test_a_shot_runs_on_through_a_keeper_in_their_defence_area():
     decision = kicking.decide(robot, (1.0 + STOP_SHORT.kick_standoff_m, 0.0), (0.0, 0.0),
                               TARGET, False, STOP_SHORT, NAV, [keeper])
     assert decision.schema.length == pytest.approx(0.36)
+
+
+def test_a_robot_crossing_into_the_kick_stops_it_short_with_the_horizon():
+    crossing = (0.6, 0.5, 0.0, -1.0)          # off the line now, on it in 0.5 s
+    assert _kick_length([crossing])[1] == pytest.approx(0.36)             # where it is now
+    ahead = kicking.KickConfig(kick_stop_short=True, kick_stop_short_horizon_s=0.6)
+    robot, length = _kick_length([crossing], ahead)
+    assert length < 0.36
+    assert robot.x_m + length >= 0.3 - ahead.contact_m + ahead.kick_min_push_m   # ball still hit
+    # standing, or given without a velocity, it leaves the full kick
+    assert _kick_length([(0.6, 0.5, 0.0, 0.0), (0.6, 0.5)], ahead)[1] == pytest.approx(0.36)
+    # moving away from the line it does not count
+    assert _kick_length([(0.6, 0.5, 0.0, 1.0)], ahead)[1] == pytest.approx(0.36)
+    assert kicking.KickConfig(kick_stop_short_horizon_s=-0.1).validate()

@@ -42,4 +42,5 @@ robot_node:
     kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this
     kick_stop_short: false  # true: end a kick Traverse before a robot in its path
     kick_min_push_m: 0.05  # a kick stopped short still runs this far past meeting the ball (m)
+    kick_stop_short_horizon_s: 0.0  # s: with kick_stop_short, robots moved on by their velocity
     kick_wall_margin_m: 0.0  # 0: off (paper); m: turn a kick line whose robot would meet a wall

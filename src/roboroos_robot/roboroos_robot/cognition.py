@@ -189,6 +189,8 @@ class Cognition:
         grid = self._grid_config
         horizon_s = self.config.obstacle_prediction_s
         checking = self.config.path_check_horizon_s > 0.0
+        # the others' velocities are measured for the prediction, the path check and the kick
+        measuring = checking or self.config.kick.kick_stop_short_horizon_s > 0.0
         age_s = max(now_ns - capture_ns, 0) * 1e-9
         items = []
         self._moving = []
@@ -196,7 +198,7 @@ class Cognition:
             if not r.valid or (r.team == Team.OURS and r.id == self.config.robot_id):
                 continue
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
-            if horizon_s <= 0.0 and not checking:
+            if horizon_s <= 0.0 and not measuring:
                 continue
             tracker = self._robot_velocity.setdefault((r.team, r.id), kicking.BallVelocity())
             vx, vy = tracker.update(r.x_m, r.y_m, capture_ns)
@@ -262,7 +264,7 @@ class Cognition:
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
               obstacles: np.ndarray, packet: Packet) -> Decision:
-        others_xy = tuple((r.x_m, r.y_m) for r in packet.robots if r.valid and not (
+        others_xy = tuple(self._with_velocity(r) for r in packet.robots if r.valid and not (
             r.team == Team.OURS and r.id == self.config.robot_id))
         decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
                                   self.config.nav, others_xy)
@@ -274,6 +276,19 @@ class Cognition:
             return Decision(mode, schemas.halt(self.config.nav.halt_decel_mps2, 'no-path'), pose,
                             kick_case=case, obstacles=obstacles, problem='no free cell')
         return self._navigate(mode, pose, goal, obstacles, case)
+
+
+    def _with_velocity(self, r) -> tuple:
+        """A robot as kicking.kick_length_m_for takes it: (x, y), or with
+        kick_stop_short_horizon_s (x, y, vx, vy) by the velocity _obstacles measured (0 for a
+        robot standing or jumping, as there)."""
+        if self.config.kick.kick_stop_short_horizon_s <= 0.0:
+            return r.x_m, r.y_m
+        tracker = self._robot_velocity.get((r.team, r.id))
+        vx, vy = (tracker.vx_mps, tracker.vy_mps) if tracker is not None else (0.0, 0.0)
+        if not MIN_PREDICTED_SPEED_MPS <= math.hypot(vx, vy) <= MAX_PREDICTED_SPEED_MPS:
+            vx = vy = 0.0
+        return r.x_m, r.y_m, vx, vy
 
 
 class AlignTally:

@@ -42,6 +42,7 @@ from . import navigation, schemas
 from .path_integration import Pose
 
 KICK_STOP_GAP_M = 0.02   # a kick stopped short ends this far from the robot in its path
+KICK_PREDICTION_STEP_S = 0.05   # a moving robot's places for kick_stop_short, this far apart
 WALL_AHEAD_M = 0.25      # wall line: no push along a wall toward another wall this near the ball
 WALL_TURN_STEP_RAD = math.radians(5.0)   # wall line: the turns tried, in steps of this
 WALL_APPROACH_M = 0.25   # wall line: the final approach starts this far from the kick point
@@ -77,13 +78,14 @@ class KickConfig:
     kicked_ball_speed_mps: float = 0.9      # what a kick gives a ball at rest, along the kick
     kick_stop_short: bool = False           # ours, beyond the paper: see kick_length_m_for()
     kick_min_push_m: float = 0.05           # a kick stopped short still pushes this far
+    kick_stop_short_horizon_s: float = 0.0  # ours: robots moved on by their velocity this far
     kick_wall_margin_m: float = 0.0         # ours, beyond the paper: see wall_line(); 0: off
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
                                               'kick_accel_mps2', 'kick_speed_mps'),
                               non_negative=('kick_aligned_tolerance_rad',
-                                            'kick_wall_margin_m'))
+                                            'kick_wall_margin_m', 'kick_stop_short_horizon_s'))
         # the ball's centre, a ball radius off the wall, must still meet the robot's front
         if self.kick_wall_margin_m > field.BALL_RADIUS_M:
             errors.append(f'kick_wall_margin_m {self.kick_wall_margin_m} must be at most the '
@@ -329,9 +331,13 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     the one behind the ball (issue 15: most of the contacts ours drove into faster than
     0.5 m/s were kicks). Robots in their defence area do not count: a shot runs on through a
     keeper on its line, which is how the arena's goals against `chaser` go in (the ball
-    squeezed past the keeper along the goal line; docs/results.md).
+    squeezed past the keeper along the goal line; docs/results.md). With
+    kick_stop_short_horizon_s > 0 a moving robot counts at every place its reported velocity
+    takes it within that time (the Traverse lasts about 0.5 s): robots crossing into the kick's
+    path were the rest of those contacts (docs/results.md, "Which hard contacts are left").
 
-    robots_xy: the other robots' centres (m), ours and theirs.
+    robots_xy: the other robots' centres (m), ours and theirs, each (x, y) or, with its
+    velocity, (x, y, vx, vy) (m/s).
     """
     if not config.kick_stop_short:
         return config.kick_length_m
@@ -340,13 +346,20 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     reach_m = field.ROBOT_LENGTH_M / 2.0 + other_m
     corridor_m = field.ROBOT_WIDTH_M / 2.0 + other_m
     length_m = config.kick_length_m
-    for x_m, y_m in robots_xy:
-        if field.in_defence_area(x_m, y_m, ours=False):
-            continue
-        dx, dy = x_m - robot.x_m, y_m - robot.y_m
-        along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
-        if along > 0.0 and across < corridor_m:
-            length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
+    horizon_s = config.kick_stop_short_horizon_s
+    steps = max(1, math.ceil(horizon_s / KICK_PREDICTION_STEP_S))
+    for entry in robots_xy:
+        moving = horizon_s > 0.0 and len(entry) > 2 and (entry[2] != 0.0 or entry[3] != 0.0)
+        for index in range(steps + 1 if moving else 1):
+            t_s = horizon_s * index / steps
+            x_m = entry[0] + entry[2] * t_s if moving else entry[0]
+            y_m = entry[1] + entry[3] * t_s if moving else entry[1]
+            if field.in_defence_area(x_m, y_m, ours=False):
+                continue
+            dx, dy = x_m - robot.x_m, y_m - robot.y_m
+            along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
+            if along > 0.0 and across < corridor_m:
+                length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
     to_ball_m = (ball_xy[0] - robot.x_m) * ux + (ball_xy[1] - robot.y_m) * uy
     return min(config.kick_length_m,
                max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))

@@ -110,6 +110,10 @@ class RobotConfig:
     kick_min_push_m: float = param(_KICK.kick_min_push_m,
                                    'A kick stopped short still runs this far past meeting '
                                    'the ball (m)')
+    kick_stop_short_horizon_s: float = param(
+        _KICK.kick_stop_short_horizon_s,
+        'With kick_stop_short: a moving robot counts at every place its velocity takes it '
+        'within this (s; 0: where it is now)')
     kick_wall_margin_m: float = param(_KICK.kick_wall_margin_m,
                                       'Turn a kick line whose robot would come within this of '
                                       'a wall, the least that fits, or along the wall for a '
