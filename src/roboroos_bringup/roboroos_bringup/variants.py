@@ -22,12 +22,14 @@ VARIANTS = {
     'paper': {'robot': {'motion_mode': 'paper', 'look_ahead_cells': 0,
                         'obstacle_prediction_s': 0.0, 'kick_aim_for_ball_motion': False,
                         'kick_aligned_tolerance_rad': math.radians(8.0),
-                        'kick_stop_short': False},
+                        'kick_stop_short': False, 'kick_stop_short_horizon_s': 0.0},
               'maps': {'screen_depth_m': 0.0, 'screen_beside': False}},
     'improved': {'robot': {'motion_mode': 'curve', 'look_ahead_cells': 3,
                            'obstacle_prediction_s': 0.7, 'kick_aim_for_ball_motion': True,
                            'kick_aligned_tolerance_rad': math.radians(3.0),
-                           'kick_stop_short': True},
+                           # stopped short of robots moving into the kick too (docs/results.md,
+                           # issue 15: hard contacts 1.25 -> 0.82 a match, goals the same)
+                           'kick_stop_short': True, 'kick_stop_short_horizon_s': 0.6},
                  # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
                  # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
                  'maps': {'screen_depth_m': 0.14, 'screen_beside': True}},

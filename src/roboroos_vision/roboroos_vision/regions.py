@@ -456,10 +456,10 @@ def _float32_rgb(rgb: tuple) -> np.ndarray:
     return array
 
 
-@lru_cache(maxsize=4096)
-def _pixel_centres(start: int, stop: int) -> np.ndarray:
-    """float32 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
-    centres = np.arange(start, stop, dtype=np.float32) + 0.5
+@lru_cache(maxsize=8192)
+def _pixel_centres(start: int, stop: int, dtype=np.float32) -> np.ndarray:
+    """Centres (k + 0.5) of pixels start..stop-1 in dtype, read-only: made once per range."""
+    centres = np.arange(start, stop, dtype=dtype) + 0.5
     centres.setflags(write=False)
     return centres
 
@@ -472,14 +472,6 @@ def _ball_coverage_row(field_rgb: tuple) -> np.ndarray:
     row = direction / float(direction @ direction)
     row.setflags(write=False)
     return row
-
-
-@lru_cache(maxsize=4096)
-def _pixel_centres_f64(start: int, stop: int) -> np.ndarray:
-    """float64 centres (k + 0.5) of pixels start..stop-1, read-only: made once per range."""
-    centres = np.arange(start, stop, dtype=np.float64) + 0.5
-    centres.setflags(write=False)
-    return centres
 
 
 def _subpixel_centroid(rgb: np.ndarray, allowed: np.ndarray | None, u_rough: float,
@@ -613,8 +605,8 @@ def find_markers(frame: PreparedFrame, region: Region, config: RegionConfig,
                 outside_blobs = inside & (labels == 0)
             # its own pixels are all inside the hull (bright is): hull and (no blob or this)
             allowed = outside_blobs[sv0:sv1, su0:su1] | (labels[sv0:sv1, su0:su1] == label)
-            cols = _pixel_centres_f64(su0, su1)[None, :]
-            rows = _pixel_centres_f64(sv0, sv1)[:, None]
+            cols = _pixel_centres(su0, su1, np.float64)[None, :]
+            rows = _pixel_centres(sv0, sv1, np.float64)[:, None]
             own = None
             for other in blobs:
                 ou, ov = centres[other]
