@@ -183,13 +183,16 @@ class FrameField:
         value += (config.defend_gain * defend_weight
                   * segment_distance(points, goal_minus, ball) / length)
         self._goals_and_ball = value
-        self._opponent_terms = []          # (their push, the open-for-pass push) per opponent
-        pass_lines = Segments(ball, points)
-        for opponent in opponents:
-            blocked = pass_lines.distance(opponent)
-            self._opponent_terms.append((
-                config.opponent_gain * _gaussian(points - opponent, config.opponent_sigma_m),
-                config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)))
+        # (their push, the open-for-pass push) per opponent, all opponents in one set of numpy
+        # calls (the opponents on a leading axis: the same element-wise arithmetic as one at a
+        # time, a tenth of the calls)
+        self._opponent_terms = []
+        if len(opponents):
+            stacked = opponents.reshape((len(opponents),) + (1,) * (points.ndim - 1) + (2,))
+            blocked = Segments(ball, points).distance(stacked)
+            pushes = config.opponent_gain * _gaussian(points - stacked, config.opponent_sigma_m)
+            opens = config.open_gain * np.exp(-0.5 * (blocked / config.open_sigma_m) ** 2)
+            self._opponent_terms = list(zip(pushes, opens, strict=True))
         self._walls = static.walls
 
     def value(self, teammates_xy) -> np.ndarray:
