@@ -227,7 +227,9 @@ class Arena:
 
     def step(self) -> None:
         """One millisecond of the match: due events, physics, then every loop that is due."""
-        self._run_due()
+        events = self._events
+        if events and events[0][0] <= self.now_ns:    # most milliseconds have none
+            self._run_due()
         self._placements.apply_pending(self.world)
         self._hardware.read_commands(self.now_ns, self.now_ns)
         self.world.step(STEP_NS * 1e-9)
@@ -261,12 +263,10 @@ class Arena:
                 self._emit(topics.MAPS_FIELD, maps_conversions.occupancy_grid_msg(
                     maps.field_grid(), self.config.nodes.maps.field_resolution_m,
                     stamps.time_msg(now)))
-        if self.referee is not None:
-            if self._on_progress is not None and now >= due['progress']:
-                due['progress'] += 1_000_000_000
-                self._on_progress(self.time_s, self.referee.state)
-            if self._full_time_ns is None and self.referee.state.stage == Stage.FULL_TIME:
-                self._full_time_ns = now
+        if self.referee is not None and self._on_progress is not None \
+                and now >= due['progress']:
+            due['progress'] += 1_000_000_000
+            self._on_progress(self.time_s, self.referee.state)
 
     def place(self, placement: placements.Placement) -> placements.PendingPlacement:
         """Move robots and the ball by hand (applied before the next physics step)."""
@@ -316,6 +316,8 @@ class Arena:
             self.referee.start()
         output = self.referee.update(truth)
         state = output.state
+        if self._full_time_ns is None and state.stage == Stage.FULL_TIME:
+            self._full_time_ns = self.now_ns      # only the referee's update ends the match
         for event in output.events:
             self.events.append(f'{_s(self.now_ns - EPOCH_NS):.3f} s: {event}: half '
                                f'{state.half}, {state.score_ours}:{state.score_theirs}')
