@@ -209,13 +209,14 @@ def test_the_schema_loop_halts_on_the_cores_watchdog():
     core = make_core(packet_timeout_s=0.3)
     clock = [T0_NS]
 
-    def watchdog():
-        halt = core.on_tick(clock[0])
+    def watchdog(clock_now_ns):
+        halt = core.on_tick(clock_now_ns)
         if halt is not None:
             loop.slot.put(halt)
 
     loop = SchemaLoop(lambda: robot, schemas.SchemaRunner(schemas.RunnerLimits(3.0, 40.0)),
-                      servo.ServoConfig(), core.integrator, on_tick=watchdog)
+                      servo.ServoConfig(), core.integrator, on_tick=watchdog,
+                      clock_ns=lambda: clock[0])
     for tick in range(600):
         clock[0] = T0_NS + tick * MS_NS
         if tick == 0:

@@ -58,9 +58,9 @@ class Onboard:
             self.loop.slot.put(outcome.schema)
         return outcome
 
-    def _watch_link(self) -> None:
-        """First in every loop tick: the core's link watchdog."""
-        halt = self.core.on_tick(self._clock_ns())
+    def _watch_link(self, clock_now_ns: int) -> None:
+        """First in every loop tick, at the robot's clock_now_ns: the core's link watchdog."""
+        halt = self.core.on_tick(clock_now_ns)
         if halt is not None:
             self.loop.slot.put(halt)
             self._on_link_lost()

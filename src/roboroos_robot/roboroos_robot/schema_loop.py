@@ -82,7 +82,7 @@ class SchemaLoop:
                  rate_hz: float = 1000.0, max_dt_s: float = 0.05, retry_s: float = 0.2,
                  on_error: Callable[[str], None] | None = None,
                  on_motion: Callable[[float, float], None] | None = None,
-                 on_tick: Callable[[], None] | None = None,
+                 on_tick: Callable[[int], None] | None = None,
                  clock_ns: Callable[[], int] = time.time_ns):
         self._connect = connect
         self._clock_ns = clock_ns
@@ -175,8 +175,10 @@ class SchemaLoop:
         ten times per simulated millisecond in the arena): attributes bound to locals, nothing
         built that is not needed.
         """
+        # the robot's clock read once a tick: the watchdog's time and the PWM's write time
+        clock_now_ns = self._clock_ns()
         if self._on_tick is not None:
-            self._on_tick()
+            self._on_tick(clock_now_ns)
         hardware = self._hardware
         if hardware is None:
             if not self._attach(now_ns):
@@ -213,14 +215,14 @@ class SchemaLoop:
             except ValueError as error:
                 self._on_error(f'schema refused: {error}')
         if sample_time_ns == 0 or dt_s <= 0.0:
-            hardware.write_pwm(0.0, 0.0, self._clock_ns())  # no encoders yet: do not drive
+            hardware.write_pwm(0.0, 0.0, clock_now_ns)  # no encoders yet: do not drive
         elif stale:
             self._stop_driving()
         else:
             forward_mps, rotation_radps = runner.step(dt_s, odometry)
             left, right = self._servo.step(forward_mps, rotation_radps, wheels.left_mps,
                                            wheels.right_mps, dt_s)
-            hardware.write_pwm(left, right, self._clock_ns())
+            hardware.write_pwm(left, right, clock_now_ns)
             forward_m, rotation_rad = odometry
             self._integrator.record(sample_time_ns, forward_m, rotation_rad)
             on_motion = self.on_motion        # one read: another thread may replace it
