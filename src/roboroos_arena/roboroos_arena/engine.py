@@ -227,9 +227,7 @@ class Arena:
 
     def step(self) -> None:
         """One millisecond of the match: due events, physics, then every loop that is due."""
-        events = self._events
-        if events and events[0][0] <= self.now_ns:    # most milliseconds have none
-            self._run_due()
+        self._run_due()
         self._placements.apply_pending(self.world)
         self._hardware.read_commands(self.now_ns, self.now_ns)
         self.world.step(STEP_NS * 1e-9)

@@ -312,10 +312,7 @@ def _play_in_memory(config: ArenaConfig, deadline_s: float, timeout_s: float):
                                 f'{simulated_s:.0f} s simulated')
 
     result = Arena(config, publish, check_deadline).run()
-    summary = summarise(recording, len(config.nodes.robots))
-    summary.camera_images = images[0]
-    if images[0]:
-        summary.vision_processed_ratio = summary.vision_frames / images[0]
+    summary = summarise(recording, len(config.nodes.robots), images[0])
     return summary, result
 
 

@@ -63,8 +63,9 @@ def _percentile(values, q) -> float | None:
     return float(np.percentile(values, q)) if len(values) else None
 
 
-def summarise(recording: dict, robot_count: int) -> MatchSummary:
-    """Everything a recording (recording.read_recording) tells about the match."""
+def summarise(recording: dict, robot_count: int, camera_images: int = 0) -> MatchSummary:
+    """Everything a recording (recording.read_recording) tells about the match; camera_images:
+    the images the camera sent (the recording holds none), for the share vision processed."""
     summary = MatchSummary()
     summary.recorded_messages = sum(len(v) for v in recording.values())
     referee = [m for _, m in recording.get(topics.REFEREE_STATE, [])]
@@ -80,6 +81,9 @@ def summarise(recording: dict, robot_count: int) -> MatchSummary:
                                      f'{state.last_event} ({previous[0]}:{previous[1]})')
 
     summary.vision_frames = len(recording.get(topics.VISION_FRAME, []))
+    summary.camera_images = camera_images
+    if camera_images:
+        summary.vision_processed_ratio = summary.vision_frames / camera_images
     factors = [float(value.value) for _, array in recording.get(topics.DIAGNOSTICS, [])
                for status in array.status for value in status.values
                if value.key == 'real_time_factor']

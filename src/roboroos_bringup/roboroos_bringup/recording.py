@@ -52,6 +52,23 @@ def message_counts(path: Path) -> dict[str, int]:
     return counts
 
 
+def verified(path: Path, messages: dict) -> dict:
+    """messages ({topic: [(log time ns, message)]}, what the writer kept) once the file's index
+    counts the same messages per topic (message_counts).
+
+    Raises:
+        ValueError: a topic's count differs (kept, recorded named).
+    """
+    counts = message_counts(path)
+    kept = {topic: len(listed) for topic, listed in messages.items()}
+    wrong = {topic: (kept.get(topic, 0), counts.get(topic, 0))
+             for topic in set(kept) | set(counts) if kept.get(topic, 0) != counts.get(topic, 0)}
+    if wrong:
+        raise ValueError(f'{path}: messages kept vs recorded per topic differ: '
+                         f'{dict(sorted(wrong.items()))}')
+    return messages
+
+
 def _read(path: Path) -> dict[str, list[tuple[int, object]]]:
     by_topic = defaultdict(list)
     factory = DecoderFactory()

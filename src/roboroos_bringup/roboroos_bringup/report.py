@@ -3,7 +3,7 @@
 Everything except CPU use and restarts is computed from the MCAP recording, read back with the
 mcap_ros2 decoder (recording.py), so a report that exists proves the recording reads back. The
 arena has every message it recorded in hand: its report is computed from those, and the MCAP's
-own index must then count the same messages per topic (recording.message_counts), which proves
+own index must then count the same messages per topic (recording.verified), which proves
 the file complete without decoding it again (1.7 s of a 2 x 60 s match).
 """
 import json
@@ -12,7 +12,7 @@ from pathlib import Path
 
 from roboroos_bringup.match_metrics import MatchSummary, summarise
 from roboroos_bringup.plots import plot_flood_fill, plot_trails
-from roboroos_bringup.recording import collector_paused, message_counts, read_recording
+from roboroos_bringup.recording import collector_paused, read_recording, verified
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.video import write_highlight_gif
 
@@ -39,22 +39,9 @@ def write_report(out_dir: Path, recording_path: Path, robot_count: int, cpu: dic
         ValueError: messages given, and the file's index counts other messages for a topic.
     """
     with collector_paused():          # the recording's objects stay alive (recording.py)
-        if messages is None:
-            recording = read_recording(recording_path)
-        else:
-            counts = message_counts(recording_path)
-            kept = {topic: len(listed) for topic, listed in messages.items()}
-            wrong = {topic: (kept.get(topic, 0), counts.get(topic, 0))
-                     for topic in set(kept) | set(counts)
-                     if kept.get(topic, 0) != counts.get(topic, 0)}
-            if wrong:
-                raise ValueError(f'{recording_path}: messages kept vs recorded per topic differ: '
-                                 f'{dict(sorted(wrong.items()))}')
-            recording = messages
-        summary = summarise(recording, robot_count)
-        summary.camera_images = camera_images
-        if camera_images:
-            summary.vision_processed_ratio = summary.vision_frames / camera_images
+        recording = (read_recording(recording_path) if messages is None
+                     else verified(recording_path, messages))
+        summary = summarise(recording, robot_count, camera_images)
         summary.node_cpu_percent = cpu
         summary.total_cpu_percent = float(sum(cpu.values()))
         summary.restarts = {k: v for k, v in restarts.items() if v}

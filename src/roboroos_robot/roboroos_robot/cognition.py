@@ -100,6 +100,8 @@ class Cognition:
         self._robot_velocity: dict[tuple[int, int], kicking.BallVelocity] = {}
         self._own_velocity = kicking.BallVelocity()
         self._moving: list[motion_check.MovingRobot] = []   # of this packet (_obstacles)
+        # of this packet (_obstacles): the others' velocities (m/s), 0 for one standing or jumping
+        self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
@@ -194,6 +196,7 @@ class Cognition:
         age_s = max(now_ns - capture_ns, 0) * 1e-9
         items = []
         self._moving = []
+        self._velocities = {}
         for r in packet.robots:
             if not r.valid or (r.team == Team.OURS and r.id == self.config.robot_id):
                 continue
@@ -204,7 +207,9 @@ class Cognition:
             vx, vy = tracker.update(r.x_m, r.y_m, capture_ns)
             speed = math.hypot(vx, vy)
             if not MIN_PREDICTED_SPEED_MPS <= speed <= MAX_PREDICTED_SPEED_MPS:
+                self._velocities[(r.team, r.id)] = (0.0, 0.0)
                 continue          # standing (vision noise) or a jump (moved by hand)
+            self._velocities[(r.team, r.id)] = (vx, vy)
             if checking:
                 self._moving.append(motion_check.MovingRobot(r.x_m + vx * age_s,
                                                              r.y_m + vy * age_s, vx, vy))
@@ -277,18 +282,12 @@ class Cognition:
                             kick_case=case, obstacles=obstacles, problem='no free cell')
         return self._navigate(mode, pose, goal, obstacles, case)
 
-
     def _with_velocity(self, r) -> tuple:
         """A robot as kicking.kick_length_m_for takes it: (x, y), or with
-        kick_stop_short_horizon_s (x, y, vx, vy) by the velocity _obstacles measured (0 for a
-        robot standing or jumping, as there)."""
+        kick_stop_short_horizon_s (x, y, vx, vy) by the velocity _obstacles measured."""
         if self.config.kick.kick_stop_short_horizon_s <= 0.0:
             return r.x_m, r.y_m
-        tracker = self._robot_velocity.get((r.team, r.id))
-        vx, vy = (tracker.vx_mps, tracker.vy_mps) if tracker is not None else (0.0, 0.0)
-        if not MIN_PREDICTED_SPEED_MPS <= math.hypot(vx, vy) <= MAX_PREDICTED_SPEED_MPS:
-            vx = vy = 0.0
-        return r.x_m, r.y_m, vx, vy
+        return (r.x_m, r.y_m) + self._velocities.get((r.team, r.id), (0.0, 0.0))
 
 
 class AlignTally:
