@@ -12,6 +12,18 @@ expense of turning capabilities"; 3.2.1: the defence box is the goalkeeper's. Ou
 - Clear: when the ball is within clear_distance_m of the keeper, in front of it (x larger) and
   inside or near the defence area, turn to it and Traverse through it at the keeper's own
   acceleration (GOALKEEPER_MAX_ACCEL_MPS2 by default), stopping at most clear_overrun_m beyond.
+
+Options beyond that rule (issue 15; each off by default, so today's keeper is unchanged). Traced
+own goals against the paper team (docs/results.md) came from the keeper away from its line: a
+clear chased the ball 0.3-0.6 m out of the goal, and coming back it drove forward, turned round
+and had to turn again to face +-y, 1-1.5 s in all; or it turned to clear a ball rolling at the
+goal instead of standing in its way.
+- keeper_clear_depth_m > 0: clear only a ball within that depth of our goal line, and end the
+  clear's Traverse with the keeper's centre no further out.
+- keeper_reverse_return: off the line, reach the guard point backing up when it lies behind the
+  keeper (no half turn).
+- keeper_block_speed_mps > 0: a ball coming at our goal faster than that is blocked from the
+  guard line, not cleared.
 Frame: field frame, metres, radians.
 """
 import math
@@ -23,6 +35,10 @@ from . import navigation, schemas
 from .path_integration import Pose
 
 GOAL_LINE_X_M = -field.FIELD_LENGTH_M / 2.0
+# a clear may take the keeper up to a robot length beyond its defence area, no further
+MAX_CLEAR_DEPTH_M = field.DEFENCE_AREA_DEPTH_M + field.ROBOT_LENGTH_M
+# KeeperConfig's fields that robot_node has as parameters of the same names (parameters.py)
+OPTIONS = ('keeper_clear_depth_m', 'keeper_reverse_return', 'keeper_block_speed_mps')
 
 
 @dataclass(frozen=True)
@@ -38,6 +54,22 @@ class KeeperConfig:
     speed_mps: float = 2.0
     align_speed_radps: float = 4.0
     align_accel_radps2: float = 15.0
+    keeper_clear_depth_m: float = 0.0
+    keeper_reverse_return: bool = False
+    keeper_block_speed_mps: float = 0.0
+
+    def validate(self) -> list[str]:
+        """The options' bad values, each naming its field."""
+        errors = []
+        for name in ('keeper_clear_depth_m', 'keeper_block_speed_mps'):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value < 0.0:
+                errors.append(f'{name}={value} must be finite and >= 0')
+        if (not errors and self.keeper_clear_depth_m
+                and not self.guard_depth_m <= self.keeper_clear_depth_m <= MAX_CLEAR_DEPTH_M):
+            errors.append(f'keeper_clear_depth_m={self.keeper_clear_depth_m} must be 0 or in '
+                          f'[guard_depth_m {self.guard_depth_m}, {MAX_CLEAR_DEPTH_M}] m')
+        return errors
 
 
 @dataclass(frozen=True)
@@ -66,14 +98,15 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     dx, dy = ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m
     ball_distance = math.hypot(dx, dy)
     near_area = field.in_defence_area(ball_xy[0] - 0.1, ball_xy[1])
-    if ball_distance <= config.clear_distance_m and dx > 0.0 and near_area:
+    if (ball_distance <= config.clear_distance_m and dx > 0.0 and near_area
+            and _may_clear(ball_xy, ball_velocity, config)):
         turn = field.wrap_angle(math.atan2(dy, dx) - robot.heading_rad)
         if abs(turn) > config.clear_align_tolerance_rad:
             schema = schemas.align(turn, config.align_speed_radps, config.align_accel_radps2,
                                    'clear-align')
         else:
-            schema = schemas.traverse(ball_distance + config.clear_overrun_m, config.speed_mps,
-                                      config.accel_mps2, 'clear')
+            schema = schemas.traverse(_clear_length(robot, ball_distance, config),
+                                      config.speed_mps, config.accel_mps2, 'clear')
         return KeeperDecision(schema, True, guard)
 
     keeper_nav = navigation.NavConfig(
@@ -81,9 +114,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         traverse_accel_mps2=config.accel_mps2, halt_decel_mps2=config.accel_mps2,
         align_speed_radps=config.align_speed_radps, align_accel_radps2=config.align_accel_radps2)
     if abs(robot.x_m - guard[0]) > config.line_tolerance_m:
-        return KeeperDecision(navigation.go_direct(robot.x_m, robot.y_m, robot.heading_rad,
-                                                   guard[0], guard[1], keeper_nav, tag='return'),
-                              False, guard)
+        return KeeperDecision(_return(robot, guard, keeper_nav, config), False, guard)
     # on the line: face +y or -y, whichever is nearer, and slide along it
     facing = math.pi / 2 if math.sin(robot.heading_rad) >= 0.0 else -math.pi / 2
     turn = field.wrap_angle(facing - robot.heading_rad)
@@ -95,3 +126,43 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         schema = schemas.traverse((guard[1] - robot.y_m) * math.copysign(1.0, facing),
                                   config.speed_mps, config.accel_mps2, 'guard')
     return KeeperDecision(schema, False, guard)
+
+
+def _may_clear(ball_xy, ball_velocity, config: KeeperConfig) -> bool:
+    """The options' limits on clearing: the ball near enough to our goal line, and not coming
+    at the goal faster than keeper_block_speed_mps (blocked from the line instead)."""
+    if config.keeper_clear_depth_m and ball_xy[0] > GOAL_LINE_X_M + config.keeper_clear_depth_m:
+        return False
+    return not (config.keeper_block_speed_mps
+                and ball_velocity[0] < -config.keeper_block_speed_mps)
+
+
+def _clear_length(robot: Pose, ball_distance_m: float, config: KeeperConfig) -> float:
+    """Traverse through the ball plus clear_overrun_m; with keeper_clear_depth_m, cut where the
+    keeper's centre would pass that depth (m)."""
+    length = ball_distance_m + config.clear_overrun_m
+    outward = math.cos(robot.heading_rad)
+    if config.keeper_clear_depth_m and outward > 1e-6:
+        room = GOAL_LINE_X_M + config.keeper_clear_depth_m - robot.x_m
+        length = min(length, max(room, 0.0) / outward)
+    return length
+
+
+def _return(robot: Pose, guard, nav: navigation.NavConfig,
+            config: KeeperConfig) -> schemas.Schema:
+    """Straight back to the guard point: facing it (Align, Traverse); with
+    keeper_reverse_return, backing up when it lies behind (more than a right angle off the
+    heading), so a keeper that cleared forward needs no half turn."""
+    dx, dy = guard[0] - robot.x_m, guard[1] - robot.y_m
+    behind = abs(field.wrap_angle(math.atan2(dy, dx) - robot.heading_rad)) > math.pi / 2.0
+    if not (config.keeper_reverse_return and behind):
+        return navigation.go_direct(robot.x_m, robot.y_m, robot.heading_rad, guard[0], guard[1],
+                                    nav, tag='return')
+    # the robot's back is its front turned by pi: drive to the point with it, length negative
+    backwards = navigation.go_direct(robot.x_m, robot.y_m,
+                                     field.wrap_angle(robot.heading_rad + math.pi),
+                                     guard[0], guard[1], nav, tag='return')
+    if backwards.kind == schemas.SchemaKind.TRAVERSE:
+        return schemas.traverse(-backwards.length, backwards.max_speed, backwards.max_accel,
+                                'return')
+    return backwards

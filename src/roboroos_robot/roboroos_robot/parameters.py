@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from roboroos_common import hardware_interface, robot_hardware
 from roboroos_common.validation import field_errors, param
 
-from . import cognition, kicking, navigation, occupancy_grid, packet_checks, servo
+from . import cognition, goalkeeper, kicking, navigation, occupancy_grid, packet_checks, servo
 from .robot_core import RobotCoreConfig
 
 MIN_SCHEMA_RATE_HZ = 100.0
@@ -21,6 +21,7 @@ _COGNITION = _CORE.cognition
 _NAV = _COGNITION.nav
 _GRID = _COGNITION.grid
 _KICK = _COGNITION.kick
+_KEEPER = _COGNITION.keeper
 _CHECKS = _CORE.checks
 _SERVO = servo.ServoConfig()
 
@@ -119,6 +120,16 @@ class RobotConfig:
                                       'a wall, the least that fits, or along the wall for a '
                                       'ball on it (m, at most the ball radius; 0: off, the '
                                       'paper)')
+    keeper_clear_depth_m: float = param(_KEEPER.keeper_clear_depth_m,
+                                        'Goalkeeper: clear only a ball within this of our goal '
+                                        'line, the clear ending with the keeper no further '
+                                        'out (m; 0: off, today\'s keeper)')
+    keeper_reverse_return: bool = param(_KEEPER.keeper_reverse_return,
+                                        'Goalkeeper: back up to its guard point when it lies '
+                                        'behind (False: turn round first)')
+    keeper_block_speed_mps: float = param(_KEEPER.keeper_block_speed_mps,
+                                          'Goalkeeper: block, not clear, a ball coming at our '
+                                          'goal faster than this (m/s; 0: off)')
 
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""
@@ -138,7 +149,9 @@ class RobotConfig:
             if self.grid_rate_hz > self.status_rate_hz:
                 errors.append(f'grid_rate_hz {self.grid_rate_hz} must be at most '
                               f'status_rate_hz {self.status_rate_hz}')
-        return errors + core_config(self).validate() + servo_config(self).validate()
+        core = core_config(self)
+        return (errors + core.validate() + core.cognition.keeper.validate()
+                + servo_config(self).validate())
 
 
 def _pick(config_type, config: RobotConfig, **nested):
@@ -154,7 +167,10 @@ def core_config(config: RobotConfig) -> RobotCoreConfig:
     cognition_config = _pick(cognition.CognitionConfig, config,
                              grid=_pick(occupancy_grid.GridConfig, config),
                              nav=_pick(navigation.NavConfig, config),
-                             kick=_pick(kicking.KickConfig, config))
+                             kick=_pick(kicking.KickConfig, config),
+                             keeper=dataclasses.replace(
+                                 goalkeeper.KeeperConfig(),
+                                 **{name: getattr(config, name) for name in goalkeeper.OPTIONS}))
     return _pick(RobotCoreConfig, config, cognition=cognition_config,
                  checks=_pick(packet_checks.CheckConfig, config))
 
