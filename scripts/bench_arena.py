@@ -11,6 +11,11 @@ does, to out/bench_arena_<mode>. Targets (issue 13): >= 4x with the renderer and
 >= 10x with the vision model. --parts also times the cores on the arena's hot path by wrapping
 their methods (a little high: the wrapper's own cost is in it) and prints, per mode, each one's
 microseconds per call and per simulated millisecond.
+
+This machine's speed moves from day to day (the same commit gave 9.90x and 8.32x with the vision
+model on two days, docs/results.md): a fixed pure-Python loop (REFERENCE_LOOP_ITERATIONS) is
+timed before and after the matches and printed beside them, so two tables are compared by their
+factors and reference times together.
 """
 import argparse
 import time
@@ -51,6 +56,18 @@ def time_parts() -> dict:
     return totals
 
 
+REFERENCE_LOOP_ITERATIONS = 20_000_000
+
+
+def reference_loop_cpu_s() -> float:
+    """CPU seconds of a fixed pure-Python loop: the machine's speed for Python today."""
+    started_s = time.process_time()
+    total = 0
+    for i in range(REFERENCE_LOOP_ITERATIONS):
+        total += i & 7
+    return time.process_time() - started_s
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--half-length-s', type=float, default=60.0)
@@ -68,6 +85,7 @@ def main() -> None:
                            {'seed': args.seed, 'half_length_s': args.half_length_s,
                             'halves': args.halves})
     rows, parts = [], []
+    reference_s = [reference_loop_cpu_s()]
     for mode in args.modes:
         for total in (totals or {}).values():
             total[:] = [0, 0]
@@ -83,6 +101,9 @@ def main() -> None:
         parts += [(mode, key, ns / max(calls, 1) * 1e-3, ns / simulated_ms * 1e-3,
                    ns * 1e-9 / cpu_s * 100.0) for key, (ns, calls) in (totals or {}).items()]
         print(f'{mode}: {result.simulated_s:.1f} s simulated in {cpu_s:.1f} s CPU', flush=True)
+    reference_s.append(reference_loop_cpu_s())
+    print(f'\nreference loop ({REFERENCE_LOOP_ITERATIONS:,} iterations): '
+          f'{reference_s[0]:.3f} s of CPU before the matches, {reference_s[1]:.3f} s after')
     print('\n| vision | record | simulated s | CPU s | wall s | simulated s per CPU s | '
           'score |\n|---|---|---|---|---|---|---|')
     for mode, simulated_s, cpu_s, wall_s, result in rows:

@@ -32,7 +32,9 @@ OFF_IMAGE_RATIO = 1.0
 # H.264 quality (lower is better, 23 is libx264's default) and speed: the camera view is flat
 # colour, so crf 30 keeps markers and text sharp. The preset is the encoder's fastest: on the
 # match's 752x434 frames 1.2 ms a frame (28 kB/s) against veryfast's 3.8 ms (15 kB/s), which
-# cost the match process 10 % of a core (docs/results.md, CPU budget)
+# cost the match process 10 % of a core (docs/results.md, CPU budget). No tune: 'animation'
+# adds two B-frames to ultrafast's none, 1.25 against 1.08 ms a frame for 27 against 35 kB/s
+# (500 frames of a match, 2026-12-24)
 VIDEO_NAME = 'camera.mp4'
 MP4_CRF = 30
 MP4_PRESET = 'ultrafast'
@@ -192,7 +194,7 @@ class Mp4Writer:
         self._container = av.open(str(self.path), mode='w')
         self._stream = self._container.add_stream(
             'libx264', rate=round(self._rate_hz),
-            options={'crf': str(self._crf), 'preset': MP4_PRESET, 'tune': 'animation',
+            options={'crf': str(self._crf), 'preset': MP4_PRESET,
                      'threads': '1'})   # one thread: the cost stays on the monitor's core
         self._stream.width, self._stream.height = width_px, height_px
         self._stream.pix_fmt = 'yuv420p'

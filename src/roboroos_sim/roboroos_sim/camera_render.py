@@ -334,16 +334,17 @@ def apply_lighting(image: np.ndarray, lighting: Lighting, rng: np.random.Generat
     ramp = np.linspace(-0.5, 0.5, width, dtype=np.float32) if width > 1 else np.zeros(1, np.float32)
     gain = np.float32(lighting.level_ratio * (1.0 + flicker)) * (
         np.float32(1.0) + np.float32(lighting.gradient_ratio) * ramp)
-    # in place, one pass each: a gain of exactly 1 leaves every value as it is, and minimum and
-    # maximum clip as np.clip does (no NaN can occur), at a third of its cost
+    # in place, one pass each: a gain of exactly 1 leaves every value as it is. Clipped to
+    # 0..255 before rounding, with float32 bounds (np.clip's fast path, a quarter of the cost of
+    # np.minimum and np.maximum): rint maps [0, 255] into itself, so the bytes are the same as
+    # rounding first (no NaN can occur)
     out = image.astype(np.float32)
     if not np.all(gain == np.float32(1.0)):
         out *= gain[None, :, None]
     if lighting.noise_std > 0.0:
         out += _gaussian_noise(rng, out.shape, lighting.noise_std)
+    np.clip(out, np.float32(0.0), np.float32(255.0), out=out)
     np.rint(out, out=out)
-    np.minimum(out, np.float32(255.0), out=out)
-    np.maximum(out, np.float32(0.0), out=out)
     return out.astype(np.uint8)
 
 
