@@ -33,6 +33,7 @@ maps_node:
     corner_y_m: 0.0  # A blocked shot from their half goes to their end wall this far beside the goal centre (m; 0: off)
     screen_depth_m: 0.0  # With the ball in their half one robot stands this far in front of their goal centre (m; 0: off)
     screen_beside: false  # The screen takes a cell beside its own when another robot is in it (false: no screen then)
+    keeper_kick_margin_m: 0.0  # The keeper, not a field robot, kicks a ball within this of our defence area (m; 0: inside it only)
     attack_gain: 1.0  # Field: pull toward the opponent goal (unitless)
     support_gain: 1.5  # Field: pull toward the ring of support_radius_m around the ball (unitless)
     support_radius_m: 0.4  # Field: preferred distance from the ball (m)

@@ -58,6 +58,8 @@ _DESCRIPTIONS = {
                   'far beside the goal centre, on the ball\'s side (m; 0: the paper shoots)',
     'screen_depth_m': 'With the ball in their half one supporting robot stands this far in '
                       'front of their goal centre (m; 0: off)',
+    'keeper_kick_margin_m': 'The keeper, not a field robot, kicks a ball within this of our '
+                            'defence area (m; 0: inside it only, the paper)',
     'screen_beside': 'The screen takes a cell beside its own when another robot is in it '
                      '(false: no screen then)',
     'attack_gain': 'Field: pull toward the opponent goal (unitless)',

@@ -43,6 +43,8 @@ from roboroos_maps.world import TrackedRobot, WorldState
 
 # A ball whose path keeps this far from a robot's centre rolls past it, whichever way it faces.
 PASSES_ROBOT_M = field.BALL_CONTACT_M + 0.01
+# the keeper's clear (roboroos_robot/goalkeeper.py) reaches a ball about this far beyond our area
+MAX_KEEPER_KICK_MARGIN_M = 0.10
 HALTING_STAGES = frozenset({Stage.PRE_GAME, Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME,
                             Stage.FULL_TIME})
 
@@ -111,6 +113,7 @@ class PlannerConfig:
     corner_y_m: float = 0.0
     screen_depth_m: float = 0.0
     screen_beside: bool = False
+    keeper_kick_margin_m: float = 0.0
 
     def validate(self) -> list[str]:
         errors = []
@@ -131,7 +134,7 @@ class PlannerConfig:
                         'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m',
                         'shot_hysteresis_m', 'poke_depth_m', 'wall_push_angle_rad',
                         'wall_bank_y_m', 'wall_push_corner_margin_m', 'corner_y_m',
-                        'screen_depth_m')
+                        'screen_depth_m', 'keeper_kick_margin_m')
         errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
                    if getattr(self, name) < 0.0]
         if self.kick_turn_max_rad > math.pi:
@@ -143,6 +146,9 @@ class PlannerConfig:
             errors.append(f'corner_y_m={self.corner_y_m} must be 0 or in '
                           f'[{field.GOAL_WIDTH_M / 2.0}, '
                           f'{field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:.4f}] m')
+        if self.keeper_kick_margin_m > MAX_KEEPER_KICK_MARGIN_M:
+            errors.append(f'keeper_kick_margin_m={self.keeper_kick_margin_m} must be <= '
+                          f'{MAX_KEEPER_KICK_MARGIN_M} m (the keeper clears within 0.25 m)')
         if self.screen_depth_m > field.DEFENCE_AREA_DEPTH_M:
             errors.append(f'screen_depth_m={self.screen_depth_m} must be <= '
                           f'{field.DEFENCE_AREA_DEPTH_M} m (their defence area)')
@@ -261,8 +267,7 @@ class Planner:
             shot = self._shot_target(predicted, self._shot_blockers(opponents, ours, screen_xy))
             wall_push = self._wall_push_target(predicted) or self._poke_target(predicted)
             aim = shot[0] if wall_push is None else wall_push
-            in_our_box = field.in_defence_area(*predicted, ours=True)
-            if in_our_box and field.GOALKEEPER_ID in ours:
+            if self._keepers_ball(predicted) and field.GOALKEEPER_ID in ours:
                 kicker_id = field.GOALKEEPER_ID
             else:
                 direction = math.atan2(aim[1] - predicted[1], aim[0] - predicted[0])
@@ -351,6 +356,17 @@ class Planner:
             cell = field.world_to_cell(robot.x_m, robot.y_m)
             occupied.setdefault((cell.col, cell.row), set()).add((robot.team, robot.robot_id))
         return occupied
+
+    def _keepers_ball(self, ball_xy) -> bool:
+        """The ball in our defence area, or with keeper_kick_margin_m > 0 (ours, beyond the
+        paper) within that of it: the keeper's to clear, so no field robot is sent at it (in
+        traced own goals against the paper team a kicker ran into the keeper's clear, docs/
+        results.md)."""
+        margin = self.config.keeper_kick_margin_m
+        if not margin:
+            return field.in_defence_area(*ball_xy, ours=True)
+        return (ball_xy[0] + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M + margin
+                and abs(ball_xy[1]) <= field.DEFENCE_AREA_WIDTH_M / 2.0 + margin)
 
     def _predicted_ball(self, ball) -> tuple[float, float]:
         """Ball position ball_lookahead_s ahead at its reported velocity, kept on the table (m)."""
