@@ -38,6 +38,9 @@ robot_node:
     path_check_horizon_s: 0.0        # 0: off (paper); s: check the next drive against movers
     path_check_clearance_m: 0.19     # path check: centre-to-centre separation from a mover (m)
     path_check_margin_s: 0.1         # path check: added separation per m/s of its speed
+    prediction_arrival_speed_mps: 0.0  # 0: a mover's whole predicted path; m/s: where we meet it
+    prediction_arrival_slack_s: 0.3  # with the above: arriving this much earlier/later blocks (s)
+    prediction_margin_s: 0.0         # a mover's clearance grown by this times its speed (s)
     kick_aim_for_ball_motion: false  # true: aim off so a ball rolling across still hits the target
     kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this
     kick_stop_short: false  # true: end a kick Traverse before a robot in its path

@@ -52,6 +52,11 @@ class CognitionConfig:
     path_check_horizon_s: float = 0.0
     path_check_clearance_m: float = 0.19     # centre to centre: two footprints' half-diagonals
     path_check_margin_s: float = 0.1         # added separation per m/s of the other's speed
+    # ours: a moving robot drawn only where it will be when we would get there, at this speed
+    # along a straight line (Cognition._obstacles; 0: its whole predicted path, as before)
+    prediction_arrival_speed_mps: float = 0.0
+    prediction_arrival_slack_s: float = 0.3  # early or late arrival still blocked (s)
+    prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
 
     def validate(self) -> list[str]:
         errors = []
@@ -61,7 +66,10 @@ class CognitionConfig:
             errors.append(f"role {self.role!r} is not 'field' or 'goalkeeper'")
         errors += field_errors(self, positive=('path_check_clearance_m',),
                                non_negative=('obstacle_prediction_s', 'path_check_horizon_s',
-                                             'path_check_margin_s'))
+                                             'path_check_margin_s',
+                                             'prediction_arrival_speed_mps',
+                                             'prediction_arrival_slack_s',
+                                             'prediction_margin_s'))
         return errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
 
 
@@ -145,7 +153,7 @@ class Cognition:
         if command is not None:
             self._command = command
         command = self._command
-        obstacles = self._obstacles(packet, capture_ns, now_ns)
+        obstacles = self._obstacles(packet, capture_ns, now_ns, pose)
         nav = config.nav
         if command is None or command.command == CommandKind.HALT:
             return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
@@ -182,12 +190,18 @@ class Cognition:
         self._last_pose = vision
         return pose
 
-    def _obstacles(self, packet: Packet, capture_ns: int, now_ns: int) -> np.ndarray:
+    def _obstacles(self, packet: Packet, capture_ns: int, now_ns: int,
+                   pose: Pose) -> np.ndarray:
         """The grid of section 3.2.1. With obstacle_prediction_s > 0 (ours, beyond the paper)
         a moving robot blocks the cells along its path from where it is now (its reported
         position moved on by its velocity over the frame age) to where it will be
         obstacle_prediction_s later: path integration for the others, whose reported
-        positions are as old as ours."""
+        positions are as old as ours. With prediction_arrival_speed_mps v > 0 too, each place
+        on that path (its reported one included) blocks only the cells we, at v in a straight
+        line from pose, would reach within prediction_arrival_slack_s of the time it is there,
+        and its last place every cell from then on: a mover drawn where it will be when we get
+        there, not as a wall along its whole path (issue 15; the moving suite's oracle passes
+        behind a mover, roboroos_eval/moving_reference.py)."""
         grid = self._grid_config
         horizon_s = self.config.obstacle_prediction_s
         checking = self.config.path_check_horizon_s > 0.0
@@ -215,15 +229,31 @@ class Cognition:
                                                              r.y_m + vy * age_s, vx, vy))
             if horizon_s <= 0.0:
                 continue
-            sweep_m = speed * (age_s + horizon_s)
-            steps = max(1, int(sweep_m / PREDICTION_STEP_M))
-            items += [occupancy_grid.Obstacle(r.x_m + vx * t, r.y_m + vy * t,
-                                              grid.robot_clearance_m)
-                      for t in np.linspace(0.0, age_s + horizon_s, steps + 1)[1:]]
+            items[-1:] = self._predicted(r.x_m, r.y_m, vx, vy, age_s, grid.robot_clearance_m)
         if packet.ball.valid:
             items.append(occupancy_grid.Obstacle(packet.ball.x_m, packet.ball.y_m,
                                                  grid.ball_clearance_m))
-        return occupancy_grid.build_obstacles(items, grid)
+        return occupancy_grid.build_obstacles(items, grid, (pose.x_m, pose.y_m))
+
+    def _predicted(self, x_m: float, y_m: float, vx_mps: float, vy_mps: float, age_s: float,
+                   clearance_m: float) -> list[occupancy_grid.Obstacle]:
+        """A robot reported at (x, y) moving at (vx, vy) as the discs of _obstacles, its reported
+        place first, every PREDICTION_STEP_M along its path to obstacle_prediction_s after now
+        (age_s after the capture); with prediction_margin_s each disc's clearance grown by
+        that times its speed (the SSL planners' speed-dependent margin)."""
+        config = self.config
+        speed = math.hypot(vx_mps, vy_mps)
+        clearance_m += config.prediction_margin_s * speed
+        horizon_s = age_s + config.obstacle_prediction_s
+        times_s = np.linspace(0.0, horizon_s, max(1, int(speed * horizon_s / PREDICTION_STEP_M))
+                              + 1)
+        if config.prediction_arrival_speed_mps > 0.0:
+            return _arrival_discs(x_m, y_m, vx_mps, vy_mps, times_s, age_s,
+                                  config.prediction_arrival_speed_mps,
+                                  config.prediction_arrival_slack_s, clearance_m)
+        return [occupancy_grid.Obstacle(x_m, y_m, clearance_m)] + [
+            occupancy_grid.Obstacle(x_m + vx_mps * t, y_m + vy_mps * t, clearance_m)
+            for t in times_s[1:]]
 
     def _navigate(self, mode: int, pose: Pose, goal: field.Cell, obstacles: np.ndarray,
                   kick_case: int = 0) -> Decision:
@@ -288,6 +318,21 @@ class Cognition:
         if self.config.kick.kick_stop_short_horizon_s <= 0.0:
             return r.x_m, r.y_m
         return (r.x_m, r.y_m) + self._velocities.get((r.team, r.id), (0.0, 0.0))
+
+
+def _arrival_discs(x_m: float, y_m: float, vx_mps: float, vy_mps: float, times_s: np.ndarray,
+                   age_s: float, arrival_mps: float, slack_s: float,
+                   clearance_m: float) -> list[occupancy_grid.Obstacle]:
+    """A mover reported at (x, y) moving at (vx, vy), drawn at times_s after the capture (now is
+    age_s after it): each place blocks the cells at the distances we would cover at arrival_mps
+    within slack_s of the time it is there, the last place every cell from then on
+    (Cognition._obstacles)."""
+    last = len(times_s) - 1
+    return [occupancy_grid.Obstacle(
+        x_m + vx_mps * t, y_m + vy_mps * t, clearance_m,
+        max(arrival_mps * (t - age_s - slack_s), 0.0),
+        math.inf if k == last else arrival_mps * (t - age_s + slack_s))
+        for k, t in enumerate(times_s.tolist())]
 
 
 class AlignTally:

@@ -35,11 +35,18 @@ _ROW_Y_M = _CENTRE_Y_M[:, 0].copy()
 @dataclass(frozen=True)
 class Obstacle:
     """A foreign object: centre (m) and clearance (m), the centre distance below which a cell is
-    blocked (the robot's own radius plus the object's)."""
+    blocked (the robot's own radius plus the object's).
+
+    reach_from_m, reach_to_m: the object blocks only cells whose centres are this far (m) from
+    build_obstacles' origin (our robot): a moving robot drawn where it will be, only where we
+    would get to at about that time (cognition, prediction_arrival_speed_mps). By default
+    (0, inf) every cell."""
 
     x_m: float
     y_m: float
     clearance_m: float
+    reach_from_m: float = 0.0
+    reach_to_m: float = math.inf
 
 
 @dataclass(frozen=True)
@@ -80,13 +87,16 @@ def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray
     return mask
 
 
-def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.ndarray:
+def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig,
+                    origin_xy_m: tuple[float, float] | None = None) -> np.ndarray:
     """Boolean obstacle mask [row, col]: True where the robot must not go.
 
     Args:
         obstacles: every foreign object with its clearance (m); non-finite ones are skipped
             (the node rejects such packets before they get here).
         config: static obstacles to add.
+        origin_xy_m: where the obstacles' reach_from_m / reach_to_m are measured from (m);
+            None: every obstacle blocks all its cells, whatever its reach.
     Returns:
         (GRID_ROWS, GRID_COLS) bool array.
     """
@@ -103,5 +113,10 @@ def build_obstacles(obstacles: Iterable[Obstacle], config: GridConfig) -> np.nda
     limits_sq = np.array([o.clearance_m ** 2 for o in drawn])
     inside = rows_sq[:, :, np.newaxis] + columns_sq[:, np.newaxis, :] \
         < limits_sq[:, np.newaxis, np.newaxis]
+    reached = [i for i, o in enumerate(drawn) if o.reach_from_m > 0.0 or o.reach_to_m < math.inf]
+    if origin_xy_m is not None and reached:
+        distance_m = np.hypot(_CENTRE_X_M - origin_xy_m[0], _CENTRE_Y_M - origin_xy_m[1])
+        for i in reached:
+            inside[i] &= (distance_m >= drawn[i].reach_from_m) & (distance_m <= drawn[i].reach_to_m)
     return inside.any(axis=0) | static
 

@@ -100,6 +100,18 @@ class RobotConfig:
     path_check_margin_s: float = param(_COGNITION.path_check_margin_s,
                                        "Path check: added separation per m/s of the other "
                                        "robot's speed (s, i.e. m per m/s)")
+    prediction_arrival_speed_mps: float = param(
+        _COGNITION.prediction_arrival_speed_mps,
+        'With obstacle_prediction_s: a moving robot blocks each place of its predicted path only '
+        'in the cells we would reach at this speed about when it is there (m/s; 0: its whole '
+        'path)')
+    prediction_arrival_slack_s: float = param(
+        _COGNITION.prediction_arrival_slack_s,
+        'With prediction_arrival_speed_mps: arriving this much earlier or later still blocks (s)')
+    prediction_margin_s: float = param(
+        _COGNITION.prediction_margin_s,
+        "With obstacle_prediction_s: a moving robot's clearance grown by this times its speed "
+        '(s, i.e. m per m/s; 0: the grid clearance)')
     kick_aim_for_ball_motion: bool = param(_KICK.kick_aim_for_ball_motion,
                                            'Turn the kick line so a ball rolling across '
                                            'it still goes to the target (False: paper)')
