@@ -1,3 +1,3 @@
-# issue 15, moving robots: the improved variant with a mover drawn where it will be when ours would get there (prediction_arrival_speed_mps, docs/robot.md)
+# issue 15, moving robots: the improved variant with a mover drawn where it will be when ours would get there (prediction_arrival_speed_mps, docs/robot.md); moving suite seeds 1-3 x 10: efficiency median 0.655 -> 0.806, contacts ours drove into 14 -> 4 (proposed for improved)
 robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982988, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, prediction_arrival_speed_mps: 0.8, prediction_arrival_slack_s: 0.3}
 maps: {screen_depth_m: 0.14, screen_beside: true}

@@ -1,3 +1,3 @@
-# issue 15, moving robots: moving_arrival.yaml plus a mover's clearance grown by 0.2 s times its speed (prediction_margin_s, docs/robot.md)
+# issue 15, moving robots: moving_arrival.yaml plus a mover's clearance grown by 0.2 s times its speed (prediction_margin_s, docs/robot.md); tried, not kept: efficiency 0.628, contacts ours 3 (30 crossings)
 robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982988, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, prediction_arrival_speed_mps: 0.8, prediction_arrival_slack_s: 0.3, prediction_margin_s: 0.2}
 maps: {screen_depth_m: 0.14, screen_beside: true}

@@ -1,0 +1,3 @@
+# issue 15, moving robots: moving_arrival.yaml with navigation's Traverse/Curve acceleration 3.0 m/s^2 (2.0 today; the reference assumes 3.6); tried, not kept: efficiency 0.836 but 29/30 reached, contacts ours 6 (30 crossings; paired with moving_arrival +0.023 [-0.080, 0.106])
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982988, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, prediction_arrival_speed_mps: 0.8, prediction_arrival_slack_s: 0.3, traverse_accel_mps2: 3.0}
+maps: {screen_depth_m: 0.14, screen_beside: true}
