@@ -1,0 +1,3 @@
+# issue 15, moving robots: moving_arrival.yaml with curve_turn_distance_m 0.3 (0.15: a turn's rest fits into 0.15 m of travel, 4-8 rad/s near robots, where most contacts left happen); tried, not kept: efficiency 0.835, contacts ours 6 (30 crossings; paired with moving_arrival +0.002 [-0.040, 0.035])
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982988, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, prediction_arrival_speed_mps: 0.8, prediction_arrival_slack_s: 0.3, curve_turn_distance_m: 0.3}
+maps: {screen_depth_m: 0.14, screen_beside: true}
