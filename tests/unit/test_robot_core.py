@@ -11,7 +11,7 @@ from test_robot_closed_loop import SimRobot
 
 from roboroos_common import field
 from roboroos_common.vocabulary import CommandKind, Team
-from roboroos_robot import cognition, navigation, schemas, servo
+from roboroos_robot import cognition, goalkeeper, navigation, schemas, servo
 from roboroos_robot.cognition import CognitionConfig
 from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
 from roboroos_robot.robot_core import RobotCore, RobotCoreConfig
@@ -279,6 +279,8 @@ def _core_defaults() -> dict:
             if not dataclasses.is_dataclass(value):
                 assert item.name not in defaults, f'{item.name} in two configs'
                 defaults[item.name] = value
+    # the keeper's own options (its align limits are the navigation's, named once above)
+    defaults.update({name: getattr(cognition_config.keeper, name) for name in goalkeeper.OPTIONS})
     return defaults
 
 

@@ -47,3 +47,6 @@ robot_node:
     kick_min_push_m: 0.05  # a kick stopped short still runs this far past meeting the ball (m)
     kick_stop_short_horizon_s: 0.0  # s: with kick_stop_short, robots moved on by their velocity
     kick_wall_margin_m: 0.0  # 0: off (paper); m: turn a kick line whose robot would meet a wall
+    keeper_clear_depth_m: 0.0  # goalkeeper: 0 off; m: clear only a ball within this of our goal line, the clear ending there
+    keeper_reverse_return: false  # goalkeeper: true backs up to a guard point behind it
+    keeper_block_speed_mps: 0.0  # goalkeeper: 0 off; m/s: block, not clear, a ball coming at our goal faster than this
