@@ -9,7 +9,7 @@ and a bad one is refused the same way, naming the node and the field.
 Latencies (ArenaSettings), each from the event that starts it to the moment the next core gets
 its input; every one a constant, so the arena is deterministic. In the graph they are the time
 of real work and of DDS transport on a loaded machine; the defaults are calibrated from the
-graph's measured frame ages (docs/results.md, "Arena"):
+graph's measured latencies (docs/arena.md, "Timing model"):
     capture -> image at vision      camera_delay_s  (rendered when the ground-truth state after
                                                      the deadline arrives, then render + DDS)
     image -> frame at MAPS and RF   vision_delay_s  (tracking + DDS)
@@ -41,10 +41,10 @@ VISION_MODES = ('render', 'model')
 class ArenaSettings:
     """The arena's own settings (scripts/arena.py flags of the same names)."""
 
-    camera_delay_s: float = setting(0.039, 'capture to image at vision (s)')
-    vision_delay_s: float = setting(0.019, 'image at vision to frame at MAPS and RF (s)')
-    maps_delay_s: float = setting(0.012, 'frame at MAPS to command list at RF (s)')
-    receive_delay_s: float = setting(0.005, 'packet sent to robot callback (s)')
+    camera_delay_s: float = setting(0.024, 'capture to image at vision (s)')
+    vision_delay_s: float = setting(0.005, 'image at vision to frame at MAPS and RF (s)')
+    maps_delay_s: float = setting(0.002, 'frame at MAPS to command list at RF (s)')
+    receive_delay_s: float = setting(0.001, 'packet sent to robot callback (s)')
     vision: str = setting('render', "'render': the camera renderer and the tracker; 'model': "
                                      'ground truth with the tracker\'s measured noise '
                                      '(vision_model.py)')

@@ -440,9 +440,9 @@ class TeamStack:
             if self._turned:
                 result = mirror.frame_result(result)
         delay_ns = arena._delays_ns['vision_delay_s']
-        msg = vision_conversions.frame_to_msg(
-            result, stamps.time_msg_s(capture.stamp_s),
-            (arena.now_ns + delay_ns) * 1e-9 - capture.stamp_s)
+        # processing_time as vision_node stamps it: image received to frame published
+        msg = vision_conversions.frame_to_msg(result, stamps.time_msg_s(capture.stamp_s),
+                                              delay_ns * 1e-9)
         arena._at(arena.now_ns + delay_ns, self._vision_frame, msg)
 
     def _vision_frame(self, msg) -> None:

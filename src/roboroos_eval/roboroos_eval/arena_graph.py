@@ -30,7 +30,7 @@ from .evaluator import EvalError
 from .scenarios import EVAL_ROBOT_ID
 
 _NAMESPACE = topics.robot_namespace(EVAL_ROBOT_ID)
-EVAL_LATENCIES = dataclasses.replace(ArenaSettings(), camera_delay_s=0.022, vision_delay_s=0.011,
+EVAL_LATENCIES = dataclasses.replace(ArenaSettings(), camera_delay_s=0.022, vision_delay_s=0.002,
                                      maps_delay_s=0.001, receive_delay_s=0.001)
 
 
