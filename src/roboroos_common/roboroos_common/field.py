@@ -94,11 +94,12 @@ def cell_centre(cell: Cell) -> tuple[float, float]:
             -FIELD_WIDTH_M / 2.0 + (cell.row + 0.5) * CELL_WIDTH_M)
 
 
-def in_defence_area(x_m: float, y_m: float, ours: bool = True) -> bool:
-    """True when (x, y) is inside our (ours=True, at -x) or their defence area."""
+def in_defence_area(x_m: float, y_m: float, ours: bool = True, margin_m: float = 0.0) -> bool:
+    """True when (x, y) is inside our (ours=True, at -x) or their defence area, grown by
+    margin_m (m) on its open sides."""
     goal_line_x = -FIELD_LENGTH_M / 2.0 if ours else FIELD_LENGTH_M / 2.0
-    return (abs(x_m - goal_line_x) <= DEFENCE_AREA_DEPTH_M
-            and abs(y_m) <= DEFENCE_AREA_WIDTH_M / 2.0)
+    return (abs(x_m - goal_line_x) <= DEFENCE_AREA_DEPTH_M + margin_m
+            and abs(y_m) <= DEFENCE_AREA_WIDTH_M / 2.0 + margin_m)
 
 
 def wrap_angle(angle_rad: float) -> float:

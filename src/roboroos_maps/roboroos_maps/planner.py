@@ -362,11 +362,8 @@ class Planner:
         paper) within that of it: the keeper's to clear, so no field robot is sent at it (in
         traced own goals against the paper team a kicker ran into the keeper's clear, docs/
         results.md)."""
-        margin = self.config.keeper_kick_margin_m
-        if not margin:
-            return field.in_defence_area(*ball_xy, ours=True)
-        return (ball_xy[0] + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M + margin
-                and abs(ball_xy[1]) <= field.DEFENCE_AREA_WIDTH_M / 2.0 + margin)
+        return field.in_defence_area(*ball_xy, ours=True,
+                                     margin_m=self.config.keeper_kick_margin_m)
 
     def _predicted_ball(self, ball) -> tuple[float, float]:
         """Ball position ball_lookahead_s ahead at its reported velocity, kept on the table (m)."""

@@ -70,7 +70,8 @@ class CognitionConfig:
                                              'prediction_arrival_speed_mps',
                                              'prediction_arrival_slack_s',
                                              'prediction_margin_s'))
-        return errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
+        return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
+                + self.keeper.validate())
 
 
 @dataclass(frozen=True)

@@ -161,9 +161,7 @@ class RobotConfig:
             if self.grid_rate_hz > self.status_rate_hz:
                 errors.append(f'grid_rate_hz {self.grid_rate_hz} must be at most '
                               f'status_rate_hz {self.status_rate_hz}')
-        core = core_config(self)
-        return (errors + core.validate() + core.cognition.keeper.validate()
-                + servo_config(self).validate())
+        return errors + core_config(self).validate() + servo_config(self).validate()
 
 
 def _pick(config_type, config: RobotConfig, **nested):
