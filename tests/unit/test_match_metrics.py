@@ -1,8 +1,18 @@
 """Who caused a contact and who touched the ball last (roboroos_bringup.match_metrics), on
 synthetic ground truth: the numbers the tournament table's own-goal and contact columns count."""
+import math
+
 from roboroos_bringup.match_metrics import summarise, touches_ball
 from roboroos_common import field, stamps
-from roboroos_msgs.msg import RefereeState, RobotObservation, RobotStatus, VisionFrame
+from roboroos_common.vocabulary import CommandKind
+from roboroos_msgs.msg import (
+    CommandList,
+    PlannerCommand,
+    RefereeState,
+    RobotObservation,
+    RobotStatus,
+    VisionFrame,
+)
 
 GROUND_TRUTH = '/sim/ground_truth'
 REFEREE = '/referee/state'
@@ -105,3 +115,91 @@ def test_a_hostile_ground_truth_frame_is_left_out_not_fatal():
     summary = summarise(recording, robot_count=5)
     assert summary.collisions_with_opponents == summary.contacts_caused_by_ours == 1
     assert summary.own_goals == 0
+
+
+COMMANDS = '/maps/commands'
+STATUS_1 = '/robot_1/status'
+CONTACT_X_M = field.ROBOT_LENGTH_M / 2 + field.BALL_RADIUS_M   # front touching the ball
+
+
+def command_list(t_s, robot_id, kind, x, y):
+    msg = CommandList()
+    msg.header.stamp = stamps.time_msg_s(t_s)
+    msg.commands = [PlannerCommand(robot_id=robot_id, command=kind, x=x, y=y)]
+    return msg
+
+
+def kick_status(chosen_s, mode=RobotStatus.MODE_KICK, frame_age_s=0.1):
+    """Robot 1 entering kick case 1 at chosen_s (its pose_stamp), acting on a frame captured
+    frame_age_s before."""
+    msg = RobotStatus(robot_id=1, mode=mode, kick_case=1, frame_age=frame_age_s)
+    msg.header.stamp = stamps.time_msg_s(chosen_s + 0.01)
+    msg.pose_stamp = stamps.time_msg_s(chosen_s)
+    return msg
+
+
+def kick_truth(angle_rad, hit_s=0.3, touch=True, ball_speed_mps=0.8, theirs_xy=(1.5, 1.0)):
+    """Robot 1 (heading 0) at rest until its front meets the ball at hit_s (or stops 0.1 m
+    short, touch False); the ball at (0, 0) then rolls off at angle_rad."""
+    truth = []
+    for k in range(60):
+        t = k * 0.02
+        gap_m = 0.0 if touch else 0.1
+        robot_x = -CONTACT_X_M - gap_m - 0.5 * max(hit_s - t, 0.0)
+        run = ball_speed_mps * max(t - hit_s, 0.0) if touch else 0.0
+        ball = (run * math.cos(angle_rad), run * math.sin(angle_rad))
+        truth.append(frame(t, [(0, 1, min(robot_x, ball[0] - CONTACT_X_M - gap_m), ball[1]),
+                               (1, 2, *theirs_xy)], ball))
+    return list(enumerate(truth))
+
+
+def test_a_kick_is_measured_from_the_hit_against_the_target_the_robot_acted_on():
+    """Kick case 1 chosen at 0.2 s on the frame captured at 0.1 s (target straight ahead);
+    MAPS replans at 0.25 s, after the kick started, toward (0, 1). The ball leaves the front
+    at 10 deg: the kick at the hit errs by 10 deg, measured against the target acted on."""
+    commands = [(0, command_list(0.1, 1, CommandKind.KICK, 2.0, 0.0)),
+                (1, command_list(0.25, 1, CommandKind.KICK, 0.0, 1.0))]
+    recording = {GROUND_TRUTH: kick_truth(math.radians(10.0)), COMMANDS: commands,
+                 STATUS_1: [(0, kick_status(0.2))]}
+    summary = summarise(recording, robot_count=5)
+    assert summary.kicks_hit == 1 and summary.kicks_missed == summary.kicks_contested == 0
+    assert abs(summary.kick_hit_error_deg_median - 10.0) < 0.5
+    assert abs(summary.kick_hit_error_deg_p95 - 10.0) < 0.5
+    # the 0.3 s measure from the start takes the later plan: ~80 deg
+    assert summary.kick_error_deg_median > 70.0
+    # a robot acting on the later list (its frame captured after 0.25 s) is judged by it
+    recording[STATUS_1] = [(0, kick_status(0.28, frame_age_s=0.02))]
+    summary = summarise(recording, robot_count=5)
+    assert summary.kicks_hit == 1 and abs(summary.kick_hit_error_deg_median - 80.0) < 0.5
+
+
+def test_kicks_that_miss_or_pin_the_ball_and_keeper_clears_are_counted_apart():
+    commands = [(0, command_list(0.1, 1, CommandKind.KICK, 2.0, 0.0))]
+    missed = {GROUND_TRUTH: kick_truth(0.0, touch=False), COMMANDS: commands,
+              STATUS_1: [(0, kick_status(0.2))]}
+    summary = summarise(missed, robot_count=5)
+    assert (summary.kicks_missed, summary.kicks_hit) == (1, 0)
+    assert summary.kick_hit_error_deg_median is None
+    pinned = dict(missed, **{GROUND_TRUTH: kick_truth(0.0, ball_speed_mps=0.01)})
+    summary = summarise(pinned, robot_count=5)
+    assert (summary.kicks_pinned, summary.kicks_missed, summary.kicks_hit) == (1, 0, 0)
+    keeper = dict(missed, **{GROUND_TRUTH: kick_truth(0.0),
+                             STATUS_1: [(0, kick_status(0.2, RobotStatus.MODE_GOALKEEPER))]})
+    summary = summarise(keeper, robot_count=5)
+    assert (summary.keeper_clears, summary.kicks_hit) == (1, 0)
+    # a kick toward a GOTO (the command acted on is no KICK) is not measured
+    goto = dict(missed, **{GROUND_TRUTH: kick_truth(0.0),
+                           COMMANDS: [(0, command_list(0.1, 1, CommandKind.GOTO, 3, 4))]})
+    assert summarise(goto, robot_count=5).kicks_hit == 0
+
+
+def test_a_contested_kick_keeps_its_error_and_is_counted():
+    """One of theirs stands where the ball rolls at 0.1 m in: it touches the ball within the
+    window, and the kick's error still counts."""
+    commands = [(0, command_list(0.1, 1, CommandKind.KICK, 2.0, 0.0))]
+    theirs_x = 0.06 + field.ROBOT_LENGTH_M / 2 + field.BALL_RADIUS_M
+    recording = {GROUND_TRUTH: kick_truth(math.radians(30.0), theirs_xy=(theirs_x, 0.03)),
+                 COMMANDS: commands, STATUS_1: [(0, kick_status(0.2))]}
+    summary = summarise(recording, robot_count=5)
+    assert (summary.kicks_hit, summary.kicks_contested) == (1, 1)
+    assert abs(summary.kick_hit_error_deg_median - 30.0) < 0.5

@@ -20,6 +20,11 @@ LAST_TOUCH_WINDOW_S = 10.0      # a goal's last touch is looked for this far bac
 MODE_NAMES = {getattr(RobotStatus, f'MODE_{name}'): name.lower()
               for name in ('HALTED', 'NAVIGATE', 'KICK', 'KICKOFF', 'GOALKEEPER', 'NO_LINK')}
 KICK_DIRECTION_DELAY_S = 0.3    # ball direction is taken this long after a kick starts
+# The kick as the kicker's hit (kick_hits; docs/tournaments.md, "Kick direction at the hit"):
+KICK_HIT_LEAD_S = 0.6       # the kicker's front touching the ball this soon after it chose case 1
+KICK_HIT_WINDOW_S = 0.12    # the ball's direction over this long from that touch (the kicking
+                            # study's window, roboroos_eval/metrics.py KICK_DIRECTION_WINDOW_S)
+KICK_HIT_MIN_MOVE_M = 0.005  # the ball moved less than this over the window: pinned, no direction
 
 
 @dataclass
@@ -33,6 +38,14 @@ class MatchSummary:
     shots: int = 0
     kick_error_deg_median: float | None = None
     kick_error_deg_p95: float | None = None
+    # the kick at the hit (kick_hits): field robots' kicks, from the kicker's first touch
+    kicks_hit: int = 0                 # kicks with a direction: in the two numbers below
+    kick_hit_error_deg_median: float | None = None
+    kick_hit_error_deg_p95: float | None = None
+    kicks_contested: int = 0           # of kicks_hit, another robot touched the ball in the window
+    kicks_missed: int = 0              # kick case 1 chosen, the front never touched the ball
+    kicks_pinned: int = 0              # touched, the ball moved < KICK_HIT_MIN_MOVE_M
+    keeper_clears: int = 0             # the keeper's clears (its own rule, no target)
     # contact episodes (roboroos_common.contacts: footprints within 4 mm, as the studies count)
     robot_contacts: int = 0            # between any two robots
     collisions_with_opponents: int = 0  # between one of ours and one of theirs
@@ -122,6 +135,7 @@ def summarise(recording: dict, robot_count: int, camera_images: int = 0) -> Matc
     summary.shots = len(errors)
     summary.kick_error_deg_median = _percentile(errors, 50)
     summary.kick_error_deg_p95 = _percentile(errors, 95)
+    _kick_hits(recording, truth, robot_count, summary)
     return summary
 
 
@@ -301,3 +315,95 @@ def _one_kick_error(kick_s, robot_id, truth, truth_times, commands, command_time
     target_direction = math.atan2(target[1] - before.y, target[0] - before.x)
     return abs(math.degrees(geometry.wrap_angle(ball_direction - target_direction)))
 
+
+
+def front_touches_ball(robot, ball) -> bool:
+    """touches_ball on the robot's front: the ball's centre ahead of the robot's centre and
+    within the front's width plus a ball radius across."""
+    c, s = math.cos(robot.heading), math.sin(robot.heading)
+    dx, dy = ball.x - robot.x, ball.y - robot.y
+    return (dx * c + dy * s > 0.0
+            and abs(-dx * s + dy * c) <= geometry.ROBOT_WIDTH_M / 2.0 + geometry.BALL_RADIUS_M
+            and touches_ball(robot, ball))
+
+
+def _kick_hits(recording: dict, truth: list, robot_count: int, summary: MatchSummary) -> None:
+    """Every kick of a field robot measured at its hit, into summary's kick_hit_* and kick
+    counts (docs/tournaments.md, "Kick direction at the hit"). A kick starts when the robot's
+    status enters kick case 1 in mode KICK; its target is the KICK of the command list the
+    robot acted on (captured at pose_stamp - frame_age), not a later one MAPS planned after
+    the ball moved; the kick is the first ground-truth frame within KICK_HIT_LEAD_S in which
+    the kicker's front touches the ball (none: missed); its direction is the ball's over
+    KICK_HIT_WINDOW_S from there (the ball hardly moving: pinned). A kick during which another
+    robot touches the ball keeps its direction error (contested, counted too). The keeper's
+    clears (mode GOALKEEPER) follow its own rule, not the target, and are counted apart."""
+    if not truth:
+        return
+    truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
+    commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
+    command_times = np.array([stamps.to_s(m.header.stamp) for m in commands])
+    errors = []
+    for robot_id in range(robot_count):
+        previous_case = 0
+        for _, status in recording.get(
+                f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', []):
+            started = (status.kick_case == KICK_CASE_TRAVERSE
+                       and previous_case != KICK_CASE_TRAVERSE)
+            previous_case = status.kick_case
+            if not started:
+                continue
+            if status.mode == RobotStatus.MODE_GOALKEEPER:
+                summary.keeper_clears += 1
+                continue
+            if status.mode != RobotStatus.MODE_KICK:
+                continue
+            chosen_s = stamps.to_s(status.pose_stamp)
+            target = _acted_on_target(commands, command_times, robot_id,
+                                      chosen_s - status.frame_age)
+            if target is not None:
+                outcome = _kick_at_hit(truth, truth_times, robot_id, chosen_s, target)
+                if outcome == 'missed':
+                    summary.kicks_missed += 1
+                elif outcome == 'pinned':
+                    summary.kicks_pinned += 1
+                elif outcome is not None:
+                    errors.append(outcome[0])
+                    summary.kicks_contested += outcome[1]
+    summary.kicks_hit = len(errors)
+    summary.kick_hit_error_deg_median = _percentile(errors, 50)
+    summary.kick_hit_error_deg_p95 = _percentile(errors, 95)
+
+
+def _acted_on_target(commands, command_times, robot_id, capture_s):
+    """The KICK target (m) robot_id acted on: its command in the newest command list captured
+    by capture_s (1 ms slack for the stamps' rounding) that has one for it (a list without
+    one leaves the robot's previous command, roboroos_robot/cognition.py); None if that
+    command is no KICK or there is none."""
+    for index in range(int(np.searchsorted(command_times, capture_s + 1e-3)) - 1, -1, -1):
+        command = next((c for c in commands[index].commands if c.robot_id == robot_id), None)
+        if command is not None:
+            return (command.x, command.y) if command.command == CommandKind.KICK else None
+    return None
+
+
+def _kick_at_hit(truth, truth_times, robot_id, chosen_s, target):
+    """'missed', 'pinned', (error deg, contested) or None (the recording ends first)."""
+    start = int(np.searchsorted(truth_times, chosen_s))
+    end = int(np.searchsorted(truth_times, chosen_s + KICK_HIT_LEAD_S))
+    hit = next((k for k in range(start, min(end, len(truth)))
+                if any(r.team == Team.OURS and r.id == robot_id
+                       and front_touches_ball(r, truth[k].ball) for r in truth[k].robots)),
+               None)
+    if hit is None:
+        return 'missed' if end < len(truth) else None
+    last = int(np.searchsorted(truth_times, truth_times[hit] + KICK_HIT_WINDOW_S + 1e-6)) - 1
+    if last >= len(truth) - 1 and truth_times[-1] - truth_times[hit] < KICK_HIT_WINDOW_S:
+        return None
+    before, after = truth[hit].ball, truth[last].ball
+    if math.hypot(after.x - before.x, after.y - before.y) < KICK_HIT_MIN_MOVE_M:
+        return 'pinned'
+    contested = any(touches_ball(r, frame.ball) for frame in truth[hit:last + 1]
+                    for r in frame.robots if not (r.team == Team.OURS and r.id == robot_id))
+    direction = math.atan2(after.y - before.y, after.x - before.x)
+    aim = math.atan2(target[1] - before.y, target[0] - before.x)
+    return abs(math.degrees(geometry.wrap_angle(direction - aim))), contested

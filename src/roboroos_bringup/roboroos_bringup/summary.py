@@ -9,6 +9,11 @@ def format_table(summary: MatchSummary) -> str:
             ('shots (kicks started)', summary.shots),
             ('kick direction error median / p95 (deg)',
              _fmt(summary.kick_error_deg_median) + ' / ' + _fmt(summary.kick_error_deg_p95)),
+            ('kicks at the hit: measured, median / p95 error (deg), contested; missed, pinned; '
+             'keeper clears',
+             f'{summary.kicks_hit}, {_fmt(summary.kick_hit_error_deg_median)} / '
+             f'{_fmt(summary.kick_hit_error_deg_p95)}, {summary.kicks_contested}; '
+             f'{summary.kicks_missed}, {summary.kicks_pinned}; {summary.keeper_clears}'),
             ('robot contacts (footprints within 4 mm): all / with opponents',
              f'{summary.robot_contacts} / {summary.collisions_with_opponents}'),
             ('contacts ours drove into: all / above 0.5 m/s',
