@@ -163,7 +163,7 @@ class Cognition:
             target = (ball[0] + KICKOFF_TARGET_DISTANCE_M * math.cos(command.x),
                       ball[1] + KICKOFF_TARGET_DISTANCE_M * math.sin(command.x))
             return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
-                              obstacles, packet)
+                              obstacles, packet, capture_ns, now_ns)
         if config.role == 'goalkeeper':
             decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav)
             return Decision(MODE_GOALKEEPER, decision.schema, pose,
@@ -171,7 +171,7 @@ class Cognition:
                             obstacles=obstacles)
         if command.command == CommandKind.KICK:
             return self._kick(MODE_KICK, pose, ball, velocity, (command.x, command.y),
-                              kick_running, obstacles, packet)
+                              kick_running, obstacles, packet, capture_ns, now_ns)
         if command.command == CommandKind.GOTO:
             return self._navigate(MODE_NAVIGATE, pose, field.Cell(int(command.x), int(command.y)),
                                   obstacles)
@@ -299,11 +299,13 @@ class Cognition:
 
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
-              obstacles: np.ndarray, packet: Packet) -> Decision:
+              obstacles: np.ndarray, packet: Packet, capture_ns: int,
+              now_ns: int) -> Decision:
         others_xy = tuple(self._with_velocity(r) for r in packet.robots if r.valid and not (
             r.team == Team.OURS and r.id == self.config.robot_id))
         decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
-                                  self.config.nav, others_xy)
+                                  self.config.nav, others_xy,
+                                  ball_age_s=max(now_ns - capture_ns, 0) * 1e-9)
         case = int(decision.case)
         if decision.schema is not None or decision.goal_xy_m is None:
             return Decision(mode, decision.schema, pose, kick_case=case, obstacles=obstacles)

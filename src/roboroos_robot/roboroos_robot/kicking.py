@@ -80,12 +80,17 @@ class KickConfig:
     kick_min_push_m: float = 0.05           # a kick stopped short still pushes this far
     kick_stop_short_horizon_s: float = 0.0  # ours: robots moved on by their velocity this far
     kick_wall_margin_m: float = 0.0         # ours, beyond the paper: see wall_line(); 0: off
+    kick_ball_age_compensation: bool = False  # ours, beyond the paper: see ball_now()
+    kick_contest_distance_m: float = 0.0    # ours: see aligned_tolerance_rad(); 0: off
+    kick_contest_tolerance_rad: float = math.radians(8.0)
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
                                               'kick_accel_mps2', 'kick_speed_mps'),
                               non_negative=('kick_aligned_tolerance_rad',
-                                            'kick_wall_margin_m', 'kick_stop_short_horizon_s'))
+                                            'kick_wall_margin_m', 'kick_stop_short_horizon_s',
+                                            'kick_contest_distance_m',
+                                            'kick_contest_tolerance_rad'))
         # the ball's centre, a ball radius off the wall, must still meet the robot's front
         if self.kick_wall_margin_m > field.BALL_RADIUS_M:
             errors.append(f'kick_wall_margin_m {self.kick_wall_margin_m} must be at most the '
@@ -365,25 +370,54 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
                max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
 
 
+def ball_now(ball_xy: tuple[float, float], velocity: tuple[float, float], age_s: float,
+             config: KickConfig) -> tuple[float, float]:
+    """Where the ball is when the robot decides (m): with kick_ball_age_compensation (ours)
+    and a ball rolling at moving_ball_speed_mps or more, its reported position moved on by its
+    velocity over the frame age age_s, as path integration moves the robot's own pose (paper
+    3.3); else as reported (the paper: a ball at 0.3 m/s is 3 cm behind at a 100 ms frame
+    age, more than the zone's lateral 3.5 cm allow for a kick across it)."""
+    if (not config.kick_ball_age_compensation or age_s <= 0.0
+            or math.hypot(*velocity) < config.moving_ball_speed_mps):
+        return ball_xy
+    return predict_ball(ball_xy, velocity, age_s)
+
+
+def aligned_tolerance_rad(ball_xy: tuple[float, float], robots_xy, config: KickConfig) -> float:
+    """How well the robot must be aimed to kick (rad): kick_aligned_tolerance_rad, or with
+    kick_contest_distance_m > 0 (ours) kick_contest_tolerance_rad while another robot's centre
+    is within that of the ball: a contested ball is kicked before the other robot takes it
+    rather than aimed finer (docs/results.md, issue 15: half the kicks in matches against
+    `chaser` had another robot touching the ball within 0.12 s)."""
+    reach_m = config.kick_contest_distance_m
+    if reach_m > 0.0 and any(math.hypot(entry[0] - ball_xy[0], entry[1] - ball_xy[1]) <= reach_m
+                             for entry in robots_xy):
+        return config.kick_contest_tolerance_rad
+    return config.kick_aligned_tolerance_rad
+
+
 def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
            target_xy: tuple[float, float], kick_running: bool, config: KickConfig,
-           nav: navigation.NavConfig, robots_xy=()) -> KickDecision:
+           nav: navigation.NavConfig, robots_xy=(), ball_age_s: float = 0.0) -> KickDecision:
     """Which of the four cases applies and what to run.
 
     Args:
         robot: compensated pose (m, rad). ball_xy, ball_velocity: m, m/s (last two reports).
         target_xy: where the ball should go (m). kick_running: the case-1 Traverse started
             earlier is still running (it is left to finish its 36 cm).
-        robots_xy: the other robots' centres (m), for kick_stop_short.
+        robots_xy: the other robots' centres (m), for kick_stop_short and
+            kick_contest_distance_m.
+        ball_age_s: the frame age of ball_xy (s), for kick_ball_age_compensation.
     """
     if kick_running:
         return KickDecision(KickCase.KICK, None)
+    ball_xy = ball_now(ball_xy, ball_velocity, ball_age_s, config)
     aimed = aimed_direction(ball_xy, ball_velocity, target_xy, config)
     line = wall_line(ball_xy, aimed, config)
     direction, offset_m = line.direction_rad, line.offset_m
     if in_kick_zone(robot, ball_xy, direction, config, offset_m):
         error = field.wrap_angle(direction - robot.heading_rad)
-        if abs(error) <= config.kick_aligned_tolerance_rad:
+        if abs(error) <= aligned_tolerance_rad(ball_xy, robots_xy, config):
             return KickDecision(KickCase.KICK, schemas.traverse(
                 kick_length_m_for(robot, ball_xy, robots_xy, config), config.kick_speed_mps,
                 config.kick_accel_mps2, 'kick'))

@@ -132,6 +132,17 @@ class RobotConfig:
                                       'a wall, the least that fits, or along the wall for a '
                                       'ball on it (m, at most the ball radius; 0: off, the '
                                       'paper)')
+    kick_ball_age_compensation: bool = param(
+        _KICK.kick_ball_age_compensation,
+        'Kicking: a rolling ball\'s reported position moved on by its velocity over the frame '
+        'age, as the robot\'s own pose is (False: the paper, the ball as reported)')
+    kick_contest_distance_m: float = param(
+        _KICK.kick_contest_distance_m,
+        'Kick when aimed within kick_contest_tolerance_rad while another robot\'s centre is '
+        'within this of the ball (m; 0: off, always kick_aligned_tolerance_rad)')
+    kick_contest_tolerance_rad: float = param(
+        _KICK.kick_contest_tolerance_rad,
+        'With kick_contest_distance_m: kick when aimed within this near another robot (rad)')
     keeper_clear_depth_m: float = param(_KEEPER.keeper_clear_depth_m,
                                         'Goalkeeper: clear only a ball within this of our goal '
                                         'line, the clear ending with the keeper no further '
