@@ -60,6 +60,18 @@ _DESCRIPTIONS = {
                       'front of their goal centre (m; 0: off)',
     'keeper_kick_margin_m': 'The keeper, not a field robot, kicks a ball within this of our '
                             'defence area (m; 0: inside it only, the paper)',
+    'shot_ball_speed_mps': 'Keeper-late shot: the ball speed of a kick; the shot goes where '
+                           'their keeper, held by a robot beside its line, arrives after the '
+                           'ball (m/s; 0: off, the widest point)',
+    'shot_keeper_speed_mps': 'Keeper-late shot: their keeper\'s speed along its line (m/s)',
+    'shot_keeper_block_m': 'Keeper-late shot: a robot this close to their keeper\'s line '
+                           'beside its way holds it (m)',
+    'rebound_depth_m': 'With the ball in their half one more supporting robot stands this far '
+                       'in front of their goal line on the far side from the ball, for a ball '
+                       'coming out there past their held keeper (m; 0: off)',
+    'rebound_y_m': 'The rebound robot stands this far from the middle of the field (m)',
+    'screen_release_m': 'The screen stands down while the ball is this close to its point, so '
+                        'the ball is not pinned against it (m; 0: it stays)',
     'screen_beside': 'The screen takes a cell beside its own when another robot is in it '
                      '(false: no screen then)',
     'attack_gain': 'Field: pull toward the opponent goal (unitless)',

@@ -113,7 +113,13 @@ class PlannerConfig:
     corner_y_m: float = 0.0
     screen_depth_m: float = 0.0
     screen_beside: bool = False
+    screen_release_m: float = 0.0
     keeper_kick_margin_m: float = 0.0
+    shot_ball_speed_mps: float = 0.0
+    shot_keeper_speed_mps: float = 1.5
+    shot_keeper_block_m: float = 0.1
+    rebound_depth_m: float = 0.0
+    rebound_y_m: float = 0.2
 
     def validate(self) -> list[str]:
         errors = []
@@ -125,7 +131,7 @@ class PlannerConfig:
             return errors
         positive = ('speed_mps', 'turn_rate_radps', 'kick_approach_m', 'stale_timeout_s',
                     'keeper_standoff_m', 'kick_turn_step_rad', 'dribble_length_m',
-                    'wall_push_depth_m', 'wall_push_room_m')
+                    'wall_push_depth_m', 'wall_push_room_m', 'shot_keeper_speed_mps')
         errors += [f'{name}={getattr(self, name)} must be > 0' for name in positive
                    if getattr(self, name) <= 0.0]
         non_negative = ('kick_zone_radius_m', 'kicker_hysteresis_s', 'ball_lookahead_s',
@@ -134,7 +140,9 @@ class PlannerConfig:
                         'shot_range_m', 'kick_turn_max_rad', 'kick_run_up_m',
                         'shot_hysteresis_m', 'poke_depth_m', 'wall_push_angle_rad',
                         'wall_bank_y_m', 'wall_push_corner_margin_m', 'corner_y_m',
-                        'screen_depth_m', 'keeper_kick_margin_m')
+                        'screen_depth_m', 'keeper_kick_margin_m', 'shot_ball_speed_mps',
+                        'shot_keeper_block_m', 'rebound_depth_m', 'rebound_y_m',
+                        'screen_release_m')
         errors += [f'{name}={getattr(self, name)} must be >= 0' for name in non_negative
                    if getattr(self, name) < 0.0]
         if self.kick_turn_max_rad > math.pi:
@@ -152,6 +160,13 @@ class PlannerConfig:
         if self.screen_depth_m > field.DEFENCE_AREA_DEPTH_M:
             errors.append(f'screen_depth_m={self.screen_depth_m} must be <= '
                           f'{field.DEFENCE_AREA_DEPTH_M} m (their defence area)')
+        if self.rebound_depth_m > field.FIELD_LENGTH_M / 2.0:
+            errors.append(f'rebound_depth_m={self.rebound_depth_m} must be <= '
+                          f'{field.FIELD_LENGTH_M / 2.0} m (their half)')
+        if self.rebound_y_m > field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:
+            errors.append(f'rebound_y_m={self.rebound_y_m} must be <= '
+                          f'{field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:.4f} m '
+                          f'(a robot inside the side wall)')
         if not 0.0 <= self.shot_margin_m < field.GOAL_WIDTH_M / 2.0:
             errors.append(f'shot_margin_m={self.shot_margin_m} must be in '
                           f'[0, {field.GOAL_WIDTH_M / 2.0}) m')
@@ -256,6 +271,7 @@ class Planner:
         kicker_id = None
         kick_target = None
         screen_xy = None
+        rebound_xy = None
         if kickoff and side == Side.OURS:
             kicker_id = self._choose_kicker(ours, field_ids, ball_xy, self.config.kickoff_angle_rad)
             if kicker_id is not None:
@@ -264,7 +280,9 @@ class Planner:
         elif not kickoff:
             predicted = self._predicted_ball(ball)
             screen_xy = self._screen_point(predicted)
-            shot = self._shot_target(predicted, self._shot_blockers(opponents, ours, screen_xy))
+            rebound_xy = self._rebound_point(predicted)
+            shot = self._shot_target(predicted, self._shot_blockers(opponents, ours, screen_xy),
+                                     self._their_keeper(opponents, ours))
             wall_push = self._wall_push_target(predicted) or self._poke_target(predicted)
             aim = shot[0] if wall_push is None else wall_push
             if self._keepers_ball(predicted) and field.GOALKEEPER_ID in ours:
@@ -290,6 +308,14 @@ class Planner:
                                          occupied)
             if screener is not None:
                 robot_id, cell = screener
+                claimed.add(cell)
+                claimed_xy.append(field.cell_centre(field.Cell(*cell)))
+                commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
+        if rebound_xy is not None:
+            rebounder = self._rebound_cell(ours, [i for i in field_ids if i not in commands],
+                                           kicker_id, rebound_xy, occupied)
+            if rebounder is not None:
+                robot_id, cell = rebounder
                 claimed.add(cell)
                 claimed_xy.append(field.cell_centre(field.Cell(*cell)))
                 commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
@@ -387,8 +413,63 @@ class Planner:
             return previous
         return best
 
-    def _shot_target(self, ball_xy, opponents: np.ndarray) -> tuple[tuple[float, float], float]:
+    def _their_keeper(self, opponents: np.ndarray, ours: dict[int, TrackedRobot]):
+        """(their keeper's position, every other robot's position) (m) for the keeper-late
+        shot (shot_ball_speed_mps > 0): their keeper is the opponent in their defence area
+        nearest their goal centre; None when off or nobody is there."""
+        if self.config.shot_ball_speed_mps <= 0.0 or not len(opponents):
+            return None
+        goal = np.array(potential_field.OPPONENT_GOAL_XY)
+        inside = [i for i, (x, y) in enumerate(opponents)
+                  if field.in_defence_area(float(x), float(y), ours=False)]
+        if not inside:
+            return None
+        keeper = min(inside, key=lambda i: (round(float(np.linalg.norm(opponents[i] - goal)), 6),
+                                            i))
+        others = [opponents[i] for i in range(len(opponents)) if i != keeper]
+        others += [(r.x_m, r.y_m) for _, r in sorted(ours.items())]
+        return opponents[keeper], np.array(others, dtype=float).reshape(-1, 2)
+
+    def _keeper_lateness(self, ball_xy, targets: np.ndarray, keeper) -> np.ndarray:
+        """For each goal-mouth target, how much later (s) than the ball their keeper can be
+        where the ball crosses its line: the ball at shot_ball_speed_mps, the keeper along its
+        line at shot_keeper_speed_mps until a robot's reach (half its length and a ball radius)
+        covers the crossing; -inf for a ball already at its line. A keeper with another robot's
+        centre beside its way to the crossing, within shot_keeper_block_m of its line, is held
+        (+inf): chaser's keeper steers round robots on its path (roboroos_sim/opponents.py
+        avoid_robots, avoid_point: one within half its 0.2 m clearance is met head-on, and the
+        keeper keeps right, 0.24 m into the field or into it along the goal line) and, free,
+        stands on the ball's y leading it by 0.2 s at up to 1.5 m/s, so it reaches every
+        0.85 m/s shot (docs/maps_rf.md, "Keeper-late shot"); only a held one is late."""
+        config = self.config
+        (keeper_x, keeper_y), others = keeper
+        bx, by = ball_xy
+        reach = field.ROBOT_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+        lateness = np.full(len(targets), -np.inf)
+        if bx >= keeper_x - field.ROBOT_WIDTH_M / 2.0 - field.BALL_RADIUS_M:
+            return lateness
+        for k, (gx, gy) in enumerate(targets):
+            share = (keeper_x - bx) / (gx - bx)
+            cross_y = by + share * (gy - by)
+            ball_s = share * math.hypot(gx - bx, gy - by) / config.shot_ball_speed_mps
+            move_m = abs(cross_y - keeper_y) - reach
+            if move_m <= 0.0:
+                lateness[k] = -ball_s
+                continue
+            # a robot beside the way there, not behind the keeper or beyond the crossing
+            ahead = (others[:, 1] - keeper_y) * math.copysign(1.0, cross_y - keeper_y)
+            held = np.any((ahead > 0.0) & (ahead < abs(cross_y - keeper_y))
+                          & (np.abs(others[:, 0] - keeper_x) < config.shot_keeper_block_m))
+            lateness[k] = math.inf if held else move_m / config.shot_keeper_speed_mps - ball_s
+        return lateness
+
+    def _shot_target(self, ball_xy, opponents: np.ndarray,
+                     keeper=None) -> tuple[tuple[float, float], float]:
         """The goal-mouth point with the widest opponent clearance (m) and that clearance (m).
+
+        With keeper (_their_keeper's view, shot_ball_speed_mps > 0) the point, of those clear
+        by shot_clearance_m, that their keeper reaches latest after the ball
+        (_keeper_lateness), when it reaches one late; the widest otherwise.
 
         With shot_hysteresis_m > 0 the last frame's point, while still clear by
         shot_clearance_m, stays unless another is clearer by that much: a kick line that
@@ -401,6 +482,14 @@ class Planner:
         clearance = self._clearance(ball_xy, targets, opponents)
         order = np.lexsort((np.abs(ys), -np.round(clearance, 6)))
         best = int(order[0])
+        if keeper is not None:
+            late = self._keeper_lateness(ball_xy, targets, keeper)
+            late = np.where(clearance >= self.config.shot_clearance_m, late, -np.inf)
+            if np.max(late) > 0.0:
+                best = int(np.lexsort((np.abs(ys), -np.round(clearance, 6),
+                                       -np.round(late, 6)))[0])
+                self._previous_shot = best
+                return (float(targets[best, 0]), float(targets[best, 1])), float(clearance[best])
         previous = self._previous_shot
         if (self.config.shot_hysteresis_m > 0.0 and previous is not None
                 and clearance[previous] >= self.config.shot_clearance_m
@@ -514,10 +603,45 @@ class Planner:
 
     def _screen_point(self, ball_xy) -> tuple[float, float] | None:
         """The point screen_depth_m in front of their goal centre (m) while the ball is in
-        their half, None otherwise or when off (depth 0)."""
+        their half, None otherwise or when off (depth 0). With screen_release_m > 0, also None
+        while the ball is within that of the point: a ball that reaches the screener is pinned
+        between it, their keeper and our kicker (in 10 matches against chaser 31 of 189 shots
+        stopped at one of ours, most at the screen, and the ball lay still in front of their
+        goal 11.7 s a match; helper B's report of issue 15)."""
         if self.config.screen_depth_m <= 0.0 or ball_xy[0] <= 0.0:
             return None
-        return field.FIELD_LENGTH_M / 2.0 - self.config.screen_depth_m, 0.0
+        point = field.FIELD_LENGTH_M / 2.0 - self.config.screen_depth_m, 0.0
+        if math.hypot(ball_xy[0] - point[0], ball_xy[1] - point[1]) < \
+                self.config.screen_release_m:
+            return None
+        return point
+
+    def _rebound_point(self, ball_xy) -> tuple[float, float] | None:
+        """The point rebound_depth_m in front of their goal line, rebound_y_m from the middle
+        on the far side from the ball (m), while the ball is in their half; None otherwise or
+        when off (depth 0)."""
+        if self.config.rebound_depth_m <= 0.0 or ball_xy[0] <= 0.0:
+            return None
+        side = 1.0 if ball_xy[1] >= 0.0 else -1.0
+        return (field.FIELD_LENGTH_M / 2.0 - self.config.rebound_depth_m,
+                -side * self.config.rebound_y_m)
+
+    def _rebound_cell(self, ours: dict[int, TrackedRobot], free: list[int], kicker_id,
+                      point, occupied: dict) -> tuple[int, tuple[int, int]] | None:
+        """(robot, cell): of the field robots in free other than the kicker, the nearest to
+        the rebound point goes to its cell, to shoot a ball that comes out of the crowd at
+        their near post to the far side, where their keeper, following the ball's y, is held
+        by the screen (roboroos_sim/opponents.py avoid_robots); None when nobody is free or
+        another robot is in that cell."""
+        free = [i for i in free if i != kicker_id]
+        if not free:
+            return None
+        robot_id = min(free, key=lambda i: (round(math.hypot(ours[i].x_m - point[0],
+                                                             ours[i].y_m - point[1]), 6), i))
+        cell = field.world_to_cell(*point)
+        if occupied.get((cell.col, cell.row), set()) - {(Team.OURS, robot_id)}:
+            return None
+        return robot_id, (cell.col, cell.row)
 
     def _shot_blockers(self, opponents: np.ndarray, ours: dict[int, TrackedRobot],
                        screen_xy) -> np.ndarray:

@@ -1,0 +1,3 @@
+# issue 15, attack (helper B): the improved variant with a rebound robot (MAPS rebound_depth_m 0.35, rebound_y_m 0.2, docs/maps_rf.md "Rebound robot"): with the ball in their half one more supporting robot waits 0.35 m in front of their goal line, 0.2 m from the middle on the far side from the ball, beyond the screen
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true, kick_stop_short_horizon_s: 0.6}
+maps: {screen_depth_m: 0.14, screen_beside: true, rebound_depth_m: 0.35, rebound_y_m: 0.2}
