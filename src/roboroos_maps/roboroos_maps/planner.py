@@ -212,6 +212,17 @@ def keeper_point(ball_xy, config: PlannerConfig) -> tuple[float, float]:
     return x, min(max(y, -half_mouth), half_mouth)
 
 
+def _nearest_other(ours: dict[int, TrackedRobot], ids: list[int], kicker_id,
+                   point) -> int | None:
+    """Of ids other than the kicker, the robot nearest point (m), ties to the lower id (the
+    distance rounded to a micrometre, so noise cannot reorder equals); None if none is left."""
+    free = [i for i in ids if i != kicker_id]
+    if not free:
+        return None
+    return min(free, key=lambda i: (round(math.hypot(ours[i].x_m - point[0],
+                                                     ours[i].y_m - point[1]), 6), i))
+
+
 class Planner:
     """Builds the field and the command list each frame; remembers the last kicker and targets."""
 
@@ -633,11 +644,9 @@ class Planner:
         their near post to the far side, where their keeper, following the ball's y, is held
         by the screen (roboroos_sim/opponents.py avoid_robots); None when nobody is free or
         another robot is in that cell."""
-        free = [i for i in free if i != kicker_id]
-        if not free:
+        robot_id = _nearest_other(ours, free, kicker_id, point)
+        if robot_id is None:
             return None
-        robot_id = min(free, key=lambda i: (round(math.hypot(ours[i].x_m - point[0],
-                                                             ours[i].y_m - point[1]), 6), i))
         cell = field.world_to_cell(*point)
         if occupied.get((cell.col, cell.row), set()) - {(Team.OURS, robot_id)}:
             return None
@@ -662,11 +671,9 @@ class Planner:
         behind a shot to the far side. When another robot (their keeper) is in the cell, with
         screen_beside the free one of the cells beside it, the far side from the ball first;
         None when nobody is free or no cell is."""
-        free = [i for i in field_ids if i != kicker_id]
-        if not free:
+        robot_id = _nearest_other(ours, field_ids, kicker_id, screen_xy)
+        if robot_id is None:
             return None
-        robot_id = min(free, key=lambda i: (round(math.hypot(ours[i].x_m - screen_xy[0],
-                                                             ours[i].y_m - screen_xy[1]), 6), i))
         cell = field.world_to_cell(*screen_xy)
         me = {(Team.OURS, robot_id)}
         if not occupied.get((cell.col, cell.row), set()) - me:
