@@ -27,7 +27,8 @@ from roboroos_common import intervals
 FIRST_SEED = 1000
 SEED_STEP = 17
 COLUMNS = ('goals_for', 'goals_against', 'shots', 'kick_error_deg_median',
-           'contacts_caused_by_ours', 'hard_contacts_caused_by_ours', 'own_goals')
+           'kick_hit_error_deg_median', 'contacts_caused_by_ours',
+           'hard_contacts_caused_by_ours', 'own_goals')
 
 
 def build_parser() -> argparse.ArgumentParser:

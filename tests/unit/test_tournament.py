@@ -180,6 +180,8 @@ def test_results_csv_has_the_tables_columns_as_plain_numbers():
         'shots_mean', 'shots_half_width_95',
         'kick_error_deg_median_mean', 'kick_error_deg_median_half_width_95',
         'kick_error_deg_p95_mean', 'kick_error_deg_p95_half_width_95',
+        'kick_hit_error_deg_median_mean', 'kick_hit_error_deg_median_half_width_95',
+        'kick_hit_error_deg_p95_mean', 'kick_hit_error_deg_p95_half_width_95',
         'contacts_mean', 'contacts_half_width_95',
         'contacts_caused_by_ours_mean', 'contacts_caused_by_ours_half_width_95',
         'hard_contacts_caused_by_ours_mean', 'hard_contacts_caused_by_ours_half_width_95',

@@ -362,6 +362,8 @@ class PairingResult:
     shots: intervals.MeanInterval | None
     kick_error_deg_median: intervals.MeanInterval | None
     kick_error_deg_p95: intervals.MeanInterval | None
+    kick_hit_error_deg_median: intervals.MeanInterval | None   # at the hit (docs/tournaments.md)
+    kick_hit_error_deg_p95: intervals.MeanInterval | None
     contacts: intervals.MeanInterval | None
     contacts_caused_by_ours: intervals.MeanInterval | None
     hard_contacts_caused_by_ours: intervals.MeanInterval | None
@@ -373,6 +375,8 @@ MEAN_COLUMNS = (('goals_for', 'goals for'), ('goals_against', 'goals against'),
                 ('goal_difference', 'goal difference'), ('shots', 'shots'),
                 ('kick_error_deg_median', 'kick error median (deg)'),
                 ('kick_error_deg_p95', 'kick error p95 (deg)'),
+                ('kick_hit_error_deg_median', 'kick error at the hit median (deg)'),
+                ('kick_hit_error_deg_p95', 'kick error at the hit p95 (deg)'),
                 ('contacts', 'contacts'), ('contacts_caused_by_ours', 'contacts caused by ours'),
                 ('hard_contacts_caused_by_ours', 'of them > 0.5 m/s'), ('own_goals', 'own goals'))
 MEAN_NAMES = tuple(name for name, _ in MEAN_COLUMNS)
