@@ -131,11 +131,12 @@ def summarise(recording: dict, robot_count: int, camera_images: int = 0) -> Matc
     summary.frame_age_ms_median = _percentile(ages_ms, 50)
     summary.frame_age_ms_p95 = _percentile(ages_ms, 95)
 
-    errors = _kick_errors_deg(recording, truth, robot_count)
+    kicks = _Kicks.of(recording, truth, robot_count)
+    errors = _kick_errors_deg(kicks)
     summary.shots = len(errors)
     summary.kick_error_deg_median = _percentile(errors, 50)
     summary.kick_error_deg_p95 = _percentile(errors, 95)
-    _kick_hits(recording, truth, robot_count, summary)
+    _kick_hits(kicks, summary)
     return summary
 
 
@@ -274,25 +275,42 @@ def _own_goals(referee: list, truth: list) -> int:
     return own
 
 
-def _kick_errors_deg(recording: dict, truth: list, robot_count: int) -> list[float]:
+@dataclass(frozen=True)
+class _Kicks:
+    """What both kick measures read: every kick start (a robot's status entering kick case 1)
+    with the ground truth and the command lists, and their times, worked out once."""
+
+    starts: list            # (robot_id, RobotStatus), in each robot's order
+    truth: list
+    truth_times: np.ndarray
+    commands: list
+    command_times: np.ndarray
+
+    @classmethod
+    def of(cls, recording: dict, truth: list, robot_count: int) -> '_Kicks':
+        starts = []
+        if truth:
+            for robot_id in range(robot_count):
+                previous_case = 0
+                for _, status in recording.get(
+                        f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', []):
+                    if (status.kick_case == KICK_CASE_TRAVERSE
+                            and previous_case != KICK_CASE_TRAVERSE):
+                        starts.append((robot_id, status))
+                    previous_case = status.kick_case
+        commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
+        return cls(starts, truth, np.array([stamps.to_s(m.header.stamp) for m in truth]),
+                   commands, np.array([stamps.to_s(m.header.stamp) for m in commands]))
+
+
+def _kick_errors_deg(kicks: _Kicks) -> list[float]:
     """Per kick: angle between the ball's direction after the kick and the commanded target."""
-    if not truth:
-        return []
-    truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
-    commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
-    command_times = np.array([stamps.to_s(m.header.stamp) for m in commands])
     errors = []
-    for robot_id in range(robot_count):
-        statuses = [m for _, m in recording.get(
-            f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', [])]
-        previous_case = 0
-        for status in statuses:
-            if status.kick_case == KICK_CASE_TRAVERSE and previous_case != KICK_CASE_TRAVERSE:
-                error = _one_kick_error(stamps.to_s(status.header.stamp), robot_id, truth,
-                                        truth_times, commands, command_times)
-                if error is not None:
-                    errors.append(error)
-            previous_case = status.kick_case
+    for robot_id, status in kicks.starts:
+        error = _one_kick_error(stamps.to_s(status.header.stamp), robot_id, kicks.truth,
+                                kicks.truth_times, kicks.commands, kicks.command_times)
+        if error is not None:
+            errors.append(error)
     return errors
 
 
@@ -316,7 +334,6 @@ def _one_kick_error(kick_s, robot_id, truth, truth_times, commands, command_time
     return abs(math.degrees(geometry.wrap_angle(ball_direction - target_direction)))
 
 
-
 def front_touches_ball(robot, ball) -> bool:
     """touches_ball on the robot's front: the ball's centre ahead of the robot's centre and
     within the front's width plus a ball radius across."""
@@ -327,7 +344,7 @@ def front_touches_ball(robot, ball) -> bool:
             and touches_ball(robot, ball))
 
 
-def _kick_hits(recording: dict, truth: list, robot_count: int, summary: MatchSummary) -> None:
+def _kick_hits(kicks: _Kicks, summary: MatchSummary) -> None:
     """Every kick of a field robot measured at its hit, into summary's kick_hit_* and kick
     counts (docs/tournaments.md, "Kick direction at the hit"). A kick starts when the robot's
     status enters kick case 1 in mode KICK; its target is the KICK of the command list the
@@ -337,38 +354,25 @@ def _kick_hits(recording: dict, truth: list, robot_count: int, summary: MatchSum
     KICK_HIT_WINDOW_S from there (the ball hardly moving: pinned). A kick during which another
     robot touches the ball keeps its direction error (contested, counted too). The keeper's
     clears (mode GOALKEEPER) follow its own rule, not the target, and are counted apart."""
-    if not truth:
-        return
-    truth_times = np.array([stamps.to_s(m.header.stamp) for m in truth])
-    commands = [m for _, m in recording.get(topics.MAPS_COMMANDS, [])]
-    command_times = np.array([stamps.to_s(m.header.stamp) for m in commands])
     errors = []
-    for robot_id in range(robot_count):
-        previous_case = 0
-        for _, status in recording.get(
-                f'{topics.robot_namespace(robot_id)}/{topics.ROBOT_STATUS}', []):
-            started = (status.kick_case == KICK_CASE_TRAVERSE
-                       and previous_case != KICK_CASE_TRAVERSE)
-            previous_case = status.kick_case
-            if not started:
-                continue
-            if status.mode == RobotStatus.MODE_GOALKEEPER:
-                summary.keeper_clears += 1
-                continue
-            if status.mode != RobotStatus.MODE_KICK:
-                continue
-            chosen_s = stamps.to_s(status.pose_stamp)
-            target = _acted_on_target(commands, command_times, robot_id,
-                                      chosen_s - status.frame_age)
-            if target is not None:
-                outcome = _kick_at_hit(truth, truth_times, robot_id, chosen_s, target)
-                if outcome == 'missed':
-                    summary.kicks_missed += 1
-                elif outcome == 'pinned':
-                    summary.kicks_pinned += 1
-                elif outcome is not None:
-                    errors.append(outcome[0])
-                    summary.kicks_contested += outcome[1]
+    for robot_id, status in kicks.starts:
+        if status.mode == RobotStatus.MODE_GOALKEEPER:
+            summary.keeper_clears += 1
+            continue
+        if status.mode != RobotStatus.MODE_KICK:
+            continue
+        chosen_s = stamps.to_s(status.pose_stamp)
+        target = _acted_on_target(kicks.commands, kicks.command_times, robot_id,
+                                  chosen_s - status.frame_age)
+        if target is not None:
+            outcome = _kick_at_hit(kicks.truth, kicks.truth_times, robot_id, chosen_s, target)
+            if outcome == 'missed':
+                summary.kicks_missed += 1
+            elif outcome == 'pinned':
+                summary.kicks_pinned += 1
+            elif outcome is not None:
+                errors.append(outcome[0])
+                summary.kicks_contested += outcome[1]
     summary.kicks_hit = len(errors)
     summary.kick_hit_error_deg_median = _percentile(errors, 50)
     summary.kick_hit_error_deg_p95 = _percentile(errors, 95)
