@@ -314,22 +314,21 @@ class Planner:
             claimed.add(cell)
             commands[field.GOALKEEPER_ID] = Command(field.GOALKEEPER_ID, CommandKind.GOTO, *cell)
         claimed_xy = [ball_xy] if kicker_id is not None else []
+
+        def station(placed) -> None:
+            """A (robot, cell) of the screen or the rebound: sent there, its cell claimed."""
+            if placed is not None:
+                robot_id, cell = placed
+                claimed.add(cell)
+                claimed_xy.append(field.cell_centre(field.Cell(*cell)))
+                commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
+
         if not kickoff and screen_xy is not None:
-            screener = self._screen_cell(ours, field_ids, kicker_id, screen_xy, ball_xy[1],
-                                         occupied)
-            if screener is not None:
-                robot_id, cell = screener
-                claimed.add(cell)
-                claimed_xy.append(field.cell_centre(field.Cell(*cell)))
-                commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
+            station(self._screen_cell(ours, field_ids, kicker_id, screen_xy, ball_xy[1],
+                                      occupied))
         if rebound_xy is not None:
-            rebounder = self._rebound_cell(ours, [i for i in field_ids if i not in commands],
-                                           kicker_id, rebound_xy, occupied)
-            if rebounder is not None:
-                robot_id, cell = rebounder
-                claimed.add(cell)
-                claimed_xy.append(field.cell_centre(field.Cell(*cell)))
-                commands[robot_id] = Command(robot_id, CommandKind.GOTO, *cell)
+            station(self._rebound_cell(ours, [i for i in field_ids if i not in commands],
+                                       kicker_id, rebound_xy, occupied))
         allowed_zone = self._zone_mask(kickoff)
         frame_field = potential_field.FrameField(self._centres, ball_xy, opponents,
                                                  self.field_config, self._static_terms)
@@ -618,7 +617,7 @@ class Planner:
         while the ball is within that of the point: a ball that reaches the screener is pinned
         between it, their keeper and our kicker (in 10 matches against chaser 31 of 189 shots
         stopped at one of ours, most at the screen, and the ball lay still in front of their
-        goal 11.7 s a match; helper B's report of issue 15)."""
+        goal 11.7 s a match: docs/results.md, "Where the improved team's kicks end")."""
         if self.config.screen_depth_m <= 0.0 or ball_xy[0] <= 0.0:
             return None
         point = field.FIELD_LENGTH_M / 2.0 - self.config.screen_depth_m, 0.0
