@@ -154,7 +154,8 @@ class Cognition:
         if command is not None:
             self._command = command
         command = self._command
-        obstacles = self._obstacles(packet, capture_ns, now_ns, pose)
+        age_s = max(now_ns - capture_ns, 0) * 1e-9    # how old the packet's vision data is
+        obstacles = self._obstacles(packet, capture_ns, age_s, pose)
         nav = config.nav
         if command is None or command.command == CommandKind.HALT:
             return Decision(MODE_HALTED, schemas.halt(nav.halt_decel_mps2, 'halt'), pose,
@@ -163,7 +164,7 @@ class Cognition:
             target = (ball[0] + KICKOFF_TARGET_DISTANCE_M * math.cos(command.x),
                       ball[1] + KICKOFF_TARGET_DISTANCE_M * math.sin(command.x))
             return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
-                              obstacles, packet, capture_ns, now_ns)
+                              obstacles, packet, age_s)
         if config.role == 'goalkeeper':
             decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav)
             return Decision(MODE_GOALKEEPER, decision.schema, pose,
@@ -171,7 +172,7 @@ class Cognition:
                             obstacles=obstacles)
         if command.command == CommandKind.KICK:
             return self._kick(MODE_KICK, pose, ball, velocity, (command.x, command.y),
-                              kick_running, obstacles, packet, capture_ns, now_ns)
+                              kick_running, obstacles, packet, age_s)
         if command.command == CommandKind.GOTO:
             return self._navigate(MODE_NAVIGATE, pose, field.Cell(int(command.x), int(command.y)),
                                   obstacles)
@@ -191,7 +192,7 @@ class Cognition:
         self._last_pose = vision
         return pose
 
-    def _obstacles(self, packet: Packet, capture_ns: int, now_ns: int,
+    def _obstacles(self, packet: Packet, capture_ns: int, age_s: float,
                    pose: Pose) -> np.ndarray:
         """The grid of section 3.2.1. With obstacle_prediction_s > 0 (ours, beyond the paper)
         a moving robot blocks the cells along its path from where it is now (its reported
@@ -208,7 +209,6 @@ class Cognition:
         checking = self.config.path_check_horizon_s > 0.0
         # the others' velocities are measured for the prediction, the path check and the kick
         measuring = checking or self.config.kick.kick_stop_short_horizon_s > 0.0
-        age_s = max(now_ns - capture_ns, 0) * 1e-9
         items = []
         self._moving = []
         self._velocities = {}
@@ -299,13 +299,11 @@ class Cognition:
 
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
-              obstacles: np.ndarray, packet: Packet, capture_ns: int,
-              now_ns: int) -> Decision:
+              obstacles: np.ndarray, packet: Packet, age_s: float) -> Decision:
         others_xy = tuple(self._with_velocity(r) for r in packet.robots if r.valid and not (
             r.team == Team.OURS and r.id == self.config.robot_id))
         decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
-                                  self.config.nav, others_xy,
-                                  ball_age_s=max(now_ns - capture_ns, 0) * 1e-9)
+                                  self.config.nav, others_xy, ball_age_s=age_s)
         case = int(decision.case)
         if decision.schema is not None or decision.goal_xy_m is None:
             return Decision(mode, decision.schema, pose, kick_case=case, obstacles=obstacles)
