@@ -57,13 +57,11 @@ class HostsRun:
         index = min(bisect.bisect_left(self.truth_s, at_s), len(self.truth) - 1)
         return next(r for r in self.truth[index].robots if r.team == team and r.id == robot_id)
 
-    def headings(self, robot_id: int, from_s: float, to_s: float) -> list[float]:
-        """Headings (rad) of one of our robots in the ground truth from from_s (its pose
-        then) to to_s."""
-        first = min(bisect.bisect_left(self.truth_s, from_s), len(self.truth) - 1)
-        last = max(bisect.bisect_right(self.truth_s, to_s), first + 1)
-        return [r.heading for f in self.truth[first:last]
-                for r in f.robots if r.team == Team.OURS and r.id == robot_id]
+    def headings(self, team: Team, robot_id: int, from_s: float, to_s: float) -> list[float]:
+        """Headings (rad) of one robot in the ground truth between from_s and to_s."""
+        return [r.heading for t, f in zip(self.truth_s, self.truth, strict=True)
+                if from_s <= t <= to_s
+                for r in f.robots if r.team == team and r.id == robot_id]
 
     def track(self, team: Team, robot_id: int, from_s: float, to_s: float) -> list:
         """(time s, x m, y m) of one robot in the ground truth between from_s and to_s."""
@@ -209,8 +207,9 @@ def test_a_robot_whose_link_goes_down_halts_in_its_schema_length_and_resumes(acr
     # 3 spent 8 s after the link came back aligning and twitching in its cell (0.026 m moved)
     after = across.track(Team.OURS, CUT_ROBOT, up_s, up_s + 8.0)
     moved = max(math.dist(after[0][1:], p[1:]) for p in after)
-    turned = max(abs(field.wrap_angle(h - across.headings(CUT_ROBOT, up_s, up_s)[0]))
-                 for h in across.headings(CUT_ROBOT, up_s, up_s + 8.0))
+    back_rad = across.pose(Team.OURS, CUT_ROBOT, up_s).heading
+    turned = max(abs(field.wrap_angle(h - back_rad))
+                 for h in across.headings(Team.OURS, CUT_ROBOT, up_s, up_s + 8.0))
     assert moved > 0.05 or turned > 0.3, \
         f'robot {CUT_ROBOT} moved only {moved:.3f} m and turned {turned:.2f} rad after the ' \
         f'link came back'
