@@ -131,7 +131,7 @@ def summarise(recording: dict, robot_count: int, camera_images: int = 0) -> Matc
     summary.frame_age_ms_median = _percentile(ages_ms, 50)
     summary.frame_age_ms_p95 = _percentile(ages_ms, 95)
 
-    kicks = _Kicks.of(recording, truth, robot_count)
+    kicks = _Kicks.of(recording, whole, robot_count)
     errors = _kick_errors_deg(kicks)
     summary.shots = len(errors)
     summary.kick_error_deg_median = _percentile(errors, 50)
@@ -146,13 +146,17 @@ ROBOT_KEYS = frozenset((team, robot_id) for team in (Team.OURS, Team.THEIRS)
 
 def _whole_frames(truth: list) -> list:
     """The ground-truth frames that hold the same robots as the first well-formed one, each
-    once and nothing else (a hostile message on the topic is recorded too and is left out):
-    the contact trails are sampled frame by frame and must line up."""
+    once and nothing else, every pose and the ball finite (a hostile message on the topic is
+    recorded too and is left out): the contact trails are sampled frame by frame and must line
+    up, and the kick measures take cosines of the headings."""
     robots = None
     kept = []
     for frame in truth:
         keys = [(r.team, r.id) for r in frame.robots]
         if len(set(keys)) != len(keys) or not set(keys) <= ROBOT_KEYS:
+            continue
+        if not all(math.isfinite(v) for r in frame.robots for v in (r.x, r.y, r.heading)) \
+                or not (math.isfinite(frame.ball.x) and math.isfinite(frame.ball.y)):
             continue
         if robots is None:
             robots = set(keys)
