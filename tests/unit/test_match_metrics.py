@@ -203,3 +203,21 @@ def test_a_contested_kick_keeps_its_error_and_is_counted():
     summary = summarise(recording, robot_count=5)
     assert (summary.kicks_hit, summary.kicks_contested) == (1, 1)
     assert abs(summary.kick_hit_error_deg_median - 30.0) < 0.5
+
+
+def test_a_non_finite_ground_truth_frame_does_not_break_the_kick_measures():
+    """The fuzz suite's CI run published a ground-truth frame with an infinite heading while a
+    kick was measured: the report crashed in the front-touch test (math.cos). The frame is left
+    out (match_metrics._whole_frames) and the kick is measured as without it."""
+    commands = [(0, command_list(0.1, 1, CommandKind.KICK, 2.0, 0.0))]
+    truth = kick_truth(math.radians(10.0))
+    hostile = frame(0.21, [(0, 1, -0.2, 0.0), (1, 2, 1.5, 1.0)], (0.0, 0.0))
+    hostile.robots[0].heading = math.inf
+    nan_ball = frame(0.23, [(0, 1, -0.2, 0.0), (1, 2, 1.5, 1.0)], (math.nan, 0.0))
+    frames = [m for _, m in truth]   # 20 ms apart: the kick chosen at 0.2 s, the hit at 0.3 s
+    with_hostile = frames[:11] + [hostile] + frames[11:12] + [nan_ball] + frames[12:]
+    for ground_truth in (truth, list(enumerate(with_hostile))):
+        summary = summarise({GROUND_TRUTH: ground_truth, COMMANDS: commands,
+                             STATUS_1: [(0, kick_status(0.2))]}, robot_count=5)
+        assert summary.kicks_hit == 1 and summary.kicks_missed == 0
+        assert abs(summary.kick_hit_error_deg_median - 10.0) < 0.5
