@@ -25,6 +25,13 @@ ball meets its front off the middle and runs along the wall (wall_line). The pap
 the robot at the kick point clamped inside the field, out of the zone, halted (two traced
 matches, docs/results.md issue 15: a corner ball lay still 10-11 s).
 
+Run-in (ours, beyond the paper; kick_run_in_m > 0): a robot already on the kick line and
+aligned, up to kick_run_in_m behind the zone's back edge, with no other robot between it and the
+ball, kicks from there (case 1) instead of driving on to K and stopping: the kick Traverse starts
+from the set-point it was driving at (schemas.SchemaRunner.switch carries it over) and is
+lengthened by the extra run-up, so the ball is met faster (docs/robot.md "Kick speed": from rest
+at K the front meets it at about 0.67 m/s after 74 mm).
+
 Prediction (cases 3 and 4): the ball rolls on at its estimated velocity (no friction, clamped to
 the field); K(t) follows it. Case 3 when the robot is in the zone of B(t) for some t in
 (0, horizon]; case 4 heads for K(t*) with t* the fixed point of t = |K(t) - R| / approach speed.
@@ -83,6 +90,7 @@ class KickConfig:
     kick_ball_age_compensation: bool = False  # ours, beyond the paper: see ball_now()
     kick_contest_distance_m: float = 0.0    # ours: see aligned_tolerance_rad(); 0: off
     kick_contest_tolerance_rad: float = math.radians(8.0)
+    kick_run_in_m: float = 0.0              # ours: see run_in_behind_m(); 0: off
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
@@ -90,7 +98,7 @@ class KickConfig:
                               non_negative=('kick_aligned_tolerance_rad',
                                             'kick_wall_margin_m', 'kick_stop_short_horizon_s',
                                             'kick_contest_distance_m',
-                                            'kick_contest_tolerance_rad'))
+                                            'kick_contest_tolerance_rad', 'kick_run_in_m'))
         # the ball's centre, a ball radius off the wall, must still meet the robot's front
         if self.kick_wall_margin_m > field.BALL_RADIUS_M:
             errors.append(f'kick_wall_margin_m {self.kick_wall_margin_m} must be at most the '
@@ -328,7 +336,7 @@ def _segment_clear_of(point: tuple[float, float], a: tuple[float, float],
 
 
 def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
-                      config: KickConfig) -> float:
+                      config: KickConfig, extra_m: float = 0.0) -> float:
     """The kick's Traverse length (m): kick_length_m (36 cm, paper 3.2.2), or with
     kick_stop_short (ours) as far as the robot can go before it would reach another robot in
     its path, KICK_STOP_GAP_M short, but always kick_min_push_m beyond where its front meets
@@ -342,15 +350,17 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     path were the rest of those contacts (docs/results.md, "Which hard contacts are left").
 
     robots_xy: the other robots' centres (m), ours and theirs, each (x, y) or, with its
-    velocity, (x, y, vx, vy) (m/s).
+    velocity, (x, y, vx, vy) (m/s). extra_m: run-up beyond the kick point's (m, run_in_behind_m's
+    kick), added to kick_length_m so the ball is met as far from the Traverse's end as from K.
     """
+    full_m = config.kick_length_m + extra_m
     if not config.kick_stop_short:
-        return config.kick_length_m
+        return full_m
     ux, uy = math.cos(robot.heading_rad), math.sin(robot.heading_rad)
     other_m = math.hypot(field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M) / 2.0  # any way it faces
     reach_m = field.ROBOT_LENGTH_M / 2.0 + other_m
     corridor_m = field.ROBOT_WIDTH_M / 2.0 + other_m
-    length_m = config.kick_length_m
+    length_m = full_m
     horizon_s = config.kick_stop_short_horizon_s
     steps = max(1, math.ceil(horizon_s / KICK_PREDICTION_STEP_S))
     for entry in robots_xy:
@@ -366,8 +376,32 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
             if along > 0.0 and across < corridor_m:
                 length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
     to_ball_m = (ball_xy[0] - robot.x_m) * ux + (ball_xy[1] - robot.y_m) * uy
-    return min(config.kick_length_m,
-               max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
+    return min(full_m, max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
+
+
+def run_in_behind_m(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,
+                    tolerance_rad: float, robots_xy, config: KickConfig,
+                    offset_m: float = 0.0) -> float | None:
+    """How far behind the zone's back edge the robot is (m) when it may kick from there, else
+    None: with kick_run_in_m > 0 (ours), a robot across the line as the zone allows, aimed within
+    tolerance_rad, at most kick_run_in_m behind the zone (kick_standoff_m + along_tolerance_m
+    behind the ball), with no other robot's footprint (half its diagonal, any way it faces)
+    within the kicker's half width of the segment from it to the ball. It then need not stop at
+    K first: a robot driving along the line keeps its speed into the kick (module docstring)."""
+    if config.kick_run_in_m <= 0.0:
+        return None
+    behind, lateral = zone_offsets(robot, ball_xy, direction_rad)
+    extra_m = behind - (config.kick_standoff_m + config.along_tolerance_m)
+    if (not 0.0 < extra_m <= config.kick_run_in_m
+            or abs(lateral - offset_m) > config.lateral_tolerance_m
+            or abs(field.wrap_angle(direction_rad - robot.heading_rad)) > tolerance_rad):
+        return None
+    clearance_m = (field.ROBOT_WIDTH_M + math.hypot(field.ROBOT_LENGTH_M,
+                                                    field.ROBOT_WIDTH_M)) / 2.0
+    if all(_segment_clear_of(entry[:2], (robot.x_m, robot.y_m), ball_xy, clearance_m)
+           for entry in robots_xy):
+        return extra_m
+    return None
 
 
 def ball_now(ball_xy: tuple[float, float], velocity: tuple[float, float], age_s: float,
@@ -415,6 +449,14 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     aimed = aimed_direction(ball_xy, ball_velocity, target_xy, config)
     line = wall_line(ball_xy, aimed, config)
     direction, offset_m = line.direction_rad, line.offset_m
+    run_in_m = run_in_behind_m(robot, ball_xy, direction,
+                               aligned_tolerance_rad(ball_xy, robots_xy, config), robots_xy,
+                               config, offset_m)
+    if run_in_m is not None:
+        return KickDecision(KickCase.KICK, schemas.traverse(
+            kick_length_m_for(robot, ball_xy, robots_xy, config,
+                              run_in_m + config.along_tolerance_m),
+            config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
     if in_kick_zone(robot, ball_xy, direction, config, offset_m):
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= aligned_tolerance_rad(ball_xy, robots_xy, config):

@@ -143,6 +143,10 @@ class RobotConfig:
     kick_contest_tolerance_rad: float = param(
         _KICK.kick_contest_tolerance_rad,
         'With kick_contest_distance_m: kick when aimed within this near another robot (rad)')
+    kick_run_in_m: float = param(
+        _KICK.kick_run_in_m,
+        'Kick from up to this behind the kick zone when already on the kick line, aimed and '
+        'with the way to the ball clear, keeping the speed driven at (m; 0: off, the paper)')
     keeper_clear_depth_m: float = param(_KEEPER.keeper_clear_depth_m,
                                         'Goalkeeper: clear only a ball within this of our goal '
                                         'line, the clear ending with the keeper no further '
