@@ -54,3 +54,5 @@ robot_node:
     keeper_clear_depth_m: 0.0  # goalkeeper: 0 off; m: clear only a ball within this of our goal line, the clear ending there
     keeper_reverse_return: false  # goalkeeper: true backs up to a guard point behind it
     keeper_block_speed_mps: 0.0  # goalkeeper: 0 off; m/s: block, not clear, a ball coming at our goal faster than this
+    keeper_return_clearance_m: 0.0  # goalkeeper: 0 off; m: pass the ball at this distance on the way back to its line
+    keeper_spin_clearance_m: 0.0  # goalkeeper: 0 off; m: no turn to clear a ball nearer than this (guard instead)

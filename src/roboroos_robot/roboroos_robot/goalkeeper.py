@@ -24,6 +24,17 @@ goal instead of standing in its way.
   keeper (no half turn).
 - keeper_block_speed_mps > 0: a ball coming at our goal faster than that is blocked from the
   guard line, not cleared.
+Two more from the own goals against `chaser` (issue 15; tournament out/tour_s9, five own goals
+in 40 matches, traced frame by frame in the helper's report, docs/robot.md "Goalkeeper"):
+- keeper_return_clearance_m > 0: a keeper off its line with the ball on its straight way back
+  (the ball's centre within that of the path, ahead of the keeper) heads for the point that
+  distance from the ball square to the path instead. Without it, a keeper that had cleared
+  and stood on the field side of a slow ball drove back to its guard point, which lies behind
+  the ball (the guard y is the ball's y), and pushed the ball into our goal (2 of the 5).
+- keeper_spin_clearance_m > 0: a clear that needs an Align is not begun while the ball's centre
+  is within that of the keeper's (the footprint's corners sweep SWEEP_RADIUS_M round it); the
+  keeper guards from its line instead. Without it, a keeper on its line turned 140-170 degrees
+  to clear a ball beside it and swept the ball over the goal line (2 of the 5).
 Frame: field frame, metres, radians.
 """
 import math
@@ -37,8 +48,13 @@ from .path_integration import Pose
 GOAL_LINE_X_M = -field.FIELD_LENGTH_M / 2.0
 # a clear may take the keeper up to a robot length beyond its defence area, no further
 MAX_CLEAR_DEPTH_M = field.DEFENCE_AREA_DEPTH_M + field.ROBOT_LENGTH_M
+# the footprint's corners turn on a circle of this radius round its centre
+SWEEP_RADIUS_M = math.hypot(field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.0)
+# a detour round the ball wider than the defence area is deep is no longer a way back
+MAX_RETURN_CLEARANCE_M = field.DEFENCE_AREA_DEPTH_M
 # KeeperConfig's fields that robot_node has as parameters of the same names (parameters.py)
-OPTIONS = ('keeper_clear_depth_m', 'keeper_reverse_return', 'keeper_block_speed_mps')
+OPTIONS = ('keeper_clear_depth_m', 'keeper_reverse_return', 'keeper_block_speed_mps',
+           'keeper_return_clearance_m', 'keeper_spin_clearance_m')
 
 
 @dataclass(frozen=True)
@@ -57,11 +73,14 @@ class KeeperConfig:
     keeper_clear_depth_m: float = 0.0
     keeper_reverse_return: bool = False
     keeper_block_speed_mps: float = 0.0
+    keeper_return_clearance_m: float = 0.0
+    keeper_spin_clearance_m: float = 0.0
 
     def validate(self) -> list[str]:
         """The options' bad values, each naming its field."""
         errors = []
-        for name in ('keeper_clear_depth_m', 'keeper_block_speed_mps'):
+        for name in ('keeper_clear_depth_m', 'keeper_block_speed_mps',
+                     'keeper_return_clearance_m', 'keeper_spin_clearance_m'):
             value = getattr(self, name)
             if not math.isfinite(value) or value < 0.0:
                 errors.append(f'{name}={value} must be finite and >= 0')
@@ -69,6 +88,15 @@ class KeeperConfig:
                 and not self.guard_depth_m <= self.keeper_clear_depth_m <= MAX_CLEAR_DEPTH_M):
             errors.append(f'keeper_clear_depth_m={self.keeper_clear_depth_m} must be 0 or in '
                           f'[guard_depth_m {self.guard_depth_m}, {MAX_CLEAR_DEPTH_M}] m')
+        if not errors and self.keeper_return_clearance_m > MAX_RETURN_CLEARANCE_M:
+            errors.append(f'keeper_return_clearance_m={self.keeper_return_clearance_m} must be '
+                          f'at most {MAX_RETURN_CLEARANCE_M} m')
+        spin_least = SWEEP_RADIUS_M + field.BALL_RADIUS_M
+        if (not errors and self.keeper_spin_clearance_m
+                and not spin_least <= self.keeper_spin_clearance_m <= self.clear_distance_m):
+            errors.append(f'keeper_spin_clearance_m={self.keeper_spin_clearance_m} must be 0 or '
+                          f'in [{spin_least:.3f} (the corners\' sweep plus a ball radius), '
+                          f'clear_distance_m {self.clear_distance_m}] m')
         return errors
 
 
@@ -102,19 +130,23 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
             and _may_clear(ball_xy, ball_velocity, config)):
         turn = field.wrap_angle(math.atan2(dy, dx) - robot.heading_rad)
         if abs(turn) > config.clear_align_tolerance_rad:
-            schema = schemas.align(turn, config.align_speed_radps, config.align_accel_radps2,
-                                   'clear-align')
+            if not (config.keeper_spin_clearance_m
+                    and ball_distance < config.keeper_spin_clearance_m):
+                return KeeperDecision(schemas.align(turn, config.align_speed_radps,
+                                                    config.align_accel_radps2, 'clear-align'),
+                                      True, guard)
         else:
-            schema = schemas.traverse(_clear_length(robot, ball_distance, config),
-                                      config.speed_mps, config.accel_mps2, 'clear')
-        return KeeperDecision(schema, True, guard)
+            return KeeperDecision(schemas.traverse(_clear_length(robot, ball_distance, config),
+                                                   config.speed_mps, config.accel_mps2,
+                                                   'clear'), True, guard)
 
     keeper_nav = navigation.NavConfig(
         align_threshold_rad=nav.align_threshold_rad, traverse_speed_mps=config.speed_mps,
         traverse_accel_mps2=config.accel_mps2, halt_decel_mps2=config.accel_mps2,
         align_speed_radps=config.align_speed_radps, align_accel_radps2=config.align_accel_radps2)
     if abs(robot.x_m - guard[0]) > config.line_tolerance_m:
-        return KeeperDecision(_return(robot, guard, keeper_nav, config), False, guard)
+        way = return_waypoint(robot, guard, ball_xy, config)
+        return KeeperDecision(_return(robot, way, keeper_nav, config), False, guard)
     # on the line: face +y or -y, whichever is nearer, and slide along it
     facing = math.pi / 2 if math.sin(robot.heading_rad) >= 0.0 else -math.pi / 2
     turn = field.wrap_angle(facing - robot.heading_rad)
@@ -135,6 +167,32 @@ def _may_clear(ball_xy, ball_velocity, config: KeeperConfig) -> bool:
         return False
     return not (config.keeper_block_speed_mps
                 and ball_velocity[0] < -config.keeper_block_speed_mps)
+
+
+def return_waypoint(robot: Pose, guard: tuple[float, float], ball_xy: tuple[float, float],
+                    config: KeeperConfig) -> tuple[float, float]:
+    """Where the keeper heads on its way back to guard: the guard point, or with
+    keeper_return_clearance_m = c, when the ball's centre is within c of the straight path and
+    ahead of the keeper on it, the point c from the ball square to the path on the side the
+    ball is not (a ball on the path itself: the side nearer the goal's centre line), so the
+    keeper goes round the ball instead of driving it back into our goal (m)."""
+    clearance = config.keeper_return_clearance_m
+    path_x, path_y = guard[0] - robot.x_m, guard[1] - robot.y_m
+    length = math.hypot(path_x, path_y)
+    if not clearance or length < 1e-9:
+        return guard
+    ux, uy = path_x / length, path_y / length
+    bx, by = ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m
+    along, across = bx * ux + by * uy, ux * by - uy * bx    # across > 0: the ball on the left
+    if not 0.0 < along < length or abs(across) >= clearance:
+        return guard
+    left = (ball_xy[0] - uy * clearance, ball_xy[1] + ux * clearance)
+    right = (ball_xy[0] + uy * clearance, ball_xy[1] - ux * clearance)
+    if across > 0.0:
+        return right
+    if across < 0.0:
+        return left
+    return min(left, right, key=lambda point: abs(point[1]))
 
 
 def _clear_length(robot: Pose, ball_distance_m: float, config: KeeperConfig) -> float:

@@ -157,6 +157,14 @@ class RobotConfig:
     keeper_block_speed_mps: float = param(_KEEPER.keeper_block_speed_mps,
                                           'Goalkeeper: block, not clear, a ball coming at our '
                                           'goal faster than this (m/s; 0: off)')
+    keeper_return_clearance_m: float = param(_KEEPER.keeper_return_clearance_m,
+                                             'Goalkeeper: off its line with the ball on its way '
+                                             'back, pass the ball at this distance (m; 0: off, '
+                                             'straight back)')
+    keeper_spin_clearance_m: float = param(_KEEPER.keeper_spin_clearance_m,
+                                           'Goalkeeper: begin no turn to clear while the ball '
+                                           'is nearer its centre than this; guard instead (m; '
+                                           '0: off)')
 
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""

@@ -1,0 +1,6 @@
+# improved, the keeper going round a ball on its way back to its line at 0.15 m (goalkeeper.py; own goals against chaser)
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7,
+        kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989,
+        kick_stop_short: true, kick_stop_short_horizon_s: 0.6,
+        keeper_return_clearance_m: 0.15}
+maps: {screen_depth_m: 0.14, screen_beside: true}
