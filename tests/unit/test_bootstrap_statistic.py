@@ -29,3 +29,19 @@ def test_the_studies_median_interval_is_the_bootstrap_of_the_median():
     expected = intervals.bootstrap_interval(values, 1, statistic=statistics.median)
     assert tables.median_interval(values) == expected.text(digits=3)
     assert tables.median_interval(values, seed=2) != tables.median_interval(values)
+
+
+def test_the_difference_interval_covers_the_shift_between_two_samples():
+    """Two samples of 30, the second the first shifted by 0.2: the interval of the medians'
+    difference holds 0.2 and not 0, and the same sample twice holds 0; seeded, so repeatable."""
+    first = [0.5 + 0.01 * ((7 * k) % 30) for k in range(30)]
+    shifted = [v - 0.2 for v in first]
+    difference = intervals.difference_interval(first, shifted, 1, statistic=statistics.median)
+    assert difference.low < 0.2 < difference.high and difference.low > 0.0
+    same = intervals.difference_interval(first, first, 1, statistic=statistics.median)
+    assert same.low < 0.0 < same.high
+    assert difference == intervals.difference_interval(first, shifted, 1,
+                                                       statistic=statistics.median)
+    assert intervals.difference_interval([1.0], first, 1) is None
+    assert intervals.difference_interval(first + [float('nan')], shifted, 1,
+                                         statistic=statistics.median) == difference

@@ -9,9 +9,10 @@ with the table to 1e-4 at 30 degrees of freedom and gets closer as they grow.
 
 The bootstrap (Efron & Tibshirani, An Introduction to the Bootstrap, ch. 13) resamples the values
 with replacement BOOTSTRAP_RESAMPLES times and takes the 2.5 % and 97.5 % quantiles of the
-resamples' statistics. Its only random source is random.Random(seed).random(), whose sequence for a
-given integer seed Python guarantees across versions, so the interval is a pure function of the
-values and the seed.
+resamples' statistics; for two independent samples (one study on two engines) it resamples each
+and takes the quantiles of the statistics' differences. Its only random source is
+random.Random(seed).random(), whose sequence for a given integer seed Python guarantees across
+versions, so the interval is a pure function of the values and the seed.
 """
 import math
 import random
@@ -121,3 +122,29 @@ def bootstrap_interval(values, seed: int, resamples: int = BOOTSTRAP_RESAMPLES,
     # 39 cut points at 2.5 % steps; 'inclusive' interpolates between order statistics (type 7)
     cuts = statistics.quantiles(estimates, n=40, method='inclusive')
     return BootstrapInterval(cuts[0], cuts[-1], count, resamples, seed)
+
+
+def difference_interval(first, second, seed: int, resamples: int = BOOTSTRAP_RESAMPLES,
+                        statistic: Callable[[list[float]], float] = fsum_mean
+                        ) -> BootstrapInterval | None:
+    """The 95 % percentile bootstrap interval of statistic(first) - statistic(second), two
+    independent samples (the finite values of each, in their order) each resampled with
+    replacement; None when either has fewer than two. count is the smaller sample's size.
+
+    Raises:
+        ValueError: resamples < 2.
+    """
+    if resamples < 2:
+        raise ValueError(f'resamples {resamples} must be >= 2')
+    samples = [[float(v) for v in values if v is not None and math.isfinite(v)]
+               for values in (first, second)]
+    if min(len(values) for values in samples) < 2:
+        return None
+    draw = random.Random(seed).random
+
+    def resampled(values: list[float]) -> float:
+        return statistic([values[int(draw() * len(values))] for _ in values])
+
+    estimates = [resampled(samples[0]) - resampled(samples[1]) for _ in range(resamples)]
+    cuts = statistics.quantiles(estimates, n=40, method='inclusive')
+    return BootstrapInterval(cuts[0], cuts[-1], min(len(v) for v in samples), resamples, seed)
