@@ -29,7 +29,7 @@ def decide(robot, config, robots_xy=()):
 def test_default_a_robot_behind_the_zone_drives_on_to_the_kick_point():
     decision = decide(behind(0.28), PAPER)
     assert decision.case == KickCase.NAVIGATE
-    assert kicking.run_in_behind_m(behind(0.28), BALL, 0.0, 1.0, (), PAPER) is None
+    assert kicking.run_in_behind_m(behind(0.28), BALL, 0.0, (), PAPER) is None
 
 
 def test_a_robot_on_the_line_and_aimed_behind_the_zone_kicks_from_there():
@@ -103,3 +103,17 @@ def test_a_kick_switched_in_at_speed_meets_the_ball_faster():
     moving = speed_at(0.5, 0.28, 0.28 - contact_m)
     assert moving == pytest.approx(math.sqrt(0.5 ** 2 + 2 * 3.0 * (0.28 - contact_m)), abs=0.02)
     assert moving > from_rest_at_k + 0.3
+
+
+def test_a_robot_beside_or_beyond_the_ball_does_not_stop_a_run_in_kick():
+    # an opponent on the ball's far side (a contested ball) is kick_stop_short's, not in the way
+    for other in ((BALL[0] + 0.10, 0.0), (BALL[0], 0.11)):
+        assert decide(behind(0.30), RUN_IN, robots_xy=(other,)).case == KickCase.KICK
+
+
+def test_run_in_not_aimed_drives_on_or_with_run_in_align_aligns_there():
+    robot = behind(0.28, heading_rad=math.radians(20.0))
+    assert decide(robot, RUN_IN).case == KickCase.NAVIGATE
+    aligning = decide(robot, dataclasses.replace(RUN_IN, kick_run_in_align=True))
+    assert aligning.case == KickCase.ALIGN
+    assert aligning.schema.length == pytest.approx(math.radians(-20.0))

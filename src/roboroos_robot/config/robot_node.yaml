@@ -51,6 +51,7 @@ robot_node:
     kick_contest_distance_m: 0.0  # 0: off; m: another robot this near the ball -> the tolerance below
     kick_contest_tolerance_rad: 0.13962634015954636  # 8 deg: kick when aimed within this, contested
     kick_run_in_m: 0.0  # 0: off; m: kick from this far behind the zone when on the line and aimed
+    kick_run_in_align: false  # true: with the above, Align there if not aimed, not drive on to K
     keeper_clear_depth_m: 0.0  # goalkeeper: 0 off; m: clear only a ball within this of our goal line, the clear ending there
     keeper_reverse_return: false  # goalkeeper: true backs up to a guard point behind it
     keeper_block_speed_mps: 0.0  # goalkeeper: 0 off; m/s: block, not clear, a ball coming at our goal faster than this

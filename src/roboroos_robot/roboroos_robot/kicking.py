@@ -30,7 +30,9 @@ aligned, up to kick_run_in_m behind the zone's back edge, with no other robot be
 ball, kicks from there (case 1) instead of driving on to K and stopping: the kick Traverse starts
 from the set-point it was driving at (schemas.SchemaRunner.switch carries it over) and is
 lengthened by the extra run-up, so the ball is met faster (docs/robot.md "Kick speed": from rest
-at K the front meets it at about 0.67 m/s after 74 mm).
+at K the front meets it at about 0.67 m/s after 74 mm). A robot there not aimed drives on to K
+(case 4), or with kick_run_in_align Aligns there (case 2) and kicks from rest with the longer
+run-up.
 
 Prediction (cases 3 and 4): the ball rolls on at its estimated velocity (no friction, clamped to
 the field); K(t) follows it. Case 3 when the robot is in the zone of B(t) for some t in
@@ -91,6 +93,7 @@ class KickConfig:
     kick_contest_distance_m: float = 0.0    # ours: see aligned_tolerance_rad(); 0: off
     kick_contest_tolerance_rad: float = math.radians(8.0)
     kick_run_in_m: float = 0.0              # ours: see run_in_behind_m(); 0: off
+    kick_run_in_align: bool = False         # ours: with kick_run_in_m, Align there if not aimed
 
     def validate(self) -> list[str]:
         errors = field_errors(self, positive=('kick_standoff_m', 'kick_min_push_m',
@@ -380,28 +383,31 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
 
 
 def run_in_behind_m(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,
-                    tolerance_rad: float, robots_xy, config: KickConfig,
-                    offset_m: float = 0.0) -> float | None:
+                    robots_xy, config: KickConfig, offset_m: float = 0.0) -> float | None:
     """How far behind the zone's back edge the robot is (m) when it may kick from there, else
-    None: with kick_run_in_m > 0 (ours), a robot across the line as the zone allows, aimed within
-    tolerance_rad, at most kick_run_in_m behind the zone (kick_standoff_m + along_tolerance_m
-    behind the ball), with no other robot's footprint (half its diagonal, any way it faces)
-    within the kicker's half width of the segment from it to the ball. It then need not stop at
-    K first: a robot driving along the line keeps its speed into the kick (module docstring)."""
+    None: with kick_run_in_m > 0 (ours), a robot across the line as the zone allows, at most
+    kick_run_in_m behind the zone (kick_standoff_m + along_tolerance_m behind the ball), with
+    no other robot between it and the ball (a centre nearer along its heading than where its
+    own centre meets the ball, and within its half width plus the other's half diagonal, any
+    way that one faces, of its path; robots beside or beyond the ball are kick_stop_short's).
+    Aimed, it then need not stop at K first: a robot driving along the line keeps its speed
+    into the kick (module docstring); the caller checks the aim."""
     if config.kick_run_in_m <= 0.0:
         return None
     behind, lateral = zone_offsets(robot, ball_xy, direction_rad)
     extra_m = behind - (config.kick_standoff_m + config.along_tolerance_m)
-    if (not 0.0 < extra_m <= config.kick_run_in_m
-            or abs(lateral - offset_m) > config.lateral_tolerance_m
-            or abs(field.wrap_angle(direction_rad - robot.heading_rad)) > tolerance_rad):
+    if not 0.0 < extra_m <= config.kick_run_in_m or abs(lateral - offset_m) > \
+            config.lateral_tolerance_m:
         return None
-    clearance_m = (field.ROBOT_WIDTH_M + math.hypot(field.ROBOT_LENGTH_M,
-                                                    field.ROBOT_WIDTH_M)) / 2.0
-    if all(_segment_clear_of(entry[:2], (robot.x_m, robot.y_m), ball_xy, clearance_m)
-           for entry in robots_xy):
-        return extra_m
-    return None
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
+    corridor_m = (field.ROBOT_WIDTH_M + math.hypot(field.ROBOT_LENGTH_M,
+                                                   field.ROBOT_WIDTH_M)) / 2.0
+    for entry in robots_xy:
+        dx, dy = entry[0] - robot.x_m, entry[1] - robot.y_m
+        if 0.0 < dx * ux + dy * uy < behind - config.contact_m and abs(
+                dx * uy - dy * ux) < corridor_m:
+            return None
+    return extra_m
 
 
 def ball_now(ball_xy: tuple[float, float], velocity: tuple[float, float], age_s: float,
@@ -449,22 +455,20 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     aimed = aimed_direction(ball_xy, ball_velocity, target_xy, config)
     line = wall_line(ball_xy, aimed, config)
     direction, offset_m = line.direction_rad, line.offset_m
-    run_in_m = run_in_behind_m(robot, ball_xy, direction,
-                               aligned_tolerance_rad(ball_xy, robots_xy, config), robots_xy,
-                               config, offset_m)
-    if run_in_m is not None:
-        return KickDecision(KickCase.KICK, schemas.traverse(
-            kick_length_m_for(robot, ball_xy, robots_xy, config,
-                              run_in_m + config.along_tolerance_m),
-            config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
-    if in_kick_zone(robot, ball_xy, direction, config, offset_m):
+    # run_in_m: behind the zone, where a robot not aimed drives on to K (case 4) unless
+    # kick_run_in_align has it Align there as in the zone
+    run_in_m = run_in_behind_m(robot, ball_xy, direction, robots_xy, config, offset_m)
+    in_zone = in_kick_zone(robot, ball_xy, direction, config, offset_m)
+    if in_zone or run_in_m is not None:
         error = field.wrap_angle(direction - robot.heading_rad)
         if abs(error) <= aligned_tolerance_rad(ball_xy, robots_xy, config):
+            extra_m = 0.0 if run_in_m is None else run_in_m + config.along_tolerance_m
             return KickDecision(KickCase.KICK, schemas.traverse(
-                kick_length_m_for(robot, ball_xy, robots_xy, config), config.kick_speed_mps,
-                config.kick_accel_mps2, 'kick'))
-        return KickDecision(KickCase.ALIGN, schemas.align(
-            error, nav.align_speed_radps, nav.align_accel_radps2, 'kick-align'))
+                kick_length_m_for(robot, ball_xy, robots_xy, config, extra_m),
+                config.kick_speed_mps, config.kick_accel_mps2, 'kick'))
+        if in_zone or config.kick_run_in_align:
+            return KickDecision(KickCase.ALIGN, schemas.align(
+                error, nav.align_speed_radps, nav.align_accel_radps2, 'kick-align'))
 
     speed = math.hypot(*ball_velocity)
     if speed >= config.moving_ball_speed_mps:

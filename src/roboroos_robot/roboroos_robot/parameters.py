@@ -147,6 +147,10 @@ class RobotConfig:
         _KICK.kick_run_in_m,
         'Kick from up to this behind the kick zone when already on the kick line, aimed and '
         'with the way to the ball clear, keeping the speed driven at (m; 0: off, the paper)')
+    kick_run_in_align: bool = param(
+        _KICK.kick_run_in_align,
+        'With kick_run_in_m: a robot there not aimed Aligns and kicks from there (False: drives '
+        'on to the kick point, the paper)')
     keeper_clear_depth_m: float = param(_KEEPER.keeper_clear_depth_m,
                                         'Goalkeeper: clear only a ball within this of our goal '
                                         'line, the clear ending with the keeper no further '
