@@ -169,6 +169,13 @@ REFUSED = {
 }
 
 
+# The robots still get packets after the fuzz: a robot the fuzz cut off would get none. The
+# link sends 25 Hz with its seeded losses; a CI run on a loaded machine counted 34 in 3 s in
+# the probe's own process (11 Hz), so the bound is a flow, not the nominal rate.
+PACKET_WINDOW_S = 5.0
+MIN_PACKET_RATE_HZ = 5.0
+
+
 class Fuzzer:
     """The probe node of a Graph on the match's domain with one publisher per target topic, and
     a counter of robot 1's packets."""
@@ -259,8 +266,10 @@ def test_after_the_fuzz_every_node_is_up_and_the_robots_still_get_packets(playin
     print('\n' + '\n'.join(table))
     time.sleep(1.0)
     before = fuzzer.packets
-    time.sleep(3.0)
-    assert fuzzer.packets - before > 40, 'robot 1 gets no packets after the fuzz'
+    time.sleep(PACKET_WINDOW_S)
+    rate_hz = (fuzzer.packets - before) / PACKET_WINDOW_S
+    assert rate_hz >= MIN_PACKET_RATE_HZ, \
+        f'robot 1 gets {rate_hz:.1f} packets/s after the fuzz (25 Hz sent, lossy)'
     table = json.loads((out / 'processes.json').read_text())
     restarted = {key: entry['restarts'] for key, entry in table.items() if entry['restarts']}
     assert not restarted, f'nodes restarted during the fuzz: {restarted}'
