@@ -25,7 +25,7 @@ goal instead of standing in its way.
 - keeper_block_speed_mps > 0: a ball coming at our goal faster than that is blocked from the
   guard line, not cleared.
 Two more from the own goals against `chaser` (issue 15; tournament out/tour_s9, five own goals
-in 40 matches, traced frame by frame in the helper's report, docs/robot.md "Goalkeeper"):
+in 40 matches, traced frame by frame: docs/results.md "Own goals against `chaser`, traced"):
 - keeper_return_clearance_m > 0: a keeper off its line with the ball on its straight way back
   (the ball's centre within that of the path, ahead of the keeper) heads for the point that
   distance from the ball square to the path instead. Without it, a keeper that had cleared

@@ -52,6 +52,10 @@ from .path_integration import Pose
 
 KICK_STOP_GAP_M = 0.02   # a kick stopped short ends this far from the robot in its path
 KICK_PREDICTION_STEP_S = 0.05   # a moving robot's places for kick_stop_short, this far apart
+# another robot's extent, any way it faces (its half diagonal), and the band round a kicker's
+# path that such a robot's centre must keep out of (the kicker's half width plus that extent)
+OTHER_EXTENT_M = math.hypot(field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M) / 2.0
+PATH_CORRIDOR_M = field.ROBOT_WIDTH_M / 2.0 + OTHER_EXTENT_M
 WALL_AHEAD_M = 0.25      # wall line: no push along a wall toward another wall this near the ball
 WALL_TURN_STEP_RAD = math.radians(5.0)   # wall line: the turns tried, in steps of this
 WALL_APPROACH_M = 0.25   # wall line: the final approach starts this far from the kick point
@@ -360,9 +364,7 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     if not config.kick_stop_short:
         return full_m
     ux, uy = math.cos(robot.heading_rad), math.sin(robot.heading_rad)
-    other_m = math.hypot(field.ROBOT_LENGTH_M, field.ROBOT_WIDTH_M) / 2.0  # any way it faces
-    reach_m = field.ROBOT_LENGTH_M / 2.0 + other_m
-    corridor_m = field.ROBOT_WIDTH_M / 2.0 + other_m
+    reach_m = field.ROBOT_LENGTH_M / 2.0 + OTHER_EXTENT_M
     length_m = full_m
     horizon_s = config.kick_stop_short_horizon_s
     steps = max(1, math.ceil(horizon_s / KICK_PREDICTION_STEP_S))
@@ -376,7 +378,7 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
                 continue
             dx, dy = x_m - robot.x_m, y_m - robot.y_m
             along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
-            if along > 0.0 and across < corridor_m:
+            if along > 0.0 and across < PATH_CORRIDOR_M:
                 length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
     to_ball_m = (ball_xy[0] - robot.x_m) * ux + (ball_xy[1] - robot.y_m) * uy
     return min(full_m, max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
@@ -400,12 +402,10 @@ def run_in_behind_m(robot: Pose, ball_xy: tuple[float, float], direction_rad: fl
             config.lateral_tolerance_m:
         return None
     ux, uy = math.cos(direction_rad), math.sin(direction_rad)
-    corridor_m = (field.ROBOT_WIDTH_M + math.hypot(field.ROBOT_LENGTH_M,
-                                                   field.ROBOT_WIDTH_M)) / 2.0
     for entry in robots_xy:
         dx, dy = entry[0] - robot.x_m, entry[1] - robot.y_m
         if 0.0 < dx * ux + dy * uy < behind - config.contact_m and abs(
-                dx * uy - dy * ux) < corridor_m:
+                dx * uy - dy * ux) < PATH_CORRIDOR_M:
             return None
     return extra_m
 
