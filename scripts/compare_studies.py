@@ -17,14 +17,18 @@ from roboroos_bringup.flag_types import at_least
 from roboroos_eval import compare, tables
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('folders', nargs='+', type=Path,
                         help='study output folders, each with results.json; the first is the '
                              'one the others are measured against')
     parser.add_argument('--seed', type=at_least(int, 0), default=1,
                         help='seed of the bootstrap resamples (integer >= 0, no unit); default 1')
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         studies = [compare.load(folder) for folder in args.folders]
         headers, rows = compare.rows(studies, args.seed)

@@ -1,15 +1,18 @@
 """One study on two engines side by side (roboroos_eval.compare, scripts/compare_studies.py):
 the rows the fidelity tables of docs/results.md are printed from, and bad folders refused."""
+import importlib.util
 import json
-import sys
 from pathlib import Path
 
 import pytest
 
 from roboroos_eval import compare
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / 'scripts'))
-import compare_studies  # noqa: E402
+# the script, loaded as test_cli_help.py loads the studies' scripts
+_SPEC = importlib.util.spec_from_file_location(
+    'compare_studies', Path(__file__).resolve().parents[2] / 'scripts' / 'compare_studies.py')
+compare_studies = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(compare_studies)
 
 
 def navigation(folder: Path, engine: str, efficiencies: list[float]) -> Path:

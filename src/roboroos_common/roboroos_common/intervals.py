@@ -68,7 +68,7 @@ class MeanInterval:
 
 def mean_interval(values) -> MeanInterval | None:
     """The mean and 95 % t interval of the finite values among values (None: there are none)."""
-    finite = [float(v) for v in values if v is not None and math.isfinite(v)]
+    finite = _finite(values)
     if not finite:
         return None
     mean = statistics.fmean(finite)
@@ -110,18 +110,15 @@ def bootstrap_interval(values, seed: int, resamples: int = BOOTSTRAP_RESAMPLES,
     Raises:
         ValueError: resamples < 2.
     """
-    if resamples < 2:
-        raise ValueError(f'resamples {resamples} must be >= 2')
-    finite = [float(v) for v in values if v is not None and math.isfinite(v)]
+    _check_resamples(resamples)
+    finite = _finite(values)
     if len(finite) < 2:
         return None
     draw = random.Random(seed).random
     count = len(finite)
     estimates = [statistic([finite[int(draw() * count)] for _ in range(count)])
                  for _ in range(resamples)]
-    # 39 cut points at 2.5 % steps; 'inclusive' interpolates between order statistics (type 7)
-    cuts = statistics.quantiles(estimates, n=40, method='inclusive')
-    return BootstrapInterval(cuts[0], cuts[-1], count, resamples, seed)
+    return _percentile_interval(estimates, count, resamples, seed)
 
 
 def difference_interval(first, second, seed: int, resamples: int = BOOTSTRAP_RESAMPLES,
@@ -134,11 +131,10 @@ def difference_interval(first, second, seed: int, resamples: int = BOOTSTRAP_RES
     Raises:
         ValueError: resamples < 2.
     """
-    if resamples < 2:
-        raise ValueError(f'resamples {resamples} must be >= 2')
-    samples = [[float(v) for v in values if v is not None and math.isfinite(v)]
-               for values in (first, second)]
-    if min(len(values) for values in samples) < 2:
+    _check_resamples(resamples)
+    samples = [_finite(first), _finite(second)]
+    count = min(len(values) for values in samples)
+    if count < 2:
         return None
     draw = random.Random(seed).random
 
@@ -146,5 +142,22 @@ def difference_interval(first, second, seed: int, resamples: int = BOOTSTRAP_RES
         return statistic([values[int(draw() * len(values))] for _ in values])
 
     estimates = [resampled(samples[0]) - resampled(samples[1]) for _ in range(resamples)]
+    return _percentile_interval(estimates, count, resamples, seed)
+
+
+def _check_resamples(resamples: int) -> None:
+    if resamples < 2:
+        raise ValueError(f'resamples {resamples} must be >= 2')
+
+
+def _finite(values) -> list[float]:
+    """The finite values among values (None and nan left out), as floats, in their order."""
+    return [float(v) for v in values if v is not None and math.isfinite(v)]
+
+
+def _percentile_interval(estimates: list[float], count: int, resamples: int,
+                         seed: int) -> BootstrapInterval:
+    """The 2.5 % and 97.5 % quantiles of the resamples' estimates."""
+    # 39 cut points at 2.5 % steps; 'inclusive' interpolates between order statistics (type 7)
     cuts = statistics.quantiles(estimates, n=40, method='inclusive')
-    return BootstrapInterval(cuts[0], cuts[-1], min(len(v) for v in samples), resamples, seed)
+    return BootstrapInterval(cuts[0], cuts[-1], count, resamples, seed)

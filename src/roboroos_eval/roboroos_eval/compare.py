@@ -12,8 +12,6 @@ import math
 import statistics
 from pathlib import Path
 
-import numpy as np
-
 from roboroos_common import intervals
 
 from . import tables
@@ -58,7 +56,7 @@ def load(folder: Path) -> dict:
 
 
 def _p95(values: list[float]) -> float:
-    return float(np.percentile(values, 95))
+    return tables.quantile(values, 95)
 
 
 def _difference(values, first, seed: int, statistic) -> str:
