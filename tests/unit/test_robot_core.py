@@ -273,7 +273,8 @@ def _core_defaults() -> dict:
     cognition_config = core.cognition
     defaults = {}
     for config in (core, core.checks, cognition_config, cognition_config.grid,
-                   cognition_config.nav, cognition_config.kick, servo.ServoConfig()):
+                   cognition_config.nav, cognition_config.kick, cognition_config.progress,
+                   servo.ServoConfig()):
         for item in dataclasses.fields(config):
             value = getattr(config, item.name)
             if not dataclasses.is_dataclass(value):

@@ -41,6 +41,12 @@ robot_node:
     prediction_arrival_speed_mps: 0.0  # 0: a mover's whole predicted path; m/s: where we meet it
     prediction_arrival_slack_s: 0.3  # with the above: arriving this much earlier/later blocks (s)
     prediction_margin_s: 0.0         # a mover's clearance grown by this times its speed (s)
+    progress_time_s: 0.0             # 0: off (paper); s: back off when driving and not moving this long
+    progress_radius_m: 0.02          # no-progress check: moving this far is progress (m)
+    progress_turn_rad: 0.15          # no-progress check: turning this far is progress (rad)
+    backup_distance_m: 0.06          # no progress: back off this far, toward the end with more room
+    backup_speed_mps: 0.5            # no progress: backup Traverse top speed
+    backup_accel_mps2: 2.0           # no progress: backup Traverse acceleration
     kick_aim_for_ball_motion: false  # true: aim off so a ball rolling across still hits the target
     kick_aligned_tolerance_rad: 0.13962634015954636   # 8 deg: kick when aimed within this
     kick_stop_short: false  # true: end a kick Traverse before a robot in its path

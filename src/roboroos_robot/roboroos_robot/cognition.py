@@ -30,6 +30,7 @@ from roboroos_common.vocabulary import CommandKind, Team
 from . import flood_fill, goalkeeper, kicking, motion_check, navigation, occupancy_grid, schemas
 from .packet_checks import Packet
 from .path_integration import PathIntegrator, Pose
+from .progress import ProgressChecker, ProgressConfig
 
 MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
 ROLES = ('field', 'goalkeeper')
@@ -57,6 +58,7 @@ class CognitionConfig:
     prediction_arrival_speed_mps: float = 0.0
     prediction_arrival_slack_s: float = 0.3  # early or late arrival still blocked (s)
     prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
+    progress: ProgressConfig = ProgressConfig()   # ours: back off when stuck (0 s: off)
 
     def validate(self) -> list[str]:
         errors = []
@@ -71,7 +73,7 @@ class CognitionConfig:
                                              'prediction_arrival_slack_s',
                                              'prediction_margin_s'))
         return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
-                + self.keeper.validate())
+                + self.keeper.validate() + self.progress.validate())
 
 
 @dataclass(frozen=True)
@@ -82,6 +84,7 @@ class Decision:
         progress). goal_cell/next_cell: navigation's goal and chosen cell (None if none).
     values: flood-fill values (cells, inf = obstacle/unreachable) or None; obstacles: the mask.
     problem: why navigation could not plan (goal blocked, unreachable), else ''.
+    recovery: why this decision backs off instead (progress.py), else ''.
     """
 
     mode: int
@@ -93,6 +96,7 @@ class Decision:
     values: np.ndarray | None = None
     obstacles: np.ndarray | None = None
     problem: str = ''
+    recovery: str = ''
 
 
 class Cognition:
@@ -111,6 +115,8 @@ class Cognition:
         self._moving: list[motion_check.MovingRobot] = []   # of this packet (_obstacles)
         # of this packet (_obstacles): the others' velocities (m/s), 0 for one standing or jumping
         self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
+        self._progress = ProgressChecker(config.progress)
+        self._seen_pose: Pose | None = None     # vision's own report in this packet, if seen
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
@@ -138,6 +144,13 @@ class Cognition:
                 (robot_core.RobotCore passes the frame age it applied); None: by the packet's
                 own fields, stamp_ns - frame_age_s.
         """
+        decision = self._decide(packet, now_ns, kick_running, capture_ns)
+        if not self._progress.enabled:
+            return decision
+        return self._reviewed(decision, packet, now_ns)
+
+    def _decide(self, packet: Packet, now_ns: int, kick_running: bool,
+                capture_ns: int | None) -> Decision:
         config = self.config
         if capture_ns is None:
             capture_ns = packet.capture_ns(now_ns)
@@ -180,10 +193,13 @@ class Cognition:
 
     def _own_pose(self, packet: Packet, capture_ns: int) -> Pose:
         report = packet.robot(Team.OURS, self.config.robot_id)
+        self._seen_pose = None
         if report is not None and all(math.isfinite(v) for v in (report.x_m, report.y_m,
                                                                   report.heading_rad)):
             vision = Pose(report.x_m, report.y_m, report.heading_rad)
             self._last_capture_ns = capture_ns
+            if report.valid:
+                self._seen_pose = vision
         elif self._last_pose is not None:
             vision, capture_ns = self._last_pose, self._last_capture_ns
         else:
@@ -255,6 +271,27 @@ class Cognition:
         return [occupancy_grid.Obstacle(x_m, y_m, clearance_m)] + [
             occupancy_grid.Obstacle(x_m + vx_mps * t, y_m + vy_mps * t, clearance_m)
             for t in times_s[1:]]
+
+    def _reviewed(self, decision: Decision, packet: Packet, now_ns: int) -> Decision:
+        """decision under the no-progress check (progress.py): a navigation drive is replaced
+        by a backup when vision saw us stay put, and by None (leave it running) while a backup
+        has its time; any other decision resets the check."""
+        checker = self._progress
+        if (decision.values is None or decision.schema is None
+                or decision.schema.kind == schemas.SchemaKind.HALT):
+            checker.reset()
+            return decision
+        if checker.backing_up(now_ns):
+            return dataclasses.replace(decision, schema=None)
+        others_xy = tuple((r.x_m, r.y_m) for r in packet.robots if r.valid and not (
+            r.team == Team.OURS and r.id == self.config.robot_id))
+        backup = checker.observe(self._seen_pose, now_ns, others_xy)
+        if backup is None:
+            return decision
+        return dataclasses.replace(
+            decision, schema=backup,
+            recovery=f'no progress for {checker.config.progress_time_s:.1f} s: backing off '
+                     f'{backup.length:+.2f} m')
 
     def _navigate(self, mode: int, pose: Pose, goal: field.Cell, obstacles: np.ndarray,
                   kick_case: int = 0) -> Decision:

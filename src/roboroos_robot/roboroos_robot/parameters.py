@@ -10,7 +10,16 @@ from dataclasses import dataclass
 from roboroos_common import hardware_interface, robot_hardware
 from roboroos_common.validation import field_errors, param
 
-from . import cognition, goalkeeper, kicking, navigation, occupancy_grid, packet_checks, servo
+from . import (
+    cognition,
+    goalkeeper,
+    kicking,
+    navigation,
+    occupancy_grid,
+    packet_checks,
+    progress,
+    servo,
+)
 from .robot_core import RobotCoreConfig
 
 MIN_SCHEMA_RATE_HZ = 100.0
@@ -22,6 +31,7 @@ _NAV = _COGNITION.nav
 _GRID = _COGNITION.grid
 _KICK = _COGNITION.kick
 _KEEPER = _COGNITION.keeper
+_PROGRESS = _COGNITION.progress
 _CHECKS = _CORE.checks
 _SERVO = servo.ServoConfig()
 
@@ -112,6 +122,22 @@ class RobotConfig:
         _COGNITION.prediction_margin_s,
         "With obstacle_prediction_s: a moving robot's clearance grown by this times its speed "
         '(s, i.e. m per m/s; 0: the grid clearance)')
+    progress_time_s: float = param(
+        _PROGRESS.progress_time_s,
+        'Back off when navigation has driven this long and vision saw us neither leave '
+        'progress_radius_m nor turn progress_turn_rad (s; 0: off, the paper)')
+    progress_radius_m: float = param(_PROGRESS.progress_radius_m,
+                                     'No-progress check: moving this far is progress (m)')
+    progress_turn_rad: float = param(_PROGRESS.progress_turn_rad,
+                                     'No-progress check: turning this far is progress (rad)')
+    backup_distance_m: float = param(_PROGRESS.backup_distance_m,
+                                     'No progress: back off this far, toward the end with '
+                                     'more room (m)')
+    backup_speed_mps: float = param(_PROGRESS.backup_speed_mps,
+                                    'No progress: top speed of the backup Traverse (m/s)')
+    backup_accel_mps2: float = param(_PROGRESS.backup_accel_mps2,
+                                     'No progress: acceleration of the backup Traverse '
+                                     '(m/s^2)')
     kick_aim_for_ball_motion: bool = param(_KICK.kick_aim_for_ball_motion,
                                            'Turn the kick line so a ball rolling across '
                                            'it still goes to the target (False: paper)')
@@ -207,7 +233,8 @@ def core_config(config: RobotConfig) -> RobotCoreConfig:
                              kick=_pick(kicking.KickConfig, config),
                              keeper=dataclasses.replace(
                                  goalkeeper.KeeperConfig(),
-                                 **{name: getattr(config, name) for name in goalkeeper.OPTIONS}))
+                                 **{name: getattr(config, name) for name in goalkeeper.OPTIONS}),
+                             progress=_pick(progress.ProgressConfig, config))
     return _pick(RobotCoreConfig, config, cognition=cognition_config,
                  checks=_pick(packet_checks.CheckConfig, config))
 

@@ -117,6 +117,8 @@ class RobotNode(Node):
         if outcome.decision.problem:
             self.get_logger().warning(f'no path: {outcome.decision.problem}',
                                       throttle_duration_sec=1.0)
+        if outcome.decision.recovery:
+            self.get_logger().info(outcome.decision.recovery, throttle_duration_sec=1.0)
 
     def _log_refused(self, outcome: robot_core.PacketOutcome) -> None:
         self.get_logger().warning(f'packet rejected: {outcome.problem}', throttle_duration_sec=1.0)

@@ -1,0 +1,6 @@
+# improved, backing off 6 cm when navigation drives 1 s and vision sees no progress (progress.py; issue 15, the graph test's jam)
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7,
+        kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989,
+        kick_stop_short: true, kick_stop_short_horizon_s: 0.6,
+        progress_time_s: 1.0}
+maps: {screen_depth_m: 0.14, screen_beside: true}
