@@ -29,7 +29,10 @@ VARIANTS = {
                            'kick_aligned_tolerance_rad': math.radians(3.0),
                            # stopped short of robots moving into the kick too (docs/results.md,
                            # issue 15: hard contacts 1.25 -> 0.82 a match, goals the same)
-                           'kick_stop_short': True, 'kick_stop_short_horizon_s': 0.6},
+                           'kick_stop_short': True, 'kick_stop_short_horizon_s': 0.6,
+                           # backing off when pinned (docs/results.md, issue 15, "No progress:
+                           # back off": the graph test's jam reached, matches the same)
+                           'progress_time_s': 1.0},
                  # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
                  # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
                  'maps': {'screen_depth_m': 0.14, 'screen_beside': True}},

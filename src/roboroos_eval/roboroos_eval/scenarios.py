@@ -67,6 +67,20 @@ def navigation_suite(seed: int, trials: int, moving: bool) -> list[NavigationTri
     return suite
 
 
+# The jam traced on the graph (docs/results.md, "Moving robots", the graph test's run that did
+# not reach): theirs parked across our front, ours pinned facing it (ground truth at 4 s), so
+# that it cannot turn; the static strategy holds theirs there (pinned_static_poses).
+PINNED_THEIRS = RobotPose(Team.THEIRS, 1, 0.105, 0.413, 2.86)
+PINNED = NavigationTrial('pinned', (0.097, 0.27, 1.0), field.world_to_cell(0.9, 0.0),
+                         (PINNED_THEIRS, *PARKED_THEIRS[1:]), True)
+
+
+def pinned_static_poses() -> list[float]:
+    """The static strategy's poses (x, y, heading per robot 0-4) that hold PINNED's robots."""
+    poses = [THEIR_KEEPER, PINNED_THEIRS, *PARKED_THEIRS[1:]]
+    return [value for pose in poses for value in (pose.x_m, pose.y_m, pose.heading_rad)]
+
+
 KICK_CASES = ('stationary', 'toward', 'across')
 # (ball motion, where the robot starts): far away (the routine starts in case 4, navigate), at
 # the kick point aligned (case 1) or misaligned (case 2), on the line of a ball rolling at it
