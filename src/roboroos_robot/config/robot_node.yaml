@@ -41,6 +41,9 @@ robot_node:
     prediction_arrival_speed_mps: 0.0  # 0: a mover's whole predicted path; m/s: where we meet it
     prediction_arrival_slack_s: 0.3  # with the above: arriving this much earlier/later blocks (s)
     prediction_margin_s: 0.0         # a mover's clearance grown by this times its speed (s)
+    slip_rotation_rad: 0.0           # 0: off (paper); rad: no path integration when vision and encoders disagree by this
+    slip_forward_m: 0.0              # 0: off (paper); m: the same for forward motion
+    slip_contact_m: 0.0              # 0: always; m: check slip only with another robot this near
     progress_time_s: 0.0             # 0: off (paper); s: back off when driving and not moving this long
     progress_radius_m: 0.02          # no-progress check: moving this far is progress (m)
     progress_turn_rad: 0.15          # no-progress check: turning this far is progress (rad)

@@ -59,6 +59,11 @@ class CognitionConfig:
     prediction_arrival_slack_s: float = 0.3  # early or late arrival still blocked (s)
     prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
     progress: ProgressConfig = ProgressConfig()   # ours: back off when stuck (0 s: off)
+    # ours: no path integration for a packet whose vision motion since our last report differs
+    # from the encoders' by more than these (wheels slipping; Cognition._slipping; 0: off)
+    slip_rotation_rad: float = 0.0
+    slip_forward_m: float = 0.0
+    slip_contact_m: float = 0.0      # > 0: only with another robot's centre this near ours
 
     def validate(self) -> list[str]:
         errors = []
@@ -71,7 +76,8 @@ class CognitionConfig:
                                              'path_check_margin_s',
                                              'prediction_arrival_speed_mps',
                                              'prediction_arrival_slack_s',
-                                             'prediction_margin_s'))
+                                             'prediction_margin_s', 'slip_rotation_rad',
+                                             'slip_forward_m', 'slip_contact_m'))
         return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
                 + self.keeper.validate() + self.progress.validate())
 
@@ -117,6 +123,7 @@ class Cognition:
         self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
         self._progress = ProgressChecker(config.progress)
         self._seen_pose: Pose | None = None     # vision's own report in this packet, if seen
+        self._seen_before: tuple[Pose, int] | None = None    # the last one seen, its capture
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
@@ -204,9 +211,41 @@ class Cognition:
             vision, capture_ns = self._last_pose, self._last_capture_ns
         else:
             vision = Pose(0.0, 0.0, 0.0)
-        pose = self._integrator.compensate(vision, capture_ns)
+        forward_scale, rotation_scale = self._followed(self._seen_pose, capture_ns, packet)
+        pose = self._integrator.compensate(vision, capture_ns, forward_scale, rotation_scale)
         self._last_pose = vision
         return pose
+
+    def _followed(self, seen: Pose | None, capture_ns: int,
+                  packet: Packet) -> tuple[float, float]:
+        """The shares (forward, rotation; 0-1) of the encoders' motion path integration adds.
+
+        1 (all of it, the paper's section 3.3), except where vision's motion of us between our
+        last two reports seen differs from the encoders' over the same time by more than
+        slip_rotation_rad or slip_forward_m: the wheels turned and the robot did not follow
+        (pushed against a robot or a wall), and the share it followed there, vision's motion
+        over the encoders' (clipped to 0-1), is taken for the motion since the capture too.
+        With slip_contact_m > 0 only while another robot's reported centre is that near ours
+        (a robot's own hard turns skid a little too, and briefly: those keep all the motion).
+        Beyond the paper; docs/robot.md, "Slipping wheels"."""
+        config = self.config
+        if seen is None or (config.slip_rotation_rad <= 0.0 and config.slip_forward_m <= 0.0):
+            return 1.0, 1.0
+        before, self._seen_before = self._seen_before, (seen, capture_ns)
+        if before is None or (config.slip_contact_m > 0.0 and not any(
+                r.valid and not (r.team == Team.OURS and r.id == config.robot_id)
+                and math.hypot(r.x_m - seen.x_m, r.y_m - seen.y_m) < config.slip_contact_m
+                for r in packet.robots)):
+            return 1.0, 1.0
+        last, last_ns = before
+        motion = self._integrator.motion_between(last_ns, capture_ns)
+        if motion is None:
+            return 1.0, 1.0
+        turned = field.wrap_angle(seen.heading_rad - last.heading_rad)
+        mid = last.heading_rad + turned / 2.0
+        moved = (seen.x_m - last.x_m) * math.cos(mid) + (seen.y_m - last.y_m) * math.sin(mid)
+        return (_share(moved, motion[0], config.slip_forward_m),
+                _share(turned, motion[1], config.slip_rotation_rad))
 
     def _obstacles(self, packet: Packet, capture_ns: int, age_s: float,
                    pose: Pose) -> np.ndarray:
@@ -356,6 +395,15 @@ class Cognition:
         if self.config.kick.kick_stop_short_horizon_s <= 0.0:
             return r.x_m, r.y_m
         return (r.x_m, r.y_m) + self._velocities.get((r.team, r.id), (0.0, 0.0))
+
+
+def _share(seen: float, wheels: float, tolerance: float) -> float:
+    """The share of the wheels' motion the robot followed: 1 within tolerance of it, with
+    tolerance 0 (no check) or when the wheels moved less than tolerance (then the robot was
+    pushed, not slipping), else seen / wheels clipped to 0-1 (Cognition._followed)."""
+    if tolerance <= 0.0 or abs(wheels) <= tolerance or abs(wheels - seen) <= tolerance:
+        return 1.0
+    return min(max(seen / wheels, 0.0), 1.0)
 
 
 def _arrival_discs(x_m: float, y_m: float, vx_mps: float, vy_mps: float, times_s: np.ndarray,

@@ -122,6 +122,18 @@ class RobotConfig:
         _COGNITION.prediction_margin_s,
         "With obstacle_prediction_s: a moving robot's clearance grown by this times its speed "
         '(s, i.e. m per m/s; 0: the grid clearance)')
+    slip_rotation_rad: float = param(
+        _COGNITION.slip_rotation_rad,
+        "No path integration for a packet when vision's turn of us since our last report "
+        "differs from the encoders' by more than this (wheels slipping; rad; 0: off, the paper)")
+    slip_forward_m: float = param(
+        _COGNITION.slip_forward_m,
+        "No path integration for a packet when vision's forward motion of us since our last "
+        "report differs from the encoders' by more than this (wheels slipping; m; 0: off)")
+    slip_contact_m: float = param(
+        _COGNITION.slip_contact_m,
+        "With slip_rotation_rad or slip_forward_m: check only while another robot's centre is "
+        'within this of ours (m; 0: always)')
     progress_time_s: float = param(
         _PROGRESS.progress_time_s,
         'Back off when navigation has driven this long and vision saw us neither leave '

@@ -55,8 +55,11 @@ class PathIntegrator:
                 if drop > len(times) // 4:   # trim in batches, not every tick
                     del times[:drop], self._forward[:drop], self._rotation[:drop]
 
-    def compensate(self, pose: Pose, capture_time_ns: int) -> Pose:
-        """The vision pose captured at capture_time_ns moved by the motion since then.
+    def compensate(self, pose: Pose, capture_time_ns: int, forward_scale: float = 1.0,
+                   rotation_scale: float = 1.0) -> Pose:
+        """The vision pose captured at capture_time_ns moved by the motion since then, each
+        step's forward and rotation motion times forward_scale and rotation_scale (the share
+        of the wheels' motion the robot followed; 1: all of it, the paper).
 
         Returns the pose unchanged when disabled or when there is no history after the capture.
         Motion before the oldest kept sample (frames older than history_s) is lost: the result
@@ -76,8 +79,8 @@ class PathIntegrator:
         last_forward, last_rotation = forward[0], rotation[0]
         for index in range(1, len(forward)):
             now_forward, now_rotation = forward[index], rotation[index]
-            ds = now_forward - last_forward
-            dtheta = now_rotation - last_rotation
+            ds = (now_forward - last_forward) * forward_scale
+            dtheta = (now_rotation - last_rotation) * rotation_scale
             last_forward, last_rotation = now_forward, now_rotation
             if ds == 0.0 and dtheta == 0.0 and x and y and heading:
                 continue          # standing still: adding zeros to non-zero sums changes nothing
@@ -86,6 +89,29 @@ class PathIntegrator:
             y += ds * sin(mid)
             heading += dtheta
         return Pose(x, y, field.wrap_angle(heading))
+
+    def motion_between(self, start_ns: int, end_ns: int) -> tuple[float, float] | None:
+        """(forward m, rotation rad) the encoders recorded from start_ns to end_ns, each end
+        interpolated between the samples around it; None when start_ns is older than the
+        history kept or there is no history (the slip check then has nothing to compare)."""
+        with self._lock:
+            times = self._times
+            if not times or start_ns < times[0] or end_ns < start_ns:
+                return None
+            start, end = self._cumulative(start_ns), self._cumulative(end_ns)
+        return end[0] - start[0], end[1] - start[1]
+
+    def _cumulative(self, time_ns: int) -> tuple[float, float]:
+        """Cumulative (forward, rotation) at time_ns, under the lock, time_ns >= the oldest."""
+        times = self._times
+        index = bisect.bisect_right(times, time_ns)
+        if index >= len(times):
+            return self._forward[-1], self._rotation[-1]
+        t0, t1 = times[index - 1], times[index]
+        weight = (time_ns - t0) / (t1 - t0)
+        forward, rotation = self._forward, self._rotation
+        return (forward[index - 1] + weight * (forward[index] - forward[index - 1]),
+                rotation[index - 1] + weight * (rotation[index] - rotation[index - 1]))
 
     def __len__(self) -> int:
         with self._lock:
