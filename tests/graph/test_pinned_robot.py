@@ -22,12 +22,14 @@ def test_a_pinned_robot_backs_off_and_reaches_its_goal(tmp_path, allocate_domain
     params['opponents'] = {'static_poses': pinned_static_poses()}
     result, recording, _ = navigate_at_rate(GraphOptions(params=params, opponents='static'),
                                             PINNED, tmp_path, allocate_domain_id, 'pinned')
-    assert result.reached, result
     logs = ''.join(path.read_text() for path in tmp_path.glob('pinned_*/robot_1_robot.log'))
-    assert 'no progress for' in logs, logs[-2000:]
+    # the deterministic check that the backup is what frees it is the arena's
+    # (tests/unit/test_progress_arena.py); here the robot must get out on the real graph
+    backups = logs.count('no progress for')
+    assert result.reached, f'{result}; backups logged: {backups}'
     ours = recording.robots[ME]
     others = {f'{team.label} {i}': trail for (team, i), trail in recording.robots.items()
               if (team, i) != ME}
     hard = [c for c in contacts.contact_episodes(ours, others)
             if c.ours_drove_in and c.ours_closing_mps > match_metrics.HARD_CONTACT_MPS]
-    assert not hard, hard
+    assert not hard, f'{hard}; backups logged: {backups}'
