@@ -1,15 +1,15 @@
 """Slipping wheels: path integration adds only the share of the encoders' motion that vision saw
-the robot follow (cognition.Cognition._followed, slip_rotation_rad / slip_forward_m; 0, the
-default, adds all of it: the paper's section 3.3)."""
+the robot follow (cognition.Cognition._followed, path_integration.followed_shares;
+slip_rotation_rad / slip_forward_m; 0, the default, adds all of it: the paper's section 3.3)."""
 import math
 
 import pytest
 
 from roboroos_common import field
 from roboroos_common.vocabulary import CommandKind
-from roboroos_robot.cognition import Cognition, CognitionConfig, _share
+from roboroos_robot.cognition import Cognition, CognitionConfig
 from roboroos_robot.packet_checks import BallReport, CommandReport, Packet, RobotReport
-from roboroos_robot.path_integration import PathIntegrator, Pose
+from roboroos_robot.path_integration import PathIntegrator, Pose, _share
 
 ROBOT_ID = 2
 FRAME_NS = 40_000_000

@@ -29,7 +29,7 @@ from roboroos_common.vocabulary import CommandKind, Team
 
 from . import flood_fill, goalkeeper, kicking, motion_check, navigation, occupancy_grid, schemas
 from .packet_checks import Packet
-from .path_integration import PathIntegrator, Pose
+from .path_integration import PathIntegrator, Pose, followed_shares
 from .progress import ProgressChecker, ProgressConfig
 
 MODE_HALTED, MODE_NAVIGATE, MODE_KICK, MODE_KICKOFF, MODE_GOALKEEPER, MODE_NO_LINK = range(6)
@@ -59,8 +59,8 @@ class CognitionConfig:
     prediction_arrival_slack_s: float = 0.3  # early or late arrival still blocked (s)
     prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
     progress: ProgressConfig = ProgressConfig()   # ours: back off when stuck (0 s: off)
-    # ours: no path integration for a packet whose vision motion since our last report differs
-    # from the encoders' by more than these (wheels slipping; Cognition._slipping; 0: off)
+    # ours: path integration adds only the share of the encoders' motion vision saw us follow
+    # when the two differ by more than these (wheels slipping; Cognition._followed; 0: off)
     slip_rotation_rad: float = 0.0
     slip_forward_m: float = 0.0
     slip_contact_m: float = 0.0      # > 0: only with another robot's centre this near ours
@@ -233,19 +233,15 @@ class Cognition:
             return 1.0, 1.0
         before, self._seen_before = self._seen_before, (seen, capture_ns)
         if before is None or (config.slip_contact_m > 0.0 and not any(
-                r.valid and not (r.team == Team.OURS and r.id == config.robot_id)
-                and math.hypot(r.x_m - seen.x_m, r.y_m - seen.y_m) < config.slip_contact_m
-                for r in packet.robots)):
+                math.hypot(r.x_m - seen.x_m, r.y_m - seen.y_m) < config.slip_contact_m
+                for r in self._others_seen(packet))):
             return 1.0, 1.0
         last, last_ns = before
         motion = self._integrator.motion_between(last_ns, capture_ns)
         if motion is None:
             return 1.0, 1.0
-        turned = field.wrap_angle(seen.heading_rad - last.heading_rad)
-        mid = last.heading_rad + turned / 2.0
-        moved = (seen.x_m - last.x_m) * math.cos(mid) + (seen.y_m - last.y_m) * math.sin(mid)
-        return (_share(moved, motion[0], config.slip_forward_m),
-                _share(turned, motion[1], config.slip_rotation_rad))
+        return followed_shares(last, seen, motion, config.slip_forward_m,
+                               config.slip_rotation_rad)
 
     def _obstacles(self, packet: Packet, capture_ns: int, age_s: float,
                    pose: Pose) -> np.ndarray:
@@ -322,8 +318,7 @@ class Cognition:
             return decision
         if checker.backing_up(now_ns):
             return dataclasses.replace(decision, schema=None)
-        others_xy = tuple((r.x_m, r.y_m) for r in packet.robots if r.valid and not (
-            r.team == Team.OURS and r.id == self.config.robot_id))
+        others_xy = tuple((r.x_m, r.y_m) for r in self._others_seen(packet))
         backup = checker.observe(self._seen_pose, now_ns, others_xy)
         if backup is None:
             return decision
@@ -376,8 +371,7 @@ class Cognition:
     def _kick(self, mode: int, pose: Pose, ball: tuple[float, float],
               velocity: tuple[float, float], target: tuple[float, float], kick_running: bool,
               obstacles: np.ndarray, packet: Packet, age_s: float) -> Decision:
-        others_xy = tuple(self._with_velocity(r) for r in packet.robots if r.valid and not (
-            r.team == Team.OURS and r.id == self.config.robot_id))
+        others_xy = tuple(self._with_velocity(r) for r in self._others_seen(packet))
         decision = kicking.decide(pose, ball, velocity, target, kick_running, self.config.kick,
                                   self.config.nav, others_xy, ball_age_s=age_s)
         case = int(decision.case)
@@ -389,21 +383,18 @@ class Cognition:
                             kick_case=case, obstacles=obstacles, problem='no free cell')
         return self._navigate(mode, pose, goal, obstacles, case)
 
+    def _others_seen(self, packet: Packet) -> list:
+        """The packet's reports of every other robot, both teams, seen in its frame."""
+        robot_id = self.config.robot_id
+        return [r for r in packet.robots
+                if r.valid and not (r.team == Team.OURS and r.id == robot_id)]
+
     def _with_velocity(self, r) -> tuple:
         """A robot as kicking.kick_length_m_for takes it: (x, y), or with
         kick_stop_short_horizon_s (x, y, vx, vy) by the velocity _obstacles measured."""
         if self.config.kick.kick_stop_short_horizon_s <= 0.0:
             return r.x_m, r.y_m
         return (r.x_m, r.y_m) + self._velocities.get((r.team, r.id), (0.0, 0.0))
-
-
-def _share(seen: float, wheels: float, tolerance: float) -> float:
-    """The share of the wheels' motion the robot followed: 1 within tolerance of it, with
-    tolerance 0 (no check) or when the wheels moved less than tolerance (then the robot was
-    pushed, not slipping), else seen / wheels clipped to 0-1 (Cognition._followed)."""
-    if tolerance <= 0.0 or abs(wheels) <= tolerance or abs(wheels - seen) <= tolerance:
-        return 1.0
-    return min(max(seen / wheels, 0.0), 1.0)
 
 
 def _arrival_discs(x_m: float, y_m: float, vx_mps: float, vy_mps: float, times_s: np.ndarray,

@@ -116,3 +116,24 @@ class PathIntegrator:
     def __len__(self) -> int:
         with self._lock:
             return len(self._times)
+
+
+def followed_shares(last: Pose, seen: Pose, motion: tuple[float, float],
+                    forward_tolerance_m: float,
+                    rotation_tolerance_rad: float) -> tuple[float, float]:
+    """The shares (forward, rotation; 0-1) of the encoders' motion (forward m, rotation rad)
+    between two vision poses, last and seen, that the robot followed (wheels slipping: beyond
+    the paper; docs/robot.md, "Slipping wheels"): for each, 1 within its tolerance of vision's
+    motion, with tolerance 0 (no check) or when the wheels moved less than the tolerance (then
+    the robot was pushed, not slipping), else vision's motion over the wheels' clipped to 0-1."""
+    turned = field.wrap_angle(seen.heading_rad - last.heading_rad)
+    mid = last.heading_rad + turned / 2.0
+    moved = (seen.x_m - last.x_m) * math.cos(mid) + (seen.y_m - last.y_m) * math.sin(mid)
+    return (_share(moved, motion[0], forward_tolerance_m),
+            _share(turned, motion[1], rotation_tolerance_rad))
+
+
+def _share(seen: float, wheels: float, tolerance: float) -> float:
+    if tolerance <= 0.0 or abs(wheels) <= tolerance or abs(wheels - seen) <= tolerance:
+        return 1.0
+    return min(max(seen / wheels, 0.0), 1.0)
