@@ -93,10 +93,14 @@ def _packet(stamp_ns, me, others, goal):
                   (CommandReport(ROBOT_ID, CommandKind.GOTO, goal.col, goal.row),))
 
 
-def _drive_pinned(progress: ProgressConfig, duration_s: float = 1.6):
+def _drive_pinned(progress: ProgressConfig, duration_s: float = 1.6, updated_to=None):
     """Us pinned at (-0.5, 0) facing +x, told to go 1 m east, a robot of theirs 0.3 m
-    beside: the decisions of every packet (vision sees us at the same place throughout)."""
+    beside: the decisions of every packet (vision sees us at the same place throughout);
+    with updated_to, the config is replaced by that one before the first packet (a runtime
+    parameter update)."""
     brain = Cognition(CognitionConfig(robot_id=ROBOT_ID, progress=progress), PathIntegrator())
+    if updated_to is not None:
+        brain.config = CognitionConfig(robot_id=ROBOT_ID, progress=updated_to)
     goal = field.world_to_cell(0.5, 0.0)
     return [brain.step(_packet(t, (-0.5, 0.0, 0.0), [(-0.5, 0.3)], goal), t, False)
             for t in packets_ns(duration_s)]
@@ -115,6 +119,11 @@ def test_cognition_backs_off_a_pinned_robot_once_and_lets_the_backup_run():
     off = _drive_pinned(ProgressConfig())
     assert all(d.schema is not None and d.schema.tag != 'backup' and not d.recovery
                for d in off)
+    # set at runtime (ros2 param set), in either direction
+    switched_on = _drive_pinned(ProgressConfig(), updated_to=ON)
+    assert [d.recovery != '' for d in switched_on] == [d.recovery != '' for d in decisions]
+    switched_off = _drive_pinned(ON, updated_to=ProgressConfig())
+    assert not any(d.recovery for d in switched_off)
 
 
 def test_a_halted_robot_is_never_backed_off():

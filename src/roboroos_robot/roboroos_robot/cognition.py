@@ -109,6 +109,7 @@ class Cognition:
     """State carried from packet to packet: last pose, command, ball velocity estimate."""
 
     def __init__(self, config: CognitionConfig, integrator: PathIntegrator):
+        self._progress = ProgressChecker(config.progress)
         self.config = config
         self._integrator = integrator
         self._command = None
@@ -121,9 +122,18 @@ class Cognition:
         self._moving: list[motion_check.MovingRobot] = []   # of this packet (_obstacles)
         # of this packet (_obstacles): the others' velocities (m/s), 0 for one standing or jumping
         self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
-        self._progress = ProgressChecker(config.progress)
         self._seen_pose: Pose | None = None     # vision's own report in this packet, if seen
         self._seen_before: tuple[Pose, int] | None = None    # the last one seen, its capture
+
+    @property
+    def config(self) -> CognitionConfig:
+        return self._config
+
+    @config.setter
+    def config(self, config: CognitionConfig) -> None:
+        """A runtime update (robot_core.RobotCore.configure) reaches the progress check too."""
+        self._config = config
+        self._progress.config = config.progress
 
     @property
     def _grid_config(self) -> occupancy_grid.GridConfig:
