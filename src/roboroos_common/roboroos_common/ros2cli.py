@@ -22,6 +22,7 @@ from collections import deque
 from roboroos_common.launching import ExecutableNotFound, find_executable
 
 _CLI_NODE_PREFIX = '_ros2cli_'
+TOPIC_WAIT_S = 8.0            # topic info waits this long (s) for the topic to be discovered
 
 
 def cmd_run(args) -> int:
@@ -53,6 +54,12 @@ class _Graph:
         deadline = time.monotonic() + duration_s
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=min(0.05, max(0.0, deadline - time.monotonic())))
+
+    def spin_until(self, condition, limit_s: float) -> None:
+        """Spin until condition() holds or limit_s has passed."""
+        deadline = time.monotonic() + limit_s
+        while not condition() and time.monotonic() < deadline:
+            self.spin_for(0.1)
 
     def settled(self, query, quiet_s: float = 1.0, limit_s: float = 6.0):
         """query() once its answer has not changed for quiet_s (discovery trickles in)."""
@@ -108,18 +115,30 @@ def cmd_topic_list(args) -> int:
 
 def cmd_topic_info(args) -> int:
     graph = _Graph(args.spin_time)
-    try:
-        types = dict(graph.node.get_topic_names_and_types()).get(args.topic)
+    node = graph.node
+
+    def info():
+        types = dict(node.get_topic_names_and_types()).get(args.topic)
         if not types:
-            print(f"Unknown topic '{args.topic}'", file=sys.stderr)
-            return 1
-        publishers = graph.node.get_publishers_info_by_topic(args.topic)
-        subscribers = graph.node.get_subscriptions_info_by_topic(args.topic)
+            return None
+        return (tuple(types), len(node.get_publishers_info_by_topic(args.topic)),
+                len(node.get_subscriptions_info_by_topic(args.topic)))
+
+    try:
+        # discovery of a topic can take longer than the spin time on a loaded machine (a CI
+        # run: 'topic list' saw it, the 'topic info' after it did not): wait for it, then
+        # for its counts to settle
+        graph.spin_until(lambda: info() is not None, TOPIC_WAIT_S)
+        answer = graph.settled(info)
     finally:
         graph.close()
+    if answer is None:
+        print(f"Unknown topic '{args.topic}'", file=sys.stderr)
+        return 1
+    types, publishers, subscribers = answer
     print(f'Type: {", ".join(types)}')
-    print(f'Publisher count: {len(publishers)}')
-    print(f'Subscription count: {len(subscribers)}')
+    print(f'Publisher count: {publishers}')
+    print(f'Subscription count: {subscribers}')
     return 0
 
 
