@@ -273,9 +273,7 @@ class Cognition:
         items = []
         self._moving = []
         self._velocities = {}
-        for r in packet.robots:
-            if not r.valid or (r.team == Team.OURS and r.id == self.config.robot_id):
-                continue
+        for r in self._others_seen(packet):
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
             if horizon_s <= 0.0 and not measuring:
                 continue
