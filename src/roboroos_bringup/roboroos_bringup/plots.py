@@ -33,7 +33,7 @@ FIGURE_CANDIDATES = 200        # grids Figure 4 chooses from (a flood fill each)
 
 
 def _draw_field(axes) -> None:
-    half_l, half_w = geometry.FIELD_LENGTH_M / 2, geometry.FIELD_WIDTH_M / 2
+    half_l, half_w = geometry.HALF_LENGTH_M, geometry.HALF_WIDTH_M
     axes.add_patch(plt.Rectangle((-half_l, -half_w), 2 * half_l, 2 * half_w,
                                  color=(0.13, 0.44, 0.2), zorder=0))
     for sign in (-1, 1):
@@ -60,8 +60,8 @@ OFF_TABLE_M = 1.0          # trail points farther off the table are no place in 
 
 
 def _near_table(x_m: float, y_m: float) -> bool:
-    return (abs(x_m) <= geometry.FIELD_LENGTH_M / 2 + OFF_TABLE_M
-            and abs(y_m) <= geometry.FIELD_WIDTH_M / 2 + OFF_TABLE_M)   # False for nan too
+    return (abs(x_m) <= geometry.HALF_LENGTH_M + OFF_TABLE_M
+            and abs(y_m) <= geometry.HALF_WIDTH_M + OFF_TABLE_M)   # False for nan too
 
 
 def _continuous_segments(points: np.ndarray) -> list[np.ndarray]:
@@ -231,9 +231,9 @@ def plot_flood_fill(recording: dict, path: Path, robot_id: int = GRID_ROBOT_ID) 
         return False
     obstacles, goal, start, _, values, cells = inputs
     shown = np.where(np.isfinite(values), values, np.nan)
-    xs = np.linspace(-geometry.FIELD_LENGTH_M / 2, geometry.FIELD_LENGTH_M / 2,
+    xs = np.linspace(-geometry.HALF_LENGTH_M, geometry.HALF_LENGTH_M,
                      geometry.GRID_COLS + 1)
-    ys = np.linspace(-geometry.FIELD_WIDTH_M / 2, geometry.FIELD_WIDTH_M / 2,
+    ys = np.linspace(-geometry.HALF_WIDTH_M, geometry.HALF_WIDTH_M,
                      geometry.GRID_ROWS + 1)
     figure, axes = plt.subplots(figsize=FIGURE_SIZE_IN)
     mesh = axes.pcolormesh(xs, ys, shown, cmap='Blues_r', shading='flat', vmin=0,

@@ -88,7 +88,7 @@ def _line(points: Sequence[tuple[float, float]], colour, loop: bool = False,
 
 def field_entity(stamp: fm.Timestamp) -> fm.SceneEntity:
     """The table, its walls, the goals, the defence areas and the centre line."""
-    half_l, half_w = geometry.FIELD_LENGTH_M / 2, geometry.FIELD_WIDTH_M / 2
+    half_l, half_w = geometry.HALF_LENGTH_M, geometry.HALF_WIDTH_M
     wall_t, wall_h = geometry.WALL_THICKNESS_M, geometry.WALL_HEIGHT_M
     goal_w, goal_d = geometry.GOAL_WIDTH_M, geometry.GOAL_DEPTH_M
     wall = fm.Color(r=0.9, g=0.9, b=0.9, a=1.0)
@@ -199,7 +199,7 @@ def grid_message(cells: Sequence[int], time_ns: int) -> fm.Grid | None:
         return None
     data = bytes(value if 0 <= value <= 100 else 255 for value in cells)
     return fm.Grid(timestamp=timestamp(time_ns), frame_id=FRAME_ID,
-                   pose=_pose(-geometry.FIELD_LENGTH_M / 2, -geometry.FIELD_WIDTH_M / 2, 0.001),
+                   pose=_pose(-geometry.HALF_LENGTH_M, -geometry.HALF_WIDTH_M, 0.001),
                    column_count=geometry.GRID_COLS,
                    cell_size=fm.Vector2(x=geometry.CELL_LENGTH_M, y=geometry.CELL_WIDTH_M),
                    row_stride=geometry.GRID_COLS, cell_stride=1,

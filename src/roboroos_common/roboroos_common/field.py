@@ -14,6 +14,9 @@ from dataclasses import dataclass
 
 FIELD_LENGTH_M = 2.74
 FIELD_WIDTH_M = 1.525
+# the centre-to-wall distances every bound on the table is measured from
+HALF_LENGTH_M = FIELD_LENGTH_M / 2.0
+HALF_WIDTH_M = FIELD_WIDTH_M / 2.0
 WALL_HEIGHT_M = 0.10
 WALL_THICKNESS_M = 0.025
 CORNER_PANEL_LEG_M = 0.03
@@ -58,8 +61,8 @@ def in_field(x_m: float, y_m: float, margin_m: float = 0.0) -> bool:
     """True when (x, y) is a finite point on the table, at least margin_m inside its edges."""
     if not (math.isfinite(x_m) and math.isfinite(y_m)):
         return False
-    return (abs(x_m) <= FIELD_LENGTH_M / 2.0 - margin_m
-            and abs(y_m) <= FIELD_WIDTH_M / 2.0 - margin_m)
+    return (abs(x_m) <= HALF_LENGTH_M - margin_m
+            and abs(y_m) <= HALF_WIDTH_M - margin_m)
 
 
 def in_goal_mouth_y(y_m: float) -> bool:
@@ -76,8 +79,8 @@ def world_to_cell(x_m: float, y_m: float) -> Cell:
     if not in_field(x_m, y_m):
         raise OutsideField(f'({x_m:.3f} m, {y_m:.3f} m) is outside the '
                            f'{FIELD_LENGTH_M} x {FIELD_WIDTH_M} m field')
-    col = int((x_m + FIELD_LENGTH_M / 2.0) / CELL_LENGTH_M)
-    row = int((y_m + FIELD_WIDTH_M / 2.0) / CELL_WIDTH_M)
+    col = int((x_m + HALF_LENGTH_M) / CELL_LENGTH_M)
+    row = int((y_m + HALF_WIDTH_M) / CELL_WIDTH_M)
     return Cell(min(col, GRID_COLS - 1), min(row, GRID_ROWS - 1))
 
 
@@ -90,14 +93,14 @@ def cell_centre(cell: Cell) -> tuple[float, float]:
     if not (0 <= cell.col < GRID_COLS and 0 <= cell.row < GRID_ROWS):
         raise OutsideField(f'cell ({cell.col}, {cell.row}) is outside the '
                            f'{GRID_COLS}x{GRID_ROWS} grid')
-    return (-FIELD_LENGTH_M / 2.0 + (cell.col + 0.5) * CELL_LENGTH_M,
-            -FIELD_WIDTH_M / 2.0 + (cell.row + 0.5) * CELL_WIDTH_M)
+    return (-HALF_LENGTH_M + (cell.col + 0.5) * CELL_LENGTH_M,
+            -HALF_WIDTH_M + (cell.row + 0.5) * CELL_WIDTH_M)
 
 
 def in_defence_area(x_m: float, y_m: float, ours: bool = True, margin_m: float = 0.0) -> bool:
     """True when (x, y) is inside our (ours=True, at -x) or their defence area, grown by
     margin_m (m) on its open sides."""
-    goal_line_x = -FIELD_LENGTH_M / 2.0 if ours else FIELD_LENGTH_M / 2.0
+    goal_line_x = -HALF_LENGTH_M if ours else HALF_LENGTH_M
     return (abs(x_m - goal_line_x) <= DEFENCE_AREA_DEPTH_M + margin_m
             and abs(y_m) <= DEFENCE_AREA_WIDTH_M / 2.0 + margin_m)
 

@@ -19,7 +19,7 @@ def kickoff_formation(kicking_team: Team | None) -> tuple[RobotPose, ...]:
     along the goal line (it moves sideways along it); the kicking side's robot 1 stands behind
     the ball facing the opponent goal; the defending side keeps KICKOFF_CLEARANCE_M away.
     """
-    half_length = field.FIELD_LENGTH_M / 2.0
+    half_length = field.HALF_LENGTH_M
     keeper_x = half_length - field.ROBOT_LENGTH_M / 2.0 - 0.02
     kicker_x = field.BALL_RADIUS_M + field.ROBOT_LENGTH_M / 2.0 + 0.02
     clear_x = KICKOFF_CLEARANCE_M + field.ROBOT_LENGTH_M / 2.0

@@ -79,8 +79,8 @@ def shortest_path(start: tuple[float, float], goal_box: tuple[float, float, floa
     so never longer than the true shortest path). Raises ValueError when there is none."""
     inner = clearance_m * math.cos(math.pi / POLYGON_SIDES)
     discs = np.array([(x, y, inner) for x, y in obstacles], dtype=float).reshape(-1, 3)
-    half_x = field.FIELD_LENGTH_M / 2.0 - WALL_MARGIN_M
-    half_y = field.FIELD_WIDTH_M / 2.0 - WALL_MARGIN_M
+    half_x = field.HALF_LENGTH_M - WALL_MARGIN_M
+    half_y = field.HALF_WIDTH_M - WALL_MARGIN_M
     nodes = [tuple(start)]
     for x, y in obstacles:
         for k in range(POLYGON_SIDES):

@@ -42,8 +42,8 @@ DISC_EXTRA_CELLS = 0.1
 
 def _grid() -> tuple[np.ndarray, np.ndarray]:
     """Lattice point coordinates (x, y arrays of shape (rows, cols)) inside the wall margin."""
-    half_x = field.FIELD_LENGTH_M / 2.0 - em.WALL_MARGIN_M
-    half_y = field.FIELD_WIDTH_M / 2.0 - em.WALL_MARGIN_M
+    half_x = field.HALF_LENGTH_M - em.WALL_MARGIN_M
+    half_y = field.HALF_WIDTH_M - em.WALL_MARGIN_M
     xs = np.arange(-half_x, half_x + 1e-9, LATTICE_M)
     ys = np.arange(-half_y, half_y + 1e-9, LATTICE_M)
     return np.meshgrid(xs, ys)

@@ -14,7 +14,7 @@ def plot_trails(path: Path, panels: list[dict], title: str) -> None:
     cols = min(2, len(panels))
     rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(6.2 * cols, 3.9 * rows), squeeze=False)
-    half_x, half_y = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
+    half_x, half_y = field.HALF_LENGTH_M, field.HALF_WIDTH_M
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
     for ax, panel in zip(axes.flat, panels, strict=False):

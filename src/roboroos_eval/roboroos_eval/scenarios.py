@@ -135,7 +135,7 @@ def kicking_suite(seed: int, trials_per_start: int) -> list[KickTrial]:
     it (against the kick direction). across: it rolls at 0.3-0.6 m/s across the kick line.
     """
     rng = np.random.default_rng([seed, 2])
-    target = (field.FIELD_LENGTH_M / 2.0, 0.0)
+    target = (field.HALF_LENGTH_M, 0.0)
     suite = []
     for motion, kind in KICK_STARTS:
         for index in range(trials_per_start):

@@ -122,8 +122,8 @@ def occupancy_grid_msg(values: np.ndarray, resolution_m: float, stamp: Time) -> 
     msg.info.resolution = float(resolution_m)
     msg.info.height, msg.info.width = int(values.shape[0]), int(values.shape[1])
     origin = Pose()
-    origin.position.x = -field.FIELD_LENGTH_M / 2.0
-    origin.position.y = -field.FIELD_WIDTH_M / 2.0
+    origin.position.x = -field.HALF_LENGTH_M
+    origin.position.y = -field.HALF_WIDTH_M
     origin.orientation.w = 1.0
     msg.info.origin = origin
     msg.data = np.asarray(values, dtype=np.int8).ravel().tolist()

@@ -49,13 +49,13 @@ class MapsCore:
         self.field_resolution_m = resolution_m
         cols = math.ceil(field.FIELD_LENGTH_M / resolution_m - 1e-9)
         rows = math.ceil(field.FIELD_WIDTH_M / resolution_m - 1e-9)
-        xs = -field.FIELD_LENGTH_M / 2.0 + (np.arange(cols) + 0.5) * resolution_m
-        ys = -field.FIELD_WIDTH_M / 2.0 + (np.arange(rows) + 0.5) * resolution_m
+        xs = -field.HALF_LENGTH_M + (np.arange(cols) + 0.5) * resolution_m
+        ys = -field.HALF_WIDTH_M + (np.arange(rows) + 0.5) * resolution_m
         grid_x, grid_y = np.meshgrid(xs, ys)
         self._field_points = np.stack([grid_x, grid_y], axis=-1)
-        outside = ((np.abs(grid_x) > field.FIELD_LENGTH_M / 2.0)
-                   | (np.abs(grid_y) > field.FIELD_WIDTH_M / 2.0))
-        defence = ((grid_x + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M)
+        outside = ((np.abs(grid_x) > field.HALF_LENGTH_M)
+                   | (np.abs(grid_y) > field.HALF_WIDTH_M))
+        defence = ((grid_x + field.HALF_LENGTH_M <= field.DEFENCE_AREA_DEPTH_M)
                    & (np.abs(grid_y) <= field.DEFENCE_AREA_WIDTH_M / 2.0))
         self._field_forbidden = outside | defence
 

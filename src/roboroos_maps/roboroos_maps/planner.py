@@ -150,22 +150,22 @@ class PlannerConfig:
         if self.wall_push_angle_rad > math.pi / 2.0:
             errors.append(f'wall_push_angle_rad={self.wall_push_angle_rad} must be <= pi/2')
         if self.corner_y_m and not (field.GOAL_WIDTH_M / 2.0 <= self.corner_y_m
-                                    <= field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M):
+                                    <= field.HALF_WIDTH_M - field.ROBOT_WIDTH_M):
             errors.append(f'corner_y_m={self.corner_y_m} must be 0 or in '
                           f'[{field.GOAL_WIDTH_M / 2.0}, '
-                          f'{field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:.4f}] m')
+                          f'{field.HALF_WIDTH_M - field.ROBOT_WIDTH_M:.4f}] m')
         if self.keeper_kick_margin_m > MAX_KEEPER_KICK_MARGIN_M:
             errors.append(f'keeper_kick_margin_m={self.keeper_kick_margin_m} must be <= '
                           f'{MAX_KEEPER_KICK_MARGIN_M} m (the keeper clears within 0.25 m)')
         if self.screen_depth_m > field.DEFENCE_AREA_DEPTH_M:
             errors.append(f'screen_depth_m={self.screen_depth_m} must be <= '
                           f'{field.DEFENCE_AREA_DEPTH_M} m (their defence area)')
-        if self.rebound_depth_m > field.FIELD_LENGTH_M / 2.0:
+        if self.rebound_depth_m > field.HALF_LENGTH_M:
             errors.append(f'rebound_depth_m={self.rebound_depth_m} must be <= '
-                          f'{field.FIELD_LENGTH_M / 2.0} m (their half)')
-        if self.rebound_y_m > field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:
+                          f'{field.HALF_LENGTH_M} m (their half)')
+        if self.rebound_y_m > field.HALF_WIDTH_M - field.ROBOT_WIDTH_M:
             errors.append(f'rebound_y_m={self.rebound_y_m} must be <= '
-                          f'{field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M:.4f} m '
+                          f'{field.HALF_WIDTH_M - field.ROBOT_WIDTH_M:.4f} m '
                           f'(a robot inside the side wall)')
         if not 0.0 <= self.shot_margin_m < field.GOAL_WIDTH_M / 2.0:
             errors.append(f'shot_margin_m={self.shot_margin_m} must be in '
@@ -208,7 +208,7 @@ def keeper_point(ball_xy, config: PlannerConfig) -> tuple[float, float]:
     x = goal_x + standoff * dx / distance
     y = goal_y + standoff * dy / distance
     half_mouth = field.GOAL_WIDTH_M / 2.0
-    x = max(x, -field.FIELD_LENGTH_M / 2.0 + 1e-6)
+    x = max(x, -field.HALF_LENGTH_M + 1e-6)
     return x, min(max(y, -half_mouth), half_mouth)
 
 
@@ -247,7 +247,7 @@ class Planner:
         """Cells whose centre is in our defence area grown by margin_m, shape (rows, cols)."""
         x = self._centres[..., 0]
         y = self._centres[..., 1]
-        return ((x + field.FIELD_LENGTH_M / 2.0 <= field.DEFENCE_AREA_DEPTH_M + margin_m)
+        return ((x + field.HALF_LENGTH_M <= field.DEFENCE_AREA_DEPTH_M + margin_m)
                 & (np.abs(y) <= field.DEFENCE_AREA_WIDTH_M / 2.0 + margin_m))
 
     # ---------------------------------------------------------------- the frame
@@ -403,8 +403,8 @@ class Planner:
 
     def _predicted_ball(self, ball) -> tuple[float, float]:
         """Ball position ball_lookahead_s ahead at its reported velocity, kept on the table (m)."""
-        half_length = field.FIELD_LENGTH_M / 2.0 - field.BALL_RADIUS_M
-        half_width = field.FIELD_WIDTH_M / 2.0 - field.BALL_RADIUS_M
+        half_length = field.HALF_LENGTH_M - field.BALL_RADIUS_M
+        half_width = field.HALF_WIDTH_M - field.BALL_RADIUS_M
         x = ball.x_m + ball.vx_mps * self.config.ball_lookahead_s
         y = ball.y_m + ball.vy_mps * self.config.ball_lookahead_s
         return min(max(x, -half_length), half_length), min(max(y, -half_width), half_width)
@@ -488,7 +488,7 @@ class Planner:
         the mouth five times in 1.5 s)."""
         half = field.GOAL_WIDTH_M / 2.0 - self.config.shot_margin_m
         ys = np.linspace(-half, half, 21)
-        targets = np.stack([np.full_like(ys, field.FIELD_LENGTH_M / 2.0), ys], axis=-1)
+        targets = np.stack([np.full_like(ys, field.HALF_LENGTH_M), ys], axis=-1)
         clearance = self._clearance(ball_xy, targets, opponents)
         order = np.lexsort((np.abs(ys), -np.round(clearance, 6)))
         best = int(order[0])
@@ -541,7 +541,7 @@ class Planner:
         instead of into their defender (docs/results.md, issue 15: 4 of 25 kicks pinned
         against it, none from range scored past their keeper)."""
         side = 1.0 if ball_xy[1] >= 0.0 else -1.0
-        return field.FIELD_LENGTH_M / 2.0, side * self.config.corner_y_m
+        return field.HALF_LENGTH_M, side * self.config.corner_y_m
 
     def _poke_target(self, ball_xy) -> tuple[float, float] | None:
         """For a ball within poke_depth_m of their goal line in front of the mouth, the
@@ -550,7 +550,7 @@ class Planner:
         there meets it (docs/results.md, issue 15); a kick straight on runs its Traverse on
         through the ball and the keeper behind it (kick_stop_short spares robots in their
         defence area, docs/robot.md) and shoves both back into the goal."""
-        half_length = field.FIELD_LENGTH_M / 2.0
+        half_length = field.HALF_LENGTH_M
         if (self.config.poke_depth_m <= 0.0 or ball_xy[0] < half_length - self.config.poke_depth_m
                 or not field.in_goal_mouth_y(ball_xy[1])):
             return None
@@ -580,7 +580,7 @@ class Planner:
         config = self.config
         if config.wall_push_angle_rad <= 0.0:
             return None
-        half_length = field.FIELD_LENGTH_M / 2.0
+        half_length = field.HALF_LENGTH_M
         bx, by = ball_xy
         if bx < half_length - config.wall_push_depth_m or field.in_goal_mouth_y(by):
             return None
@@ -595,7 +595,7 @@ class Planner:
         # room for the kick point beside the side wall: in a corner, a steeper line
         # (and with wall_push_corner_margin_m > 0 that much further from the side wall, the
         # line turning on past straight at the end wall into the corner when it must)
-        room_y = (field.FIELD_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 2.0
+        room_y = (field.HALF_WIDTH_M - field.ROBOT_WIDTH_M / 2.0
                   - config.wall_push_corner_margin_m - abs(by))
         if config.kick_run_up_m * cos_angle > room_y:
             if not config.wall_push_corner or (room_y < 0.0
@@ -607,7 +607,7 @@ class Planner:
             return half_length, by
         run_m = max(half_length - bx, 0.0) / sin_angle
         if cos_angle < 0.0:       # into the corner: the goal line or the side wall first
-            run_m = min(run_m, (field.FIELD_WIDTH_M / 2.0 - abs(by)) / -cos_angle)
+            run_m = min(run_m, (field.HALF_WIDTH_M - abs(by)) / -cos_angle)
             return bx + sin_angle * run_m, by - side * cos_angle * run_m
         return half_length, by - side * cos_angle * run_m
 
@@ -620,7 +620,7 @@ class Planner:
         goal 11.7 s a match: docs/results.md, "Where the improved team's kicks end")."""
         if self.config.screen_depth_m <= 0.0 or ball_xy[0] <= 0.0:
             return None
-        point = field.FIELD_LENGTH_M / 2.0 - self.config.screen_depth_m, 0.0
+        point = field.HALF_LENGTH_M - self.config.screen_depth_m, 0.0
         if math.hypot(ball_xy[0] - point[0], ball_xy[1] - point[1]) < \
                 self.config.screen_release_m:
             return None
@@ -633,7 +633,7 @@ class Planner:
         if self.config.rebound_depth_m <= 0.0 or ball_xy[0] <= 0.0:
             return None
         side = 1.0 if ball_xy[1] >= 0.0 else -1.0
-        return (field.FIELD_LENGTH_M / 2.0 - self.config.rebound_depth_m,
+        return (field.HALF_LENGTH_M - self.config.rebound_depth_m,
                 -side * self.config.rebound_y_m)
 
     def _rebound_cell(self, ours: dict[int, TrackedRobot], free: list[int], kicker_id,
@@ -700,8 +700,8 @@ class Planner:
         if not receivers:
             return None
         receiver = max(receivers, key=lambda entry: entry[:2])[2]
-        return (min(max(receiver.x_m, -field.FIELD_LENGTH_M / 2.0), field.FIELD_LENGTH_M / 2.0),
-                min(max(receiver.y_m, -field.FIELD_WIDTH_M / 2.0), field.FIELD_WIDTH_M / 2.0))
+        return (min(max(receiver.x_m, -field.HALF_LENGTH_M), field.HALF_LENGTH_M),
+                min(max(receiver.y_m, -field.HALF_WIDTH_M), field.HALF_WIDTH_M))
 
     def _playable(self, ball_xy, target_xy, opponents: np.ndarray) -> bool:
         """Whether a robot can run up to the ball along the kick line: the run-up from
@@ -731,8 +731,8 @@ class Planner:
         config = self.config
         base = math.atan2(shot_xy[1] - ball_xy[1], shot_xy[0] - ball_xy[0])
         steps = int(config.kick_turn_max_rad / config.kick_turn_step_rad + 1e-9)
-        half_x = field.FIELD_LENGTH_M / 2.0 - field.BALL_RADIUS_M
-        half_y = field.FIELD_WIDTH_M / 2.0 - field.BALL_RADIUS_M
+        half_x = field.HALF_LENGTH_M - field.BALL_RADIUS_M
+        half_y = field.HALF_WIDTH_M - field.BALL_RADIUS_M
         best, best_key = shot_xy, None
         for k in sorted(range(-steps, steps + 1), key=lambda k: (abs(k), k)):
             angle = base + k * config.kick_turn_step_rad

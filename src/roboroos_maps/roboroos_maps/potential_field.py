@@ -28,8 +28,8 @@ import numpy as np
 
 from roboroos_common import field
 
-OPPONENT_GOAL_XY = (field.FIELD_LENGTH_M / 2.0, 0.0)
-OUR_GOAL_XY = (-field.FIELD_LENGTH_M / 2.0, 0.0)
+OPPONENT_GOAL_XY = (field.HALF_LENGTH_M, 0.0)
+OUR_GOAL_XY = (-field.HALF_LENGTH_M, 0.0)
 
 
 @dataclass(frozen=True)
@@ -64,8 +64,8 @@ class FieldConfig:
 
 def grid_centres(cols: int = field.GRID_COLS, rows: int = field.GRID_ROWS) -> np.ndarray:
     """Centres of a cols x rows grid over the field: (rows, cols, 2), [row, col] = (x, y) m."""
-    xs = -field.FIELD_LENGTH_M / 2.0 + (np.arange(cols) + 0.5) * field.FIELD_LENGTH_M / cols
-    ys = -field.FIELD_WIDTH_M / 2.0 + (np.arange(rows) + 0.5) * field.FIELD_WIDTH_M / rows
+    xs = -field.HALF_LENGTH_M + (np.arange(cols) + 0.5) * field.FIELD_LENGTH_M / cols
+    ys = -field.HALF_WIDTH_M + (np.arange(rows) + 0.5) * field.FIELD_WIDTH_M / rows
     grid_x, grid_y = np.meshgrid(xs, ys)
     return np.stack([grid_x, grid_y], axis=-1)
 
@@ -143,8 +143,8 @@ class StaticTerms:
         self.attack = (config.attack_gain
                        * np.linalg.norm(points - np.asarray(OPPONENT_GOAL_XY), axis=-1)
                        / field.FIELD_LENGTH_M)
-        wall_distance = np.minimum(field.FIELD_LENGTH_M / 2.0 - np.abs(points[..., 0]),
-                                   field.FIELD_WIDTH_M / 2.0 - np.abs(points[..., 1]))
+        wall_distance = np.minimum(field.HALF_LENGTH_M - np.abs(points[..., 0]),
+                                   field.HALF_WIDTH_M - np.abs(points[..., 1]))
         self.walls = config.wall_gain * np.exp(-np.maximum(wall_distance, 0.0)
                                                / config.wall_sigma_m)
 

@@ -77,8 +77,8 @@ def encode_command(command: Command) -> int:
                              f'{field.GRID_COLS}x{field.GRID_ROWS} grid')
         argument = col << 4 | row
     elif kind == CommandKind.KICK:
-        xq = round((command.x + field.FIELD_LENGTH_M / 2.0) / field.FIELD_LENGTH_M * _KICK_STEPS)
-        yq = round((command.y + field.FIELD_WIDTH_M / 2.0) / field.FIELD_WIDTH_M * _KICK_STEPS)
+        xq = round((command.x + field.HALF_LENGTH_M) / field.FIELD_LENGTH_M * _KICK_STEPS)
+        yq = round((command.y + field.HALF_WIDTH_M) / field.FIELD_WIDTH_M * _KICK_STEPS)
         argument = min(max(int(xq), 0), _KICK_STEPS) << 7 | min(max(int(yq), 0), _KICK_STEPS)
     else:
         argument = int(round(field.wrap_angle(command.x) / (2.0 * math.pi)
@@ -95,8 +95,8 @@ def decode_command(robot_id: int, code: int) -> Command:
     if kind == CommandKind.GOTO:
         return Command(robot_id, kind, float(argument >> 4), float(argument & 0xF))
     if kind == CommandKind.KICK:
-        x = (argument >> 7) / _KICK_STEPS * field.FIELD_LENGTH_M - field.FIELD_LENGTH_M / 2.0
-        y = (argument & 0x7F) / _KICK_STEPS * field.FIELD_WIDTH_M - field.FIELD_WIDTH_M / 2.0
+        x = (argument >> 7) / _KICK_STEPS * field.FIELD_LENGTH_M - field.HALF_LENGTH_M
+        y = (argument & 0x7F) / _KICK_STEPS * field.FIELD_WIDTH_M - field.HALF_WIDTH_M
         return Command(robot_id, kind, x, y)
     return Command(robot_id, kind, field.wrap_angle(argument * 2.0 * math.pi / _ANGLE_STEPS), 0.0)
 

@@ -145,7 +145,7 @@ def ball_position_ok(x_m: float, y_m: float, tolerance_m: float) -> bool:
     if field.in_field(x_m, y_m, margin_m=-tolerance_m):
         return True
     return (math.isfinite(x_m) and field.in_goal_mouth_y(y_m)
-            and abs(x_m) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M)
+            and abs(x_m) <= field.HALF_LENGTH_M + field.GOAL_DEPTH_M)
 
 
 @dataclass(frozen=True)

@@ -40,8 +40,8 @@ def grid_to_msg(values: np.ndarray | None, obstacles: np.ndarray, stamp) -> Occu
     msg.info.resolution = float(field.CELL_LENGTH_M)
     msg.info.width = field.GRID_COLS
     msg.info.height = field.GRID_ROWS
-    msg.info.origin.position.x = -field.FIELD_LENGTH_M / 2.0
-    msg.info.origin.position.y = -field.FIELD_WIDTH_M / 2.0
+    msg.info.origin.position.x = -field.HALF_LENGTH_M
+    msg.info.origin.position.y = -field.HALF_WIDTH_M
     msg.info.origin.orientation.w = 1.0
     cells = np.zeros(obstacles.shape, dtype=np.int8)
     if values is not None:

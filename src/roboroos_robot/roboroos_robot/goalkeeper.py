@@ -45,7 +45,7 @@ from roboroos_common import field, robot_hardware
 from . import navigation, schemas
 from .path_integration import Pose
 
-GOAL_LINE_X_M = -field.FIELD_LENGTH_M / 2.0
+GOAL_LINE_X_M = -field.HALF_LENGTH_M
 # a clear may take the keeper up to a robot length beyond its defence area, no further
 MAX_CLEAR_DEPTH_M = field.DEFENCE_AREA_DEPTH_M + field.ROBOT_LENGTH_M
 # the footprint's corners turn on a circle of this radius round its centre

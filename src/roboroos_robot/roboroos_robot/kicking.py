@@ -207,7 +207,7 @@ def kick_point(ball_xy: tuple[float, float], direction_rad: float,
 def _walls() -> tuple[tuple[tuple[float, float], float], ...]:
     """Every wall as (inward unit normal n, offset c), the wall at n . p = c (the goal mouths
     count as wall: the kick point stays on the field)."""
-    half_x, half_y = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
+    half_x, half_y = field.HALF_LENGTH_M, field.HALF_WIDTH_M
     return (((0.0, -1.0), -half_y), ((0.0, 1.0), -half_y), ((-1.0, 0.0), -half_x),
             ((1.0, 0.0), -half_x))
 
@@ -320,8 +320,8 @@ def in_kick_zone(robot: Pose, ball_xy: tuple[float, float], direction_rad: float
 
 
 def _clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
-    half_x = field.FIELD_LENGTH_M / 2.0 - margin_m
-    half_y = field.FIELD_WIDTH_M / 2.0 - margin_m
+    half_x = field.HALF_LENGTH_M - margin_m
+    half_y = field.HALF_WIDTH_M - margin_m
     return max(-half_x, min(half_x, x_m)), max(-half_y, min(half_y, y_m))
 
 

@@ -74,8 +74,8 @@ class NavDecision:
 
 def clamped_cell(x_m: float, y_m: float) -> field.Cell:
     """The cell of (x, y), a pose just off the table counting as the edge cell."""
-    half_x = field.FIELD_LENGTH_M / 2.0 - 1e-6
-    half_y = field.FIELD_WIDTH_M / 2.0 - 1e-6
+    half_x = field.HALF_LENGTH_M - 1e-6
+    half_y = field.HALF_WIDTH_M - 1e-6
     return field.world_to_cell(max(-half_x, min(half_x, x_m)), max(-half_y, min(half_y, y_m)))
 
 

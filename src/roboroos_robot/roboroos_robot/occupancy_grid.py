@@ -22,9 +22,9 @@ ROWS = field.GRID_ROWS
 COLS = field.GRID_COLS
 
 # Cell-centre coordinates, [row, col] like the grid.
-_CENTRE_X_M = (-field.FIELD_LENGTH_M / 2.0
+_CENTRE_X_M = (-field.HALF_LENGTH_M
                + (np.arange(COLS) + 0.5) * field.CELL_LENGTH_M)[np.newaxis, :].repeat(ROWS, 0)
-_CENTRE_Y_M = (-field.FIELD_WIDTH_M / 2.0
+_CENTRE_Y_M = (-field.HALF_WIDTH_M
                + (np.arange(ROWS) + 0.5) * field.CELL_WIDTH_M)[:, np.newaxis].repeat(COLS, 1)
 # the same centres once per column (x) and once per row (y): a cell's distance from a point is
 # made of its column's x and its row's y alone
@@ -77,7 +77,7 @@ def _static_mask(block_defence_area: bool, block_wall_cells: bool) -> np.ndarray
         mask[0, :] = mask[-1, :] = True
         mask[:, 0] = mask[:, -1] = True
     if block_defence_area:
-        goal_line_x = -field.FIELD_LENGTH_M / 2.0
+        goal_line_x = -field.HALF_LENGTH_M
         # every cell overlapping the area, so no part of the robot's cell reaches into it
         mask |= ((np.abs(_CENTRE_X_M - goal_line_x) - field.CELL_LENGTH_M / 2.0
                   < field.DEFENCE_AREA_DEPTH_M)

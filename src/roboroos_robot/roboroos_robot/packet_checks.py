@@ -139,7 +139,7 @@ def _ball_problems(ball: BallReport, margin_m: float) -> list[str]:
     if not _finite(ball.x_m, ball.y_m):
         return [f'ball position ({ball.x_m}, {ball.y_m}) is not finite']
     in_goal = (field.in_goal_mouth_y(ball.y_m)
-               and abs(ball.x_m) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M)
+               and abs(ball.x_m) <= field.HALF_LENGTH_M + field.GOAL_DEPTH_M)
     if not (field.in_field(ball.x_m, ball.y_m, -margin_m) or in_goal):
         return [f'ball position ({ball.x_m:.3f} m, {ball.y_m:.3f} m) is off the field']
     return []
@@ -162,8 +162,8 @@ def _command_problems(index: int, command: CommandReport) -> list[str]:
             return [f'{_command_name(index, command)} GOTO cell ({col}, {row}) is not a cell '
                     f'of the {field.GRID_COLS}x{field.GRID_ROWS} grid']
     if command.command == CommandKind.KICK and not (
-            abs(command.x) <= field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M
-            and abs(command.y) <= field.FIELD_WIDTH_M / 2.0):
+            abs(command.x) <= field.HALF_LENGTH_M + field.GOAL_DEPTH_M
+            and abs(command.y) <= field.HALF_WIDTH_M):
         return [f'{_command_name(index, command)} KICK target ({command.x:.3f} m, '
                 f'{command.y:.3f} m) is off the field']
     return []

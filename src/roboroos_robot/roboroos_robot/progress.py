@@ -26,8 +26,6 @@ from . import schemas
 from .path_integration import Pose
 
 ROOM_PROBE_M = 0.1       # room is measured this far ahead of and behind the robot's centre
-_HALF_LENGTH_M = field.FIELD_LENGTH_M / 2.0
-_HALF_WIDTH_M = field.FIELD_WIDTH_M / 2.0
 
 
 @dataclass(frozen=True)
@@ -55,7 +53,7 @@ def backup_duration_s(distance_m: float, speed_mps: float, accel_mps2: float) ->
 
 def room_m(x_m: float, y_m: float, others_xy: Iterable[tuple[float, float]]) -> float:
     """Distance from (x, y) to the nearest other robot's centre or wall."""
-    room = min(_HALF_LENGTH_M - abs(x_m), _HALF_WIDTH_M - abs(y_m))
+    room = min(field.HALF_LENGTH_M - abs(x_m), field.HALF_WIDTH_M - abs(y_m))
     for ox, oy in others_xy:
         room = min(room, math.hypot(ox - x_m, oy - y_m))
     return room

@@ -143,8 +143,8 @@ def _background(camera: CameraModel) -> np.ndarray:
     canvas = np.empty((camera.height_px * SUPERSAMPLE, camera.width_px * SUPERSAMPLE, 3),
                       dtype=np.uint8)
     canvas[:] = FLOOR_RGB
-    half_l = field.FIELD_LENGTH_M / 2.0
-    half_w = field.FIELD_WIDTH_M / 2.0
+    half_l = field.HALF_LENGTH_M
+    half_w = field.HALF_WIDTH_M
     wall = field.WALL_THICKNESS_M
     goal_half_w = field.GOAL_WIDTH_M / 2.0
     depth = field.GOAL_DEPTH_M

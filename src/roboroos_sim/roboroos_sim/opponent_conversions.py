@@ -16,8 +16,8 @@ from roboroos_sim.placements import Placement
 from roboroos_sim.referee import RefereeState, WorldState
 
 # Ground truth may put the ball in a goal box and a robot partly in one: allow that much.
-_X_LIMIT_M = field.FIELD_LENGTH_M / 2.0 + field.GOAL_DEPTH_M + 0.05
-_Y_LIMIT_M = field.FIELD_WIDTH_M / 2.0 + 0.05
+_X_LIMIT_M = field.HALF_LENGTH_M + field.GOAL_DEPTH_M + 0.05
+_Y_LIMIT_M = field.HALF_WIDTH_M + 0.05
 
 
 class BadGroundTruthError(ValueError):

@@ -43,8 +43,6 @@ from roboroos_sim.referee import RefereeState, WorldState
 
 STRATEGIES = ('static', 'wander', 'chaser')
 STOP_STAGES = (Stage.HALT, Stage.PLACEMENT, Stage.HALF_TIME, Stage.FULL_TIME)
-HALF_LENGTH_M = field.FIELD_LENGTH_M / 2.0
-HALF_WIDTH_M = field.FIELD_WIDTH_M / 2.0
 
 
 class UnknownStrategyError(ValueError):
@@ -208,8 +206,8 @@ def avoid_point(pose: RobotPose, target: Target, point_xy: tuple[float, float],
 
 def clamp_to_field(x_m: float, y_m: float, margin_m: float) -> tuple[float, float]:
     """The point moved inside the table by margin_m from every edge."""
-    return (max(-HALF_LENGTH_M + margin_m, min(HALF_LENGTH_M - margin_m, x_m)),
-            max(-HALF_WIDTH_M + margin_m, min(HALF_WIDTH_M - margin_m, y_m)))
+    return (max(-field.HALF_LENGTH_M + margin_m, min(field.HALF_LENGTH_M - margin_m, x_m)),
+            max(-field.HALF_WIDTH_M + margin_m, min(field.HALF_WIDTH_M - margin_m, y_m)))
 
 
 # --- strategies -------------------------------------------------------------------------------
@@ -260,9 +258,9 @@ class StrategyConfig:
             'static_speed_mps', 'wander_speed_mps', 'approach_speed_mps', 'push_speed_mps',
             'keeper_speed_mps', 'support_speed_mps', 'waypoint_tolerance_m',
             'waypoint_timeout_s'))
-        if not 0.05 <= self.wall_margin_m < HALF_WIDTH_M / 2.0:
+        if not 0.05 <= self.wall_margin_m < field.HALF_WIDTH_M / 2.0:
             errors.append(f'wall_margin_m {self.wall_margin_m} must be in [0.05, '
-                          f'{HALF_WIDTH_M / 2.0:.2f}) m')
+                          f'{field.HALF_WIDTH_M / 2.0:.2f}) m')
         return errors
 
 
@@ -301,12 +299,12 @@ class WanderStrategy(Strategy):
         rng, margin = self._rngs[robot_id], self.config.wall_margin_m
         if robot_id == field.GOALKEEPER_ID:
             depth = field.DEFENCE_AREA_DEPTH_M
-            x = rng.uniform(HALF_LENGTH_M - depth, HALF_LENGTH_M - margin)
+            x = rng.uniform(field.HALF_LENGTH_M - depth, field.HALF_LENGTH_M - margin)
             y = rng.uniform(-field.DEFENCE_AREA_WIDTH_M / 2.0, field.DEFENCE_AREA_WIDTH_M / 2.0)
             return float(x), float(y)
         while True:
-            x = float(rng.uniform(-HALF_LENGTH_M + margin, HALF_LENGTH_M - margin))
-            y = float(rng.uniform(-HALF_WIDTH_M + margin, HALF_WIDTH_M - margin))
+            x = float(rng.uniform(-field.HALF_LENGTH_M + margin, field.HALF_LENGTH_M - margin))
+            y = float(rng.uniform(-field.HALF_WIDTH_M + margin, field.HALF_WIDTH_M - margin))
             if not (field.in_defence_area(x, y, ours=True)
                     or field.in_defence_area(x, y, ours=False)):
                 return x, y
@@ -402,7 +400,7 @@ class ChaserStrategy(Strategy):
 
     def _choose_push_direction(self, bx: float, by: float,
                                obstacles: tuple[tuple[float, float], ...]) -> tuple[float, float]:
-        aim_x, aim_y = -HALF_LENGTH_M, 0.0
+        aim_x, aim_y = -field.HALF_LENGTH_M, 0.0
         norm = math.hypot(aim_x - bx, aim_y - by) or 1.0
         direct = self._fit_push_direction(bx, by, (aim_x - bx) / norm, (aim_y - by) / norm)
         base = math.atan2(direct[1], direct[0])
@@ -425,7 +423,8 @@ class ChaserStrategy(Strategy):
         if not field.in_field(spot_x, spot_y, margin_m=spot_margin_m):
             return True
         if not field.in_field(bx + 0.3 * dx, by + 0.3 * dy, margin_m=field.BALL_RADIUS_M):
-            if abs(bx + 0.3 * dx) <= HALF_LENGTH_M or not field.in_goal_mouth_y(by + 0.3 * dy):
+            if (abs(bx + 0.3 * dx) <= field.HALF_LENGTH_M
+                    or not field.in_goal_mouth_y(by + 0.3 * dy)):
                 return True
         for ox, oy in obstacles:
             if math.hypot(ox - spot_x, oy - spot_y) < field.ROBOT_LENGTH_M:
@@ -445,9 +444,9 @@ class ChaserStrategy(Strategy):
         (ball stuck) sorts that out.
         """
         behind, half_robot = self.behind_distance_m, field.ROBOT_WIDTH_M / 2.0 + 0.01
-        if abs(by - dy * behind) > HALF_WIDTH_M - half_robot:      # behind point in the wall
+        if abs(by - dy * behind) > field.HALF_WIDTH_M - half_robot:      # behind point in the wall
             dx, dy = -1.0, 0.0
-        if abs(bx - dx * behind) > HALF_LENGTH_M - half_robot:
+        if abs(bx - dx * behind) > field.HALF_LENGTH_M - half_robot:
             dx, dy = 0.0, (-1.0 if by > 0.0 else 1.0)
         return dx, dy
 
@@ -457,7 +456,7 @@ class ChaserStrategy(Strategy):
         lookahead = self.config.ball_lookahead_s
         y = ball.y_m + ball.vy_mps * lookahead
         limit = field.GOAL_WIDTH_M / 2.0 - field.ROBOT_WIDTH_M / 4.0
-        x = HALF_LENGTH_M - field.ROBOT_LENGTH_M / 2.0 - 0.02
+        x = field.HALF_LENGTH_M - field.ROBOT_LENGTH_M / 2.0 - 0.02
         return Target(x, max(-limit, min(limit, y)), math.pi / 2.0, self.config.keeper_speed_mps)
 
     def decide(self, world: WorldState) -> dict[int, Target | None]:
@@ -473,12 +472,12 @@ class ChaserStrategy(Strategy):
         others = [i for i in range(field.TEAM_SIZE)
                   if i not in targets and world.robot(Team.THEIRS, i) is not None]
         # defender: on the line from their goal centre to the ball, outside the defence area
-        gx = HALF_LENGTH_M
+        gx = field.HALF_LENGTH_M
         norm = math.hypot(ball_xy[0] - gx, ball_xy[1]) or 1.0
         reach = min(cfg.defender_distance_m, norm)
         spot = clamp_to_field(gx + (ball_xy[0] - gx) / norm * reach,
                               ball_xy[1] / norm * reach, cfg.wall_margin_m)
-        spot = (min(spot[0], HALF_LENGTH_M - field.DEFENCE_AREA_DEPTH_M - 0.1), spot[1])
+        spot = (min(spot[0], field.HALF_LENGTH_M - field.DEFENCE_AREA_DEPTH_M - 0.1), spot[1])
         if others:
             defender = min(others, key=lambda i: (math.hypot(
                 world.robot(Team.THEIRS, i).x_m - spot[0],

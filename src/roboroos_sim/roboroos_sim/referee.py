@@ -171,7 +171,7 @@ def goal_side(ball: BallState) -> Side:
     """Which side's goal the whole ball is in right now (OURS: we scored at +x), else NONE."""
     if not field.in_goal_mouth_y(ball.y_m):
         return Side.NONE
-    past_line_m = field.FIELD_LENGTH_M / 2.0 + field.BALL_RADIUS_M
+    past_line_m = field.HALF_LENGTH_M + field.BALL_RADIUS_M
     if ball.x_m > past_line_m:
         return Side.OURS
     if ball.x_m < -past_line_m:

@@ -121,8 +121,8 @@ RANDOM_MARGIN_M = 0.12        # from the table edges
 def random_scenario(seed: int) -> Scenario:
     """Robots at seeded random poses in their own halves, the ball near the centre line."""
     rng = np.random.default_rng(seed)
-    half_l = field.FIELD_LENGTH_M / 2.0 - RANDOM_MARGIN_M
-    half_w = field.FIELD_WIDTH_M / 2.0 - RANDOM_MARGIN_M
+    half_l = field.HALF_LENGTH_M - RANDOM_MARGIN_M
+    half_w = field.HALF_WIDTH_M - RANDOM_MARGIN_M
     ball = (float(rng.uniform(-0.2, 0.2)), float(rng.uniform(-half_w, half_w)))
     taken = [ball]
     robots = []

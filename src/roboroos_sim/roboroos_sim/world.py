@@ -208,7 +208,7 @@ class World:
 
     def _add_walls(self) -> None:
         radius = field.WALL_THICKNESS_M / 2.0
-        hl, hw = field.FIELD_LENGTH_M / 2.0, field.FIELD_WIDTH_M / 2.0
+        hl, hw = field.HALF_LENGTH_M, field.HALF_WIDTH_M
         gw, depth, leg = field.GOAL_WIDTH_M / 2.0, field.GOAL_DEPTH_M, field.CORNER_PANEL_LEG_M
         r = radius
         diag = r / math.sqrt(2.0)

@@ -185,8 +185,8 @@ class _Track:
         """Constant-velocity prediction, kept on the table (robots cannot leave it)."""
         if self.state in (_LOST, _NEW):
             return self.x_m, self.y_m, self.heading_rad
-        half_l = field_geometry.FIELD_LENGTH_M / 2.0
-        half_w = field_geometry.FIELD_WIDTH_M / 2.0
+        half_l = field_geometry.HALF_LENGTH_M
+        half_w = field_geometry.HALF_WIDTH_M
         return (min(half_l, max(-half_l, self.x_m + self.vx_mps * dt_s)),
                 min(half_w, max(-half_w, self.y_m + self.vy_mps * dt_s)),
                 wrap_angle(self.heading_rad + self.yaw_rate_radps * dt_s))
