@@ -1,0 +1,3 @@
+# improved at a playing speed of 1.4 m/s (the paper's "around 1 m/s", section 2.5; the robots reach 3.4 m/s at 3.6 m/s^2): navigation Traverses and Curves at 1.4 m/s, 3 m/s^2, and MAPS's kicker choice at the same speed (issue 15: our kicker at the ball before chaser's attacker, which approaches at 1.0 m/s)
+robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, progress_time_s: 1.0, traverse_speed_mps: 1.4, traverse_accel_mps2: 3.0}
+maps: {screen_depth_m: 0.14, screen_beside: true, speed_mps: 1.4}
