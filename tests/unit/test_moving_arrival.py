@@ -21,21 +21,24 @@ def _cell(x, y):
     return cell.row, cell.col
 
 
-def _packet(other_xy, stamp_ns, frame_age_s=0.1):
+def _packet(other_xy, stamp_ns, frame_age_s=0.1, ball_xy=(-1.3, -0.7)):
     robots = (RobotReport(0, ROBOT_ID, *ME, 0.0, True), RobotReport(1, 1, *other_xy, 0.0, True))
     return Packet(1 + stamp_ns // 40_000_000, stamp_ns, frame_age_s, robots,
-                  BallReport(-1.3, -0.7, True),
+                  BallReport(*ball_xy, True),
                   (CommandReport(ROBOT_ID, CommandKind.GOTO, *reversed(_cell(0.9, 0.0))),))
 
 
-def _grid(arrival_mps, first_xy, second_xy, slack_s=0.3, margin_s=0.0):
+def _grid(arrival_mps, first_xy, second_xy, slack_s=0.3, margin_s=0.0, ball_m=0.0,
+          ball_xy=(-1.3, -0.7)):
     """Their robot reported at first_xy then 40 ms later at second_xy; ours at ME."""
     brain = Cognition(CognitionConfig(robot_id=ROBOT_ID, obstacle_prediction_s=0.7,
                                       prediction_arrival_speed_mps=arrival_mps,
                                       prediction_arrival_slack_s=slack_s,
+                                      prediction_arrival_ball_m=ball_m,
                                       prediction_margin_s=margin_s), PathIntegrator())
-    brain.step(_packet(first_xy, 1_000_000_000), 1_000_000_000, False)
-    return brain.step(_packet(second_xy, 1_040_000_000), 1_040_000_000, False).obstacles
+    brain.step(_packet(first_xy, 1_000_000_000, ball_xy=ball_xy), 1_000_000_000, False)
+    return brain.step(_packet(second_xy, 1_040_000_000, ball_xy=ball_xy), 1_040_000_000,
+                      False).obstacles
 
 
 def test_a_reach_window_blocks_only_the_cells_that_far_from_the_origin():
@@ -62,6 +65,19 @@ def test_a_far_mover_blocks_where_it_will_be_not_where_it_is():
     assert not after[now] and after[crossing]
 
 
+def test_a_mover_at_the_ball_is_drawn_along_its_whole_path():
+    """prediction_arrival_ball_m 0.3: the far mover above, with the ball 0.1 m from it, blocks
+    where it is now as well as where it crosses; with the ball elsewhere it is drawn where we
+    meet it, as without the option."""
+    now, crossing = _cell(0.5, 0.45), _cell(0.5, -0.05)
+    at_ball = _grid(0.8, (0.5, 0.47), (0.5, 0.45), ball_m=0.3, ball_xy=(0.6, 0.45))
+    assert at_ball[now] and at_ball[crossing]
+    assert np.array_equal(at_ball, _grid(0.0, (0.5, 0.47), (0.5, 0.45), ball_xy=(0.6, 0.45)))
+    elsewhere = _grid(0.8, (0.5, 0.47), (0.5, 0.45), ball_m=0.3)
+    assert np.array_equal(elsewhere, _grid(0.8, (0.5, 0.47), (0.5, 0.45)))
+    assert not elsewhere[now] and elsewhere[crossing]
+
+
 def test_a_near_mover_still_blocks_where_it_is():
     here = _cell(-0.35, 0.2)
     assert _grid(0.8, (-0.35, 0.22), (-0.35, 0.2))[here]
@@ -75,7 +91,7 @@ def test_a_standing_robot_is_drawn_whole():
 
 def test_bad_arrival_values_are_refused_naming_the_field():
     for name in ('prediction_arrival_speed_mps', 'prediction_arrival_slack_s',
-                 'prediction_margin_s'):
+                 'prediction_arrival_ball_m', 'prediction_margin_s'):
         errors = CognitionConfig(**{name: -0.1}).validate()
         assert any(name in e for e in errors), errors
 

@@ -57,6 +57,9 @@ class CognitionConfig:
     # along a straight line (Cognition._obstacles; 0: its whole predicted path, as before)
     prediction_arrival_speed_mps: float = 0.0
     prediction_arrival_slack_s: float = 0.3  # early or late arrival still blocked (s)
+    # with the arrival speed, a mover reported this near the ball is drawn along its whole
+    # predicted path all the same (0 m: every mover where we meet it)
+    prediction_arrival_ball_m: float = 0.0
     prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
     progress: ProgressConfig = ProgressConfig()   # ours: back off when stuck (0 s: off)
     # ours: path integration adds only the share of the encoders' motion vision saw us follow
@@ -76,6 +79,7 @@ class CognitionConfig:
                                              'path_check_margin_s',
                                              'prediction_arrival_speed_mps',
                                              'prediction_arrival_slack_s',
+                                             'prediction_arrival_ball_m',
                                              'prediction_margin_s', 'slip_rotation_rad',
                                              'slip_forward_m', 'slip_contact_m'))
         return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
@@ -264,7 +268,11 @@ class Cognition:
         line from pose, would reach within prediction_arrival_slack_s of the time it is there,
         and its last place every cell from then on: a mover drawn where it will be when we get
         there, not as a wall along its whole path (issue 15; the moving suite's oracle passes
-        behind a mover, roboroos_eval/moving_reference.py)."""
+        behind a mover, roboroos_eval/moving_reference.py). With prediction_arrival_ball_m > 0
+        a mover reported that near the ball is drawn along its whole path all the same: robots
+        jostling for the ball turn and stop, and ours, drawn past where they were going, drove
+        into them (docs/results.md, "A mover drawn where we meet it": 4.5 more contacts ours
+        drove into a match)."""
         grid = self._grid_config
         horizon_s = self.config.obstacle_prediction_s
         checking = self.config.path_check_horizon_s > 0.0
@@ -273,6 +281,8 @@ class Cognition:
         items = []
         self._moving = []
         self._velocities = {}
+        ball = packet.ball if packet.ball.valid else None
+        ball_near_m = self.config.prediction_arrival_ball_m
         for r in self._others_seen(packet):
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
             if horizon_s <= 0.0 and not measuring:
@@ -289,25 +299,29 @@ class Cognition:
                                                              r.y_m + vy * age_s, vx, vy))
             if horizon_s <= 0.0:
                 continue
-            items[-1:] = self._predicted(r.x_m, r.y_m, vx, vy, age_s, grid.robot_clearance_m)
+            by_ball = (ball is not None and math.hypot(r.x_m - ball.x_m, r.y_m - ball.y_m)
+                       < ball_near_m)
+            items[-1:] = self._predicted(r.x_m, r.y_m, vx, vy, age_s, grid.robot_clearance_m,
+                                         whole_path=by_ball)
         if packet.ball.valid:
             items.append(occupancy_grid.Obstacle(packet.ball.x_m, packet.ball.y_m,
                                                  grid.ball_clearance_m))
         return occupancy_grid.build_obstacles(items, grid, (pose.x_m, pose.y_m))
 
     def _predicted(self, x_m: float, y_m: float, vx_mps: float, vy_mps: float, age_s: float,
-                   clearance_m: float) -> list[occupancy_grid.Obstacle]:
+                   clearance_m: float, whole_path: bool = False) -> list[occupancy_grid.Obstacle]:
         """A robot reported at (x, y) moving at (vx, vy) as the discs of _obstacles, its reported
         place first, every PREDICTION_STEP_M along its path to obstacle_prediction_s after now
         (age_s after the capture); with prediction_margin_s each disc's clearance grown by
-        that times its speed (the SSL planners' speed-dependent margin)."""
+        that times its speed (the SSL planners' speed-dependent margin). whole_path: every
+        disc blocks every cell, with prediction_arrival_speed_mps too."""
         config = self.config
         speed = math.hypot(vx_mps, vy_mps)
         clearance_m += config.prediction_margin_s * speed
         horizon_s = age_s + config.obstacle_prediction_s
         times_s = np.linspace(0.0, horizon_s, max(1, int(speed * horizon_s / PREDICTION_STEP_M))
                               + 1)
-        if config.prediction_arrival_speed_mps > 0.0:
+        if config.prediction_arrival_speed_mps > 0.0 and not whole_path:
             return _arrival_discs(x_m, y_m, vx_mps, vy_mps, times_s, age_s,
                                   config.prediction_arrival_speed_mps,
                                   config.prediction_arrival_slack_s, clearance_m)

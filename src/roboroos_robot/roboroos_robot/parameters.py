@@ -118,6 +118,10 @@ class RobotConfig:
     prediction_arrival_slack_s: float = param(
         _COGNITION.prediction_arrival_slack_s,
         'With prediction_arrival_speed_mps: arriving this much earlier or later still blocks (s)')
+    prediction_arrival_ball_m: float = param(
+        _COGNITION.prediction_arrival_ball_m,
+        'With prediction_arrival_speed_mps: a moving robot this near the ball blocks its whole '
+        'predicted path all the same (m; 0: none does)')
     prediction_margin_s: float = param(
         _COGNITION.prediction_margin_s,
         "With obstacle_prediction_s: a moving robot's clearance grown by this times its speed "
