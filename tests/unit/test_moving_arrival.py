@@ -29,12 +29,13 @@ def _packet(other_xy, stamp_ns, frame_age_s=0.1, ball_xy=(-1.3, -0.7)):
 
 
 def _grid(arrival_mps, first_xy, second_xy, slack_s=0.3, margin_s=0.0, ball_m=0.0,
-          ball_xy=(-1.3, -0.7)):
+          ball_xy=(-1.3, -0.7), hold_now=False):
     """Their robot reported at first_xy then 40 ms later at second_xy; ours at ME."""
     brain = Cognition(CognitionConfig(robot_id=ROBOT_ID, obstacle_prediction_s=0.7,
                                       prediction_arrival_speed_mps=arrival_mps,
                                       prediction_arrival_slack_s=slack_s,
                                       prediction_arrival_ball_m=ball_m,
+                                      prediction_arrival_hold_now=hold_now,
                                       prediction_margin_s=margin_s), PathIntegrator())
     brain.step(_packet(first_xy, 1_000_000_000, ball_xy=ball_xy), 1_000_000_000, False)
     return brain.step(_packet(second_xy, 1_040_000_000, ball_xy=ball_xy), 1_040_000_000,
@@ -76,6 +77,18 @@ def test_a_mover_at_the_ball_is_drawn_along_its_whole_path():
     elsewhere = _grid(0.8, (0.5, 0.47), (0.5, 0.45), ball_m=0.3)
     assert np.array_equal(elsewhere, _grid(0.8, (0.5, 0.47), (0.5, 0.45)))
     assert not elsewhere[now] and elsewhere[crossing]
+
+
+def test_a_mover_held_now_blocks_where_it_is_and_where_we_meet_it_not_its_whole_path():
+    """prediction_arrival_hold_now: the far mover above blocks its place now (reported 0.45 m,
+    0.40 m after the 0.1 s frame age at 0.5 m/s) and where it crosses our line, but not
+    every cell of its path as without the arrival window."""
+    now, crossing = _cell(0.5, 0.45), _cell(0.5, -0.05)
+    held = _grid(0.8, (0.5, 0.47), (0.5, 0.45), hold_now=True)
+    assert held[now] and held[crossing]
+    windowed, whole = _grid(0.8, (0.5, 0.47), (0.5, 0.45)), _grid(0.0, (0.5, 0.47), (0.5, 0.45))
+    assert np.all(held >= windowed) and np.all(whole >= held)
+    assert held.sum() < whole.sum()
 
 
 def test_a_near_mover_still_blocks_where_it_is():

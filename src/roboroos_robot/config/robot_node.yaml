@@ -41,6 +41,7 @@ robot_node:
     prediction_arrival_speed_mps: 0.0  # 0: a mover's whole predicted path; m/s: where we meet it
     prediction_arrival_slack_s: 0.3  # with the above: arriving this much earlier/later blocks (s)
     prediction_arrival_ball_m: 0.0   # with the above: a mover this near the ball blocks its whole path (m; 0: none)
+    prediction_arrival_hold_now: false  # with the above: a mover's place now blocks every cell too
     prediction_margin_s: 0.0         # a mover's clearance grown by this times its speed (s)
     slip_rotation_rad: 0.0           # 0: off (paper); rad: no path integration when vision and encoders disagree by this
     slip_forward_m: 0.0              # 0: off (paper); m: the same for forward motion

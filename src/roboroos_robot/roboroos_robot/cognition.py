@@ -60,6 +60,9 @@ class CognitionConfig:
     # with the arrival speed, a mover reported this near the ball is drawn along its whole
     # predicted path all the same (0 m: every mover where we meet it)
     prediction_arrival_ball_m: float = 0.0
+    # with the arrival speed, the mover's place now blocks every cell as well (False: only
+    # those we would reach about now)
+    prediction_arrival_hold_now: bool = False
     prediction_margin_s: float = 0.0   # ours: a mover's clearance grown by this times its speed
     progress: ProgressConfig = ProgressConfig()   # ours: back off when stuck (0 s: off)
     # ours: path integration adds only the share of the encoders' motion vision saw us follow
@@ -272,7 +275,9 @@ class Cognition:
         a mover reported that near the ball is drawn along its whole path all the same: robots
         jostling for the ball turn and stop, and ours, drawn past where they were going, drove
         into them (docs/results.md, "A mover drawn where we meet it": 4.5 more contacts ours
-        drove into a match)."""
+        drove into a match). With prediction_arrival_hold_now its place now (the report moved
+        on over the frame age) blocks every cell too: a robot that has stopped, still
+        measured moving, is then not left out of the grid where it stands."""
         grid = self._grid_config
         horizon_s = self.config.obstacle_prediction_s
         checking = self.config.path_check_horizon_s > 0.0
@@ -322,9 +327,13 @@ class Cognition:
         times_s = np.linspace(0.0, horizon_s, max(1, int(speed * horizon_s / PREDICTION_STEP_M))
                               + 1)
         if config.prediction_arrival_speed_mps > 0.0 and not whole_path:
-            return _arrival_discs(x_m, y_m, vx_mps, vy_mps, times_s, age_s,
-                                  config.prediction_arrival_speed_mps,
-                                  config.prediction_arrival_slack_s, clearance_m)
+            discs = _arrival_discs(x_m, y_m, vx_mps, vy_mps, times_s, age_s,
+                                   config.prediction_arrival_speed_mps,
+                                   config.prediction_arrival_slack_s, clearance_m)
+            if config.prediction_arrival_hold_now:
+                discs.append(occupancy_grid.Obstacle(x_m + vx_mps * age_s, y_m + vy_mps * age_s,
+                                                     clearance_m))
+            return discs
         return [occupancy_grid.Obstacle(x_m, y_m, clearance_m)] + [
             occupancy_grid.Obstacle(x_m + vx_mps * t, y_m + vy_mps * t, clearance_m)
             for t in times_s[1:]]

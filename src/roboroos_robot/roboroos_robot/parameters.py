@@ -122,6 +122,10 @@ class RobotConfig:
         _COGNITION.prediction_arrival_ball_m,
         'With prediction_arrival_speed_mps: a moving robot this near the ball blocks its whole '
         'predicted path all the same (m; 0: none does)')
+    prediction_arrival_hold_now: bool = param(
+        _COGNITION.prediction_arrival_hold_now,
+        "With prediction_arrival_speed_mps: a moving robot's place now blocks every cell as well "
+        '(false: only those we would reach about now)')
     prediction_margin_s: float = param(
         _COGNITION.prediction_margin_s,
         "With obstacle_prediction_s: a moving robot's clearance grown by this times its speed "
