@@ -68,9 +68,15 @@ def _spec(args, variant: str, seed: int) -> tuple[tournament.MatchSpec, Path]:
 
 
 def _play(job) -> dict:
+    """The kept row when it is of this very match (MatchSpec.finished: a variant file changed
+    since, or 'improved' redefined, plays again), else the match played and its row kept."""
     spec, path = job
-    if path.exists():
-        return json.loads(path.read_text())
+    try:
+        kept = json.loads(path.read_text())
+    except (OSError, ValueError):
+        kept = None
+    if spec.finished(kept):
+        return kept
     row = tournament.run_match(spec)
     path.write_text(json.dumps(row, indent=1))
     return row

@@ -33,3 +33,19 @@ def test_a_bad_variant_is_refused_before_anything_plays(tmp_path):
     assert result.returncode == 2
     assert "variant 'fastest' is not paper, improved" in result.stderr
     assert not (tmp_path / 'rows').exists()
+
+
+def test_a_kept_row_of_other_parameters_is_played_again(tmp_path):
+    """A variant file changed since its rows were kept (or 'improved' redefined) plays anew:
+    the row under the same name is not of this match."""
+    variant = tmp_path / 'mine.yaml'
+    variant.write_text('robot: {look_ahead_cells: 1}\n')
+    argv = [str(variant), '--matches', '2', '--half-length-s', '1', '--workers', '1',
+            '--out', str(tmp_path / 'rows')]
+    assert _run(argv).returncode == 0
+    row = tmp_path / 'rows' / f'mine_chaser_{FIRST_SEEDS[0]}.json'
+    stamp = row.stat().st_mtime_ns
+    variant.write_text('robot: {look_ahead_cells: 2}\n')
+    assert _run(argv).returncode == 0
+    assert row.stat().st_mtime_ns != stamp
+    assert '"look_ahead_cells": 2' in row.read_text()

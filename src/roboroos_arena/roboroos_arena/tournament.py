@@ -207,6 +207,12 @@ class MatchSpec:
                   'index', 'seed', 'half_length_s', 'halves', 'vision')
         return json.loads(json.dumps({name: getattr(self, name) for name in fields}))
 
+    def finished(self, row) -> bool:
+        """Whether row, read back from disk, is this very match's final row (not a timeout):
+        a row kept under the same name but played with other parameters is not."""
+        return (isinstance(row, dict) and row.get('status') != TIMEOUT
+                and all(row.get(name) == value for name, value in self.identity().items()))
+
 
 def match_specs(settings: TournamentSettings, folders: Path | None = None) -> list[MatchSpec]:
     """Every match of the tournament, index by index (each index across the pairings in their

@@ -19,7 +19,6 @@ from tqdm import tqdm
 from .tournament import (
     ERROR,
     OK,
-    TIMEOUT,
     MatchSpec,
     TournamentError,
     failed_row,
@@ -40,10 +39,7 @@ def finished_row(out_dir: Path, spec: MatchSpec) -> dict | None:
         row = json.loads(row_path(out_dir, spec).read_text())
     except (OSError, ValueError):
         return None
-    if not isinstance(row, dict) or row.get('status') == TIMEOUT:
-        return None
-    identity = spec.identity()
-    return row if all(row.get(name) == value for name, value in identity.items()) else None
+    return row if spec.finished(row) else None
 
 
 def write_json(path: Path, document) -> None:
