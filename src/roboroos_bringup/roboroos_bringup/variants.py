@@ -23,7 +23,8 @@ VARIANTS = {
                         'obstacle_prediction_s': 0.0, 'kick_aim_for_ball_motion': False,
                         'kick_aligned_tolerance_rad': math.radians(8.0),
                         'kick_stop_short': False, 'kick_stop_short_horizon_s': 0.0,
-                        'progress_time_s': 0.0},
+                        'progress_time_s': 0.0, 'prediction_arrival_speed_mps': 0.0,
+                        'prediction_arrival_hold_now': False},
               'maps': {'screen_depth_m': 0.0, 'screen_beside': False}},
     'improved': {'robot': {'motion_mode': 'curve', 'look_ahead_cells': 3,
                            'obstacle_prediction_s': 0.7, 'kick_aim_for_ball_motion': True,
@@ -33,7 +34,12 @@ VARIANTS = {
                            'kick_stop_short': True, 'kick_stop_short_horizon_s': 0.6,
                            # backing off when pinned (docs/results.md, issue 15, "No progress:
                            # back off": the graph test's jam reached, matches the same)
-                           'progress_time_s': 1.0},
+                           'progress_time_s': 1.0,
+                           # a mover drawn where we would meet it and where it is now
+                           # (docs/results.md, issue 15, "A mover drawn where we meet it, and
+                           # where it is": moving suite 0.69 -> 0.78, matches the same)
+                           'prediction_arrival_speed_mps': 0.8,
+                           'prediction_arrival_hold_now': True},
                  # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
                  # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
                  'maps': {'screen_depth_m': 0.14, 'screen_beside': True}},
