@@ -11,7 +11,8 @@ lost in the match-to-match spread. Here every variant plays the same seeded aren
 later variants are compared with the first seed by seed: the mean difference and its 95 %
 t interval (roboroos_common/intervals.py), far narrower when the seed decides most of a match.
 Rows are kept in --out, one JSON file per variant and seed, so a re-run plays only what is
-missing; the matches run on --workers processes.
+missing or was played with other parameters (MatchSpec.finished); the matches run on --workers
+processes.
 """
 import argparse
 import json
