@@ -11,7 +11,7 @@ lost in the match-to-match spread. Here every variant plays the same seeded aren
 later variants are compared with the first seed by seed: the mean difference and its 95 %
 t interval (roboroos_common/intervals.py), far narrower when the seed decides most of a match.
 Rows are kept in --out, one JSON file per variant and seed, so a re-run plays only what is
-missing or was played with other parameters (MatchSpec.finished); the matches run on --workers
+missing or was played with other parameters (MatchSpec.kept_row); the matches run on --workers
 processes.
 """
 import argparse
@@ -69,14 +69,11 @@ def _spec(args, variant: str, seed: int) -> tuple[tournament.MatchSpec, Path]:
 
 
 def _play(job) -> dict:
-    """The kept row when it is of this very match (MatchSpec.finished: a variant file changed
+    """The kept row when it is of this very match (MatchSpec.kept_row: a variant file changed
     since, or 'improved' redefined, plays again), else the match played and its row kept."""
     spec, path = job
-    try:
-        kept = json.loads(path.read_text())
-    except (OSError, ValueError):
-        kept = None
-    if spec.finished(kept):
+    kept = spec.kept_row(path)
+    if kept is not None:
         return kept
     row = tournament.run_match(spec)
     path.write_text(json.dumps(row, indent=1))

@@ -207,11 +207,17 @@ class MatchSpec:
                   'index', 'seed', 'half_length_s', 'halves', 'vision')
         return json.loads(json.dumps({name: getattr(self, name) for name in fields}))
 
-    def finished(self, row) -> bool:
-        """Whether row, read back from disk, is this very match's final row (not a timeout):
-        a row kept under the same name but played with other parameters is not."""
-        return (isinstance(row, dict) and row.get('status') != TIMEOUT
-                and all(row.get(name) == value for name, value in self.identity().items()))
+    def kept_row(self, path: Path) -> dict | None:
+        """The row kept at path if it is this very match's final row (not a timeout); None when
+        there is none, it is unreadable, or it was played with other parameters (a variant
+        file changed since, or a variant redefined) under the same name."""
+        try:
+            row = json.loads(path.read_text())
+        except (OSError, ValueError):
+            return None
+        final = (isinstance(row, dict) and row.get('status') != TIMEOUT
+                 and all(row.get(name) == value for name, value in self.identity().items()))
+        return row if final else None
 
 
 def match_specs(settings: TournamentSettings, folders: Path | None = None) -> list[MatchSpec]:

@@ -34,12 +34,8 @@ def row_path(out_dir: Path, spec: MatchSpec) -> Path:
 
 
 def finished_row(out_dir: Path, spec: MatchSpec) -> dict | None:
-    """The spec's row on disk if it is of this very match and final (not a timeout)."""
-    try:
-        row = json.loads(row_path(out_dir, spec).read_text())
-    except (OSError, ValueError):
-        return None
-    return row if spec.finished(row) else None
+    """The spec's row on disk if it is of this very match and final (MatchSpec.kept_row)."""
+    return spec.kept_row(row_path(out_dir, spec))
 
 
 def write_json(path: Path, document) -> None:

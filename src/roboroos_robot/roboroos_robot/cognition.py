@@ -304,8 +304,8 @@ class Cognition:
                                                              r.y_m + vy * age_s, vx, vy))
             if horizon_s <= 0.0:
                 continue
-            by_ball = (ball is not None and math.hypot(r.x_m - ball.x_m, r.y_m - ball.y_m)
-                       < ball_near_m)
+            by_ball = (ball_near_m > 0.0 and ball is not None
+                       and math.hypot(r.x_m - ball.x_m, r.y_m - ball.y_m) < ball_near_m)
             items[-1:] = self._predicted(r.x_m, r.y_m, vx, vy, age_s, grid.robot_clearance_m,
                                          whole_path=by_ball)
         if packet.ball.valid:
