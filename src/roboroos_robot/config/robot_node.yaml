@@ -46,9 +46,6 @@ robot_node:
     slip_rotation_rad: 0.0           # 0: off (paper); rad: no path integration when vision and encoders disagree by this
     slip_forward_m: 0.0              # 0: off (paper); m: the same for forward motion
     slip_contact_m: 0.0              # 0: always; m: check slip only with another robot this near
-    near_turn_distance_m: 0.0        # 0: off; m: another robot this near caps navigation's turn rate
-    near_turn_rate_radps: 2.0        # with the above: the cap (rad/s)
-    unseen_keep_s: 0.0               # 0: off; s: a robot reported unseen still blocks the grid this long after it was seen
     progress_time_s: 0.0             # 0: off (paper); s: back off when driving and not moving this long
     progress_radius_m: 0.02          # no-progress check: moving this far is progress (m)
     progress_turn_rad: 0.15          # no-progress check: turning this far is progress (rad)

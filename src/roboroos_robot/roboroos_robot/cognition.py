@@ -70,13 +70,6 @@ class CognitionConfig:
     slip_rotation_rad: float = 0.0
     slip_forward_m: float = 0.0
     slip_contact_m: float = 0.0      # > 0: only with another robot's centre this near ours
-    # ours: with another robot's centre (its report moved on over the frame age) this near
-    # ours, navigation turns at most near_turn_rate_radps (Cognition._near_turn; 0 m: off)
-    near_turn_distance_m: float = 0.0
-    near_turn_rate_radps: float = 2.0
-    # ours: a robot the packet reports unseen (valid false: the tracker's prediction, or its
-    # last place) still blocks the grid there when it was seen this recently (s; 0: off)
-    unseen_keep_s: float = 0.0
 
     def validate(self) -> list[str]:
         errors = []
@@ -91,9 +84,7 @@ class CognitionConfig:
                                              'prediction_arrival_slack_s',
                                              'prediction_arrival_ball_m',
                                              'prediction_margin_s', 'slip_rotation_rad',
-                                             'slip_forward_m', 'slip_contact_m',
-                                             'near_turn_distance_m', 'unseen_keep_s'))
-        errors += field_errors(self, positive=('near_turn_rate_radps',))
+                                             'slip_forward_m', 'slip_contact_m'))
         return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
                 + self.keeper.validate() + self.progress.validate())
 
@@ -139,8 +130,6 @@ class Cognition:
         # of this packet (_obstacles): the others' velocities (m/s), 0 for one standing or jumping
         self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
         self._seen_pose: Pose | None = None     # vision's own report in this packet, if seen
-        self._nearest_other_m = math.inf     # of this packet (_obstacles): centre to centre
-        self._seen_ns: dict[tuple[int, int], int] = {}   # capture of each robot's last report seen
         self._seen_before: tuple[Pose, int] | None = None    # the last one seen, its capture
 
     @property
@@ -299,8 +288,7 @@ class Cognition:
         self._velocities = {}
         ball = packet.ball if packet.ball.valid else None
         ball_near_m = self.config.prediction_arrival_ball_m
-        others = self._others_seen(packet)
-        for r in others:
+        for r in self._others_seen(packet):
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
             if horizon_s <= 0.0 and not measuring:
                 continue
@@ -320,43 +308,10 @@ class Cognition:
                        and math.hypot(r.x_m - ball.x_m, r.y_m - ball.y_m) < ball_near_m)
             items[-1:] = self._predicted(r.x_m, r.y_m, vx, vy, age_s, grid.robot_clearance_m,
                                          whole_path=by_ball)
-        if self.config.unseen_keep_s > 0.0:
-            kept = self._kept_unseen(packet, others, capture_ns)
-            items += [occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m)
-                      for r in kept]
-            others = others + kept
         if packet.ball.valid:
             items.append(occupancy_grid.Obstacle(packet.ball.x_m, packet.ball.y_m,
                                                  grid.ball_clearance_m))
-        if self.config.near_turn_distance_m > 0.0:
-            self._nearest_other_m = self._nearest_m(others, pose, age_s)
         return occupancy_grid.build_obstacles(items, grid, (pose.x_m, pose.y_m))
-
-    def _kept_unseen(self, packet: Packet, seen: list, capture_ns: int) -> list:
-        """The packet's reports of other robots not seen in its frame whose last report seen
-        was captured at most unseen_keep_s before this one (after noting seen's captures).
-        A robot right beside ours is the one vision loses most (markers side by side), and
-        dropped from the grid it is driven into: on the graph 6 of 20 contacts in 30 moving
-        crossings were with a robot the last packet reported unseen (docs/results.md, "The
-        improved robot's moving suite with today's improved")."""
-        for r in seen:
-            self._seen_ns[(r.team, r.id)] = capture_ns
-        keep_ns = self.config.unseen_keep_s * 1e9
-        robot_id = self.config.robot_id
-        return [r for r in packet.robots
-                if not r.valid and not (r.team == Team.OURS and r.id == robot_id)
-                and capture_ns - self._seen_ns.get((r.team, r.id), -math.inf) <= keep_ns]
-
-    def _nearest_m(self, others: list, pose: Pose, age_s: float) -> float:
-        """The least centre distance (m) from pose to the robots others, each report moved on
-        over the frame age by the velocity _obstacles measured for it (0 when it measured none:
-        standing, or neither prediction nor checks on)."""
-        nearest_m = math.inf
-        for r in others:
-            vx, vy = self._velocities.get((r.team, r.id), (0.0, 0.0))
-            nearest_m = min(nearest_m, math.hypot(r.x_m + vx * age_s - pose.x_m,
-                                                  r.y_m + vy * age_s - pose.y_m))
-        return nearest_m
 
     def _predicted(self, x_m: float, y_m: float, vx_mps: float, vy_mps: float, age_s: float,
                    clearance_m: float, whole_path: bool = False) -> list[occupancy_grid.Obstacle]:
@@ -415,25 +370,8 @@ class Cognition:
         schema = decision.schema
         if self.config.path_check_horizon_s > 0.0 and self._moving:
             schema = self._checked_speed(schema, pose)
-        if self._nearest_other_m < self.config.near_turn_distance_m:
-            schema = self._near_turn(schema)
         return Decision(mode, schema, pose, goal, decision.next_cell, kick_case,
                         decision.values, obstacles)
-
-    def _near_turn(self, schema: schemas.Schema) -> schemas.Schema:
-        """schema turning at most near_turn_rate_radps: a Curve's rotation cap (its forward
-        speed falls with it, schemas.curve_speeds) or an Align's speed. Beside another robot the
-        footprint's corners sweep about 0.1 m round our centre where the grid keeps 0.15 m
-        centre to centre; most contacts ours drove into among movers were ours turning there,
-        in Curves at 4-8 rad/s (docs/results.md, "Diagnosis of the improved variant")."""
-        cap_radps = self.config.near_turn_rate_radps
-        curve = schema.curve
-        if schema.kind == schemas.SchemaKind.CURVE and curve.rotation_speed_radps > cap_radps:
-            return dataclasses.replace(
-                schema, curve=dataclasses.replace(curve, rotation_speed_radps=cap_radps))
-        if schema.kind == schemas.SchemaKind.ALIGN and schema.max_speed > cap_radps:
-            return dataclasses.replace(schema, max_speed=cap_radps)
-        return schema
 
     def _checked_speed(self, schema: schemas.Schema, pose: Pose) -> schemas.Schema:
         """schema at the speed motion_check allows against the moving robots of this packet:

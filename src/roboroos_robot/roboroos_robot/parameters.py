@@ -142,20 +142,6 @@ class RobotConfig:
         _COGNITION.slip_contact_m,
         "With slip_rotation_rad or slip_forward_m: check only while another robot's centre is "
         'within this of ours (m; 0: always)')
-    near_turn_distance_m: float = param(
-        _COGNITION.near_turn_distance_m,
-        "With another robot's centre (its report moved on over the frame age) within this of "
-        "ours, navigation's Curves and Aligns turn at most near_turn_rate_radps (m; 0: off, "
-        'the paper)')
-    near_turn_rate_radps: float = param(
-        _COGNITION.near_turn_rate_radps,
-        'With near_turn_distance_m: the turn rate navigation keeps to beside another robot '
-        '(rad/s, > 0)')
-    unseen_keep_s: float = param(
-        _COGNITION.unseen_keep_s,
-        'A robot the packet reports unseen (the tracker\'s prediction or last place) still '
-        'blocks the grid there when it was last seen at most this long before (s; 0: off, '
-        'the paper)')
     progress_time_s: float = param(
         _PROGRESS.progress_time_s,
         'Back off when navigation has driven this long and vision saw us neither leave '

@@ -1,3 +1,0 @@
-# issue 15, moving robots: today's improved turning at most 2 rad/s while another robot's centre is within 0.25 m of ours (near_turn_distance_m, near_turn_rate_radps); docs/results.md "Turning slowly beside a robot, and unseen robots kept in the grid"
-robot: {motion_mode: curve, look_ahead_cells: 3, obstacle_prediction_s: 0.7, kick_aim_for_ball_motion: true, kick_aligned_tolerance_rad: 0.05235987755982989, kick_stop_short: true, kick_stop_short_horizon_s: 0.6, progress_time_s: 1.0, prediction_arrival_speed_mps: 0.8, prediction_arrival_hold_now: true, near_turn_distance_m: 0.25, near_turn_rate_radps: 2.0}
-maps: {screen_depth_m: 0.14, screen_beside: true}
