@@ -9,6 +9,7 @@ servo loop) run as two processes: in two network namespaces joined by a bridge (
 hosts of roboroos_bringup.hosts, static unicast peers), then both in the PC's namespace. The
 robot side echoes the newest encoder sample's number in its PWM duty; the simulator side times
 each number from its send to the first command carrying it (its own monotonic clock, both ends).
+Neither spins an executor: each side's loop takes its messages, as the nodes' loops do.
 Prints median and p99 per layout. Root only.
 """
 import argparse
@@ -17,36 +18,17 @@ import os
 import statistics
 import subprocess
 import sys
-import threading
 import time
 
 ECHO_MODULUS = 1000   # sample numbers travel as a duty of number % 1000 / 1000
 
 
-class Spinner:
-    """The node's callbacks in a thread of their own, stopped and joined before shutdown (an
-    executor still spinning at interpreter exit aborts the process)."""
-
-    def __init__(self, node):
-        from rclpy.executors import SingleThreadedExecutor
-        self._node = node
-        self._executor = SingleThreadedExecutor()
-        self._executor.add_node(node)
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
-
-    def _spin(self) -> None:
-        while not self._stop.is_set():
-            self._executor.spin_once(timeout_sec=0.05)
-
-    def close(self) -> None:
-        import rclpy
-        self._stop.set()
-        self._thread.join(timeout=2.0)
-        self._executor.shutdown(timeout_sec=1.0)
-        self._node.destroy_node()
-        rclpy.try_shutdown()
+def close(node) -> None:
+    """Destroy the node and shut rclpy down (no executor: the sides' reads take their messages,
+    hardware_topics.py)."""
+    import rclpy
+    node.destroy_node()
+    rclpy.try_shutdown()
 
 
 def sim_side(warmup_s: float, measure_s: float) -> None:
@@ -59,7 +41,6 @@ def sim_side(warmup_s: float, measure_s: float) -> None:
     rclpy.init()
     node = rclpy.create_node('bench_sim_side')
     side = TopicSimSide(node, '/robot_0', rate_hz=200.0)   # every 10 ms call goes out
-    spinner = Spinner(node)
     sent_ns: dict[int, int] = {}
     trips, seen, number = [], set(), 0
     pacer = DeadlinePacer(0.010)
@@ -77,7 +58,7 @@ def sim_side(warmup_s: float, measure_s: float) -> None:
             if time.monotonic() - start > warmup_s and trip_s >= 0:
                 trips.append(trip_s)
         pacer.wait()
-    spinner.close()
+    close(node)
     print(json.dumps(trips), flush=True)
 
 
@@ -90,7 +71,6 @@ def robot_side(run_s: float) -> None:
     rclpy.init()
     node = rclpy.create_node('bench_robot_side')
     side = TopicRobotSide(node, '/robot_0')
-    spinner = Spinner(node)
     pacer = DeadlinePacer(0.001)
     start = time.monotonic()
     while time.monotonic() - start < run_s:
@@ -99,7 +79,7 @@ def robot_side(run_s: float) -> None:
         if sample.sample_time_ns:
             side.write_pwm(duty, 0.0, time.time_ns())
         pacer.wait()
-    spinner.close()
+    close(node)
 
 
 def measure(layout, robot_host: str, warmup_s: float, measure_s: float,

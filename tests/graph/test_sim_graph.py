@@ -72,7 +72,9 @@ def test_ground_truth_joint_states_place_objects_and_camera(graph):
 def test_topic_backend_carries_pwm_and_counts(graph):
     graph.start('roboroos_sim', 'sim_node',
                 params={'hw_backend': 'topic', 'hw_topic_rate_hz': 100.0})
-    robot_side = hardware_topics.TopicRobotSide(graph.node, topics.robot_namespace(2),
+    # on a node no executor spins, as robot_node's: read_encoders() takes the messages itself
+    hardware = hardware_topics.hardware_node(graph.node, 'test_hardware')
+    robot_side = hardware_topics.TopicRobotSide(hardware, topics.robot_namespace(2),
                                                 max_rate_hz=100.0)
     deadline = time.monotonic() + 15.0
     while robot_side.read_encoders().sample_time_ns == 0:
@@ -102,6 +104,7 @@ def test_topic_backend_carries_pwm_and_counts(graph):
     a = robot_side.read_encoders()
     time.sleep(0.3)
     b = robot_side.read_encoders()
+    hardware.destroy_node()
     assert abs(b.left_counts - a.left_counts) < 50
 
 

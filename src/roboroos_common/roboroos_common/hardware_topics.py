@@ -14,6 +14,15 @@ in DDS traffic): a write less than one interval after the last one sent is dropp
 writer calling every millisecond the newest value goes out at least once per interval. A stop
 (both duties 0) after a non-zero command is sent at once. Before anything arrives, reads return
 zeros with time 0 ("never"), like a fresh shared block.
+
+Reads take what has arrived themselves (rcl take, about 1 us when nothing has): the loop that
+uses the hardware polls it, as a driver reads its device, so the node given to a side should be
+one no executor spins (hardware_node()). Served by the node's executor instead, each message
+waited behind the process's other callbacks, and in the simulator every callback took the GIL
+from the physics thread: across hosts on this 2-core machine its loop fell from ~900 to 25-100
+wake-ups a second, and the robots' newest encoder sample was 40-78 ms old when cognition used it,
+22-25 ms polled (docs/architecture.md, "Robots on their own hosts"). An encoder sample older
+than the newest one read is ignored (the odometry must not run backwards), whichever way it came.
 """
 import threading
 import time
@@ -36,6 +45,27 @@ HARDWARE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 
 def _topic(namespace: str, name: str) -> str:
     return namespace.rstrip('/') + '/' + name
+
+
+def hardware_node(owner: Node, name: str) -> Node:
+    """A node in owner's context and namespace for a process's hardware sides, which no
+    executor spins (the sides' reads take their messages; see the module docstring). No
+    parameter services: nothing would answer them. Without the command line's arguments: its
+    `-r __node:=` would give it owner's name. Destroy it when the hardware is closed."""
+    import rclpy
+    return rclpy.create_node(name, namespace=owner.get_namespace(), context=owner.context,
+                             use_global_arguments=False, start_parameter_services=False)
+
+
+def _take_all(subscription, msg_type, on_message) -> None:
+    """Hand every message waiting on subscription to on_message, oldest first."""
+    handle = subscription.handle
+    with handle:
+        while True:
+            taken = handle.take_message(msg_type, False)
+            if taken is None:
+                return
+            on_message(taken[0])
 
 
 class _RateLimiter:
@@ -61,7 +91,7 @@ class TopicRobotSide:
     """What a robot node uses when its hardware is served over topics.
 
     Args:
-        node: the robot's node (subscriptions are served by its executor).
+        node: a node no executor spins (hardware_node(); read_encoders() takes the messages).
         namespace: the robot's namespace, e.g. '/robot_2'.
         max_rate_hz: most WheelCommand messages per second.
     """
@@ -76,11 +106,14 @@ class TopicRobotSide:
             EncoderState, _topic(namespace, topics.HW_ENCODERS), self._on_encoders, HARDWARE_QOS)
 
     def _on_encoders(self, msg: EncoderState) -> None:
-        self._latest = EncoderSample(int(msg.left_counts), int(msg.right_counts),
-                                     to_ns(msg.header.stamp))
+        sample_time_ns = to_ns(msg.header.stamp)
+        if sample_time_ns > self._latest.sample_time_ns:
+            self._latest = EncoderSample(int(msg.left_counts), int(msg.right_counts),
+                                         sample_time_ns)
 
     def read_encoders(self) -> EncoderSample:
         """The newest encoder counts and their sample time (zeros, time 0 before any)."""
+        _take_all(self._subscription, EncoderState, self._on_encoders)
         return self._latest
 
     def write_pwm(self, left_pwm: float, right_pwm: float, write_time_ns: int) -> None:
@@ -103,7 +136,7 @@ class TopicSimSide:
     """What the simulator uses to serve one robot's hardware over topics.
 
     Args:
-        node: the simulator's node.
+        node: a node no executor spins (hardware_node(); read_pwm() takes the messages).
         namespace: the robot's namespace, e.g. '/opponent_3'.
         rate_hz: most EncoderState messages per second.
     """
@@ -125,6 +158,7 @@ class TopicSimSide:
 
     def read_pwm(self) -> PwmCommand:
         """The newest PWM command and its write time (zeros, time 0 before any)."""
+        _take_all(self._subscription, WheelCommand, self._on_command)
         return self._latest
 
     def write_encoders(self, sample: EncoderSample) -> None:

@@ -56,14 +56,16 @@ class RobotNode(Node):
         run_id = config.hw_run_id or os.environ.get('ROS_DOMAIN_ID', '0')
         namespace = self.get_namespace()
 
+        self._hw_node = None        # the topic side's node, polled by the 1 kHz thread
         if config.hw_backend == 'shm':
             name = hardware_interface.block_name(run_id, 'ours', config.robot_id)
 
             def connect():
                 return hardware_interface.SharedHardwareBlock(name, create=False)
         else:
-            from roboroos_common.hardware_topics import TopicRobotSide
-            side = TopicRobotSide(self, namespace)
+            from roboroos_common import hardware_topics
+            self._hw_node = hardware_topics.hardware_node(self, 'robot_hardware')
+            side = hardware_topics.TopicRobotSide(self._hw_node, namespace)
 
             def connect():
                 return side
@@ -151,6 +153,9 @@ class RobotNode(Node):
     def close(self) -> None:
         """Stop the 1 kHz thread and leave the wheels at zero duty (run_node calls this)."""
         self._loop.stop()
+        if self._hw_node is not None:
+            self._hw_node.destroy_node()
+            self._hw_node = None
 
 
 # The 1 kHz thread shares the GIL with the executor thread; with the default 5 ms switch interval

@@ -50,6 +50,7 @@ class OpponentsNode(Node):
         self._stalls = 0
         self._worst_step_s = 0.0
         self._status_since = (time.monotonic(), 0, 0)
+        self._hw_node = None        # the topic sides' node, polled by the control loop
         self._blocks, self._hardware = self._open_hardware(config)
         self.create_timer(config.status_period_s, self._log_status)
         self.create_subscription(VisionFrame, topics.GROUND_TRUTH, self._on_ground_truth,
@@ -71,8 +72,9 @@ class OpponentsNode(Node):
             blocks = {i: ReattachingBlock(block_name(config.run_id(), 'theirs', i)) for i in ids}
             return blocks, dict(blocks)
         # twice the loop rate: a tick that comes a little early is sent, not dropped
+        self._hw_node = hardware_topics.hardware_node(self, 'opponents_hardware')
         return {}, {i: hardware_topics.TopicRobotSide(
-            self, topics.robot_namespace(i, ours=False), 2.0 * config.control_rate_hz)
+            self._hw_node, topics.robot_namespace(i, ours=False), 2.0 * config.control_rate_hz)
             for i in ids}
 
     def _apply_config(self, config: OpponentsNodeConfig) -> None:
@@ -177,6 +179,9 @@ class OpponentsNode(Node):
             pass
         for hardware in self._hardware.values():
             hardware.close()
+        if self._hw_node is not None:
+            self._hw_node.destroy_node()
+            self._hw_node = None
 
 
 def main(args=None):

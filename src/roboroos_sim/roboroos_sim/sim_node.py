@@ -74,6 +74,7 @@ class SimNode(Node):
         self._keys = self._world.robot_keys()
         self._shm_blocks: dict = {}
         self._topic_sides: dict = {}
+        self._hw_node = None        # the topic sides' node, polled by the physics thread
         self._open_backend(config)
         self._hardware = hardware_server.HardwareServer(
             self._world, self._shm_blocks or self._topic_sides, config.pwm_timeout_s)
@@ -110,14 +111,20 @@ class SimNode(Node):
                 block.write_encoders(hardware_interface.EncoderSample(0, 0, time.time_ns()))
                 self._shm_blocks[(team, robot_id)] = block
             else:
+                if self._hw_node is None:
+                    self._hw_node = hardware_topics.hardware_node(self, 'sim_hardware')
                 self._topic_sides[(team, robot_id)] = hardware_topics.TopicSimSide(
-                    self, topics.robot_namespace(robot_id, team == Team.OURS),
+                    self._hw_node, topics.robot_namespace(robot_id, team == Team.OURS),
                     config.hw_topic_rate_hz)
 
     def _close_backend(self) -> None:
         for block in self._shm_blocks.values():
             block.close()
         self._shm_blocks.clear()
+        if self._hw_node is not None:
+            self._topic_sides.clear()
+            self._hw_node.destroy_node()
+            self._hw_node = None
 
     def close(self) -> None:
         """Stop the physics thread and remove the hardware blocks (called by run_node)."""
