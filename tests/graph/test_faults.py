@@ -57,10 +57,15 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
         slow = [r for r in results if r.recovery_s is None or r.recovery_s > RECOVERY_LIMIT_S]
         assert not slow, (f'did not recover within {RECOVERY_LIMIT_S} s:\n{table}\n'
                           + ''.join(log_tail(out, r.node) for r in slow))
-        packets = watched_topic('rf')[0]          # robot 1's packets
-        before = len(probe.arrivals(packets))
+        # robot 1's packets flow again at vision's frame rate: one a frame, less the RF model's
+        # 2 + 2 % loss (a loaded machine slows vision, and the packets with it, to 10-12 Hz)
+        packets, frames = watched_topic('rf')[0], watched_topic('vision')[0]
+        before = len(probe.arrivals(packets)), len(probe.arrivals(frames))
         time.sleep(2.0)
-        assert len(probe.arrivals(packets)) - before > 20, 'no packets after the faults'
+        sent = len(probe.arrivals(packets)) - before[0]
+        seen = len(probe.arrivals(frames)) - before[1]
+        assert seen > 10 and sent > 0.7 * seen, \
+            f'after the faults, in 2 s: {seen} vision frames, {sent} packets to robot 1'
         assert match.process.poll() is None, 'the match ended during the faults:\n' + match.log()
         probe.close()                  # it maps the queues of every node it heard
         probe = None

@@ -196,7 +196,7 @@ class FakeMonitor:
 
 def test_play_ends_when_the_recording_stops(monkeypatch):
     monkeypatch.setattr(match.time, 'sleep', lambda s: None)
-    supervisor = SimpleNamespace(poll=lambda: None, failure=None)
+    supervisor = SimpleNamespace(poll=lambda: None, failure=None, started_at=lambda key: None)
     reason = match._play(FakeMonitor(fail_after_polls=3), supervisor, wall_limit_s=60.0,
                          stop=SimpleNamespace(requested=False))
     assert reason == 'recording stopped: monitor thread died: OverflowError'

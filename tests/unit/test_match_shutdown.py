@@ -165,7 +165,7 @@ def test_play_and_the_wait_for_the_graph_end_on_a_stop_signal(monkeypatch, stop_
             deliver(signal.SIGINT)
 
     monkeypatch.setattr(match.time, 'sleep', lambda s: None)
-    supervisor = SimpleNamespace(poll=poll, failure=None)
+    supervisor = SimpleNamespace(poll=poll, failure=None, started_at=lambda key: None)
     view = SimpleNamespace(failure=None, node=SimpleNamespace(snapshot=monitor.MatchView),
                            node_names=set)
     assert match._play(view, supervisor, wall_limit_s=60.0, stop=stop_signals) is None

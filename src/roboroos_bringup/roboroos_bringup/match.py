@@ -24,7 +24,7 @@ import sys
 import time
 from pathlib import Path
 
-from roboroos_bringup import variants
+from roboroos_bringup import hang_watch, variants
 from roboroos_bringup.flag_types import at_least, within
 from roboroos_bringup.live import (
     DEFAULT_PORT,
@@ -295,6 +295,7 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
             return f'recording stopped: {monitor.failure}'
         view = monitor.node.snapshot()
         now = time.monotonic()
+        _kill_hung_vision(view, supervisor, now)
         if now >= next_progress:
             next_progress = now + 1.0
             _print_progress(now - started, view)
@@ -304,6 +305,17 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
         time.sleep(0.2)
     LOG.warning('wall-clock limit of %.0f s reached before full time', wall_limit_s)
     return None
+
+
+def _kill_hung_vision(view, supervisor, now_s: float) -> None:
+    """Vision running but silent while the camera runs: killed, the supervisor restarts it
+    (hang_watch.py says why)."""
+    vision_s, camera_s = supervisor.started_at('vision'), supervisor.started_at('camera')
+    if vision_s is None or camera_s is None:
+        return
+    if hang_watch.hung(view.vision_last_s, vision_s, camera_s, now_s, hang_watch.VISION_HANG_S):
+        quiet_s = hang_watch.quiet_s(view.vision_last_s, vision_s, now_s)
+        supervisor.kill('vision', f'sent no frame for {quiet_s:.1f} s while it and the camera ran')
 
 
 def _print_progress(elapsed_s: float, view) -> None:

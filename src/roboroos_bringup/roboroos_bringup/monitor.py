@@ -82,6 +82,7 @@ class MatchView:
     vision_arrivals: list[float] = field(default_factory=list)   # monotonic s, last 2 s
     sim_real_time_factor: float | None = None
     grid: OccupancyGrid | None = None          # GRID_ROBOT_ID's, when the scene is published
+    vision_last_s: float | None = None         # the newest frame's arrival (None: none yet)
 
 
 class MatchRecording:
@@ -206,6 +207,7 @@ class MatchRecording:
                 self.view.status_time[msg.robot_id] = now_s
             elif isinstance(msg, VisionFrame):
                 self.view.vision = msg
+                self.view.vision_last_s = now_s
                 arrivals = self.view.vision_arrivals
                 arrivals.append(now_s)
                 while arrivals and now_s - arrivals[0] > 2.0:
@@ -223,7 +225,7 @@ class MatchRecording:
             return MatchView(self.view.referee, dict(self.view.status),
                              dict(self.view.status_time), self.view.vision, self.view.commands,
                              list(self.view.vision_arrivals), self.view.sim_real_time_factor,
-                             self.view.grid)
+                             self.view.grid, self.view.vision_last_s)
 
 
 class MatchMonitor(Node):

@@ -110,6 +110,22 @@ class Supervisor:
             self._write_pids()
         return restarted
 
+    def started_at(self, key: str) -> float | None:
+        """When (monotonic s) the running process of key started; None: no such node, or it is
+        not running."""
+        entry = self.running.get(key)
+        if entry is None or not entry.process.alive():
+            return None
+        return entry.process.started_at
+
+    def kill(self, key: str, reason: str) -> None:
+        """SIGKILL a node that runs but does not work (hang_watch.py); poll() then restarts it
+        as after any exit."""
+        message = f'{key} {reason}: killed to be restarted'
+        LOG.warning(message)
+        self.events.append(f'{time.monotonic() - self._started_at:.1f} s: {message}')
+        self.running[key].process.kill()
+
     def _schedule_restart(self, key: str, entry: _Running, now: float) -> None:
         code = entry.process.popen.returncode
         lived_s = now - entry.process.started_at

@@ -20,9 +20,10 @@ uses the hardware polls it, as a driver reads its device, so the node given to a
 one no executor spins (hardware_node()). Served by the node's executor instead, each message
 waited behind the process's other callbacks, and in the simulator every callback took the GIL
 from the physics thread: across hosts on this 2-core machine its loop fell from ~900 to 23-105
-wake-ups a second, and the robots' newest encoder sample was 38-78 ms old (median) when cognition
-used it, 17-20 ms polled (docs/architecture.md, "Robots on their own hosts"). An encoder sample older
-than the newest one read is ignored (the odometry must not run backwards), whichever way it came.
+wake-ups a second, and the robots' newest encoder sample was 38-78 ms old (median) when
+cognition used it, 17-20 ms polled (docs/architecture.md, "Robots on their own hosts"). An
+encoder sample older than the newest one read is ignored (the odometry must not run backwards),
+whichever way it came.
 """
 import threading
 import time

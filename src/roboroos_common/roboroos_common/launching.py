@@ -115,6 +115,10 @@ class NodeProcess:
         """SIGINT the process group, then SIGTERM, then SIGKILL; returns the exit code."""
         return stop_processes([self], timeout_s)[0]
 
+    def kill(self) -> None:
+        """SIGKILL the process group at once (a hung node: it would not answer SIGINT)."""
+        self._signal_group(signal.SIGKILL)
+
     def _signal_group(self, sig: signal.Signals) -> None:
         self.killed_hard = self.killed_hard or sig == signal.SIGKILL
         try:
