@@ -1,5 +1,7 @@
 """The shared-memory hardware block: a writer descheduled mid-write, a simulator restarted."""
+import multiprocessing
 import struct
+import time
 
 import pytest
 
@@ -129,3 +131,33 @@ def test_reattaching_block_waits_for_the_simulator_and_follows_its_restart(tmp_p
     finally:
         robot.close()
         restarted.close()
+
+
+def _hammer(directory: str, run_s: float) -> None:
+    """A robot's loop on the block for run_s (in a process of its own: SIGBUS kills it)."""
+    robot = SharedHardwareBlock('robot', create=False, directory=directory)
+    end_s = time.monotonic() + run_s
+    while time.monotonic() < end_s:
+        robot.read_encoders()
+        robot.write_pwm(0.1, 0.1, time.time_ns())
+
+
+def test_a_simulator_restarted_after_a_kill_clears_the_block_under_a_reading_robot(tmp_path):
+    killed = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    killed.write_encoders(EncoderSample(10, 20, 1_000))   # a killed simulator leaves its file
+    robot = multiprocessing.get_context('fork').Process(target=_hammer,
+                                                        args=(str(tmp_path), 2.0))
+    robot.start()
+    try:
+        time.sleep(0.3)
+        created = 0
+        while robot.is_alive() and created < 500:       # opened O_TRUNC: SIGBUS in 2-11
+            restarted = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+            restarted._map.close()                      # not close(): the file stays
+            created += 1
+    finally:
+        robot.join(timeout=10.0)
+    assert robot.exitcode == 0, f'the robot died (exit {robot.exitcode}) after {created} creations'
+    assert created == 500
+    assert killed.read_encoders() == EncoderSample(0, 0, 0)   # the same file, cleared
+    killed.close()

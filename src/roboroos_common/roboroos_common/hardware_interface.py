@@ -96,7 +96,10 @@ class SharedHardwareBlock:
     """One robot's block. The simulator creates it; the robot attaches to it.
 
     Both sides use the same class: the simulator calls write_encoders()/read_pwm(), the robot
-    calls read_encoders()/write_pwm().
+    calls read_encoders()/write_pwm(). Creating over a file a killed simulator left re-uses it
+    and clears it in place, never truncating it: a robot still mapping it would die of SIGBUS
+    touching the pages of a file shorter than its map (robot_3 did, exit -7, in a run of
+    tests/graph/test_faults.py on 2026-12-25, when the restarted simulator opened it O_TRUNC).
     """
 
     # no receive time: hardware_server.command_age_ns judges a command by its write time (a
@@ -106,7 +109,7 @@ class SharedHardwareBlock:
     def __init__(self, name: str, create: bool, directory: str = '/dev/shm'):
         self.path = os.path.join(directory, name)
         self._owner = create
-        flags = os.O_RDWR | (os.O_CREAT | os.O_TRUNC if create else 0)
+        flags = os.O_RDWR | (os.O_CREAT if create else 0)
         try:
             fd = os.open(self.path, flags, 0o600)
         except FileNotFoundError as error:
@@ -115,7 +118,8 @@ class SharedHardwareBlock:
                 f'with the same run id?') from error
         try:
             if create:
-                os.ftruncate(fd, _SIZE_BYTES)
+                if os.fstat(fd).st_size != _SIZE_BYTES:
+                    os.ftruncate(fd, _SIZE_BYTES)
             elif os.fstat(fd).st_size < _SIZE_BYTES:
                 raise HardwareInterfaceError(f'hardware block {self.path} is too small')
             self._map = mmap.mmap(fd, _SIZE_BYTES)
@@ -124,6 +128,7 @@ class SharedHardwareBlock:
             os.close(fd)
         self._last_good: dict[int, tuple] = {}
         if create:
+            self._map[:] = bytes(_SIZE_BYTES)      # a fresh block: no counts, no command
             _VERSION.pack_into(self._map, _VERSION_OFFSET, LAYOUT_VERSION)
         else:
             (version,) = _VERSION.unpack_from(self._map, _VERSION_OFFSET)
