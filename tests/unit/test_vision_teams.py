@@ -131,3 +131,15 @@ def test_second_scheme_markers_are_far_from_every_other_colour():
         assert nearest > RegionConfig().marker_max_distance_rgb
         r, g, b = marker
         assert not (2 * g > 3 * r and 2 * g > 3 * b), 'would count as table green'
+
+
+def test_tracks_restart_at_a_kickoff_also_when_it_is_the_first_state_heard():
+    from roboroos_common.vocabulary import Side, Stage
+    late = VisionCore(VisionNodeConfig(), CAMERA)
+    assert late.on_referee(Stage.KICKOFF, Side.OURS)          # heard only from the kickoff on
+    assert not late.on_referee(Stage.KICKOFF, Side.OURS)      # the same kickoff: no restart
+    assert not late.on_referee(Stage.PLAY, Side.NONE)
+    assert late.on_referee(Stage.KICKOFF, Side.THEIRS)        # the next one
+    early = VisionCore(VisionNodeConfig(), CAMERA)
+    assert not early.on_referee(Stage.PLACEMENT, Side.OURS)
+    assert early.on_referee(Stage.KICKOFF, Side.OURS)

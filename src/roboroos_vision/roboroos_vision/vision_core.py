@@ -4,7 +4,8 @@ vision_node (wall clock over DDS, a worker thread) and the arena (simulated cloc
 steps:
 - on_referee(stage, kickoff_side): with use_kickoff_formation, new tracks are named by the
   kickoff formation (roboroos_common.kickoff), and every track restarts from it when the referee
-  enters KICKOFF (the robots stand in the formation then); True when it restarted them;
+  enters KICKOFF, or its first state heard is KICKOFF (the robots stand in the formation then);
+  True when it restarted them;
 - on_odometry(robot_id, odometry, now_s): our robots' wheel speeds (their own encoders, not
   vision), the evidence tracker.Tracker uses to resolve suspected swaps (use_odometry);
 - fresh_odometry(now_s): the odometry not older than odometry_timeout_s, for
@@ -57,7 +58,12 @@ class VisionCore:
         """A referee state; True when a kickoff began and every track restarted."""
         if not self.config.use_kickoff_formation:
             return False
-        entering = stage == Stage.KICKOFF and self._stage not in (None, Stage.KICKOFF)
+        # a first state that is already KICKOFF counts: vision can hear the referee late. Across
+        # hosts, in one of 26 runs on 2026-12-25, it did not restart at the kickoff, carried the
+        # tracks it had made before the placement through the robots' jump into the formation,
+        # and named ours 3 and 4 the other way round for the whole half (whether it heard the
+        # KICKOFF first, which this covers, or only PLAY, was not recorded)
+        entering = stage == Stage.KICKOFF and self._stage != Stage.KICKOFF
         self._stage = stage
         if not entering:
             return False
