@@ -201,3 +201,33 @@ def test_topic_rate_samples_are_fresh_and_reads_failing_past_the_timeout_stop_th
     for ms in range(300, 300 + 2 * TIMEOUT_MS):
         loop.tick(ms * 1_000_000)
     assert hardware.writes[-1] == (0.0, 0.0)
+
+
+def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
+    """A simulator that stopped cleanly removed its file and its restart made a new one: the
+    loop follows it (ReattachingBlock, as robot_node connects) instead of driving a dead file."""
+    from roboroos_common.hardware_interface import ReattachingBlock, SharedHardwareBlock
+    sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+
+    def connect():
+        block = ReattachingBlock('robot', directory=str(tmp_path))
+        block.refresh(0)
+        return block
+    errors = []
+    loop = make_loop(None, connect=connect, errors=errors)
+    loop.tick(0)
+    sim.write_encoders(EncoderSample(0, 0, 1))
+    loop.tick(1_000_000)
+    assert sim.read_pwm().write_time_ns > 0                  # the loop writes to the block
+    sim.close()                                              # clean stop: the file is removed
+    restarted = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    try:
+        loop.tick(500_000_000)                               # the next look is 1 s after the last
+        assert restarted.read_pwm().write_time_ns == 0
+        loop.tick(1_000_000_000)
+        assert any('attaching again' in error for error in errors)
+        restarted.write_encoders(EncoderSample(0, 0, 2))
+        loop.tick(1_001_000_000)
+        assert restarted.read_pwm().write_time_ns > 0        # writing to the new file now
+    finally:
+        restarted.close()

@@ -61,7 +61,11 @@ class RobotNode(Node):
             name = hardware_interface.block_name(run_id, 'ours', config.robot_id)
 
             def connect():
-                return hardware_interface.SharedHardwareBlock(name, create=False)
+                # attached now or raising (the loop retries); re-attached after a restart of
+                # the simulator that made a new file (schema_loop.py)
+                block = hardware_interface.ReattachingBlock(name)
+                block.refresh(time.monotonic_ns())
+                return block
         else:
             from roboroos_common import hardware_topics
             self._hw_node = hardware_topics.hardware_node(self, 'robot_hardware')

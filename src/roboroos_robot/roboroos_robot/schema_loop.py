@@ -13,6 +13,9 @@ roboroos_common.hardware_topics.TopicRobotSide; the write time comes from clock_
 clock: time.time_ns in robot_node; the simulated clock in the arena, which calls tick() itself
 instead of start()). connect() returns one, or raises while the
 simulator has not made it yet; the loop retries every retry_s and sends nothing meanwhile.
+Hardware that can be replaced under the robot (hardware_interface.ReattachingBlock: a simulator
+that stopped cleanly and started again made a new file) has refresh(now_ns), which the loop
+calls every tick (it looks at the file once a second) and whose changes it reports.
 
 Stale encoders: the loop notes, on its own clock (the tick's now_ns), when the encoder sample
 time last changed. Once that is more than servo_config.encoder_timeout_s ago (a stopped or hung
@@ -87,6 +90,7 @@ class SchemaLoop:
         self._connect = connect
         self._clock_ns = clock_ns
         self._hardware = None
+        self._refresh = None              # the hardware's refresh(now_ns), if it has one
         self._runner = runner
         self._servo = servo.Servo(servo_config)
         self._encoder_timeout_ns = int(servo_config.encoder_timeout_s * 1e9)
@@ -166,7 +170,19 @@ class SchemaLoop:
         except Exception as error:  # noqa: BLE001 - any failure: retry later, say why
             self._on_error(f'hardware not ready: {error}')
             return False
+        self._refresh = getattr(self._hardware, 'refresh', None)
         return True
+
+    def _follow(self, refresh, now_ns: int) -> None:
+        """Let replaceable hardware detach from a replaced file or attach again."""
+        try:
+            change = refresh(now_ns)
+        except hardware_interface.HardwareInterfaceError as error:
+            self._on_error(f'hardware not ready: {error}')
+            return
+        if change == hardware_interface.Attachment.DETACHED:
+            self._on_error('hardware block removed or recreated (the simulator restarted): '
+                           'attaching again')
 
     def tick(self, now_ns: int) -> None:
         """One servo step at monotonic time now_ns (public for tests).
@@ -184,6 +200,9 @@ class SchemaLoop:
             if not self._attach(now_ns):
                 return
             hardware = self._hardware
+        refresh = self._refresh
+        if refresh is not None:
+            self._follow(refresh, now_ns)
         last_tick_ns = self._last_tick_ns
         dt_s = 0.0 if last_tick_ns is None else (now_ns - last_tick_ns) * 1e-9
         self._last_tick_ns = now_ns
