@@ -24,7 +24,7 @@ from roboroos_bringup import hosts, match_metrics
 from roboroos_bringup.recording import read_recording
 from roboroos_common import contacts, field, stamps
 from roboroos_common.vocabulary import Team
-from roboroos_msgs.msg import RobotStatus
+from roboroos_msgs.msg import RefereeState, RobotStatus
 
 pytestmark = pytest.mark.graph
 REPO = Path(__file__).resolve().parents[2]
@@ -115,6 +115,32 @@ def touched_the_ball_kicking(run: HostsRun, robot_id: int) -> bool:
     return False
 
 
+# a touch begins before the footprints come within contacts' 4 mm gap: a 0.024 m push in CI
+# began 0.05 s before the contact was counted
+PUSH_LEAD_S = 0.1
+
+
+def undisturbed_until_s(run: HostsRun, robot_id: int, from_s: float, to_s: float) -> float:
+    """Until when between from_s and to_s nothing but the robot itself could move our robot_id:
+    PUSH_LEAD_S before it first touches another robot (roboroos_common.contacts' footprint
+    contact, one already going on at from_s included) and the referee's first placement (robots
+    moved by hand) in that time; to_s when neither happens."""
+    trails = {}
+    for t_s, frame in zip(run.truth_s, run.truth, strict=True):
+        if from_s <= t_s <= to_s:
+            for r in frame.robots:
+                trails.setdefault((r.team, r.id), []).append(
+                    contacts.Sample(t_s, r.x, r.y, r.heading))
+    me = trails.pop((Team.OURS, robot_id), [])
+    episodes = contacts.contact_episodes(me, {f'{team} {i}': trail
+                                              for (team, i), trail in trails.items()})
+    until_s = min((c.t_s - PUSH_LEAD_S for c in episodes), default=to_s)
+    placed = [stamps.to_s(m.header.stamp) for _, m in run.recording['/referee/state']
+              if m.stage == RefereeState.STAGE_PLACEMENT
+              and from_s <= stamps.to_s(m.header.stamp) <= to_s]
+    return max(from_s, min([until_s, *placed]))
+
+
 def our_namespaces(run: HostsRun) -> list[str]:
     return [n for n in hosts.list_namespaces() if n.startswith(run.hosts['tag'] + '_')]
 
@@ -191,9 +217,14 @@ def test_a_robot_whose_link_goes_down_halts_in_its_schema_length_and_resumes(acr
     assert down_s is not None and up_s is not None, 'the link was never cut'
     assert up_s - down_s == pytest.approx(CUT_S, abs=0.3)
     # the watchdog's Halt fires PACKET_TIMEOUT_S after the cut and stops a robot at playing
-    # speed within HALT_S (1 m/s at navigation's 3 m/s^2): from then on it must stand still
-    halted = across.track(Team.OURS, CUT_ROBOT, down_s + PACKET_TIMEOUT_S + HALT_S, up_s)
-    drift = max(math.dist(halted[0][1:], p[1:]) for p in halted)
+    # speed within HALT_S (1 m/s at navigation's 3 m/s^2): from then on it stands still, as
+    # far as nobody moves it (its statuses cross the cut link: none arrive meanwhile). In CI one
+    # of theirs, wandering, drove into it 1.88 s after the cut and moved it 0.024 m; in 5 of 29
+    # runs on 2026-12-25 it was pushed, or placed by the referee, while cut off
+    halted_s = down_s + PACKET_TIMEOUT_S + HALT_S
+    still_until_s = undisturbed_until_s(across, CUT_ROBOT, halted_s, up_s)
+    halted = across.track(Team.OURS, CUT_ROBOT, halted_s, still_until_s)
+    drift = max((math.dist(halted[0][1:], p[1:]) for p in halted), default=0.0)
     assert drift < 0.02, f'robot {CUT_ROBOT} moved {drift:.3f} m while cut off'
     robot_log = (across.out / 'logs' / f'robot_{CUT_ROBOT}_robot.log').read_text()
     assert 'halting (NO_LINK)' in robot_log
