@@ -120,11 +120,9 @@ def touched_the_ball_kicking(run: HostsRun, robot_id: int) -> bool:
 PUSH_LEAD_S = 0.1
 
 
-def undisturbed_until_s(run: HostsRun, robot_id: int, from_s: float, to_s: float) -> float:
-    """Until when between from_s and to_s nothing but the robot itself could move our robot_id:
-    PUSH_LEAD_S before it first touches another robot (roboroos_common.contacts' footprint
-    contact, one already going on at from_s included) and the referee's first placement (robots
-    moved by hand) in that time; to_s when neither happens."""
+def contacts_of(run: HostsRun, robot_id: int, from_s: float, to_s: float) -> list:
+    """Our robot_id's footprint contacts with the other robots between from_s and to_s in the
+    ground truth (roboroos_common.contacts; one going on at from_s begins there)."""
     trails = {}
     for t_s, frame in zip(run.truth_s, run.truth, strict=True):
         if from_s <= t_s <= to_s:
@@ -132,9 +130,16 @@ def undisturbed_until_s(run: HostsRun, robot_id: int, from_s: float, to_s: float
                 trails.setdefault((r.team, r.id), []).append(
                     contacts.Sample(t_s, r.x, r.y, r.heading))
     me = trails.pop((Team.OURS, robot_id), [])
-    episodes = contacts.contact_episodes(me, {f'{team} {i}': trail
-                                              for (team, i), trail in trails.items()})
-    until_s = min((c.t_s - PUSH_LEAD_S for c in episodes), default=to_s)
+    return contacts.contact_episodes(me, {f'{team} {i}': trail
+                                          for (team, i), trail in trails.items()})
+
+
+def undisturbed_until_s(run: HostsRun, robot_id: int, from_s: float, to_s: float) -> float:
+    """Until when between from_s and to_s nothing but the robot itself could move our robot_id:
+    PUSH_LEAD_S before it first touches another robot and the referee's first placement (robots
+    moved by hand) in that time; to_s when neither happens."""
+    until_s = min((c.t_s - PUSH_LEAD_S for c in contacts_of(run, robot_id, from_s, to_s)),
+                  default=to_s)
     placed = [stamps.to_s(m.header.stamp) for _, m in run.recording['/referee/state']
               if m.stage == RefereeState.STAGE_PLACEMENT
               and from_s <= stamps.to_s(m.header.stamp) <= to_s]
@@ -253,16 +258,8 @@ def test_no_contact_from_a_stale_command_after_the_link_comes_back(across):
     (wandering) met it 0.15 s after the cut, while it still ran its last command."""
     cut = across.hosts['cuts'][0]
     from_s, to_s = cut['down_wall_s'], cut['up_wall_s'] + 1.0
-    trails = {}
-    for t_s, frame in zip(across.truth_s, across.truth, strict=True):
-        if from_s <= t_s <= to_s:
-            for r in frame.robots:
-                trails.setdefault((r.team, r.id), []).append(
-                    contacts.Sample(t_s, r.x, r.y, r.heading))
-    me = trails.pop((Team.OURS, CUT_ROBOT))
     hard = [(round(c.t_s - from_s, 2), c.other, round(c.ours_closing_mps, 2))
-            for c in contacts.contact_episodes(me, {f'{team} {i}': trail
-                                                    for (team, i), trail in trails.items()})
+            for c in contacts_of(across, CUT_ROBOT, from_s, to_s)
             if c.ours_drove_in and c.ours_closing_mps > match_metrics.HARD_CONTACT_MPS]
     assert not hard, f'robot {CUT_ROBOT} drove into (s after the cut, whom, m/s): {hard[:5]}'
 
