@@ -17,6 +17,7 @@ import json
 import logging
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from roboroos_bringup.flag_types import within
@@ -113,9 +114,11 @@ def opponents_label(config) -> str:
     return config.nodes.opponents.strategy if config.nodes.opponents is not None else 'none'
 
 
-def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None = None):
-    """Play one match into out_dir (server: the live view to send the scene to, or None);
-    returns (summary, engine result, cpu seconds)."""
+def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None = None,
+         each_second: Callable[[float], None] | None = None):
+    """Play one match into out_dir (server: the live view to send the scene to, or None;
+    each_second: called with the simulated seconds once a simulated second, as scripts/
+    bench_arena.py's speed probe is); returns (summary, engine result, cpu seconds)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     settings = config.match.settings
     recording = ArenaRecording(out_dir / 'match.mcap', len(config.nodes.robots),
@@ -126,7 +129,9 @@ def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None
     next_line = [0.0]
 
     def on_progress(simulated_s: float, state) -> None:
-        if simulated_s < next_line[0]:
+        if each_second is not None:
+            each_second(simulated_s)
+        if not progress or simulated_s < next_line[0]:
             return
         next_line[0] = simulated_s + PROGRESS_PERIOD_S
         wall_s = time.monotonic() - started_wall_s
@@ -136,7 +141,7 @@ def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None
                  state.score_theirs)
 
     try:
-        result = Arena(config, recording.publish, on_progress if progress else None).run()
+        result = Arena(config, recording.publish, on_progress).run()
     finally:
         recording.close()
         video_path, highlight_at_s = recording.recording.close_video()

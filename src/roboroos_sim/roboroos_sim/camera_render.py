@@ -100,7 +100,12 @@ def _gaussian_noise(rng: np.random.Generator, shape: tuple[int, ...],
     """Normal float32 samples of the given shape, standard deviation noise_std (see the module
     docstring)."""
     count = int(np.prod(shape))
-    indices = np.frombuffer(rng.bytes(2 * count), dtype='<u2')
+    # 16 bits a value from the generator's raw 64-bit words, little-endian: the same bits as
+    # rng.bytes(2 * count) when that is a whole number of words (a 376x217x3 frame is), drawn
+    # in half the time (bytes() goes through integers() and two copies; 116 against 231 us a
+    # frame, measured 2026-12-25)
+    words = rng.bit_generator.random_raw((2 * count + 7) // 8)
+    indices = words.astype('<u8', copy=False).view('<u2')[:count]
     table = _normal_quantiles() if noise_std == 1.0 else _scaled_quantiles(noise_std)
     return table.take(indices).reshape(shape)
 
