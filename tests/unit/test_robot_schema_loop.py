@@ -215,10 +215,15 @@ def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
         return block
     errors = []
     loop = make_loop(None, connect=connect, errors=errors)
+    rotations = []
+    loop.on_motion = lambda _time_s, rotation_rad: rotations.append(rotation_rad)
     loop.tick(0)
     sim.write_encoders(EncoderSample(0, 0, 1))
     loop.tick(1_000_000)
     assert sim.read_pwm().write_time_ns > 0                  # the loop writes to the block
+    sim.write_encoders(EncoderSample(-3000, 3000, 2))        # turned on the spot
+    loop.tick(2_000_000)
+    assert rotations[-1] > 1.0
     sim.close()                                              # clean stop: the file is removed
     restarted = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
     try:
@@ -226,8 +231,13 @@ def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
         assert restarted.read_pwm().write_time_ns == 0
         loop.tick(1_000_000_000)
         assert any('attaching again' in error for error in errors)
-        restarted.write_encoders(EncoderSample(0, 0, 2))
+        turned_rad = rotations[-1]
+        restarted.write_encoders(EncoderSample(0, 0, 3))
         loop.tick(1_001_000_000)
+        restarted.write_encoders(EncoderSample(0, 0, 4))
+        loop.tick(1_002_000_000)
         assert restarted.read_pwm().write_time_ns > 0        # writing to the new file now
+        # the new file's counts start at 0: the odometry carries on, no turn back to 0
+        assert rotations[-1] == pytest.approx(turned_rad)
     finally:
         restarted.close()

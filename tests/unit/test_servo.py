@@ -113,6 +113,34 @@ def test_wheel_odometry_turns_counts_into_motion():
     assert pose.forward_m == pytest.approx(1.0 * 0.019, rel=0.05)
 
 
+def test_a_new_counter_carries_the_odometry_on_instead_of_jumping():
+    """A restarted simulator's counts start at 0 (and its clock anywhere): after new_counter()
+    the odometry goes on from where it was, and the new counter's travel adds to it."""
+    odometry = servo.WheelOdometry(0.004)
+    for tick in range(1, 11):
+        odometry.update(1000 * tick, 3000 * tick, tick * 1_000_000)
+    before = odometry.odometry
+    odometry.new_counter()
+    odometry.update(0, 0, 5_000_000)             # earlier than the old counter's last time
+    assert odometry.odometry == pytest.approx(before)
+    for tick in range(1, 6):
+        odometry.update(100 * tick, 100 * tick, 5_000_000 + tick * 1_000_000)
+    assert odometry.odometry.forward_m == pytest.approx(
+        before.forward_m + 500 * robot_hardware.METRES_PER_COUNT)
+    assert odometry.odometry.rotation_rad == pytest.approx(before.rotation_rad)
+    assert odometry.left_mps == pytest.approx(100 * robot_hardware.METRES_PER_COUNT / 1e-3)
+
+
+def test_without_a_new_counter_a_jump_in_the_counts_is_travel():
+    """restart_speed() (stale encoders) keeps the counts' meaning: what the wheels turned
+    across the gap is travel, so only new_counter() hides a jump."""
+    odometry = servo.WheelOdometry(0.004)
+    odometry.update(0, 0, 1_000_000)
+    odometry.restart_speed()
+    odometry.update(1000, 1000, 90_000_000)
+    assert odometry.odometry.forward_m == pytest.approx(1000 * robot_hardware.METRES_PER_COUNT)
+
+
 def test_wheel_targets_of_a_turn():
     left, right = servo.wheel_targets(1.0, 2.0)
     assert right - left == pytest.approx(2.0 * robot_hardware.WHEEL_TRACK_M)

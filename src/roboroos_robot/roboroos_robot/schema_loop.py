@@ -183,6 +183,8 @@ class SchemaLoop:
         if change == hardware_interface.Attachment.DETACHED:
             self._on_error('hardware block removed or recreated (the simulator restarted): '
                            'attaching again')
+        elif change == hardware_interface.Attachment.ATTACHED:
+            self._odometry.new_counter()    # its counts start anew: no jump to them
 
     def tick(self, now_ns: int) -> None:
         """One servo step at monotonic time now_ns (public for tests).

@@ -104,7 +104,10 @@ class WheelOdometry:
     Speeds come from the oldest sample in a window of about speed_window_s, using the encoder
     sample times (ns), so a sample the simulator has not refreshed yet changes nothing. After
     restart_speed() (stale encoders, schema_loop.py) the next sample starts a new window: a
-    difference across the gap would be a speed of the counts the gap did not record.
+    difference across the gap would be a speed of the counts the gap did not record. After
+    new_counter() (a restarted simulator's block, schema_loop.py) the odometry also carries on
+    from the last sample: the new counts start at 0, and a jump to them would be travel that
+    never happened, for the schema and for path integration alike.
     """
 
     def __init__(self, window_s: float = 0.004):
@@ -114,18 +117,30 @@ class WheelOdometry:
         self.left_mps = 0.0
         self.right_mps = 0.0
         self._restart = False
+        self._new_counter = False
 
     def restart_speed(self) -> None:
         """Measure speeds from the next sample on (the odometry carries on)."""
         self._restart = True
 
+    def new_counter(self) -> None:
+        """The next sample comes from another counter: no travel from the last sample to it."""
+        self._restart = True
+        self._new_counter = True
+
     def update(self, left_counts: int, right_counts: int, sample_time_ns: int) -> None:
         if self._origin is None:
             self._origin = (left_counts, right_counts)
         samples = self._samples
-        if samples and sample_time_ns <= samples[-1][2]:
-            return
+        if samples and sample_time_ns <= samples[-1][2] and not self._new_counter:
+            return                          # (another counter's times are not this one's)
         if self._restart:
+            if self._new_counter and samples:
+                last_left, last_right, _ = samples[-1]
+                origin = self._origin
+                self._origin = (origin[0] + left_counts - last_left,
+                                origin[1] + right_counts - last_right)
+            self._new_counter = False
             samples.clear()
             self._restart = False
         samples.append((left_counts, right_counts, sample_time_ns))
