@@ -203,6 +203,32 @@ def test_topic_rate_samples_are_fresh_and_reads_failing_past_the_timeout_stop_th
     assert hardware.writes[-1] == (0.0, 0.0)
 
 
+def test_a_killed_simulators_successor_counting_in_the_same_file_is_no_turn(tmp_path):
+    """kill -9 leaves the file: the next simulator clears it in place (the robot keeps its map)
+    and counts from 0 under its own counter id, which alone tells the robot."""
+    from roboroos_common.hardware_interface import SharedHardwareBlock
+    killed = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    robot_side = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
+    rotations = []
+    loop = make_loop(robot_side)
+    loop.on_motion = lambda _time_s, rotation_rad: rotations.append(rotation_rad)
+    killed.write_encoders(EncoderSample(0, 0, 1_000_000, 21))
+    loop.tick(1_000_000)
+    killed.write_encoders(EncoderSample(-3000, 3000, 2_000_000, 21))
+    loop.tick(2_000_000)
+    turned_rad = rotations[-1]
+    assert turned_rad > 1.0
+    successor = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
+    try:
+        for ms in range(3, 6):
+            successor.write_encoders(EncoderSample(0, 0, ms * 1_000_000, 22))
+            loop.tick(ms * 1_000_000)
+        assert rotations[-1] == pytest.approx(turned_rad)
+    finally:
+        successor.close()
+        robot_side.close()
+
+
 def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
     """A simulator that stopped cleanly removed its file and its restart made a new one: the
     loop follows it (ReattachingBlock, as robot_node connects) instead of driving a dead file."""
@@ -218,10 +244,10 @@ def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
     rotations = []
     loop.on_motion = lambda _time_s, rotation_rad: rotations.append(rotation_rad)
     loop.tick(0)
-    sim.write_encoders(EncoderSample(0, 0, 1))
+    sim.write_encoders(EncoderSample(0, 0, 1, 11))
     loop.tick(1_000_000)
     assert sim.read_pwm().write_time_ns > 0                  # the loop writes to the block
-    sim.write_encoders(EncoderSample(-3000, 3000, 2))        # turned on the spot
+    sim.write_encoders(EncoderSample(-3000, 3000, 2, 11))    # turned on the spot
     loop.tick(2_000_000)
     assert rotations[-1] > 1.0
     sim.close()                                              # clean stop: the file is removed
@@ -232,12 +258,12 @@ def test_a_block_the_simulator_made_anew_is_attached_again(tmp_path):
         loop.tick(1_000_000_000)
         assert any('attaching again' in error for error in errors)
         turned_rad = rotations[-1]
-        restarted.write_encoders(EncoderSample(0, 0, 3))
+        restarted.write_encoders(EncoderSample(0, 0, 3, 12))  # its own counter, from 0
         loop.tick(1_001_000_000)
-        restarted.write_encoders(EncoderSample(0, 0, 4))
+        restarted.write_encoders(EncoderSample(0, 0, 4, 12))
         loop.tick(1_002_000_000)
         assert restarted.read_pwm().write_time_ns > 0        # writing to the new file now
-        # the new file's counts start at 0: the odometry carries on, no turn back to 0
+        # the new counter's counts start at 0: the odometry carries on, no turn back to 0
         assert rotations[-1] == pytest.approx(turned_rad)
     finally:
         restarted.close()

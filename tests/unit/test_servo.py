@@ -114,26 +114,25 @@ def test_wheel_odometry_turns_counts_into_motion():
 
 
 def test_a_new_counter_carries_the_odometry_on_instead_of_jumping():
-    """A restarted simulator's counts start at 0 (and its clock anywhere): after new_counter()
-    the odometry goes on from where it was, and the new counter's travel adds to it."""
+    """A restarted simulator's counts start at 0 under a new counter id (and its clock may be
+    anywhere): the odometry goes on from where it was, and the new counter's travel adds to it."""
     odometry = servo.WheelOdometry(0.004)
     for tick in range(1, 11):
-        odometry.update(1000 * tick, 3000 * tick, tick * 1_000_000)
+        odometry.update(1000 * tick, 3000 * tick, tick * 1_000_000, 7)
     before = odometry.odometry
-    odometry.new_counter()
-    odometry.update(0, 0, 5_000_000)             # earlier than the old counter's last time
+    odometry.update(0, 0, 5_000_000, 8)          # earlier than the old counter's last time
     assert odometry.odometry == pytest.approx(before)
     for tick in range(1, 6):
-        odometry.update(100 * tick, 100 * tick, 5_000_000 + tick * 1_000_000)
+        odometry.update(100 * tick, 100 * tick, 5_000_000 + tick * 1_000_000, 8)
     assert odometry.odometry.forward_m == pytest.approx(
         before.forward_m + 500 * robot_hardware.METRES_PER_COUNT)
     assert odometry.odometry.rotation_rad == pytest.approx(before.rotation_rad)
     assert odometry.left_mps == pytest.approx(100 * robot_hardware.METRES_PER_COUNT / 1e-3)
 
 
-def test_without_a_new_counter_a_jump_in_the_counts_is_travel():
+def test_the_same_counter_across_a_gap_counts_the_jump_as_travel():
     """restart_speed() (stale encoders) keeps the counts' meaning: what the wheels turned
-    across the gap is travel, so only new_counter() hides a jump."""
+    across the gap is travel, so only a new counter id hides a jump."""
     odometry = servo.WheelOdometry(0.004)
     odometry.update(0, 0, 1_000_000)
     odometry.restart_speed()

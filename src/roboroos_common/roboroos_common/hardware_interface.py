@@ -17,11 +17,11 @@ backend (robot nodes on another host) carries the same data over ROS topics: see
 roboroos_common.hardware_topics.
 
 Layout (little-endian), offsets in bytes:
-    0  u64 encoder sequence         32 u64 pwm sequence
-    8  i64 left counts              40 f64 left pwm  (-1..1)
-   16  i64 right counts             48 f64 right pwm (-1..1)
-   24  i64 sample time (ns, wall)   56 i64 pwm write time (ns, wall)
-   64  u32 layout version
+    0  u64 encoder sequence         48 u64 pwm sequence
+    8  i64 left counts              56 f64 left pwm  (-1..1)
+   16  i64 right counts             64 f64 right pwm (-1..1)
+   24  i64 sample time (ns, wall)   72 i64 pwm write time (ns, wall)
+   32  u64 counter id               80 u32 layout version
 """
 import enum
 import glob
@@ -31,14 +31,14 @@ import struct
 from pathlib import Path
 from typing import NamedTuple
 
-LAYOUT_VERSION = 1
+LAYOUT_VERSION = 2                  # 2: the encoder record carries its counter id
 _SIZE_BYTES = 4096
-_ENCODER = struct.Struct('<Qqqq')
+_ENCODER = struct.Struct('<QqqqQ')
 _PWM = struct.Struct('<Qddq')
 _VERSION = struct.Struct('<I')
 _ENCODER_OFFSET = 0
-_PWM_OFFSET = 32
-_VERSION_OFFSET = 64
+_PWM_OFFSET = 48
+_VERSION_OFFSET = 80
 _SPIN_RETRIES = 200
 
 
@@ -53,11 +53,14 @@ class HardwareInterfaceError(RuntimeError):
 
 class EncoderSample(NamedTuple):
     """Cumulative counts of both wheels and the wall-clock time they were sampled (a tuple:
-    made every millisecond per robot, so as cheap to build as Python allows)."""
+    made every millisecond per robot, so as cheap to build as Python allows), and the id of the
+    counter they come from: a simulator that starts again counts from 0 under a new id, so the
+    robot sees the restart in the sample itself (servo.WheelOdometry carries on across it)."""
 
     left_counts: int
     right_counts: int
     sample_time_ns: int
+    counter_id: int = 0
 
 
 class PwmCommand(NamedTuple):
@@ -156,7 +159,7 @@ class SharedHardwareBlock:
 
     def write_encoders(self, sample: EncoderSample) -> None:
         self._write(_ENCODER, _ENCODER_OFFSET, sample.left_counts, sample.right_counts,
-                    sample.sample_time_ns)
+                    sample.sample_time_ns, sample.counter_id)
 
     def read_encoders(self) -> EncoderSample:
         return EncoderSample(*self._read(_ENCODER, _ENCODER_OFFSET))

@@ -107,10 +107,12 @@ class TopicRobotSide:
             EncoderState, _topic(namespace, topics.HW_ENCODERS), self._on_encoders, HARDWARE_QOS)
 
     def _on_encoders(self, msg: EncoderState) -> None:
-        sample_time_ns = to_ns(msg.header.stamp)
-        if sample_time_ns > self._latest.sample_time_ns:
+        sample_time_ns, counter_id = to_ns(msg.header.stamp), int(msg.counter_id)
+        # a restarted simulator's first sample is taken whatever its stamp (another clock)
+        if (sample_time_ns > self._latest.sample_time_ns
+                or counter_id != self._latest.counter_id):
             self._latest = EncoderSample(int(msg.left_counts), int(msg.right_counts),
-                                         sample_time_ns)
+                                         sample_time_ns, counter_id)
 
     def read_encoders(self) -> EncoderSample:
         """The newest encoder counts and their sample time (zeros, time 0 before any)."""
@@ -171,6 +173,7 @@ class TopicSimSide:
         msg.left_counts = int(sample.left_counts)
         msg.right_counts = int(sample.right_counts)
         msg.counts_per_rev = robot_hardware.COUNTS_PER_WHEEL_REV
+        msg.counter_id = int(sample.counter_id)
         self._publisher.publish(msg)
 
     def close(self) -> None:

@@ -183,8 +183,6 @@ class SchemaLoop:
         if change == hardware_interface.Attachment.DETACHED:
             self._on_error('hardware block removed or recreated (the simulator restarted): '
                            'attaching again')
-        elif change == hardware_interface.Attachment.ATTACHED:
-            self._odometry.new_counter()    # its counts start anew: no jump to them
 
     def tick(self, now_ns: int) -> None:
         """One servo step at monotonic time now_ns (public for tests).
@@ -211,7 +209,7 @@ class SchemaLoop:
         if self._max_dt_s < dt_s:
             dt_s = self._max_dt_s
         try:
-            left_counts, right_counts, sample_time_ns = hardware.read_encoders()
+            left_counts, right_counts, sample_time_ns, counter_id = hardware.read_encoders()
         except hardware_interface.HardwareInterfaceError as error:
             # the writer was descheduled mid-write: keep the last PWM, try again next tick,
             # unless the reads have failed for longer than the encoder timeout
@@ -226,7 +224,7 @@ class SchemaLoop:
         stale = self._stale(now_ns)
         wheels = self._odometry
         if sample_time_ns > 0:
-            wheels.update(left_counts, right_counts, sample_time_ns)
+            wheels.update(left_counts, right_counts, sample_time_ns, counter_id)
         odometry = wheels.odometry
         runner = self._runner
         pending = self.slot.take()

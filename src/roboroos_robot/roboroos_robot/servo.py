@@ -104,43 +104,34 @@ class WheelOdometry:
     Speeds come from the oldest sample in a window of about speed_window_s, using the encoder
     sample times (ns), so a sample the simulator has not refreshed yet changes nothing. After
     restart_speed() (stale encoders, schema_loop.py) the next sample starts a new window: a
-    difference across the gap would be a speed of the counts the gap did not record. After
-    new_counter() (a restarted simulator's block, schema_loop.py) the odometry also carries on
-    from the last sample: the new counts start at 0, and a jump to them would be travel that
-    never happened, for the schema and for path integration alike.
+    difference across the gap would be a speed of the counts the gap did not record. A sample
+    of another counter (EncoderSample.counter_id: a restarted simulator's, counting from 0
+    again) starts a new window too, and the odometry carries on from the old counter's last
+    sample: a jump to the new counts would be travel that never happened, for the schema and
+    for path integration alike.
     """
 
     def __init__(self, window_s: float = 0.004):
         self._window_ns = int(window_s * 1e9)
         self._samples: collections.deque[tuple[int, int, int]] = collections.deque()
         self._origin: tuple[int, int] | None = None
+        self._counter_id: int | None = None
         self.left_mps = 0.0
         self.right_mps = 0.0
         self._restart = False
-        self._new_counter = False
 
     def restart_speed(self) -> None:
         """Measure speeds from the next sample on (the odometry carries on)."""
         self._restart = True
 
-    def new_counter(self) -> None:
-        """The next sample comes from another counter: no travel from the last sample to it."""
-        self._restart = True
-        self._new_counter = True
-
-    def update(self, left_counts: int, right_counts: int, sample_time_ns: int) -> None:
-        if self._origin is None:
-            self._origin = (left_counts, right_counts)
+    def update(self, left_counts: int, right_counts: int, sample_time_ns: int,
+               counter_id: int = 0) -> None:
+        if counter_id != self._counter_id:
+            self._follow_counter(left_counts, right_counts, counter_id)
         samples = self._samples
-        if samples and sample_time_ns <= samples[-1][2] and not self._new_counter:
-            return                          # (another counter's times are not this one's)
+        if samples and sample_time_ns <= samples[-1][2]:
+            return
         if self._restart:
-            if self._new_counter and samples:
-                last_left, last_right, _ = samples[-1]
-                origin = self._origin
-                self._origin = (origin[0] + left_counts - last_left,
-                                origin[1] + right_counts - last_right)
-            self._new_counter = False
             samples.clear()
             self._restart = False
         samples.append((left_counts, right_counts, sample_time_ns))
@@ -152,6 +143,20 @@ class WheelOdometry:
         if span_s > 0.0:
             self.left_mps = (left_counts - oldest_left) * _METRES_PER_COUNT / span_s
             self.right_mps = (right_counts - oldest_right) * _METRES_PER_COUNT / span_s
+
+    def _follow_counter(self, left_counts: int, right_counts: int, counter_id: int) -> None:
+        """The first sample, or one of a new counter: no travel from the old counter's last
+        sample to it, and no speed across them."""
+        samples = self._samples
+        if self._origin is None:
+            self._origin = (left_counts, right_counts)
+        elif samples:
+            last_left, last_right, _ = samples[-1]
+            origin = self._origin
+            self._origin = (origin[0] + left_counts - last_left,
+                            origin[1] + right_counts - last_right)
+        samples.clear()
+        self._counter_id = counter_id
 
     @property
     def odometry(self) -> Odometry:

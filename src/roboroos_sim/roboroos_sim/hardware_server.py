@@ -34,16 +34,19 @@ class HardwareServer:
         encoder_readers: the (team, robot_id) whose counts someone reads (None: all served).
             The arena's scripted opponents steer on ground truth and read none: their five
             samples a step are not written (3 us of each simulated ms).
+        counter_id: the id every sample carries (EncoderSample.counter_id): sim_node takes a
+            new one each time it starts, as its world counts from 0 again; the arena's is 0.
     """
 
     def __init__(self, sim_world: world.World, backends: dict, timeout_s: float,
-                 encoder_readers=None):
+                 encoder_readers=None, counter_id: int = 0):
         # each robot's world handle looked up once (a dict lookup a robot a step saved)
         self._served = tuple((team, robot_id, backend, sim_world.hardware_handle(team, robot_id))
                              for (team, robot_id), backend in dict(backends).items())
         self._read = tuple((backend, robot) for team, robot_id, backend, robot in self._served
                            if encoder_readers is None or (team, robot_id) in encoder_readers)
         self.timeout_s = timeout_s
+        self.counter_id = counter_id
         self.stale_robots: tuple = ()
 
     def read_commands(self, wall_ns: int, monotonic_ns: int) -> None:
@@ -64,8 +67,10 @@ class HardwareServer:
         """Give every robot of encoder_readers its cumulative counts, sampled at
         sample_time_ns."""
         new, sample, counts = tuple.__new__, hardware_interface.EncoderSample, world.counts_of
+        counter_id = self.counter_id
         for backend, robot in self._read:
-            # EncoderSample(left, right, sample_time_ns) without the NamedTuple's Python-level
-            # __new__ (ten a step), the counts without robot.encoder_counts()'s call and tuple
+            # EncoderSample(left, right, sample_time_ns, counter_id) without the NamedTuple's
+            # Python-level __new__ (ten a step), the counts without robot.encoder_counts()'s
+            # call and tuple
             backend.write_encoders(new(sample, (counts(robot.left_rad), counts(robot.right_rad),
-                                                sample_time_ns)))
+                                                sample_time_ns, counter_id)))

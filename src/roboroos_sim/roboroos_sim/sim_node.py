@@ -75,9 +75,13 @@ class SimNode(Node):
         self._shm_blocks: dict = {}
         self._topic_sides: dict = {}
         self._hw_node = None        # the topic sides' node, polled by the physics thread
+        # this start's encoder counter: its counts begin at 0, so a robot that outlives us
+        # must not read them as travel from our predecessor's (EncoderSample.counter_id)
+        self._counter_id = time.time_ns()
         self._open_backend(config)
         self._hardware = hardware_server.HardwareServer(
-            self._world, self._shm_blocks or self._topic_sides, config.pwm_timeout_s)
+            self._world, self._shm_blocks or self._topic_sides, config.pwm_timeout_s,
+            counter_id=self._counter_id)
         self._ground_truth_pub = self.create_publisher(VisionFrame, topics.GROUND_TRUTH,
                                                        GROUND_TRUTH_QOS)
         self._joint_pubs = {
@@ -108,7 +112,8 @@ class SimNode(Node):
                     self._close_backend()
                     raise node_main.StartupError(f'cannot create hardware block {name}: '
                                                  f'{error}') from error
-                block.write_encoders(hardware_interface.EncoderSample(0, 0, time.time_ns()))
+                block.write_encoders(hardware_interface.EncoderSample(0, 0, time.time_ns(),
+                                                                     self._counter_id))
                 self._shm_blocks[(team, robot_id)] = block
             else:
                 if self._hw_node is None:
