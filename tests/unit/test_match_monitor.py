@@ -13,7 +13,7 @@ import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import Image
 
-from roboroos_bringup import match, monitor, plots, video
+from roboroos_bringup import hang_watch, match, monitor, plots, video
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_bringup.recording import read_recording
 from roboroos_bringup.report import write_report
@@ -198,7 +198,8 @@ def test_play_ends_when_the_recording_stops(monkeypatch):
     monkeypatch.setattr(match.time, 'sleep', lambda s: None)
     supervisor = SimpleNamespace(poll=lambda: None, failure=None, started_at=lambda key: None)
     reason = match._play(FakeMonitor(fail_after_polls=3), supervisor, wall_limit_s=60.0,
-                         stop=SimpleNamespace(requested=False))
+                         stop=SimpleNamespace(requested=False),
+                         watched=hang_watch.pipeline(5))
     assert reason == 'recording stopped: monitor thread died: OverflowError'
 
 

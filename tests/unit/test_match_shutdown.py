@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from roboroos_bringup import match, monitor
+from roboroos_bringup import hang_watch, match, monitor
 from roboroos_bringup.match import StopSignals
 from roboroos_bringup.match_config import NodeSpec
 from roboroos_bringup.supervisor import Supervisor
@@ -168,7 +168,8 @@ def test_play_and_the_wait_for_the_graph_end_on_a_stop_signal(monkeypatch, stop_
     supervisor = SimpleNamespace(poll=poll, failure=None, started_at=lambda key: None)
     view = SimpleNamespace(failure=None, node=SimpleNamespace(snapshot=monitor.MatchView),
                            node_names=set)
-    assert match._play(view, supervisor, wall_limit_s=60.0, stop=stop_signals) is None
+    assert match._play(view, supervisor, wall_limit_s=60.0, stop=stop_signals,
+                       watched=hang_watch.pipeline(5)) is None
     assert len(polls) == 3 and stop_signals.requested
     specs = [NodeSpec('sim', 'roboroos_sim', 'sim_node', 'sim', None, {})]
     assert match._wait_for_graph(view, supervisor, specs, 60.0, stop_signals) is None

@@ -223,7 +223,8 @@ def _run(config, specs, domain_id: int, out_dir: Path, wall_limit_s: float,
             code = 2
         elif not stop.requested:
             phase = 'during play'
-            failure = _play(monitor, supervisor, wall_limit_s, stop)
+            failure = _play(monitor, supervisor, wall_limit_s, stop,
+                            hang_watch.pipeline(robot_count))
     finally:
         stop.begin_stop()
         stopped = failure is None and stop.requested
@@ -280,11 +281,14 @@ def _wait_for_graph(monitor, supervisor, specs, timeout_s: float,
             + ', '.join(sorted(missing)))
 
 
-def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | None:
-    """Supervise until full time, the wall-clock limit or a stop signal; a reason if the match
-    cannot go on (the monitor stopped recording: no clock, no score, a truncated MCAP)."""
+def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals,
+          watched: tuple[hang_watch.Watched, ...]) -> str | None:
+    """Supervise until full time, the wall-clock limit or a stop signal, killing the watched
+    nodes that hang; a reason if the match cannot go on (the monitor stopped recording: no
+    clock, no score, a truncated MCAP)."""
     started = time.monotonic()
     next_progress = started
+    hang_kills: dict[str, int] = {}
     while time.monotonic() - started < wall_limit_s:
         if stop.requested:
             return None
@@ -295,7 +299,7 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
             return f'recording stopped: {monitor.failure}'
         view = monitor.node.snapshot()
         now = time.monotonic()
-        _kill_hung_vision(view, supervisor, now)
+        _kill_hung(watched, view, supervisor, hang_kills, now)
         if now >= next_progress:
             next_progress = now + 1.0
             _print_progress(now - started, view)
@@ -307,15 +311,15 @@ def _play(monitor, supervisor, wall_limit_s: float, stop: StopSignals) -> str | 
     return None
 
 
-def _kill_hung_vision(view, supervisor, now_s: float) -> None:
-    """Vision running but silent while the camera runs: killed, the supervisor restarts it
-    (hang_watch.py says why)."""
-    vision_s, camera_s = supervisor.started_at('vision'), supervisor.started_at('camera')
-    if vision_s is None or camera_s is None:
-        return
-    if hang_watch.hung(view.vision_last_s, vision_s, camera_s, now_s, hang_watch.VISION_HANG_S):
-        quiet_s = hang_watch.quiet_s(view.vision_last_s, vision_s, now_s)
-        supervisor.kill('vision', f'sent no frame for {quiet_s:.1f} s while it and the camera ran')
+def _kill_hung(watched, view, supervisor, kills: dict, now_s: float) -> None:
+    """Each watched node running but silent while its input flows: killed, the supervisor
+    restarts it (hang_watch.py says why); kills counts them per node."""
+    for entry, quiet_s in list(hang_watch.hung_nodes(watched, view.heard_s,
+                                                     supervisor.started_at, kills, now_s)):
+        kills[entry.node] = kills.get(entry.node, 0) + 1
+        supervisor.kill(entry.node, f'sent no {entry.what} for {quiet_s:.1f} s while its input '
+                        f'{entry.input_topic} came (kill {kills[entry.node]} of at most '
+                        f'{hang_watch.MAX_KILLS})')
 
 
 def _print_progress(elapsed_s: float, view) -> None:

@@ -82,7 +82,7 @@ class MatchView:
     vision_arrivals: list[float] = field(default_factory=list)   # monotonic s, last 2 s
     sim_real_time_factor: float | None = None
     grid: OccupancyGrid | None = None          # GRID_ROBOT_ID's, when the scene is published
-    vision_last_s: float | None = None         # the newest frame's arrival (None: none yet)
+    heard_s: dict[str, float] = field(default_factory=dict)   # topic -> last arrival, monotonic s
 
 
 class MatchRecording:
@@ -118,6 +118,7 @@ class MatchRecording:
         again (22 us a message, 0.65 s of a 2 x 60 s arena match)."""
         if self.failure is not None:
             return
+        self.view.heard_s[topic] = now_s      # one dict store (atomic): no lock (hang_watch.py)
         try:
             self._recorder.write(topic, data, now_ns, now_ns)
         except Exception as error:  # noqa: BLE001 - no recording: the match must end, say why
@@ -163,6 +164,7 @@ class MatchRecording:
         video wants are encoded with the overlay drawn. read() gives the Image, asked only for
         a frame that is kept (the monitor decodes its raw CDR only then)."""
         self.camera_images_seen += 1
+        self.view.heard_s[topics.CAMERA_IMAGE] = now_s
         if self.video is None or not self.video.wants(now_s):
             return
         self._guarded(topics.CAMERA_IMAGE, lambda: self._keep_frame(read(), now_s, now_ns))
@@ -207,7 +209,6 @@ class MatchRecording:
                 self.view.status_time[msg.robot_id] = now_s
             elif isinstance(msg, VisionFrame):
                 self.view.vision = msg
-                self.view.vision_last_s = now_s
                 arrivals = self.view.vision_arrivals
                 arrivals.append(now_s)
                 while arrivals and now_s - arrivals[0] > 2.0:
@@ -225,7 +226,7 @@ class MatchRecording:
             return MatchView(self.view.referee, dict(self.view.status),
                              dict(self.view.status_time), self.view.vision, self.view.commands,
                              list(self.view.vision_arrivals), self.view.sim_real_time_factor,
-                             self.view.grid, self.view.vision_last_s)
+                             self.view.grid, dict(self.view.heard_s))
 
 
 class MatchMonitor(Node):
