@@ -2,7 +2,9 @@
 2 s. After each the node's output flows again (roboroos_bringup.faults measures how
 soon), play goes on, and the match stops cleanly at the end: the report's score is the
 referee's, the MCAP reads back, and no process, hardware block or unused Fast DDS file of the
-match is left. The recovery table is printed (pytest -s) and written to recovery.md."""
+match is left. The recovery table is printed (pytest -s) and written to recovery.md. Last, MAPS
+is stopped for good, as a node whose reader is stuck would run and say nothing: the match's hang
+watch (roboroos_bringup/hang_watch.py) kills it and the supervisor starts it again."""
 import os
 import signal
 import time
@@ -10,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from roboroos_bringup import hang_watch
 from roboroos_bringup.faults import FaultProbe, recovery_table, run_faults, watched_topic
 from roboroos_bringup.recording import read_recording
 from roboroos_common import dds_shm, topics
@@ -32,6 +35,14 @@ def log_tail(out: Path, node: str, lines: int = 25) -> str:
         if path.exists():
             return f'--- {name} ---\n' + '\n'.join(path.read_text().splitlines()[-lines:]) + '\n'
     return f'--- no log of {node} ---\n'
+
+
+def pid_of(probe: FaultProbe, node: str) -> int | None:
+    """The node's pid in processes.json; None when the file has no entry or is being written."""
+    try:
+        return probe.pid(node)
+    except (KeyError, ValueError):
+        return None
 
 
 def modified_before(path: Path, time_s: float) -> bool:
@@ -66,6 +77,20 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
         seen = len(probe.arrivals(frames)) - before[1]
         assert seen > 10 and sent > 0.7 * seen, \
             f'after the faults, in 2 s: {seen} vision frames, {sent} packets to robot 1'
+        stuck_pid = pid_of(probe, 'maps')
+        os.killpg(stuck_pid, signal.SIGSTOP)
+        stuck_s = time.monotonic()
+        deadline_s = stuck_s + hang_watch.HANG_S + RECOVERY_LIMIT_S
+        while pid_of(probe, 'maps') in (stuck_pid, None) and time.monotonic() < deadline_s:
+            time.sleep(0.2)
+        assert pid_of(probe, 'maps') not in (stuck_pid, None), \
+            'the hang watch did not kill a maps that said nothing:\n' + match.log()
+        commands = watched_topic('maps')[0]
+        while (not [t for t in probe.arrivals(commands) if t > stuck_s + hang_watch.HANG_S]
+               and time.monotonic() < deadline_s):
+            time.sleep(0.2)
+        assert [t for t in probe.arrivals(commands) if t > stuck_s + hang_watch.HANG_S], \
+            'no command list from the restarted maps:\n' + log_tail(out, 'maps')
         assert match.process.poll() is None, 'the match ended during the faults:\n' + match.log()
         probe.close()                  # it maps the queues of every node it heard
         probe = None
@@ -83,6 +108,7 @@ def test_every_node_recovers_from_kill_and_stop_and_the_match_ends_clean(tmp_pat
     text = console.read_text()
     assert 'Traceback' not in text, text[-3000:]
     assert code == 130, text[-3000:]
+    assert 'maps sent no command list for' in text, text[-3000:]
     assert not leftovers, leftovers
     assert not leftover_blocks, leftover_blocks
     # unused at the match's stop, they would be gone; a later one is another process's
