@@ -158,10 +158,11 @@ def across(tmp_path_factory):
                       '--seed', '3', '--wall-limit-s', '120'])
 
 
-# A cap that carries a robot's DDS traffic (29-35 kB/s, 47 kB/s in its largest second,
-# docs/architecture.md): 400 kbit/s held in 20 runs, but in one CI run a capped robot accepted
-# packets at 6 Hz, so twice the largest second.
-KEEPS_LINK_KBITPS = 800.0
+# A cap that carries a robot's DDS traffic with the discovery server, twice its largest second:
+# 29-35 kB/s, 47 kB/s at most with encoders at 100 Hz, where 400 kbit/s held in 20 runs but in
+# one CI run a capped robot accepted packets at 6 Hz; 46-49 kB/s, 81 kB/s at most with them at
+# sim_node's 500 Hz (2026-12-25; 800 kbit/s then dropped 38-40 of its packets in a run)
+KEEPS_LINK_KBITPS = 1600.0
 # A robot that kept its link uses packets steadily (one that lost it: none, NO_LINK). 30 % loss
 # leaves 17.5 of 25 Hz when vision keeps up, but across hosts the graph uses 171 % of this
 # 2-core machine, vision then falls to ~19 frames/s and the medians measured 6-11 Hz (issue 16).

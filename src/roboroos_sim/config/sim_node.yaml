@@ -5,7 +5,7 @@ sim_node:
     seed: 0
     hw_backend: shm              # 'shm' (same host) | 'topic'
     hw_run_id: ''                # '' = ROS_DOMAIN_ID or '0'
-    hw_topic_rate_hz: 100.0
+    hw_topic_rate_hz: 500.0        # encoder messages a second per robot over topics
     ground_truth_rate_hz: 100.0
     joint_state_rate_hz: 50.0
     physics_rate_hz: 1000.0

@@ -28,7 +28,9 @@ class SimConfig:
     seed: int = param(0, "Seed of the 'random' scenario")
     hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
     hw_run_id: str = param('', "Run id of the shm hardware blocks ('' = ROS_DOMAIN_ID or '0')")
-    hw_topic_rate_hz: float = param(100.0, 'Encoder messages per robot, topic backend (Hz)')
+    # 500, not 100: at 100 Hz the robots' wheel control and odometry were coarse enough across
+    # hosts to treble the compensated heading error (docs/results.md, "Robots on their own hosts")
+    hw_topic_rate_hz: float = param(500.0, 'Encoder messages per robot, topic backend (Hz)')
     ground_truth_rate_hz: float = param(100.0, '/sim/ground_truth publication rate (Hz)')
     joint_state_rate_hz: float = param(50.0, 'JointState publication rate per robot (Hz)')
     physics_rate_hz: float = param(1000.0, 'Physics loop wake-up rate (Hz)')
