@@ -28,8 +28,8 @@ class SimConfig:
     seed: int = param(0, "Seed of the 'random' scenario")
     hw_backend: str = param('shm', "Robot hardware backend: 'shm' (same host) or 'topic'")
     hw_run_id: str = param('', "Run id of the shm hardware blocks ('' = ROS_DOMAIN_ID or '0')")
-    # 500, not 100: at 100 Hz the robots' wheel control and odometry were coarse enough across
-    # hosts to treble the compensated heading error (docs/results.md, "Robots on their own hosts")
+    # 500, not 100: at 100 Hz the robots' odometry across hosts overstated their turns by 7-20 %
+    # and the compensated heading error was higher (docs/results.md, "Robots on their own hosts")
     hw_topic_rate_hz: float = param(500.0, 'Encoder messages per robot, topic backend (Hz)')
     ground_truth_rate_hz: float = param(100.0, '/sim/ground_truth publication rate (Hz)')
     joint_state_rate_hz: float = param(50.0, 'JointState publication rate per robot (Hz)')
