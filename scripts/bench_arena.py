@@ -30,7 +30,7 @@ from roboroos_arena.cli import play
 from roboroos_arena.config import ArenaSettings, arena_config
 from roboroos_arena.engine import Arena
 from roboroos_bringup.match_config import default_config_path, load_config, with_overrides
-from roboroos_common import allocator
+from roboroos_common import allocator, collector
 from roboroos_maps.maps_core import MapsCore
 from roboroos_robot.onboard import Onboard
 from roboroos_robot.schema_loop import SchemaLoop
@@ -110,6 +110,7 @@ def main() -> None:
                         help='also time the hot-path cores (by wrapping their methods)')
     args = parser.parse_args()
     allocator.keep_freed_blocks()       # as scripts/arena.py and the tournaments run the arena
+    collector.fewer_collections()
     totals = time_parts() if args.parts else None
     match = with_overrides(load_config(default_config_path()),
                            {'seed': args.seed, 'half_length_s': args.half_length_s,

@@ -37,7 +37,7 @@ from roboroos_bringup.report import write_report
 from roboroos_bringup.summary import format_table
 from roboroos_bringup.variants import VARIANT_HELP, VariantError, load_variant, with_variant
 from roboroos_bringup.video import VIDEO_NAME, Mp4Writer
-from roboroos_common import allocator
+from roboroos_common import allocator, collector
 
 from .config import ARENA_FLAGS, ArenaSettings, arena_config
 from .engine import Arena
@@ -162,6 +162,7 @@ def play(config, out_dir: Path, progress: bool = True, server: LiveServer | None
 
 def main(argv=None) -> int:
     allocator.keep_freed_blocks()        # rendered images and the tracker's arrays (allocator.py)
+    collector.fewer_collections()        # simulated time: longer collector pauses are free
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
         config = build_config(args)

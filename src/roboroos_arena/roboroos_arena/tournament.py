@@ -41,7 +41,7 @@ from roboroos_bringup.variants import (
     load_variant,
     with_variant,
 )
-from roboroos_common import allocator, intervals, topics
+from roboroos_common import allocator, collector, intervals, topics
 from roboroos_common.vocabulary import Stage
 from roboroos_sim.opponents import STRATEGIES
 
@@ -273,6 +273,7 @@ def spec_config(spec: MatchSpec) -> ArenaConfig:
 def run_match(spec: MatchSpec) -> dict:
     """Play one match here and return its row (status ok, error or timeout); never raises."""
     allocator.keep_freed_blocks()        # in this process, a Dask worker's too (allocator.py)
+    collector.fewer_collections()        # as scripts/arena.py (collector.py)
     started_wall_s, started_cpu_s = time.monotonic(), time.thread_time()
     row = spec.identity() | {'key': spec.key, 'status': OK, 'error': None}
     try:

@@ -191,7 +191,8 @@ class MatchRecording:
                 self._camera.width_px, self._camera.height_px)
                 or len(image.data) != image.height * image.width * 3):
             return                          # the video's frames all have the camera's size
-        frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3).copy()
+        # read-only over the message's bytes: draw_overlay draws on its scaled copy
+        frame = np.frombuffer(image.data, np.uint8).reshape(image.height, image.width, 3)
         robots, ball_xy_m, commands, text = overlay_inputs(self.snapshot())
         frame = video.draw_overlay(frame, self._camera, robots, ball_xy_m, commands, text)
         self.video.add(frame, now_s)

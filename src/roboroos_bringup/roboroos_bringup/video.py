@@ -182,9 +182,11 @@ class Mp4Writer:
         self._last_pts_ms = pts_ms
         # RGB to the encoder's yuv420p by OpenCV (BT.601, 0.16 ms a 752x434 frame) rather than
         # by PyAV's swscale inside encode (0.5 ms): the decoded colours are as close to the
-        # frame's either way (mean error 2.1-2.5 of 255 per channel, measured)
-        video_frame = av.VideoFrame.from_ndarray(cv2.cvtColor(frame, cv2.COLOR_RGB2YUV_I420),
-                                                 format='yuv420p')
+        # frame's either way (mean error 2.1-2.5 of 255 per channel, measured). The frame
+        # wraps that array without a copy (from_ndarray copies it: 0.15 ms of 752x434);
+        # libx264 copies the picture into its own buffers in encode()
+        video_frame = av.VideoFrame.from_numpy_buffer(
+            cv2.cvtColor(frame, cv2.COLOR_RGB2YUV_I420), format='yuv420p')
         video_frame.pts = pts_ms
         video_frame.time_base = _MILLISECOND
         self._container.mux(self._stream.encode(video_frame))
