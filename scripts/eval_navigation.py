@@ -5,14 +5,16 @@ For each variant (paper: Traverse/Align toward the next cell; improved: Curve sc
 look-ahead, docs/robot.md) it starts the engine (--engine: the arena in simulated time, the
 default, or the real graph; either runs sim, camera, vision, RF at the match's latency, one
 robot node; the opponents for the moving suite), runs the seeded crossings of
-scenarios.navigation_suite and prints per run and per variant: time to goal, path length,
+scenarios.navigation_suite (and, with --suites beside, scenarios.beside_suite: turns in place
+beside a parked robot) and prints per run and per variant: time to goal, path length,
 collisions, boundary-effect events, Aligns, twitches and the navigation efficiency (reference /
 achieved: the time-optimal lower bound of roboroos_eval.metrics for standing robots; for moving
 ones the oracle of roboroos_eval.moving_reference that knows their recorded trails, with the
 straight-line bound's figure beside it). Figure 5's trails (one static, one moving
 crossing, paper next to improved) go to <out>/figure5_navigation.png.
 
-    .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1] [--suites static moving]
+    .venv/bin/python scripts/eval_navigation.py [--trials 10] [--seed 1]
+        [--suites static moving beside]
         [--variants paper improved docs/experiments/x.yaml] [--engine arena|graph]
         [--out out/eval_navigation]
 """
@@ -29,7 +31,7 @@ from roboroos_eval import plots, tables
 from roboroos_eval.engines import GraphOptions, add_engine_argument, engine_class
 from roboroos_eval.evaluator import EvalError
 from roboroos_eval.runs import ME, run_navigation
-from roboroos_eval.scenarios import navigation_suite
+from roboroos_eval.scenarios import beside_suite, navigation_suite
 
 REPO = Path(__file__).resolve().parents[1]
 HEADERS = ['run', 'reached', 'time s', 'bound s', 'reference s', 'efficiency',
@@ -105,8 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--seed', type=at_least(int, 0), default=1,
                         help='seed of the scenarios (integer >= 0, no unit); default %(default)s')
     parser.add_argument('--suites', nargs='+', default=['static', 'moving'],
-                        choices=['static', 'moving'],
-                        help='standing or moving obstacles; default both')
+                        choices=['static', 'moving', 'beside'],
+                        help="standing or moving obstacles, or 'beside': turns in place beside "
+                             'a parked robot (scenarios.beside_suite); default static moving')
     parser.add_argument('--variants', nargs='+', default=list(VARIANTS), type=_variant,
                         help='robot variants to compare: names of roboroos_bringup/variants.py '
                              'or YAML files of node parameters by node; default all names')
@@ -122,7 +125,8 @@ def main() -> int:
     rows, per_run, figure = [], [], {}
     try:
         for suite in args.suites:
-            trials = navigation_suite(args.seed, args.trials, moving=suite == 'moving')
+            trials = (beside_suite(args.seed, args.trials) if suite == 'beside'
+                      else navigation_suite(args.seed, args.trials, moving=suite == 'moving'))
             for variant in args.variants:
                 print(f'{variant} / {suite}: {len(trials)} crossings, seed {args.seed}, '
                       f'on the {args.engine}', flush=True)

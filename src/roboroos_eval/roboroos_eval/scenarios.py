@@ -67,6 +67,48 @@ def navigation_suite(seed: int, trials: int, moving: bool) -> list[NavigationTri
     return suite
 
 
+# A parked robot of theirs beside ours, and a goal behind ours: the turn it needs sweeps our
+# corners past the other's side (issue 15: "parked robots are clipped when ours turns beside
+# them"; the grid keeps robot_clearance_m, 0.15 m, centre to centre, two robots turning side by
+# side need about 0.19 m). Their other robots stand along the upper wall (PARKED_THEIRS).
+BESIDE_DISTANCE_M = (0.13, 0.16)     # centre to centre, across our heading
+BESIDE_ALONG_M = 0.04                # and up to this far ahead of or behind our centre
+BESIDE_GOAL_M = (0.6, 0.9)           # our centre to the goal cell's centre
+BESIDE_GOAL_TURN_RAD = (math.radians(100.0), math.pi)   # the goal's bearing off our heading
+BESIDE_KEEP_AWAY_M = 0.3             # goal from any other robot
+
+
+def beside_suite(seed: int, trials: int) -> list[NavigationTrial]:
+    """Turns in place beside a parked robot: ours between |y| 0.3 and |x| 0.5, theirs 1 beside
+    it (on either side, heading within 0.2 rad of ours), the goal behind ours."""
+    rng = np.random.default_rng([seed, 2])
+    suite = []
+    keep_away = [(p.x_m, p.y_m) for p in (*PARKED_OURS, THEIR_KEEPER, *PARKED_THEIRS[1:])]
+    while len(suite) < trials:
+        x, y, heading = (float(rng.uniform(-0.5, 0.5)), float(rng.uniform(-0.3, 0.3)),
+                         float(rng.uniform(-math.pi, math.pi)))
+        side = 1.0 if rng.uniform() < 0.5 else -1.0
+        across = float(rng.uniform(*BESIDE_DISTANCE_M))
+        along = float(rng.uniform(-BESIDE_ALONG_M, BESIDE_ALONG_M))
+        cos_h, sin_h = math.cos(heading), math.sin(heading)
+        other = (x + along * cos_h - side * across * sin_h,
+                 y + along * sin_h + side * across * cos_h)
+        bearing = heading + (1.0 if rng.uniform() < 0.5 else -1.0) * float(
+            rng.uniform(*BESIDE_GOAL_TURN_RAD))
+        distance = float(rng.uniform(*BESIDE_GOAL_M))
+        goal_xy = (x + distance * math.cos(bearing), y + distance * math.sin(bearing))
+        if not (abs(goal_xy[0]) < 1.0 and abs(goal_xy[1]) < 0.45) or any(
+                math.hypot(goal_xy[0] - px, goal_xy[1] - py) < BESIDE_KEEP_AWAY_M
+                for px, py in [other, *keep_away]):
+            continue
+        parked = RobotPose(Team.THEIRS, 1, other[0], other[1],
+                           heading + float(rng.uniform(-0.2, 0.2)))
+        suite.append(NavigationTrial(f'beside-{len(suite):02d}', (x, y, heading),
+                                     field.world_to_cell(*goal_xy),
+                                     (parked, *PARKED_THEIRS[1:]), False))
+    return suite
+
+
 # The jam traced on the graph (docs/results.md, "Moving robots", the graph test's run that did
 # not reach): theirs parked across our front, ours pinned facing it (ground truth at 4 s), so
 # that it cannot turn; the static strategy holds theirs there (pinned_static_poses).
