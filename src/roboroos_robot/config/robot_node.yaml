@@ -46,7 +46,6 @@ robot_node:
     slip_rotation_rad: 0.0           # 0: off (paper); rad: no path integration when vision and encoders disagree by this
     slip_forward_m: 0.0              # 0: off (paper); m: the same for forward motion
     slip_contact_m: 0.0              # 0: always; m: check slip only with another robot this near
-    turn_clearance_m: 0.0            # 0: off (paper); m: room to every robot before an Align
     progress_time_s: 0.0             # 0: off (paper); s: back off when driving and not moving this long
     progress_radius_m: 0.02          # no-progress check: moving this far is progress (m)
     progress_turn_rad: 0.15          # no-progress check: turning this far is progress (rad)

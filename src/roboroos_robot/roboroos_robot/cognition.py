@@ -27,16 +27,7 @@ from roboroos_common import field
 from roboroos_common.validation import field_errors
 from roboroos_common.vocabulary import CommandKind, Team
 
-from . import (
-    flood_fill,
-    goalkeeper,
-    kicking,
-    motion_check,
-    navigation,
-    occupancy_grid,
-    schemas,
-    turn_room,
-)
+from . import flood_fill, goalkeeper, kicking, motion_check, navigation, occupancy_grid, schemas
 from .packet_checks import Packet
 from .path_integration import PathIntegrator, Pose, followed_shares
 from .progress import ProgressChecker, ProgressConfig
@@ -79,9 +70,6 @@ class CognitionConfig:
     slip_rotation_rad: float = 0.0
     slip_forward_m: float = 0.0
     slip_contact_m: float = 0.0      # > 0: only with another robot's centre this near ours
-    # ours: an Align waits for this much room, centre to centre, to every other robot, driving
-    # straight away from the nearest first (turn_room.py; 0: off, the paper)
-    turn_clearance_m: float = 0.0
 
     def validate(self) -> list[str]:
         errors = []
@@ -96,8 +84,7 @@ class CognitionConfig:
                                              'prediction_arrival_slack_s',
                                              'prediction_arrival_ball_m',
                                              'prediction_margin_s', 'slip_rotation_rad',
-                                             'slip_forward_m', 'slip_contact_m',
-                                             'turn_clearance_m'))
+                                             'slip_forward_m', 'slip_contact_m'))
         return (errors + self.grid.validate() + self.nav.validate() + self.kick.validate()
                 + self.keeper.validate() + self.progress.validate())
 
@@ -142,7 +129,6 @@ class Cognition:
         self._moving: list[motion_check.MovingRobot] = []   # of this packet (_obstacles)
         # of this packet (_obstacles): the others' velocities (m/s), 0 for one standing or jumping
         self._velocities: dict[tuple[int, int], tuple[float, float]] = {}
-        self._others_now: list[tuple[float, float]] = []    # of this packet (_obstacles)
         self._seen_pose: Pose | None = None     # vision's own report in this packet, if seen
         self._seen_before: tuple[Pose, int] | None = None    # the last one seen, its capture
 
@@ -300,14 +286,10 @@ class Cognition:
         items = []
         self._moving = []
         self._velocities = {}
-        # (x, y) of each other robot now: its report moved on by the velocity measured over the
-        # frame age (standing, or not measured: the report)
-        self._others_now = []
         ball = packet.ball if packet.ball.valid else None
         ball_near_m = self.config.prediction_arrival_ball_m
         for r in self._others_seen(packet):
             items.append(occupancy_grid.Obstacle(r.x_m, r.y_m, grid.robot_clearance_m))
-            self._others_now.append((r.x_m, r.y_m))
             if horizon_s <= 0.0 and not measuring:
                 continue
             tracker = self._robot_velocity.setdefault((r.team, r.id), kicking.BallVelocity())
@@ -317,7 +299,6 @@ class Cognition:
                 self._velocities[(r.team, r.id)] = (0.0, 0.0)
                 continue          # standing (vision noise) or a jump (moved by hand)
             self._velocities[(r.team, r.id)] = (vx, vy)
-            self._others_now[-1] = (r.x_m + vx * age_s, r.y_m + vy * age_s)
             if checking:
                 self._moving.append(motion_check.MovingRobot(r.x_m + vx * age_s,
                                                              r.y_m + vy * age_s, vx, vy))
@@ -387,23 +368,10 @@ class Cognition:
             return Decision(mode, schemas.halt(nav.halt_decel_mps2, 'no-path'), pose, goal, None,
                             kick_case, None, obstacles, str(error))
         schema = decision.schema
-        if self.config.turn_clearance_m > 0.0 and schema.kind == schemas.SchemaKind.ALIGN:
-            schema = self._room_to_turn(schema, pose)
         if self.config.path_check_horizon_s > 0.0 and self._moving:
             schema = self._checked_speed(schema, pose)
         return Decision(mode, schema, pose, goal, decision.next_cell, kick_case,
                         decision.values, obstacles)
-
-    def _room_to_turn(self, align: schemas.Schema, pose: Pose) -> schemas.Schema:
-        """align, or first a straight step (tag 'turn-room') away from a robot it would sweep
-        into (turn_room.py), the others where _obstacles put them now."""
-        step_m = turn_room.step_before_turn_m(pose.x_m, pose.y_m, pose.heading_rad,
-                                              self._others_now, self.config.turn_clearance_m)
-        if step_m is None:
-            return align
-        nav = self.config.nav
-        return schemas.traverse(step_m, nav.traverse_speed_mps, nav.traverse_accel_mps2,
-                                'turn-room')
 
     def _checked_speed(self, schema: schemas.Schema, pose: Pose) -> schemas.Schema:
         """schema at the speed motion_check allows against the moving robots of this packet:

@@ -142,10 +142,6 @@ class RobotConfig:
         _COGNITION.slip_contact_m,
         "With slip_rotation_rad or slip_forward_m: check only while another robot's centre is "
         'within this of ours (m; 0: always)')
-    turn_clearance_m: float = param(
-        _COGNITION.turn_clearance_m,
-        "Turn in place only with every other robot's centre this far from ours, driving "
-        'straight away from the nearest first (m; 0: off, the paper)')
     progress_time_s: float = param(
         _PROGRESS.progress_time_s,
         'Back off when navigation has driven this long and vision saw us neither leave '
