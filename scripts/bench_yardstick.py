@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -61,9 +62,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument('--passes', type=_positive_int, default=2,
                         help='runs of each tree (count >= 1; the cores swap every pass); '
                              'default %(default)s')
+    parser.add_argument('--no-out', action='store_true',
+                        help='add no --out to the command (one that writes no match folder, '
+                             'e.g. scripts/bench_arena.py); no ground truth is compared then')
     parser.add_argument('command', nargs='*', default=list(DEFAULT_COMMAND),
                         help='the script and its flags, run from each tree with this venv\'s '
-                             'python; an --out is added; default: '
+                             'python; an --out is added unless --no-out; default: '
                              + ' '.join(DEFAULT_COMMAND))
     return parser
 
@@ -72,23 +76,25 @@ def _pythonpath(tree: Path) -> str:
     return os.pathsep.join(str(p) for p in sorted((tree / 'src').glob('*/')) if p.is_dir())
 
 
-def _start(tree: Path, core: int, command: list[str], out: Path) -> subprocess.Popen:
-    """The command from tree on core, its output to out and its errors to out's .log."""
+def _start(tree: Path, core: int, command: list[str], out: Path | None,
+           log: Path) -> subprocess.Popen:
+    """The command from tree on core, its folder to out (None: no --out), errors to log."""
     env = dict(os.environ, PYTHONPATH=_pythonpath(tree),
                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    with open(out.with_suffix('.log'), 'w') as errors:
+    out_flag = [] if out is None else ['--out', str(out)]
+    with open(log, 'w') as errors:
         return subprocess.Popen(['taskset', '-c', str(core), sys.executable, *command,
-                                 '--out', str(out)], cwd=tree, env=env,
+                                 *out_flag], cwd=tree, env=env,
                                 stdout=subprocess.DEVNULL, stderr=errors)
 
 
-def _cpu_s(process: subprocess.Popen, out: Path) -> float:
+def _cpu_s(process: subprocess.Popen, log: Path) -> float:
     """Wait for the process; user + system CPU of it and its children (s)."""
     _, status, usage = os.wait4(process.pid, 0)
     process.returncode = os.waitstatus_to_exitcode(status)
     if process.returncode != 0:
         raise RuntimeError(f'{" ".join(process.args)} exited with {process.returncode}: '
-                           f'{out.with_suffix(".log").read_text()[-2000:]}')
+                           f'{log.read_text()[-2000:]}')
     return usage.ru_utime + usage.ru_stime
 
 
@@ -114,6 +120,8 @@ def main() -> int:
     reference = resolved.stdout.strip()
     head = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=REPO,
                           capture_output=True, text=True).stdout.strip()
+    # a SIGTERM ends the run through the finally below (the worktree removed), as Ctrl-C does
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     scratch = Path(tempfile.mkdtemp(prefix='bench_yardstick_'))
     worktree = scratch / 'reference'
     rows = []
@@ -123,10 +131,13 @@ def main() -> int:
         for index in range(args.passes):
             cores = CORES if index % 2 == 0 else CORES[::-1]
             outs = scratch / f'reference_{index}', scratch / f'head_{index}'
-            processes = (_start(worktree, cores[0], args.command, outs[0]),
-                         _start(REPO, cores[1], args.command, outs[1]))
+            logs = tuple(out.with_suffix('.log') for out in outs)
+            processes = tuple(_start(tree, core, args.command, None if args.no_out else out,
+                                     log)
+                              for tree, core, out, log in zip((worktree, REPO), cores, outs,
+                                                              logs, strict=True))
             try:
-                cpu = [_cpu_s(process, out) for process, out in zip(processes, outs,
+                cpu = [_cpu_s(process, log) for process, log in zip(processes, logs,
                                                                        strict=True)]
             finally:
                 for process in processes:
