@@ -54,6 +54,7 @@ def test_beside_trials_park_one_of_theirs_beside_ours_and_put_the_goal_behind():
         assert abs(along) <= scenarios.BESIDE_ALONG_M
         low, high = scenarios.BESIDE_DISTANCE_M
         assert low <= abs(across) <= high
+        assert -math.pi <= parked.heading_rad <= math.pi
         assert not trial.moving
         goal_x, goal_y = field.cell_centre(trial.goal)
         bearing = math.atan2(goal_y - y_m, goal_x - x_m) - heading_rad

@@ -79,8 +79,8 @@ BESIDE_KEEP_AWAY_M = 0.3             # goal from any other robot
 
 
 def beside_suite(seed: int, trials: int) -> list[NavigationTrial]:
-    """Turns in place beside a parked robot: ours between |y| 0.3 and |x| 0.5, theirs 1 beside
-    it (on either side, heading within 0.2 rad of ours), the goal behind ours."""
+    """Turns in place beside a parked robot: ours within |x| <= 0.5 m and |y| <= 0.3 m, their
+    robot 1 beside it (on either side, heading within 0.2 rad of ours), the goal behind ours."""
     rng = np.random.default_rng([seed, 2])
     suite = []
     keep_away = [(p.x_m, p.y_m) for p in (*PARKED_OURS, THEIR_KEEPER, *PARKED_THEIRS[1:])]
@@ -102,7 +102,7 @@ def beside_suite(seed: int, trials: int) -> list[NavigationTrial]:
                 for px, py in [other, *keep_away]):
             continue
         parked = RobotPose(Team.THEIRS, 1, other[0], other[1],
-                           heading + float(rng.uniform(-0.2, 0.2)))
+                           field.wrap_angle(heading + float(rng.uniform(-0.2, 0.2))))
         suite.append(NavigationTrial(f'beside-{len(suite):02d}', (x, y, heading),
                                      field.world_to_cell(*goal_xy),
                                      (parked, *PARKED_THEIRS[1:]), False))
