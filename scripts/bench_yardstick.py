@@ -30,6 +30,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from roboroos_bringup.flag_types import at_least
+
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_COMMAND = ('scripts/arena.py', '--seed', '1', '--quiet')
 DEFAULT_REFERENCE = '969658c'
@@ -37,30 +39,16 @@ DEFAULT_REFERENCE_CPU_S = 33.0   # its whole scripts/arena.py --seed 1 on 2026-1
 CORES = (0, 1)
 
 
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f'{value} is not a whole number >= 1')
-    return value
-
-
-def _positive_float(text: str) -> float:
-    value = float(text)
-    if not value > 0.0:
-        raise argparse.ArgumentTypeError(f'{value} is not a number of seconds > 0')
-    return value
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--reference', default=DEFAULT_REFERENCE,
                         help='commit to compare with (any git revision); default %(default)s')
-    parser.add_argument('--reference-cpu-s', type=_positive_float,
-                        help="the reference's CPU for the command on a quiet day (s), for the "
-                             "estimate of this tree's; default 33.0 for the default reference "
-                             'and command (969658c, 2026-12-24), else no estimate')
-    parser.add_argument('--passes', type=_positive_int, default=2,
-                        help='runs of each tree (count >= 1; the cores swap every pass); '
+    parser.add_argument('--reference-cpu-s', type=at_least(float, 0.1),
+                        help="the reference's CPU for the command on a quiet day (s, >= 0.1), "
+                             "for the estimate of this tree's; default 33.0 for the default "
+                             'reference and command (969658c, 2026-12-24), else no estimate')
+    parser.add_argument('--passes', type=at_least(int, 1), default=2,
+                        help='runs of each tree (count, >= 1; the cores swap every pass); '
                              'default %(default)s')
     parser.add_argument('--no-out', action='store_true',
                         help='add no --out to the command (one that writes no match folder, '

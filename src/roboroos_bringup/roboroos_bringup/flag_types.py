@@ -1,8 +1,8 @@
 """Command-line value types with a range, for argparse: a value outside it is refused by argparse
 itself ("argument --trials: 0 is not in [1, inf)"), so a script stops before anything starts.
 
-Used by scripts/match.py, scripts/arena.py and the studies (scripts/eval_*.py); the unit of each
-flag is in its help text, the range here.
+Used by scripts/match.py, scripts/arena.py, the studies (scripts/eval_*.py) and
+scripts/bench_yardstick.py; the unit of each flag is in its help text, the range here.
 """
 import argparse
 import math
