@@ -23,6 +23,12 @@ from roboroos_common.launching import ExecutableNotFound, find_executable
 
 _CLI_NODE_PREFIX = '_ros2cli_'
 TOPIC_WAIT_S = 8.0            # topic info waits this long (s) for the topic to be discovered
+# The rmw's node name for an endpoint whose participant has not yet told us its nodes (they come
+# in that participant's ros_discovery_info sample, which can arrive after its endpoints)
+NODE_NAME_UNKNOWN = '_NODE_NAME_UNKNOWN_'
+# node list waits this long (s) for every endpoint's node to be named: longer than Fast DDS's 3 s
+# heartbeat period, after which a lost ros_discovery_info sample is sent again
+NODE_NAMES_WAIT_S = 8.0
 
 
 def cmd_run(args) -> int:
@@ -73,6 +79,16 @@ class _Graph:
                 answer, stable_since = latest, time.monotonic()
         return answer
 
+    def endpoints_named(self) -> bool:
+        """Whether every endpoint seen so far belongs to a node whose name has arrived."""
+        node = self.node
+        for topic, _types in node.get_topic_names_and_types():
+            endpoints = (node.get_publishers_info_by_topic(topic)
+                         + node.get_subscriptions_info_by_topic(topic))
+            if any(info.node_name == NODE_NAME_UNKNOWN for info in endpoints):
+                return False
+        return True
+
     def close(self) -> None:
         self.node.destroy_node()
         self.rclpy.try_shutdown()
@@ -92,6 +108,9 @@ def _resolve_type(type_name: str):
 def cmd_node_list(args) -> int:
     graph = _Graph(args.spin_time)
     try:
+        # a CI run listed only the test's probe node although the node it had just echoed was
+        # up: its endpoints were known, its ros_discovery_info sample not yet
+        graph.spin_until(graph.endpoints_named, NODE_NAMES_WAIT_S)
         names = graph.settled(lambda: sorted({
             ns.rstrip('/') + '/' + name
             for name, ns in graph.node.get_node_names_and_namespaces()
