@@ -60,11 +60,12 @@ class Graph:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._lock = threading.Lock()
+        self._closing = threading.Event()
         self._spinner = threading.Thread(target=self._spin, daemon=True)
         self._spinner.start()
 
     def _spin(self) -> None:
-        while self.context.ok():
+        while self.context.ok() and not self._closing.is_set():
             try:
                 self.executor.spin_once(timeout_sec=0.05)
             except InvalidHandle:
@@ -176,10 +177,11 @@ class Graph:
     def close(self) -> None:
         for process in reversed(self.processes):
             process.stop()
+        self._closing.set()                 # the thread stops before what it spins goes
+        self._spinner.join(timeout=2.0)
         self.executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._spinner.join(timeout=2.0)
 
 
 @pytest.fixture(scope='session')

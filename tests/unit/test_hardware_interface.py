@@ -5,6 +5,7 @@ import time
 
 import pytest
 
+from roboroos_common import hardware_interface
 from roboroos_common.hardware_interface import (
     Attachment,
     EncoderSample,
@@ -13,6 +14,9 @@ from roboroos_common.hardware_interface import (
     ReattachingBlock,
     SharedHardwareBlock,
 )
+
+# where each record (its sequence counter first) starts in the block (the module's layout)
+ENCODER_AT, PWM_AT = hardware_interface._ENCODER_OFFSET, hardware_interface._PWM_OFFSET
 
 
 @pytest.fixture
@@ -41,9 +45,9 @@ def test_a_stalled_writer_gives_the_last_complete_record(blocks):
     sim, robot = blocks
     sim.write_encoders(EncoderSample(10, 20, 1_000))
     assert robot.read_encoders() == EncoderSample(10, 20, 1_000)
-    stall_mid_write(sim, 0)
+    stall_mid_write(sim, ENCODER_AT)
     assert robot.read_encoders() == EncoderSample(10, 20, 1_000)
-    resume_write(sim, 0)
+    resume_write(sim, ENCODER_AT)
     sim.write_encoders(EncoderSample(11, 21, 2_000))
     assert robot.read_encoders() == EncoderSample(11, 21, 2_000)
 
@@ -52,9 +56,9 @@ def test_pwm_direction_too_and_nan_is_stopped(blocks):
     sim, robot = blocks
     robot.write_pwm(0.25, float('nan'), 5)
     assert sim.read_pwm().left_pwm == 0.25 and sim.read_pwm().right_pwm == 0.0
-    stall_mid_write(robot, 32)
+    stall_mid_write(robot, PWM_AT)
     assert sim.read_pwm().write_time_ns == 5
-    resume_write(robot, 32)
+    resume_write(robot, PWM_AT)
     robot.write_pwm(2.0, -3.0, 6)
     command = sim.read_pwm()
     assert (command.left_pwm, command.right_pwm, command.write_time_ns) == (1.0, -1.0, 6)
@@ -64,7 +68,7 @@ def test_a_block_never_read_completely_is_an_error(tmp_path):
     sim = SharedHardwareBlock('robot', create=True, directory=str(tmp_path))
     robot = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
     try:
-        stall_mid_write(sim, 0)
+        stall_mid_write(sim, ENCODER_AT)
         with pytest.raises(HardwareInterfaceError, match='no complete record'):
             robot.read_encoders()
     finally:
@@ -80,7 +84,7 @@ def test_attaching_before_the_simulator_created_the_block_says_so(tmp_path):
 def test_a_writer_killed_mid_write_does_not_wedge_the_block(blocks, tmp_path):
     sim, robot = blocks
     robot.write_pwm(0.1, 0.1, 1)
-    stall_mid_write(robot, 32)        # and it never resumes: the node was SIGKILLed
+    stall_mid_write(robot, PWM_AT)        # and it never resumes: the node was SIGKILLed
     restarted = SharedHardwareBlock('robot', create=False, directory=str(tmp_path))
     try:
         restarted.write_pwm(0.5, -0.5, 2)

@@ -1,4 +1,6 @@
 """The simulator's hardware server: fresh PWM drives, stale or missing PWM stops, counts go out."""
+import struct
+
 from roboroos_common import hardware_interface
 from roboroos_common.vocabulary import Team
 from roboroos_sim import hardware_server, world
@@ -44,6 +46,35 @@ def test_fresh_commands_drive_and_stale_or_missing_ones_stop(tmp_path):
         assert (states[(Team.THEIRS, 3)].left_pwm, states[(Team.THEIRS, 3)].right_pwm) == (0.0, 0.0)
         assert set(server.stale_robots) == {(Team.OURS, 2), (Team.THEIRS, 3)}
     finally:
+        for block in blocks.values():
+            block.close()
+
+
+def test_a_command_never_read_whole_stops_the_robot_and_the_server_carries_on(tmp_path):
+    """A writer descheduled mid-write at the simulator's first reads: no command yet, stopped;
+    once it finishes, its command drives (the physics thread must not die of it)."""
+    keys = [(Team.OURS, 1)]
+    blocks = make_blocks(tmp_path, keys)
+    robot = hardware_interface.SharedHardwareBlock(
+        hardware_interface.block_name('srv', 'ours', 1), create=False, directory=str(tmp_path))
+    try:
+        w = world.World()
+        server = hardware_server.HardwareServer(w, blocks, TIMEOUT_S)
+        robot.write_pwm(0.5, 0.4, NOW_NS)
+        at = hardware_interface._PWM_OFFSET          # the PWM record's sequence counter
+        (sequence,) = struct.unpack_from('<Q', robot._map, at)
+        struct.pack_into('<Q', robot._map, at, sequence + 1)      # odd: a write in progress
+        server.read_commands(NOW_NS, 0)
+        state = w.robot_state(Team.OURS, 1)
+        assert (state.left_pwm, state.right_pwm) == (0.0, 0.0)
+        assert server.stale_robots == ((Team.OURS, 1),)
+        struct.pack_into('<Q', robot._map, at, sequence + 2)      # the write finished
+        server.read_commands(NOW_NS, 0)
+        state = w.robot_state(Team.OURS, 1)
+        assert (state.left_pwm, state.right_pwm) == (0.5, 0.4)
+        assert server.stale_robots == ()
+    finally:
+        robot.close()
         for block in blocks.values():
             block.close()
 

@@ -85,15 +85,16 @@ class FaultProbe:
                                            lambda _msg, topic=topic: self._arrived(topic), qos)
         self._executor = SingleThreadedExecutor(context=self._context)
         self._executor.add_node(self._node)
+        self._closing = threading.Event()
         self._spinner = threading.Thread(target=self._spin, daemon=True)
         self._spinner.start()
 
     def _spin(self) -> None:
-        while self._context.ok():
+        while self._context.ok() and not self._closing.is_set():
             try:
                 self._executor.spin_once(timeout_sec=0.05)
             except Exception:  # noqa: BLE001 - the context shut down under us at close()
-                if self._context.ok():
+                if self._context.ok() and not self._closing.is_set():
                     raise
 
     def _arrived(self, topic: str) -> None:
@@ -142,10 +143,14 @@ class FaultProbe:
         return Recovery(node_key, fault, None)
 
     def close(self) -> None:
+        """Stop the thread, then the executor and the node, as monitor.MonitorThread.close
+        does: destroying them while the thread spun made its spin_once raise InvalidHandle
+        (a run of tests/graph/test_faults.py failed on that thread's exception)."""
+        self._closing.set()
+        self._spinner.join(timeout=2.0)
         self._executor.shutdown(timeout_sec=1.0)
         self._node.destroy_node()
         rclpy.try_shutdown(context=self._context)
-        self._spinner.join(timeout=2.0)
 
 
 def opponents_drive_again(samples: list[tuple[float, tuple]], since_s: float) -> float | None:

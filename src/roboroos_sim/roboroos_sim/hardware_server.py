@@ -54,8 +54,15 @@ class HardwareServer:
         timeout_ns = int(self.timeout_s * 1e9)
         stale = []
         for team, robot_id, backend, robot in self._served:
-            command = backend.read_pwm()
-            age_ns = command_age_ns(backend, command, wall_ns, monotonic_ns)
+            try:
+                command = backend.read_pwm()
+            except hardware_interface.HardwareInterfaceError:
+                # its writer was mid-write at every read so far (descheduled on a loaded
+                # machine): no command yet, so stopped. Raised here, it killed the simulator's
+                # physics thread at start-up in a run of tests/graph/test_navigation_eval.py
+                command = None
+            age_ns = (None if command is None
+                      else command_age_ns(backend, command, wall_ns, monotonic_ns))
             if age_ns is not None and age_ns <= timeout_ns:
                 robot.set_pwm(command.left_pwm, command.right_pwm)
             else:
