@@ -154,11 +154,12 @@ def _filled(grid) -> bool:
     return 0 in values and any(0 < v < GRID_OBSTACLE for v in values)
 
 
-def _nearest(samples: list, at_ns: int):
-    """The message of time-ordered (log time ns, message) samples nearest at_ns, or None."""
+def _nearest(samples: list, times_ns: list[int], at_ns: int):
+    """The message of time-ordered (log time ns, message) samples nearest at_ns, or None;
+    times_ns are the samples' times (made once by the caller: a match has thousands)."""
     if not samples:
         return None
-    index = bisect.bisect_left([t for t, _ in samples], at_ns)
+    index = bisect.bisect_left(times_ns, at_ns)
     near = samples[max(0, index - 1):index + 1]
     return min(near, key=lambda sample: abs(sample[0] - at_ns))[1]
 
@@ -199,7 +200,9 @@ def grid_figure_inputs(recording: dict, robot_id: int = GRID_ROBOT_ID):
     stride = max(1, len(grids) // FIGURE_CANDIDATES)
     # from the middle on first: of equal paths, max() keeps the first
     spread = grids[len(grids) // 2::stride] + grids[:len(grids) // 2:stride]
-    candidates = [_grid_inputs(grid, _nearest(statuses, at_ns)) for at_ns, grid in spread]
+    times_ns = [t for t, _ in statuses]
+    candidates = [_grid_inputs(grid, _nearest(statuses, times_ns, at_ns))
+                  for at_ns, grid in spread]
     return max(candidates, key=lambda inputs: len(inputs[5]))
 
 
