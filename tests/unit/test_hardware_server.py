@@ -1,4 +1,5 @@
 """The simulator's hardware server: fresh PWM drives, stale or missing PWM stops, counts go out."""
+import contextlib
 import struct
 
 from roboroos_common import hardware_interface
@@ -50,16 +51,26 @@ def test_fresh_commands_drive_and_stale_or_missing_ones_stop(tmp_path):
             block.close()
 
 
+@contextlib.contextmanager
+def served_robot(tmp_path, robot_id: int):
+    """(world, server, the robot's side of its block) for one robot of ours, closed after."""
+    blocks = make_blocks(tmp_path, [(Team.OURS, robot_id)])
+    robot = hardware_interface.SharedHardwareBlock(
+        hardware_interface.block_name('srv', 'ours', robot_id), create=False,
+        directory=str(tmp_path))
+    try:
+        w = world.World()
+        yield w, hardware_server.HardwareServer(w, blocks, TIMEOUT_S), robot
+    finally:
+        robot.close()
+        for block in blocks.values():
+            block.close()
+
+
 def test_a_command_never_read_whole_stops_the_robot_and_the_server_carries_on(tmp_path):
     """A writer descheduled mid-write at the simulator's first reads: no command yet, stopped;
     once it finishes, its command drives (the physics thread must not die of it)."""
-    keys = [(Team.OURS, 1)]
-    blocks = make_blocks(tmp_path, keys)
-    robot = hardware_interface.SharedHardwareBlock(
-        hardware_interface.block_name('srv', 'ours', 1), create=False, directory=str(tmp_path))
-    try:
-        w = world.World()
-        server = hardware_server.HardwareServer(w, blocks, TIMEOUT_S)
+    with served_robot(tmp_path, 1) as (w, server, robot):
         robot.write_pwm(0.5, 0.4, NOW_NS)
         at = hardware_interface._PWM_OFFSET          # the PWM record's sequence counter
         (sequence,) = struct.unpack_from('<Q', robot._map, at)
@@ -73,20 +84,10 @@ def test_a_command_never_read_whole_stops_the_robot_and_the_server_carries_on(tm
         state = w.robot_state(Team.OURS, 1)
         assert (state.left_pwm, state.right_pwm) == (0.5, 0.4)
         assert server.stale_robots == ()
-    finally:
-        robot.close()
-        for block in blocks.values():
-            block.close()
 
 
 def test_encoder_counts_go_out_with_the_sample_time(tmp_path):
-    keys = [(Team.OURS, 3)]
-    blocks = make_blocks(tmp_path, keys)
-    robot = hardware_interface.SharedHardwareBlock(
-        hardware_interface.block_name('srv', 'ours', 3), create=False, directory=str(tmp_path))
-    try:
-        w = world.World()
-        server = hardware_server.HardwareServer(w, blocks, TIMEOUT_S)
+    with served_robot(tmp_path, 3) as (w, server, robot):
         for step in range(200):
             robot.write_pwm(0.6, 0.3, NOW_NS + step * 1_000_000)
             server.read_commands(NOW_NS + step * 1_000_000, 0)
@@ -96,10 +97,6 @@ def test_encoder_counts_go_out_with_the_sample_time(tmp_path):
         assert sample.sample_time_ns == NOW_NS + 200 * 1_000_000
         assert (sample.left_counts, sample.right_counts) == w.encoder_counts(Team.OURS, 3)
         assert sample.left_counts > sample.right_counts > 0
-    finally:
-        robot.close()
-        for block in blocks.values():
-            block.close()
 
 
 def test_topic_commands_age_by_receive_time_not_the_remote_clock():
