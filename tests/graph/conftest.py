@@ -27,6 +27,7 @@ from rclpy.qos import QoSProfile, qos_profile_system_default
 
 from roboroos_common import hardware_interface
 from roboroos_common.launching import NodeProcess, start_node
+from roboroos_common.spin_thread import SpinThread
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -47,6 +48,14 @@ class WaitTimeout(AssertionError):
     """A wait ran past its deadline; the message says what was awaited."""
 
 
+def _spin_on_after_invalid_handle(error: Exception) -> bool:
+    """collect() destroyed its subscription while the probe's wait was using it: the next spin
+    builds the wait set without it (stopping would lose every later callback)."""
+    if isinstance(error, InvalidHandle):
+        return True
+    raise error
+
+
 class Graph:
     """Node processes plus an in-process probe node, on one isolated domain."""
 
@@ -60,21 +69,8 @@ class Graph:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._lock = threading.Lock()
-        self._closing = threading.Event()
-        self._spinner = threading.Thread(target=self._spin, daemon=True)
-        self._spinner.start()
-
-    def _spin(self) -> None:
-        while self.context.ok() and not self._closing.is_set():
-            try:
-                self.executor.spin_once(timeout_sec=0.05)
-            except InvalidHandle:
-                # collect() destroyed its subscription while this wait was using it: the next
-                # spin builds the wait set without it (dying here would stop every later callback)
-                continue
-            except Exception:  # context shut down under us at teardown
-                if self.context.ok():
-                    raise
+        self._spinner = SpinThread(self.context, self.executor, self.node, timeout_s=0.05,
+                                   on_error=_spin_on_after_invalid_handle, name='test_probe')
 
     def start(self, package: str, executable: str, **kwargs) -> NodeProcess:
         """Start `package executable` on this graph's domain (see launching.start_node)."""
@@ -177,11 +173,7 @@ class Graph:
     def close(self) -> None:
         for process in reversed(self.processes):
             process.stop()
-        self._closing.set()                 # the thread stops before what it spins goes
-        self._spinner.join(timeout=2.0)
-        self.executor.shutdown(timeout_sec=1.0)
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        self._spinner.close()
 
 
 @pytest.fixture(scope='session')

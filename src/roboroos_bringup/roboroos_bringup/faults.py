@@ -26,6 +26,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from roboroos_common import topics
+from roboroos_common.spin_thread import SpinThread
 from roboroos_msgs.msg import CommandList, RefereeState, RfPacket, RobotStatus, VisionFrame
 
 SILENCE_S = 0.3
@@ -83,19 +84,10 @@ class FaultProbe:
             qos = _LATCHED if msg_type is RefereeState else _RELIABLE
             self._node.create_subscription(msg_type, topic,
                                            lambda _msg, topic=topic: self._arrived(topic), qos)
-        self._executor = SingleThreadedExecutor(context=self._context)
-        self._executor.add_node(self._node)
-        self._closing = threading.Event()
-        self._spinner = threading.Thread(target=self._spin, daemon=True)
-        self._spinner.start()
-
-    def _spin(self) -> None:
-        while self._context.ok() and not self._closing.is_set():
-            try:
-                self._executor.spin_once(timeout_sec=0.05)
-            except Exception:  # noqa: BLE001 - the context shut down under us at close()
-                if self._context.ok() and not self._closing.is_set():
-                    raise
+        executor = SingleThreadedExecutor(context=self._context)
+        executor.add_node(self._node)
+        self._spinner = SpinThread(self._context, executor, self._node, timeout_s=0.05,
+                                   name='fault_probe')
 
     def _arrived(self, topic: str) -> None:
         with self._lock:
@@ -143,14 +135,7 @@ class FaultProbe:
         return Recovery(node_key, fault, None)
 
     def close(self) -> None:
-        """Stop the thread, then the executor and the node, as monitor.MonitorThread.close
-        does: destroying them while the thread spun made its spin_once raise InvalidHandle
-        (a run of tests/graph/test_faults.py failed on that thread's exception)."""
-        self._closing.set()
-        self._spinner.join(timeout=2.0)
-        self._executor.shutdown(timeout_sec=1.0)
-        self._node.destroy_node()
-        rclpy.try_shutdown(context=self._context)
+        self._spinner.close()
 
 
 def opponents_drive_again(samples: list[tuple[float, tuple]], since_s: float) -> float | None:

@@ -31,6 +31,7 @@ from roboroos_bringup.match_config import GRID_ROBOT_ID
 from roboroos_bringup.recorder import McapRecorder, message_type_name
 from roboroos_common import topics
 from roboroos_common.camera_model import CameraModel
+from roboroos_common.spin_thread import SpinThread
 from roboroos_common.vocabulary import CommandKind, RobotPose, Stage, Team
 from roboroos_msgs.msg import (
     CommandList,
@@ -344,19 +345,14 @@ class MonitorThread:
                                  context=self.context)
         self.executor.add_node(self.node)
         self._died: str | None = None
-        self._closing = threading.Event()
-        self._thread = threading.Thread(target=self._spin, daemon=True)
-        self._thread.start()
+        self._spinner = SpinThread(self.context, self.executor, self.node, timeout_s=0.1,
+                                   on_error=self._record_death, name='match_monitor')
 
-    def _spin(self) -> None:
-        while self.context.ok() and not self._closing.is_set():
-            try:
-                self.executor.spin_once(timeout_sec=0.1)
-            except Exception as error:  # noqa: BLE001 - say why the recording stopped
-                if self.context.ok() and not self._closing.is_set():
-                    self._died = f'monitor thread died: {type(error).__name__}: {error}'
-                    logging.getLogger('roboroos.match').error(self._died, exc_info=True)
-                return
+    def _record_death(self, error: Exception) -> bool:
+        """Say why the recording stopped, and stop."""
+        self._died = f'monitor thread died: {type(error).__name__}: {error}'
+        logging.getLogger('roboroos.match').error(self._died, exc_info=error)
+        return False
 
     @property
     def failure(self) -> str | None:
@@ -365,7 +361,7 @@ class MonitorThread:
             return self._died
         if self.node.recording.failure is not None:
             return self.node.recording.failure
-        if not self._thread.is_alive() and self.context.ok() and not self._closing.is_set():
+        if self._spinner.ended:
             return 'monitor thread ended'
         return None
 
@@ -374,11 +370,4 @@ class MonitorThread:
                 for name, ns in self.node.get_node_names_and_namespaces()}
 
     def close(self) -> None:
-        """Stop the thread, then the executor: shutting the executor down while the thread
-        spun it could make the thread's next spin_once raise 'Attempt to spin an already-spinning
-        Executor', reported as the monitor dying at the end of a match."""
-        self._closing.set()
-        self._thread.join(timeout=2.0)
-        self.executor.shutdown(timeout_sec=1.0)
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        self._spinner.close()
