@@ -219,6 +219,22 @@ def test_a_shot_runs_on_through_a_keeper_in_their_defence_area():
     assert decision.schema.length == pytest.approx(0.36)
 
 
+def test_a_team_mate_in_their_defence_area_stops_a_shot_short_where_their_keeper_does_not():
+    robot = make_robot(1.0, 0.0, 0.0)
+    ball = (1.0 + STOP_SHORT.kick_standoff_m, 0.0)
+    spot = (field.FIELD_LENGTH_M / 2.0 - 0.14, 0.0)          # screening beside their keeper
+    assert field.in_defence_area(*spot, ours=False)
+
+    def length(other):
+        return kicking.decide(robot, ball, (0.0, 0.0), TARGET, False, STOP_SHORT, NAV,
+                              [other]).schema.length
+
+    assert length(kicking.OtherRobot(*spot, theirs=True)) == pytest.approx(0.36)
+    screen = length(kicking.OtherRobot(*spot, theirs=False))
+    assert screen < 0.36
+    assert robot.x_m + screen >= ball[0] - STOP_SHORT.contact_m + STOP_SHORT.kick_min_push_m
+
+
 def test_a_robot_crossing_into_the_kick_stops_it_short_with_the_horizon():
     crossing = (0.6, 0.5, 0.0, -1.0)          # off the line now, on it in 0.5 s
     assert _kick_length([crossing])[1] == pytest.approx(0.36)             # where it is now

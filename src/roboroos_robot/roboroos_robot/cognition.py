@@ -420,12 +420,12 @@ class Cognition:
         return [r for r in packet.robots
                 if r.valid and not (r.team == Team.OURS and r.id == robot_id)]
 
-    def _with_velocity(self, r) -> tuple:
-        """A robot as kicking.kick_length_m_for takes it: (x, y), or with
-        kick_stop_short_horizon_s (x, y, vx, vy) by the velocity _obstacles measured."""
-        if self.config.kick.kick_stop_short_horizon_s <= 0.0:
-            return r.x_m, r.y_m
-        return (r.x_m, r.y_m) + self._velocities.get((r.team, r.id), (0.0, 0.0))
+    def _with_velocity(self, r) -> kicking.OtherRobot:
+        """A robot as the kick takes it, with kick_stop_short_horizon_s > 0 moving at the
+        velocity _obstacles measured."""
+        vx_mps, vy_mps = ((0.0, 0.0) if self.config.kick.kick_stop_short_horizon_s <= 0.0
+                          else self._velocities.get((r.team, r.id), (0.0, 0.0)))
+        return kicking.OtherRobot(r.x_m, r.y_m, vx_mps, vy_mps, theirs=r.team != Team.OURS)
 
 
 def _arrival_discs(x_m: float, y_m: float, vx_mps: float, vy_mps: float, times_s: np.ndarray,

@@ -342,6 +342,17 @@ def _segment_clear_of(point: tuple[float, float], a: tuple[float, float],
     return math.hypot(ax + t * (bx - ax) - px, ay + t * (by - ay) - py) >= clearance_m
 
 
+class OtherRobot(NamedTuple):
+    """Another robot as the kick takes it: centre (m), velocity (m/s; zero when not measured),
+    and whether it is theirs. Plain tuples (x, y) and (x, y, vx, vy) read as robots of theirs."""
+
+    x_m: float
+    y_m: float
+    vx_mps: float = 0.0
+    vy_mps: float = 0.0
+    theirs: bool = True
+
+
 def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
                       config: KickConfig, extra_m: float = 0.0) -> float:
     """The kick's Traverse length (m): kick_length_m (36 cm, paper 3.2.2), or with
@@ -349,16 +360,18 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     its path, KICK_STOP_GAP_M short, but always kick_min_push_m beyond where its front meets
     the ball. The ball is hit as before, and the robot that kicked stops instead of ramming
     the one behind the ball (issue 15: most of the contacts ours drove into faster than
-    0.5 m/s were kicks). Robots in their defence area do not count: a shot runs on through a
-    keeper on its line, which is how the arena's goals against `chaser` go in (the ball
-    squeezed past the keeper along the goal line; docs/results.md). With
-    kick_stop_short_horizon_s > 0 a moving robot counts at every place its reported velocity
-    takes it within that time (the Traverse lasts about 0.5 s): robots crossing into the kick's
-    path were the rest of those contacts (docs/results.md, "Which hard contacts are left").
+    0.5 m/s were kicks). Robots of theirs in their defence area do not count: a shot runs on
+    through a keeper on its line, which is how the arena's goals against `chaser` go in (the
+    ball squeezed past the keeper along the goal line; docs/results.md). Ours there do: a
+    team-mate screening their keeper (maps screen_depth_m) was rammed at 0.9 m/s (docs/results.md,
+    "Kicks into our own screen"). With kick_stop_short_horizon_s > 0 a moving robot counts at
+    every place its reported velocity takes it within that time (the Traverse lasts about
+    0.5 s): robots crossing into the kick's path were the rest of those contacts
+    (docs/results.md, "Which hard contacts are left").
 
-    robots_xy: the other robots' centres (m), ours and theirs, each (x, y) or, with its
-    velocity, (x, y, vx, vy) (m/s). extra_m: run-up beyond the kick point's (m, run_in_behind_m's
-    kick), added to kick_length_m so the ball is met as far from the Traverse's end as from K.
+    robots_xy: the other robots, ours and theirs, each an OtherRobot or a tuple of its
+    fields. extra_m: run-up beyond the kick point's (m, run_in_behind_m's kick), added to
+    kick_length_m so the ball is met as far from the Traverse's end as from K.
     """
     full_m = config.kick_length_m + extra_m
     if not config.kick_stop_short:
@@ -369,12 +382,13 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     horizon_s = config.kick_stop_short_horizon_s
     steps = max(1, math.ceil(horizon_s / KICK_PREDICTION_STEP_S))
     for entry in robots_xy:
-        moving = horizon_s > 0.0 and len(entry) > 2 and (entry[2] != 0.0 or entry[3] != 0.0)
+        other = OtherRobot(*entry)
+        moving = horizon_s > 0.0 and (other.vx_mps != 0.0 or other.vy_mps != 0.0)
         for index in range(steps + 1 if moving else 1):
             t_s = horizon_s * index / steps
-            x_m = entry[0] + entry[2] * t_s if moving else entry[0]
-            y_m = entry[1] + entry[3] * t_s if moving else entry[1]
-            if field.in_defence_area(x_m, y_m, ours=False):
+            x_m = other.x_m + other.vx_mps * t_s
+            y_m = other.y_m + other.vy_mps * t_s
+            if other.theirs and field.in_defence_area(x_m, y_m, ours=False):
                 continue
             dx, dy = x_m - robot.x_m, y_m - robot.y_m
             along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
@@ -445,8 +459,8 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
         robot: compensated pose (m, rad). ball_xy, ball_velocity: m, m/s (last two reports).
         target_xy: where the ball should go (m). kick_running: the case-1 Traverse started
             earlier is still running (it is left to finish its 36 cm).
-        robots_xy: the other robots' centres (m), for kick_stop_short and
-            kick_contest_distance_m.
+        robots_xy: the other robots (OtherRobot or its fields as a tuple), for
+            kick_stop_short, the run-in and kick_contest_distance_m.
         ball_age_s: the frame age of ball_xy (s), for kick_ball_age_compensation.
     """
     if kick_running:
