@@ -68,3 +68,4 @@ robot_node:
     keeper_block_speed_mps: 0.0  # goalkeeper: 0 off; m/s: block, not clear, a ball coming at our goal faster than this
     keeper_return_clearance_m: 0.0  # goalkeeper: 0 off; m: pass the ball at this distance on the way back to its line
     keeper_spin_clearance_m: 0.0  # goalkeeper: 0 off; m: no turn to clear a ball nearer than this (guard instead)
+    keeper_stop_short: false  # goalkeeper: true ends each Traverse before a robot in its path

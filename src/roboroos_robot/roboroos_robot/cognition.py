@@ -203,7 +203,9 @@ class Cognition:
             return self._kick(MODE_KICKOFF, pose, ball, velocity, target, kick_running,
                               obstacles, packet, age_s)
         if config.role == 'goalkeeper':
-            decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav)
+            others = (tuple(self._with_velocity(r) for r in self._others_seen(packet))
+                      if config.keeper.keeper_stop_short else ())
+            decision = goalkeeper.decide(pose, ball, velocity, config.keeper, nav, others)
             return Decision(MODE_GOALKEEPER, decision.schema, pose,
                             kick_case=int(kicking.KickCase.KICK) if decision.clearing else 0,
                             obstacles=obstacles)

@@ -35,14 +35,22 @@ in 40 matches, traced frame by frame: docs/results.md "Own goals against `chaser
   is within that of the keeper's (the footprint's corners sweep SWEEP_RADIUS_M round it); the
   keeper guards from its line instead. Without it, a keeper on its line turned 140-170 degrees
   to clear a ball beside it and swept the ball over the goal line (2 of the 5).
+One from the contacts ours drove into faster than 0.5 m/s (issue 15; docs/results.md, "The
+keeper that stops short"): against the paper team 20 of 31 in 16 matches were the keeper's,
+sliding along its line, going back to it or clearing, into robots at our goal.
+- keeper_stop_short: each of its Traverses, either way along its heading, ends
+  kicking.KICK_STOP_GAP_M before another robot in its path where it is now
+  (kicking.room_ahead_m, the kick's own rule); a clear still runs clear_min_push_m past where
+  its front meets the ball.
 Frame: field frame, metres, radians.
 """
+import dataclasses
 import math
 from dataclasses import dataclass
 
 from roboroos_common import field, robot_hardware
 
-from . import navigation, schemas
+from . import kicking, navigation, schemas
 from .path_integration import Pose
 
 GOAL_LINE_X_M = -field.HALF_LENGTH_M
@@ -54,7 +62,7 @@ SWEEP_RADIUS_M = math.hypot(field.ROBOT_LENGTH_M / 2.0, field.ROBOT_WIDTH_M / 2.
 MAX_RETURN_CLEARANCE_M = field.DEFENCE_AREA_DEPTH_M
 # KeeperConfig's fields that robot_node has as parameters of the same names (parameters.py)
 OPTIONS = ('keeper_clear_depth_m', 'keeper_reverse_return', 'keeper_block_speed_mps',
-           'keeper_return_clearance_m', 'keeper_spin_clearance_m')
+           'keeper_return_clearance_m', 'keeper_spin_clearance_m', 'keeper_stop_short')
 
 
 @dataclass(frozen=True)
@@ -75,12 +83,14 @@ class KeeperConfig:
     keeper_block_speed_mps: float = 0.0
     keeper_return_clearance_m: float = 0.0
     keeper_spin_clearance_m: float = 0.0
+    keeper_stop_short: bool = False
+    clear_min_push_m: float = 0.05   # keeper_stop_short: as the kick's kick_min_push_m
 
     def validate(self) -> list[str]:
         """The options' bad values, each naming its field."""
         errors = []
         for name in ('keeper_clear_depth_m', 'keeper_block_speed_mps',
-                     'keeper_return_clearance_m', 'keeper_spin_clearance_m'):
+                     'keeper_return_clearance_m', 'keeper_spin_clearance_m', 'keeper_stop_short'):
             value = getattr(self, name)
             if not math.isfinite(value) or value < 0.0:
                 errors.append(f'{name}={value} must be finite and >= 0')
@@ -120,8 +130,39 @@ def guard_point(ball_xy: tuple[float, float], ball_velocity: tuple[float, float]
 
 
 def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
-           config: KeeperConfig, nav: navigation.NavConfig) -> KeeperDecision:
-    """The goalkeeper's schema for this packet."""
+           config: KeeperConfig, nav: navigation.NavConfig, robots_xy=()) -> KeeperDecision:
+    """The goalkeeper's schema for this packet; robots_xy: the other robots (kicking.OtherRobot
+    or its fields), for keeper_stop_short."""
+    decision = _decide(robot, ball_xy, ball_velocity, config, nav)
+    if not config.keeper_stop_short or decision.schema.kind != schemas.SchemaKind.TRAVERSE:
+        return decision
+    least_m = 0.0
+    if decision.clearing:
+        ball_distance_m = math.hypot(ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m)
+        least_m = (ball_distance_m - field.ROBOT_LENGTH_M / 2.0 - field.BALL_RADIUS_M
+                   + config.clear_min_push_m)
+    return dataclasses.replace(decision, schema=stopped_short(decision.schema, robot,
+                                                              robots_xy, config, least_m))
+
+
+def stopped_short(schema: schemas.Schema, robot: Pose, robots_xy, config: KeeperConfig,
+                  least_m: float = 0.0) -> schemas.Schema:
+    """A Traverse (length negative: backwards) cut to end before the first robot in its
+    path, but never shorter than least_m; a Halt when it may not move at all."""
+    backwards = schema.length < 0.0
+    direction_rad = robot.heading_rad + (math.pi if backwards else 0.0)
+    room_m = kicking.room_ahead_m(robot.x_m, robot.y_m, direction_rad, robots_xy)
+    length_m = min(abs(schema.length), max(room_m, least_m))
+    if length_m == abs(schema.length):
+        return schema
+    if length_m <= 0.0:
+        return schemas.halt(config.accel_mps2, 'keeper-stop')
+    return dataclasses.replace(schema, length=-length_m if backwards else length_m)
+
+
+def _decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float, float],
+            config: KeeperConfig, nav: navigation.NavConfig) -> KeeperDecision:
+    """The keeper's rule without keeper_stop_short (module docstring)."""
     guard = guard_point(ball_xy, ball_velocity, config)
     dx, dy = ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m
     ball_distance = math.hypot(dx, dy)

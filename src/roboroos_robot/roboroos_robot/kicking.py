@@ -376,26 +376,46 @@ def kick_length_m_for(robot: Pose, ball_xy: tuple[float, float], robots_xy,
     full_m = config.kick_length_m + extra_m
     if not config.kick_stop_short:
         return full_m
-    ux, uy = math.cos(robot.heading_rad), math.sin(robot.heading_rad)
+    room_m = room_ahead_m(robot.x_m, robot.y_m, robot.heading_rad, robots_xy,
+                          config.kick_stop_short_horizon_s, _their_keeper_place)
+    to_ball_m = (ball_xy[0] - robot.x_m) * math.cos(robot.heading_rad) + (
+        ball_xy[1] - robot.y_m) * math.sin(robot.heading_rad)
+    return min(full_m, max(room_m, to_ball_m - config.contact_m + config.kick_min_push_m))
+
+
+def _their_keeper_place(other: OtherRobot, x_m: float, y_m: float) -> bool:
+    """A shot runs on through a robot of theirs in their defence area (kick_length_m_for)."""
+    return other.theirs and field.in_defence_area(x_m, y_m, ours=False)
+
+
+def room_ahead_m(x_m: float, y_m: float, direction_rad: float, robots_xy,
+                 horizon_s: float = 0.0, let_through=None) -> float:
+    """How far a robot at (x, y) may drive along direction_rad before its front comes within
+    KICK_STOP_GAP_M of another robot in its path (m; inf when none; negative when it already
+    has). Another robot is in the path when its centre lies ahead within PATH_CORRIDOR_M of the
+    line; its reach is its half diagonal, whichever way it faces. With horizon_s > 0 a moving
+    one counts at every place its velocity takes it within that time, KICK_PREDICTION_STEP_S
+    apart. let_through(other, x, y) -> True skips a robot at one of its places.
+
+    robots_xy: OtherRobot or a tuple of its fields, each."""
+    ux, uy = math.cos(direction_rad), math.sin(direction_rad)
     reach_m = field.ROBOT_LENGTH_M / 2.0 + OTHER_EXTENT_M
-    length_m = full_m
-    horizon_s = config.kick_stop_short_horizon_s
+    room_m = math.inf
     steps = max(1, math.ceil(horizon_s / KICK_PREDICTION_STEP_S))
     for entry in robots_xy:
         other = OtherRobot(*entry)
         moving = horizon_s > 0.0 and (other.vx_mps != 0.0 or other.vy_mps != 0.0)
         for index in range(steps + 1 if moving else 1):
             t_s = horizon_s * index / steps
-            x_m = other.x_m + other.vx_mps * t_s
-            y_m = other.y_m + other.vy_mps * t_s
-            if other.theirs and field.in_defence_area(x_m, y_m, ours=False):
+            place_x_m = other.x_m + other.vx_mps * t_s
+            place_y_m = other.y_m + other.vy_mps * t_s
+            if let_through is not None and let_through(other, place_x_m, place_y_m):
                 continue
-            dx, dy = x_m - robot.x_m, y_m - robot.y_m
+            dx, dy = place_x_m - x_m, place_y_m - y_m
             along, across = dx * ux + dy * uy, abs(dx * uy - dy * ux)
             if along > 0.0 and across < PATH_CORRIDOR_M:
-                length_m = min(length_m, along - reach_m - KICK_STOP_GAP_M)
-    to_ball_m = (ball_xy[0] - robot.x_m) * ux + (ball_xy[1] - robot.y_m) * uy
-    return min(full_m, max(length_m, to_ball_m - config.contact_m + config.kick_min_push_m))
+                room_m = min(room_m, along - reach_m - KICK_STOP_GAP_M)
+    return room_m
 
 
 def run_in_behind_m(robot: Pose, ball_xy: tuple[float, float], direction_rad: float,

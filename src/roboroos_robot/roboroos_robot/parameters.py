@@ -215,6 +215,10 @@ class RobotConfig:
                                            'Goalkeeper: begin no turn to clear while the ball '
                                            'is nearer its centre than this; guard instead (m; '
                                            '0: off)')
+    keeper_stop_short: bool = param(_KEEPER.keeper_stop_short,
+                                    'Goalkeeper: end each Traverse before a robot in its path, '
+                                    'a clear still pushing through the ball (False: the full '
+                                    'length, today\'s keeper)')
 
     def validate(self) -> list[str]:
         """The shell's own settings here; every other value by its core config's validate()."""
