@@ -24,7 +24,7 @@ VARIANTS = {
                         'kick_aligned_tolerance_rad': math.radians(8.0),
                         'kick_stop_short': False, 'kick_stop_short_horizon_s': 0.0,
                         'progress_time_s': 0.0, 'prediction_arrival_speed_mps': 0.0,
-                        'prediction_arrival_hold_now': False},
+                        'prediction_arrival_hold_now': False, 'keeper_stop_short': False},
               'maps': {'screen_depth_m': 0.0, 'screen_beside': False}},
     'improved': {'robot': {'motion_mode': 'curve', 'look_ahead_cells': 3,
                            'obstacle_prediction_s': 0.7, 'kick_aim_for_ball_motion': True,
@@ -39,7 +39,11 @@ VARIANTS = {
                            # (docs/results.md, issue 15, "A mover drawn where we meet it, and
                            # where it is": moving suite 0.69 -> 0.78, matches the same)
                            'prediction_arrival_speed_mps': 0.8,
-                           'prediction_arrival_hold_now': True},
+                           'prediction_arrival_hold_now': True,
+                           # the keeper stopped short of robots in its path (docs/results.md,
+                           # issue 15, "The keeper that stops short": against the paper team
+                           # hard contacts 2.67 -> 1.04 a match, goal difference +0.92, paired)
+                           'keeper_stop_short': True},
                  # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
                  # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
                  'maps': {'screen_depth_m': 0.14, 'screen_beside': True}},
