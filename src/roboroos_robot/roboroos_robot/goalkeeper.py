@@ -36,7 +36,7 @@ in 40 matches, traced frame by frame: docs/results.md "Own goals against `chaser
   keeper guards from its line instead. Without it, a keeper on its line turned 140-170 degrees
   to clear a ball beside it and swept the ball over the goal line (2 of the 5).
 One from the contacts ours drove into faster than 0.5 m/s (issue 15; docs/results.md, "The
-keeper that stops short"): against the paper team 20 of 31 in 16 matches were the keeper's,
+keeper that stops short"): against the paper team 19 of 31 in 16 matches were the keeper's,
 sliding along its line, going back to it or clearing, into robots at our goal.
 - keeper_stop_short: each of its Traverses, either way along its heading, ends
   kicking.KICK_STOP_GAP_M before another robot in its path where it is now
