@@ -90,7 +90,7 @@ class KeeperConfig:
         """The options' bad values, each naming its field."""
         errors = []
         for name in ('keeper_clear_depth_m', 'keeper_block_speed_mps',
-                     'keeper_return_clearance_m', 'keeper_spin_clearance_m', 'keeper_stop_short'):
+                     'keeper_return_clearance_m', 'keeper_spin_clearance_m'):
             value = getattr(self, name)
             if not math.isfinite(value) or value < 0.0:
                 errors.append(f'{name}={value} must be finite and >= 0')
