@@ -67,25 +67,19 @@ def test_an_error_it_may_spin_on_keeps_the_callbacks_coming(allocate_domain_id, 
     assert thread_errors == []
 
 
-def test_an_error_it_stops_on_ends_the_thread_and_says_so(allocate_domain_id, thread_errors):
-    def tick():
-        raise RuntimeError('broken callback')
+def broken_tick():
+    raise RuntimeError('broken callback')
 
-    spinner = spun(allocate_domain_id, tick, on_error=lambda error: False)
+
+@pytest.mark.parametrize('on_error, reported', [(lambda error: False, []),
+                                                (None, ['broken callback'])],
+                         ids=['a policy that stops', 'no policy'])
+def test_an_error_that_is_not_spun_on_ends_the_thread(allocate_domain_id, thread_errors,
+                                                      on_error, reported):
+    """Stopped by the policy, ended quietly; without one, the excepthook hears of it."""
+    spinner = spun(allocate_domain_id, broken_tick, on_error=on_error)
     try:
         assert wait_for(lambda: spinner.ended)
     finally:
         spinner.close()
-    assert thread_errors == []
-
-
-def test_without_a_policy_the_error_reaches_the_excepthook(allocate_domain_id, thread_errors):
-    def tick():
-        raise RuntimeError('broken callback')
-
-    spinner = spun(allocate_domain_id, tick)
-    try:
-        assert wait_for(lambda: spinner.ended)
-    finally:
-        spinner.close()
-    assert [str(error) for error in thread_errors] == ['broken callback']
+    assert [str(error) for error in thread_errors] == reported
