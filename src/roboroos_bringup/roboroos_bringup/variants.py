@@ -42,7 +42,8 @@ VARIANTS = {
                            'prediction_arrival_hold_now': True,
                            # the keeper stopped short of robots in its path (docs/results.md,
                            # issue 15, "The keeper that stops short": against the paper team
-                           # hard contacts 2.67 -> 1.04 a match, goal difference +0.92, paired)
+                           # hard contacts 2.67 -> 1.04 a match paired, 2.33 -> 1.60 in the
+                           # tournament, where own goals rose 0.28 -> 0.40; chaser: neutral)
                            'keeper_stop_short': True},
                  # a field robot screening their keeper (docs/maps_rf.md, "Attack options";
                  # docs/results.md, issue 15: +0.38 goals a match against chaser, paired)
