@@ -84,7 +84,7 @@ class KeeperConfig:
     keeper_return_clearance_m: float = 0.0
     keeper_spin_clearance_m: float = 0.0
     keeper_stop_short: bool = False
-    clear_min_push_m: float = 0.05   # keeper_stop_short: as the kick's kick_min_push_m
+    clear_min_push_m: float = kicking.KickConfig.kick_min_push_m   # with keeper_stop_short
 
     def validate(self) -> list[str]:
         """The options' bad values, each naming its field."""
@@ -139,8 +139,7 @@ def decide(robot: Pose, ball_xy: tuple[float, float], ball_velocity: tuple[float
     least_m = 0.0
     if decision.clearing:
         ball_distance_m = math.hypot(ball_xy[0] - robot.x_m, ball_xy[1] - robot.y_m)
-        least_m = (ball_distance_m - field.ROBOT_LENGTH_M / 2.0 - field.BALL_RADIUS_M
-                   + config.clear_min_push_m)
+        least_m = ball_distance_m - field.BALL_CONTACT_M + config.clear_min_push_m
     return dataclasses.replace(decision, schema=stopped_short(decision.schema, robot,
                                                               robots_xy, config, least_m))
 
